@@ -22,7 +22,6 @@ import numpy as np
 
 import dexhand
 from dexhand.sim import ActuatorParams, GripController, Simulation
-from dexhand.sim.simulation import _status_fields
 
 
 class Replay:
@@ -101,7 +100,7 @@ def run_once(args, commands=None) -> dict:
         cmd = ctrl.step(hs, os_, sim.time)
         t_ctrl += time.perf_counter() - t0
         if has_status:
-            sim._status = _status_fields(ctrl.status)
+            sim.record_status(ctrl.status)
         sim.step(cmd)
         if (k + 1) % max(1, n // 5) == 0:
             print(f"  ... {sim.time:.2f} s simulated", file=sys.stderr)

@@ -7,6 +7,7 @@ void bind_model(pybind11::module_& m);
 void bind_control(pybind11::module_& m);
 void bind_spatial(pybind11::module_& m);
 void bind_grasp(pybind11::module_& m);
+void bind_sim(pybind11::module_& m);
 }
 
 PYBIND11_MODULE(_core, m) {
@@ -16,4 +17,5 @@ PYBIND11_MODULE(_core, m) {
   dexhand::python::bind_control(m);
   dexhand::python::bind_spatial(m);
   dexhand::python::bind_grasp(m);
+  dexhand::python::bind_sim(m);
 }

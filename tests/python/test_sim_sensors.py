@@ -89,7 +89,7 @@ def test_tension_hysteresis_in_the_simulated_hand():
         sim.step(T)
     rec = sim.recording()
     sim.close()
-    err = rec.tendon_tension[:, k] - rec.tendon_tension_true[:, k] - sim.tension_sensors.bias[k]
+    err = rec.tendon_tension[:, k] - rec.tendon_tension_true[:, k] - sim.tension_bias[k]
     rising, falling = err[100:650].mean(), err[800:1350].mean()
     assert rising == pytest.approx(-0.2, abs=0.02)
     assert falling == pytest.approx(+0.2, abs=0.02)

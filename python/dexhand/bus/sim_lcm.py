@@ -174,7 +174,7 @@ class SimLcmServer:
     def _report(self, what: str) -> None:
         if self.log is None:
             return
-        c = self.sim.actuators.counters
+        c = self.sim.command_counters
         print(f"[dexhand sim] {what}: t = {self.sim.time:.3f} s, {self.sent} states sent, "
               f"{self.received} commands received ({self.malformed} malformed, "
               f"{c.total} bad tension entries clamped), {self.overruns} ticks overrun"

@@ -12,14 +12,19 @@ The controller protocol (duck typing): any object with
 returning a ``dexhand.HandCommand`` (or anything with a 32-vector ``tension``, or the
 32-vector itself). If it has a ``status`` attribute (a dict of numbers, an object with
 numeric attributes, or a callable returning either), its numbers are recorded as
-``status_<name>``. The C++ GraspController (dexhand._core, being written) is to have
-this shape.
+``status_<name>`` (a dexhand.ControllerStatus is recorded in C++, the rest here).
 
 One tick at time t: read the true state -> sensors -> controller.step -> command check
 -> record the row for t -> actuators advance dt (lag, saturation) -> tau = R T and the
 tendon friction on the joints, disturbances on the object -> physics advances dt.
 The controller only ever sees the sensor models' output; the truth is recorded beside.
 Same seed, same arguments, same controller: bit-identical recordings.
+
+Where the time goes: pybullet owns the world (this module, world.py); the per-tick plant
+models (sensors, command check, actuators, tendon friction, contact summary, recording)
+run in C++ (dexhand._core.SimulatedHand, cpp/include/dexhand/sim), one call to sense and
+one to actuate per tick, so the loop's glue is a few pybullet queries and two C++ calls.
+actuators.py and sensors.py keep the same models in numpy as their readable reference.
 """
 
 from __future__ import annotations
@@ -33,24 +38,12 @@ import pybullet as p
 
 import dexhand
 
-from .actuators import ActuatorParams, ElastoPlasticFriction, TendonActuators
+from .actuators import ActuatorParams
 from .disturbances import Disturbance
 from .initial_grasp import GraspPlacement, three_finger_grasp
 from .recording import Recording
-from .sensors import JointSensors, MotionCapture, SensorParams, TensionSensors
+from .sensors import SensorParams
 from .world import World, resolve_object_urdf, wxyz_to_xyzw
-
-
-def _palm_quat_wxyz(wrist_xyzw: tuple, body_xyzw: tuple) -> tuple:
-    """conj(wrist) * body, both pybullet (x, y, z, w) tuples of floats, as a unit (w, x, y, z)."""
-    x1, y1, z1, w1 = -wrist_xyzw[0], -wrist_xyzw[1], -wrist_xyzw[2], wrist_xyzw[3]
-    x2, y2, z2, w2 = body_xyzw
-    w = w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2
-    x = w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2
-    y = w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2
-    z = w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2
-    n = (w * w + x * x + y * y + z * z) ** 0.5
-    return (w / n, x / n, y / n, z / n)
 
 
 def _status_fields(status) -> dict[str, np.ndarray]:
@@ -166,31 +159,46 @@ class Simulation:
             raise
         self.gravity_palm = self.world.gravity_in_palm()
         self.object_mass = 0.0 if self.object_model is None else float(self.object_model.mass)
+        # Noise: one numpy generator per sensor, drawn in blocks for the C++ plant (the same
+        # streams, in the same order, as the per-tick draws of the Python models in sensors.py).
         ss = np.random.SeedSequence(self.seed)
-        r_joint, r_tension, r_mocap = (np.random.default_rng(s) for s in ss.spawn(3))
-        self.joint_sensors = JointSensors(self.sensor_params, r_joint, self.dt)
-        self.tension_sensors = TensionSensors(self.sensor_params, r_tension)
-        self.mocap = MotionCapture(self.sensor_params, r_mocap)
-        self.actuators = TendonActuators(self.hand, self.actuator_params)
-        self.R = self.actuators.R
-        self._friction = np.zeros(self.hand.num_joints)
-        lower, upper = self.hand.joint_limits()
-        self._q_lower = np.asarray(lower) + 1e-4   # "at the limit": within 0.1 mrad of it
-        self._q_upper = np.asarray(upper) - 1e-4
-        self._explicit_friction = None
-        if self.actuator_params.friction_model == "explicit":
-            self._explicit_friction = ElastoPlasticFriction(self._inverse_inertia(q0), self.dt)
+        self._rng_joint, self._rng_tension, self._rng_mocap = (np.random.default_rng(s) for s in ss.spawn(3))
+        sp = self.sensor_params
+        n_j, n_t = self.hand.num_joints, self.hand.num_tendons
+        #: Fixed sensor biases (rad per joint, N per tendon), drawn once from the seed.
+        self.joint_bias = (self._rng_joint.normal(0.0, sp.joint_bias_std, n_j) if sp.joint_bias_std > 0
+                           else np.zeros(n_j))
+        self.tension_bias = (self._rng_tension.normal(0.0, sp.tension_bias_std, n_t) if sp.tension_bias_std > 0
+                             else np.zeros(n_t))
+        self._draws = (n_j if sp.joint_noise_std > 0 else 0, n_t if sp.tension_noise_std > 0 else 0,
+                       (6 if sp.object_position_noise_std > 0 or sp.object_orientation_noise_std > 0 else 0)
+                       + (6 if sp.object_velocity_noise_std > 0 else 0))
+        self.R = np.asarray(self.hand.tendon_matrix())
+        prm = self.actuator_params
+        self._explicit_friction = prm.friction_model == "explicit"
+        self._implicit_friction = prm.has_friction and not self._explicit_friction
+        # The per-tick models (actuators, tendon friction, sensors, the recording) run in C++:
+        # dexhand._core.SimulatedHand (cpp/include/dexhand/sim), the same equations as
+        # actuators.py and sensors.py (tests/python/test_sim_plant.py holds them equal).
+        self.plant = dexhand.SimulatedHand(
+            self.hand, dt=self.dt, has_object=self.object_id is not None,
+            record_contacts=bool(record_contacts),
+            actuators={k: getattr(prm, k) for k in ("time_constant", "max_rate", "friction_offset",
+                                                     "friction_coefficient", "joint_damping")},
+            explicit_friction=self._explicit_friction, sensors=dict(vars(sp)),
+            joint_bias=self.joint_bias, tension_bias=self.tension_bias,
+            inverse_inertia=self._inverse_inertia(q0))
+        self.plant.set_preload_first_command(self.preload)
+        self.plant.set_contact_groups(self.world._group_of[:-1])
+        self._set_plant_wrist()
+        if self._implicit_friction:
+            self.world.set_joint_friction(np.asarray(self.plant.joint_friction), check=False)
         self.disturbances: list[Disturbance] = []
         self.record_contacts = record_contacts
         self.tick = 0
-        self.stale_commands = 0
         self._obs = None
-        self._rows: dict[str, list] = {}
-        self._status_keys: set[str] = set()
-        self._zero3 = np.zeros(3)
-        self._zero3.flags.writeable = False
-        # The actuators start at the tendon minimum: apply that before the first step.
-        self._apply_actuators()
+        self._status_rows: dict[str, list] = {}
+        self._status_ticks: list[int] = []
 
     # ---------------------------------------------------------------- lifecycle
     @property
@@ -229,7 +237,7 @@ class Simulation:
         tensions (the grasp is taken as made, as Simulation(preload=True) does at t = 0)."""
         self._pinned = None
         if preload:
-            self.actuators.tension = self.actuators.commanded.copy()
+            self.plant.preload()
 
     _pinned = None
 
@@ -242,6 +250,11 @@ class Simulation:
         frame, up to the small fictitious forces of the turn)."""
         self.world.set_wrist_pose(position, wxyz_to_xyzw(quaternion_wxyz))
         self.gravity_palm = self.world.gravity_in_palm()
+        self._set_plant_wrist()
+
+    def _set_plant_wrist(self) -> None:
+        w = self.world
+        self.plant.set_wrist(w.wrist_position, w.wrist_orientation, w.wrist_rotation)
 
     def set_gravity_in_palm(self, gravity_palm) -> None:
         """Set gravity as seen in the palm frame (m/s^2), e.g. to turn the hand under a held
@@ -251,72 +264,59 @@ class Simulation:
         self.gravity_palm = self.world.gravity_in_palm()
 
     # ---------------------------------------------------------------- truth and sensing
+    @property
+    def command_counters(self) -> dexhand.TendonCommandCounters:
+        """How many tendon-command entries were clamped or rejected so far."""
+        return self.plant.counters
+
+    @property
+    def stale_commands(self) -> int:
+        """Commands whose state_seq did not answer the current tick's HandState.seq."""
+        return self.plant.stale_commands
+
     def truth(self) -> dict:
         """The true state of the current tick (palm frame) as numpy arrays, for tests and
         plots only: q, qd, tension, object_* and contact_* (see recording.py)."""
         if self._obs is None:
             self.observe()
-        return {k: np.asarray(v) for k, v in self._obs[2].items() if k != "measured"}
-
-    def _read_truth(self) -> dict:
-        w = self.world
-        q, qd = w.joint_states()
-        # TendonActuators replaces its tension array every update (never mutates it).
-        tr = {"q": q, "qd": qd, "tension": self.actuators.tension}
-        if self.object_id is not None:
-            pos_w, orn_w = p.getBasePositionAndOrientation(self.object_id, physicsClientId=w.client)
-            v_w, om_w = p.getBaseVelocity(self.object_id, physicsClientId=w.client)
-            tr["object_quaternion"] = _palm_quat_wxyz(w.wrist_orientation_tuple, orn_w)
-            if self.record_contacts:
-                cs = w.contacts(self.object_id)
-                tr["contact_normal_force"] = cs.normal_force
-                tr["contact_count"] = cs.count
-            if w.wrist_is_identity:  # pybullet's tuples as they are (MotionCapture takes them)
-                tr["object_position"] = pos_w
-                tr["object_linear_velocity"] = v_w
-                tr["object_angular_velocity"] = om_w
-                if self.record_contacts:
-                    tr["contact_force"] = cs.force
-                    tr["contact_point"] = cs.point
-            else:
-                Rw, RwT = w.wrist_rotation, w.wrist_rotation_t
-                tr["object_position"] = RwT @ (np.array(pos_w) - w.wrist_position)
-                tr["object_linear_velocity"] = RwT @ np.array(v_w)
-                tr["object_angular_velocity"] = RwT @ np.array(om_w)
-                if self.record_contacts:
-                    tr["contact_force"] = cs.force @ Rw      # rows: Rw^T f
-                    tr["contact_point"] = (cs.point - w.wrist_position) @ Rw
+        tr = self.plant.truth()
+        if self.object_id is None:
+            tr = {k: v for k, v in tr.items() if not k.startswith(("object_", "contact_"))}
+        elif not self.record_contacts:
+            tr = {k: v for k, v in tr.items() if not k.startswith("contact_")}
         return tr
+
+    #: Ticks of noise drawn at a time (one numpy call per sensor per block).
+    NOISE_BLOCK = 1000
+
+    def _refill_noise(self) -> None:
+        n = self.NOISE_BLOCK
+        dj, dt_, dm = self._draws
+        self.plant.set_noise(self._rng_joint.standard_normal((n, dj)) if dj else np.empty((n, 0)),
+                             self._rng_tension.standard_normal((n, dt_)) if dt_ else np.empty((n, 0)),
+                             self._rng_mocap.standard_normal((n, dm)) if dm else np.empty((n, 0)))
 
     def observe(self) -> tuple[dexhand.HandState, dexhand.ObjectState]:
         """The measured (HandState, ObjectState) of the current tick, as the controller sees
         them. Reading draws the sensor noise once per tick; calling again returns the same."""
-        if self._obs is not None:
-            return self._obs[0], self._obs[1]
-        tr = self._read_truth()
-        t = self.time
-        hs = dexhand.HandState()
-        hs.time = t
-        hs.seq = self.tick
-        # The measured arrays are kept in tr["measured"] for the recording (reading them back
-        # from the pybind11 structs would convert them again).
-        q, qd = self.joint_sensors.read(tr["q"])
-        tension = self.tension_sensors.read(tr["tension"])
-        hs.q, hs.qd, hs.tension = q, qd, tension
-        meas = {"q": q, "qd": qd, "tension": tension}
-        os_ = dexhand.ObjectState()
-        os_.time = t
-        if self.object_id is not None:
-            pos, quat, v, om = self.mocap.read(tr["object_position"], tr["object_quaternion"],
-                                               tr["object_linear_velocity"],
-                                               tr["object_angular_velocity"])
-            os_.valid = True
-            os_.position, os_.quaternion = pos, quat
-            os_.linear_velocity, os_.angular_velocity = v, om
-            meas["position"], meas["quaternion"] = pos, quat
-        tr["measured"] = meas
-        self._obs = (hs, os_, tr)
-        return hs, os_
+        if self._obs is None:
+            plant = self.plant
+            if plant.noise_ticks_left == 0:
+                self._refill_noise()
+            w = self.world
+            c = w.client
+            joints = p.getJointStates(w.hand_id, w.joint_ids, physicsClientId=c)
+            if self.object_id is None:
+                plant.sense_pybullet(self.tick, self.time, joints, None, None, None)
+            else:
+                o = self.object_id
+                plant.sense_pybullet(
+                    self.tick, self.time, joints,
+                    p.getBasePositionAndOrientation(o, physicsClientId=c),
+                    p.getBaseVelocity(o, physicsClientId=c),
+                    p.getContactPoints(w.hand_id, o, physicsClientId=c) if self.record_contacts else None)
+            self._obs = (plant.hand_state, plant.object_state)
+        return self._obs
 
     # ---------------------------------------------------------------- stepping
     #: Ticks between updates of the explicit friction's gains to the posture (M^-1(q)).
@@ -324,23 +324,6 @@ class Simulation:
 
     def _inverse_inertia(self, q) -> np.ndarray:
         return np.diag(np.linalg.inv(self.hand.mass_matrix(q)))
-
-    def _apply_actuators(self, qd=None, q=None) -> None:
-        a = self.actuators
-        prm = a.params
-        tau, friction = a.torque_and_friction()
-        if qd is not None and prm.joint_damping > 0:
-            tau = tau - prm.joint_damping * qd
-        if prm.has_friction:
-            self._friction = friction
-            if self._explicit_friction is not None:
-                if qd is not None:
-                    # Joints resting on a limit get no bristle (see ElastoPlasticFriction).
-                    free = (q > self._q_lower) & (q < self._q_upper)
-                    tau = tau + self._explicit_friction.torque(qd, friction * free)
-            else:
-                self.world.set_joint_friction(self._friction, check=False)
-        self.world.set_joint_torques(tau)
 
     def _disturbance_world(self, t: float):
         f = np.zeros(3)
@@ -354,105 +337,71 @@ class Simulation:
             tq += dt_
         return f, tq
 
+    def record_status(self, status) -> None:
+        """Record a controller's status for the current tick (fields status_<name>): a
+        dexhand.ControllerStatus, a dict of numbers, an object with numeric attributes, or a
+        callable returning one. run() calls it when the controller has ``status``."""
+        if callable(status):
+            status = status()
+        if isinstance(status, dexhand.ControllerStatus):
+            self.plant.record_status(status)
+            return
+        fields = _status_fields(status)
+        if not fields:
+            return
+        rows = self._status_rows
+        if self._status_ticks and self._status_ticks[-1] == self.tick:  # again this tick: replace
+            self._status_ticks.pop()
+            for v in rows.values():
+                if len(v) > len(self._status_ticks):
+                    v.pop()
+        k = len(self._status_ticks)
+        for name, v in fields.items():
+            key = f"status_{name}"
+            if key not in rows:
+                rows[key] = [np.full_like(v, np.nan)] * k
+            rows[key].append(v)
+        for v in rows.values():
+            if len(v) == k:
+                v.append(np.full_like(v[-1], np.nan))
+        self._status_ticks.append(self.tick)
+
     def step(self, command=None) -> None:
         """Apply `command` for the current tick (HandCommand, a 32-vector of tensions, or None
         to keep the last one), record the tick and advance one period."""
-        hs, os_, tr = (*self.observe(), self._obs[2])
-        a = self.actuators
-        sent = None
-        mode = -1
-        if command is not None:
-            tension = getattr(command, "tension", command)
-            sent = np.array(tension, dtype=float, copy=True)
-            a.command(sent, copy=False)
-            if self.preload and self.tick == 0:
-                a.tension = a.commanded.copy()
-            ss = getattr(command, "state_seq", None)
-            if ss is not None and ss != hs.seq:
-                self.stale_commands += 1
-            m = getattr(command, "mode", None)
-            if m is not None:
-                mode = int(getattr(m, "value", m))
-        t = self.time
-        f_dist, t_dist = self._disturbance_world(t) if self.disturbances else (self._zero3, self._zero3)
-        self._record(hs, os_, tr, sent, mode, f_dist, t_dist)
-        # Advance the actuators, then the physics, by one period.
-        a.update(self.dt)
-        if self._explicit_friction is not None and self.tick % self.FRICTION_GAIN_PERIOD == 0:
-            self._explicit_friction.set_inertia(self._inverse_inertia(tr["q"]))
-        self._apply_actuators(tr["qd"], tr["q"])
+        if self._obs is None:
+            self.observe()
+        plant = self.plant
         if self.disturbances:
-            self.world.set_external_wrench(self.object_id, f_dist, t_dist)
-        self.world.step()
+            f_dist, t_dist = self._disturbance_world(self.time)
+        else:
+            f_dist = t_dist = None
+        if self._explicit_friction and self.tick % self.FRICTION_GAIN_PERIOD == 0:
+            plant.set_friction_inertia(self._inverse_inertia(plant.truth()["q"]))
+        if command is None:
+            tau = plant.actuate(None, -1, -1, f_dist, t_dist)
+        elif isinstance(command, dexhand.HandCommand):
+            tau = plant.actuate_command(command, f_dist, t_dist)
+        else:
+            sent = np.array(getattr(command, "tension", command), dtype=float)
+            if sent.shape != (self.hand.num_tendons,):
+                raise ValueError(f"tendon tension command must have shape ({self.hand.num_tendons},), "
+                                 f"got {sent.shape}")
+            ss = getattr(command, "state_seq", None)
+            m = getattr(command, "mode", None)
+            tau = plant.actuate(sent, -1 if m is None else int(getattr(m, "value", m)),
+                                -1 if ss is None else int(ss), f_dist, t_dist)
+        w = self.world
+        if self._implicit_friction:
+            w.set_joint_friction(np.asarray(plant.joint_friction), check=False)
+        w.set_joint_torque_list(tau)
+        if self.disturbances:
+            w.set_external_wrench(self.object_id, f_dist, t_dist)
+        w.step()
         if self._pinned is not None:
-            self.world.reset_body(self.object_id, *self._pinned)
+            w.reset_body(self.object_id, *self._pinned)
         self.tick += 1
         self._obs = None
-
-    def _record(self, hs, os_, tr, sent, mode, f_dist, t_dist) -> None:
-        rows = self._rows
-        if not rows:
-            for k in self._field_names(tr):
-                rows[k] = []
-        a = self.actuators
-        ms = tr["measured"]
-        rows["t"].append(self.time)
-        rows["q"].append(ms["q"])
-        rows["qd"].append(ms["qd"])
-        rows["q_true"].append(tr["q"])
-        rows["qd_true"].append(tr["qd"])
-        rows["tendon_tension"].append(ms["tension"])
-        rows["tendon_tension_true"].append(tr["tension"])
-        # TendonActuators replaces (never mutates) its arrays, so references are safe here.
-        rows["tension_command"].append(a.commanded if sent is None else sent)
-        rows["tension_applied"].append(a.commanded)
-        rows["joint_friction"].append(self._friction)
-        rows["mode"].append(mode)
-        rows["command_rejected"].append(a.counters.total)
-        if self.object_id is not None:
-            rows["object_position"].append(ms["position"])
-            rows["object_quaternion"].append(ms["quaternion"])
-            rows["object_position_true"].append(tr["object_position"])
-            rows["object_quaternion_true"].append(tr["object_quaternion"])
-            rows["object_linear_velocity_true"].append(tr["object_linear_velocity"])
-            rows["object_angular_velocity_true"].append(tr["object_angular_velocity"])
-            if self.disturbances:
-                RwT = self.world.wrist_rotation_t
-                f_dist, t_dist = RwT @ f_dist, RwT @ t_dist
-            rows["disturbance_force"].append(f_dist)
-            rows["disturbance_torque"].append(t_dist)
-            if self.record_contacts:
-                rows["contact_force_true"].append(tr["contact_force"])
-                rows["contact_normal_force_true"].append(tr["contact_normal_force"])
-                rows["contact_count"].append(tr["contact_count"])
-                rows["contact_point_true"].append(tr["contact_point"])
-        st = self._status
-        if st:
-            n = len(rows["t"]) - 1
-            for k, v in st.items():
-                key = f"status_{k}"
-                if key not in rows:
-                    rows[key] = [np.full_like(v, np.nan)] * n
-                rows[key].append(v)
-            for key in self._status_keys - {f"status_{k}" for k in st}:
-                rows[key].append(np.full_like(rows[key][-1], np.nan))
-            self._status_keys |= {f"status_{k}" for k in st}
-            self._status = None
-
-    _status = None
-
-    def _field_names(self, tr) -> list[str]:
-        names = ["t", "q", "qd", "q_true", "qd_true", "tendon_tension", "tendon_tension_true",
-                 "tension_command", "tension_applied", "joint_friction",
-                 "mode", "command_rejected"]
-        if self.object_id is not None:
-            names += ["object_position", "object_quaternion", "object_position_true",
-                      "object_quaternion_true", "object_linear_velocity_true",
-                      "object_angular_velocity_true", "disturbance_force", "disturbance_torque"]
-            if self.record_contacts:
-                names += ["contact_force_true", "contact_normal_force_true", "contact_count",
-                          "contact_point_true"]
-        return names
 
     def run(self, controller, duration: float, *, progress: bool | None = None) -> Recording:
         """Step `controller` in lock-step for `duration` seconds of simulated time and return
@@ -465,7 +414,7 @@ class Simulation:
         if not (duration >= 0 and np.isfinite(duration)):
             raise ValueError(f"run: duration must be a finite number of seconds >= 0, got {duration!r}")
         n = int(round(duration / self.dt))
-        has_status = hasattr(controller, "status")
+        status = getattr(controller, "status", None)
         if progress is None:
             progress = duration >= 10.0
         every = max(1, n // 10)
@@ -473,8 +422,8 @@ class Simulation:
         for k in range(n):
             hs, os_ = self.observe()
             cmd = step_fn(hs, os_, self.time)
-            if has_status:
-                self._status = _status_fields(controller.status)
+            if status is not None:
+                self.record_status(status)
             self.step(cmd)
             if progress and ((k + 1) % every == 0 or k + 1 == n):
                 wall = _time.perf_counter() - wall0
@@ -484,19 +433,22 @@ class Simulation:
 
     def recording(self) -> Recording:
         """Everything recorded so far as a Recording (arrays over ticks)."""
-        arrays = {}
-        for k, v in self._rows.items():
-            if k in ("mode", "command_rejected", "contact_count"):
-                arrays[k] = np.asarray(v, dtype=np.int64)
-            else:
-                arrays[k] = np.asarray(v, dtype=float)
-        if "tendon_tension_true" in arrays:
-            arrays["joint_torque_true"] = arrays["tendon_tension_true"] @ self.R.T
+        arrays = self.plant.recording()
+        for k in ("mode", "command_rejected", "contact_count"):
+            if k in arrays:
+                arrays[k] = arrays[k].astype(np.int64)
+        n = len(arrays["t"])
+        for key, rows in self._status_rows.items():
+            a = np.asarray(rows, dtype=float)
+            full = np.full((n,) + a.shape[1:], np.nan)
+            full[np.asarray(self._status_ticks[:len(a)], dtype=np.int64)] = a
+            arrays[key] = full
+        arrays["joint_torque_true"] = arrays["tendon_tension_true"] @ self.R.T
+        c = self.plant.counters
         meta = {"object": self.object_name, "seed": self.seed, "dt": self.dt,
                 "substeps": self.world.substeps, "stale_commands": self.stale_commands,
-                "rejected": {"nonfinite": self.actuators.counters.nonfinite,
-                             "negative": self.actuators.counters.negative,
-                             "above_max": self.actuators.counters.above_max},
+                "rejected": {"nonfinite": c.nonfinite, "negative": c.negative,
+                             "above_max": c.above_max},
                 "contact_groups": ["thumb", "index", "middle", "ring", "palm"],
                 "joint_names": list(self.hand.joint_names),
                 "tendon_names": list(self.hand.tendon_names)}

@@ -333,6 +333,10 @@ class World:
         self._torque = np.asarray(tau, dtype=float)
         self._torque_list = self._torque.tolist()
 
+    def set_joint_torque_list(self, tau: list) -> None:
+        """As set_joint_torques, for a list of 16 floats the caller hands over (per tick)."""
+        self._torque_list = tau
+
     def set_joint_friction(self, friction, check: bool = True) -> None:
         """Coulomb friction torque bound per joint (16, N m, >= 0), applied implicitly.
         check=False skips the argument check (for callers that guarantee it, per tick)."""

@@ -1,0 +1,46 @@
+#pragma once
+/// \file
+/// Recorder: named channels of fixed-size rows, one row per tick, kept in memory for the
+/// Recording of a simulated run (python/dexhand/sim/recording.py names the fields).
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace dexhand::sim {
+
+class Recorder {
+ public:
+  struct Channel {
+    std::string name;
+    std::vector<int> shape;  ///< of one row ({} for a scalar)
+    int width = 1;           ///< numbers per row
+    std::vector<double> data;
+    std::size_t rows() const { return data.size() / static_cast<std::size_t>(width); }
+  };
+
+  /// A new channel; returns its id. \throws std::invalid_argument if the name is taken.
+  int add(const std::string& name, std::vector<int> shape);
+  /// The id of a channel, or -1.
+  int find(const std::string& name) const;
+  /// Append one row to channel \p id and return it to be filled (width() numbers).
+  double* append(int id);
+  /// Row \p index of channel \p id (it must exist), to be overwritten.
+  double* row(int id, std::size_t index) {
+    Channel& c = channels_[static_cast<std::size_t>(id)];
+    return c.data.data() + index * static_cast<std::size_t>(c.width);
+  }
+  /// Append rows of NaN to channel \p id until it has \p rows rows.
+  void pad(int id, std::size_t rows);
+  /// Expected number of rows (memory is reserved for it in every channel).
+  void reserve(std::size_t rows);
+
+  const std::vector<Channel>& channels() const { return channels_; }
+  const Channel& channel(int id) const { return channels_[static_cast<std::size_t>(id)]; }
+
+ private:
+  std::vector<Channel> channels_;
+  std::size_t reserve_ = 0;
+};
+
+}  // namespace dexhand::sim

@@ -1,0 +1,160 @@
+#pragma once
+/// \file
+/// SimulatedHand: the per-tick plant models of the simulated Utah-MIT hand between the
+/// physics engine and the controller, in one place so that the lock-step loop's glue costs
+/// microseconds (issue 5: at least 5x real time with the controller and tendon models).
+///
+/// One tick, as python/dexhand/sim/simulation.py drives it:
+///   sense(true joint states, true object pose and twist (world), contacts)
+///     -> the measured HandState and ObjectState (sensor_models.hpp), the truth in the palm frame;
+///   [the controller runs; record_status() keeps its status]
+///   actuate(command, disturbance)
+///     -> records the tick, advances the actuators by dt (tendon_actuators.hpp) and returns
+///        the joint torques R T - b qd + tendon friction for the next physics step.
+/// The physics engine itself (pybullet) stays with the host.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "dexhand/control/grasp_controller.hpp"
+#include "dexhand/control/hand_io.hpp"
+#include "dexhand/model/hand_model.hpp"
+#include "dexhand/sim/contact_summary.hpp"
+#include "dexhand/sim/recorder.hpp"
+#include "dexhand/sim/sensor_models.hpp"
+#include "dexhand/sim/tendon_actuators.hpp"
+
+namespace dexhand::sim {
+
+struct SimulatedHandOptions {
+  ActuatorParams actuators;
+  /// Tendon friction as the explicit bristle model (true) or left to the host as an
+  /// implicit per-joint friction bound (joint_friction() each tick).
+  bool explicit_friction = true;
+  SensorParams sensors;
+  JointVector joint_bias = JointVector::Zero();    ///< rad, drawn by the host once
+  TendonVector tension_bias = TendonVector::Zero();  ///< N, drawn by the host once
+  double dt = 1e-3;                                ///< s, the control period
+  bool has_object = true;
+  bool record_contacts = true;
+  /// diag(M^-1(q0)) (16, 1/(kg m^2)) for the explicit friction's first gains.
+  JointVector inverse_inertia = JointVector::Ones();
+};
+
+/// The true state of one tick, palm frame (quaternions w, x, y, z).
+struct PlantTruth {
+  JointVector q = JointVector::Zero();
+  JointVector qd = JointVector::Zero();
+  TendonVector tension = TendonVector::Zero();  ///< actuator tensions at the tick
+  Eigen::Vector3d object_position = Eigen::Vector3d::Zero();
+  Eigen::Vector4d object_quaternion = Eigen::Vector4d(1.0, 0.0, 0.0, 0.0);
+  Eigen::Vector3d object_linear_velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d object_angular_velocity = Eigen::Vector3d::Zero();
+  ContactSummary contacts;  ///< palm frame
+};
+
+class SimulatedHand {
+ public:
+  /// \throws std::invalid_argument on bad parameters (naming the field).
+  SimulatedHand(const HandModel& hand, const SimulatedHandOptions& options);
+
+  /// The palm frame's pose in the world: position (m), quaternion (x, y, z, w) and its
+  /// rotation matrix (the host's, so both sides transform with the same numbers).
+  void set_wrist(const Eigen::Vector3d& position, const Eigen::Vector4d& quaternion_xyzw,
+                 const Eigen::Matrix3d& rotation);
+  /// Contact group (0-3 fingers, 4 palm) of each hand link index of the physics engine.
+  void set_contact_groups(std::vector<int> group_of_link) { group_of_link_ = std::move(group_of_link); }
+
+  /// Standard normal draws for the next ticks, one row per tick per sensor (row-major,
+  /// SensorParams::*_draws() columns each); the host refills when noise_ticks_left() is 0.
+  void set_noise(const Eigen::Ref<const Eigen::MatrixXd>& joint, const Eigen::Ref<const Eigen::MatrixXd>& tension,
+                 const Eigen::Ref<const Eigen::MatrixXd>& mocap);
+  int noise_ticks_left() const { return noise_rows_ - noise_next_; }
+
+  /// Read the truth of tick \p tick at time \p t (world frame in) and run the sensor models.
+  /// Object arguments are ignored without an object. \throws std::logic_error when the
+  /// noise is exhausted (a host bug).
+  void sense(std::int64_t tick, double t, const JointVector& q, const JointVector& qd,
+             const Eigen::Vector3d& object_position, const Eigen::Vector4d& object_quaternion_xyzw,
+             const Eigen::Vector3d& object_linear_velocity, const Eigen::Vector3d& object_angular_velocity,
+             const ContactPoint* contacts, int num_contacts);
+
+  const HandState& hand_state() const { return hand_state_; }
+  const ObjectState& object_state() const { return object_state_; }
+  const PlantTruth& truth() const { return truth_; }
+
+  /// Keep the controller's status of this tick (channels status_<name>, as recording.py).
+  void record_status(const ControllerStatus& status);
+
+  /// Apply a command for this tick (nullptr: keep the last one), record the tick, advance
+  /// the actuators by dt and return the joint torques for the physics step (16, N m).
+  /// \param[in] mode the command's mode as an int (-1: none)
+  /// \param[in] state_seq the HandState::seq the command answers (-1: not given)
+  /// \param[in] force_world, torque_world the disturbance on the object this tick (world)
+  const JointVector& actuate(const TendonVector* command, int mode, std::int64_t state_seq,
+                             const Eigen::Vector3d& force_world, const Eigen::Vector3d& torque_world);
+  const JointVector& actuate(const HandCommand& command, const Eigen::Vector3d& force_world,
+                             const Eigen::Vector3d& torque_world);
+
+  /// New explicit-friction gains from diag(M^-1(q)) as the posture changes.
+  void set_friction_inertia(const JointVector& inverse_inertia) { friction_.set_inertia(inverse_inertia); }
+  /// The tendon friction bound per joint (16, N m) of the last actuate().
+  const JointVector& joint_friction() const { return joint_friction_; }
+  /// The actuators jump to the latched command (the grasp taken as made before now).
+  void preload() { actuators_.set_tension(actuators_.commanded()); }
+  /// The first command jumps the actuators to it (Simulation(preload=True)).
+  void set_preload_first_command(bool on) { preload_first_ = on; }
+
+  const TendonActuators& actuators() const { return actuators_; }
+  std::int64_t stale_commands() const { return stale_commands_; }
+  const Recorder& recorder() const { return recorder_; }
+  std::int64_t ticks_recorded() const { return rows_; }
+
+ private:
+  void add_channels();
+  void record(const TendonVector& sent, int mode, const Eigen::Vector3d& force_world,
+              const Eigen::Vector3d& torque_world);
+
+  SimulatedHandOptions options_;
+  JointVector q_lower_, q_upper_;
+  TendonActuators actuators_;
+  ElastoPlasticFriction friction_;
+  JointSensors joint_sensors_;
+  TensionSensors tension_sensors_;
+  MotionCapture mocap_;
+  std::vector<int> group_of_link_;
+
+  Eigen::Vector3d wrist_position_ = Eigen::Vector3d::Zero();
+  Eigen::Vector4d wrist_xyzw_ = Eigen::Vector4d(0.0, 0.0, 0.0, 1.0);
+  Eigen::Matrix3d wrist_rotation_ = Eigen::Matrix3d::Identity();
+  bool wrist_identity_ = true;
+
+  Eigen::MatrixXd noise_joint_, noise_tension_, noise_mocap_;  // rows: draws, cols: ticks
+  int noise_rows_ = 0;
+  int noise_next_ = 0;
+
+  std::int64_t tick_ = 0;
+  double time_ = 0.0;
+  bool preload_first_ = true;
+  HandState hand_state_;
+  ObjectState object_state_;
+  PlantTruth truth_;
+  JointVector joint_friction_ = JointVector::Zero();
+  JointVector tau_ = JointVector::Zero();
+  std::int64_t stale_commands_ = 0;
+  std::int64_t rows_ = 0;
+
+  Recorder recorder_;
+  struct Channels {
+    int t, q, qd, q_true, qd_true, tension, tension_true, command, applied, friction, mode, rejected;
+    int object_position, object_quaternion, object_position_true, object_quaternion_true,
+        object_linear_velocity_true, object_angular_velocity_true, disturbance_force,
+        disturbance_torque;
+    int contact_force, contact_normal_force, contact_count, contact_point;
+  } ch_{};
+  std::vector<int> status_channels_;
+};
+
+}  // namespace dexhand::sim

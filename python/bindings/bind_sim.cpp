@@ -1,0 +1,280 @@
+// dexhand._core: the simulated hand's per-tick plant models (cpp/include/dexhand/sim), for
+// python/dexhand/sim/simulation.py. The pybullet query results (tuples) are unpacked here
+// with the CPython API: that is what keeps the lock-step loop's glue in microseconds.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "dexhand/sim/simulated_hand.hpp"
+#include "python_hand_model.hpp"
+
+namespace py = pybind11;
+
+namespace dexhand::python {
+
+namespace {
+using sim::ContactPoint;
+using sim::SimulatedHand;
+
+constexpr int kMaxContacts = 256;
+
+double item(PyObject* seq, Py_ssize_t i) {
+  const double v = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(seq, i));
+  if (v == -1.0 && PyErr_Occurred()) throw py::error_already_set();
+  return v;
+}
+
+// A 3- or 4-sequence of numbers into v.
+template <int N>
+void read_vector(PyObject* obj, Eigen::Matrix<double, N, 1>& v, const char* what) {
+  py::object seq = py::reinterpret_steal<py::object>(PySequence_Fast(obj, what));
+  if (!seq) throw py::error_already_set();
+  if (PySequence_Fast_GET_SIZE(seq.ptr()) != N) {
+    throw py::value_error(std::string(what) + ": expected " + std::to_string(N) + " numbers");
+  }
+  for (int i = 0; i < N; ++i) v[i] = item(seq.ptr(), i);
+}
+
+// A (first, second) pair of vectors (pybullet's (position, orientation), (linear, angular)).
+template <int N1, int N2>
+void read_pair(const py::handle& pair, Eigen::Matrix<double, N1, 1>& a, Eigen::Matrix<double, N2, 1>& b,
+               const char* what) {
+  py::object seq = py::reinterpret_steal<py::object>(PySequence_Fast(pair.ptr(), what));
+  if (!seq || PySequence_Fast_GET_SIZE(seq.ptr()) != 2) {
+    throw py::value_error(std::string(what) + ": expected a pair");
+  }
+  read_vector<N1>(PySequence_Fast_GET_ITEM(seq.ptr(), 0), a, what);
+  read_vector<N2>(PySequence_Fast_GET_ITEM(seq.ptr(), 1), b, what);
+}
+
+std::optional<Eigen::Vector3d> optional_vector(const py::handle& obj, const char* what) {
+  if (obj.is_none()) return std::nullopt;
+  Eigen::Vector3d v;
+  read_vector<3>(obj.ptr(), v, what);
+  return v;
+}
+
+py::list as_list(const JointVector& v) {
+  py::list out(kNumJoints);
+  for (int i = 0; i < kNumJoints; ++i) {
+    PyList_SET_ITEM(out.ptr(), i, PyFloat_FromDouble(v[i]));
+  }
+  return out;
+}
+
+template <typename Array>
+py::array_t<double> numbers(const Array& a) {
+  py::array_t<double> out(static_cast<py::ssize_t>(a.size()));
+  for (std::size_t i = 0; i < a.size(); ++i) out.mutable_at(static_cast<py::ssize_t>(i)) = a[i];
+  return out;
+}
+
+py::array_t<double> rows_of(const std::array<Eigen::Vector3d, sim::kNumContactGroups>& a) {
+  py::array_t<double> out({sim::kNumContactGroups, 3});
+  for (int g = 0; g < sim::kNumContactGroups; ++g) {
+    for (int k = 0; k < 3; ++k) out.mutable_at(g, k) = a[static_cast<std::size_t>(g)][k];
+  }
+  return out;
+}
+}  // namespace
+
+void bind_sim(py::module_& m) {
+  py::class_<sim::CommandCounters>(m, "TendonCommandCounters",
+                                   "How many tendon-command entries were not applied as sent.")
+      .def_readonly("nonfinite", &sim::CommandCounters::nonfinite)
+      .def_readonly("negative", &sim::CommandCounters::negative)
+      .def_readonly("above_max", &sim::CommandCounters::above_max)
+      .def_readonly("commands", &sim::CommandCounters::commands)
+      .def_readonly("rejected_commands", &sim::CommandCounters::rejected_commands)
+      .def_property_readonly("per_tendon", [](const sim::CommandCounters& c) { return c.per_tendon; })
+      .def_property_readonly("total", &sim::CommandCounters::total);
+
+  py::class_<SimulatedHand>(m, "SimulatedHand", R"pbdoc(
+    The simulated hand's per-tick plant models (actuators, tendon friction, sensors, the
+    recording) for dexhand.sim.Simulation, which owns the pybullet world. See
+    cpp/include/dexhand/sim/simulated_hand.hpp.
+  )pbdoc")
+      .def(py::init([](const PyHandModel& hand, double dt, bool has_object, bool record_contacts,
+                       const py::dict& actuators, bool explicit_friction, const py::dict& sensors,
+                       const JointVector& joint_bias, const TendonVector& tension_bias,
+                       const JointVector& inverse_inertia) {
+             sim::SimulatedHandOptions o;
+             o.dt = dt;
+             o.has_object = has_object;
+             o.record_contacts = record_contacts;
+             o.explicit_friction = explicit_friction;
+             o.joint_bias = joint_bias;
+             o.tension_bias = tension_bias;
+             o.inverse_inertia = inverse_inertia;
+             auto take = [](const py::dict& d, const char* key, double& field, const char* what) {
+               if (!d.contains(key)) {
+                 throw py::key_error(std::string(what) + ": missing '" + key + "'");
+               }
+               field = d[key].cast<double>();
+             };
+             sim::ActuatorParams& a = o.actuators;
+             take(actuators, "time_constant", a.time_constant, "actuators");
+             take(actuators, "max_rate", a.max_rate, "actuators");
+             take(actuators, "friction_offset", a.friction_offset, "actuators");
+             take(actuators, "friction_coefficient", a.friction_coefficient, "actuators");
+             take(actuators, "joint_damping", a.joint_damping, "actuators");
+             sim::SensorParams& s = o.sensors;
+             take(sensors, "joint_noise_std", s.joint_noise_std, "sensors");
+             take(sensors, "joint_bias_std", s.joint_bias_std, "sensors");
+             take(sensors, "joint_quantum", s.joint_quantum, "sensors");
+             take(sensors, "velocity_cutoff_hz", s.velocity_cutoff_hz, "sensors");
+             take(sensors, "tension_noise_std", s.tension_noise_std, "sensors");
+             take(sensors, "tension_bias_std", s.tension_bias_std, "sensors");
+             take(sensors, "tension_hysteresis", s.tension_hysteresis, "sensors");
+             take(sensors, "object_position_noise_std", s.object_position_noise_std, "sensors");
+             take(sensors, "object_orientation_noise_std", s.object_orientation_noise_std, "sensors");
+             take(sensors, "object_velocity_noise_std", s.object_velocity_noise_std, "sensors");
+             return SimulatedHand(*hand.model, o);
+           }),
+           py::arg("hand"), py::arg("dt"), py::arg("has_object"), py::arg("record_contacts"),
+           py::arg("actuators"), py::arg("explicit_friction"), py::arg("sensors"),
+           py::arg("joint_bias"), py::arg("tension_bias"), py::arg("inverse_inertia"))
+      .def("set_wrist", &SimulatedHand::set_wrist, py::arg("position"), py::arg("quaternion_xyzw"),
+           py::arg("rotation"))
+      .def("set_contact_groups", &SimulatedHand::set_contact_groups, py::arg("group_of_link"))
+      .def("set_noise", &SimulatedHand::set_noise, py::arg("joint"), py::arg("tension"), py::arg("mocap"),
+           "Standard normal draws for the next ticks: (n, joint draws), (n, tension draws), "
+           "(n, mocap draws).")
+      .def_property_readonly("noise_ticks_left", &SimulatedHand::noise_ticks_left)
+      .def("sense_pybullet",
+           [](SimulatedHand& h, std::int64_t tick, double t, const py::handle& joint_states,
+              const py::handle& object_pose, const py::handle& object_velocity,
+              const py::handle& contact_points) {
+             // joint_states: pybullet getJointStates (model order): (q, qd, reaction, torque) each.
+             JointVector q, qd;
+             py::object js = py::reinterpret_steal<py::object>(PySequence_Fast(joint_states.ptr(), "joint_states"));
+             if (!js) throw py::error_already_set();
+             if (PySequence_Fast_GET_SIZE(js.ptr()) != kNumJoints) {
+               throw py::value_error("sense_pybullet: joint_states needs 16 joints");
+             }
+             for (int i = 0; i < kNumJoints; ++i) {
+               PyObject* s = PySequence_Fast_GET_ITEM(js.ptr(), i);
+               if (!PyTuple_Check(s) || PyTuple_GET_SIZE(s) < 2) {
+                 throw py::value_error("sense_pybullet: a joint state is not a pybullet tuple");
+               }
+               q[i] = PyFloat_AsDouble(PyTuple_GET_ITEM(s, 0));
+               qd[i] = PyFloat_AsDouble(PyTuple_GET_ITEM(s, 1));
+             }
+             if (PyErr_Occurred()) throw py::error_already_set();
+             Eigen::Vector3d pos = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero(),
+                             w = Eigen::Vector3d::Zero();
+             Eigen::Vector4d orn(0.0, 0.0, 0.0, 1.0);
+             if (!object_pose.is_none()) read_pair<3, 4>(object_pose, pos, orn, "object_pose");
+             if (!object_velocity.is_none()) read_pair<3, 3>(object_velocity, v, w, "object_velocity");
+             // contact_points: pybullet getContactPoints(hand, object).
+             std::array<ContactPoint, kMaxContacts> cps;
+             int n = 0;
+             if (!contact_points.is_none()) {
+               py::object cs = py::reinterpret_steal<py::object>(
+                   PySequence_Fast(contact_points.ptr(), "contact_points"));
+               if (!cs) throw py::error_already_set();
+               const Py_ssize_t count = PySequence_Fast_GET_SIZE(cs.ptr());
+               for (Py_ssize_t i = 0; i < count && n < kMaxContacts; ++i) {
+                 PyObject* c = PySequence_Fast_GET_ITEM(cs.ptr(), i);
+                 if (!PyTuple_Check(c) || PyTuple_GET_SIZE(c) < 14) {
+                   throw py::value_error("sense_pybullet: a contact point is not a pybullet tuple");
+                 }
+                 ContactPoint& p = cps[static_cast<std::size_t>(n++)];
+                 p.link = static_cast<int>(PyLong_AsLong(PyTuple_GET_ITEM(c, 3)));
+                 read_vector<3>(PyTuple_GET_ITEM(c, 6), p.position_on_b, "contact position");
+                 read_vector<3>(PyTuple_GET_ITEM(c, 7), p.normal_on_b, "contact normal");
+                 p.normal_force = PyFloat_AsDouble(PyTuple_GET_ITEM(c, 9));
+                 p.friction1 = PyFloat_AsDouble(PyTuple_GET_ITEM(c, 10));
+                 read_vector<3>(PyTuple_GET_ITEM(c, 11), p.dir1, "contact friction direction");
+                 p.friction2 = PyFloat_AsDouble(PyTuple_GET_ITEM(c, 12));
+                 read_vector<3>(PyTuple_GET_ITEM(c, 13), p.dir2, "contact friction direction");
+               }
+               if (PyErr_Occurred()) throw py::error_already_set();
+             }
+             h.sense(tick, t, q, qd, pos, orn, v, w, cps.data(), n);
+           },
+           py::arg("tick"), py::arg("t"), py::arg("joint_states"), py::arg("object_pose"),
+           py::arg("object_velocity"), py::arg("contact_points"),
+           "Read tick `tick` at time t from pybullet's query results (getJointStates in model "
+           "order, (getBasePositionAndOrientation), (getBaseVelocity), getContactPoints(hand, "
+           "object); None where there is no object) and run the sensor models.")
+      .def_property_readonly("hand_state", &SimulatedHand::hand_state, "the measured HandState (a copy)")
+      .def_property_readonly("object_state", &SimulatedHand::object_state, "the measured ObjectState (a copy)")
+      .def("truth",
+           [](const SimulatedHand& h) {
+             const sim::PlantTruth& t = h.truth();
+             py::dict d;
+             d["q"] = t.q;
+             d["qd"] = t.qd;
+             d["tension"] = t.tension;
+             d["object_position"] = t.object_position;
+             d["object_quaternion"] = t.object_quaternion;
+             d["object_linear_velocity"] = t.object_linear_velocity;
+             d["object_angular_velocity"] = t.object_angular_velocity;
+             d["contact_force"] = rows_of(t.contacts.force);
+             d["contact_normal_force"] = numbers(t.contacts.normal_force);
+             d["contact_count"] = numbers(t.contacts.count);
+             d["contact_point"] = rows_of(t.contacts.point);
+             return d;
+           },
+           "The truth of the last sense(), palm frame, as numpy arrays.")
+      .def("record_status", &SimulatedHand::record_status, py::arg("status"))
+      .def("actuate_command",
+           [](SimulatedHand& h, const HandCommand& c, const py::handle& force, const py::handle& torque) {
+             const auto f = optional_vector(force, "force");
+             const auto m = optional_vector(torque, "torque");
+             return as_list(h.actuate(c, f.value_or(Eigen::Vector3d::Zero()), m.value_or(Eigen::Vector3d::Zero())));
+           },
+           py::arg("command"), py::arg("force") = py::none(), py::arg("torque") = py::none(),
+           "Apply a HandCommand, record the tick, advance the actuators; the joint torques "
+           "(list of 16, N m) for the next physics step. force / torque: the disturbance "
+           "on the object this tick (world, or None).")
+      .def("actuate",
+           [](SimulatedHand& h, std::optional<TendonVector> tension, int mode, std::int64_t state_seq,
+              const py::handle& force, const py::handle& torque) {
+             const auto f = optional_vector(force, "force");
+             const auto m = optional_vector(torque, "torque");
+             return as_list(h.actuate(tension ? &*tension : nullptr, mode, state_seq,
+                                      f.value_or(Eigen::Vector3d::Zero()), m.value_or(Eigen::Vector3d::Zero())));
+           },
+           py::arg("tension"), py::arg("mode") = -1, py::arg("state_seq") = -1,
+           py::arg("force") = py::none(), py::arg("torque") = py::none(),
+           "As actuate_command, for a 32-vector of tensions (None: keep the last command).")
+      .def("set_friction_inertia", &SimulatedHand::set_friction_inertia, py::arg("inverse_inertia"))
+      .def_property_readonly("joint_friction", &SimulatedHand::joint_friction)
+      .def("preload", &SimulatedHand::preload)
+      .def("set_preload_first_command", &SimulatedHand::set_preload_first_command, py::arg("on"))
+      .def_property_readonly("tension", [](const SimulatedHand& h) { return h.actuators().tension(); })
+      .def_property_readonly("commanded", [](const SimulatedHand& h) { return h.actuators().commanded(); })
+      .def_property_readonly("counters", [](const SimulatedHand& h) { return h.actuators().counters(); })
+      .def_property_readonly("stale_commands", &SimulatedHand::stale_commands)
+      .def_property_readonly("ticks_recorded", &SimulatedHand::ticks_recorded)
+      .def("recording",
+           [](const SimulatedHand& h) {
+             // Copies: the recorder keeps growing.
+             py::dict out;
+             const auto rows = static_cast<std::size_t>(h.ticks_recorded());
+             for (const auto& c : h.recorder().channels()) {
+               std::vector<py::ssize_t> shape{static_cast<py::ssize_t>(rows)};
+               for (int n : c.shape) shape.push_back(n);
+               py::array_t<double> a(shape);
+               double* dst = a.mutable_data();
+               const std::size_t have = std::min(c.rows(), rows) * static_cast<std::size_t>(c.width);
+               std::copy(c.data.begin(), c.data.begin() + static_cast<std::ptrdiff_t>(have), dst);
+               std::fill(dst + have, dst + rows * static_cast<std::size_t>(c.width),
+                         std::numeric_limits<double>::quiet_NaN());
+               out[py::str(c.name)] = a;
+             }
+             return out;
+           },
+           "Every channel so far as numpy arrays (ticks first); status rows without a status are NaN.");
+}
+
+}  // namespace dexhand::python
