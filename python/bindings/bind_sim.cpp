@@ -103,8 +103,7 @@ void bind_sim(py::module_& m) {
   )pbdoc")
       .def(py::init([](const PyHandModel& hand, double dt, bool has_object, bool record_contacts,
                        const py::dict& actuators, bool explicit_friction, const py::dict& sensors,
-                       const JointVector& joint_bias, const TendonVector& tension_bias,
-                       const JointVector& inverse_inertia) {
+                       const JointVector& joint_bias, const TendonVector& tension_bias) {
              sim::SimulatedHandOptions o;
              o.dt = dt;
              o.has_object = has_object;
@@ -112,7 +111,6 @@ void bind_sim(py::module_& m) {
              o.explicit_friction = explicit_friction;
              o.joint_bias = joint_bias;
              o.tension_bias = tension_bias;
-             o.inverse_inertia = inverse_inertia;
              auto take = [](const py::dict& d, const char* key, double& field, const char* what) {
                if (!d.contains(key)) {
                  throw py::key_error(std::string(what) + ": missing '" + key + "'");
@@ -140,7 +138,8 @@ void bind_sim(py::module_& m) {
            }),
            py::arg("hand"), py::arg("dt"), py::arg("has_object"), py::arg("record_contacts"),
            py::arg("actuators"), py::arg("explicit_friction"), py::arg("sensors"),
-           py::arg("joint_bias"), py::arg("tension_bias"), py::arg("inverse_inertia"))
+           py::arg("joint_bias"), py::arg("tension_bias"),
+           py::keep_alive<1, 2>())  // the plant refers to the hand's model
       .def("set_wrist", &SimulatedHand::set_wrist, py::arg("position"), py::arg("quaternion_xyzw"),
            py::arg("rotation"))
       .def("set_contact_groups", &SimulatedHand::set_contact_groups, py::arg("group_of_link"))
@@ -247,7 +246,10 @@ void bind_sim(py::module_& m) {
            py::arg("tension"), py::arg("mode") = -1, py::arg("state_seq") = -1,
            py::arg("force") = py::none(), py::arg("torque") = py::none(),
            "As actuate_command, for a 32-vector of tensions (None: keep the last command).")
-      .def("set_friction_inertia", &SimulatedHand::set_friction_inertia, py::arg("inverse_inertia"))
+      .def("inverse_inertia", &SimulatedHand::inverse_inertia,
+           "diag(M^-1(q)) at the true posture of the last sense (16, 1/(kg m^2))")
+      .def("reserve", [](SimulatedHand& h, std::size_t ticks) { h.reserve(ticks); }, py::arg("ticks"),
+           "Reserve the recording's memory for this many more ticks.")
       .def_property_readonly("joint_friction", &SimulatedHand::joint_friction)
       .def("preload", &SimulatedHand::preload)
       .def("set_preload_first_command", &SimulatedHand::set_preload_first_command, py::arg("on"))

@@ -27,15 +27,20 @@ void put(double* row, const double* v, int n) {
 
 SimulatedHand::SimulatedHand(const HandModel& hand, const SimulatedHandOptions& options)
     : options_(options),
+      hand_(hand),
+      data_(hand),
       q_lower_(hand.lower_limits().array() + 1e-4),  // "at the limit": within 0.1 mrad of it
       q_upper_(hand.upper_limits().array() - 1e-4),
       actuators_(hand.tendon_matrix(), hand.tension_min(), hand.tension_max(), options.actuators),
-      friction_(options.inverse_inertia, options.dt),
+      friction_(JointVector::Ones(), options.dt),  // gains set from M(q) at tick 0
       joint_sensors_(options.sensors, options.joint_bias, options.dt),
       tension_sensors_(options.sensors, options.tension_bias),
       mocap_(options.sensors) {
   if (!(options.dt > 0.0) || !std::isfinite(options.dt)) {
     throw std::invalid_argument("SimulatedHand: dt must be a positive number of seconds");
+  }
+  if (options.friction_gain_period < 1) {
+    throw std::invalid_argument("SimulatedHand: friction_gain_period must be >= 1 tick");
   }
   // The actuators start at the tendon minimum; the friction bound of that tension is what
   // the first physics step sees.
@@ -274,6 +279,17 @@ void SimulatedHand::record(const TendonVector& sent, int mode, const Eigen::Vect
   ++rows_;
 }
 
+JointVector SimulatedHand::inverse_inertia() {
+  compute_all_terms(hand_, data_, truth_.q, JointVector::Zero());
+  JointVector out;
+  for (int f = 0; f < kNumFingers; ++f) {
+    const int j = f * kJointsPerFinger;
+    const Eigen::Matrix4d inv = data_.mass.block<kJointsPerFinger, kJointsPerFinger>(j, j).inverse();
+    out.segment<kJointsPerFinger>(j) = inv.diagonal();  // M is block diagonal per finger
+  }
+  return out;
+}
+
 const JointVector& SimulatedHand::actuate(const TendonVector* command, int mode, std::int64_t state_seq,
                                           const Eigen::Vector3d& force_world,
                                           const Eigen::Vector3d& torque_world) {
@@ -286,6 +302,9 @@ const JointVector& SimulatedHand::actuate(const TendonVector* command, int mode,
          force_world, torque_world);
   // Advance the actuators, then the torques of the next physics step: R T - b qd + friction.
   actuators_.update(options_.dt);
+  if (options_.explicit_friction && tick_ % options_.friction_gain_period == 0) {
+    friction_.set_inertia(inverse_inertia());
+  }
   JointVector bound;
   actuators_.torque_and_friction(tau_, bound);
   const ActuatorParams& prm = options_.actuators;

@@ -186,8 +186,7 @@ class Simulation:
             actuators={k: getattr(prm, k) for k in ("time_constant", "max_rate", "friction_offset",
                                                      "friction_coefficient", "joint_damping")},
             explicit_friction=self._explicit_friction, sensors=dict(vars(sp)),
-            joint_bias=self.joint_bias, tension_bias=self.tension_bias,
-            inverse_inertia=self._inverse_inertia(q0))
+            joint_bias=self.joint_bias, tension_bias=self.tension_bias)
         self.plant.set_preload_first_command(self.preload)
         self.plant.set_contact_groups(self.world._group_of[:-1])
         self._set_plant_wrist()
@@ -319,12 +318,6 @@ class Simulation:
         return self._obs
 
     # ---------------------------------------------------------------- stepping
-    #: Ticks between updates of the explicit friction's gains to the posture (M^-1(q)).
-    FRICTION_GAIN_PERIOD = 20
-
-    def _inverse_inertia(self, q) -> np.ndarray:
-        return np.diag(np.linalg.inv(self.hand.mass_matrix(q)))
-
     def _disturbance_world(self, t: float):
         f = np.zeros(3)
         tq = np.zeros(3)
@@ -376,8 +369,6 @@ class Simulation:
             f_dist, t_dist = self._disturbance_world(self.time)
         else:
             f_dist = t_dist = None
-        if self._explicit_friction and self.tick % self.FRICTION_GAIN_PERIOD == 0:
-            plant.set_friction_inertia(self._inverse_inertia(plant.truth()["q"]))
         if command is None:
             tau = plant.actuate(None, -1, -1, f_dist, t_dist)
         elif isinstance(command, dexhand.HandCommand):
@@ -418,6 +409,7 @@ class Simulation:
         if progress is None:
             progress = duration >= 10.0
         every = max(1, n // 10)
+        self.plant.reserve(n)
         wall0 = _time.perf_counter()
         for k in range(n):
             hs, os_ = self.observe()

@@ -20,6 +20,7 @@
 
 #include "dexhand/control/grasp_controller.hpp"
 #include "dexhand/control/hand_io.hpp"
+#include "dexhand/model/hand_data.hpp"
 #include "dexhand/model/hand_model.hpp"
 #include "dexhand/sim/contact_summary.hpp"
 #include "dexhand/sim/recorder.hpp"
@@ -39,8 +40,8 @@ struct SimulatedHandOptions {
   double dt = 1e-3;                                ///< s, the control period
   bool has_object = true;
   bool record_contacts = true;
-  /// diag(M^-1(q0)) (16, 1/(kg m^2)) for the explicit friction's first gains.
-  JointVector inverse_inertia = JointVector::Ones();
+  /// Ticks between updates of the explicit friction's gains to the posture (M^-1(q)).
+  int friction_gain_period = 20;
 };
 
 /// The true state of one tick, palm frame (quaternions w, x, y, z).
@@ -57,7 +58,7 @@ struct PlantTruth {
 
 class SimulatedHand {
  public:
-  /// \throws std::invalid_argument on bad parameters (naming the field).
+  /// \p hand must outlive this. \throws std::invalid_argument on bad parameters (naming the field).
   SimulatedHand(const HandModel& hand, const SimulatedHandOptions& options);
 
   /// The palm frame's pose in the world: position (m), quaternion (x, y, z, w) and its
@@ -98,8 +99,9 @@ class SimulatedHand {
   const JointVector& actuate(const HandCommand& command, const Eigen::Vector3d& force_world,
                              const Eigen::Vector3d& torque_world);
 
-  /// New explicit-friction gains from diag(M^-1(q)) as the posture changes.
-  void set_friction_inertia(const JointVector& inverse_inertia) { friction_.set_inertia(inverse_inertia); }
+  /// diag(M^-1(q)) (16, 1/(kg m^2)) at the true posture of the last sense(); the explicit
+  /// friction's gains follow it every friction_gain_period ticks.
+  JointVector inverse_inertia();
   /// The tendon friction bound per joint (16, N m) of the last actuate().
   const JointVector& joint_friction() const { return joint_friction_; }
   /// The actuators jump to the latched command (the grasp taken as made before now).
@@ -111,6 +113,8 @@ class SimulatedHand {
   std::int64_t stale_commands() const { return stale_commands_; }
   const Recorder& recorder() const { return recorder_; }
   std::int64_t ticks_recorded() const { return rows_; }
+  /// Reserve the recording's memory for \p ticks more ticks (no reallocation in the loop).
+  void reserve(std::size_t ticks) { recorder_.reserve(static_cast<std::size_t>(rows_) + ticks); }
 
  private:
   void add_channels();
@@ -118,6 +122,8 @@ class SimulatedHand {
               const Eigen::Vector3d& torque_world);
 
   SimulatedHandOptions options_;
+  const HandModel& hand_;
+  HandData data_;
   JointVector q_lower_, q_upper_;
   TendonActuators actuators_;
   ElastoPlasticFriction friction_;
