@@ -1,0 +1,42 @@
+// summarise_contacts on hand-made contact points: the force on the body is -(fn n + f1 d1 +
+// f2 d2) summed per group, the point the normal-force-weighted mean, NaN for an empty group,
+// and link -1 (the base) counts as the palm.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "dexhand/sim/contact_summary.hpp"
+
+namespace dexhand::sim {
+namespace {
+
+ContactPoint point(int link, Eigen::Vector3d at, double fn, double f1) {
+  ContactPoint c;
+  c.link = link;
+  c.position_on_b = at;
+  c.normal_on_b = Eigen::Vector3d::UnitX();  // from the body toward the finger
+  c.normal_force = fn;
+  c.friction1 = f1;
+  c.dir1 = Eigen::Vector3d::UnitZ();
+  c.friction2 = 0.0;
+  c.dir2 = Eigen::Vector3d::UnitY();
+  return c;
+}
+
+TEST(ContactSummary, SumsForcesOnTheBodyPerGroup) {
+  const std::vector<int> group_of_link = {0, 0, 1, 1};  // links 0-1 thumb, 2-3 index
+  const ContactPoint pts[] = {point(1, {0, 0, 0}, 1.0, 0.2), point(0, {0, 0, 0.01}, 3.0, 0.0),
+                              point(3, {0.02, 0, 0}, 2.0, -0.5), point(-1, {0, 0.05, 0}, 0.5, 0.0)};
+  const ContactSummary s = summarise_contacts(pts, 4, group_of_link);
+  EXPECT_LT((s.force[0] - Eigen::Vector3d(-4.0, 0.0, -0.2)).norm(), 1e-15);
+  EXPECT_EQ(s.normal_force[0], 4.0);
+  EXPECT_EQ(s.count[0], 2.0);
+  EXPECT_LT((s.point[0] - Eigen::Vector3d(0, 0, 0.0075)).norm(), 1e-15);  // (1*0 + 3*0.01) / 4
+  EXPECT_LT((s.force[1] - Eigen::Vector3d(-2.0, 0.0, 0.5)).norm(), 1e-15);
+  EXPECT_EQ(s.count[4], 1.0);  // link -1: the palm
+  EXPECT_EQ(s.count[2], 0.0);
+  EXPECT_TRUE(std::isnan(s.point[2][0]));
+}
+
+}  // namespace
+}  // namespace dexhand::sim
