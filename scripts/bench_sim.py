@@ -75,37 +75,50 @@ def make_controller(kind: str, sim: Simulation, commands=None):
                           gravity_palm=sim.gravity_palm)
 
 
+class Timed:
+    """The controller under test, its step() timed; status passed through (as run() sees it)."""
+
+    def __init__(self, ctrl):
+        self.ctrl = ctrl
+        self.seconds = 0.0
+        if hasattr(ctrl, "status"):
+            self.status = ctrl.status
+
+    def step(self, hs, os_, t):
+        t0 = time.perf_counter()
+        cmd = self.ctrl.step(hs, os_, t)
+        self.seconds += time.perf_counter() - t0
+        return cmd
+
+
 def run_once(args, commands=None) -> dict:
     sim = Simulation("block", seed=0, record_contacts=not args.no_contacts,
                      actuators=actuator_params(args), solver_iterations=args.solver_iterations)
-    ctrl = make_controller(args.controller, sim, commands)
+    ctrl = Timed(make_controller(args.controller, sim, commands))
     world = sim.world
     physics = [0.0]
+    ends: list[float] = []
     inner_step = world.step
 
     def timed_step():
         t0 = time.perf_counter()
         inner_step()
-        physics[0] += time.perf_counter() - t0
+        t1 = time.perf_counter()
+        physics[0] += t1 - t0
+        ends.append(t1)
 
     world.step = timed_step
     n = int(round(args.duration / sim.dt))
-    t_ctrl = 0.0
-    has_status = hasattr(ctrl, "status")
     cpu0 = time.process_time()
     wall0 = time.perf_counter()
-    for k in range(n):
-        hs, os_ = sim.observe()
-        t0 = time.perf_counter()
-        cmd = ctrl.step(hs, os_, sim.time)
-        t_ctrl += time.perf_counter() - t0
-        if has_status:
-            sim.record_status(ctrl.status)
-        sim.step(cmd)
-        if (k + 1) % max(1, n // 5) == 0:
-            print(f"  ... {sim.time:.2f} s simulated", file=sys.stderr)
+    # Simulation.run, the loop the tasks use, in five pieces for progress output.
+    for _ in range(5):
+        sim.run(ctrl, args.duration / 5)
+        print(f"  ... {sim.time:.2f} s simulated", file=sys.stderr)
     wall = time.perf_counter() - wall0
     cpu = time.process_time() - cpu0
+    tick = np.diff(np.r_[wall0, ends])
+    t_ctrl = ctrl.seconds
     # Reference for the machine's speed now: pybullet alone, the bare hand (no object, no
     # torques, a new client), 1000 steps. The brief's 84 us was the hand holding a box.
     import pybullet as p
@@ -120,7 +133,8 @@ def run_once(args, commands=None) -> dict:
     contacts = rec.contact_count[-1, :3].sum() if "contact_count" in rec else -1
     sim.close()
     return {"wall": wall, "physics": physics[0], "controller": t_ctrl, "n": n, "drop_mm": drop,
-            "contacts": contacts, "alone": alone, "cpu": cpu}
+            "contacts": contacts, "alone": alone, "cpu": cpu,
+            "p50": float(np.percentile(tick, 50)), "p99": float(np.percentile(tick, 99))}
 
 
 def main(argv=None) -> int:
@@ -155,11 +169,13 @@ def main(argv=None) -> int:
     us = 1e6 / r["n"]
     glue = r["wall"] - r["physics"] - r["controller"]
     print(f"real-time factor: {r['n'] * 1e-3 / r['wall']:.2f}x  ({r['wall'] * us:.0f} us per 1 ms tick)")
+    print(f"  one tick's wall time: p50 {r['p50'] * 1e6:.0f} us = {r['p50'] / 1e-3:.3f} of the 1 ms tick, "
+          f"p99 {r['p99'] * 1e6:.0f} us = {r['p99'] / 1e-3:.3f}")
     print(f"  CPU time of this process: {r['cpu'] * us:.0f} us per tick = "
           f"{r['n'] * 1e-3 / r['cpu']:.2f}x real time if it had a core to itself")
     print(f"  physics (stepSimulation): {r['physics'] * us:6.0f} us  ({100 * r['physics'] / r['wall']:4.1f} %)")
     print(f"  controller step():        {r['controller'] * us:6.0f} us  ({100 * r['controller'] / r['wall']:4.1f} %)")
-    print(f"  Python glue (sensors, actuators, contacts, recording): "
+    print(f"  the rest (pybullet queries, the C++ plant models, Python): "
           f"{glue * us:6.0f} us  ({100 * glue / r['wall']:4.1f} %)")
     print(f"  reference (machine speed now): stepSimulation of the bare hand alone: "
           f"{r['alone'] * 1e6:.0f} us per step = {1e-3 / r['alone']:.1f}x real time")

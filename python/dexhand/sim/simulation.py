@@ -359,6 +359,16 @@ class Simulation:
                 v.append(np.full_like(v[-1], np.nan))
         self._status_ticks.append(self.tick)
 
+    def _status_recorder(self, status):
+        """A callable recording `status` once per tick (None: nothing to record). A callable
+        returning a dexhand.ControllerStatus goes straight to the C++ recorder."""
+        if status is None:
+            return None
+        if callable(status) and isinstance(status(), dexhand.ControllerStatus):
+            to_cpp = self.plant.record_status
+            return lambda: to_cpp(status())
+        return lambda: self.record_status(status)
+
     def step(self, command=None) -> None:
         """Apply `command` for the current tick (HandCommand, a 32-vector of tensions, or None
         to keep the last one), record the tick and advance one period."""
@@ -405,18 +415,19 @@ class Simulation:
         if not (duration >= 0 and np.isfinite(duration)):
             raise ValueError(f"run: duration must be a finite number of seconds >= 0, got {duration!r}")
         n = int(round(duration / self.dt))
-        status = getattr(controller, "status", None)
+        record = self._status_recorder(getattr(controller, "status", None))
         if progress is None:
             progress = duration >= 10.0
         every = max(1, n // 10)
         self.plant.reserve(n)
+        observe, step, dt = self.observe, self.step, self.dt
         wall0 = _time.perf_counter()
         for k in range(n):
-            hs, os_ = self.observe()
-            cmd = step_fn(hs, os_, self.time)
-            if status is not None:
-                self.record_status(status)
-            self.step(cmd)
+            hs, os_ = observe()
+            cmd = step_fn(hs, os_, self.tick * dt)
+            if record is not None:
+                record()
+            step(cmd)
             if progress and ((k + 1) % every == 0 or k + 1 == n):
                 wall = _time.perf_counter() - wall0
                 print(f"[sim] t = {self.time:7.3f} s  ({k + 1}/{n} ticks, "

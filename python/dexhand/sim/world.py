@@ -35,6 +35,12 @@ BUNDLED_OBJECTS = ("block", "cassette", "card", "soda_can", "sphere", "pen")
 #: Contact groups of the hand: the four fingers, then the palm.
 CONTACT_GROUPS = ("thumb", "index", "middle", "ring", "palm")
 
+# Collision filter groups (bits). The hand's links never collide with each other (pybullet
+# does not self-collide a multibody by default), but its broadphase still paired every
+# overlapping link pair and rejected them one by one in the filter plugin, every step;
+# with groups and masks the pairs are never made (8 us of a 150 us step, same results).
+_HAND, _OBJECT, _ENVIRONMENT = 1, 2, 4
+
 
 def xyzw_to_wxyz(q) -> np.ndarray:
     q = np.asarray(q, dtype=float)
@@ -186,6 +192,9 @@ class World:
         for j in self.joint_ids:
             p.changeDynamics(self.hand_id, j, linearDamping=0.0, angularDamping=0.0,
                              jointDamping=0.0, physicsClientId=c)
+        for link in range(-1, n):
+            p.setCollisionFilterGroupMask(self.hand_id, link, _HAND, _OBJECT | _ENVIRONMENT,
+                                          physicsClientId=c)
         self.set_wrist_pose(wrist_position, wrist_orientation)
         self.objects: dict[int, str] = {}
         self._torque = np.zeros(len(self.joint_ids))
@@ -273,6 +282,8 @@ class World:
         body = load_urdf(self.client, path, "object", basePosition=pos.tolist(),
                          baseOrientation=orn.tolist(), flags=p.URDF_USE_INERTIA_FROM_FILE)
         p.changeDynamics(body, -1, linearDamping=0.0, angularDamping=0.0, physicsClientId=self.client)
+        p.setCollisionFilterGroupMask(body, -1, _OBJECT, _HAND | _OBJECT | _ENVIRONMENT,
+                                      physicsClientId=self.client)
         self.objects[body] = str(obj)
         return body
 
@@ -287,6 +298,7 @@ class World:
         body = p.createMultiBody(0.0, col, vis, basePosition=list(position_world),
                                  baseOrientation=list(orientation_xyzw), physicsClientId=c)
         p.changeDynamics(body, -1, lateralFriction=lateral_friction, physicsClientId=c)
+        p.setCollisionFilterGroupMask(body, -1, _ENVIRONMENT, _HAND | _OBJECT, physicsClientId=c)
         self.objects[body] = name
         return body
 

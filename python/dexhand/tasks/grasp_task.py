@@ -45,15 +45,20 @@ class GraspTask:
         controller.set_mode(dexhand.Mode.CLOSE)
 
     def status(self) -> dexhand.ControllerStatus:
-        return self.controller.status()
+        """The controller's status after the last step (the one that step() read)."""
+        return self._status if self._status is not None else self.controller.status()
+
+    _status: dexhand.ControllerStatus | None = None
 
     def step(self, hand_state, object_state, t: float):
         if self.t_start is None:
             self.t_start = t
         cmd = self.controller.step(hand_state, object_state, t)
-        st = self.controller.status()
-        self.events.extend(dict(e, t=t) for e in self.controller.slip_events())
-        self.controller.clear_slip_events()
+        st = self._status = self.controller.status()
+        events = self.controller.slip_events()
+        if events:
+            self.events.extend(dict(e, t=t) for e in events)
+            self.controller.clear_slip_events()
         if self.phase is Phase.CLOSING and (st.closing_done or t - self.t_start > self.close_timeout):
             self.controller.set_mode(dexhand.Mode.HOLD)
             self.phase = Phase.HOLDING
