@@ -181,3 +181,31 @@ def test_gravity_can_be_turned_in_the_palm_frame():
     np.testing.assert_allclose(rec.object_linear_velocity_true[-1], [9.81 * 0.1, 0, 0], atol=1e-6)
     with World(dexhand.utah_mit_hand()) as w, pytest.raises(ValueError, match="gravity must be finite"):
         w.set_gravity((np.nan, 0, 0))
+
+
+@pytest.mark.parametrize("rolling", [0.0, 0.002])
+def test_rolling_friction_in_an_object_urdf_is_honoured(hand, tmp_path, rolling):
+    # A 25 mm ball rolling without slip on the table decelerates by a = 5 r g / (7 R) (the
+    # resistance moment r N on a solid sphere, I = 2/5 m R^2), with Bullet's combined
+    # r = r_ball mu_table + r_table mu_ball = 0.5 r_ball (urdf/README.md). r = 0.002 m:
+    # 0.28 m/s^2; without rolling friction it keeps its speed.
+    text = dexhand.data_path("objects", "sphere.urdf").read_text()
+    ball = tmp_path / "ball.urdf"
+    ball.write_text(text.replace('<rolling_friction value="0.0001"/>', f'<rolling_friction value="{rolling}"/>'))
+    assert str(rolling) in ball.read_text()
+    R, v0, T = 0.025, 0.5, 0.5
+    with World(hand) as w:
+        w.add_table(-0.5)
+        start = (0.2, -0.3, -0.5 + R)   # on the 1 m table, far below the hand, rolling along +y
+        b = w.add_object(ball, start)
+        w.reset_body(b, start, (0, 0, 0, 1), (0.0, v0, 0.0), (-v0 / R, 0.0, 0.0))
+        for _ in range(100):   # settle the contact
+            w.step()
+        v_start, _ = w.body_velocity(b)
+        for _ in range(int(T / w.dt)):
+            w.step()
+        v_end, om = w.body_velocity(b)
+    a = (v_start[1] - v_end[1]) / T
+    expected = 5.0 * (0.5 * rolling) * 9.81 / (7.0 * R)
+    assert a == pytest.approx(expected, rel=0.1, abs=0.01)
+    assert -om[0] * R == pytest.approx(v_end[1], rel=0.02)  # still rolling, not sliding
