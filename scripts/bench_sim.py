@@ -2,14 +2,17 @@
 """Benchmark of the lock-step loop (not a test): the block held by thumb, index and middle,
 the simulator + a controller + the Python glue, every simulated millisecond.
 
-Prints the real-time factor (simulated time / wall time) and how the wall time of one
-1 ms tick splits between pybullet's stepSimulation (physics), the controller's step()
-and the rest (sensors, actuators, contact read-out, recording: the Python glue).
-Goal (issue 5): >= 5x real time. The controller is dexhand's C++ GraspController when
-the build has it (--controller cpp), else the Python GripController of dexhand.sim.
+Prints the real-time factor (simulated time / wall time), one tick's wall time (p50,
+p99) as a fraction of the 1 ms tick, and how a tick splits between pybullet's
+stepSimulation (physics), the controller's step() and the rest (the pybullet queries,
+the C++ plant models of dexhand.SimulatedHand, the Python of Simulation.run).
+Goal (issue 5): >= 5x real time. The controller is dexhand's C++ GraspController through
+the grasp sequence (--controller cpp, the default), the Python GripController of
+dexhand.sim (python), or a replay of the latter's commands (the simulator's share alone).
 
-Usage: .venv/bin/python scripts/bench_sim.py [--duration S] [--controller python|cpp|replay]
-           [--no-contacts] [--no-friction] [--solver-iterations N] [--repeat N]
+Usage: .venv/bin/python scripts/bench_sim.py [--duration S] [--controller cpp|python|replay]
+           [--no-contacts] [--no-friction] [--solver-iterations N] [--rolling-friction R]
+           [--repeat N]
 """
 
 from __future__ import annotations
@@ -39,9 +42,18 @@ class Replay:
         return cmd
 
 
-def record_commands(args) -> list:
+def make_sim(args) -> Simulation:
     sim = Simulation("block", seed=0, record_contacts=not args.no_contacts,
                      actuators=actuator_params(args), solver_iterations=args.solver_iterations)
+    if args.rolling_friction is not None:
+        import pybullet as pb
+        pb.changeDynamics(sim.object_id, -1, rollingFriction=args.rolling_friction,
+                          physicsClientId=sim.world.client)
+    return sim
+
+
+def record_commands(args) -> list:
+    sim = make_sim(args)
     ctrl = make_controller("python", sim)
     n = int(round(args.duration / sim.dt))
     cmds = []
@@ -92,8 +104,7 @@ class Timed:
 
 
 def run_once(args, commands=None) -> dict:
-    sim = Simulation("block", seed=0, record_contacts=not args.no_contacts,
-                     actuators=actuator_params(args), solver_iterations=args.solver_iterations)
+    sim = make_sim(args)
     ctrl = Timed(make_controller(args.controller, sim, commands))
     world = sim.world
     physics = [0.0]
@@ -141,9 +152,9 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--duration", type=float, default=5.0, help="simulated seconds per run (default 5)")
-    ap.add_argument("--controller", choices=("python", "cpp", "replay"), default="python",
-                    help="python: dexhand.sim.GripController; cpp: dexhand.GraspController "
-                         "(when built); replay: the Python controller's commands from an "
+    ap.add_argument("--controller", choices=("cpp", "python", "replay"), default="cpp",
+                    help="cpp (default): dexhand.GraspController through CLOSE -> HOLD; python: "
+                         "dexhand.sim.GripController; replay: the Python controller's commands from an "
                          "identical untimed run, so the controller costs nothing and the "
                          "loop is the simulator's share alone")
     ap.add_argument("--no-contacts", action="store_true", help="do not record ground-truth contacts")
@@ -153,12 +164,16 @@ def main(argv=None) -> int:
                          "slower) instead of the explicit elasto-plastic model")
     ap.add_argument("--solver-iterations", type=int, default=50,
                     help="Bullet solver iterations per step (default 50, pybullet's default)")
+    ap.add_argument("--rolling-friction", type=float, default=None, metavar="R",
+                    help="override the block's rolling friction (m; its URDF has 0.0001): 0 shows "
+                         "what that part of Bullet's contact model costs")
     ap.add_argument("--repeat", type=int, default=1, help="runs; the fastest is reported")
     args = ap.parse_args(argv)
     print(f"bench_sim: block held by thumb, index, middle; {args.duration} s simulated, "
           f"controller {args.controller}, contacts {'off' if args.no_contacts else 'on'}, "
           f"tendon friction {'off' if args.no_friction else ('implicit' if args.implicit_friction else 'explicit')}, "
-          f"{args.solver_iterations} solver iterations")
+          f"{args.solver_iterations} solver iterations"
+          + ("" if args.rolling_friction is None else f", block rolling friction {args.rolling_friction} m"))
     commands = record_commands(args) if args.controller == "replay" else None
     best = None
     for _ in range(args.repeat):

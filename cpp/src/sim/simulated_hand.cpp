@@ -58,6 +58,7 @@ void SimulatedHand::add_channels() {
   ch_.qd_true = r.add("qd_true", {kNumJoints});
   ch_.tension = r.add("tendon_tension", {kNumTendons});
   ch_.tension_true = r.add("tendon_tension_true", {kNumTendons});
+  ch_.torque_true = r.add("joint_torque_true", {kNumJoints});
   ch_.command = r.add("tension_command", {kNumTendons});
   ch_.applied = r.add("tension_applied", {kNumTendons});
   ch_.friction = r.add("joint_friction", {kNumJoints});
@@ -246,6 +247,8 @@ void SimulatedHand::record(const TendonVector& sent, int mode, const Eigen::Vect
   put(r.append(ch_.qd_true), tr.qd.data(), kNumJoints);
   put(r.append(ch_.tension), hand_state_.tension.data(), kNumTendons);
   put(r.append(ch_.tension_true), tr.tension.data(), kNumTendons);
+  const JointVector torque = actuators_.R() * tr.tension;
+  put(r.append(ch_.torque_true), torque.data(), kNumJoints);
   put(r.append(ch_.command), sent.data(), kNumTendons);
   put(r.append(ch_.applied), actuators_.commanded().data(), kNumTendons);
   put(r.append(ch_.friction), joint_friction_.data(), kNumJoints);

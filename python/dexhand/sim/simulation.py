@@ -446,7 +446,6 @@ class Simulation:
             full = np.full((n,) + a.shape[1:], np.nan)
             full[np.asarray(self._status_ticks[:len(a)], dtype=np.int64)] = a
             arrays[key] = full
-        arrays["joint_torque_true"] = arrays["tendon_tension_true"] @ self.R.T
         c = self.plant.counters
         meta = {"object": self.object_name, "seed": self.seed, "dt": self.dt,
                 "substeps": self.world.substeps, "stale_commands": self.stale_commands,

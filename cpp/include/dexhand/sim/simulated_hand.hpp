@@ -154,7 +154,8 @@ class SimulatedHand {
 
   Recorder recorder_;
   struct Channels {
-    int t, q, qd, q_true, qd_true, tension, tension_true, command, applied, friction, mode, rejected;
+    int t, q, qd, q_true, qd_true, tension, tension_true, torque_true, command, applied, friction, mode,
+        rejected;
     int object_position, object_quaternion, object_position_true, object_quaternion_true,
         object_linear_velocity_true, object_angular_velocity_true, disturbance_force,
         disturbance_torque;
