@@ -31,6 +31,10 @@ chain modelled here, per 1 ms tick:
 
 All numbers are assumed (urdf/README.md: no Utah-MIT actuator figure was found); they
 are set in ActuatorParams and documented there.
+
+The simulation loop runs these models in C++ (dexhand.SimulatedHand, cpp/include/dexhand/sim/
+tendon_actuators.hpp, the same equations); the classes here are their readable reference and
+stay usable on their own (tests/python/test_sim_plant.py holds the two equal tick by tick).
 """
 
 from __future__ import annotations

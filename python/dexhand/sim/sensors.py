@@ -25,6 +25,11 @@ The default numbers are assumed (no Utah-MIT sensor figures were found): a 12-bi
 Hall-sensor reading over ~2 rad gives ~0.5 mrad steps; strain-gauge tendon sensors a
 few hundredths of a newton of noise and tenths of bias and hysteresis; motion capture
 ~0.1 mm and ~1 mrad.
+
+The simulation loop runs these models in C++ (dexhand.SimulatedHand, cpp/include/dexhand/sim/
+sensor_models.hpp, the same operations in the same order, on the same numpy noise streams);
+the classes here are their readable reference and stay usable on their own
+(tests/python/test_sim_plant.py holds the two equal tick by tick).
 """
 
 from __future__ import annotations
