@@ -188,7 +188,7 @@ class Simulation:
             explicit_friction=self._explicit_friction, sensors=dict(vars(sp)),
             joint_bias=self.joint_bias, tension_bias=self.tension_bias)
         self.plant.set_preload_first_command(self.preload)
-        self.plant.set_contact_groups(self.world._group_of[:-1])
+        self.plant.set_contact_groups(self.world.contact_group_of_link)
         self._set_plant_wrist()
         if self._implicit_friction:
             self.world.set_joint_friction(np.asarray(self.plant.joint_friction), check=False)

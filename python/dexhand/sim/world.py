@@ -21,7 +21,6 @@ about twice the cost of a step).
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -92,22 +91,6 @@ def load_urdf(client: int, path: Path, what: str, **kwargs) -> int:
                            f"on every link)") from None
 
 
-@dataclass(slots=True)
-class ContactSummary:
-    """Contacts between the hand and one body, summed per contact group (CONTACT_GROUPS).
-
-    force: (5, 3) total contact force ON THE BODY from each group, world frame (N);
-    normal_force: (5,) sum of the normal force magnitudes (N);
-    count: (5,) number of contact points (as floats);
-    point: (5, 3) normal-force-weighted mean contact point, world frame (m), NaN if none.
-    """
-
-    force: np.ndarray
-    normal_force: np.ndarray
-    count: np.ndarray
-    point: np.ndarray
-
-
 class World:
     """A pybullet physics client with the hand loaded on a fixed base.
 
@@ -174,14 +157,12 @@ class World:
         self.joint_ids = [by_name[j] for j in hand.joint_names]
         #: pybullet link index of each fingertip (model finger order).
         self.tip_links = [link_of[f"{f}_tip"] for f in hand.fingers]
-        # Contact group of every link: its finger's index, or 4 for the palm (link -1).
-        self.link_group = {-1: 4}
+        #: Contact group (CONTACT_GROUPS index) of every link index >= 0: its finger, or 4
+        #: for the palm's own links; the base (link -1) is the palm.
+        self.contact_group_of_link = [4] * n
         for name, i in link_of.items():
             finger = name.split("_")[0]
-            self.link_group[i] = hand.fingers.index(finger) if finger in hand.fingers else 4
-        self._group_of = [4] * (n + 1)
-        for i, g in self.link_group.items():
-            self._group_of[i] = g  # index -1 lands on the last slot (the palm)
+            self.contact_group_of_link[i] = hand.fingers.index(finger) if finger in hand.fingers else 4
         # The base (palm) inertial frame: pybullet's base pose is that of the COM frame.
         dyn = p.getDynamicsInfo(self.hand_id, -1, physicsClientId=c)
         self._palm_inertial = (tuple(dyn[3]), tuple(dyn[4]))
@@ -233,10 +214,6 @@ class World:
         self.wrist_position = pos
         self.wrist_orientation = orn
         self.wrist_rotation = quat_to_matrix(orn)
-        self.wrist_rotation_t = self.wrist_rotation.T.copy()
-        self.wrist_orientation_tuple = tuple(float(v) for v in orn)
-        #: True when the palm frame is the world frame (no transforms needed).
-        self.wrist_is_identity = bool(np.all(pos == 0) and np.allclose(orn, [0, 0, 0, 1], rtol=0, atol=0))
         com_pos, com_orn = p.multiplyTransforms(pos.tolist(), orn.tolist(), *self._palm_inertial)
         p.resetBasePositionAndOrientation(self.hand_id, com_pos, com_orn, physicsClientId=self.client)
 
@@ -391,38 +368,7 @@ class World:
                     p.applyExternalTorque(body, -1, t.tolist(), p.WORLD_FRAME, physicsClientId=c)
             p.stepSimulation(physicsClientId=c)
 
-    # ---------------------------------------------------------------- contacts
-    def contacts(self, body: int) -> ContactSummary:
-        """Hand-body contacts (getContactPoints), summed per CONTACT_GROUPS, force on the body."""
-        # Plain floats in the loop: this runs every tick, numpy on 3-vectors costs more.
-        acc = [[0.0] * 8 for _ in range(5)]  # fx fy fz fn count px py pz
-        group = self._group_of
-        for cp in p.getContactPoints(self.hand_id, body, physicsClientId=self.client):
-            a = acc[group[cp[3]]]
-            fn, f1, f2 = cp[9], cp[10], cp[12]
-            n, d1, d2, pb = cp[7], cp[11], cp[13], cp[6]
-            # cp[7] is the normal on B (the body) pointing toward A (the hand): the hand
-            # pushes the body along -n; the friction forces act on A along +dir, on B along -dir.
-            a[0] -= fn * n[0] + f1 * d1[0] + f2 * d2[0]
-            a[1] -= fn * n[1] + f1 * d1[1] + f2 * d2[1]
-            a[2] -= fn * n[2] + f1 * d1[2] + f2 * d2[2]
-            a[3] += fn
-            a[4] += 1.0
-            a[5] += fn * pb[0]
-            a[6] += fn * pb[1]
-            a[7] += fn * pb[2]
-        nan = float("nan")
-        for a in acc:
-            fn = a[3]
-            if fn > 0.0:
-                a[5] /= fn
-                a[6] /= fn
-                a[7] /= fn
-            else:
-                a[5] = a[6] = a[7] = nan
-        arr = np.array(acc)
-        return ContactSummary(arr[:, :3], arr[:, 3], arr[:, 4], arr[:, 5:])
-
+    # ---------------------------------------------------------------- fingertips
     def tip_positions_world(self) -> np.ndarray:
         """(4, 3) fingertip sphere centres in the world frame (pybullet FK)."""
         out = np.empty((len(self.tip_links), 3))
