@@ -6,11 +6,13 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <limits>
-#include <stdexcept>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "dexhand/sim/simulated_hand.hpp"
 #include "python_hand_model.hpp"
@@ -111,11 +113,22 @@ void bind_sim(py::module_& m) {
              o.explicit_friction = explicit_friction;
              o.joint_bias = joint_bias;
              o.tension_bias = tension_bias;
-             auto take = [](const py::dict& d, const char* key, double& field, const char* what) {
+             std::vector<std::string> taken;
+             auto take = [&taken](const py::dict& d, const char* key, double& field, const char* what) {
                if (!d.contains(key)) {
                  throw py::key_error(std::string(what) + ": missing '" + key + "'");
                }
                field = d[key].cast<double>();
+               taken.emplace_back(std::string(what) + "." + key);
+             };
+             // A key that is not a parameter is a mistake (a typo would go unnoticed).
+             auto no_others = [&taken](const py::dict& d, const char* what) {
+               for (const auto& item : d) {
+                 const std::string name = std::string(what) + "." + py::str(item.first).cast<std::string>();
+                 if (std::find(taken.begin(), taken.end(), name) == taken.end()) {
+                   throw py::key_error("SimulatedHand: unknown parameter " + name);
+                 }
+               }
              };
              sim::ActuatorParams& a = o.actuators;
              take(actuators, "time_constant", a.time_constant, "actuators");
@@ -134,6 +147,8 @@ void bind_sim(py::module_& m) {
              take(sensors, "object_position_noise_std", s.object_position_noise_std, "sensors");
              take(sensors, "object_orientation_noise_std", s.object_orientation_noise_std, "sensors");
              take(sensors, "object_velocity_noise_std", s.object_velocity_noise_std, "sensors");
+             no_others(actuators, "actuators");
+             no_others(sensors, "sensors");
              return SimulatedHand(*hand.model, o);
            }),
            py::arg("hand"), py::arg("dt"), py::arg("has_object"), py::arg("record_contacts"),

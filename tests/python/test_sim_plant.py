@@ -166,3 +166,21 @@ def test_controller_status_is_recorded_with_the_fields_python_sees():
     np.testing.assert_array_equal(rec.status_force[4], last.force)
     np.testing.assert_array_equal(rec.status_in_contact[4], np.asarray(last.in_contact, dtype=float))
     assert rec.status_compute_us[4] == pytest.approx(last.compute_us)
+
+
+def test_plant_parameters_are_checked_by_name(hand):
+    good = dict(time_constant=0.005, max_rate=5000.0, friction_offset=0.02,
+                friction_coefficient=0.03, joint_damping=3e-4)
+    sensors = dict(vars(SensorParams()))
+    kw = dict(dt=1e-3, has_object=True, record_contacts=True, explicit_friction=True,
+              joint_bias=np.zeros(16), tension_bias=np.zeros(32))
+    dexhand.SimulatedHand(hand, actuators=good, sensors=sensors, **kw)
+    with pytest.raises(KeyError, match="unknown parameter actuators.time_konstant"):
+        dexhand.SimulatedHand(hand, actuators=dict(good, time_konstant=1.0), sensors=sensors, **kw)
+    with pytest.raises(KeyError, match="sensors: missing 'joint_quantum'"):
+        dexhand.SimulatedHand(hand, actuators=good, sensors={k: v for k, v in sensors.items()
+                                                             if k != "joint_quantum"}, **kw)
+    with pytest.raises(ValueError, match="ActuatorParams.joint_damping must be >= 0"):
+        dexhand.SimulatedHand(hand, actuators=dict(good, joint_damping=-1.0), sensors=sensors, **kw)
+    with pytest.raises(ValueError, match="SensorParams.tension_noise_std"):
+        dexhand.SimulatedHand(hand, actuators=good, sensors=dict(sensors, tension_noise_std=np.inf), **kw)

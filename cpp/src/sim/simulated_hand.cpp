@@ -7,8 +7,8 @@
 namespace dexhand::sim {
 
 namespace {
-// conj(wrist) * body, both (x, y, z, w), as a unit (w, x, y, z) (simulation.py's
-// _palm_quat_wxyz, the same operations in the same order).
+// The body's orientation in the palm frame: conj(wrist) * body, both pybullet (x, y, z, w),
+// as a unit (w, x, y, z).
 Eigen::Vector4d palm_quaternion(const Eigen::Vector4d& wrist, const Eigen::Vector4d& body) {
   const double x1 = -wrist[0], y1 = -wrist[1], z1 = -wrist[2], w1 = wrist[3];
   const double x2 = body[0], y2 = body[1], z2 = body[2], w2 = body[3];
