@@ -9,9 +9,11 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dexhand/sim/simulated_hand.hpp"
@@ -78,6 +80,41 @@ py::array_t<double> numbers(const Array& a) {
   return out;
 }
 
+// The parameter fields a Python dict must carry, by name.
+const std::pair<const char*, double sim::ActuatorParams::*> kActuatorFields[] = {
+    {"time_constant", &sim::ActuatorParams::time_constant},
+    {"max_rate", &sim::ActuatorParams::max_rate},
+    {"friction_offset", &sim::ActuatorParams::friction_offset},
+    {"friction_coefficient", &sim::ActuatorParams::friction_coefficient},
+    {"joint_damping", &sim::ActuatorParams::joint_damping}};
+const std::pair<const char*, double sim::SensorParams::*> kSensorFields[] = {
+    {"joint_noise_std", &sim::SensorParams::joint_noise_std},
+    {"joint_bias_std", &sim::SensorParams::joint_bias_std},
+    {"joint_quantum", &sim::SensorParams::joint_quantum},
+    {"velocity_cutoff_hz", &sim::SensorParams::velocity_cutoff_hz},
+    {"tension_noise_std", &sim::SensorParams::tension_noise_std},
+    {"tension_bias_std", &sim::SensorParams::tension_bias_std},
+    {"tension_hysteresis", &sim::SensorParams::tension_hysteresis},
+    {"object_position_noise_std", &sim::SensorParams::object_position_noise_std},
+    {"object_orientation_noise_std", &sim::SensorParams::object_orientation_noise_std},
+    {"object_velocity_noise_std", &sim::SensorParams::object_velocity_noise_std}};
+
+// Every field from the dict; a missing key or one that is not a field (a typo) is an error.
+template <typename Params, std::size_t N>
+void read_fields(const py::dict& d, const char* what,
+                 const std::pair<const char*, double Params::*> (&fields)[N], Params& out) {
+  for (const auto& [key, member] : fields) {
+    if (!d.contains(key)) throw py::key_error(std::string(what) + ": missing '" + key + "'");
+    out.*member = d[key].template cast<double>();
+  }
+  for (const auto& item : d) {
+    const std::string key = py::str(item.first).cast<std::string>();
+    if (std::none_of(std::begin(fields), std::end(fields), [&](const auto& f) { return key == f.first; })) {
+      throw py::key_error("SimulatedHand: unknown parameter " + std::string(what) + "." + key);
+    }
+  }
+}
+
 py::array_t<double> rows_of(const std::array<Eigen::Vector3d, sim::kNumContactGroups>& a) {
   py::array_t<double> out({sim::kNumContactGroups, 3});
   for (int g = 0; g < sim::kNumContactGroups; ++g) {
@@ -113,42 +150,8 @@ void bind_sim(py::module_& m) {
              o.explicit_friction = explicit_friction;
              o.joint_bias = joint_bias;
              o.tension_bias = tension_bias;
-             std::vector<std::string> taken;
-             auto take = [&taken](const py::dict& d, const char* key, double& field, const char* what) {
-               if (!d.contains(key)) {
-                 throw py::key_error(std::string(what) + ": missing '" + key + "'");
-               }
-               field = d[key].cast<double>();
-               taken.emplace_back(std::string(what) + "." + key);
-             };
-             // A key that is not a parameter is a mistake (a typo would go unnoticed).
-             auto no_others = [&taken](const py::dict& d, const char* what) {
-               for (const auto& item : d) {
-                 const std::string name = std::string(what) + "." + py::str(item.first).cast<std::string>();
-                 if (std::find(taken.begin(), taken.end(), name) == taken.end()) {
-                   throw py::key_error("SimulatedHand: unknown parameter " + name);
-                 }
-               }
-             };
-             sim::ActuatorParams& a = o.actuators;
-             take(actuators, "time_constant", a.time_constant, "actuators");
-             take(actuators, "max_rate", a.max_rate, "actuators");
-             take(actuators, "friction_offset", a.friction_offset, "actuators");
-             take(actuators, "friction_coefficient", a.friction_coefficient, "actuators");
-             take(actuators, "joint_damping", a.joint_damping, "actuators");
-             sim::SensorParams& s = o.sensors;
-             take(sensors, "joint_noise_std", s.joint_noise_std, "sensors");
-             take(sensors, "joint_bias_std", s.joint_bias_std, "sensors");
-             take(sensors, "joint_quantum", s.joint_quantum, "sensors");
-             take(sensors, "velocity_cutoff_hz", s.velocity_cutoff_hz, "sensors");
-             take(sensors, "tension_noise_std", s.tension_noise_std, "sensors");
-             take(sensors, "tension_bias_std", s.tension_bias_std, "sensors");
-             take(sensors, "tension_hysteresis", s.tension_hysteresis, "sensors");
-             take(sensors, "object_position_noise_std", s.object_position_noise_std, "sensors");
-             take(sensors, "object_orientation_noise_std", s.object_orientation_noise_std, "sensors");
-             take(sensors, "object_velocity_noise_std", s.object_velocity_noise_std, "sensors");
-             no_others(actuators, "actuators");
-             no_others(sensors, "sensors");
+             read_fields(actuators, "actuators", kActuatorFields, o.actuators);
+             read_fields(sensors, "sensors", kSensorFields, o.sensors);
              return SimulatedHand(*hand.model, o);
            }),
            py::arg("hand"), py::arg("dt"), py::arg("has_object"), py::arg("record_contacts"),
