@@ -25,6 +25,7 @@ daemon:
 
 controller:
   object: block                 # bundled name (block, cassette, card, soda_can, sphere, pen) or URDF path
+  gravity: [0.0, 0.0, -9.81]    # m/s^2 in the palm frame: palm up; e.g. [0, 9.81, 0] with the palm turned
   # Tendons and command limits
   pretension: 2.0               # N in every tendon: the safe command
   max_tension_rate: 4000.0      # N/s per tendon

@@ -19,8 +19,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // One key of the file: where it goes and what it may hold.
 struct Key {
   std::string name;
-  enum Type { kDouble, kInt, kUnsigned, kString, kBool } type;
-  double lo, hi;  // allowed closed range for numbers
+  enum Type { kDouble, kInt, kUnsigned, kString, kBool, kVector3 } type;
+  double lo, hi;  // allowed closed range for numbers (each component of a vector)
   std::function<void*(DaemonConfig&)> field;
 };
 
@@ -28,6 +28,10 @@ std::string range_text(const Key& k) {
   std::ostringstream s;
   if (k.type == Key::kString) return "a string";
   if (k.type == Key::kBool) return "true or false";
+  if (k.type == Key::kVector3) {
+    s << "three numbers [x, y, z], each in [" << k.lo << ", " << k.hi << "]";
+    return s.str();
+  }
   if (k.hi == kInf) {
     s << (k.type == Key::kDouble ? "a number" : "an integer") << " >= " << k.lo;
   } else {
@@ -47,6 +51,8 @@ std::string range_text(const Key& k) {
   Key{name, Key::kBool, 0, 0, [](DaemonConfig& c) -> void* { return &(expr); }}
 #define S(name, expr) \
   Key{name, Key::kString, 0, 0, [](DaemonConfig& c) -> void* { return &(expr); }}
+#define V(name, expr, lo, hi) \
+  Key{name, Key::kVector3, lo, hi, [](DaemonConfig& c) -> void* { return &(expr); }}
 
 const std::vector<Key>& keys() {
   static const std::vector<Key> k = {
@@ -69,6 +75,7 @@ const std::vector<Key>& keys() {
       S("daemon.channels.slip_event", c.daemon.outputs.slip_event),
       S("daemon.channels.controller_stats", c.daemon.outputs.controller_stats),
       S("controller.object", c.controller.object),
+      V("controller.gravity", c.controller.gravity, -100.0, 100.0),
       D("controller.pretension", c.controller.pretension, 0.0, 100.0),
       D("controller.max_tension_rate", c.controller.max_tension_rate, 1.0, 1e6),
       U("controller.grasp_fingers", c.controller.grasp_fingers, 1, 15),
@@ -133,6 +140,7 @@ const std::vector<Key>& keys() {
 #undef U
 #undef S
 #undef B
+#undef V
 
 [[noreturn]] void fail(const std::string& source, const YAML::Node& node, const std::string& what) {
   std::ostringstream s;
@@ -142,7 +150,32 @@ const std::vector<Key>& keys() {
   throw std::invalid_argument(s.str());
 }
 
+double number(const Key& k, const YAML::Node& node, const std::string& source) {
+  double v = 0.0;
+  try {
+    v = node.as<double>();
+  } catch (const YAML::Exception&) {
+    fail(source, node, k.name + " = '" + (node.IsScalar() ? node.Scalar() : std::string("...")) +
+                           "' is not a number (allowed: " + range_text(k) + ")");
+  }
+  return v;
+}
+
 void set_key(const Key& k, const YAML::Node& node, const std::string& source, DaemonConfig& c) {
+  if (k.type == Key::kVector3) {
+    // The gravity of a wrist mounted other than palm up (palm frame, m/s^2), e.g. [0, 9.81, 0].
+    if (!node.IsSequence() || node.size() != 3) fail(source, node, k.name + ": expected " + range_text(k));
+    Eigen::Vector3d v;
+    for (std::size_t i = 0; i < 3; ++i) {
+      v[static_cast<Eigen::Index>(i)] = number(k, node[i], source);
+      if (!std::isfinite(v[static_cast<Eigen::Index>(i)]) || v[static_cast<Eigen::Index>(i)] < k.lo ||
+          v[static_cast<Eigen::Index>(i)] > k.hi) {
+        fail(source, node, k.name + " is out of range (allowed: " + range_text(k) + ")");
+      }
+    }
+    *static_cast<Eigen::Vector3d*>(k.field(c)) = v;
+    return;
+  }
   if (!node.IsScalar()) fail(source, node, k.name + ": expected " + range_text(k));
   const std::string text = node.Scalar();
   void* field = k.field(c);
@@ -159,12 +192,7 @@ void set_key(const Key& k, const YAML::Node& node, const std::string& source, Da
     *static_cast<bool*>(field) = b;
     return;
   }
-  double v = 0.0;
-  try {
-    v = node.as<double>();
-  } catch (const YAML::Exception&) {
-    fail(source, node, k.name + " = '" + text + "' is not a number (allowed: " + range_text(k) + ")");
-  }
+  const double v = number(k, node, source);
   if (!std::isfinite(v) || v < k.lo || v > k.hi ||
       (k.type != Key::kDouble && v != std::floor(v))) {
     fail(source, node, k.name + " = " + text + " is out of range (allowed: " + range_text(k) + ")");
@@ -174,7 +202,8 @@ void set_key(const Key& k, const YAML::Node& node, const std::string& source, Da
     case Key::kInt: *static_cast<int*>(field) = static_cast<int>(v); break;
     case Key::kUnsigned: *static_cast<unsigned*>(field) = static_cast<unsigned>(v); break;
     case Key::kString:
-    case Key::kBool: break;
+    case Key::kBool:
+    case Key::kVector3: break;
   }
 }
 

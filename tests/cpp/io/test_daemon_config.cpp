@@ -57,6 +57,7 @@ TEST(DaemonConfig, ShippedFileHoldsEveryKeyAtTheDefaults) {
   EXPECT_EQ(file.controller.contact.max_gap, cc.contact.max_gap);
   EXPECT_EQ(file.controller.close_threshold, cc.close_threshold);
   EXPECT_EQ(file.controller.object, cc.object);
+  EXPECT_EQ(file.controller.gravity, cc.gravity);
   EXPECT_EQ(file.daemon.lcm_url, def.daemon.lcm_url);
   EXPECT_EQ(file.daemon.watchdog.timeout, 0.02);
   EXPECT_EQ(file.daemon.watchdog.resume_within, 0.2);
@@ -115,6 +116,17 @@ TEST(DaemonConfig, MissingFileIsNamed) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("no/such/daemon.yaml"), std::string::npos);
   }
+}
+
+TEST(DaemonConfig, GravityIsAThreeVectorInThePalmFrame) {
+  // A wrist mounted palm-sideways: gravity along the palm's +y (urdf/README.md frames).
+  const DaemonConfig c = parse_daemon_config("controller:\n  gravity: [0, 9.81, 0]\n", "test.yaml", hand());
+  EXPECT_EQ(c.controller.gravity, Eigen::Vector3d(0.0, 9.81, 0.0));
+  EXPECT_EQ(parse_daemon_config("", "empty", hand()).controller.gravity, ControllerConfig().gravity);
+  expect_error("controller:\n  gravity: [0, 9.81]\n", {"test.yaml:2", "controller.gravity", "three numbers"});
+  expect_error("controller:\n  gravity: 9.81\n", {"controller.gravity", "three numbers"});
+  expect_error("controller:\n  gravity: [0, down, 0]\n", {"controller.gravity", "'down' is not a number"});
+  expect_error("controller:\n  gravity: [0, 0, -1000]\n", {"controller.gravity", "out of range"});
 }
 
 }  // namespace
