@@ -184,3 +184,20 @@ def test_plant_parameters_are_checked_by_name(hand):
         dexhand.SimulatedHand(hand, actuators=dict(good, joint_damping=-1.0), sensors=sensors, **kw)
     with pytest.raises(ValueError, match="SensorParams.tension_noise_std"):
         dexhand.SimulatedHand(hand, actuators=good, sensors=dict(sensors, tension_noise_std=np.inf), **kw)
+
+
+def test_python_status_rows_line_up_with_the_ticks():
+    # The Python path of record_status (any status that is not a ControllerStatus).
+    with Simulation(None) as sim:
+        sim.record_status({"a": 1.0})
+        sim.step(None)                                       # tick 0
+        sim.step(None)                                       # tick 1: no status -> NaN
+        sim.record_status({"a": 3.0})
+        sim.record_status({"a": 4.0, "b": np.array([1.0, 2.0])})  # tick 2, replaces the first
+        sim.step(None)
+        sim.record_status({"a": 5.0})                        # tick 3: not stepped yet
+        rec = sim.recording()
+    assert len(rec) == 3
+    np.testing.assert_array_equal(rec.status_a, [1.0, np.nan, 4.0])
+    assert rec.status_b.shape == (3, 2)
+    assert np.isnan(rec.status_b[:2]).all() and rec.status_b[2].tolist() == [1.0, 2.0]

@@ -441,10 +441,12 @@ class Simulation:
             if k in arrays:
                 arrays[k] = arrays[k].astype(np.int64)
         n = len(arrays["t"])
+        ticks = np.asarray(self._status_ticks, dtype=np.int64)
+        done = ticks < n  # a status of the current tick waits for its step()
         for key, rows in self._status_rows.items():
             a = np.asarray(rows, dtype=float)
             full = np.full((n,) + a.shape[1:], np.nan)
-            full[np.asarray(self._status_ticks[:len(a)], dtype=np.int64)] = a
+            full[ticks[done]] = a[done]
             arrays[key] = full
         c = self.plant.counters
         meta = {"object": self.object_name, "seed": self.seed, "dt": self.dt,
