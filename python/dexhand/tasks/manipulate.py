@@ -80,6 +80,11 @@ def there_and_back(s: float, period: float, cycles: int, dwell: float = 0.0
     return 1.0 - u, -du / half, -ddu / half ** 2
 
 
+def cross(a, b) -> np.ndarray:
+    """a x b of two 3-vectors (np.cross costs ~10 us a call: too much once per tick)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
 def rotation_about(axis: np.ndarray, angle: float) -> np.ndarray:
     """Rodrigues: the 3x3 rotation by ``angle`` about the unit ``axis``."""
     a = np.asarray(axis, dtype=float)

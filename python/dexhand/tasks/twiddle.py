@@ -28,8 +28,8 @@ import numpy as np
 import dexhand
 from dexhand.sim import Simulation
 
-from .manipulate import (ObjectTrajectoryTask, manipulation_config, min_jerk, quat_to_matrix,
-                         rotation_about, rotation_vector)
+from .manipulate import (ObjectTrajectoryTask, cross, manipulation_config, min_jerk,
+                         quat_to_matrix, rotation_about, rotation_vector)
 from .pinch import reference_at
 from .report import controller_counters, finish_figure, grip_panel
 
@@ -138,8 +138,8 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
         pose = base.copy()
         pose[:3, :3] = R @ base[:3, :3]
         pose[:3, 3] = pivot + r
-        v = np.cross(w, r)
-        a_lin = np.cross(al, r) + np.cross(w, v)
+        v = cross(w, r)
+        a_lin = cross(al, r) + cross(w, v)
         return pose, np.concatenate([v, w]), np.concatenate([a_lin, al])
 
     task = ObjectTrajectoryTask(ctrl, trajectory, dt=sim.dt)
