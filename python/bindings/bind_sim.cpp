@@ -65,6 +65,51 @@ std::optional<Eigen::Vector3d> optional_vector(const py::handle& obj, const char
   return v;
 }
 
+// pybullet getJointStates (model order): one (q, qd, reaction, applied torque) per joint.
+void read_joint_states(const py::handle& joint_states, JointVector& q, JointVector& qd) {
+  py::object js = py::reinterpret_steal<py::object>(PySequence_Fast(joint_states.ptr(), "joint_states"));
+  if (!js) throw py::error_already_set();
+  if (PySequence_Fast_GET_SIZE(js.ptr()) != kNumJoints) {
+    throw py::value_error("sense_pybullet: joint_states needs 16 joints");
+  }
+  for (int i = 0; i < kNumJoints; ++i) {
+    PyObject* s = PySequence_Fast_GET_ITEM(js.ptr(), i);
+    if (!PyTuple_Check(s) || PyTuple_GET_SIZE(s) < 2) {
+      throw py::value_error("sense_pybullet: a joint state is not a pybullet tuple");
+    }
+    q[i] = PyFloat_AsDouble(PyTuple_GET_ITEM(s, 0));
+    qd[i] = PyFloat_AsDouble(PyTuple_GET_ITEM(s, 1));
+  }
+  if (PyErr_Occurred()) throw py::error_already_set();
+}
+
+// pybullet getContactPoints(hand, object): (flag, idA, idB, linkA, linkB, posA, posB,
+// normalOnB, distance, normalForce, friction1, dir1, friction2, dir2) per point. At most
+// kMaxContacts are read: far more than the hand's links can make (4 per link pair).
+int read_contacts(const py::handle& contact_points, std::array<ContactPoint, kMaxContacts>& out) {
+  py::object cs = py::reinterpret_steal<py::object>(PySequence_Fast(contact_points.ptr(), "contact_points"));
+  if (!cs) throw py::error_already_set();
+  const Py_ssize_t count = PySequence_Fast_GET_SIZE(cs.ptr());
+  int n = 0;
+  for (Py_ssize_t i = 0; i < count && n < kMaxContacts; ++i) {
+    PyObject* c = PySequence_Fast_GET_ITEM(cs.ptr(), i);
+    if (!PyTuple_Check(c) || PyTuple_GET_SIZE(c) < 14) {
+      throw py::value_error("sense_pybullet: a contact point is not a pybullet tuple");
+    }
+    ContactPoint& p = out[static_cast<std::size_t>(n++)];
+    p.link = static_cast<int>(PyLong_AsLong(PyTuple_GET_ITEM(c, 3)));
+    read_vector<3>(PyTuple_GET_ITEM(c, 6), p.position_on_b, "contact position");
+    read_vector<3>(PyTuple_GET_ITEM(c, 7), p.normal_on_b, "contact normal");
+    p.normal_force = PyFloat_AsDouble(PyTuple_GET_ITEM(c, 9));
+    p.friction1 = PyFloat_AsDouble(PyTuple_GET_ITEM(c, 10));
+    read_vector<3>(PyTuple_GET_ITEM(c, 11), p.dir1, "contact friction direction");
+    p.friction2 = PyFloat_AsDouble(PyTuple_GET_ITEM(c, 12));
+    read_vector<3>(PyTuple_GET_ITEM(c, 13), p.dir2, "contact friction direction");
+  }
+  if (PyErr_Occurred()) throw py::error_already_set();
+  return n;
+}
+
 py::list as_list(const JointVector& v) {
   py::list out(kNumJoints);
   for (int i = 0; i < kNumJoints; ++i) {
@@ -169,52 +214,15 @@ void bind_sim(py::module_& m) {
            [](SimulatedHand& h, std::int64_t tick, double t, const py::handle& joint_states,
               const py::handle& object_pose, const py::handle& object_velocity,
               const py::handle& contact_points) {
-             // joint_states: pybullet getJointStates (model order): (q, qd, reaction, torque) each.
              JointVector q, qd;
-             py::object js = py::reinterpret_steal<py::object>(PySequence_Fast(joint_states.ptr(), "joint_states"));
-             if (!js) throw py::error_already_set();
-             if (PySequence_Fast_GET_SIZE(js.ptr()) != kNumJoints) {
-               throw py::value_error("sense_pybullet: joint_states needs 16 joints");
-             }
-             for (int i = 0; i < kNumJoints; ++i) {
-               PyObject* s = PySequence_Fast_GET_ITEM(js.ptr(), i);
-               if (!PyTuple_Check(s) || PyTuple_GET_SIZE(s) < 2) {
-                 throw py::value_error("sense_pybullet: a joint state is not a pybullet tuple");
-               }
-               q[i] = PyFloat_AsDouble(PyTuple_GET_ITEM(s, 0));
-               qd[i] = PyFloat_AsDouble(PyTuple_GET_ITEM(s, 1));
-             }
-             if (PyErr_Occurred()) throw py::error_already_set();
+             read_joint_states(joint_states, q, qd);
              Eigen::Vector3d pos = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero(),
                              w = Eigen::Vector3d::Zero();
              Eigen::Vector4d orn(0.0, 0.0, 0.0, 1.0);
              if (!object_pose.is_none()) read_pair<3, 4>(object_pose, pos, orn, "object_pose");
              if (!object_velocity.is_none()) read_pair<3, 3>(object_velocity, v, w, "object_velocity");
-             // contact_points: pybullet getContactPoints(hand, object).
              std::array<ContactPoint, kMaxContacts> cps;
-             int n = 0;
-             if (!contact_points.is_none()) {
-               py::object cs = py::reinterpret_steal<py::object>(
-                   PySequence_Fast(contact_points.ptr(), "contact_points"));
-               if (!cs) throw py::error_already_set();
-               const Py_ssize_t count = PySequence_Fast_GET_SIZE(cs.ptr());
-               for (Py_ssize_t i = 0; i < count && n < kMaxContacts; ++i) {
-                 PyObject* c = PySequence_Fast_GET_ITEM(cs.ptr(), i);
-                 if (!PyTuple_Check(c) || PyTuple_GET_SIZE(c) < 14) {
-                   throw py::value_error("sense_pybullet: a contact point is not a pybullet tuple");
-                 }
-                 ContactPoint& p = cps[static_cast<std::size_t>(n++)];
-                 p.link = static_cast<int>(PyLong_AsLong(PyTuple_GET_ITEM(c, 3)));
-                 read_vector<3>(PyTuple_GET_ITEM(c, 6), p.position_on_b, "contact position");
-                 read_vector<3>(PyTuple_GET_ITEM(c, 7), p.normal_on_b, "contact normal");
-                 p.normal_force = PyFloat_AsDouble(PyTuple_GET_ITEM(c, 9));
-                 p.friction1 = PyFloat_AsDouble(PyTuple_GET_ITEM(c, 10));
-                 read_vector<3>(PyTuple_GET_ITEM(c, 11), p.dir1, "contact friction direction");
-                 p.friction2 = PyFloat_AsDouble(PyTuple_GET_ITEM(c, 12));
-                 read_vector<3>(PyTuple_GET_ITEM(c, 13), p.dir2, "contact friction direction");
-               }
-               if (PyErr_Occurred()) throw py::error_already_set();
-             }
+             const int n = contact_points.is_none() ? 0 : read_contacts(contact_points, cps);
              h.sense(tick, t, q, qd, pos, orn, v, w, cps.data(), n);
            },
            py::arg("tick"), py::arg("t"), py::arg("joint_states"), py::arg("object_pose"),
@@ -222,8 +230,11 @@ void bind_sim(py::module_& m) {
            "Read tick `tick` at time t from pybullet's query results (getJointStates in model "
            "order, (getBasePositionAndOrientation), (getBaseVelocity), getContactPoints(hand, "
            "object); None where there is no object) and run the sensor models.")
-      .def_property_readonly("hand_state", &SimulatedHand::hand_state, "the measured HandState (a copy)")
-      .def_property_readonly("object_state", &SimulatedHand::object_state, "the measured ObjectState (a copy)")
+      // Copies, as a fresh HandState per tick was before: a caller may keep them.
+      .def_property_readonly("hand_state", [](const SimulatedHand& h) { return h.hand_state(); },
+                             "the measured HandState of the last sense (a copy)")
+      .def_property_readonly("object_state", [](const SimulatedHand& h) { return h.object_state(); },
+                             "the measured ObjectState of the last sense (a copy)")
       .def("truth",
            [](const SimulatedHand& h) {
              const sim::PlantTruth& t = h.truth();

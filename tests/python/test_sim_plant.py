@@ -201,3 +201,16 @@ def test_python_status_rows_line_up_with_the_ticks():
     np.testing.assert_array_equal(rec.status_a, [1.0, np.nan, 4.0])
     assert rec.status_b.shape == (3, 2)
     assert np.isnan(rec.status_b[:2]).all() and rec.status_b[2].tolist() == [1.0, 2.0]
+
+
+def test_observed_states_are_the_callers_to_keep():
+    with Simulation("block", seed=0) as sim:
+        hs0, os0 = sim.observe()
+        q0, p0 = hs0.q.copy(), os0.position.copy()
+        for _ in range(20):
+            sim.step(np.full(32, 3.0))
+        hs1, os1 = sim.observe()
+        assert hs0.seq == 0 and hs1.seq == 20
+        np.testing.assert_array_equal(hs0.q, q0)           # not overwritten by later ticks
+        np.testing.assert_array_equal(os0.position, p0)
+        assert not np.array_equal(hs1.q, q0)
