@@ -17,11 +17,11 @@ import dexhand
 from dexhand.sim import Pulse, Simulation
 
 from .grasp_task import GraspTask
-from .report import controller_counters, finish_figure
+from .report import ControllerCounters, controller_counters, finish_figure
 
 
 @dataclasses.dataclass
-class HoldResult:
+class HoldResult(ControllerCounters):
     """What a hold run measured (SI units; positions in the palm frame)."""
 
     object: str
@@ -31,14 +31,7 @@ class HoldResult:
     max_displacement_mm: float       # object, from where HOLD began, true position
     final_displacement_mm: float
     closing_time_s: float            # until the grasp reflex ended
-    slip_firings: int
-    peak_grip_n: float
     max_slip_ratio: float            # estimated, grasp fingers, during HOLD
-    safe_ticks: int
-    rejected_inputs: int
-    qp_failures: int
-    compute_us_p50: float
-    compute_us_p99: float
     real_time_factor: float
     recording: object = dataclasses.field(repr=False, default=None)
 
@@ -52,10 +45,7 @@ class HoldResult:
             f"final {self.final_displacement_mm:.2f} mm",
             f"  slip reflex: {self.slip_firings} firing(s), peak grip {self.peak_grip_n:.2f} N, "
             f"max |f_t|/f_n {self.max_slip_ratio:.2f}",
-            f"  controller step(): p50 {self.compute_us_p50:.1f} us, p99 {self.compute_us_p99:.1f} us "
-            f"({100 * self.compute_us_p50 / 1000:.1f}% / {100 * self.compute_us_p99 / 1000:.1f}% of the 1 ms tick)",
-            f"  faults: {self.safe_ticks} safe ticks, {self.rejected_inputs} rejected inputs, "
-            f"{self.qp_failures} QP failures",
+            *self.counter_lines(tick_share=True),
         ]
 
 

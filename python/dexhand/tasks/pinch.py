@@ -21,7 +21,7 @@ import numpy as np
 import dexhand
 from dexhand.sim import Simulation
 
-from .report import controller_counters, finish_figure, grip_panel
+from .report import ControllerCounters, controller_counters, finish_figure, grip_panel
 from .manipulate import (ObjectTrajectoryTask, manipulation_config, quat_to_matrix, rotation_vector,
                          there_and_back)
 
@@ -29,7 +29,7 @@ PINCH_DIRECTION = np.array([0.0, 0.0, -1.0])  # palm -z: toward the palm face
 
 
 @dataclasses.dataclass
-class PinchResult:
+class PinchResult(ControllerCounters):
     """What a pinch run measured (SI units unless named; palm frame)."""
 
     object: str
@@ -46,13 +46,6 @@ class PinchResult:
     off_axis_max_mm: float            # max true displacement across the pinch direction
     max_rotation_deg: float           # max true object rotation from the start of MANIPULATE
     closing_time_s: float
-    slip_firings: int
-    peak_grip_n: float
-    safe_ticks: int
-    rejected_inputs: int
-    qp_failures: int
-    compute_us_p50: float
-    compute_us_p99: float
     real_time_factor: float
     t_manipulate: float = 0.0
     recording: object = dataclasses.field(repr=False, default=None)
@@ -72,9 +65,7 @@ class PinchResult:
             f"{self.final_offset_mm:.2f} mm from the start; off-axis max {self.off_axis_max_mm:.2f} mm; "
             f"rotation max {self.max_rotation_deg:.2f} deg",
             f"  slip reflex: {self.slip_firings} firing(s), peak grip {self.peak_grip_n:.2f} N",
-            f"  controller step(): p50 {self.compute_us_p50:.1f} us, p99 {self.compute_us_p99:.1f} us",
-            f"  faults: {self.safe_ticks} safe ticks, {self.rejected_inputs} rejected inputs, "
-            f"{self.qp_failures} QP failures",
+            *self.counter_lines(),
         ]
 
 

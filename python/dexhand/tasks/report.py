@@ -3,9 +3,35 @@ the grip panel, and finishing a figure."""
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
+
+
+@dataclasses.dataclass(kw_only=True)
+class ControllerCounters:
+    """The controller's counters of a task run, which every task result carries (filled
+    from controller_counters())."""
+
+    slip_firings: int
+    peak_grip_n: float
+    safe_ticks: int
+    rejected_inputs: int
+    qp_failures: int
+    compute_us_p50: float
+    compute_us_p99: float
+
+    def counter_lines(self, tick_share: bool = False) -> list[str]:
+        """The summary's compute and fault lines (tick_share: the compute as % of 1 ms)."""
+        compute = (f"  controller step(): p50 {self.compute_us_p50:.1f} us, "
+                   f"p99 {self.compute_us_p99:.1f} us")
+        if tick_share:
+            compute += (f" ({100 * self.compute_us_p50 / 1000:.1f}% / "
+                        f"{100 * self.compute_us_p99 / 1000:.1f}% of the 1 ms tick)")
+        faults = (f"  faults: {self.safe_ticks} safe ticks, {self.rejected_inputs} rejected inputs, "
+                  f"{self.qp_failures} QP failures")
+        return [compute, faults]
 
 
 def controller_counters(a: dict, i0: int) -> dict:

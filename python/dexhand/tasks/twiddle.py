@@ -31,7 +31,7 @@ from dexhand.sim import Simulation
 from .manipulate import (ObjectTrajectoryTask, cross, manipulation_config, min_jerk,
                          quat_to_matrix, rotation_about, rotation_vector)
 from .pinch import reference_at
-from .report import controller_counters, finish_figure, grip_panel
+from .report import ControllerCounters, controller_counters, finish_figure, grip_panel
 
 FINGERS = ("thumb", "index", "middle")
 
@@ -52,7 +52,7 @@ def back_and_forth(s: float, period: float, cycles: int) -> tuple[float, float, 
 
 
 @dataclasses.dataclass
-class TwiddleResult:
+class TwiddleResult(ControllerCounters):
     """What a twiddle run measured (angles in degrees, lengths in mm)."""
 
     object: str
@@ -73,13 +73,6 @@ class TwiddleResult:
     contact_angle_pos_deg: float      # from the index-middle contact line (estimated)
     contact_angle_neg_deg: float
     closing_time_s: float
-    slip_firings: int
-    peak_grip_n: float
-    safe_ticks: int
-    rejected_inputs: int
-    qp_failures: int
-    compute_us_p50: float
-    compute_us_p99: float
     real_time_factor: float
     t_manipulate: float = 0.0
     axis: np.ndarray = dataclasses.field(repr=False, default=None)
@@ -105,9 +98,7 @@ class TwiddleResult:
             f"{self.max_angle_error_deg:.2f} deg; off-axis rotation max "
             f"{self.off_axis_rotation_max_deg:.2f} deg; centre RMS {self.rms_position_error_mm:.2f} mm",
             f"  slip reflex: {self.slip_firings} firing(s), peak grip {self.peak_grip_n:.2f} N",
-            f"  controller step(): p50 {self.compute_us_p50:.1f} us, p99 {self.compute_us_p99:.1f} us",
-            f"  faults: {self.safe_ticks} safe ticks, {self.rejected_inputs} rejected inputs, "
-            f"{self.qp_failures} QP failures",
+            *self.counter_lines(),
         ]
 
 
