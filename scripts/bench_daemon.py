@@ -64,10 +64,7 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
         held = tc.status.mode == 2 and sum(c.in_contact for c in tc.status.contacts) >= 3
     finally:
         tc.close()
-        procs.stop(sim)
-        procs.stop(daemon)
-        time.sleep(0.3)
-        procs.stop(logger)
+        procs.stop_session(sim, daemon, logger=logger)
         if burner:
             burner.kill()
             burner.wait()

@@ -78,12 +78,7 @@ class Pair:
 
     def stop(self):
         self.tc.close()
-        for s in self.sims:
-            procs.stop(s)
-        rc = procs.stop(self.daemon)
-        time.sleep(0.2)
-        procs.stop(self.logger)
-        return rc
+        return procs.stop_session(*self.sims, self.daemon, logger=self.logger, linger=0.2)[-1]
 
 
 @pytest.fixture

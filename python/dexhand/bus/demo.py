@@ -18,7 +18,6 @@ from __future__ import annotations
 import argparse
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
@@ -57,10 +56,7 @@ def run_demo(*, duration: float = 6.0, pull=(1.5, 0.0, 0.0), pull_at: float = 2.
         sim.wait(duration + 60)  # the sim stops itself after `duration` simulated seconds
     finally:
         tc.close()
-        procs.stop(sim)
-        procs.stop(daemon)
-        time.sleep(0.3)
-        procs.stop(logger)
+        procs.stop_session(sim, daemon, logger=logger)
     log = logs.read_log(log_path)
     res = logs.analyse(log)
     obj = log.get("OBJECT_STATE", [])

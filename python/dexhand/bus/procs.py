@@ -128,6 +128,16 @@ def stop(proc: subprocess.Popen | None, timeout: float = 5.0) -> int | None:
     return proc.returncode
 
 
+def stop_session(*procs: subprocess.Popen | None, logger: subprocess.Popen | None = None,
+                 linger: float = 0.3) -> list[int | None]:
+    """Stop the publishers in order, give the logger ``linger`` s for their last messages,
+    then stop it. Returns the publishers' exit statuses."""
+    codes = [stop(p) for p in procs]
+    time.sleep(linger)
+    stop(logger)
+    return codes
+
+
 def wait_for(predicate, timeout: float, interval: float = 0.02) -> bool:
     """Poll predicate until true or timeout (s) passed. Returns its last value."""
     end = time.monotonic() + timeout
