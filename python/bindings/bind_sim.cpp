@@ -210,6 +210,13 @@ void bind_sim(py::module_& m) {
            "Standard normal draws for the next ticks: (n, joint draws), (n, tension draws), "
            "(n, mocap draws).")
       .def_property_readonly("noise_ticks_left", &SimulatedHand::noise_ticks_left)
+      .def_property_readonly(
+          "noise_draws",
+          [](const SimulatedHand& h) {
+            const sim::SensorParams& s = h.sensor_params();
+            return py::make_tuple(s.joint_draws(), s.tension_draws(), s.mocap_draws());
+          },
+          "Standard normal draws per tick of the (joint, tension, mocap) sensors: set_noise's columns.")
       .def("sense_pybullet",
            [](SimulatedHand& h, std::int64_t tick, double t, const py::handle& joint_states,
               const py::handle& object_pose, const py::handle& object_velocity,

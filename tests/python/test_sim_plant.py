@@ -51,8 +51,8 @@ def test_plant_matches_the_numpy_models_tick_by_tick(seed):
     hand = sim.hand
     taus = []
     world = sim.world
-    inner = world.set_joint_torque_list
-    world.set_joint_torque_list = lambda tau: (taus.append(np.array(tau)), inner(tau))
+    inner = world.set_joint_torques
+    world.set_joint_torques = lambda tau: (taus.append(np.array(tau)), inner(tau))
     cmds = _commands(np.random.default_rng(1))
     with sim:
         for cmd in cmds:

@@ -43,9 +43,11 @@ SimulatedHand::SimulatedHand(const HandModel& hand, const SimulatedHandOptions& 
     throw std::invalid_argument("SimulatedHand: friction_gain_period must be >= 1 tick");
   }
   // The actuators start at the tendon minimum; the friction bound of that tension is what
-  // the first physics step sees.
-  if (options_.actuators.has_friction()) actuators_.torque_and_friction(tau_, joint_friction_);
-  tau_.setZero();
+  // the first physics step sees (the torque itself comes from the first actuate()).
+  if (options_.actuators.has_friction()) {
+    JointVector torque;
+    actuators_.torque_and_friction(torque, joint_friction_);
+  }
   add_channels();
 }
 
@@ -85,7 +87,6 @@ void SimulatedHand::set_wrist(const Eigen::Vector3d& position, const Eigen::Vect
   wrist_position_ = position;
   wrist_xyzw_ = quaternion_xyzw;
   wrist_rotation_ = rotation;
-  wrist_identity_ = position.isZero(0.0) && quaternion_xyzw == Eigen::Vector4d(0.0, 0.0, 0.0, 1.0);
 }
 
 void SimulatedHand::set_noise(const Eigen::Ref<const Eigen::MatrixXd>& joint,
@@ -129,20 +130,14 @@ void SimulatedHand::sense(std::int64_t tick, double t, const JointVector& q, con
   if (options_.has_object) {
     tr.object_quaternion = palm_quaternion(wrist_xyzw_, object_quaternion_xyzw);
     if (options_.record_contacts) tr.contacts = summarise_contacts(contacts, num_contacts, group_of_link_);
-    if (wrist_identity_) {
-      tr.object_position = object_position;
-      tr.object_linear_velocity = object_linear_velocity;
-      tr.object_angular_velocity = object_angular_velocity;
-    } else {
-      const Eigen::Matrix3d Rt = wrist_rotation_.transpose();
-      tr.object_position = Rt * (object_position - wrist_position_);
-      tr.object_linear_velocity = Rt * object_linear_velocity;
-      tr.object_angular_velocity = Rt * object_angular_velocity;
-      if (options_.record_contacts) {
-        for (int g = 0; g < kNumContactGroups; ++g) {
-          tr.contacts.force[g] = Rt * tr.contacts.force[g];
-          tr.contacts.point[g] = Rt * (tr.contacts.point[g] - wrist_position_);
-        }
+    const Eigen::Matrix3d Rt = wrist_rotation_.transpose();
+    tr.object_position = Rt * (object_position - wrist_position_);
+    tr.object_linear_velocity = Rt * object_linear_velocity;
+    tr.object_angular_velocity = Rt * object_angular_velocity;
+    if (options_.record_contacts) {
+      for (int g = 0; g < kNumContactGroups; ++g) {
+        tr.contacts.force[g] = Rt * tr.contacts.force[g];
+        tr.contacts.point[g] = Rt * (tr.contacts.point[g] - wrist_position_);
       }
     }
   }

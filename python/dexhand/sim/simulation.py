@@ -170,9 +170,6 @@ class Simulation:
                            else np.zeros(n_j))
         self.tension_bias = (self._rng_tension.normal(0.0, sp.tension_bias_std, n_t) if sp.tension_bias_std > 0
                              else np.zeros(n_t))
-        self._draws = (n_j if sp.joint_noise_std > 0 else 0, n_t if sp.tension_noise_std > 0 else 0,
-                       (6 if sp.object_position_noise_std > 0 or sp.object_orientation_noise_std > 0 else 0)
-                       + (6 if sp.object_velocity_noise_std > 0 else 0))
         self.R = np.asarray(self.hand.tendon_matrix())
         prm = self.actuator_params
         self._explicit_friction = prm.friction_model == "explicit"
@@ -196,8 +193,7 @@ class Simulation:
         self.record_contacts = record_contacts
         self.tick = 0
         self._obs = None
-        self._status_rows: dict[str, list] = {}
-        self._status_ticks: list[int] = []
+        self._python_status: dict[int, dict[str, np.ndarray]] = {}  # tick -> fields
 
     # ---------------------------------------------------------------- lifecycle
     @property
@@ -290,7 +286,7 @@ class Simulation:
 
     def _refill_noise(self) -> None:
         n = self.NOISE_BLOCK
-        dj, dt_, dm = self._draws
+        dj, dt_, dm = self.plant.noise_draws
         self.plant.set_noise(self._rng_joint.standard_normal((n, dj)) if dj else np.empty((n, 0)),
                              self._rng_tension.standard_normal((n, dt_)) if dt_ else np.empty((n, 0)),
                              self._rng_mocap.standard_normal((n, dm)) if dm else np.empty((n, 0)))
@@ -340,24 +336,8 @@ class Simulation:
             self.plant.record_status(status)
             return
         fields = _status_fields(status)
-        if not fields:
-            return
-        rows = self._status_rows
-        if self._status_ticks and self._status_ticks[-1] == self.tick:  # again this tick: replace
-            self._status_ticks.pop()
-            for v in rows.values():
-                if len(v) > len(self._status_ticks):
-                    v.pop()
-        k = len(self._status_ticks)
-        for name, v in fields.items():
-            key = f"status_{name}"
-            if key not in rows:
-                rows[key] = [np.full_like(v, np.nan)] * k
-            rows[key].append(v)
-        for v in rows.values():
-            if len(v) == k:
-                v.append(np.full_like(v[-1], np.nan))
-        self._status_ticks.append(self.tick)
+        if fields:
+            self._python_status[self.tick] = fields  # a second one in a tick replaces the first
 
     def _status_recorder(self, status):
         """A callable recording `status` once per tick (None: nothing to record). A callable
@@ -395,7 +375,7 @@ class Simulation:
         w = self.world
         if self._implicit_friction:
             w.set_joint_friction(np.asarray(plant.joint_friction), check=False)
-        w.set_joint_torque_list(tau)
+        w.set_joint_torques(tau)
         if self.disturbances:
             w.set_external_wrench(self.object_id, f_dist, t_dist)
         w.step()
@@ -441,13 +421,15 @@ class Simulation:
             if k in arrays:
                 arrays[k] = arrays[k].astype(np.int64)
         n = len(arrays["t"])
-        ticks = np.asarray(self._status_ticks, dtype=np.int64)
-        done = ticks < n  # a status of the current tick waits for its step()
-        for key, rows in self._status_rows.items():
-            a = np.asarray(rows, dtype=float)
-            full = np.full((n,) + a.shape[1:], np.nan)
-            full[ticks[done]] = a[done]
-            arrays[key] = full
+        # Statuses that were not ControllerStatus, NaN on ticks without one; a status of the
+        # current tick waits for its step().
+        done = {tick: f for tick, f in self._python_status.items() if tick < n}
+        for name in dict.fromkeys(name for f in done.values() for name in f):
+            ticks = [tick for tick, f in done.items() if name in f]
+            values = np.asarray([done[tick][name] for tick in ticks], dtype=float)
+            full = np.full((n,) + values.shape[1:], np.nan)
+            full[ticks] = values
+            arrays[f"status_{name}"] = full
         c = self.plant.counters
         meta = {"object": self.object_name, "seed": self.seed, "dt": self.dt,
                 "substeps": self.world.substeps, "stale_commands": self.stale_commands,

@@ -178,7 +178,6 @@ class World:
                                           physicsClientId=c)
         self.set_wrist_pose(wrist_position, wrist_orientation)
         self.objects: dict[int, str] = {}
-        self._torque = np.zeros(len(self.joint_ids))
         self._torque_list = [0.0] * len(self.joint_ids)
         self._zeros = [0.0] * len(self.joint_ids)
         self._friction = np.zeros(len(self.joint_ids))
@@ -318,13 +317,9 @@ class World:
         return np.array([s[0] for s in st]), np.array([s[1] for s in st])
 
     def set_joint_torques(self, tau) -> None:
-        """Joint torques (16, N m, a numpy array) to apply on every physics step until changed."""
-        self._torque = np.asarray(tau, dtype=float)
-        self._torque_list = self._torque.tolist()
-
-    def set_joint_torque_list(self, tau: list) -> None:
-        """As set_joint_torques, for a list of 16 floats the caller hands over (per tick)."""
-        self._torque_list = tau
+        """Joint torques (16, N m) to apply on every physics step until changed: a numpy
+        array, or a list of floats that the caller hands over (the per-tick path)."""
+        self._torque_list = tau if isinstance(tau, list) else np.asarray(tau, dtype=float).tolist()
 
     def set_joint_friction(self, friction, check: bool = True) -> None:
         """Coulomb friction torque bound per joint (16, N m, >= 0), applied implicitly.

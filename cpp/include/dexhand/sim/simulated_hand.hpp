@@ -73,6 +73,7 @@ class SimulatedHand {
   void set_noise(const Eigen::Ref<const Eigen::MatrixXd>& joint, const Eigen::Ref<const Eigen::MatrixXd>& tension,
                  const Eigen::Ref<const Eigen::MatrixXd>& mocap);
   int noise_ticks_left() const { return noise_rows_ - noise_next_; }
+  const SensorParams& sensor_params() const { return options_.sensors; }
 
   /// Read the truth of tick \p tick at time \p t (world frame in) and run the sensor models.
   /// Object arguments are ignored without an object. \throws std::logic_error when the
@@ -135,7 +136,6 @@ class SimulatedHand {
   Eigen::Vector3d wrist_position_ = Eigen::Vector3d::Zero();
   Eigen::Vector4d wrist_xyzw_ = Eigen::Vector4d(0.0, 0.0, 0.0, 1.0);
   Eigen::Matrix3d wrist_rotation_ = Eigen::Matrix3d::Identity();
-  bool wrist_identity_ = true;
 
   Eigen::MatrixXd noise_joint_, noise_tension_, noise_mocap_;  // rows: draws, cols: ticks
   int noise_rows_ = 0;
