@@ -161,17 +161,20 @@ double number(const Key& k, const YAML::Node& node, const std::string& source) {
   return v;
 }
 
+// Within [lo, hi], and a whole number for the integer keys.
+bool in_range(const Key& k, double v) {
+  const bool integer = k.type == Key::kInt || k.type == Key::kUnsigned;
+  return std::isfinite(v) && v >= k.lo && v <= k.hi && (!integer || v == std::floor(v));
+}
+
 void set_key(const Key& k, const YAML::Node& node, const std::string& source, DaemonConfig& c) {
   if (k.type == Key::kVector3) {
     // The gravity of a wrist mounted other than palm up (palm frame, m/s^2), e.g. [0, 9.81, 0].
     if (!node.IsSequence() || node.size() != 3) fail(source, node, k.name + ": expected " + range_text(k));
     Eigen::Vector3d v;
-    for (std::size_t i = 0; i < 3; ++i) {
-      v[static_cast<Eigen::Index>(i)] = number(k, node[i], source);
-      if (!std::isfinite(v[static_cast<Eigen::Index>(i)]) || v[static_cast<Eigen::Index>(i)] < k.lo ||
-          v[static_cast<Eigen::Index>(i)] > k.hi) {
-        fail(source, node, k.name + " is out of range (allowed: " + range_text(k) + ")");
-      }
+    for (int i = 0; i < 3; ++i) {
+      v[i] = number(k, node[static_cast<std::size_t>(i)], source);
+      if (!in_range(k, v[i])) fail(source, node, k.name + " is out of range (allowed: " + range_text(k) + ")");
     }
     *static_cast<Eigen::Vector3d*>(k.field(c)) = v;
     return;
@@ -193,8 +196,7 @@ void set_key(const Key& k, const YAML::Node& node, const std::string& source, Da
     return;
   }
   const double v = number(k, node, source);
-  if (!std::isfinite(v) || v < k.lo || v > k.hi ||
-      (k.type != Key::kDouble && v != std::floor(v))) {
+  if (!in_range(k, v)) {
     fail(source, node, k.name + " = " + text + " is out of range (allowed: " + range_text(k) + ")");
   }
   switch (k.type) {
