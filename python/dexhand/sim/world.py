@@ -21,12 +21,14 @@ about twice the cost of a step).
 from __future__ import annotations
 
 import os
+import tempfile
 from pathlib import Path
 
 import numpy as np
 import pybullet as p
 
 import dexhand
+from dexhand.sim.urdf_merge import merge_fixed_leaf_links
 
 #: Bundled objects (urdf/objects/<name>.urdf).
 BUNDLED_OBJECTS = ("block", "cassette", "card", "soda_can", "sphere", "pen")
@@ -80,13 +82,13 @@ def resolve_object_urdf(obj: str | os.PathLike) -> Path:
                      f"or a path to a .urdf file")
 
 
-def load_urdf(client: int, path: Path, what: str, **kwargs) -> int:
+def load_urdf(client: int, path: Path, what: str, *, source: Path | None = None, **kwargs) -> int:
     """pybullet.loadURDF with an error that names the file (pybullet's says only
-    'Cannot load URDF file.')."""
+    'Cannot load URDF file.'); `source`: the file `path` was derived from, for the error."""
     try:
         return p.loadURDF(str(path), physicsClientId=client, **kwargs)
     except p.error as e:
-        raise RuntimeError(f"pybullet could not load the {what} URDF {path}: {e} "
+        raise RuntimeError(f"pybullet could not load the {what} URDF {source or path}: {e} "
                            f"(check that the file is well-formed URDF with an <inertial> "
                            f"on every link)") from None
 
@@ -138,12 +140,27 @@ class World:
         p.resetSimulation(physicsClientId=c)
         p.setPhysicsEngineParameter(fixedTimeStep=self.dt / self.substeps, numSubSteps=0,
                                     numSolverIterations=int(solver_iterations),
-                                    deterministicOverlappingPairs=1, physicsClientId=c)
+                                    deterministicOverlappingPairs=1,
+                                    physicsClientId=c)
         p.setGravity(*[float(v) for v in gravity], physicsClientId=c)
         self.gravity_world = np.asarray(gravity, dtype=float)
 
-        self.hand_id = load_urdf(c, Path(hand.urdf_path), "hand", useFixedBase=True,
-                                 flags=p.URDF_USE_INERTIA_FROM_FILE)
+        # The fingertip links hang on fixed joints: pybullet gets them merged into their
+        # distal links (urdf_merge.py: the same rigid bodies, 14 us less per step).
+        urdf = Path(hand.urdf_path)
+        text, merged = merge_fixed_leaf_links(urdf)
+        with tempfile.NamedTemporaryFile("w", suffix=".urdf", delete=False) as tmp:
+            tmp.write(text)
+        try:
+            self.hand_id = load_urdf(c, Path(tmp.name), "hand", source=urdf, useFixedBase=True,
+                                     flags=p.URDF_USE_INERTIA_FROM_FILE)
+        finally:
+            os.unlink(tmp.name)
+        tips = {m.name: m for m in merged}
+        missing = [f for f in hand.fingers if f"{f}_tip" not in tips]
+        if missing:
+            raise RuntimeError(f"hand URDF {urdf}: no fixed joint carries the fingertip link "
+                               f"of {missing} ('<finger>_tip')")
         n = p.getNumJoints(self.hand_id, physicsClientId=c)
         by_name, link_of = {}, {}
         for i in range(n):
@@ -155,8 +172,10 @@ class World:
             raise RuntimeError(f"hand URDF {hand.urdf_path}: pybullet finds no joints {missing}")
         #: pybullet joint index of each model joint (model order).
         self.joint_ids = [by_name[j] for j in hand.joint_names]
-        #: pybullet link index of each fingertip (model finger order).
-        self.tip_links = [link_of[f"{f}_tip"] for f in hand.fingers]
+        #: pybullet link index of the link carrying each fingertip (model finger order),
+        #: and the tip sphere's centre in that link's frame.
+        self.tip_links = [link_of[tips[f"{f}_tip"].parent] for f in hand.fingers]
+        self.tip_offsets = [tips[f"{f}_tip"].transform[:3, 3] for f in hand.fingers]
         #: Contact group (CONTACT_GROUPS index) of every link index >= 0: its finger, or 4
         #: for the palm's own links; the base (link -1) is the palm.
         self.contact_group_of_link = [4] * n
@@ -367,7 +386,8 @@ class World:
     def tip_positions_world(self) -> np.ndarray:
         """(4, 3) fingertip sphere centres in the world frame (pybullet FK)."""
         out = np.empty((len(self.tip_links), 3))
-        for i, link in enumerate(self.tip_links):
-            out[i] = p.getLinkState(self.hand_id, link, computeForwardKinematics=True,
-                                    physicsClientId=self.client)[4]
+        for i, (link, offset) in enumerate(zip(self.tip_links, self.tip_offsets)):
+            ls = p.getLinkState(self.hand_id, link, computeForwardKinematics=True,
+                                physicsClientId=self.client)
+            out[i] = np.asarray(ls[4]) + quat_to_matrix(ls[5]) @ offset
         return out
