@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "dexhand/sim/simulated_hand.hpp"
+#include "pybullet_capi.hpp"
 #include "python_hand_model.hpp"
 
 namespace py = pybind11;
@@ -170,6 +171,49 @@ py::array_t<double> rows_of(const std::array<Eigen::Vector3d, sim::kNumContactGr
 }  // namespace
 
 void bind_sim(py::module_& m) {
+  py::class_<PybulletCapi>(m, "PybulletCapi", R"pbdoc(
+    pybullet's own C client API on a client the pybullet module connected: the lock-step
+    loop's queries and torque commands without the Python API's per-call tuples
+    (python/bindings/pybullet_capi.hpp). The constructor raises RuntimeError, naming the
+    reason, when this pybullet build does not allow it.
+  )pbdoc")
+      .def(py::init<const std::string&, int, int>(), py::arg("module_path"), py::arg("client"),
+           py::arg("torque_control"))
+      .def("set_bodies", &PybulletCapi::set_bodies, py::arg("hand"), py::arg("q_index"), py::arg("u_index"),
+           py::arg("object"))
+      .def("joint_states",
+           [](const PybulletCapi& pb) {
+             JointVector q, qd;
+             pb.joint_states(q, qd);
+             return py::make_tuple(q, qd);
+           },
+           "(q, qd) of the hand's joints, model order")
+      .def("base_state",
+           [](const PybulletCapi& pb, int body) {
+             Eigen::Vector3d pos, v, w;
+             Eigen::Vector4d orn;
+             pb.base_state(body, pos, orn, v, w);
+             return py::make_tuple(pos, orn, v, w);
+           },
+           py::arg("body"), "(position, orientation x y z w, linear, angular velocity) of a base, world")
+      .def("contact_points",
+           [](const PybulletCapi& pb) {
+             std::array<ContactPoint, kMaxContacts> cps;
+             const int n = std::min(pb.contact_points(cps.data(), kMaxContacts), kMaxContacts);
+             py::list out;
+             for (int i = 0; i < n; ++i) {
+               const ContactPoint& c = cps[static_cast<std::size_t>(i)];
+               out.append(py::make_tuple(c.link, c.position_on_b, c.normal_on_b, c.normal_force, c.friction1,
+                                         c.dir1, c.friction2, c.dir2));
+             }
+             return out;
+           },
+           "(linkA, positionOnB, normalOnB, normalForce, friction1, dir1, friction2, dir2) per "
+           "hand-object contact point")
+      .def("torques_and_step", &PybulletCapi::torques_and_step, py::arg("tau"), py::arg("substeps"),
+           "TORQUE_CONTROL torques on the hand's joints (model order), then stepSimulation; "
+           "`substeps` times");
+
   py::class_<sim::CommandCounters>(m, "TendonCommandCounters",
                                    "How many tendon-command entries were not applied as sent.")
       .def_readonly("nonfinite", &sim::CommandCounters::nonfinite)
@@ -237,6 +281,23 @@ void bind_sim(py::module_& m) {
            "Read tick `tick` at time t from pybullet's query results (getJointStates in model "
            "order, (getBasePositionAndOrientation), (getBaseVelocity), getContactPoints(hand, "
            "object); None where there is no object) and run the sensor models.")
+      .def("sense_capi",
+           [](SimulatedHand& h, const PybulletCapi& pb, std::int64_t tick, double t, bool contacts) {
+             JointVector q, qd;
+             pb.joint_states(q, qd);
+             Eigen::Vector3d pos = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero(),
+                             w = Eigen::Vector3d::Zero();
+             Eigen::Vector4d orn(0.0, 0.0, 0.0, 1.0);
+             std::array<ContactPoint, kMaxContacts> cps;
+             int n = 0;
+             if (pb.object() >= 0) {
+               pb.base_state(pb.object(), pos, orn, v, w);
+               if (contacts) n = std::min(pb.contact_points(cps.data(), kMaxContacts), kMaxContacts);
+             }
+             h.sense(tick, t, q, qd, pos, orn, v, w, cps.data(), n);
+           },
+           py::arg("pybullet"), py::arg("tick"), py::arg("t"), py::arg("contacts"),
+           "As sense_pybullet, the same queries made through pybullet's C API (PybulletCapi).")
       // Copies, as a fresh HandState per tick was before: a caller may keep them.
       .def_property_readonly("hand_state", [](const SimulatedHand& h) { return h.hand_state(); },
                              "the measured HandState of the last sense (a copy)")

@@ -91,6 +91,8 @@ class Simulation:
         been made before t = 0 (else they start at the tendon minimum and lag up).
     solver_iterations : Bullet's constraint-solver iterations per physics step (contacts
         and the implicit tendon friction); fewer is faster and softer.
+    pybullet_capi : the loop's pybullet calls through its C API (World); False: its Python
+        API (the same numbers, 45 us a tick slower).
     """
 
     def __init__(self, object: str | Path | None = "block", seed: int = 0, *, grasp: bool = True,
@@ -100,7 +102,7 @@ class Simulation:
                  sensors: SensorParams | None = None, table: float | None = None,
                  wall: float | None = None, record_contacts: bool = True, gui: bool = False,
                  hand: dexhand.HandModel | None = None, grasp_center=(0.085, -0.0135, 0.075),
-                 preload: bool = True, solver_iterations: int = 50):
+                 preload: bool = True, solver_iterations: int = 50, pybullet_capi: bool = True):
         if int(seed) != seed or seed < 0:
             raise ValueError(f"Simulation: seed must be a non-negative integer, got {seed!r}")
         self.seed = int(seed)
@@ -140,7 +142,7 @@ class Simulation:
             object_quaternion = object_quaternion / np.linalg.norm(object_quaternion)
         self.preload = bool(preload)
         self.world = World(self.hand, dt=self.dt, substeps=substeps, gui=gui,
-                           solver_iterations=solver_iterations,
+                           solver_iterations=solver_iterations, pybullet_capi=pybullet_capi,
                            wrist_position=wrist_position,
                            wrist_orientation=wxyz_to_xyzw(wrist_quaternion))
         try:
@@ -150,6 +152,7 @@ class Simulation:
             if object_path is not None:
                 self.object_id = w.add_object(object_path, object_position,
                                               wxyz_to_xyzw(object_quaternion))
+            w.set_loop_object(self.object_id)
             if table is not None:
                 w.add_table(float(table))
             if wall is not None:
@@ -299,6 +302,10 @@ class Simulation:
             if plant.noise_ticks_left == 0:
                 self._refill_noise()
             w = self.world
+            if w.capi is not None:
+                plant.sense_capi(w.capi, self.tick, self.time, self.record_contacts)
+                self._obs = (plant.hand_state, plant.object_state)
+                return self._obs
             c = w.client
             joints = p.getJointStates(w.hand_id, w.joint_ids, physicsClientId=c)
             if self.object_id is None:

@@ -21,6 +21,7 @@ about twice the cost of a step).
 from __future__ import annotations
 
 import os
+import sys
 import tempfile
 from pathlib import Path
 
@@ -107,11 +108,17 @@ class World:
     wrist_position, wrist_orientation : pose of the palm frame in the world (m;
         quaternion x, y, z, w).
     solver_iterations : Bullet's constraint-solver iterations (pybullet's default 50).
+    pybullet_capi : make the per-tick queries and torque commands of the loop through
+        pybullet's C API (dexhand.PybulletCapi: the same commands to the same client,
+        without the Python API's tuples; -45 us a tick). It is checked against the Python
+        API when the world is made and left off, with a message, if this pybullet build
+        does not allow it. False: the Python API only.
     """
 
     def __init__(self, hand: dexhand.HandModel, *, dt: float = 1e-3, substeps: int = 1,
                  gui: bool = False, gravity=(0.0, 0.0, -9.81), wrist_position=(0.0, 0.0, 0.0),
-                 wrist_orientation=(0.0, 0.0, 0.0, 1.0), solver_iterations: int = 50):
+                 wrist_orientation=(0.0, 0.0, 0.0, 1.0), solver_iterations: int = 50,
+                 pybullet_capi: bool = True):
         if not (dt > 0 and np.isfinite(dt)):
             raise ValueError(f"World: dt must be a positive number of seconds, got {dt!r}")
         if int(substeps) != substeps or substeps < 1:
@@ -131,6 +138,8 @@ class World:
             raise RuntimeError("pybullet: could not connect a physics client")
         try:
             self._setup(hand, gravity, wrist_position, wrist_orientation, solver_iterations)
+            #: dexhand.PybulletCapi on this client, or None (the Python API).
+            self.capi = self._open_capi() if pybullet_capi else None
         except Exception:
             self.close()
             raise
@@ -172,6 +181,9 @@ class World:
             raise RuntimeError(f"hand URDF {hand.urdf_path}: pybullet finds no joints {missing}")
         #: pybullet joint index of each model joint (model order).
         self.joint_ids = [by_name[j] for j in hand.joint_names]
+        infos = [p.getJointInfo(self.hand_id, j, physicsClientId=c) for j in self.joint_ids]
+        self._q_index = [info[3] for info in infos]
+        self._u_index = [info[4] for info in infos]
         #: pybullet link index of the link carrying each fingertip (model finger order),
         #: and the tip sphere's centre in that link's frame.
         self.tip_links = [link_of[tips[f"{f}_tip"].parent] for f in hand.fingers]
@@ -201,6 +213,35 @@ class World:
         self._zeros = [0.0] * len(self.joint_ids)
         self._friction = np.zeros(len(self.joint_ids))
         self._forces: list[tuple[int, np.ndarray, np.ndarray]] = []
+
+    def _open_capi(self):
+        try:
+            capi = dexhand.PybulletCapi(p.__file__, self.client, p.TORQUE_CONTROL)
+            capi.set_bodies(self.hand_id, self._q_index, self._u_index, -1)
+        except RuntimeError as e:
+            print(f"dexhand.sim: per-tick pybullet calls through the Python API ({e})", file=sys.stderr)
+            return None
+        st = p.getJointStates(self.hand_id, self.joint_ids, physicsClientId=self.client)
+        q, qd = capi.joint_states()
+        if not (np.array_equal(q, [s[0] for s in st]) and np.array_equal(qd, [s[1] for s in st])):
+            print("dexhand.sim: pybullet's C API reads other joint states than its Python API; "
+                  "using the Python API", file=sys.stderr)
+            return None
+        return capi
+
+    def set_loop_object(self, body: int | None) -> None:
+        """The object whose state and contacts the loop reads each tick (None: none)."""
+        if self.capi is None:
+            return
+        body = -1 if body is None else int(body)
+        self.capi.set_bodies(self.hand_id, self._q_index, self._u_index, body)
+        if body >= 0:
+            pos, orn, v, w = self.capi.base_state(body)
+            if not (np.array_equal(pos, self.body_pose(body)[0]) and np.array_equal(orn, self.body_pose(body)[1])
+                    and np.array_equal(np.r_[v, w], np.concatenate(self.body_velocity(body)))):
+                print("dexhand.sim: pybullet's C API reads another object state than its Python "
+                      "API; using the Python API", file=sys.stderr)
+                self.capi = None
 
     # ---------------------------------------------------------------- lifecycle
     def close(self) -> None:
@@ -371,6 +412,9 @@ class World:
         """Advance dt: `substeps` physics steps with the torques and wrenches re-applied."""
         c = self.client
         torque = self._torque_list
+        if self.capi is not None and not self._forces:
+            self.capi.torques_and_step(torque, self.substeps)
+            return
         for _ in range(self.substeps):
             p.setJointMotorControlArray(self.hand_id, self.joint_ids, p.TORQUE_CONTROL,
                                         forces=torque, physicsClientId=c)
