@@ -4,15 +4,17 @@ the simulator + a controller + the Python glue, every simulated millisecond.
 
 Prints the real-time factor (simulated time / wall time), one tick's wall time (p50,
 p99) as a fraction of the 1 ms tick, and how a tick splits between pybullet's
-stepSimulation (physics), the controller's step() and the rest (the pybullet queries,
-the C++ plant models of dexhand.SimulatedHand, the Python of Simulation.run).
+stepSimulation (physics, with the torque command that precedes it), the controller's
+step() and the rest (the pybullet queries, the C++ plant models of dexhand.SimulatedHand,
+the Python of Simulation.run). The loop's pybullet calls go through pybullet's C API
+(dexhand.PybulletCapi) unless --python-api.
 Goal (issue 5): >= 5x real time. The controller is dexhand's C++ GraspController through
 the grasp sequence (--controller cpp, the default), the Python GripController of
 dexhand.sim (python), or a replay of the latter's commands (the simulator's share alone).
 
 Usage: .venv/bin/python scripts/bench_sim.py [--duration S] [--controller cpp|python|replay]
            [--no-contacts] [--no-friction] [--solver-iterations N] [--rolling-friction R]
-           [--repeat N]
+           [--python-api] [--repeat N]
 """
 
 from __future__ import annotations
@@ -44,7 +46,8 @@ class Replay:
 
 def make_sim(args) -> Simulation:
     sim = Simulation("block", seed=0, record_contacts=not args.no_contacts,
-                     actuators=actuator_params(args), solver_iterations=args.solver_iterations)
+                     actuators=actuator_params(args), solver_iterations=args.solver_iterations,
+                     pybullet_capi=not args.python_api)
     if args.rolling_friction is not None:
         import pybullet as pb
         pb.changeDynamics(sim.object_id, -1, rollingFriction=args.rolling_friction,
@@ -167,12 +170,15 @@ def main(argv=None) -> int:
     ap.add_argument("--rolling-friction", type=float, default=None, metavar="R",
                     help="override the block's rolling friction (m; its URDF has 0.0001): 0 shows "
                          "what that part of Bullet's contact model costs")
+    ap.add_argument("--python-api", action="store_true",
+                    help="the loop's pybullet calls through pybullet's Python API instead of its C "
+                         "API (the same run, slower)")
     ap.add_argument("--repeat", type=int, default=1, help="runs; the fastest is reported")
     args = ap.parse_args(argv)
     print(f"bench_sim: block held by thumb, index, middle; {args.duration} s simulated, "
           f"controller {args.controller}, contacts {'off' if args.no_contacts else 'on'}, "
           f"tendon friction {'off' if args.no_friction else ('implicit' if args.implicit_friction else 'explicit')}, "
-          f"{args.solver_iterations} solver iterations"
+          f"{args.solver_iterations} solver iterations, pybullet {'Python' if args.python_api else 'C'} API"
           + ("" if args.rolling_friction is None else f", block rolling friction {args.rolling_friction} m"))
     commands = record_commands(args) if args.controller == "replay" else None
     best = None
@@ -188,10 +194,10 @@ def main(argv=None) -> int:
           f"p99 {r['p99'] * 1e6:.0f} us = {r['p99'] / 1e-3:.3f}")
     print(f"  CPU time of this process: {r['cpu'] * us:.0f} us per tick = "
           f"{r['n'] * 1e-3 / r['cpu']:.2f}x real time if it had a core to itself")
-    print(f"  physics (stepSimulation): {r['physics'] * us:6.0f} us  ({100 * r['physics'] / r['wall']:4.1f} %)")
-    print(f"  controller step():        {r['controller'] * us:6.0f} us  ({100 * r['controller'] / r['wall']:4.1f} %)")
-    print(f"  the rest (pybullet queries, the C++ plant models, Python): "
-          f"{glue * us:6.0f} us  ({100 * glue / r['wall']:4.1f} %)")
+    for label, sec in (("physics (torques + stepSimulation)", r["physics"]),
+                       ("controller step()", r["controller"]),
+                       ("the rest (pybullet queries, C++ plant models, Python)", glue)):
+        print(f"  {label + ':':55s}{sec * us:5.0f} us  ({100 * sec / r['wall']:4.1f} %)")
     print(f"  reference (machine speed now): stepSimulation of the bare hand alone: "
           f"{r['alone'] * 1e6:.0f} us per step = {1e-3 / r['alone']:.1f}x real time")
     try:
