@@ -18,6 +18,7 @@ def _held_block(**kw) -> Simulation:
     cfg = dexhand.ControllerConfig()
     cfg.object = "block"
     cfg.gravity = sim.gravity_palm
+    cfg.qp_time_limit_us = 0.0  # runs compared bit for bit: no wall-clock bound on a solve
     sim._task = GraspTask(dexhand.GraspController(sim.hand, cfg))
     return sim
 

@@ -245,6 +245,7 @@ class World:
 
     # ---------------------------------------------------------------- lifecycle
     def close(self) -> None:
+        self.capi = None  # it holds the client's handle, which disconnect frees
         if self.client >= 0:
             try:
                 p.disconnect(physicsClientId=self.client)

@@ -48,6 +48,9 @@ ControllerConfig test_config() {
   c.ki_position = c.ki_rotation = 0.0;  // seed 003's law as designed: no integral action
   c.grasp_stiffness = c.grasp_damping = 0.0;  // and no fingertip stiffness
   c.object_rotation_stiffness = c.object_rotation_damping = 0.0;  // nor object stiffness
+  // No wall-clock bound on a solve: a stall of this shared machine (10-140 ms) cut one
+  // short and failed ObjectPoseErrorDecays... in a fresh-clone CI run.
+  c.qp_time_limit_us = 0.0;
   return c;
 }
 
