@@ -283,6 +283,8 @@ void bind_control(py::module_& m) {
            "HYBRID: role, selection diagonal in [n, t, o] (default: the role's), fingertip target "
            "(palm frame, m) and force target (task frame, N).")
       .def("clear_slip_events", [](PyController& p) { p.ctrl->clear_slip_events(); })
+      .def_property_readonly("num_slip_events", [](const PyController& p) { return p.ctrl->slip_reflex().num_events(); },
+                             "How many slip_events() would return (a cheap check per tick).")
       .def("slip_events", [](const PyController& p) {
         py::list out;
         const SlipReflex& r = p.ctrl->slip_reflex();

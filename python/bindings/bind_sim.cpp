@@ -295,9 +295,11 @@ void bind_sim(py::module_& m) {
                if (contacts) n = std::min(pb.contact_points(cps.data(), kMaxContacts), kMaxContacts);
              }
              h.sense(tick, t, q, qd, pos, orn, v, w, cps.data(), n);
+             return py::make_tuple(h.hand_state(), h.object_state());
            },
            py::arg("pybullet"), py::arg("tick"), py::arg("t"), py::arg("contacts"),
-           "As sense_pybullet, the same queries made through pybullet's C API (PybulletCapi).")
+           "As sense_pybullet, the same queries made through pybullet's C API (PybulletCapi); "
+           "returns (hand_state, object_state), copies.")
       // Copies, as a fresh HandState per tick was before: a caller may keep them.
       .def_property_readonly("hand_state", [](const SimulatedHand& h) { return h.hand_state(); },
                              "the measured HandState of the last sense (a copy)")

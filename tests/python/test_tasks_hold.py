@@ -30,6 +30,12 @@ def test_slip_reflex_fires_and_the_grip_returns(pulled):
     assert pulled.peak_grip_n > dexhand.ControllerConfig().grip
     grip = pulled.recording.arrays["status_grip"]
     assert grip[-1] < pulled.peak_grip_n  # decays after the pull
+    # The task collected the reflex's events: one raise per firing, some during the pull
+    # (1.0-2.0 s; at seed 0 also two as the grasp settles into HOLD at 32 ms).
+    raises = [e for e in pulled.slip_events if e["action"] == "raise_grip"]
+    assert len(raises) == pulled.slip_firings
+    assert all(e["finger"] in (0, 1, 2) for e in raises)
+    assert any(1.0 <= e["t"] <= 2.0 for e in raises)
 
 
 def test_no_fault_and_the_grasp_reflex_ends(pulled):

@@ -303,8 +303,7 @@ class Simulation:
                 self._refill_noise()
             w = self.world
             if w.capi is not None:
-                plant.sense_capi(w.capi, self.tick, self.time, self.record_contacts)
-                self._obs = (plant.hand_state, plant.object_state)
+                self._obs = plant.sense_capi(w.capi, self.tick, self.time, self.record_contacts)
                 return self._obs
             c = w.client
             joints = p.getJointStates(w.hand_id, w.joint_ids, physicsClientId=c)

@@ -55,9 +55,8 @@ class GraspTask:
             self.t_start = t
         cmd = self.controller.step(hand_state, object_state, t)
         st = self._status = self.controller.status()
-        events = self.controller.slip_events()
-        if events:
-            self.events.extend(dict(e, t=t) for e in events)
+        if self.controller.num_slip_events:
+            self.events.extend(dict(e, t=t) for e in self.controller.slip_events())
             self.controller.clear_slip_events()
         if self.phase is Phase.CLOSING and (st.closing_done or t - self.t_start > self.close_timeout):
             self.controller.set_mode(dexhand.Mode.HOLD)

@@ -34,6 +34,8 @@ class HoldResult(ControllerCounters):
     max_slip_ratio: float            # estimated, grasp fingers, during HOLD
     real_time_factor: float
     recording: object = dataclasses.field(repr=False, default=None)
+    #: the slip reflex's events (finger, ratio, threshold, action, grip, time, t), in order
+    slip_events: list = dataclasses.field(repr=False, default_factory=list)
 
     def lines(self) -> list[str]:
         verdict = "HELD" if self.held else "DROPPED"
@@ -84,7 +86,7 @@ def run_hold(object: str = "block", duration: float = 3.0, pull_force: float = 1
         closing_time_s=float(hold_from - t[0]),
         max_slip_ratio=float(slip.max()),
         **controller_counters(a, i0 if i0 < len(t) else 0),
-        real_time_factor=float(duration / wall), recording=rec)
+        real_time_factor=float(duration / wall), recording=rec, slip_events=list(task.events))
     if plot is not None:
         plot_hold(result, cfg, Path(plot), hold_from)
     sim.close()
