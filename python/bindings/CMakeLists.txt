@@ -1,5 +1,6 @@
 # The private compiled module dexhand._core: thin glue, one bind_<folder>.cpp per
-# C++ folder, aggregated by module.cpp.
+# C++ folder, aggregated by module.cpp; pybullet_capi.cpp reaches pybullet's own C API
+# (for dexhand.sim's loop), so it lives with the Python glue, not in the C++ library.
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG REQUIRED)
 file(GLOB DEXHAND_BINDING_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
