@@ -2,7 +2,7 @@
 // pybullet's own C client API (bullet3 examples/SharedMemory/PhysicsClientC_API.h, as
 // built into the pybullet module) on a physics client that the Python module connected.
 //
-// Why: the lock-step loop's per-tick pybullet queries cost ~45 us through the Python API
+// Why: the lock-step loop's per-tick pybullet calls cost ~45 us through the Python API
 // (getJointStates alone 17 us: for every joint pybullet copies a ~2 kB joint-info record
 // and builds tuples), a fifth of a tick. Through the C API on the same client, the same
 // commands reach the same physics server and return the same numbers, without either.

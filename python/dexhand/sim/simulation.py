@@ -92,7 +92,7 @@ class Simulation:
     solver_iterations : Bullet's constraint-solver iterations per physics step (contacts
         and the implicit tendon friction); fewer is faster and softer.
     pybullet_capi : the loop's pybullet calls through its C API (World); False: its Python
-        API (the same numbers, 45 us a tick slower).
+        API (the same numbers, ~30 us a tick slower).
     """
 
     def __init__(self, object: str | Path | None = "block", seed: int = 0, *, grasp: bool = True,

@@ -110,7 +110,7 @@ class World:
     solver_iterations : Bullet's constraint-solver iterations (pybullet's default 50).
     pybullet_capi : make the per-tick queries and torque commands of the loop through
         pybullet's C API (dexhand.PybulletCapi: the same commands to the same client,
-        without the Python API's tuples; -45 us a tick). It is checked against the Python
+        without the Python API's tuples; ~30 us a tick less). It is checked against the Python
         API when the world is made and left off, with a message, if this pybullet build
         does not allow it. False: the Python API only.
     """
