@@ -149,8 +149,7 @@ class World:
         p.resetSimulation(physicsClientId=c)
         p.setPhysicsEngineParameter(fixedTimeStep=self.dt / self.substeps, numSubSteps=0,
                                     numSolverIterations=int(solver_iterations),
-                                    deterministicOverlappingPairs=1,
-                                    physicsClientId=c)
+                                    deterministicOverlappingPairs=1, physicsClientId=c)
         p.setGravity(*[float(v) for v in gravity], physicsClientId=c)
         self.gravity_world = np.asarray(gravity, dtype=float)
 
