@@ -12,6 +12,7 @@ Shared by the pinch (seed 004 sec. 4) and twiddle (sec. 5) tasks.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
@@ -85,30 +86,45 @@ def cross(a, b) -> np.ndarray:
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
+class AxisRotation:
+    """Rodrigues about a fixed unit axis: R(angle) = 1 + sin(angle) K + (1 - cos(angle)) K^2,
+    K = [axis]x computed once (a per-tick trajectory calls it every millisecond)."""
+
+    def __init__(self, axis):
+        a = np.asarray(axis, dtype=float)
+        a = a / np.linalg.norm(a)
+        self.K = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+        self.K2 = self.K @ self.K
+        self._eye = np.eye(3)
+
+    def __call__(self, angle: float) -> np.ndarray:
+        return self._eye + math.sin(angle) * self.K + (1.0 - math.cos(angle)) * self.K2
+
+
 def rotation_about(axis: np.ndarray, angle: float) -> np.ndarray:
-    """Rodrigues: the 3x3 rotation by ``angle`` about the unit ``axis``."""
-    a = np.asarray(axis, dtype=float)
-    a = a / np.linalg.norm(a)
-    K = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
-    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
+    """The 3x3 rotation by ``angle`` about the unit ``axis``."""
+    return AxisRotation(axis)(angle)
 
 
 def quat_to_matrix(q_wxyz) -> np.ndarray:
-    w, x, y, z = np.asarray(q_wxyz, dtype=float) / np.linalg.norm(q_wxyz)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    """Rotation matrices (..., 3, 3) of quaternions (..., 4) w, x, y, z (normalised here)."""
+    q = np.asarray(q_wxyz, dtype=float)
+    w, x, y, z = np.moveaxis(q / np.linalg.norm(q, axis=-1, keepdims=True), -1, 0)
+    return np.stack([
+        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], axis=-1),
+        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], axis=-1),
+        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], axis=-1)], axis=-2)
 
 
 def rotation_vector(R: np.ndarray) -> np.ndarray:
-    """Log map of a rotation matrix (axis * angle), angle in [0, pi)."""
-    c = np.clip(0.5 * (np.trace(R) - 1.0), -1.0, 1.0)
+    """Log map (..., 3) of rotation matrices (..., 3, 3): axis * angle, angle in [0, pi)."""
+    R = np.asarray(R, dtype=float)
+    c = np.clip(0.5 * (np.trace(R, axis1=-2, axis2=-1) - 1.0), -1.0, 1.0)
     th = np.arccos(c)
-    v = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
-    if th < 1e-9:
-        return 0.5 * v
-    return th / (2 * np.sin(th)) * v
+    v = np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]], axis=-1)
+    small = th < 1e-9
+    scale = np.where(small, 0.5, th / (2 * np.sin(np.where(small, 1.0, th))))
+    return scale[..., None] * v
 
 
 class ObjectTrajectoryTask(GraspTask):

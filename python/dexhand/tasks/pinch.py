@@ -127,8 +127,8 @@ def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, c
     along = 1e3 * true_disp[i0:] @ direction
     across = 1e3 * np.linalg.norm(true_disp[i0:] - np.outer(along / 1e3, direction), axis=1)
     R0 = quat_to_matrix(a["object_quaternion_true"][i0])
-    rot = [np.degrees(np.linalg.norm(rotation_vector(quat_to_matrix(q) @ R0.T)))
-           for q in a["object_quaternion_true"][i0::10]]
+    rot = np.degrees(np.linalg.norm(rotation_vector(quat_to_matrix(a["object_quaternion_true"][i0::10]) @ R0.T),
+                                    axis=-1))
     completed = t[-1] - task.t_manipulate >= motion
     # Held: back within 5 mm of where it started, not fallen, still touched by >= 2 fingers.
     held = bool(np.linalg.norm(true_disp[-1]) < 0.005 and p[-1][2] > p[0][2] - 0.02

@@ -28,8 +28,8 @@ import numpy as np
 import dexhand
 from dexhand.sim import Simulation
 
-from .manipulate import (ObjectTrajectoryTask, cross, manipulation_config, min_jerk,
-                         quat_to_matrix, rotation_about, rotation_vector)
+from .manipulate import (AxisRotation, ObjectTrajectoryTask, cross, manipulation_config, min_jerk,
+                         quat_to_matrix, rotation_vector)
 from .pinch import reference_at
 from .report import ControllerCounters, controller_counters, finish_figure, grip_panel
 
@@ -120,10 +120,12 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
     cfg.gravity = sim.gravity_palm
     ctrl = dexhand.GraspController(sim.hand, cfg)
 
+    turn = AxisRotation(axis)
+
     def trajectory(s, base):
         u, du, ddu = back_and_forth(s, period, cycles)
         th, w, al = amp * u, amp * du * axis, amp * ddu * axis
-        R = rotation_about(axis, th)
+        R = turn(th)
         r0 = base[:3, 3] - pivot
         r = R @ r0
         pose = base.copy()
@@ -146,11 +148,11 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
         raise RuntimeError(f"twiddle {object}: the grasp never reached MANIPULATE")
     i0 = int(np.searchsorted(t, task.t_manipulate))
     R0 = quat_to_matrix(a["object_quaternion_true"][i0])
-    rv = np.array([rotation_vector(quat_to_matrix(q) @ R0.T) for q in a["object_quaternion_true"]])
+    rv = rotation_vector(quat_to_matrix(a["object_quaternion_true"]) @ R0.T)
     ang = np.degrees(rv @ axis)
     off = np.degrees(np.linalg.norm(rv - np.outer(rv @ axis, axis), axis=1))
     ref = reference_at(task, t)
-    ref_rv = np.array([rotation_vector(Rr @ task.base[:3, :3].T) for Rr in ref[:, :3, :3]])
+    ref_rv = rotation_vector(ref[:, :3, :3] @ task.base[:3, :3].T)
     ang_ref = np.degrees(ref_rv @ axis)
     p = a["object_position_true"]
     pos_err = 1e3 * np.linalg.norm((p - p[i0]) - (ref[:, :3, 3] - task.base[:3, 3]), axis=1)[i0:]
