@@ -162,35 +162,38 @@ void PybulletCapi::set_bodies(int hand, const std::vector<int>& q_index, const s
   }
 }
 
-void PybulletCapi::joint_states(JointVector& q, JointVector& qd) const {
-  const double *frame = nullptr, *qs = nullptr, *us = nullptr, *reaction = nullptr;
-  int body = -1, nq = 0, nu = 0;
-  if (!api_->actual_state(api_->submit(client_, api_->actual_state_init(client_, hand_)), &body, &nq, &nu,
-                          &frame, &qs, &us, &reaction)) {
-    throw std::runtime_error("pybullet C API: reading the hand's joint states failed");
+PybulletCapi::ActualState PybulletCapi::actual_state(int body) const {
+  ActualState st;
+  const double *frame = nullptr, *reaction = nullptr;
+  int id = -1;
+  if (!api_->actual_state(api_->submit(client_, api_->actual_state_init(client_, body)), &id, &st.nq, &st.nu,
+                          &frame, &st.q, &st.qd, &reaction)) {
+    throw std::runtime_error("pybullet C API: reading body " + std::to_string(body) + "'s state failed");
   }
+  return st;
+}
+
+void PybulletCapi::joint_states(JointVector& q, JointVector& qd) const {
+  const ActualState st = actual_state(hand_);
   for (int i = 0; i < kNumJoints; ++i) {
     const int qi = q_index_[static_cast<std::size_t>(i)], ui = u_index_[static_cast<std::size_t>(i)];
-    if (qi < 0 || qi >= nq || ui < 0 || ui >= nu) throw std::runtime_error("pybullet C API: joint index out of range");
-    q[i] = qs[qi];
-    qd[i] = us[ui];
+    if (qi < 0 || qi >= st.nq || ui < 0 || ui >= st.nu) throw std::runtime_error("pybullet C API: joint index out of range");
+    q[i] = st.q[qi];
+    qd[i] = st.qd[ui];
   }
 }
 
 void PybulletCapi::base_state(int body, Eigen::Vector3d& position, Eigen::Vector4d& orientation_xyzw,
                               Eigen::Vector3d& linear, Eigen::Vector3d& angular) const {
-  const double *frame = nullptr, *qs = nullptr, *us = nullptr, *reaction = nullptr;
-  int id = -1, nq = 0, nu = 0;
-  if (!api_->actual_state(api_->submit(client_, api_->actual_state_init(client_, body)), &id, &nq, &nu, &frame,
-                          &qs, &us, &reaction) ||
-      nq < 7 || nu < 6) {
-    throw std::runtime_error("pybullet C API: reading body " + std::to_string(body) + "'s base state failed");
+  const ActualState st = actual_state(body);
+  if (st.nq < 7 || st.nu < 6) {
+    throw std::runtime_error("pybullet C API: body " + std::to_string(body) + " has no free base");
   }
   // pybullet.c: position actualStateQ[0..2], orientation [3..6]; velocity actualStateQdot[0..5].
-  position = Eigen::Vector3d(qs[0], qs[1], qs[2]);
-  orientation_xyzw = Eigen::Vector4d(qs[3], qs[4], qs[5], qs[6]);
-  linear = Eigen::Vector3d(us[0], us[1], us[2]);
-  angular = Eigen::Vector3d(us[3], us[4], us[5]);
+  position = Eigen::Vector3d(st.q[0], st.q[1], st.q[2]);
+  orientation_xyzw = Eigen::Vector4d(st.q[3], st.q[4], st.q[5], st.q[6]);
+  linear = Eigen::Vector3d(st.qd[0], st.qd[1], st.qd[2]);
+  angular = Eigen::Vector3d(st.qd[3], st.qd[4], st.qd[5]);
 }
 
 int PybulletCapi::contact_points(sim::ContactPoint* out, int max) const {

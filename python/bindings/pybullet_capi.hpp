@@ -52,6 +52,14 @@ class PybulletCapi {
 
  private:
   struct Api;
+  /// One actual-state query (CMD_REQUEST_ACTUAL_STATE): pybullet's q and qdot arrays of a body.
+  struct ActualState {
+    const double* q = nullptr;
+    const double* qd = nullptr;
+    int nq = 0, nu = 0;
+  };
+  ActualState actual_state(int body) const;
+
   const Api* api_ = nullptr;
   void* client_ = nullptr;
   int torque_control_ = -1;
