@@ -55,15 +55,15 @@ def wxyz_to_xyzw(q) -> np.ndarray:
 
 
 def quat_to_matrix(q_xyzw) -> np.ndarray:
-    """3 x 3 rotation matrix of a pybullet (x, y, z, w) quaternion."""
-    x, y, z, w = (float(v) for v in q_xyzw)
+    """Rotation matrices (..., 3, 3) of pybullet (x, y, z, w) quaternions (..., 4), of any norm."""
+    x, y, z, w = np.moveaxis(np.asarray(q_xyzw, dtype=float), -1, 0)
     n = x * x + y * y + z * z + w * w
     s = 2.0 / n
-    return np.array([
-        [1 - s * (y * y + z * z), s * (x * y - z * w), s * (x * z + y * w)],
-        [s * (x * y + z * w), 1 - s * (x * x + z * z), s * (y * z - x * w)],
-        [s * (x * z - y * w), s * (y * z + x * w), 1 - s * (x * x + y * y)],
-    ])
+    return np.stack([
+        np.stack([1 - s * (y * y + z * z), s * (x * y - z * w), s * (x * z + y * w)], axis=-1),
+        np.stack([s * (x * y + z * w), 1 - s * (x * x + z * z), s * (y * z - x * w)], axis=-1),
+        np.stack([s * (x * z - y * w), s * (y * z + x * w), 1 - s * (x * x + y * y)], axis=-1),
+    ], axis=-2)
 
 
 def resolve_object_urdf(obj: str | os.PathLike) -> Path:
@@ -235,9 +235,9 @@ class World:
         body = -1 if body is None else int(body)
         self.capi.set_bodies(self.hand_id, self._q_index, self._u_index, body)
         if body >= 0:
-            pos, orn, v, w = self.capi.base_state(body)
-            if not (np.array_equal(pos, self.body_pose(body)[0]) and np.array_equal(orn, self.body_pose(body)[1])
-                    and np.array_equal(np.r_[v, w], np.concatenate(self.body_velocity(body)))):
+            mine = np.concatenate(self.capi.base_state(body))
+            theirs = np.concatenate(self.body_pose(body) + self.body_velocity(body))
+            if not np.array_equal(mine, theirs):
                 print("dexhand.sim: pybullet's C API reads another object state than its Python "
                       "API; using the Python API", file=sys.stderr)
                 self.capi = None

@@ -18,6 +18,7 @@ from collections.abc import Callable
 import numpy as np
 
 import dexhand
+from dexhand.sim.world import quat_to_matrix as quat_xyzw_to_matrix
 
 from .grasp_task import GraspTask
 
@@ -107,13 +108,9 @@ def rotation_about(axis: np.ndarray, angle: float) -> np.ndarray:
 
 
 def quat_to_matrix(q_wxyz) -> np.ndarray:
-    """Rotation matrices (..., 3, 3) of quaternions (..., 4) w, x, y, z (normalised here)."""
+    """Rotation matrices (..., 3, 3) of quaternions (..., 4) in dexhand's w, x, y, z order."""
     q = np.asarray(q_wxyz, dtype=float)
-    w, x, y, z = np.moveaxis(q / np.linalg.norm(q, axis=-1, keepdims=True), -1, 0)
-    return np.stack([
-        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], axis=-1),
-        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], axis=-1),
-        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], axis=-1)], axis=-2)
+    return quat_xyzw_to_matrix(np.concatenate([q[..., 1:], q[..., :1]], axis=-1))
 
 
 def rotation_vector(R: np.ndarray) -> np.ndarray:
