@@ -59,9 +59,8 @@ def _dynamics(path, q):
         M = np.array(p.calculateMassMatrix(body, [q], physicsClientId=c))
         g = np.array(p.calculateInverseDynamics(body, [q], [0.0], [0.0], physicsClientId=c))
         n = p.getNumJoints(body, physicsClientId=c)
-        friction = p.getDynamicsInfo(body, n - 1, physicsClientId=c)[1]
-        spinning = p.getDynamicsInfo(body, n - 1, physicsClientId=c)[7]
-        return M, g, n, friction, spinning
+        info = p.getDynamicsInfo(body, n - 1, physicsClientId=c)
+        return M, g, n, info[1], info[7]  # lateral and spinning friction of the last link
     finally:
         p.disconnect(c)
 
