@@ -5,12 +5,22 @@ file(GLOB_RECURSE DEXHAND_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}
 # src/io is the LCM bridge: its own library (dexhand_io), so nothing below io/ links LCM.
 list(FILTER DEXHAND_SOURCES EXCLUDE REGEX "/src/io/")
 
+# cddlib (Debian libcdd-dev), GMP rational build only: exact vertex enumeration and LPs
+# for envelop/ and multi_object/ (seeds 001, 002). libcdd (double) is not linked: it
+# exports the same dd_* names.
+find_path(CDDLIB_INCLUDE_DIR cddlib/cdd.h REQUIRED)
+find_library(CDDLIB_GMP_LIBRARY NAMES cddgmp REQUIRED)
+find_library(GMP_LIBRARY NAMES gmp REQUIRED)
+find_library(GMPXX_LIBRARY NAMES gmpxx REQUIRED)
+
 add_library(dexhand STATIC ${DEXHAND_SOURCES})
 add_library(dexhand::dexhand ALIAS dexhand)
 target_include_directories(dexhand PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_compile_options(dexhand PRIVATE ${DEXHAND_WARNINGS})
 target_link_libraries(dexhand PUBLIC Eigen3::Eigen orocos-kdl yaml-cpp
-                      PRIVATE urdfdom::urdfdom_model osqp::osqpstatic Qhull::qhull_r)
+                      PRIVATE urdfdom::urdfdom_model osqp::osqpstatic Qhull::qhull_r
+                      ${CDDLIB_GMP_LIBRARY} ${GMPXX_LIBRARY} ${GMP_LIBRARY})
+target_include_directories(dexhand PRIVATE "${CDDLIB_INCLUDE_DIR}")
 target_compile_definitions(dexhand PUBLIC
   DEXHAND_SOURCE_URDF_DIR="${PROJECT_SOURCE_DIR}/urdf")
 
