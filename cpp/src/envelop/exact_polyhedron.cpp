@@ -146,6 +146,13 @@ ExactGenerators exact_generators(const Eigen::MatrixXd& A_eq, const Eigen::Vecto
       out.rays.push_back(std::move(x));
     }
   }
+  // cddlib treats a homogeneous system (every b zero) as a cone and lists only its
+  // rays; the origin is then a feasible point, and the cone's only vertex.
+  const bool homogeneous = (b_eq.size() == 0 || b_eq.isZero(0.0)) &&
+                           (b_in.size() == 0 || b_in.isZero(0.0));
+  if (homogeneous && out.vertices.empty()) {
+    out.vertices.emplace_back(static_cast<size_t>(n), mpq_class(0));
+  }
   return out;
 }
 

@@ -12,7 +12,8 @@ std::vector<Eigen::VectorXd> SphereEnvelopExample::torques(double tau11, double 
   return {t, t};
 }
 
-SphereEnvelopExample sphere_envelop_example(double plane_tilt, double base_angle) {
+SphereEnvelopExample sphere_envelop_example(double plane_tilt, double base_angle,
+                                            double finger_distance) {
   if (!(plane_tilt > 0.0 && plane_tilt < M_PI / 2)) {
     throw std::invalid_argument("sphere_envelop_example: plane tilt " +
                                 std::to_string(plane_tilt) + " rad outside (0, pi/2)");
@@ -20,8 +21,13 @@ SphereEnvelopExample sphere_envelop_example(double plane_tilt, double base_angle
   if (!std::isfinite(base_angle)) {
     throw std::invalid_argument("sphere_envelop_example: non-finite base angle");
   }
+  if (!(finger_distance >= 0.0 && finger_distance < 0.2)) {
+    throw std::invalid_argument("sphere_envelop_example: finger distance " +
+                                std::to_string(finger_distance) + " m outside [0, 2 r)");
+  }
   SphereEnvelopExample ex;
   ex.base_angle = base_angle;
+  ex.finger_distance = finger_distance;
   const double r = ex.radius;
   const double mu = std::tan(ex.friction_angle);
   // Worked in the finger plane's (x, z') with z' = -z (so the in-plane angles are the

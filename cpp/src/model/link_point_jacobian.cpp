@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include <Eigen/Geometry>
 #include <kdl/frames.hpp>
 
 namespace dexhand {
@@ -42,7 +43,8 @@ LinkPointJacobian link_point_jacobian(const HandModel& model, const JointVector&
     const KDL::Vector p = X * KDL::Vector(point_in_link.x(), point_in_link.y(), point_in_link.z());
     out.point << p.x(), p.y(), p.z();
     for (int k = 0; k < j; ++k) {
-      out.jacobian.col(k) = axes.col(k).cross(out.point - origins.col(k));
+      const Eigen::Vector3d a = axes.col(k), o = origins.col(k);
+      out.jacobian.col(k) = a.cross(out.point - o);
     }
     return out;
   }

@@ -53,7 +53,9 @@ struct SphereEnvelopExample {
 /// the paper's numbers (friction pi/8 at T- and P-contacts) leave a narrow window: the
 /// T-total force must point between 22.5 and 90 degrees above the P-finger's normal,
 /// and a contact's projected cone alone is about 51 degrees wide.
+/// \param[in] finger_distance l (m), in [0, 2 r): the paper's 0.1 by default.
 SphereEnvelopExample sphere_envelop_example(double plane_tilt = M_PI / 36,
-                                            double base_angle = 77 * M_PI / 180);
+                                            double base_angle = 77 * M_PI / 180,
+                                            double finger_distance = 0.1);
 
 }  // namespace dexhand
