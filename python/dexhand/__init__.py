@@ -132,3 +132,7 @@ def data_path(*parts: str) -> Path:
 def utah_mit_hand() -> HandModel:
     """The bundled Utah-MIT hand (urdf/utah_mit_hand.urdf and its tendon file)."""
     return HandModel.from_urdf(str(data_path("utah_mit_hand.urdf")))
+
+
+# Seed 001 (enveloping grasps) and seed 002 (several objects): their own namespaces.
+from . import envelop, multi_object  # noqa: E402
