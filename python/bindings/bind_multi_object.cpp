@@ -11,6 +11,7 @@
 #include "dexhand/multi_object/acceleration_condition.hpp"
 #include "dexhand/multi_object/grasp_conditions.hpp"
 #include "dexhand/multi_object/multi_object_grasp.hpp"
+#include "dexhand/multi_object/rolling_controller.hpp"
 #include "dexhand/multi_object/table1_grasps.hpp"
 
 namespace py = pybind11;
@@ -128,6 +129,25 @@ void bind_multi_object(py::module_& m) {
              return condition_3(g, sides, tol);
            },
            py::arg("sides") = 4, py::arg("tol") = kMultiObjectRankTolerance);
+  py::class_<RollingController>(m, "RollingController", R"pbdoc(
+    Seed 002 eq. 22-24: object-motion control of several objects under rolling
+    contacts, zeta the coordinates of the motions Ker D_O allows (motion_basis).
+  )pbdoc")
+      .def(py::init<const MultiObjectGrasp&, const Eigen::MatrixXd&, const Eigen::MatrixXd&>(),
+           py::arg("grasp"), py::arg("finger_jacobian"), py::arg("finger_inertia"))
+      .def_property_readonly("motion_dimension", &RollingController::motion_dimension)
+      .def_property_readonly("internal_dimension", &RollingController::internal_dimension)
+      .def_property_readonly("motion_basis", &RollingController::motion_basis)
+      .def_property_readonly("finger_motion_map", &RollingController::finger_motion_map)
+      .def_property_readonly("inertia", &RollingController::inertia)
+      .def_property_readonly("internal_basis", &RollingController::internal_basis)
+      .def("torque", &RollingController::torque, py::arg("e"), py::arg("e_dot"),
+           py::arg("zeta_dd_d"), py::arg("kp"), py::arg("kv"), py::arg("k"), py::arg("h"),
+           "Eq. 22-23: joint torques.")
+      .def("contact_forces", &RollingController::contact_forces, py::arg("e"), py::arg("e_dot"),
+           py::arg("zeta_dd_d"), py::arg("kp"), py::arg("kv"), py::arg("k"), py::arg("h"))
+      .def("joint_velocity", &RollingController::joint_velocity, py::arg("zeta_d_minus_zeta"),
+           py::arg("gain"), "Eq. 24: joint velocities.");
   m.def("table1_grasp", &table1_grasp, py::arg("which"),
         "Seed 002 fig. 3 / table 1: grasp 'a', 'b', 'c' or 'd'.");
 }

@@ -6,7 +6,8 @@ object-object contacts (``MultiObjectGrasp``), with the motion constraint of eq.
 (``D_L``, ``D_B``, ``D_O``), ``motion_dimension()`` (I_M, Def. 1),
 ``internal_force_dimensions()`` ((I_I, I_IO), Def. 2), ``condition_1()`` (eq. 7),
 ``condition_2()`` (eq. 12), ``condition_3()`` (eq. 16-19, exact LPs), and the four
-grasps of table 1 (``table1_grasp('a'..'d')``).
+grasps of table 1 (``table1_grasp('a'..'d')``), and the controller of eq. 22-24
+(``RollingController``).
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from ._core import (
     GraspObject,
     MultiObjectGrasp,
     ObjectObjectContact,
+    RollingController,
     table1_grasp,
 )
 
@@ -26,5 +28,6 @@ __all__ = [
     "GraspObject",
     "MultiObjectGrasp",
     "ObjectObjectContact",
+    "RollingController",
     "table1_grasp",
 ]

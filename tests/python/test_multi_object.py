@@ -70,3 +70,20 @@ def test_bad_input_is_named():
         mo.table1_grasp("e")
     with pytest.raises(ValueError, match="mu_torsion"):
         mo.MultiObjectGrasp("spatial", [o], [f]).condition_3()
+
+
+def test_rolling_controller_statics():
+    # Eq. 22-23 at rest with zero error: the finger forces are the commanded internal
+    # force only, and they balance the objects (D_B^T f_C = 0 with eq. 11's f_CO).
+    g = mo.table1_grasp("c")
+    ctl = mo.RollingController(g, np.eye(8), 0.05 * np.eye(8))
+    assert ctl.motion_dimension == 4 and ctl.internal_dimension == 4
+    z = np.zeros(4)
+    k = np.array([1.0, 0.0, -0.5, 2.0])
+    f_cb = ctl.contact_forces(z, z, z, z, z, k, z)
+    assert np.allclose(ctl.finger_motion_map.T @ f_cb, 0, atol=1e-12)
+    f_co = g.object_contact_forces(f_cb)
+    wrench = g.D_B().T @ np.concatenate([f_cb, f_co])
+    assert np.allclose(wrench, 0, atol=1e-12)
+    with pytest.raises(ValueError, match="Condition 1"):
+        mo.RollingController(mo.table1_grasp("b"), np.eye(4), np.zeros((4, 4)))
