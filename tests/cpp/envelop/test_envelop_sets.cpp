@@ -275,3 +275,57 @@ TEST(EnvelopSets, BadInputIsNamed) {
                                        0, Eigen::Vector3d::Zero()),
                std::invalid_argument);
 }
+
+TEST(TorqueSet, MomentHyperplanesAreDecidedOnTheTotalMomentSet) {
+  // Eq. 15/17: c_j^T G_M V y >= 0. Reference: the exact LP minimum of c_j^T m_T over the
+  // joint lambda polyhedron, for +-y (the sphere example's moments about the centre
+  // have both signs about y, so exactly one of +-c can hold, or neither).
+  const SphereEnvelopExample ex = sphere_envelop_example();
+  const auto taus = ex.torques(0.8, 0.04);
+  const JointPolyhedron p = joint_polyhedron(ex, taus);
+  for (double s : {1.0, -1.0}) {
+    DesiredRegion r;
+    r.force_normals.resize(3, 0);
+    r.moment_normals = Eigen::Vector3d(0, s, 0);
+    const TorqueSetMembership m =
+        torque_set_membership(ex.fingers, taus, ex.center, r, {}, {}, ex.sides, kOuter);
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(6);
+    a(4) = s;
+    const double mn = lp_min(p, a);
+    EXPECT_NEAR(m.margins(0), mn, 1e-9);
+    EXPECT_EQ(m.in_set, mn >= 0.0);
+  }
+}
+
+TEST(PositiveManipulation, SurfaceContactEdgesMatchTheVertices) {
+  // A contact segment 2 cm long along t_1 (fig. 6(a)): the reported moment ranges about
+  // both edges equal min/max over the T-total set's vertices (brute force), and the
+  // cases follow from those signs.
+  const SphereEnvelopExample near = sphere_envelop_example(M_PI / 36, 70 * M_PI / 180, 0.02);
+  const auto taus = near.torques(0.8, 0.08);
+  const TotalForceSet t = total_force_set(near.fingers, taus, near.center, near.sides, kOuter);
+  for (double half : {0.01, 0.05}) {
+    ProjectionPlane pl = near.planes[0];
+    pl.edge1 = pl.edge1 + half * pl.up;
+    pl.edge2 = pl.edge2 - half * pl.up;
+    const ManipulationCheck c =
+        positive_manipulation(near.fingers, taus, near.center, pl, near.sides, kOuter);
+    const Eigen::Vector3d k = pl.push.cross(pl.up);
+    double lo1 = INFINITY, hi1 = -INFINITY, lo2 = INFINITY, hi2 = -INFINITY;
+    for (long v = 0; v < t.vertices.cols(); ++v) {
+      const Eigen::Vector3d f = t.vertices.col(v).head<3>(), m = t.vertices.col(v).tail<3>();
+      const double m1 = k.dot(m + (near.center - pl.edge1).cross(f));
+      const double m2 = k.dot(m + (near.center - pl.edge2).cross(f));
+      lo1 = std::min(lo1, m1);
+      hi1 = std::max(hi1, m1);
+      lo2 = std::min(lo2, m2);
+      hi2 = std::max(hi2, m2);
+    }
+    EXPECT_NEAR(c.moment_edge1_min, lo1, 1e-9);
+    EXPECT_NEAR(c.moment_edge1_max, hi1, 1e-9);
+    EXPECT_NEAR(c.moment_edge2_min, lo2, 1e-9);
+    EXPECT_NEAR(c.moment_edge2_max, hi2, 1e-9);
+    EXPECT_EQ(c.case1, c.force_in_region && hi1 < 0 && hi2 < 0);
+    EXPECT_EQ(c.case2, c.force_in_region && lo1 > 0 && hi2 < 0);
+  }
+}
