@@ -11,6 +11,13 @@ target_include_directories(dexhand PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_compile_options(dexhand PRIVATE ${DEXHAND_WARNINGS})
 target_link_libraries(dexhand PUBLIC Eigen3::Eigen orocos-kdl yaml-cpp
                       PRIVATE urdfdom::urdfdom_model osqp::osqpstatic Qhull::qhull_r)
+# cddlib (Debian libcdd-dev) in GMP rational arithmetic: the exact double description of
+# the twist cones in src/slip (seed 000 eq. 2.30-2.31, 2.48, 3.2).
+find_path(CDD_INCLUDE_DIR cddlib/cdd.h REQUIRED)
+find_library(CDD_GMP_LIBRARY cddgmp REQUIRED)
+find_library(GMP_LIBRARY gmp REQUIRED)
+target_include_directories(dexhand SYSTEM PRIVATE "${CDD_INCLUDE_DIR}")
+target_link_libraries(dexhand PRIVATE "${CDD_GMP_LIBRARY}" "${GMP_LIBRARY}")
 target_compile_definitions(dexhand PUBLIC
   DEXHAND_SOURCE_URDF_DIR="${PROJECT_SOURCE_DIR}/urdf")
 

@@ -1,0 +1,56 @@
+#pragma once
+/// \file
+/// Finite motions against the local surface at a contact (seed 000 sec. 2.5,
+/// eq. 2.32-2.43): a twist reciprocal to a contact's wrenches may or may not be a
+/// possible finite motion, depending on the object's surface near the contact (fig. 2.7).
+/// The object is held fixed and the contact point moves by the opposite finite motion
+/// -m t (eq. 2.33-2.36); the motion is permitted if the point stays on or outside the
+/// surface (eq. 2.41-2.42).
+
+#include <Eigen/Core>
+
+#include "dexhand/spatial/spatial_transform.hpp"
+#include "dexhand/spatial/twist.hpp"
+
+namespace dexhand::slip {
+
+/// The object's surface near a contact, z_surface = f(x, y) in the contact frame
+/// (eq. 2.39): z the outward normal, the surface through the origin.
+struct LocalSurface {
+  enum class Kind { kPlane, kSphere, kCylinder };
+  Kind kind = Kind::kPlane;
+  /// m; > 0 convex (the object bulges toward the finger: centre at z = -radius),
+  /// < 0 concave. Unused for a plane. A cylinder's axis is the contact frame's x.
+  double radius = 0.0;
+
+  static LocalSurface plane() { return {}; }
+  static LocalSurface sphere(double r) { return {Kind::kSphere, r}; }
+  static LocalSurface cylinder(double r) { return {Kind::kCylinder, r}; }
+};
+
+/// \brief Seed 000 eq. 2.39: the surface height f(x, y) (m). Outside the surface's
+/// footprint (|(x, y)| > |radius|) a convex surface returns -inf and a concave one +inf.
+/// \throws std::invalid_argument if a sphere's or cylinder's radius is 0 or not finite.
+double surface_height(const LocalSurface& surface, double x, double y);
+
+/// \brief Seed 000 eq. 2.33-2.37: the contact point after the object moves by the finite
+/// motion m t, written in the contact frame (m). The point moves by -m t relative to
+/// the object: rotation by -m |w| about w through the reference origin (eq. 2.34,
+/// Rodrigues), then translation by -m v (eq. 2.35).
+/// \param[in] frame   the contact frame in the reference frame
+/// \param[in] twist   [v; w] in the reference frame
+/// \param[in] m       the finite magnitude (eq. 2.32)
+Eigen::Vector3d contact_trajectory(const SpatialTransform& frame, const Twist& twist, double m);
+
+/// \brief Seed 000 eq. 2.40-2.41: z_traj - z_proj (m) for the finite motion m t; >= 0 when
+/// the contact point is on or outside the surface.
+double finite_clearance(const LocalSurface& surface, const SpatialTransform& frame,
+                        const Twist& twist, double m);
+
+/// \brief Seed 000 eq. 2.42: whether the finite motion m t keeps the contact point outside
+/// the surface, checked at \p steps evenly spaced magnitudes in (0, m] with a tolerance
+/// \p tol (m) on the clearance.
+bool finite_motion_permitted(const LocalSurface& surface, const SpatialTransform& frame,
+                             const Twist& twist, double m, int steps = 8, double tol = 0.0);
+
+}  // namespace dexhand::slip

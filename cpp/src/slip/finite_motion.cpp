@@ -1,0 +1,51 @@
+#include "dexhand/slip/finite_motion.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+
+namespace dexhand::slip {
+
+double surface_height(const LocalSurface& s, double x, double y) {
+  if (s.kind == LocalSurface::Kind::kPlane) return 0.0;
+  if (!std::isfinite(s.radius) || s.radius == 0.0) {
+    throw std::invalid_argument("surface_height: a sphere or cylinder needs a finite, nonzero radius");
+  }
+  const double r = std::abs(s.radius);
+  const double rho2 = s.kind == LocalSurface::Kind::kSphere ? x * x + y * y : y * y;
+  const double inf = std::numeric_limits<double>::infinity();
+  if (rho2 > r * r) return s.radius > 0.0 ? -inf : inf;
+  const double sag = r - std::sqrt(r * r - rho2);  // >= 0
+  return s.radius > 0.0 ? -sag : sag;
+}
+
+Eigen::Vector3d contact_trajectory(const SpatialTransform& frame, const Twist& t, double m) {
+  if (!t.allFinite() || !std::isfinite(m)) {
+    throw std::invalid_argument("contact_trajectory: twist or magnitude is not finite");
+  }
+  const Eigen::Vector3d v = t.head<3>(), w = t.tail<3>();
+  const double wn = w.norm();
+  Eigen::Matrix3d Tt = Eigen::Matrix3d::Identity();  // eq. 2.34
+  if (wn > 0.0) Tt = Eigen::AngleAxisd(-m * wn, w / wn).toRotationMatrix();
+  const Eigen::Vector3d xt = Tt * frame.translation() - m * v;  // eq. 2.33, 2.35
+  return frame.rotation().transpose() * (xt - frame.translation());  // eq. 2.36-2.37
+}
+
+double finite_clearance(const LocalSurface& surface, const SpatialTransform& frame,
+                        const Twist& twist, double m) {
+  const Eigen::Vector3d p = contact_trajectory(frame, twist, m);  // eq. 2.38
+  return p.z() - surface_height(surface, p.x(), p.y());            // eq. 2.40-2.41
+}
+
+bool finite_motion_permitted(const LocalSurface& surface, const SpatialTransform& frame,
+                             const Twist& twist, double m, int steps, double tol) {
+  if (steps < 1) throw std::invalid_argument("finite_motion_permitted: steps must be >= 1");
+  for (int k = 1; k <= steps; ++k) {
+    if (finite_clearance(surface, frame, twist, m * k / steps) < -tol) return false;
+  }
+  return true;
+}
+
+}  // namespace dexhand::slip
