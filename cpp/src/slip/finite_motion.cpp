@@ -14,7 +14,15 @@ double surface_height(const LocalSurface& s, double x, double y) {
     throw std::invalid_argument("surface_height: a sphere or cylinder needs a finite, nonzero radius");
   }
   const double r = std::abs(s.radius);
-  const double rho2 = s.kind == LocalSurface::Kind::kSphere ? x * x + y * y : y * y;
+  double rho2 = x * x + y * y;
+  if (s.kind == LocalSurface::Kind::kCylinder) {
+    if (!s.axis.allFinite() || s.axis.norm() == 0.0) {
+      throw std::invalid_argument("surface_height: a cylinder's axis is zero or not finite");
+    }
+    const Eigen::Vector2d a = s.axis.normalized();
+    const double across = -a.y() * x + a.x() * y;  // distance from the axis in the tangent plane
+    rho2 = across * across;
+  }
   const double inf = std::numeric_limits<double>::infinity();
   if (rho2 > r * r) return s.radius > 0.0 ? -inf : inf;
   const double sag = r - std::sqrt(r * r - rho2);  // >= 0

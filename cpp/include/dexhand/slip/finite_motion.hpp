@@ -20,17 +20,23 @@ struct LocalSurface {
   enum class Kind { kPlane, kSphere, kCylinder };
   Kind kind = Kind::kPlane;
   /// m; > 0 convex (the object bulges toward the finger: centre at z = -radius),
-  /// < 0 concave. Unused for a plane. A cylinder's axis is the contact frame's x.
+  /// < 0 concave. Unused for a plane.
   double radius = 0.0;
+  /// A cylinder's axis direction in the tangent plane, (x, y) in the contact frame
+  /// (normalised when used).
+  Eigen::Vector2d axis = Eigen::Vector2d::UnitX();
 
   static LocalSurface plane() { return {}; }
-  static LocalSurface sphere(double r) { return {Kind::kSphere, r}; }
-  static LocalSurface cylinder(double r) { return {Kind::kCylinder, r}; }
+  static LocalSurface sphere(double r) { return {Kind::kSphere, r, Eigen::Vector2d::UnitX()}; }
+  static LocalSurface cylinder(double r, const Eigen::Vector2d& axis = Eigen::Vector2d::UnitX()) {
+    return {Kind::kCylinder, r, axis};
+  }
 };
 
 /// \brief Seed 000 eq. 2.39: the surface height f(x, y) (m). Outside the surface's
 /// footprint (|(x, y)| > |radius|) a convex surface returns -inf and a concave one +inf.
-/// \throws std::invalid_argument if a sphere's or cylinder's radius is 0 or not finite.
+/// \throws std::invalid_argument if a sphere's or cylinder's radius is 0 or not finite, or
+/// a cylinder's axis is zero.
 double surface_height(const LocalSurface& surface, double x, double y);
 
 /// \brief Seed 000 eq. 2.33-2.37: the contact point after the object moves by the finite
