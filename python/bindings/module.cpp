@@ -8,6 +8,7 @@ void bind_control(pybind11::module_& m);
 void bind_spatial(pybind11::module_& m);
 void bind_grasp(pybind11::module_& m);
 void bind_sim(pybind11::module_& m);
+void bind_slip(pybind11::module_& m);
 }
 
 PYBIND11_MODULE(_core, m) {
@@ -18,4 +19,5 @@ PYBIND11_MODULE(_core, m) {
   dexhand::python::bind_spatial(m);
   dexhand::python::bind_grasp(m);
   dexhand::python::bind_sim(m);
+  dexhand::python::bind_slip(m);
 }

@@ -115,6 +115,8 @@ __all__ = [
 ]
 
 
+from . import slip  # noqa: E402  (seed 000: the controlled-slip analysis)
+
 def data_path(*parts: str) -> Path:
     """Path of a bundled model file, e.g. ``data_path("objects", "block.urdf")``.
 

@@ -362,3 +362,200 @@ class SimulatedHand:
     @property
     def ticks_recorded(self) -> int: ...
     def recording(self) -> dict[str, _F]: ...
+
+# --- dexhand._core.slip (python/bindings/bind_slip.cpp; seed 000 ch. 2-6) -------------
+# The submodule is written as a class namespace here so that one stub file covers it;
+# dexhand.slip re-exports it (with int -> ContactType conversion and numpy returns).
+class slip:
+    class ContactType:
+        SOFT_FINGER: slip.ContactType
+        POINT_WITH_FRICTION: slip.ContactType
+        POINT_WITHOUT_FRICTION: slip.ContactType
+        NO_CONTACT: slip.ContactType
+        PLANE_WITH_FRICTION: slip.ContactType
+        LINE_WITH_FRICTION: slip.ContactType
+        PLANE_WITHOUT_FRICTION: slip.ContactType
+        LINE_WITHOUT_FRICTION: slip.ContactType
+        @property
+        def value(self) -> int: ...
+        @property
+        def name(self) -> str: ...
+    class SlipOutcome:
+        HELD: slip.SlipOutcome
+        UNIQUE_TWIST: slip.SlipOutcome
+        MULTIPLE_TWISTS: slip.SlipOutcome
+        @property
+        def value(self) -> int: ...
+    class ConeGenerators:
+        lineality: list[_F]
+        rays: list[_F]
+        dimension: int
+        lineality_probe_sign: list[int]
+        ray_probe_sign: list[int]
+        def is_zero(self) -> bool: ...
+    class TwistCone:
+        def __init__(self, rows: _Vec = ...) -> None: ...
+        @property
+        def rows(self) -> _F: ...
+        @property
+        def num_rows(self) -> int: ...
+        def contains(self, twist: _Vec) -> bool: ...
+        def generators(self) -> slip.ConeGenerators: ...
+        def intersect(self, other: slip.TwistCone) -> slip.TwistCone: ...
+    class SlipMotion:
+        outcome: slip.SlipOutcome
+        twist: _F
+        closure: slip.ConeGenerators
+    class GravityAngles:
+        theta: float
+        phi: float
+        max_work_per_weight: float
+    class GraspForce:
+        forces: _F
+        magnitudes: _F
+        wrenches: list[_F]
+        contact_wrenches: list[_F]
+        all_pressing: bool
+    class ContactWrenches:
+        displacement: _F
+        contact_wrenches: list[_F]
+        stiffness: _F
+    class LocalSurface:
+        radius: float
+        @staticmethod
+        def plane() -> slip.LocalSurface: ...
+        @staticmethod
+        def sphere(radius: float) -> slip.LocalSurface: ...
+        @staticmethod
+        def cylinder(radius: float, axis: _Vec = ...) -> slip.LocalSurface: ...
+    class SlipContact:
+        frame: SpatialTransform
+        stiffness: _F
+        mu: float
+        twisting_coefficient: float
+        surface: slip.LocalSurface
+    class SlipGrasp:
+        contacts: list[slip.SlipContact]
+        planar: bool
+        finite_step: float
+        def __init__(self, contacts: list[slip.SlipContact] = ..., planar: bool = False,
+                     finite_step: float = 1e-3) -> None: ...
+    class StateMotion:
+        outcome: slip.SlipOutcome
+        twist: _F
+        finite_blocked: bool
+    class ConstraintStateMap:
+        magnitudes: list[float]
+        external_wrenches: list[_F]
+        codes: npt.NDArray[np.int32]
+        outcomes: npt.NDArray[np.int32]
+        states: list[list[slip.ContactType]]
+        twists: list[_F]
+    class MagnitudeInterval:
+        lo: float
+        hi: float
+    @staticmethod
+    def contact_type(number: int) -> slip.ContactType: ...
+    @staticmethod
+    def contact_type_name(contact_type: slip.ContactType) -> str: ...
+    @staticmethod
+    def fingertip_contact_types() -> list[slip.ContactType]: ...
+    @staticmethod
+    def basis_wrenches(contact_type: slip.ContactType) -> list[_F]: ...
+    @staticmethod
+    def contact_frame(point: _Vec, normal: _Vec) -> SpatialTransform: ...
+    @staticmethod
+    def constraint_state_string(state: list[slip.ContactType]) -> str: ...
+    @staticmethod
+    def constraint_state_code(state: list[slip.ContactType]) -> int: ...
+    @staticmethod
+    def all_constraint_states(num_contacts: int,
+                              types: list[slip.ContactType] = ...) -> list[list[slip.ContactType]]: ...
+    @staticmethod
+    def classify_twist(wrench: _Vec, twist: _Vec, tol: float = 0.0) -> str: ...
+    @staticmethod
+    def planar_motion_cone() -> slip.TwistCone: ...
+    @staticmethod
+    def permissible_twists(points: _Vec, normals: _Vec,
+                           state: list[slip.ContactType]) -> slip.TwistCone: ...
+    @staticmethod
+    def preferred_twist_cone(external_wrench: _Vec) -> slip.TwistCone: ...
+    @staticmethod
+    def slip_motion(permissible: slip.TwistCone, external_wrench: _Vec) -> slip.SlipMotion: ...
+    @staticmethod
+    def optimal_external_wrench(candidates: list[_Vec], desired: _Vec,
+                                tol: float = 0.0) -> list[int]: ...
+    @staticmethod
+    def gravity_wrench(theta: float, phi: float, mass: float, g: float = 9.81) -> _F: ...
+    @staticmethod
+    def gravity_hand_rotation(theta: float, phi: float) -> _F: ...
+    @staticmethod
+    def gravity_work(theta: float, phi: float, mass: float, desired: _Vec,
+                     g: float = 9.81) -> float: ...
+    @staticmethod
+    def gravity_strategy_angles(desired: _Vec) -> slip.GravityAngles: ...
+    @staticmethod
+    def grasp_force_two_full(points: _Vec, normals: _Vec, magnitude: float) -> slip.GraspForce: ...
+    @staticmethod
+    def grasp_force_three_full(points: _Vec, normals: _Vec, focus: _Vec, magnitude: float,
+                               focus_at_infinity: bool = False) -> slip.GraspForce: ...
+    @staticmethod
+    def internal_force_dimension(num_contacts: int, freedoms: int) -> int: ...
+    @staticmethod
+    def internal_force_dimension_of_points(points: _Vec) -> int: ...
+    @staticmethod
+    def contact_wrenches(points: _Vec, normals: _Vec, stiffness: list[_Vec],
+                         external_wrench: _Vec,
+                         grasp_wrenches: list[_Vec] = ...) -> slip.ContactWrenches: ...
+    @staticmethod
+    def hertz_compliance(modulus: float, poisson: float, modulus2: float = ...,
+                         poisson2: float = 0.0) -> float: ...
+    @staticmethod
+    def hertz_contact_radius(force: float, radius: float, modulus: float, poisson: float,
+                             modulus2: float = ..., poisson2: float = 0.0) -> float: ...
+    @staticmethod
+    def hertz_peak_pressure(force: float, radius: float, modulus: float, poisson: float,
+                            modulus2: float = ..., poisson2: float = 0.0) -> float: ...
+    @staticmethod
+    def hertz_max_twisting_moment(force: float, mu: float, radius: float, modulus: float,
+                                  poisson: float, modulus2: float = ...,
+                                  poisson2: float = 0.0) -> float: ...
+    @staticmethod
+    def hertz_twisting_coefficient(mu: float, radius: float, modulus: float, poisson: float,
+                                   modulus2: float = ..., poisson2: float = 0.0) -> float: ...
+    @staticmethod
+    def coulomb_contact_type_2d(tangential: float, normal: float, mu: float) -> slip.ContactType: ...
+    @staticmethod
+    def contact_type_from_wrench(contact_wrench: _Vec, mu: float,
+                                 twisting_coefficient: float) -> slip.ContactType: ...
+    @staticmethod
+    def finite_clearance(surface: slip.LocalSurface, frame: SpatialTransform, twist: _Vec,
+                         m: float) -> float: ...
+    @staticmethod
+    def finite_motion_permitted(surface: slip.LocalSurface, frame: SpatialTransform,
+                                twist: _Vec, m: float, steps: int = 8,
+                                tol: float = 0.0) -> bool: ...
+    @staticmethod
+    def make_slip_contact(point: _Vec, normal: _Vec, stiffness: _Vec, mu: float,
+                          twisting_coefficient: float = 0.0,
+                          surface: slip.LocalSurface = ...) -> slip.SlipContact: ...
+    @staticmethod
+    def constraint_state(grasp: slip.SlipGrasp, grasp_wrenches: list[_Vec],
+                         external_wrench: _Vec) -> list[slip.ContactType]: ...
+    @staticmethod
+    def grasp_permissible_twists(grasp: slip.SlipGrasp,
+                                 state: list[slip.ContactType]) -> slip.TwistCone: ...
+    @staticmethod
+    def state_motion(grasp: slip.SlipGrasp, state: list[slip.ContactType],
+                     external_wrench: _Vec) -> slip.StateMotion: ...
+    @staticmethod
+    def constraint_state_map(grasp: slip.SlipGrasp, unit_grasp_wrenches: list[_Vec],
+                             magnitudes: list[float],
+                             external_wrenches: list[_Vec]) -> slip.ConstraintStateMap: ...
+    @staticmethod
+    def grasp_force_range(grasp: slip.SlipGrasp, unit_grasp_wrenches: list[_Vec],
+                          external_wrench: _Vec, desired: list[slip.ContactType], lo: float,
+                          hi: float) -> list[slip.MagnitudeInterval]: ...
+    @staticmethod
+    def grasp_force_boundaries(grasp: slip.SlipGrasp, unit_grasp_wrenches: list[_Vec],
+                               external_wrench: _Vec, lo: float, hi: float) -> list[float]: ...
