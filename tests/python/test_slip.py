@@ -15,7 +15,8 @@ import numpy as np
 import pytest
 
 from dexhand import slip
-from dexhand.slip.examples import block_boundaries, block_example, block_state_closed_form
+from dexhand.slip.examples import (block_boundaries, block_example, block_state_closed_form,
+                                   can_example, can_state_closed_form)
 
 INCH, POUND = 0.0254, 4.4482216152605
 PSI = POUND / INCH**2
@@ -146,11 +147,46 @@ def test_block_constraint_state_map_matches_closed_form():
     assert band[0][1] == pytest.approx(min(b["slide1"], b["slide2"]), abs=1e-9)
 
 
-def test_block_map_script_writes_a_png(tmp_path):
-    out = tmp_path / "map.png"
-    script = Path(__file__).resolve().parents[2] / "scripts" / "slip_block_map.py"
-    r = subprocess.run([sys.executable, str(script), str(out)], capture_output=True, text=True,
-                       check=True)
-    assert out.stat().st_size > 10000
-    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert "[3, 3]" not in r.stdout and "33:" in r.stdout  # both-slide region present
+def test_can_constraint_state_map_matches_closed_form():
+    # Sec. 7.3 (numbers and the hand derivation in dexhand.slip.examples): eq. 4.23's
+    # magnitudes against the barycentric closed form, and the map against the closed form.
+    ex = can_example()
+    focus = np.array([0.004, -0.003, 0.0])
+    g = slip.grasp_force(ex.points, ex.normals, 5.0, focus)
+    A = np.vstack([ex.points[:, :2].T, np.ones(3)])
+    lam = np.linalg.solve(A, [focus[0], focus[1], 1.0])
+    d = np.linalg.norm(focus - ex.points, axis=1)
+    assert np.allclose(g.magnitudes, 5.0 * lam * d / np.sum(lam * d), atol=1e-12)
+    mags = np.linspace(0.0, 12.0, 61)
+    seen, checked = set(), 0
+    for xg in np.linspace(-0.012, 0.012, 13):
+        f = [xg, 0.0, 0.0]
+        m = slip.constraint_state_map(ex.grasp, ex.unit_grasp_wrenches(f), mags,
+                                      [ex.external_wrench()])
+        for i, mg in enumerate(mags):
+            code, margin = can_state_closed_form(ex, f, mg)
+            if margin < 1e-9:
+                continue
+            assert int(np.asarray(m.codes)[0, i]) == code, (xg, mg)
+            seen.add(code)
+            checked += 1
+    assert checked > 700
+    assert {111, 333, 113, 131} <= seen
+    # All three slide ([3, 3, 3]): the can slides down its axis and spins about it; both are
+    # finite motions on its cylinder (eq. 2.43), so eq. 3.2 leaves more than one twist.
+    st = slip.state_motion(ex.grasp, [slip.contact_type(3)] * 3, ex.external_wrench())
+    assert st.outcome == slip.SlipOutcome.MULTIPLE_TWISTS
+    # Held when all three stick as soft fingers.
+    st = slip.state_motion(ex.grasp, [slip.contact_type(1)] * 3, ex.external_wrench())
+    assert st.outcome == slip.SlipOutcome.HELD
+
+
+def test_slip_maps_script_writes_pngs(tmp_path):
+    script = Path(__file__).resolve().parents[2] / "scripts" / "slip_maps.py"
+    r = subprocess.run([sys.executable, str(script), str(tmp_path)], capture_output=True,
+                       text=True, check=True)
+    for name in ("slip_block_map.png", "slip_can_map.png"):
+        out = tmp_path / name
+        assert out.stat().st_size > 10000
+        assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "33:" in r.stdout and "333:" in r.stdout  # the both- and all-slide regions

@@ -74,3 +74,82 @@ def block_state_closed_form(theta: float, magnitude: float, **kw) -> int:
     c1 = 4 if magnitude <= b["lift1"] else (3 if magnitude <= b["slide1"] else 2)
     c2 = 4 if magnitude <= b["lift2"] else (3 if magnitude <= b["slide2"] else 2)
     return 10 * c1 + c2
+
+
+# --- sec. 7.3: three fingers grasping a can -----------------------------------------
+# Numbers chosen here: a soda can, radius 0.033 m, mass 0.35 kg, its axis vertical (z) and
+# its centroid at the origin; three soft fingertips in the plane z = 0 at 90, 210 and 330
+# degrees, normals radial outward; mu = 0.8; the Salisbury fingertip of sec. 6.3 (E =
+# 40,000 psi, Poisson 0.45, R = 0.5 in) for the twisting limit beta (eq. 6.18); springs
+# 1500 N/m tangential, 2500 N/m normal, 0.05 N m/rad about the normal. External wrench:
+# gravity -z plus a torque TAU about the axis (a free finger, sec. 3.3.3).
+#
+# By hand: gravity and the torque load only the tangential springs, equally by symmetry
+# (W/3 up, TAU / (3 r) against the torque); the grasp force of focus x_g and magnitude m_g
+# puts m_i along the unit vector u_i from contact i to the focus, with m_i proportional to
+# lambda_i |d_i| (lambda the focus's barycentric coordinates: sum lambda_i (x_i - x_g) = 0
+# makes sum m_i u_i = 0). So F_i = -m_i u_i . n_i and the tangential force is
+# |(-TAU / (3 r) + m_i u_i . t_i, W / 3)| with t_i = z x n_i (the springs' share of the
+# torque opposes it); no moment about a normal, so a
+# pressing finger that does not slide is a soft finger (type 1).
+CAN_RADIUS = 0.033  # m
+CAN_MASS = 0.35  # kg
+CAN_MU = 0.8
+CAN_TAU = 0.02  # N m
+CAN_ANGLES = np.radians([90.0, 210.0, 330.0])
+
+
+@dataclass
+class CanExample:
+    grasp: SlipGrasp
+    points: np.ndarray
+    normals: np.ndarray
+    weight: float = CAN_MASS * G
+    mu: float = CAN_MU
+    tau: float = CAN_TAU
+
+    def external_wrench(self) -> np.ndarray:
+        return np.array([0, 0, -self.weight, 0, 0, self.tau])
+
+    def unit_grasp_wrenches(self, focus) -> list:
+        return [np.asarray(w) for w in grasp_force(self.points, self.normals, 1.0,
+                                                   np.asarray(focus, dtype=float)).contact_wrenches]
+
+
+def can_example() -> CanExample:
+    from . import LocalSurface, hertz_twisting_coefficient
+
+    inch, psi = 0.0254, 4.4482216152605 / 0.0254**2
+    beta = hertz_twisting_coefficient(CAN_MU, 0.5 * inch, 40000 * psi, 0.45)
+    normals = np.stack([np.cos(CAN_ANGLES), np.sin(CAN_ANGLES), np.zeros(3)], axis=1)
+    points = CAN_RADIUS * normals
+    contacts = []
+    for p, n in zip(points, normals):
+        # The can's side: a cylinder about z; its axis in each contact frame's tangent plane.
+        from . import contact_frame
+        zc = contact_frame(p, n).rotation.T @ np.array([0.0, 0.0, 1.0])
+        contacts.append(make_slip_contact(p, n, np.array([1500.0, 1500.0, 2500.0, 0, 0, 0.05]),
+                                          CAN_MU, beta, LocalSurface.cylinder(CAN_RADIUS, zc[:2])))
+    return CanExample(SlipGrasp(contacts), points, normals)
+
+
+def can_state_closed_form(ex: CanExample, focus, magnitude: float) -> tuple[int, float]:
+    """The state code and the distance (N) of the cell to the nearest region boundary."""
+    x = ex.points
+    focus = np.asarray(focus, dtype=float)
+    # Barycentric coordinates of the focus in the contacts' triangle (z = 0).
+    A = np.vstack([x[:, :2].T, np.ones(3)])
+    lam = np.linalg.solve(A, np.array([focus[0], focus[1], 1.0]))
+    d = np.linalg.norm(focus - x, axis=1)
+    m = magnitude * lam * d / np.sum(lam * d)
+    digits, margin = [], np.inf
+    for i in range(3):
+        u = (focus - x[i]) / d[i]
+        n = ex.normals[i]
+        t = np.cross([0, 0, 1.0], n)
+        F = -m[i] * (u @ n)
+        # The springs balance the torque: -TAU / (3 r) along t_i at each finger.
+        T = np.hypot(-ex.tau / (3 * CAN_RADIUS) + m[i] * (u @ t), ex.weight / 3)
+        margin = min(margin, abs(F), abs(T - ex.mu * F))
+        digits.append(4 if F <= 0 else (3 if T >= ex.mu * F else 1))
+    return 100 * digits[0] + 10 * digits[1] + digits[2], margin

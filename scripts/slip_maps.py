@@ -1,0 +1,64 @@
+#!/usr/bin/env python3
+"""Constraint state maps of the seed 000 ch. 7 examples as PNGs (like fig. 7.13 and 7.19):
+the sec. 7.2 block (states over hand tilt and grasp force magnitude, closed-form
+boundaries dashed over it) and the sec. 7.3 can (states over the grasp force focus's x and
+the magnitude). Both built in dexhand.slip.examples, numbers stated there.
+
+Usage: .venv/bin/python scripts/slip_maps.py [OUTDIR]   (default build/); writes
+slip_block_map.png and slip_can_map.png and prints the cells per state.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from dexhand import slip
+from dexhand.slip.examples import block_boundaries, block_example, can_example
+from dexhand.slip.plot import plot_constraint_state_map
+
+
+def block_map(out: Path) -> dict:
+    ex = block_example()
+    thetas = np.linspace(-np.pi / 2, np.pi / 2, 121)
+    mags = np.linspace(0.0, 2.5 * ex.weight / ex.mu, 161)
+    m = slip.constraint_state_map(ex.grasp, ex.unit_grasp_wrenches, mags,
+                                  [ex.gravity(t) for t in thetas])
+    deg = np.degrees(thetas)
+    curves = {}
+    for key in ("lift1", "slide1", "lift2", "slide2"):
+        xs = np.array([block_boundaries(t)[key] for t in thetas])
+        keep = xs >= 0
+        curves[key] = (xs[keep], deg[keep])
+    plot_constraint_state_map(np.asarray(m.codes), mags, deg, out, curves=curves,
+                              title="seed 000 sec. 7.2 block: constraint state map")
+    return {int(c): int(n) for c, n in zip(*np.unique(np.asarray(m.codes), return_counts=True))}
+
+
+def can_map(out: Path) -> dict:
+    ex = can_example()
+    xs = np.linspace(-0.012, 0.012, 49)
+    mags = np.linspace(0.0, 12.0, 121)
+    codes = np.zeros((len(xs), len(mags)), dtype=int)
+    for j, xg in enumerate(xs):
+        focus = [xg, 0.0, 0.0]
+        m = slip.constraint_state_map(ex.grasp, ex.unit_grasp_wrenches(focus), mags,
+                                      [ex.external_wrench()])
+        codes[j] = np.asarray(m.codes)[0]
+    plot_constraint_state_map(codes, mags, 1000 * xs, out, ylabel="grasp force focus x_g (mm)",
+                              title="seed 000 sec. 7.3 can, three fingers: constraint state map")
+    return {int(c): int(n) for c, n in zip(*np.unique(codes, return_counts=True))}
+
+
+def main(argv: list[str]) -> int:
+    outdir = Path(argv[1] if len(argv) > 1 else "build")
+    for name, fn in (("slip_block_map.png", block_map), ("slip_can_map.png", can_map)):
+        counts = fn(outdir / name)
+        print(f"wrote {outdir / name}; cells per state: {counts}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
