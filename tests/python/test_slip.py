@@ -16,7 +16,7 @@ import pytest
 
 from dexhand import slip
 from dexhand.slip.examples import (block_boundaries, block_example, block_state_closed_form,
-                                   can_example, can_state_closed_form)
+                                   can_example, can_state_closed_form, spin_example)
 
 INCH, POUND = 0.0254, 4.4482216152605
 PSI = POUND / INCH**2
@@ -181,6 +181,36 @@ def test_can_constraint_state_map_matches_closed_form():
     assert st.outcome == slip.SlipOutcome.HELD
 
 
+def test_can_spin_between_two_fingers_band_matches_closed_form():
+    # Ch. 8 (numbers and derivation in dexhand.slip.examples.spin_example): the Hertz
+    # twisting limit sets the upper end of the band where the can spins about the line
+    # through the fingers; grasp_force_range finds it as a root of |m_z|^3 = beta^3 F^4.
+    ex = spin_example()
+    b = ex.boundaries()
+    assert b["slide"] < b["twist"]  # the band exists for these numbers
+    we = ex.external_wrench()
+    spin = slip.grasp_force_range(ex.grasp, ex.unit_grasp_wrenches, we, [2, 2], 0.0, 100.0)
+    assert len(spin) == 1
+    assert spin[0][0] == pytest.approx(b["slide"], rel=1e-9)
+    assert spin[0][1] == pytest.approx(b["twist"], rel=1e-9)
+    held = slip.grasp_force_range(ex.grasp, ex.unit_grasp_wrenches, we, [1, 1], 0.0, 100.0)
+    assert held == [pytest.approx((b["twist"], 100.0), rel=1e-9)]
+    # In the band, eq. 3.2 leaves the one twist: rotation about the contact line (x), in
+    # the sense gravity's moment (e W about x, the centroid beyond the line) turns it.
+    mid = 0.5 * (b["slide"] + b["twist"])
+    wg = [mid * w for w in ex.unit_grasp_wrenches]
+    state = slip.constraint_state(ex.grasp, wg, we)
+    assert state == [2, 2]
+    st = slip.state_motion(ex.grasp, [slip.contact_type(c) for c in state], we)
+    assert st.outcome == slip.SlipOutcome.UNIQUE_TWIST
+    twist = np.asarray(st.twist)
+    assert np.allclose(twist[3:], [1, 0, 0]) or np.allclose(twist[3:], [-1, 0, 0])
+    # The rotation axis is the contact line: v at a contact point is zero.
+    p = np.array([0.033, -ex.offset, 0.0])
+    assert np.allclose(twist[:3] + np.cross(twist[3:], p), 0, atol=1e-12)
+    assert twist @ we > 0  # gravity does positive work on it (eq. 3.1)
+
+
 def test_slip_maps_script_writes_pngs(tmp_path):
     script = Path(__file__).resolve().parents[2] / "scripts" / "slip_maps.py"
     r = subprocess.run([sys.executable, str(script), str(tmp_path)], capture_output=True,
@@ -190,3 +220,4 @@ def test_slip_maps_script_writes_pngs(tmp_path):
         assert out.stat().st_size > 10000
         assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "33:" in r.stdout and "333:" in r.stdout  # the both- and all-slide regions
+    assert (tmp_path / "slip_spin_map.png").stat().st_size > 10000

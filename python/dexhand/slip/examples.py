@@ -153,3 +153,53 @@ def can_state_closed_form(ex: CanExample, focus, magnitude: float) -> tuple[int,
         margin = min(margin, abs(F), abs(T - ex.mu * F))
         digits.append(4 if F <= 0 else (3 if T >= ex.mu * F else 1))
     return 100 * digits[0] + 10 * digits[1] + digits[2], margin
+
+
+# --- ch. 8: the Salisbury hand letting a can spin between two fingers --------------
+# Numbers chosen here: the soda can of sec. 7.3 (radius 0.033 m, 0.35 kg) with its axis
+# along y, pinched by two soft fingertips across its diameter on the x axis, at a distance
+# e (SPIN_OFFSET, along the can's axis) from its centroid; gravity -z. The Salisbury
+# fingertip (sec. 6.3) at mu = 0.8 sets beta (eq. 6.18). Springs 1500 N/m tangential,
+# 2500 N/m normal, 0.05 N m/rad about the normal (equal at both fingers).
+#
+# By hand: about the contact line (x, through y = e) gravity is the force -W z plus the
+# moment e W about x; the tangential z springs carry W/2 each, the two equal torsional
+# springs (about the normals -+x) carry e W / 2 each, and the squeeze gives F = m_g / 2.
+# So a finger slides when W/2 >= mu m_g/2 (m_g <= W / mu) and otherwise twists when
+# e W / 2 >= beta (m_g/2)^(4/3) (m_g <= 2 (e W / (2 beta))^(3/4)): in that band both are
+# point contacts with friction ([2, 2]) and eq. 3.2 leaves one twist, the spin about the
+# contact line; above it both are soft fingers ([1, 1]) and the can is held.
+SPIN_OFFSET = 0.002  # m
+
+
+@dataclass
+class SpinExample:
+    grasp: SlipGrasp
+    unit_grasp_wrenches: list
+    beta: float
+    offset: float = SPIN_OFFSET
+    weight: float = CAN_MASS * G
+    mu: float = CAN_MU
+
+    def external_wrench(self) -> np.ndarray:
+        return np.array([0, 0, -self.weight, 0, 0, 0.0])
+
+    def boundaries(self) -> dict:
+        """Closed-form grasp force magnitudes (N): 'slide' (both slide at or below) and
+        'twist' (both twist at or below)."""
+        return {"slide": self.weight / self.mu,
+                "twist": 2 * (self.offset * self.weight / (2 * self.beta)) ** 0.75}
+
+
+def spin_example(offset: float = SPIN_OFFSET) -> SpinExample:
+    from . import hertz_twisting_coefficient
+
+    inch, psi = 0.0254, 4.4482216152605 / 0.0254**2
+    beta = hertz_twisting_coefficient(CAN_MU, 0.5 * inch, 40000 * psi, 0.45)
+    # The object frame at the can's centroid; the contacts at y = -offset.
+    points = np.array([[-CAN_RADIUS, -offset, 0.0], [CAN_RADIUS, -offset, 0.0]])
+    normals = np.array([[-1.0, 0, 0], [1.0, 0, 0]])
+    k = np.array([1500.0, 1500.0, 2500.0, 0, 0, 0.05])
+    contacts = [make_slip_contact(points[i], normals[i], k, CAN_MU, beta) for i in range(2)]
+    unit = [np.asarray(w) for w in grasp_force(points, normals, 1.0).contact_wrenches]
+    return SpinExample(SlipGrasp(contacts), unit, beta, offset)
