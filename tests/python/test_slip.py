@@ -204,7 +204,8 @@ def test_can_spin_between_two_fingers_band_matches_closed_form():
     st = slip.state_motion(ex.grasp, [slip.contact_type(c) for c in state], we)
     assert st.outcome == slip.SlipOutcome.UNIQUE_TWIST
     twist = np.asarray(st.twist)
-    assert np.allclose(twist[3:], [1, 0, 0]) or np.allclose(twist[3:], [-1, 0, 0])
+    axis = twist[3:] / np.linalg.norm(twist[3:])
+    assert np.allclose(np.abs(axis), [1, 0, 0], atol=1e-12)
     # The rotation axis is the contact line: v at a contact point is zero.
     p = np.array([0.033, -ex.offset, 0.0])
     assert np.allclose(twist[:3] + np.cross(twist[3:], p), 0, atol=1e-12)

@@ -188,7 +188,7 @@ GraspForce grasp_force_three(const Eigen::Matrix3d& points, const Eigen::Matrix3
   if (std::abs(M.determinant()) <= 1e-12) {
     throw std::invalid_argument(
         "grasp_force_three: eq. 4.23 is singular for this focus (e.g. it lies on the line "
-        "through two contacts, outside their segment)");
+        "through two contacts whose pressing axes then point the same way)");
   }
   const Eigen::Vector3d m = M.fullPivLu().solve(Eigen::Vector3d(0, 0, magnitude));  // eq. 4.23
   for (int i = 0; i < 3; ++i) g.forces.row(i) = m(i) * s(i) * axis[i].transpose();

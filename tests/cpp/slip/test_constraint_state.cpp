@@ -22,6 +22,7 @@
 
 #include "dexhand/slip/constraint_state.hpp"
 #include "dexhand/slip/grasp_force.hpp"
+#include "dexhand/slip/hertz_contact.hpp"
 
 namespace dexhand::slip {
 namespace {
@@ -143,6 +144,51 @@ TEST(ConstraintStateMap, GraspForceRangeIsTheClosedFormBand) {
   }
   EXPECT_THROW(grasp_force_range(blk.grasp, blk.unit, gravity(0), {C::kNoContact}, 0, 1),
                std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dexhand::slip
+
+namespace dexhand::slip {
+namespace {
+
+// Ch. 8 (seed 000 has only the titles): a can (radius 0.033 m, 0.35 kg) pinched by two
+// soft fingertips across its diameter at e = 2 mm from its centroid along its axis (y),
+// gravity -z; Salisbury fingertips (E = 40,000 psi, Poisson 0.45, R = 0.5 in) at mu = 0.8
+// for beta (eq. 6.18); springs 1500 N/m tangential, 2500 N/m normal, 0.05 N m/rad
+// torsional. By hand: F = m_g / 2, tangential W / 2, twisting e W / 2 at each finger, so
+// both slide for m_g <= W / mu and both twist for m_g <= 2 (e W / (2 beta))^(3/4).
+TEST(ConstraintStateMap, CanSpinBandEndsAtTheHertzTwistingLimit) {
+  const double r = 0.033, weight = 0.35 * 9.81, mu8 = 0.8, e = 0.002;
+  const double inch = 0.0254, psi = 4.4482216152605 / (inch * inch);
+  const double beta = hertz_twisting_coefficient(mu8, 0.5 * inch, 40000 * psi, 0.45);
+  FingertipStiffness k;
+  k << 1500, 1500, 2500, 0, 0, 0.05;
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d p1(-r, -e, 0), p2(r, -e, 0);
+  SlipGrasp grasp;
+  grasp.contacts = {make_slip_contact(p1, -X, k, mu8, beta), make_slip_contact(p2, X, k, mu8, beta)};
+  Eigen::Matrix<double, 2, 3> p, n;
+  p << p1.transpose(), p2.transpose();
+  n << -1, 0, 0, 1, 0, 0;
+  const std::vector<Wrench> unit = grasp_force_two(p, n, 1.0).contact_wrenches;
+  const Wrench we = make_wrench({0, 0, -weight}, {0, 0, 0});
+  const double slide = weight / mu8, twist = 2.0 * std::pow(e * weight / (2.0 * beta), 0.75);
+  ASSERT_LT(slide, twist);
+  using C = ContactType;
+  const auto band = grasp_force_range(grasp, unit, we, {C::kPointWithFriction, C::kPointWithFriction}, 0, 100);
+  ASSERT_EQ(band.size(), 1u);
+  EXPECT_NEAR(band[0].lo, slide, 1e-9 * slide);
+  EXPECT_NEAR(band[0].hi, twist, 1e-9 * twist);
+  // In the band the can spins about the contact line, the one twist eq. 3.2 leaves.
+  std::vector<Wrench> wg;
+  for (const auto& u : unit) wg.push_back(0.5 * (slide + twist) * u);
+  const ConstraintState s = constraint_state(grasp, wg, we);
+  const StateMotion m = state_motion(grasp, s, we);
+  ASSERT_EQ(m.outcome, SlipOutcome::kUniqueTwist);
+  EXPECT_TRUE(m.twist.tail<3>().normalized().cwiseAbs().isApprox(X, 1e-12));
+  EXPECT_LT((m.twist.head<3>() + m.twist.tail<3>().cross(p2)).norm(), 1e-12);  // axis = contact line
+  EXPECT_GT(m.twist.dot(we), 0.0);
 }
 
 }  // namespace

@@ -67,6 +67,23 @@ TEST(GraspForceThree, ForcesSumToZeroPointAtTheFocusAndSumToTheMagnitude) {
     }
     EXPECT_TRUE(g.all_pressing);  // a focus near the centre: every finger pushes in
   }
+  // A focus outside the triangle: the magnitudes still balance, one contact would pull.
+  const GraspForce out = grasp_force_three(p, n, Eigen::Vector3d(-0.03, 0.0, 0.0), 12.0);
+  EXPECT_TRUE(total(out).isZero(1e-12));
+  EXPECT_FALSE(out.all_pressing);
+  EXPECT_LT(out.magnitudes.minCoeff(), 0.0);
+  // A focus beyond contact 1 on the line through contacts 2 and 1: contact 2 pushes
+  // toward it and contact 1 back (their pressing axes are opposite): the two-finger
+  // squeeze along that chord, contact 3 idle.
+  const Eigen::Vector3d beyond = p.row(0).transpose() + 0.5 * (p.row(0) - p.row(1)).transpose();
+  const GraspForce chord = grasp_force_three(p, n, beyond, 1.0);
+  EXPECT_TRUE(chord.magnitudes.isApprox(Eigen::Vector3d(0.5, 0.5, 0.0), 1e-12));
+  // Two contacts on one face with the focus on their line: their pressing axes are
+  // parallel and the same way, so eq. 4.23 is singular.
+  Eigen::Matrix3d pf, nf;
+  pf << -0.03, 0.01, 0, -0.03, -0.01, 0, 0.03, 0, 0;
+  nf << -1, 0, 0, -1, 0, 0, 1, 0, 0;
+  EXPECT_THROW(grasp_force_three(pf, nf, Eigen::Vector3d(-0.03, 0.05, 0), 1.0), std::invalid_argument);
   // A focus off the grasp plane is refused.
   EXPECT_THROW(grasp_force_three(p, n, Eigen::Vector3d(0, 0, 0.01), 1.0), std::invalid_argument);
   EXPECT_THROW(grasp_force_three(p, n, p.row(1).transpose(), 1.0), std::invalid_argument);

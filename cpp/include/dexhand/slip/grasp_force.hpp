@@ -57,7 +57,8 @@ GraspForce grasp_force_two(const Eigen::Matrix<double, 2, 3>& points,
 /// contacts). A focus off their line defines the grasp plane with it.
 /// \throws std::invalid_argument if the focus is not in the grasp plane (1e-9 relative),
 /// coincides with a contact, or makes eq. 4.23 singular (e.g. a focus on the line
-/// through two contacts outside their segment), or an input is not finite.
+/// through two contacts whose pressing axes then point the same way), or an input is not
+/// finite.
 GraspForce grasp_force_three(const Eigen::Matrix3d& points, const Eigen::Matrix3d& normals,
                              const Eigen::Vector3d& focus, double magnitude,
                              bool focus_at_infinity = false);
