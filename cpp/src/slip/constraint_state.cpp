@@ -46,7 +46,8 @@ void real_roots(Poly p, double lo, double hi, std::vector<double>& out) {
   } else {
     Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);
     for (int i = 1; i < n; ++i) C(i, i - 1) = 1.0;
-    for (int i = 0; i < n; ++i) C(i, n - 1) = -p[static_cast<size_t>(i)] / p[static_cast<size_t>(n)];
+    const double lead = p[static_cast<size_t>(n)];
+    for (int i = 0; i < n; ++i) C(i, n - 1) = -p[static_cast<size_t>(i)] / lead;
     Eigen::EigenSolver<Eigen::MatrixXd> es(C, false);
     for (int i = 0; i < n; ++i) {
       const auto z = es.eigenvalues()(i);
@@ -162,7 +163,8 @@ ConstraintStateMap constraint_state_map(const SlipGrasp& grasp,
     std::map<int, StateMotion> motions;  // one cone enumeration per distinct state
     for (Eigen::Index c = 0; c < cols; ++c) {
       std::vector<Wrench> wg;
-      for (const auto& u : unit_grasp_wrenches) wg.push_back(magnitudes[static_cast<size_t>(c)] * u);
+      const double mg = magnitudes[static_cast<size_t>(c)];
+      for (const auto& u : unit_grasp_wrenches) wg.push_back(mg * u);
       const ConstraintState s = constraint_state(grasp, wg, we);
       const int code = constraint_state_code(s);
       auto it = motions.find(code);
@@ -208,9 +210,10 @@ std::vector<double> grasp_force_boundaries(const SlipGrasp& grasp,
     }
   }
   std::sort(roots.begin(), roots.end());
-  roots.erase(std::unique(roots.begin(), roots.end(),
-                          [&](double a, double b) { return std::abs(a - b) <= 1e-12 * (1.0 + std::abs(a)); }),
-              roots.end());
+  const auto same = [](double a, double b) {
+    return std::abs(a - b) <= 1e-12 * (1.0 + std::abs(a));
+  };
+  roots.erase(std::unique(roots.begin(), roots.end(), same), roots.end());
   return roots;
 }
 

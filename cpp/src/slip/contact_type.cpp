@@ -54,7 +54,8 @@ std::vector<Wrench> basis_wrenches(ContactType type) {
   const auto normal = [&] { out.push_back(unit(2, -1.0)); };
   switch (type) {
     case ContactType::kPlaneWithFriction:
-      add_pair(out, 0); add_pair(out, 1); normal(); add_pair(out, 3); add_pair(out, 4); add_pair(out, 5);
+      add_pair(out, 0); add_pair(out, 1); normal();
+      add_pair(out, 3); add_pair(out, 4); add_pair(out, 5);
       break;
     case ContactType::kLineWithFriction:
       add_pair(out, 0); add_pair(out, 1); normal(); add_pair(out, 3); add_pair(out, 5);

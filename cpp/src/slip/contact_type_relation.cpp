@@ -11,7 +11,8 @@ ContactType coulomb_contact_type_2d(double tangential, double normal, double mu)
     throw std::invalid_argument("coulomb_contact_type_2d: a force is not finite");
   }
   if (!std::isfinite(mu) || mu < 0.0) {
-    throw std::invalid_argument("coulomb_contact_type_2d: mu " + std::to_string(mu) + " is not >= 0");
+    throw std::invalid_argument("coulomb_contact_type_2d: mu " + std::to_string(mu) +
+                                " is not >= 0");
   }
   if (normal >= 0.0) return ContactType::kNoContact;                          // eq. 6.2, type 3
   if (std::abs(tangential) < mu * std::abs(normal)) return ContactType::kPointWithFriction;  // 1
@@ -21,7 +22,8 @@ ContactType coulomb_contact_type_2d(double tangential, double normal, double mu)
 ContactType contact_type_from_wrench(const Wrench& w, double mu, double twisting_coefficient) {
   if (!w.allFinite()) throw std::invalid_argument("contact_type_from_wrench: wrench is not finite");
   if (!std::isfinite(mu) || mu < 0.0) {
-    throw std::invalid_argument("contact_type_from_wrench: mu " + std::to_string(mu) + " is not >= 0");
+    throw std::invalid_argument("contact_type_from_wrench: mu " + std::to_string(mu) +
+                                " is not >= 0");
   }
   if (!std::isfinite(twisting_coefficient) || twisting_coefficient < 0.0) {
     throw std::invalid_argument("contact_type_from_wrench: twisting coefficient " +

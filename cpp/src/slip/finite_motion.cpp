@@ -11,7 +11,8 @@ namespace dexhand::slip {
 double surface_height(const LocalSurface& s, double x, double y) {
   if (s.kind == LocalSurface::Kind::kPlane) return 0.0;
   if (!std::isfinite(s.radius) || s.radius == 0.0) {
-    throw std::invalid_argument("surface_height: a sphere or cylinder needs a finite, nonzero radius");
+    throw std::invalid_argument(
+        "surface_height: a sphere or cylinder needs a finite, nonzero radius");
   }
   const double r = std::abs(s.radius);
   double rho2 = x * x + y * y;

@@ -47,7 +47,9 @@ GraspForce grasp_force_two(const Eigen::Matrix<double, 2, 3>& points,
   const char* fn = "grasp_force_two";
   check_finite(points, "a contact point", fn);
   check_finite(normals, "a normal", fn);
-  if (!std::isfinite(magnitude)) throw std::invalid_argument("grasp_force_two: magnitude is not finite");
+  if (!std::isfinite(magnitude)) {
+    throw std::invalid_argument("grasp_force_two: magnitude is not finite");
+  }
   const Eigen::Vector3d x1 = points.row(0).transpose(), x2 = points.row(1).transpose();
   const double d = (x1 - x2).norm();  // eq. 4.8
   if (d == 0.0) throw std::invalid_argument("grasp_force_two: the two contact points coincide");
@@ -69,18 +71,23 @@ GraspForce grasp_force_two(const Eigen::Matrix<double, 2, 3>& points,
 }
 
 GraspForce grasp_force_three(const Eigen::Matrix3d& points, const Eigen::Matrix3d& normals,
-                             const Eigen::Vector3d& focus, double magnitude, bool focus_at_infinity) {
+                             const Eigen::Vector3d& focus, double magnitude,
+                             bool focus_at_infinity) {
   const char* fn = "grasp_force_three";
   check_finite(points, "a contact point", fn);
   check_finite(normals, "a normal", fn);
   check_finite(focus, "the focus", fn);
-  if (!std::isfinite(magnitude)) throw std::invalid_argument("grasp_force_three: magnitude is not finite");
+  if (!std::isfinite(magnitude)) {
+    throw std::invalid_argument("grasp_force_three: magnitude is not finite");
+  }
   std::vector<Eigen::Vector3d> x(3), nrm(3);
   for (int i = 0; i < 3; ++i) x[i] = points.row(i).transpose(), nrm[i] = normals.row(i).transpose();
   const Eigen::Vector3d c = (x[0] + x[1] + x[2]) / 3.0;  // the grasp frame's origin
   double scale = 0.0;
   for (int i = 0; i < 3; ++i) scale = std::max(scale, (x[i] - c).norm());
-  if (scale == 0.0) throw std::invalid_argument("grasp_force_three: the three contact points coincide");
+  if (scale == 0.0) {
+    throw std::invalid_argument("grasp_force_three: the three contact points coincide");
+  }
   const double tol = 1e-9 * scale;
   Eigen::Vector3d plane_normal = (x[1] - x[0]).cross(x[2] - x[0]);
   const bool collinear = plane_normal.norm() <= 1e-9 * scale * scale;
@@ -92,7 +99,8 @@ GraspForce grasp_force_three(const Eigen::Matrix3d& points, const Eigen::Matrix3
   if (focus_at_infinity) {
     if (collinear) {
       throw std::invalid_argument(
-          "grasp_force_three: a focus at infinity needs contacts that span a plane (these are collinear)");
+          "grasp_force_three: a focus at infinity needs contacts that span a plane (these "
+          "are collinear)");
     }
     plane_normal.normalize();
     if (std::abs(focus.dot(plane_normal)) > 1e-9 * focus.norm() || focus.norm() == 0.0) {

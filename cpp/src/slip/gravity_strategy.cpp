@@ -30,7 +30,9 @@ double gravity_work(double theta, double phi, double mass, const Twist& desired,
 }
 
 GravityAngles gravity_strategy_angles(const Twist& desired) {
-  if (!desired.allFinite()) throw std::invalid_argument("gravity_strategy_angles: twist is not finite");
+  if (!desired.allFinite()) {
+    throw std::invalid_argument("gravity_strategy_angles: twist is not finite");
+  }
   const Eigen::Vector3d v = desired.head<3>();
   const double n = v.norm();
   if (n == 0.0) {

@@ -34,7 +34,9 @@ std::vector<ConstraintState> all_constraint_states(int num_contacts,
     out.push_back(s);
     // Odometer, last contact fastest.
     int k = num_contacts - 1;
-    while (k >= 0 && ++idx[static_cast<size_t>(k)] == types.size()) idx[static_cast<size_t>(k--)] = 0;
+    while (k >= 0 && ++idx[static_cast<size_t>(k)] == types.size()) {
+      idx[static_cast<size_t>(k--)] = 0;
+    }
     if (k < 0) break;
   }
   return out;

@@ -80,7 +80,9 @@ TwistCone::TwistCone(const ConeRows& rows) : rows_(0, 6) {
     if (!r.isZero(0.0)) kept.push_back(r);
   }
   rows_.resize(static_cast<Eigen::Index>(kept.size()), 6);
-  for (size_t i = 0; i < kept.size(); ++i) rows_.row(static_cast<Eigen::Index>(i)) = kept[i].transpose();
+  for (size_t i = 0; i < kept.size(); ++i) {
+    rows_.row(static_cast<Eigen::Index>(i)) = kept[i].transpose();
+  }
 }
 
 int TwistCone::row_sign(int i, const Twist& t) const {
