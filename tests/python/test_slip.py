@@ -222,3 +222,17 @@ def test_slip_maps_script_writes_pngs(tmp_path):
         assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "33:" in r.stdout and "333:" in r.stdout  # the both- and all-slide regions
     assert (tmp_path / "slip_spin_map.png").stat().st_size > 10000
+
+
+def test_stub_lists_every_binding_of_the_slip_submodule():
+    # python/dexhand/_core.pyi keeps `class slip` in step with bind_slip.cpp.
+    import ast
+
+    from dexhand import _core
+
+    stub = Path(__file__).resolve().parents[2] / "python" / "dexhand" / "_core.pyi"
+    tree = ast.parse(stub.read_text())
+    cls = next(n for n in tree.body if isinstance(n, ast.ClassDef) and n.name == "slip")
+    stubbed = {n.name for n in cls.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+    bound = {n for n in dir(_core.slip) if not n.startswith("_")}
+    assert bound == stubbed, (bound - stubbed, stubbed - bound)
