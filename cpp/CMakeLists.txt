@@ -6,7 +6,7 @@ file(GLOB_RECURSE DEXHAND_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}
 list(FILTER DEXHAND_SOURCES EXCLUDE REGEX "/src/io/")
 
 # cddlib (Debian libcdd-dev), GMP rational build only: exact vertex enumeration and LPs
-# for envelop/ and multi_object/ (seeds 001, 002). libcdd (double) is not linked: it
+# for slip/ (seed 000's twist cones), envelop/ and multi_object/ (seeds 001, 002). libcdd (double) is not linked: it
 # exports the same dd_* names.
 find_path(CDDLIB_INCLUDE_DIR cddlib/cdd.h REQUIRED)
 find_library(CDDLIB_GMP_LIBRARY NAMES cddgmp REQUIRED)
@@ -20,7 +20,7 @@ target_compile_options(dexhand PRIVATE ${DEXHAND_WARNINGS})
 target_link_libraries(dexhand PUBLIC Eigen3::Eigen orocos-kdl yaml-cpp
                       PRIVATE urdfdom::urdfdom_model osqp::osqpstatic Qhull::qhull_r
                       ${CDDLIB_GMP_LIBRARY} ${GMPXX_LIBRARY} ${GMP_LIBRARY})
-target_include_directories(dexhand PRIVATE "${CDDLIB_INCLUDE_DIR}")
+target_include_directories(dexhand SYSTEM PRIVATE "${CDDLIB_INCLUDE_DIR}")
 target_compile_definitions(dexhand PUBLIC
   DEXHAND_SOURCE_URDF_DIR="${PROJECT_SOURCE_DIR}/urdf")
 

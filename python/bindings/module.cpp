@@ -10,6 +10,7 @@ void bind_grasp(pybind11::module_& m);
 void bind_sim(pybind11::module_& m);
 void bind_envelop(pybind11::module_& m);
 void bind_multi_object(pybind11::module_& m);
+void bind_slip(pybind11::module_& m);
 }
 
 PYBIND11_MODULE(_core, m) {
@@ -22,4 +23,5 @@ PYBIND11_MODULE(_core, m) {
   dexhand::python::bind_sim(m);
   dexhand::python::bind_envelop(m);
   dexhand::python::bind_multi_object(m);
+  dexhand::python::bind_slip(m);
 }
