@@ -57,7 +57,8 @@ def cmd_run(args: argparse.Namespace) -> int:
               flush=True)
         result = run_hold(object=args.object, duration=args.duration, pull_force=args.pull,
                           pull_start=args.pull_start, pull_duration=args.pull_duration,
-                          seed=args.seed, plot=args.plot or None, progress=True)
+                          seed=args.seed, friction=args.friction, plot=args.plot or None,
+                          progress=True)
     elif args.task == "pinch":
         args.period = args.period or 2.0
         print(f"dexhand run pinch: {args.object}, {1e3 * args.depth:.1f} mm toward the palm and "
@@ -78,7 +79,24 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.save:
         result.recording.save(args.save)
         print(f"  recording: {args.save}")
+    if args.json:
+        _write_json(args, result)
     return 0 if result.held else 1
+
+
+def _write_json(args: argparse.Namespace, result) -> None:
+    """--json FILE: the run's summary dict (dexhand.tasks.registry; what dexhand sweep
+    records per trial)."""
+    import json
+    from pathlib import Path
+
+    from dexhand.tasks import hold_summary, pinch_summary, twiddle_summary
+
+    summary = {"hold": hold_summary, "pinch": pinch_summary, "twiddle": twiddle_summary}[args.task]
+    path = Path(args.json)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(summary(result, args.seed), indent=1) + "\n")
+    print(f"  summary: {path}")
 
 
 def _add_run_arguments(p: argparse.ArgumentParser, task: bool) -> None:
@@ -92,6 +110,9 @@ def _add_run_arguments(p: argparse.ArgumentParser, task: bool) -> None:
     p.add_argument("--pull-start", type=float, default=1.0, help="s (default 1)")
     p.add_argument("--pull-duration", type=float, default=1.0, help="s (default 1)")
     p.add_argument("--seed", type=int, default=0, help="simulator seed (default 0)")
+    p.add_argument("--friction", type=float, default=None,
+                   help="hold: the object's lateral friction, the effective fingertip mu "
+                        "(default: the object URDF's)")
     p.add_argument("--depth", type=float, default=0.01, help="pinch: travel toward the palm, m (default 0.01)")
     p.add_argument("--angle", type=float, default=10.0, help="twiddle: amplitude, deg (default 10)")
     p.add_argument("--period", type=float, default=None,
@@ -99,6 +120,10 @@ def _add_run_arguments(p: argparse.ArgumentParser, task: bool) -> None:
     p.add_argument("--cycles", type=int, default=1, help="pinch, twiddle: cycles (default 1)")
     p.add_argument("--plot", default=None, help="PNG to write (default out/<task>.png; '' for none)")
     p.add_argument("--save", default="", help="also save the recording (.npz)")
+    p.add_argument("--json", default="", metavar="FILE",
+                   help="also write the run's summary as JSON (task, object, seed, held, "
+                        "completed, outcome, max_force_ratio, qp_failures, "
+                        "tendon_saturated_ticks, tick_compute_us_p99 and the task's numbers)")
 
 
 def _add_sim(sub) -> None:
@@ -109,6 +134,18 @@ def _add_sim(sub) -> None:
                        description=sim_lcm.__doc__.split("\n\n")[0])
     sim_lcm.add_arguments(p)
     p.set_defaults(func=sim_lcm.cli_main)
+
+
+def _add_sweep(sub) -> None:
+    """`dexhand sweep`: a task over many trials on Ray (issue 18, dexhand/sweep/cli.py)."""
+    from dexhand.sweep import cli as sweep_cli  # light: ray loads only when it runs
+
+    p = sub.add_parser("sweep", help="a task over many randomized trials on Ray, with a "
+                       "results table, success rate and map",
+                       description=sweep_cli.__doc__,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    sweep_cli.add_arguments(p)
+    p.set_defaults(func=sweep_cli.cli_main)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -133,6 +170,7 @@ def main(argv: list[str] | None = None) -> int:
     bus_demo.add_arguments(p)
     p.set_defaults(func=bus_demo.cli_main)
     _add_sim(sub)
+    _add_sweep(sub)
     from dexhand.bus import tools as bus_tools  # daemon, task, spy, record, plot (issue 6)
 
     bus_tools.register(sub)

@@ -323,6 +323,12 @@ class World:
         self.objects[body] = str(obj)
         return body
 
+    def set_object_friction(self, body: int, lateral_friction: float) -> None:
+        """Set an object's lateral friction (Bullet multiplies it with the hand links' 1.0,
+        so it is the effective hand-object mu); used by sweeps over friction."""
+        p.changeDynamics(body, -1, lateralFriction=float(lateral_friction),
+                         physicsClientId=self.client)
+
     def add_box(self, half_extents, position_world, orientation_xyzw=(0, 0, 0, 1), *,
                 lateral_friction: float = 0.5, name: str = "box") -> int:
         """A static box (mass 0) in the world frame: a table top or a wall (seed 004)."""

@@ -6,10 +6,14 @@ modes; ``run_*`` functions run one against the simulated hand and summarise it.
 """
 
 from .grasp_task import GraspTask, Phase
-from .hold import HoldResult, run_hold
+from .hold import HoldResult, hold_summary, run_hold, run_hold_summary
 from .manipulate import ObjectTrajectoryTask
-from .pinch import PinchResult, run_pinch
-from .twiddle import TwiddleResult, run_twiddle
+from .pinch import PinchResult, pinch_summary, run_pinch, run_pinch_summary
+from .registry import COMMON_KEYS, TASKS, TIMING_KEYS, TaskParam, TaskSpec, get_task, register_task
+from .twiddle import TwiddleResult, run_twiddle, run_twiddle_summary, twiddle_summary
 
-__all__ = ["GraspTask", "HoldResult", "ObjectTrajectoryTask", "Phase", "PinchResult",
-           "TwiddleResult", "run_hold", "run_pinch", "run_twiddle"]
+__all__ = ["COMMON_KEYS", "GraspTask", "HoldResult", "ObjectTrajectoryTask", "Phase",
+           "PinchResult", "TASKS", "TIMING_KEYS", "TaskParam", "TaskSpec", "TwiddleResult",
+           "get_task", "hold_summary", "pinch_summary", "register_task", "run_hold",
+           "run_hold_summary", "run_pinch", "run_pinch_summary", "run_twiddle",
+           "run_twiddle_summary", "twiddle_summary"]

@@ -17,6 +17,7 @@ import dexhand
 from dexhand.sim import Pulse, Simulation
 
 from .grasp_task import GraspTask
+from .registry import TaskParam, TaskSpec, common_summary, register_task
 from .report import ControllerCounters, controller_counters, finish_figure
 
 
@@ -33,6 +34,10 @@ class HoldResult(ControllerCounters):
     closing_time_s: float            # until the grasp reflex ended
     max_slip_ratio: float            # estimated, grasp fingers, during HOLD
     real_time_factor: float
+    t_hold: float = 0.0              # s, when HOLD began
+    friction: float | None = None    # the object's lateral friction if set (None: the URDF's)
+    pull_start: float = 1.0
+    pull_duration: float = 1.0
     recording: object = dataclasses.field(repr=False, default=None)
     #: the slip reflex's events (finger, ratio, threshold, action, grip, time, t), in order
     slip_events: list = dataclasses.field(repr=False, default_factory=list)
@@ -53,14 +58,21 @@ class HoldResult(ControllerCounters):
 
 def run_hold(object: str = "block", duration: float = 3.0, pull_force: float = 1.0,
              pull_start: float = 1.0, pull_duration: float = 1.0, seed: int = 0,
-             config: dexhand.ControllerConfig | None = None, plot: str | Path | None = None,
+             friction: float | None = None, config: dexhand.ControllerConfig | None = None, plot: str | Path | None = None,
              progress: bool = False) -> HoldResult:
     """Run the hold task in-process against the simulated hand and summarise it.
 
     The pull is a force along the palm's -x (away from the fingers), on from
-    ``pull_start`` for ``pull_duration`` seconds.
+    ``pull_start`` for ``pull_duration`` seconds. ``friction``: the object's lateral
+    friction coefficient in pybullet (the hand's links have 1.0 and Bullet multiplies the
+    two, so it is the effective fingertip-object mu; None keeps the URDF's value).
     """
     sim = Simulation(object=object, seed=seed)
+    if friction is not None:
+        if not (np.isfinite(friction) and friction >= 0):
+            sim.close()
+            raise ValueError(f"run_hold: friction must be a finite number >= 0, got {friction!r}")
+        sim.world.set_object_friction(sim.object_id, float(friction))
     cfg = config or dexhand.ControllerConfig()
     cfg.object = object
     cfg.gravity = sim.gravity_palm
@@ -86,11 +98,53 @@ def run_hold(object: str = "block", duration: float = 3.0, pull_force: float = 1
         closing_time_s=float(hold_from - t[0]),
         max_slip_ratio=float(slip.max()),
         **controller_counters(a, i0 if i0 < len(t) else 0),
-        real_time_factor=float(duration / wall), recording=rec, slip_events=list(task.events))
+        real_time_factor=float(duration / wall), t_hold=float(hold_from), friction=friction,
+        pull_start=pull_start, pull_duration=pull_duration, recording=rec,
+        slip_events=list(task.events))
     if plot is not None:
         plot_hold(result, cfg, Path(plot), hold_from)
     sim.close()
     return result
+
+
+def hold_summary(result: HoldResult, seed: int) -> dict:
+    """The hold run as a JSON-able dict (registry.COMMON_KEYS plus the hold's numbers).
+
+    completed: held through the whole pull (a pull that outlasts the run is not ridden
+    out); outcome: dropped (not held), slid (held, but the object moved >= 1 mm from the
+    hold pose by the end) or held."""
+    a = result.recording.arrays
+    i0 = min(int(np.searchsorted(a["t"], result.t_hold)), len(a["t"]) - 1)
+    completed = result.held and result.pull_start + result.pull_duration <= result.duration
+    outcome = ("dropped" if not result.held else
+               "slid" if result.final_displacement_mm >= 1.0 else "held")
+    d = common_summary("hold", result.object, seed, result, a, i0, completed, outcome)
+    d.update(duration=result.duration, pull_force=result.pull_force,
+             pull_start=result.pull_start, pull_duration=result.pull_duration,
+             friction=result.friction, max_displacement_mm=result.max_displacement_mm,
+             final_displacement_mm=result.final_displacement_mm,
+             closing_time_s=result.closing_time_s, max_slip_ratio=result.max_slip_ratio)
+    return d
+
+
+def run_hold_summary(object: str = "block", duration: float = 3.0, pull_force: float = 1.0,
+                     pull_start: float = 1.0, pull_duration: float = 1.0, seed: int = 0,
+                     friction: float | None = None) -> dict:
+    """run_hold with these parameters (no plot), as hold_summary's dict."""
+    return hold_summary(run_hold(object=object, duration=duration, pull_force=pull_force,
+                                 pull_start=pull_start, pull_duration=pull_duration, seed=seed,
+                                 friction=friction), seed)
+
+
+register_task(TaskSpec("hold", run_hold_summary, (
+    TaskParam("object", "block", str, "--object"),
+    TaskParam("duration", 3.0, float, "--duration", "simulated s"),
+    TaskParam("pull_force", 2.0, float, "--pull", "N along palm -x"),
+    TaskParam("pull_start", 1.0, float, "--pull-start", "s"),
+    TaskParam("pull_duration", 1.0, float, "--pull-duration", "s"),
+    TaskParam("seed", 0, int, "--seed"),
+    TaskParam("friction", None, float, "--friction", "object lateral friction (effective mu)"),
+), doc="grasp, hold, ride out a pull"))
 
 
 def plot_hold(result: HoldResult, cfg: dexhand.ControllerConfig, path: Path, t_hold: float) -> Path:

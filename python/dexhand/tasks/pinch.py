@@ -21,6 +21,7 @@ import numpy as np
 import dexhand
 from dexhand.sim import Simulation
 
+from .registry import TaskParam, TaskSpec, common_summary, register_task
 from .report import ControllerCounters, controller_counters, finish_figure, grip_panel
 from .manipulate import (ObjectTrajectoryTask, manipulation_config, quat_to_matrix, rotation_vector,
                          there_and_back)
@@ -146,6 +147,47 @@ def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, c
         plot_pinch(result, Path(plot), direction)
     sim.close()
     return result
+
+
+#: A pinch meets its target when it reaches this share of the commanded depth.
+PINCH_REACHED_SHARE = 0.8
+
+
+def pinch_summary(result: PinchResult, seed: int) -> dict:
+    """The pinch run as a JSON-able dict (registry.COMMON_KEYS plus the pinch's numbers).
+
+    completed: the trajectory ran to its end, the object is held and back within 5 mm,
+    and it reached PINCH_REACHED_SHARE of the depth (a run that missed the depth is not
+    completed: outcome "missed"); outcome dropped when not held."""
+    a = result.recording.arrays
+    i0 = min(int(np.searchsorted(a["t"], result.t_manipulate)), len(a["t"]) - 1)
+    reached = result.reached_depth_mm >= PINCH_REACHED_SHARE * result.depth_mm
+    completed = result.completed and result.held and reached
+    outcome = "dropped" if not result.held else "held" if completed else "missed"
+    d = common_summary("pinch", result.object, seed, result, a, i0, completed, outcome)
+    d.update(depth_mm=result.depth_mm, period_s=result.period_s, cycles=result.cycles,
+             duration=result.duration, trajectory_ran=bool(result.completed),
+             rms_error_mm=result.rms_error_mm, max_error_mm=result.max_error_mm,
+             reached_depth_mm=result.reached_depth_mm, final_offset_mm=result.final_offset_mm,
+             off_axis_max_mm=result.off_axis_max_mm, max_rotation_deg=result.max_rotation_deg,
+             closing_time_s=result.closing_time_s)
+    return d
+
+
+def run_pinch_summary(object: str = "block", depth: float = 0.01, period: float = 2.0,
+                      cycles: int = 1, seed: int = 0) -> dict:
+    """run_pinch with these parameters (no plot), as pinch_summary's dict."""
+    return pinch_summary(run_pinch(object=object, depth=depth, period=period, cycles=cycles,
+                                   seed=seed), seed)
+
+
+register_task(TaskSpec("pinch", run_pinch_summary, (
+    TaskParam("object", "block", str, "--object"),
+    TaskParam("depth", 0.01, float, "--depth", "m toward the palm"),
+    TaskParam("period", 2.0, float, "--period", "s"),
+    TaskParam("cycles", 1, int, "--cycles"),
+    TaskParam("seed", 0, int, "--seed"),
+), doc="move the grasped object toward the palm and back"))
 
 
 def plot_pinch(result: PinchResult, path: Path, direction) -> Path:

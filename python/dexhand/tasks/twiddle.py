@@ -31,6 +31,7 @@ from dexhand.sim import Simulation
 from .manipulate import (AxisRotation, ObjectTrajectoryTask, cross, manipulation_config, min_jerk,
                          quat_to_matrix, rotation_vector)
 from .pinch import reference_at
+from .registry import TaskParam, TaskSpec, common_summary, register_task
 from .report import ControllerCounters, controller_counters, finish_figure, grip_panel
 
 FINGERS = ("thumb", "index", "middle")
@@ -181,6 +182,49 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
         plot_twiddle(result, Path(plot))
     sim.close()
     return result
+
+
+#: A twiddle meets its target when both signed extremes reach this share of the amplitude.
+TWIDDLE_REACHED_SHARE = 0.8
+
+
+def twiddle_summary(result: TwiddleResult, seed: int) -> dict:
+    """The twiddle run as a JSON-able dict (registry.COMMON_KEYS plus the twiddle's numbers).
+
+    completed: the trajectory ran to its end, the object is held, and both extremes
+    reached TWIDDLE_REACHED_SHARE of the amplitude (ratio; else outcome "missed", e.g. a
+    jam); outcome dropped when not held."""
+    a = result.recording.arrays
+    i0 = min(int(np.searchsorted(a["t"], result.t_manipulate)), len(a["t"]) - 1)
+    completed = result.completed and result.held and result.ratio >= TWIDDLE_REACHED_SHARE
+    outcome = "dropped" if not result.held else "held" if completed else "missed"
+    d = common_summary("twiddle", result.object, seed, result, a, i0, completed, outcome)
+    d.update(amplitude_deg=result.amplitude_deg, period_s=result.period_s,
+             cycles=result.cycles, duration=result.duration,
+             trajectory_ran=bool(result.completed), ratio=float(result.ratio),
+             achieved_pos_deg=result.achieved_pos_deg, achieved_neg_deg=result.achieved_neg_deg,
+             rms_angle_error_deg=result.rms_angle_error_deg,
+             max_angle_error_deg=result.max_angle_error_deg,
+             off_axis_rotation_max_deg=result.off_axis_rotation_max_deg,
+             rms_position_error_mm=result.rms_position_error_mm,
+             final_angle_deg=result.final_angle_deg, closing_time_s=result.closing_time_s)
+    return d
+
+
+def run_twiddle_summary(object: str = "block", angle: float = 10.0, period: float = 4.0,
+                        cycles: int = 1, seed: int = 0) -> dict:
+    """run_twiddle with these parameters (no plot), as twiddle_summary's dict."""
+    return twiddle_summary(run_twiddle(object=object, angle=angle, period=period, cycles=cycles,
+                                       seed=seed), seed)
+
+
+register_task(TaskSpec("twiddle", run_twiddle_summary, (
+    TaskParam("object", "block", str, "--object"),
+    TaskParam("angle", 10.0, float, "--angle", "deg amplitude"),
+    TaskParam("period", 4.0, float, "--period", "s per cycle"),
+    TaskParam("cycles", 1, int, "--cycles"),
+    TaskParam("seed", 0, int, "--seed"),
+), doc="rotate the grasped object back and forth"))
 
 
 def plot_twiddle(result: TwiddleResult, path: Path) -> Path:
