@@ -226,6 +226,8 @@ def run(task: str, space, trials: int | None = None, address: str | None = None,
     if not ray.is_initialized():
         kw = dict(include_dashboard=False, log_to_driver=False, configure_logging=False)
         if address is None:
+            # "local": a new instance of our own, never another user's running cluster
+            address = "local"
             kw.update(num_cpus=workers or os.cpu_count() or 1,
                       object_store_memory=80 * 1024 * 1024)
         kw.update(ray_init or {})

@@ -18,7 +18,7 @@ from dexhand.sim import Pulse, Simulation
 
 from .grasp_task import GraspTask
 from .registry import TaskParam, TaskSpec, common_summary, register_task
-from .report import ControllerCounters, controller_counters, finish_figure
+from .report import ControllerCounters, controller_counters, finish_figure, lock_step_config
 
 
 @dataclasses.dataclass
@@ -73,7 +73,7 @@ def run_hold(object: str = "block", duration: float = 3.0, pull_force: float = 1
             sim.close()
             raise ValueError(f"run_hold: friction must be a finite number >= 0, got {friction!r}")
         sim.world.set_object_friction(sim.object_id, float(friction))
-    cfg = config or dexhand.ControllerConfig()
+    cfg = config or lock_step_config(dexhand.ControllerConfig())
     cfg.object = object
     cfg.gravity = sim.gravity_palm
     ctrl = dexhand.GraspController(sim.hand, cfg)
@@ -111,11 +111,12 @@ def hold_summary(result: HoldResult, seed: int) -> dict:
     """The hold run as a JSON-able dict (registry.COMMON_KEYS plus the hold's numbers).
 
     completed: held through the whole pull (a pull that outlasts the run is not ridden
-    out); outcome: dropped (not held), slid (held, but the object moved >= 1 mm from the
+    out; without a pull, held); outcome: dropped (not held), slid (held, but the object moved >= 1 mm from the
     hold pose by the end) or held."""
     a = result.recording.arrays
     i0 = min(int(np.searchsorted(a["t"], result.t_hold)), len(a["t"]) - 1)
-    completed = result.held and result.pull_start + result.pull_duration <= result.duration
+    completed = result.held and (result.pull_force <= 0
+                                 or result.pull_start + result.pull_duration <= result.duration)
     outcome = ("dropped" if not result.held else
                "slid" if result.final_displacement_mm >= 1.0 else "held")
     d = common_summary("hold", result.object, seed, result, a, i0, completed, outcome)

@@ -36,10 +36,11 @@ def manipulation_config() -> dexhand.ControllerConfig:
     drops. Measured: default -> dropped; these gains -> held, RMS 0.4 mm (see
     tests/python/test_tasks_pinch.py).
 
-    qp_time_limit_us stays at the real-time default (200 us of wall clock): on a loaded
-    machine a run can differ from the next one where that limit cuts a solve short
-    (small amplitudes are unaffected; a +-20 deg twiddle is). Set it to 0 for
-    bit-identical simulated runs.
+    qp_time_limit_us stays at the real-time default (200 us of wall clock) here: on a
+    loaded machine a run can differ from the next one where that limit cuts a solve
+    short (small amplitudes are unaffected; a +-20 deg twiddle is). run_pinch and
+    run_twiddle set it to 0 for their lock-step runs (report.lock_step_config) unless
+    given a config.
     """
     cfg = dexhand.ControllerConfig()
     # These gains were tuned without the object-level rotational stiffness; with both the

@@ -22,7 +22,8 @@ import dexhand
 from dexhand.sim import Simulation
 
 from .registry import TaskParam, TaskSpec, common_summary, register_task
-from .report import ControllerCounters, controller_counters, finish_figure, grip_panel
+from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
+                     lock_step_config)
 from .manipulate import (ObjectTrajectoryTask, manipulation_config, quat_to_matrix, rotation_vector,
                          there_and_back)
 
@@ -93,7 +94,7 @@ def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, c
     direction = np.asarray(direction, dtype=float)
     direction = direction / np.linalg.norm(direction)
     sim = Simulation(object=object, seed=seed)
-    cfg = config or manipulation_config()
+    cfg = config or lock_step_config(manipulation_config())
     cfg.object = object
     cfg.gravity = sim.gravity_palm
     ctrl = dexhand.GraspController(sim.hand, cfg)

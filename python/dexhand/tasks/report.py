@@ -34,6 +34,16 @@ class ControllerCounters:
         return [compute, faults]
 
 
+def lock_step_config(cfg):
+    """A task's default controller config for a lock-step run: no wall-clock bound on
+    the force-distribution QP (qp_time_limit_us = 0; OSQP stays bounded by max_iter), so
+    the same seed gives the same run on an idle or a loaded machine (DESIGN.md,
+    Determinism). Measured: with the 200 us default, two pinch runs of seed 3 on this
+    loaded machine differed (1 QP failure against 0, reached depth 10.862 vs 10.863 mm)."""
+    cfg.qp_time_limit_us = 0.0
+    return cfg
+
+
 def controller_counters(a: dict, i0: int) -> dict:
     """Slip, fault and timing counters of a recording's controller status; the compute
     percentiles over the ticks from ``i0`` on."""

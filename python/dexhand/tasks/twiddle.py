@@ -32,7 +32,8 @@ from .manipulate import (AxisRotation, ObjectTrajectoryTask, cross, manipulation
                          quat_to_matrix, rotation_vector)
 from .pinch import reference_at
 from .registry import TaskParam, TaskSpec, common_summary, register_task
-from .report import ControllerCounters, controller_counters, finish_figure, grip_panel
+from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
+                     lock_step_config)
 
 FINGERS = ("thumb", "index", "middle")
 
@@ -116,7 +117,7 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
     amp = np.radians(angle)
     sim = Simulation(object=object, seed=seed)
     pivot = np.asarray(sim.placement.contact_points[0], dtype=float)  # thumb contact
-    cfg = config or manipulation_config()
+    cfg = config or lock_step_config(manipulation_config())
     cfg.object = object
     cfg.gravity = sim.gravity_palm
     ctrl = dexhand.GraspController(sim.hand, cfg)

@@ -1,0 +1,197 @@
+"""dexhand.sweep and the tasks' summaries: real lock-step runs of the hold on real Ray
+workers (2 CPUs), real Parquet files.
+
+Where the expected values come from: determinism (the same sweep, and a trial rerun
+alone through its printed `dexhand run` command, give the same numbers bit for bit but
+for the wall-clock keys, DESIGN.md "Determinism"); the Wilson interval against scipy's
+binomtest; a failing trial is one that raises (a friction below 0, rejected by
+run_hold) or that cannot finish (1000 s simulated) inside its time limit.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shlex
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+ray = pytest.importorskip("ray")
+pa = pytest.importorskip("pyarrow")
+
+import dexhand.sweep as sweep  # noqa: E402
+from dexhand.tasks import TIMING_KEYS, TaskParam, TaskSpec, get_task, register_task  # noqa: E402
+from dexhand.tasks.registry import without_timing  # noqa: E402
+
+DEXHAND = str(Path(sys.executable).with_name("dexhand"))
+#: Short hold trials: 0.6 s simulated, a pull of up to 5 N for 0.3 s.
+HOLD_FIXED = dict(duration=0.6, pull_start=0.2, pull_duration=0.3)
+HOLD_SPACE = ["pull_force=0:5", "friction=0.2:1.0"]
+WALL_COLUMNS = set(TIMING_KEYS) | {"wall_s"}
+
+
+def comparable(table) -> list[dict]:
+    """The rows without the wall-clock columns (everything else is deterministic)."""
+    return [{k: v for k, v in r.items() if k not in WALL_COLUMNS} for r in table.to_pylist()]
+
+
+@pytest.fixture(scope="module")
+def ray_two_workers():
+    ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False,
+             configure_logging=False, object_store_memory=80 * 1024 * 1024)
+    yield
+    ray.shutdown()
+
+
+@pytest.fixture(scope="module")
+def reference(ray_two_workers, tmp_path_factory):
+    out = tmp_path_factory.mktemp("sweep") / "hold.parquet"
+    table = sweep.run("hold", HOLD_SPACE, trials=20, seed=5, fixed=HOLD_FIXED, workers=2, out=out)
+    return table, out
+
+
+def test_summary_same_seed_same_dict():
+    spec = get_task("hold")
+    p = dict(spec.defaults(), **HOLD_FIXED, pull_force=3.0, friction=0.4, seed=11)
+    a, b = spec.summary(**p), spec.summary(**p)
+    assert set(TIMING_KEYS) <= set(a)
+    assert without_timing(a) == without_timing(b)
+    for key in ("task", "object", "seed", "held", "completed", "outcome", "max_force_ratio",
+                "qp_failures", "tendon_saturated_ticks", "tick_compute_us_p99"):
+        assert key in a, key
+    assert a["completed"] == (a["held"] and p["pull_start"] + p["pull_duration"] <= p["duration"])
+    # A pull that outlasts the run is not ridden out: never "completed", even when held.
+    c = spec.summary(**dict(p, pull_duration=5.0))
+    assert not c["completed"]
+
+
+def test_pinch_and_twiddle_summaries_are_deterministic():
+    for name, p in (("pinch", dict(period=0.6)), ("twiddle", dict(period=1.0, angle=8.0))):
+        spec = get_task(name)
+        params = dict(spec.defaults(), **p, seed=3)
+        a, b = spec.summary(**params), spec.summary(**params)
+        assert without_timing(a) == without_timing(b), name
+        # completed only when the target was met, not merely when the trajectory ran
+        if a["completed"]:
+            assert a["held"] and a["trajectory_ran"]
+        assert a["outcome"] in ("held", "missed", "dropped")
+
+
+def test_space_parsing_and_trials():
+    d = sweep.parse_vary("mu=0.1:1:log")
+    assert (d.kind, d.lo, d.hi) == ("log", 0.1, 1.0)
+    assert sweep.parse_vary("object=block,card").values == ("block", "card")
+    for bad in ("mu", "mu=1:0", "mu=0:1:lin", "mu=-1:1:log", "mu=a:1"):
+        with pytest.raises(ValueError, match="--vary"):
+            sweep.parse_vary(bad)
+    dims = sweep.as_space(["a=0:1", "b=1:100:log", "c=x,y"])
+    ten, five = sweep.make_trials(dims, 10, 3), sweep.make_trials(dims, 5, 3)
+    assert ten[:5] == five  # trial i depends on (seed, i) only
+    assert all(0 <= t["a"] < 1 and 1 <= t["b"] < 100 and t["c"] in ("x", "y") for t in ten)
+    assert len({t["seed"] for t in ten}) == 10
+    g = sweep.make_trials(sweep.as_space(["a=0:1", "c=x,y"]), None, 0, grid=3)
+    assert [(t["a"], t["c"]) for t in g] == [(a, c) for a in (0.0, 0.5, 1.0) for c in "xy"]
+
+
+def test_wilson_interval_against_scipy():
+    from scipy.stats import binomtest
+
+    for k, n in ((0, 10), (7, 20), (20, 20), (123, 400)):
+        ci = binomtest(k, n).proportion_ci(confidence_level=0.95, method="wilson")
+        lo, hi = sweep.wilson_interval(k, n)
+        assert lo == pytest.approx(ci.low, abs=1e-9) and hi == pytest.approx(ci.high, abs=1e-9)
+
+
+def test_unknown_parameter_is_named_before_ray_starts():
+    with pytest.raises(ValueError, match="no parameter 'mu'"):
+        sweep.run("hold", ["mu=0:1"], trials=2)
+    with pytest.raises(ValueError, match="unknown task 'juggle'"):
+        sweep.run("juggle", [], trials=2)
+
+
+def test_a_task_plugs_in_by_registering():
+    spec = register_task(TaskSpec("test_noop", lambda x=1.0, seed=0: {"x": x}, (
+        TaskParam("x", 1.0, float, "--x"), TaskParam("seed", 0, int, "--seed"))))
+    assert get_task("test_noop") is spec
+    assert spec.command({"x": 0.1, "seed": 2}) == "dexhand run test_noop --x 0.1 --seed 2 --plot ''"
+
+
+def test_same_sweep_twice_same_table(reference, ray_two_workers):
+    table, out = reference
+    assert table.num_rows == 20
+    assert set(table.column("status").to_pylist()) == {"ok"}
+    assert table.column("trial").to_pylist() == list(range(20))
+    again = sweep.run("hold", HOLD_SPACE, trials=20, seed=5, fixed=HOLD_FIXED, workers=2)
+    assert comparable(again) == comparable(table)
+    assert comparable(sweep.read_table(out)) == comparable(table)
+    s = sweep.summarize(table)
+    assert s["trials"] == 20 and 0 <= s["ci95"][0] <= s["rate"] <= s["ci95"][1] <= 1
+    assert sweep.plot_map(table, out.with_suffix(".png")).stat().st_size > 0
+
+
+def test_printed_command_reproduces_its_row(reference):
+    table, out = reference
+    row = table.to_pylist()[7]
+    words = shlex.split(row["command"])
+    assert words[:3] == ["dexhand", "run", "hold"]
+    js = out.with_name("trial7.json")
+    subprocess.run([DEXHAND, *words[1:], "--json", str(js)], check=False, capture_output=True,
+                   timeout=600)
+    alone = json.loads(js.read_text())
+    assert without_timing(alone) == {k: row[k] for k in without_timing(alone)}
+
+
+def test_kill_and_resume_loses_nothing(reference, ray_two_workers, tmp_path):
+    table, _ = reference
+    out = tmp_path / "hold.parquet"
+    journal = out.with_name(out.name + ".journal.jsonl")
+    cmd = [DEXHAND, "sweep", "hold", "--trials", "20", "--seed", "5", "--workers", "2",
+           "--out", str(out), "--quiet", "--plot", ""]
+    cmd += [a for v in HOLD_SPACE for a in ("--vary", v)]
+    cmd += [a for k, v in HOLD_FIXED.items() for a in ("--set", f"{k}={v}")]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    try:
+        # Kill once a few rows are in (polling the file, not a time limit on the sweep).
+        while proc.poll() is None:
+            if journal.exists() and len(journal.read_text().splitlines()) >= 1 + 6:
+                break
+            time.sleep(0.2)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    kept = len([ln for ln in journal.read_text().splitlines()[1:] if ln.strip()])
+    assert kept >= 6
+    resumed = sweep.run("hold", HOLD_SPACE, trials=20, seed=5, fixed=HOLD_FIXED, workers=2,
+                        out=out, resume=True)
+    assert comparable(resumed) == comparable(table)
+    assert comparable(sweep.read_table(out)) == comparable(table)
+    # A resume of another sweep into the same file is refused.
+    with pytest.raises(ValueError, match="another sweep"):
+        sweep.run("hold", HOLD_SPACE, trials=21, seed=5, fixed=HOLD_FIXED, out=out, resume=True)
+
+
+def test_failing_and_hanging_trials_are_recorded(ray_two_workers, tmp_path):
+    # A 60 s limit: the short trials take about a second; the 1000 s one would take minutes.
+    table = sweep.run("hold", ["friction=-1.0,0.6", "duration=0.4,1000.0"], grid=1,
+                      fixed=dict(pull_force=0.0), workers=2, timeout=60.0,
+                      out=tmp_path / "faults.csv")
+    rows = {(r["param_friction"], r["param_duration"]): r for r in table.to_pylist()}
+    assert len(rows) == 4
+    for d in (0.4, 1000.0):
+        assert rows[(-1.0, d)]["status"] == "error"
+        assert "friction must be a finite number >= 0" in rows[(-1.0, d)]["error"]
+    assert rows[(0.6, 0.4)]["status"] == "ok" and rows[(0.6, 0.4)]["held"]
+    assert rows[(0.6, 1000.0)]["status"] == "timeout"
+    s = sweep.summarize(table)
+    assert (s["errors"], s["timeouts"], s["succeeded"]) == (2, 1, 1)
+    assert math.isclose(s["rate"], 0.25)
+    assert {w["trial"] for w in s["worst"][:3]} == {r["trial"] for r in rows.values()
+                                                   if r["status"] != "ok"}
