@@ -195,3 +195,13 @@ def test_failing_and_hanging_trials_are_recorded(ray_two_workers, tmp_path):
     assert math.isclose(s["rate"], 0.25)
     assert {w["trial"] for w in s["worst"][:3]} == {r["trial"] for r in rows.values()
                                                    if r["status"] != "ok"}
+
+
+def test_cli_sweep_help_and_bad_vary():
+    from dexhand.cli import main
+
+    with pytest.raises(SystemExit) as e:
+        main(["sweep", "--help"])
+    assert e.value.code == 0
+    assert main(["sweep", "hold", "--vary", "mu=0:1", "--trials", "2"]) == 2   # no such parameter
+    assert main(["sweep", "hold", "--vary", "pull_force=1:0", "--trials", "2"]) == 2  # lo > hi
