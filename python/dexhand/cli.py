@@ -111,6 +111,10 @@ def _add_sim(sub) -> None:
     p.set_defaults(func=sim_lcm.cli_main)
 
 
+#: `dexhand run <task>` tasks with their own parsers (dexhand/tasks/task_cli.py).
+RUN_OWN_OPTIONS = ("slip", "torque-sense")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="dexhand",
@@ -122,7 +126,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--posture", choices=("zero", "mid"), default="mid",
                    help="posture for the fingertip poses: all joints zero, or mid-range")
     p.set_defaults(func=cmd_info)
-    p = sub.add_parser("run", help=cmd_run.__doc__.splitlines()[0], description=cmd_run.__doc__)
+    p = sub.add_parser("run", help=cmd_run.__doc__.splitlines()[0], description=cmd_run.__doc__,
+                       epilog="also: " + ", ".join(f"dexhand run {t} --help" for t in RUN_OWN_OPTIONS))
     _add_run_arguments(p, task=True)
     p.set_defaults(func=cmd_run)
     from dexhand.bus import demo as bus_demo  # the README demo: daemon + sim over LCM (issue 6)
@@ -136,6 +141,11 @@ def main(argv: list[str] | None = None) -> int:
     from dexhand.bus import tools as bus_tools  # daemon, task, spy, record, plot (issue 6)
 
     bus_tools.register(sub)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if len(argv) >= 2 and argv[0] == "run" and argv[1] in RUN_OWN_OPTIONS:
+        from dexhand.tasks import task_cli  # issue 14: tasks with their own options
+
+        return task_cli.main(argv[1], argv[2:])
     args = parser.parse_args(argv)
     try:
         return args.func(args)

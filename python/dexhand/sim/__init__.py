@@ -8,7 +8,7 @@ simulation.py (the lock-step host).
 """
 
 from .actuators import ActuatorParams, CommandCounters, ElastoPlasticFriction, TendonActuators
-from .disturbances import Disturbance, Pulse, Ramp, Step
+from .disturbances import Disturbance, Piecewise, Pulse, Ramp, Step
 from .grip_controller import GripController
 from .initial_grasp import GraspPlacement, three_finger_grasp
 from .recording import Recording
@@ -19,7 +19,7 @@ from .world import BUNDLED_OBJECTS, CONTACT_GROUPS, World
 __all__ = [
     "ActuatorParams", "BUNDLED_OBJECTS", "CONTACT_GROUPS", "CommandCounters", "Disturbance",
     "ElastoPlasticFriction",
-    "GraspPlacement", "GripController", "JointSensors", "MotionCapture", "Pulse", "Ramp",
+    "GraspPlacement", "GripController", "JointSensors", "MotionCapture", "Piecewise", "Pulse", "Ramp",
     "Recording", "SensorParams", "Simulation", "Step", "TendonActuators", "TensionSensors",
     "World", "three_finger_grasp",
 ]

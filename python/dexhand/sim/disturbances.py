@@ -6,7 +6,9 @@ these script that from Python:
     sim.add_disturbance(Ramp(force=(0, 0, -3.0), start=0.5, duration=2.0))
 
 Forces and torques are in the world frame (``frame="world"``) or in the palm frame
-(``frame="palm"``, turned with the wrist). N and N m.
+(``frame="palm"``, turned with the wrist). N and N m. Piecewise scales one wrench by a
+piecewise-linear profile (a torque that rises, holds and falls, as the torque-sensing
+task's trials need).
 """
 
 from __future__ import annotations
@@ -76,3 +78,36 @@ def Pulse(force=(0.0, 0.0, 0.0), torque=(0.0, 0.0, 0.0), start: float = 0.0, dur
           frame: str = "world") -> Disturbance:
     """A force/torque on for [start, start + duration)."""
     return Disturbance(force, torque, start, duration, "pulse", frame)
+
+
+@dataclass
+class Piecewise(Disturbance):
+    """A force/torque scaled by a piecewise-linear profile: ``scale(t)`` interpolates
+    ``values`` at the increasing ``times`` (s), and holds the first value before the first
+    time and the last after the last (any finite values: a negative one reverses the
+    wrench)."""
+
+    times: tuple = (0.0,)
+    values: tuple = (0.0,)
+
+    def __post_init__(self):
+        self.kind = "piecewise"
+        self.force = np.asarray(self.force, dtype=float).reshape(3)
+        self.torque = np.asarray(self.torque, dtype=float).reshape(3)
+        self.times = np.asarray(self.times, dtype=float).reshape(-1)
+        self.values = np.asarray(self.values, dtype=float).reshape(-1)
+        if self.frame not in ("world", "palm"):
+            raise ValueError(f"Disturbance.frame must be world or palm, got {self.frame!r}")
+        if not (np.all(np.isfinite(self.force)) and np.all(np.isfinite(self.torque))):
+            raise ValueError(f"Piecewise: force {self.force} and torque {self.torque} must be finite")
+        if (len(self.times) == 0 or self.times.shape != self.values.shape
+                or not np.all(np.isfinite(self.times)) or not np.all(np.isfinite(self.values))):
+            raise ValueError(f"Piecewise: need as many finite times as values (at least one), "
+                             f"got times {self.times}, values {self.values}")
+        if np.any(np.diff(self.times) <= 0):
+            raise ValueError(f"Piecewise: times must increase, got {self.times}")
+        self.start = float(self.times[0])
+        self.duration = float(self.times[-1] - self.times[0])
+
+    def scale(self, t: float) -> float:
+        return float(np.interp(t, self.times, self.values))

@@ -1,0 +1,192 @@
+"""`dexhand run slip` and `dexhand run torque-sense` (issue 14): each task with its own
+options, every number and output path checked before anything starts (a message naming
+the option, exit 2), the summary printed, `--json FILE` written, and an honest exit code
+(1 when a target was missed, naming it).
+
+cli.py hands ``dexhand run <task> ...`` for the tasks in TASKS to main(); each task's
+add_arguments / cli_main pair also fits a per-task subparser as is.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+
+class ArgumentError(ValueError):
+    """A bad option value (exit 2)."""
+
+
+def number(args: argparse.Namespace, name: str, *, positive: bool = False) -> float:
+    """The option's value, checked finite and >= 0 (> 0 with positive)."""
+    v = getattr(args, name.lstrip("-").replace("-", "_"))
+    if not math.isfinite(v) or v < 0 or (positive and v == 0):
+        raise ArgumentError(f"{name} must be a finite number {'> 0' if positive else '>= 0'}, got {v!r}")
+    return v
+
+
+def output_path(args: argparse.Namespace, name: str) -> Path | None:
+    """The output file the option names (None if empty), checked writable before the run:
+    not a directory, its folder creatable."""
+    v = getattr(args, name.lstrip("-").replace("-", "_"))
+    if not v:
+        return None
+    p = Path(v)
+    if p.is_dir():
+        raise ArgumentError(f"{name} {v!r} is a directory, not a file")
+    parent = p.parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        raise ArgumentError(f"{name} {v!r}: {parent} is not a directory")
+    import os
+
+    if not os.access(parent, os.W_OK):
+        raise ArgumentError(f"{name} {v!r}: {parent} is not writable")
+    return p
+
+
+def _common(p: argparse.ArgumentParser, task: str) -> None:
+    p.add_argument("--object", default="block",
+                   help="bundled object (block, cassette, card, sphere, pen) or URDF path")
+    p.add_argument("--seed", type=int, default=0, help="simulator and task seed (default 0)")
+    p.add_argument("--plot", default=f"out/{task}.png",
+                   help=f"PNG to write (default out/{task}.png; '' for none)")
+    p.add_argument("--json", default="", metavar="FILE", help="write the summary as JSON")
+    p.add_argument("--save", default="", metavar="FILE", help="also save the recording (.npz)")
+
+
+def _check_common(args: argparse.Namespace) -> dict:
+    if args.seed < 0:
+        raise ArgumentError(f"--seed must be a non-negative integer, got {args.seed}")
+    return {"plot": output_path(args, "--plot"), "json": output_path(args, "--json"),
+            "save": output_path(args, "--save")}
+
+
+def _finish(result, outputs: dict) -> int:
+    print("\n".join(result.lines()))
+    if outputs["plot"]:
+        print(f"  plot: {outputs['plot']}")
+    if outputs["save"]:
+        outputs["save"].parent.mkdir(parents=True, exist_ok=True)
+        result.recording.save(outputs["save"])
+        print(f"  recording: {outputs['save']}")
+    if outputs["json"]:
+        outputs["json"].parent.mkdir(parents=True, exist_ok=True)
+        outputs["json"].write_text(json.dumps(result.as_dict(), indent=2) + "\n")
+        print(f"  summary: {outputs['json']}")
+    return 0 if result.ok else 1
+
+
+# ------------------------------------------------------------------ slip
+def add_slip_arguments(p: argparse.ArgumentParser) -> None:
+    _common(p, "slip")
+    p.add_argument("--force", type=float, default=2.5, help="pull, N (default 2.5)")
+    p.add_argument("--direction", default="tangential",
+                   help="pull direction: tangential (palm -z, tangent to the thumb's contact, "
+                        "the default), out (palm +z), normal (palm -x, the thumb's normal, as "
+                        "`run hold`), or --direction=X,Y,Z in the palm frame")
+    p.add_argument("--profile", choices=("ramp", "step"), default="ramp",
+                   help="ramp from --pull-start over --ramp s, or a step at --pull-start")
+    p.add_argument("--pull-start", type=float, default=0.5, help="s (default 0.5)")
+    p.add_argument("--ramp", type=float, default=1.0, help="ramp's rise time, s (default 1)")
+    p.add_argument("--duration", type=float, default=2.5, help="simulated seconds (default 2.5)")
+    p.add_argument("--no-reflex", action="store_true",
+                   help="the slip reflex never raises the grip (it still judges the ratio)")
+
+
+def _direction(text: str):
+    if "," not in text:
+        return text
+    try:
+        v = [float(x) for x in text.split(",")]
+    except ValueError:
+        raise ArgumentError(f"--direction {text!r}: expected tangential, out, normal or X,Y,Z") from None
+    if len(v) != 3 or not all(map(math.isfinite, v)) or not any(v):
+        raise ArgumentError(f"--direction {text!r}: need three finite numbers, not all zero")
+    return v
+
+
+def cli_slip(args: argparse.Namespace) -> int:
+    from .slip import DIRECTIONS, run_slip  # pybullet loads only when the task runs
+
+    force = number(args, "--force")
+    start = number(args, "--pull-start")
+    ramp = number(args, "--ramp", positive=args.profile == "ramp")
+    duration = number(args, "--duration", positive=True)
+    end = start + (ramp if args.profile == "ramp" else 0.0)
+    if duration <= end:
+        raise ArgumentError(f"--duration {duration} s must be longer than the pull's rise, "
+                            f"which ends at {end} s (--pull-start + --ramp)")
+    direction = _direction(args.direction)
+    if isinstance(direction, str) and direction not in DIRECTIONS:
+        raise ArgumentError(f"--direction {direction!r}: expected {', '.join(DIRECTIONS)} or X,Y,Z")
+    out = _check_common(args)
+    print(f"dexhand run slip: {args.object}, {force:.1f} N {args.profile} pull ({args.direction}) "
+          f"from {start:.1f} s, reflex {'off' if args.no_reflex else 'on'}, "
+          f"{duration:.1f} s simulated", flush=True)
+    result = run_slip(object=args.object, force=force, direction=direction, profile=args.profile,
+                      pull_start=start, ramp=ramp, duration=duration, reflex=not args.no_reflex,
+                      seed=args.seed, plot=out["plot"], progress=duration >= 10)
+    return _finish(result, out)
+
+
+# ------------------------------------------------------------------ torque-sense
+def add_torque_sense_arguments(p: argparse.ArgumentParser) -> None:
+    _common(p, "torque-sense")
+    p.add_argument("--trials", type=int, default=10, help="torque trials (default 10)")
+    p.add_argument("--torque-min", type=float, default=5.0,
+                   help="least peak torque, mN m (default 5)")
+    p.add_argument("--torque-max", type=float, default=20.0,
+                   help="largest peak torque, mN m (default 20)")
+    p.add_argument("--settle", type=float, default=0.5,
+                   help="s of holding before the first trial (default 0.5)")
+
+
+def cli_torque_sense(args: argparse.Namespace) -> int:
+    from .torque_sense import TRIAL, run_torque_sense
+
+    if not 1 <= args.trials <= 10000:
+        raise ArgumentError(f"--trials must be in [1, 10000], got {args.trials}")
+    lo = number(args, "--torque-min", positive=True)
+    hi = number(args, "--torque-max", positive=True)
+    if lo > hi:
+        raise ArgumentError(f"--torque-min {lo} must not exceed --torque-max {hi}")
+    if hi > 1000.0:
+        raise ArgumentError(f"--torque-max {hi} mN m is beyond any grasp of this hand "
+                            f"(its fingers give about 50 mN m)")
+    settle = number(args, "--settle", positive=True)
+    out = _check_common(args)
+    duration = settle + args.trials * TRIAL
+    print(f"dexhand run torque-sense: {args.object}, {args.trials} trial(s) of {lo:.0f}-{hi:.0f} "
+          f"mN m about palm x, {duration:.1f} s simulated", flush=True)
+    result = run_torque_sense(object=args.object, trials=args.trials, torque_min=1e-3 * lo,
+                              torque_max=1e-3 * hi, settle=settle, seed=args.seed,
+                              plot=out["plot"], progress=duration >= 10)
+    return _finish(result, out)
+
+
+#: task name -> (help, add_arguments, cli_main)
+TASKS = {
+    "slip": ("hold the block and pull it tangentially, with or without the slip reflex "
+             "(seed 004 fig. 5)", add_slip_arguments, cli_slip),
+    "torque-sense": ("hold the block and tell an external torque's direction and trend from "
+                     "the estimated finger forces (seed 004 sec. 6.2)",
+                     add_torque_sense_arguments, cli_torque_sense),
+}
+
+
+def main(task: str, argv: list[str]) -> int:
+    """``dexhand run <task> argv...``: parse, check, run; 2 on a bad option."""
+    help_, add, run = TASKS[task]
+    p = argparse.ArgumentParser(prog=f"dexhand run {task}", description=help_)
+    add(p)
+    args = p.parse_args(argv)
+    try:
+        return run(args)
+    except (ArgumentError, RuntimeError, ValueError, FileNotFoundError) as e:
+        print(f"dexhand run {task}: error: {e}", file=sys.stderr)
+        return 2
