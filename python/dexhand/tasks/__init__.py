@@ -9,7 +9,10 @@ from .grasp_task import GraspTask, Phase
 from .hold import HoldResult, run_hold
 from .manipulate import ObjectTrajectoryTask
 from .pinch import PinchResult, run_pinch
+from .slip import SlipResult, run_slip
+from .torque_sense import TorqueSenseResult, run_torque_sense
 from .twiddle import TwiddleResult, run_twiddle
 
 __all__ = ["GraspTask", "HoldResult", "ObjectTrajectoryTask", "Phase", "PinchResult",
-           "TwiddleResult", "run_hold", "run_pinch", "run_twiddle"]
+           "SlipResult", "TorqueSenseResult", "TwiddleResult", "run_hold", "run_pinch",
+           "run_slip", "run_torque_sense", "run_twiddle"]

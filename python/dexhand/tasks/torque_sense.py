@@ -219,7 +219,12 @@ def run_torque_sense(object: str = "block", trials: int = 10, torque_min: float 
     duration = settle + int(trials) * TRIAL
     sim = Simulation(object=object, seed=seed)
     try:
-        cfg = config or dexhand.ControllerConfig()
+        cfg = config
+        if cfg is None:
+            cfg = dexhand.ControllerConfig()
+            # Lock-step: no wall-clock bound on a QP solve, so a run repeats bit for bit on a
+            # loaded machine (the 200 us default belongs to the daemon).
+            cfg.qp_time_limit_us = 0.0
         cfg.object = object
         cfg.gravity = sim.gravity_palm
         ctrl = dexhand.GraspController(sim.hand, cfg)
