@@ -10,10 +10,13 @@ from .hold import HoldResult, hold_summary, run_hold, run_hold_summary
 from .manipulate import ObjectTrajectoryTask
 from .pinch import PinchResult, pinch_summary, run_pinch, run_pinch_summary
 from .registry import COMMON_KEYS, TASKS, TIMING_KEYS, TaskParam, TaskSpec, get_task, register_task
+from .slip import SlipResult, run_slip
+from .torque_sense import TorqueSenseResult, run_torque_sense
 from .twiddle import TwiddleResult, run_twiddle, run_twiddle_summary, twiddle_summary
 
 __all__ = ["COMMON_KEYS", "GraspTask", "HoldResult", "ObjectTrajectoryTask", "Phase",
-           "PinchResult", "TASKS", "TIMING_KEYS", "TaskParam", "TaskSpec", "TwiddleResult",
-           "get_task", "hold_summary", "pinch_summary", "register_task", "run_hold",
-           "run_hold_summary", "run_pinch", "run_pinch_summary", "run_twiddle",
-           "run_twiddle_summary", "twiddle_summary"]
+           "PinchResult", "SlipResult", "TASKS", "TIMING_KEYS", "TaskParam", "TaskSpec",
+           "TorqueSenseResult", "TwiddleResult", "get_task", "hold_summary", "pinch_summary",
+           "register_task", "run_hold", "run_hold_summary", "run_pinch", "run_pinch_summary",
+           "run_slip", "run_torque_sense", "run_twiddle", "run_twiddle_summary",
+           "twiddle_summary"]
