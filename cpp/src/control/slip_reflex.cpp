@@ -7,7 +7,7 @@ namespace dexhand {
 
 SlipReflex::SlipReflex(const SlipReflexConfig& config) : config_(config) { reset(0.0); }
 
-void SlipReflex::reset(double grip) {
+void SlipReflex::reset(double grip) noexcept {
   grip_ = grip;
   ratio_.fill(0.0);
   firing_.fill(false);
@@ -15,17 +15,17 @@ void SlipReflex::reset(double grip) {
   num_events_ = 0;
 }
 
-bool SlipReflex::any_firing() const {
+bool SlipReflex::any_firing() const noexcept {
   return std::any_of(firing_.begin(), firing_.end(), [](bool b) { return b; });
 }
 
-double SlipReflex::slip_ratio(const Eigen::Vector3d& force, const Eigen::Vector3d& normal) {
+double SlipReflex::slip_ratio(const Eigen::Vector3d& force, const Eigen::Vector3d& normal) noexcept {
   const double fn = force.dot(normal);
   if (!(fn > 0.0)) return 0.0;
   return (force - fn * normal).norm() / fn;
 }
 
-void SlipReflex::push(const SlipEvent& e) {
+void SlipReflex::push(const SlipEvent& e) noexcept {
   if (num_events_ == kMaxEvents) {
     ++dropped_events_;
     return;
@@ -36,7 +36,7 @@ void SlipReflex::push(const SlipEvent& e) {
 double SlipReflex::update(const std::array<Eigen::Vector3d, kNumFingers>& force,
                           const std::array<Eigen::Vector3d, kNumFingers>& normal,
                           const std::array<bool, kNumFingers>& in_contact, double nominal,
-                          double dt, double time) {
+                          double dt, double time) noexcept {
   const double release = config_.threshold * (1.0 - config_.hysteresis);
   for (int f = 0; f < kNumFingers; ++f) {
     const double fn = force[f].dot(normal[f]);

@@ -33,7 +33,7 @@ TendonAllocator::TendonAllocator(const HandModel& model, double pretension)
   }
 }
 
-bool TendonAllocator::allocate(const JointVector& tau, TendonVector& T) const {
+bool TendonAllocator::allocate(const JointVector& tau, TendonVector& T) const noexcept {
   const JointVector d = A_inv_ * tau;  // T_flexor - T_extensor per joint
   bool within = true;
   for (int j = 0; j < kNumJoints; ++j) {

@@ -15,7 +15,7 @@ TendonForceEstimator::TendonForceEstimator(const TendonForceEstimatorConfig& con
   reset();
 }
 
-void TendonForceEstimator::reset() {
+void TendonForceEstimator::reset() noexcept {
   primed_ = false;
   for (int f = 0; f < kNumFingers; ++f) {
     raw_[f].setZero();
@@ -28,7 +28,7 @@ void TendonForceEstimator::reset() {
 void TendonForceEstimator::update(const TendonMatrix& R, const TendonVector& tension,
                                   const JointVector& tau_model,
                                   const std::array<FingerJacobian, kNumFingers>& jacobians,
-                                  const Eigen::Matrix<double, kNumJoints, kNumJoints>& mass) {
+                                  const Eigen::Matrix<double, kNumJoints, kNumJoints>& mass) noexcept {
   // Seed 004 sec. 6: joint torque from the tendons, less what the finger's own
   // dynamics take, is what the fingertip force costs: tau_ext = Jv^T F.
   const JointVector tau = R * tension - tau_model;

@@ -114,7 +114,7 @@ void joint_dynamics(const HandModel&, HandData& data, const JointVector& q,
 }
 
 void compute_all_terms(const HandModel& model, HandData& data, const JointVector& q,
-                       const JointVector& qd) {
+                       const JointVector& qd) noexcept {
   (void)model;
   using Vec3 = Eigen::Vector3d;
   using Mat3 = Eigen::Matrix3d;

@@ -2,7 +2,7 @@
 
 namespace dexhand {
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& x) {
+Eigen::Matrix3d skew(const Eigen::Vector3d& x) noexcept {
   Eigen::Matrix3d S;
   S << 0.0, -x.z(), x.y(),  //
       x.z(), 0.0, -x.x(),   //

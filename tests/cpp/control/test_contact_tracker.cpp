@@ -1,5 +1,5 @@
-// Fingertip-object contact geometry against closed forms (distances to a sphere, box
-// faces and a cylinder's side and cap), and the force hysteresis of ContactTracker.
+// The force hysteresis of ContactTracker (the geometry it reads has its own test,
+// tests/cpp/grasp/test_fingertip_contact.cpp).
 #include <gtest/gtest.h>
 
 #include "dexhand/control/contact_tracker.hpp"
@@ -13,49 +13,6 @@ ObjectModel box(double hx, double hy, double hz) {
   m.half_extents = {hx, hy, hz};
   m.mass = 0.1;
   return m;
-}
-
-TEST(FingertipContact, SphereObject) {
-  ObjectModel s;
-  s.shape = ObjectModel::Shape::kSphere;
-  s.half_extents.setConstant(0.05);
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.translation() = Eigen::Vector3d(0.1, 0.0, 0.0);
-  const auto c = fingertip_contact(s, pose, {0.1, 0.08, 0.0}, 0.01);
-  EXPECT_NEAR(c.gap, 0.08 - 0.05 - 0.01, 1e-12);
-  EXPECT_TRUE(c.point.isApprox(Eigen::Vector3d(0.1, 0.05, 0.0), 1e-12));
-  EXPECT_TRUE(c.normal.isApprox(Eigen::Vector3d(0.0, -1.0, 0.0), 1e-12));  // into the object
-}
-
-TEST(FingertipContact, BoxFaceEdgeAndInside) {
-  const ObjectModel b = box(0.065, 0.03, 0.015);
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  // Rotate the block 90 deg about z: its y face now points along -x/+x of the palm.
-  pose.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  auto c = fingertip_contact(b, pose, {0.05, 0.0, 0.0}, 0.01);
-  EXPECT_NEAR(c.gap, 0.05 - 0.03 - 0.01, 1e-12);
-  EXPECT_TRUE(c.normal.isApprox(Eigen::Vector3d(-1.0, 0.0, 0.0), 1e-12));
-  // Off an edge: distance to the edge line.
-  pose.setIdentity();
-  c = fingertip_contact(b, pose, {0.065 + 0.03, 0.03 + 0.04, 0.0}, 0.0);
-  EXPECT_NEAR(c.gap, 0.05, 1e-12);
-  // Inside, nearest the +z face 5 mm away.
-  c = fingertip_contact(b, pose, {0.0, 0.0, 0.010}, 0.01);
-  EXPECT_NEAR(c.gap, -0.005 - 0.01, 1e-12);
-  EXPECT_TRUE(c.normal.isApprox(Eigen::Vector3d(0.0, 0.0, -1.0), 1e-12));
-}
-
-TEST(FingertipContact, CylinderSideAndCap) {
-  ObjectModel cyl;
-  cyl.shape = ObjectModel::Shape::kCylinder;
-  cyl.half_extents = {0.033, 0.033, 0.061};
-  const Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  auto c = fingertip_contact(cyl, pose, {0.03, 0.04, 0.0}, 0.005);
-  EXPECT_NEAR(c.gap, 0.05 - 0.033 - 0.005, 1e-12);
-  EXPECT_TRUE(c.normal.isApprox(Eigen::Vector3d(-0.6, -0.8, 0.0), 1e-12));
-  c = fingertip_contact(cyl, pose, {0.0, 0.01, 0.08}, 0.005);
-  EXPECT_NEAR(c.gap, 0.08 - 0.061 - 0.005, 1e-12);
-  EXPECT_TRUE(c.normal.isApprox(Eigen::Vector3d(0.0, 0.0, -1.0), 1e-12));
 }
 
 TEST(ContactTracker, InContactOnForceWithHysteresisAndAGeometricGate) {

@@ -246,6 +246,85 @@ TEST(GraspController, StepAllocatesNothingOver10000Ticks) {
   EXPECT_TRUE(loop.ctrl.status().qp_solved && loop.ctrl.status().qp_feasible);
 }
 
+// Every mode's tick path allocates nothing: IDLE, CLOSE, HOLD, MANIPULATE, HYBRID (with
+// a finger of each role kind), SAFE (entered by command) and ESTOP.
+TEST(GraspController, StepAllocatesNothingInAnyMode) {
+  enum class Entry { kIdle, kClose, kHold, kManipulate, kHybrid, kSafe, kEstop };
+  for (Entry e : {Entry::kIdle, Entry::kClose, Entry::kHold, Entry::kManipulate, Entry::kHybrid,
+                  Entry::kSafe, Entry::kEstop}) {
+    Loop loop(test_config());
+    switch (e) {
+      case Entry::kIdle: break;
+      case Entry::kClose: loop.ctrl.set_mode(Mode::kClose); break;
+      case Entry::kHold: loop.ctrl.set_mode(Mode::kHold); break;
+      case Entry::kManipulate: loop.ctrl.set_mode(Mode::kManipulate); break;
+      case Entry::kHybrid:
+        loop.ctrl.set_mode(Mode::kHybrid);
+        for (int f = 0; f < 3; ++f) {
+          const FingerRole role = f == 0 ? FingerRole::kFulcrum : f == 1 ? FingerRole::kMover : FingerRole::kFollower;
+          ASSERT_TRUE(loop.ctrl.set_finger_task(f, role, role_selection(role), Eigen::Vector3d::Zero(),
+                                                Eigen::Vector3d(1.0, 0.0, 0.0)));
+        }
+        break;
+      case Entry::kSafe: loop.ctrl.set_mode(Mode::kSafe); break;
+      case Entry::kEstop: loop.ctrl.estop(); break;
+    }
+    for (int k = 0; k < 10; ++k) loop.tick();  // warm-up: first solves, first captures
+    long allocations = 0;
+    for (int k = 0; k < 2000; ++k) {
+      const HandState s = loop.plant.hand_state(loop.t, loop.seq++, loop.tension);
+      const ObjectState o = loop.plant.object_state(loop.t);
+      {
+        testing::AllocationCounter counter;
+        loop.ctrl.step(s, o, loop.t);
+        allocations += counter.count();
+      }
+      loop.tension = loop.ctrl.command().tension;
+      loop.plant.step(hand().tendon_matrix() * loop.tension, 1e-3);
+      loop.t += 1e-3;
+    }
+    EXPECT_EQ(allocations, 0) << "entry " << static_cast<int>(e);
+    const Mode expect[] = {Mode::kIdle, Mode::kClose, Mode::kHold, Mode::kManipulate,
+                           Mode::kHybrid, Mode::kSafe, Mode::kSafe};
+    EXPECT_EQ(loop.ctrl.mode(), expect[static_cast<int>(e)]);
+    // HOLD and MANIPULATE ran the QP on every tick; SAFE and ESTOP sent the safe command.
+    if (e == Entry::kHold || e == Entry::kManipulate) {
+      EXPECT_TRUE(loop.ctrl.status().qp_solved);
+    }
+    if (e == Entry::kSafe || e == Entry::kEstop) {
+      EXPECT_GE(loop.ctrl.status().safe_ticks, 2010);
+    }
+    if (e == Entry::kEstop) {
+      EXPECT_EQ(loop.ctrl.status().faults, static_cast<std::uint32_t>(kFaultEstop));
+    }
+  }
+}
+
+// A changed slip threshold (as every TASK_COMMAND carries one) keeps the reflex's
+// state: a raised grip and a firing finger stay raised and firing.
+TEST(GraspController, ChangingTheSlipThresholdKeepsTheReflexState) {
+  ControllerConfig cfg = test_config();
+  cfg.slip.threshold = 0.35;
+  Loop loop(cfg);
+  loop.ctrl.set_mode(Mode::kHold);
+  for (int k = 0; k < 10; ++k) loop.tick();
+  // A threshold of 1e-3 makes every contact with any tangential force "slip": the reflex fires.
+  int k = 0;
+  loop.ctrl.set_slip_threshold(1e-3);
+  for (; k < 200 && !loop.ctrl.slip_reflex().any_firing(); ++k) loop.tick();
+  ASSERT_TRUE(loop.ctrl.slip_reflex().any_firing());
+  for (int j = 0; j < 20; ++j) loop.tick();
+  const double grip = loop.ctrl.slip_reflex().grip();
+  ASSERT_GT(grip, cfg.grip);
+  const std::int64_t firings = loop.ctrl.slip_reflex().total_firings();
+  loop.ctrl.set_slip_threshold(2e-3);  // changed again (the release level is now 1.6e-3)
+  EXPECT_TRUE(loop.ctrl.slip_reflex().any_firing());
+  EXPECT_EQ(loop.ctrl.slip_reflex().grip(), grip);
+  EXPECT_EQ(loop.ctrl.slip_reflex().total_firings(), firings);
+  EXPECT_EQ(loop.ctrl.slip_reflex().config().threshold, 2e-3);
+  EXPECT_EQ(loop.ctrl.config().slip.threshold, 2e-3);
+}
+
 TEST(GraspController, BadConfigIsRefusedNamingTheKey) {
   ControllerConfig c;
   c.kv_position = -1.0;

@@ -1,31 +1,19 @@
 #pragma once
 /// \file
-/// ContactTracker: each tick, a contact point and inward normal per finger from the
-/// fingertip sphere, the object's primitive shape and its measured pose; and whether
-/// the finger is in contact, decided on the estimated normal force with hysteresis.
-/// Nothing comes from a simulator's ground truth.
+/// ContactTracker: whether each finger is in contact, decided on the estimated normal
+/// force with hysteresis, at the contact point and inward normal that the fingertip
+/// geometry gives (grasp/fingertip_contact.hpp: the fingertip sphere, the object's
+/// primitive shape and its measured pose). Nothing comes from a simulator's ground truth.
 
 #include <array>
 
 #include <Eigen/Geometry>
 
+#include "dexhand/grasp/fingertip_contact.hpp"
 #include "dexhand/model/hand_model.hpp"
 #include "dexhand/model/object_model.hpp"
 
 namespace dexhand {
-
-/// Closest-point geometry between a fingertip sphere and an object primitive.
-struct FingertipContact {
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< on the object surface, palm frame (m)
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitX(); ///< inward: from the finger into the object
-  double gap = 0.0;  ///< surface distance minus the fingertip radius (m); < 0 = penetrating
-};
-
-/// \brief Closest point of \p object (at pose \p object_pose, palm frame) to a sphere of
-/// \p radius centred at \p centre (palm frame).
-/// @note Real-time safe: no allocation, no locks, no I/O.
-FingertipContact fingertip_contact(const ObjectModel& object, const Eigen::Isometry3d& object_pose,
-                                   const Eigen::Vector3d& centre, double radius);
 
 struct ContactTrackerConfig {
   double force_on = 0.3;   ///< N: the estimated normal force above which a finger is in contact
@@ -44,9 +32,13 @@ class ContactTracker {
   void update(const HandModel& hand, const ObjectModel& object,
               const Eigen::Isometry3d& object_pose,
               const std::array<Eigen::Vector3d, kNumFingers>& tips,
-              const std::array<Eigen::Vector3d, kNumFingers>& force);
+              const std::array<Eigen::Vector3d, kNumFingers>& force) noexcept;
+  /// \brief The same from contact geometry already computed (fingertip_contact()) this tick.
+  /// @note Real-time safe: no allocation, no locks, no I/O.
+  void update(const std::array<FingertipContact, kNumFingers>& contacts,
+              const std::array<Eigen::Vector3d, kNumFingers>& force) noexcept;
 
-  void reset() { in_contact_.fill(false); }
+  void reset() noexcept { in_contact_.fill(false); }
 
   const FingertipContact& contact(int finger) const { return contact_[finger]; }
   bool in_contact(int finger) const { return in_contact_[finger]; }

@@ -8,6 +8,11 @@
 /// Lifecycle (ros2_control / OSQP style): the constructor parses, allocates and sets up
 /// every OSQP workspace (one per subset of the grasp fingers); step() and the command
 /// setters allocate nothing, take no lock, throw nothing and do no I/O.
+///
+/// This file is the mode machine and step(); each stage is its own file: input_check,
+/// force_distribution_bank, object_law, internal_force_law, finger_law, grasp_reflex
+/// (beside slip_reflex), hybrid_law, command_shaper, over a TickContext, with what
+/// persists between ticks in ControllerData.
 
 #include <array>
 #include <cstdint>
@@ -18,43 +23,17 @@
 
 #include "dexhand/control/contact_tracker.hpp"
 #include "dexhand/control/controller_config.hpp"
+#include "dexhand/control/controller_data.hpp"
+#include "dexhand/control/force_distribution_bank.hpp"
 #include "dexhand/control/hand_io.hpp"
+#include "dexhand/control/hybrid_law.hpp"
+#include "dexhand/control/input_check.hpp"
 #include "dexhand/control/slip_reflex.hpp"
 #include "dexhand/control/tendon_allocator.hpp"
 #include "dexhand/control/tendon_force_estimator.hpp"
-#include "dexhand/grasp/force_distribution.hpp"
-#include "dexhand/grasp/grasp.hpp"
-#include "dexhand/model/hand_data.hpp"
 #include "dexhand/model/object_model.hpp"
 
 namespace dexhand {
-
-/// Finger roles for HYBRID (seed 004 twiddle; seed 001 P- and T-fingers); numbers as in
-/// task_command_t.ROLE_*. Each role is a preset of the selection matrix S (1 = position
-/// controlled) in the finger's task frame [n, t, o] (its contact frame).
-enum class FingerRole : std::int8_t {
-  kFree = 0,      ///< not controlled beyond gravity compensation and damping
-  kMover = 1,     ///< S = diag(0, 1, 1): force along the normal, position along the tangents
-  kFollower = 2,  ///< S = diag(0, 0, 0) with zero tangential force: compliant, keeps contact
-  kFulcrum = 3,   ///< S = diag(1, 1, 1): stiff
-  kPFinger = 4,   ///< seed 001: position controlled, S = diag(1, 1, 1)
-  kTFinger = 5,   ///< seed 001: torque (force) controlled, S = diag(0, 0, 0)
-};
-
-/// The preset selection diagonal (1 = position controlled) of a role, in [n, t, o].
-Eigen::Vector3d role_selection(FingerRole role);
-
-/// Why a tick sent the safe command (bits of ControllerStatus::faults).
-enum Fault : std::uint32_t {
-  kFaultNone = 0,
-  kFaultNonFiniteState = 1u << 0,
-  kFaultStateOutOfRange = 1u << 1,
-  kFaultStaleState = 1u << 2,
-  kFaultObjectInvalid = 1u << 3,
-  kFaultNoFeasibleForces = 1u << 4,
-  kFaultEstop = 1u << 5,
-  kFaultNonFiniteCommand = 1u << 6,
-};
 
 struct ContactStatus {
   bool in_contact = false;
@@ -142,96 +121,38 @@ class GraspController {
   /// Change the CLOSE threshold on the thumb's normal force (N).
   void set_close_threshold(double threshold) noexcept;
 
-  const ControllerStatus& status() const { return status_; }
-  const HandCommand& command() const { return command_; }
-  Mode mode() const { return mode_; }
-  const ControllerConfig& config() const { return config_; }
-  const SlipReflex& slip_reflex() const { return slip_; }
+  const ControllerStatus& status() const noexcept { return status_; }
+  const HandCommand& command() const noexcept { return command_; }
+  Mode mode() const noexcept { return data_.mode; }
+  const ControllerConfig& config() const noexcept { return config_; }
+  const SlipReflex& slip_reflex() const noexcept { return slip_; }
   /// Clear the slip events after they were published.
   void clear_slip_events() noexcept { slip_.clear_events(); }
-  const HandModel& hand() const { return hand_; }
-  const ObjectModel& object() const { return object_; }
+  const HandModel& hand() const noexcept { return hand_; }
+  const ObjectModel& object() const noexcept { return object_; }
+  /// What persists between ticks, and this tick's context (read-only).
+  const ControllerData& data() const noexcept { return data_; }
 
  private:
-  struct GraspSet;  // one Grasp + ForceDistribution per subset of the grasp fingers
-
-  bool check_input(const HandState& s, const ObjectState& o, double time) noexcept;
-  void safe_command(std::uint32_t faults) noexcept;
-  void update_model_and_contacts(const HandState& s, const ObjectState& o) noexcept;
-  bool distribute(unsigned mask, const Eigen::Matrix<double, 6, 1>& object_wrench) noexcept;
-  void law_idle(JointVector& tau) noexcept;
-  void law_close(const HandState& s, JointVector& tau) noexcept;
-  void law_grasp(const HandState& s, bool manipulate, JointVector& tau) noexcept;
-  void law_hybrid(const HandState& s, JointVector& tau) noexcept;
-  void free_finger(int f, const HandState& s, JointVector& tau) noexcept;
-  void finish(const JointVector& tau) noexcept;
-  /// Dynamically consistent inverse of finger f's contact Jacobian (4 x 3).
-  Eigen::Matrix<double, kJointsPerFinger, 3> finger_pinv(int f) const noexcept;
-  /// The posture task's torque in finger f's null space (dim 4).
-  Eigen::Matrix<double, kJointsPerFinger, 1> null_space_posture(
-      int f, const Eigen::Matrix<double, kJointsPerFinger, 3>& Jp) const noexcept;
-  void capture_reference() noexcept;
+  void enter_safe(std::uint32_t faults) noexcept;
+  /// Model stage: FK, J, M, C, g; contacts; tendon force estimate -> data_.tick.
+  void measure(const HandState& s, const ObjectState& o, double time) noexcept;
+  /// HOLD and MANIPULATE: object law -> distribution -> internal force -> finger laws.
+  /// \return fault bits (kFaultNoFeasibleForces when the grasp is lost to the QP).
+  /// \param[out] qp_us wall time of the distribution (us), for stage_us
+  std::uint32_t grasp_law(bool manipulate, double& qp_us) noexcept;
+  void report() noexcept;
 
   const HandModel& hand_;
   ObjectModel object_;
   ControllerConfig config_;
-  HandData data_;
   TendonAllocator allocator_;
   TendonForceEstimator estimator_;
   ContactTracker tracker_;
   SlipReflex slip_;
-  std::vector<std::unique_ptr<GraspSet>> sets_;  // indexed by finger mask (nullptr if unused)
-
-  Mode mode_ = Mode::kIdle;
-  bool estopped_ = false;
-  bool capture_pending_ = false;  // capture reference and posture at the next tick
-  double grip_nominal_;
-  double close_threshold_;
-  int close_count_ = 0;
-  bool closing_done_ = false;
-
-  // Measured state of this tick.
-  JointVector q_, qd_;
-  Eigen::Isometry3d object_pose_ = Eigen::Isometry3d::Identity();
-  Eigen::Matrix<double, 6, 1> object_twist_ = Eigen::Matrix<double, 6, 1>::Zero();
-  std::array<Eigen::Vector3d, kNumFingers> tip_{};
-  std::array<Eigen::Matrix<double, 3, kJointsPerFinger>, kNumFingers> Jc_{}, Jc_prev_{};
-  bool have_prev_jacobian_ = false;
-  double last_state_time_ = -1e300;
-  std::int64_t last_state_seq_ = -1;
-
-  // Reference.
-  Eigen::Isometry3d ref_pose_ = Eigen::Isometry3d::Identity();
-  Eigen::Matrix<double, 6, 1> ref_twist_ = Eigen::Matrix<double, 6, 1>::Zero();
-  Eigen::Matrix<double, 6, 1> ref_accel_ = Eigen::Matrix<double, 6, 1>::Zero();
-  JointVector posture_ = JointVector::Zero();
-  // Grasp stiffness: each finger's contact point in the reference object frame, captured
-  // when the finger joins the grasp in this mode.
-  std::array<Eigen::Vector3d, kNumFingers> contact_on_object_{};
-  unsigned captured_mask_ = 0;
-  Eigen::Vector3d position_integral_ = Eigen::Vector3d::Zero();  // integral of e_p (m s)
-  Eigen::Vector3d rotation_integral_ = Eigen::Vector3d::Zero();  // integral of e_r (rad s)
-
-  // Internal force integral (palm-frame contact forces, 3 per finger) and the forces
-  // commanded last tick; last feasible QP forces as the fallback.
-  Eigen::Matrix<double, 12, 1> eh_integral_ = Eigen::Matrix<double, 12, 1>::Zero();
-  std::array<Eigen::Vector3d, kNumFingers> f_cmd_{}, f_fallback_{};
-  unsigned fallback_mask_ = 0;
-  bool grasp_established_ = false;  // a feasible distribution since the mode was entered
-  unsigned active_mask_prev_ = 0;
-  JointVector tau_model_prev_ = JointVector::Zero();  // M qdd_cmd + C + g of the last command
-
-  // CLOSE: fingertip set-points that advance toward the object.
-  std::array<Eigen::Vector3d, kNumFingers> close_setpoint_{};
-  bool close_started_ = false;
-
-  // Hybrid tasks; task frames are the contact frames (Contact's tangent convention).
-  std::array<FingerRole, kNumFingers> role_{};
-  std::array<Contact, kNumFingers> task_frame_;
-  std::array<Eigen::Vector3d, kNumFingers> selection_{}, hybrid_position_{}, hybrid_force_{};
-
+  ForceDistributionBank bank_;
+  ControllerData data_;
   HandCommand command_;
-  TendonVector tension_prev_;
   ControllerStatus status_;
 };
 

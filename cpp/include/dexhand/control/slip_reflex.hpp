@@ -52,27 +52,33 @@ class SlipReflex {
   double update(const std::array<Eigen::Vector3d, kNumFingers>& force,
                 const std::array<Eigen::Vector3d, kNumFingers>& normal,
                 const std::array<bool, kNumFingers>& in_contact, double nominal, double dt,
-                double time);
+                double time) noexcept;
 
-  void reset(double grip);
+  void reset(double grip) noexcept;
+  /// \brief Change the firing threshold (|f_t| / f_n, > 0) and the release level with
+  /// it; the grip, the firing fingers and the debounce counts are kept (a TASK_COMMAND
+  /// that repeats or changes the threshold mid-grasp does not drop a raised grip).
+  /// @note Real-time safe: no allocation, no locks, no I/O.
+  void set_threshold(double threshold) noexcept { config_.threshold = threshold; }
+  const SlipReflexConfig& config() const noexcept { return config_; }
 
   double grip() const { return grip_; }
   double ratio(int finger) const { return ratio_[finger]; }
   bool firing(int finger) const { return firing_[finger]; }
-  bool any_firing() const;
+  bool any_firing() const noexcept;
 
   /// Events since the last clear_events(); at most 16 kept (later ones dropped, counted).
   int num_events() const { return num_events_; }
   const SlipEvent& event(int i) const { return events_[i]; }
-  void clear_events() { num_events_ = 0; }
+  void clear_events() noexcept { num_events_ = 0; }
   std::int64_t dropped_events() const { return dropped_events_; }
   std::int64_t total_firings() const { return total_firings_; }
 
   /// |f_t| / f_n of a force against an inward normal; 0 if f_n <= 0.
-  static double slip_ratio(const Eigen::Vector3d& force, const Eigen::Vector3d& normal);
+  static double slip_ratio(const Eigen::Vector3d& force, const Eigen::Vector3d& normal) noexcept;
 
  private:
-  void push(const SlipEvent& e);
+  void push(const SlipEvent& e) noexcept;
 
   SlipReflexConfig config_;
   double grip_ = 0.0;

@@ -25,10 +25,10 @@ class TendonAllocator {
   ///         clipped at T_max (then R T != tau, and the torque error is largest where
   ///         the demand exceeded what the tendons can pull).
   /// @note Real-time safe: no allocation, no locks, no I/O.
-  bool allocate(const JointVector& tau, TendonVector& T) const;
+  bool allocate(const JointVector& tau, TendonVector& T) const noexcept;
 
   /// The safe command: every tendon at the pretension (zero joint torque).
-  TendonVector pretension_command() const { return TendonVector::Constant(pretension_); }
+  TendonVector pretension_command() const noexcept { return TendonVector::Constant(pretension_); }
 
   double pretension() const { return pretension_; }
 

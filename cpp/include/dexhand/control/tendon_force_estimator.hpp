@@ -43,10 +43,10 @@ class TendonForceEstimator {
   /// @note Real-time safe: no allocation, no locks, no I/O.
   void update(const TendonMatrix& R, const TendonVector& tension, const JointVector& tau_model,
               const std::array<FingerJacobian, kNumFingers>& jacobians,
-              const Eigen::Matrix<double, kNumJoints, kNumJoints>& mass);
+              const Eigen::Matrix<double, kNumJoints, kNumJoints>& mass) noexcept;
 
   /// Clear the filter (after a fault or mode change).
-  void reset();
+  void reset() noexcept;
 
   const Eigen::Vector3d& force(int finger) const { return filtered_[finger]; }
   const Eigen::Vector3d& raw_force(int finger) const { return raw_[finger]; }

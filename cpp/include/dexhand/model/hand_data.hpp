@@ -71,7 +71,7 @@ struct HandData {
 /// Checked against the KDL solvers and pybullet (tests).
 /// @note Real-time safe: no allocation, no locks, no I/O.
 void compute_all_terms(const HandModel& model, HandData& data, const JointVector& q,
-                       const JointVector& qd);
+                       const JointVector& qd) noexcept;
 
 /// \brief Set the gravity acceleration (palm frame, m/s^2), e.g. when the wrist turns.
 /// @note Not real-time safe: rebuilds KDL's dynamics solvers (it allocates).

@@ -24,7 +24,7 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
 /// \brief The cross-product matrix [x] (3 x 3), [x] y = x cross y.
 /// @note Real-time safe: no allocation, no locks, no I/O.
-Eigen::Matrix3d skew(const Eigen::Vector3d& x);
+Eigen::Matrix3d skew(const Eigen::Vector3d& x) noexcept;
 
 /// \brief Seed 000 eq. 2.14: T for frame B (rotation \p R, origin \p x, in A), acting on
 /// screw coordinates ([w; v] twists, [f; m] wrenches) written in B, giving them in A.

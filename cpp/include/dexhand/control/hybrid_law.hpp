@@ -1,0 +1,52 @@
+#pragma once
+/// \file
+/// The hybrid force/position law (HYBRID; seed 004 eq. 1) with finger roles: per finger,
+/// a selection S (1 = position controlled) in its task frame [n, t, o] (the contact
+/// frame) picks stiffness control F = K dx (seed 004 sec. 6) on some axes and force
+/// control on the others.
+
+#include <array>
+#include <cstdint>
+
+#include "dexhand/control/controller_config.hpp"
+#include "dexhand/control/tick_context.hpp"
+#include "dexhand/grasp/contact.hpp"
+
+namespace dexhand {
+
+/// Finger roles for HYBRID (seed 004 twiddle; seed 001 P- and T-fingers); numbers as in
+/// task_command_t.ROLE_*. Each role is a preset of the selection matrix S (1 = position
+/// controlled) in the finger's task frame [n, t, o] (its contact frame).
+enum class FingerRole : std::int8_t {
+  kFree = 0,      ///< not controlled beyond gravity compensation and damping
+  kMover = 1,     ///< S = diag(0, 1, 1): force along the normal, position along the tangents
+  kFollower = 2,  ///< S = diag(0, 0, 0) with zero tangential force: compliant, keeps contact
+  kFulcrum = 3,   ///< S = diag(1, 1, 1): stiff
+  kPFinger = 4,   ///< seed 001: position controlled, S = diag(1, 1, 1)
+  kTFinger = 5,   ///< seed 001: torque (force) controlled, S = diag(0, 0, 0)
+};
+
+/// The preset selection diagonal (1 = position controlled) of a role, in [n, t, o].
+Eigen::Vector3d role_selection(FingerRole role) noexcept;
+
+/// The fingers' hybrid tasks (commands) and their task frames (state: the contact frame
+/// moves continuously from tick to tick, Contact::update()).
+struct HybridTasks {
+  HybridTasks();
+  std::array<FingerRole, kNumFingers> role{};
+  std::array<Eigen::Vector3d, kNumFingers> selection{};  ///< diag(S), in [0, 1]
+  std::array<Eigen::Vector3d, kNumFingers> position{};   ///< desired fingertip (palm frame, m)
+  std::array<Eigen::Vector3d, kNumFingers> force{};      ///< desired force (task frame, N)
+  std::array<Contact, kNumFingers> task_frame;
+};
+
+/// \brief Seed 004 eq. 1 per finger with a role other than kFree (kFree: free_finger_law):
+///   F = S (K dx - D v) + (I - S) (f_d + k_f (f_d - f_measured) - 0.1 D v)   (task frame)
+///   tau_f = g + C qd + Jc^T R F + N^T posture,  tau_model_f = g + C qd,
+/// with R = [n t o] the task frame, dx = R^T (x_d - tip), v = R^T Jc qd; K, D and k_f are
+/// hybrid_stiffness, hybrid_damping and hybrid_force_gain.
+/// @note Real-time safe: no allocation, no locks, no I/O.
+void hybrid_law(const TickContext& ctx, const ControllerConfig& config, const JointVector& posture,
+                HybridTasks& tasks, LawOutput& out) noexcept;
+
+}  // namespace dexhand

@@ -1,0 +1,86 @@
+#include "dexhand/control/finger_law.hpp"
+
+#include <Eigen/Cholesky>
+
+namespace dexhand {
+
+namespace {
+using Mat43 = Eigen::Matrix<double, kJointsPerFinger, 3>;
+}  // namespace
+
+Mat43 consistent_pinv(const ContactJacobian& J, const FingerMatrix& M, double lambda) noexcept {
+  const FingerMatrix Minv = M.ldlt().solve(FingerMatrix::Identity());
+  const double scale = Minv.trace() / kJointsPerFinger;
+  const Eigen::Matrix3d A =
+      J * Minv * J.transpose() + lambda * lambda * scale * Eigen::Matrix3d::Identity();
+  return Minv * J.transpose() * A.ldlt().solve(Eigen::Matrix3d::Identity());
+}
+
+Mat43 finger_pinv(const TickContext& ctx, const ControllerConfig& config, int f) noexcept {
+  const double lambda = ctx.near_singular[f] ? config.damping_lambda : 0.0;
+  return consistent_pinv(ctx.Jc[f], ctx.finger_mass(f), lambda);
+}
+
+FingerVector null_space_posture(const TickContext& ctx, const ControllerConfig& config, int f,
+                                const Mat43& Jp, const JointVector& posture) noexcept {
+  // The finger's fourth joint: a posture torque projected by N^T = I - J^T J^+T, which
+  // changes no contact force (dynamically consistent, Khatib).
+  const int o = f * kJointsPerFinger;
+  const FingerMatrix Nf = FingerMatrix::Identity() - Jp * ctx.Jc[f];
+  const FingerVector task = config.posture_kp * (posture.segment<kJointsPerFinger>(o) -
+                                                 ctx.q.segment<kJointsPerFinger>(o)) -
+                            config.posture_kd * ctx.qd.segment<kJointsPerFinger>(o);
+  return Nf.transpose() * task;
+}
+
+void free_finger_law(const TickContext& ctx, const ControllerConfig& config, int f,
+                     const JointVector& posture, LawOutput& out) noexcept {
+  const int o = f * kJointsPerFinger;
+  const JointVector& g = ctx.model.gravity;
+  const JointVector& c = ctx.model.coriolis;
+  out.tau.segment<kJointsPerFinger>(o) =
+      g.segment<kJointsPerFinger>(o) + c.segment<kJointsPerFinger>(o) +
+      config.posture_kp * (posture.segment<kJointsPerFinger>(o) - ctx.q.segment<kJointsPerFinger>(o)) -
+      config.finger_kd * ctx.qd.segment<kJointsPerFinger>(o);
+  out.tau_model.segment<kJointsPerFinger>(o) = g.segment<kJointsPerFinger>(o) + c.segment<kJointsPerFinger>(o);
+}
+
+void grasp_finger_law(const TickContext& ctx, const ControllerConfig& config, int f,
+                      const ObjectReference& ref, const ObjectLawOutput& object,
+                      const FingerForces& correction, const JointVector& posture,
+                      GraspFingerState& state, LawOutput& out) noexcept {
+  const int o = f * kJointsPerFinger;
+  const Eigen::Vector3d& c = ctx.contact[f].point;
+  if (!(state.captured_mask & (1u << f))) {
+    state.contact_on_object[f] = ref.pose.inverse() * c;
+    state.captured_mask |= 1u << f;
+  }
+  // Fingertip stiffness toward the contact's place on the reference pose (seed 004 sec. 6).
+  const FingerVector qd_f = ctx.qd.segment<kJointsPerFinger>(o);
+  const Eigen::Vector3d target = ref.pose * state.contact_on_object[f];
+  const Eigen::Vector3d v_target =
+      ref.twist.head<3>() + ref.twist.tail<3>().cross(target - ref.pose.translation());
+  const Eigen::Vector3d f_stiff = config.grasp_stiffness * (target - c) -
+                                  config.grasp_damping * (ctx.Jc[f] * qd_f - v_target);
+  const Eigen::Vector3d fc = out.force_command[f] - correction.segment<3>(3 * f) + f_stiff;
+  out.force_command[f] = fc;
+  const Eigen::Vector3d r = c - ctx.object_pose.translation();
+  const Eigen::Vector3d w = ctx.object_twist.tail<3>();
+  const Eigen::Vector3d& a_lin = object.linear_acceleration;
+  const Eigen::Vector3d& a_ang = object.angular_acceleration;
+  // Acceleration of the object point at the contact: a + alpha x r + w x (w x r).
+  const Eigen::Vector3d a_c = a_lin + a_ang.cross(r) + w.cross(w.cross(r));
+  const Eigen::Vector3d Jdot_qd =
+      ctx.have_prev_jacobian ? Eigen::Vector3d((ctx.Jc[f] - ctx.Jc_prev[f]) * qd_f / config.dt)
+                             : Eigen::Vector3d::Zero();
+  const FingerMatrix M = ctx.finger_mass(f);
+  const Mat43 Jp = finger_pinv(ctx, config, f);
+  const FingerVector qdd = Jp * (a_c - Jdot_qd);
+  const FingerVector model = M * qdd + ctx.model.coriolis.segment<kJointsPerFinger>(o) +
+                             ctx.model.gravity.segment<kJointsPerFinger>(o);
+  out.tau.segment<kJointsPerFinger>(o) =
+      model + ctx.Jc[f].transpose() * fc + null_space_posture(ctx, config, f, Jp, posture);
+  out.tau_model.segment<kJointsPerFinger>(o) = model;
+}
+
+}  // namespace dexhand

@@ -1,0 +1,105 @@
+#include "dexhand/control/force_distribution_bank.hpp"
+
+#include <chrono>
+#include <cmath>
+
+namespace dexhand {
+
+namespace {
+
+int popcount(unsigned m) {
+  int n = 0;
+  for (; m; m &= m - 1) ++n;
+  return n;
+}
+
+// Contacts in general position around the origin, normals inward: G has the rank the
+// subset has in use (5 for two contacts, 6 for more).
+std::vector<Contact> placeholder_contacts(int n, double mu) {
+  std::vector<Contact> c;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * M_PI * i / n;
+    const Eigen::Vector3d p(0.03 * std::cos(a), 0.03 * std::sin(a), 0.005 * i);
+    c.emplace_back(p, -p, ContactModel::kHardFinger, mu);
+  }
+  return c;
+}
+
+}  // namespace
+
+struct ForceDistributionBank::Workspace {
+  int n = 0;
+  std::array<int, kNumFingers> finger{};
+  Grasp grasp;
+  std::unique_ptr<ForceDistribution> qp;
+  Eigen::VectorXd desired;  // lambda_d: [grip, 0, 0] per contact
+
+  Workspace(unsigned m, const ForceDistributionBankSettings& cfg)
+      : grasp(placeholder_contacts(popcount(m), cfg.mu)) {
+    for (int f = 0; f < kNumFingers; ++f) {
+      if (m & (1u << f)) finger[n++] = f;
+    }
+    ForceDistributionSettings s;
+    s.cone_sides = cfg.cone_sides;
+    s.time_limit_us = cfg.time_limit_us;
+    qp = std::make_unique<ForceDistribution>(grasp, s);
+    desired = Eigen::VectorXd::Zero(grasp.num_forces());
+  }
+};
+
+ForceDistributionBank::ForceDistributionBank(const ForceDistributionBankSettings& settings)
+    : settings_(settings) {
+  sets_.resize(1u << kNumFingers);
+  for (unsigned m = 1; m < (1u << kNumFingers); ++m) {
+    if ((m & ~settings_.grasp_fingers) != 0 || popcount(m) < 2) continue;
+    sets_[m] = std::make_unique<Workspace>(m, settings_);
+  }
+}
+
+ForceDistributionBank::~ForceDistributionBank() = default;
+
+bool ForceDistributionBank::has(unsigned mask) const noexcept {
+  return mask < sets_.size() && sets_[mask] != nullptr;
+}
+
+BankSolve ForceDistributionBank::distribute(unsigned mask,
+                                            const std::array<FingertipContact, kNumFingers>& contact,
+                                            const Eigen::Isometry3d& object_pose, double grip,
+                                            const Eigen::Matrix<double, 6, 1>& wrench,
+                                            std::array<Eigen::Vector3d, kNumFingers>& force) noexcept {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  BankSolve out;
+  if (!has(mask)) return out;
+  Workspace& set = *sets_[mask];
+  for (int i = 0; i < set.n; ++i) {
+    const int f = set.finger[i];
+    set.grasp.update_contact(i, contact[f].point, contact[f].normal);
+    set.desired.segment<3>(3 * i) = Eigen::Vector3d(grip, 0.0, 0.0);
+  }
+  set.grasp.set_object_pose(object_pose.matrix());
+  Eigen::Matrix<double, 6, 1> w = wrench;
+  if (set.n == 2) {
+    // Two hard fingers cannot resist a moment about the line through them.
+    const Eigen::Vector3d a = (contact[set.finger[1]].point - contact[set.finger[0]].point).normalized();
+    w.tail<3>() -= a * a.dot(w.tail<3>());
+  }
+  // The hand must apply G lambda = w, i.e. balance the external wrench -w.
+  const ForceDistributionResult& r = set.qp->solve(set.grasp, Eigen::Matrix<double, 6, 1>(-w),
+                                                   settings_.f_min, settings_.f_max, set.desired);
+  out.solved = true;
+  out.feasible = r.feasible;
+  out.osqp_status = r.osqp_status;
+  out.iterations = r.iterations;
+  out.solve_time_us = r.solve_time_us;
+  out.margin = r.feasible ? r.margin : 0.0;
+  if (r.feasible) {
+    for (int i = 0; i < set.n; ++i) {
+      force[set.finger[i]] = set.grasp.contact(i).frame() * r.forces.segment<3>(set.grasp.offset(i));
+    }
+  }
+  out.call_time_us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace dexhand

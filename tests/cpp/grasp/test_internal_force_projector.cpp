@@ -1,0 +1,44 @@
+// palm_grasp_matrix() and InternalForceProjector against grasp_properties' SVD basis
+// N(G) (a second, independent route): P_N = N N^T, G P_N = 0, P_N idempotent, for three
+// fingers (rank 6) and a two-finger pinch (rank 5).
+#include <gtest/gtest.h>
+
+#include "dexhand/grasp/grasp_properties.hpp"
+#include "dexhand/grasp/internal_force_projector.hpp"
+
+namespace dexhand {
+namespace {
+
+void check(unsigned mask, const std::array<Eigen::Vector3d, kNumFingers>& p, const Eigen::Vector3d& o) {
+  const PalmGraspMatrix G = palm_grasp_matrix(p, mask, o);
+  // Built by hand: f = sum f_i, m = sum (c_i - o) x f_i.
+  FingerForces x;
+  for (int i = 0; i < 12; ++i) x[i] = std::sin(0.7 * i + 0.3);
+  Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
+  for (int f = 0; f < kNumFingers; ++f) {
+    if (!(mask & (1u << f))) continue;
+    w.head<3>() += x.segment<3>(3 * f);
+    w.tail<3>() += (p[f] - o).cross(Eigen::Vector3d(x.segment<3>(3 * f)));
+  }
+  EXPECT_LT((G * x - w).norm(), 1e-15);
+  const InternalForceProjector P(G);
+  // Columns of fingers outside the mask are zero, so the SVD basis is taken over the mask's
+  // columns and padded.
+  const Eigen::MatrixXd N = internal_force_basis(Eigen::MatrixXd(G));
+  const Eigen::MatrixXd PN = N * N.transpose();
+  EXPECT_LT((Eigen::VectorXd(P(x)) - PN * x).norm(), 1e-12) << mask;
+  EXPECT_LT((G * P(x)).norm(), 1e-12);
+  EXPECT_LT((P(P(x)) - P(x)).norm(), 1e-12);
+}
+
+TEST(InternalForceProjector, MatchesTheSvdBasisOfTheInternalForces) {
+  const std::array<Eigen::Vector3d, kNumFingers> p{Eigen::Vector3d(0.03, 0.0, 0.0), Eigen::Vector3d(-0.02, 0.025, 0.004),
+                                                   Eigen::Vector3d(-0.015, -0.028, -0.003), Eigen::Vector3d(0.0, 0.0, 0.03)};
+  const Eigen::Vector3d o(0.001, -0.002, 0.0005);
+  check(0x7, p, o);
+  check(0xf, p, o);
+  check(0x3, p, o);  // pinch: rank 5, (G G^T)^+ drops the line's moment
+}
+
+}  // namespace
+}  // namespace dexhand
