@@ -4,9 +4,11 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <limits>
 #include <optional>
 
 #include "dexhand/control/controller_config.hpp"
+#include "dexhand/control/controller_parameters.hpp"
 #include "dexhand/control/grasp_controller.hpp"
 #include "dexhand/control/hand_io.hpp"
 #include "dexhand/control/slip_reflex.hpp"
@@ -16,6 +18,60 @@
 namespace py = pybind11;
 
 namespace dexhand::python {
+
+
+namespace {
+
+// One property per row of the parameter table for the fields of \p section.
+template <class Struct>
+void bind_parameters(py::class_<Struct>& cls, ConfigSection section) {
+  using T = ConfigParameter::Type;
+  for (const ConfigParameter& row : controller_parameters()) {
+    if (row.section != section) continue;
+    const ConfigParameter* p = &row;
+    const std::string doc = std::string(p->doc) + " (" + p->range_text() + ")";
+    auto field = [p](Struct& s) { return p->field(&s); };
+    switch (p->type) {
+      case T::kDouble:
+        cls.def_property(p->member, [field](Struct& s) { return *static_cast<double*>(field(s)); },
+                         [p, field](Struct& s, double v) {
+                           p->check(v);
+                           *static_cast<double*>(field(s)) = v;
+                         }, doc.c_str());
+        break;
+      case T::kInt:
+        cls.def_property(p->member, [field](Struct& s) { return *static_cast<int*>(field(s)); },
+                         [p, field](Struct& s, long v) {
+                           p->check(static_cast<double>(v));
+                           *static_cast<int*>(field(s)) = static_cast<int>(v);
+                         }, doc.c_str());
+        break;
+      case T::kUnsigned:
+        cls.def_property(p->member, [field](Struct& s) { return *static_cast<unsigned*>(field(s)); },
+                         [p, field](Struct& s, long v) {
+                           p->check(static_cast<double>(v));
+                           *static_cast<unsigned*>(field(s)) = static_cast<unsigned>(v);
+                         }, doc.c_str());
+        break;
+      case T::kString:
+        cls.def_property(p->member, [field](Struct& s) { return *static_cast<std::string*>(field(s)); },
+                         [p, field](Struct& s, const std::string& v) {
+                           if (v.empty()) p->check(std::numeric_limits<double>::quiet_NaN());
+                           *static_cast<std::string*>(field(s)) = v;
+                         }, doc.c_str());
+        break;
+      case T::kVector3:
+        cls.def_property(p->member, [field](Struct& s) { return *static_cast<Eigen::Vector3d*>(field(s)); },
+                         [p, field](Struct& s, const Eigen::Vector3d& v) {
+                           for (int i = 0; i < 3; ++i) p->check(v[i]);
+                           *static_cast<Eigen::Vector3d*>(field(s)) = v;
+                         }, doc.c_str());
+        break;
+    }
+  }
+}
+
+}  // namespace
 
 void bind_control(py::module_& m) {
   py::enum_<Mode>(m, "Mode", "Controller modes (numbers as in hand_command_t.MODE_*).")
@@ -70,80 +126,50 @@ void bind_control(py::module_& m) {
            py::arg("tau"), "(tensions (32), feasible) for joint torques tau (16, N m).")
       .def_property_readonly("pretension", &TendonAllocator::pretension);
 
-  py::class_<TendonForceEstimatorConfig>(m, "EstimatorConfig",
-                                         "Tendon force estimator settings (seed 004 sec. 6).")
-      .def(py::init<>())
-      .def_readwrite("singular_threshold", &TendonForceEstimatorConfig::singular_threshold, "m/rad")
-      .def_readwrite("max_damping", &TendonForceEstimatorConfig::max_damping, "m/rad")
-      .def_readwrite("filter_hz", &TendonForceEstimatorConfig::filter_hz, "Hz; 0 = off")
-      .def_readwrite("dt", &TendonForceEstimatorConfig::dt, "s");
-  py::class_<SlipReflexConfig>(m, "SlipReflexConfig", "Slip reflex settings (seed 004 sec. 6.1).")
-      .def(py::init<>())
-      .def_readwrite("threshold", &SlipReflexConfig::threshold, "|f_t|/f_n (0.35)")
-      .def_readwrite("hysteresis", &SlipReflexConfig::hysteresis)
-      .def_readwrite("debounce_ticks", &SlipReflexConfig::debounce_ticks)
-      .def_readwrite("raise_rate", &SlipReflexConfig::raise_rate, "N/s")
-      .def_readwrite("decay_rate", &SlipReflexConfig::decay_rate, "N/s")
-      .def_readwrite("max_grip", &SlipReflexConfig::max_grip, "N")
-      .def_readwrite("min_normal_force", &SlipReflexConfig::min_normal_force, "N");
-  py::class_<ContactTrackerConfig>(m, "ContactConfig", "Contact detection on the estimated force.")
-      .def(py::init<>())
-      .def_readwrite("force_on", &ContactTrackerConfig::force_on, "N")
-      .def_readwrite("force_off", &ContactTrackerConfig::force_off, "N")
-      .def_readwrite("max_gap", &ContactTrackerConfig::max_gap, "m");
+  // The config structs: every field a property whose range, unit and doc come from the
+  // parameter table (controller_parameters.hpp); a value out of range raises ValueError
+  // with the message validate() and the daemon's YAML reader give.
+  py::class_<TendonForceEstimatorConfig> estimator(m, "EstimatorConfig",
+                                                   "Tendon force estimator settings (seed 004 sec. 6).");
+  estimator.def(py::init<>());
+  bind_parameters(estimator, ConfigSection::kEstimator);
+  py::class_<SlipReflexConfig> slip(m, "SlipReflexConfig", "Slip reflex settings (seed 004 sec. 6.1).");
+  slip.def(py::init<>());
+  bind_parameters(slip, ConfigSection::kSlip);
+  py::class_<ContactTrackerConfig> contact(m, "ContactConfig", "Contact detection on the estimated force.");
+  contact.def(py::init<>());
+  bind_parameters(contact, ConfigSection::kContact);
 
   using C = ControllerConfig;
-  py::class_<C>(m, "ControllerConfig", "Gains, thresholds and limits of the GraspController.")
-      .def(py::init<>())
-      .def_readwrite("dt", &C::dt)
-      .def_readwrite("object", &C::object, "bundled object name or object URDF path")
-      .def_readwrite("gravity", &C::gravity, "gravity in the palm frame (3, m/s^2)")
-      .def_readwrite("pretension", &C::pretension)
-      .def_readwrite("max_tension_rate", &C::max_tension_rate)
-      .def_readwrite("grasp_fingers", &C::grasp_fingers, "bit mask: thumb 1, index 2, middle 4, ring 8")
-      .def_readwrite("mu", &C::mu)
-      .def_readwrite("cone_sides", &C::cone_sides)
-      .def_readwrite("f_min", &C::f_min)
-      .def_readwrite("f_max", &C::f_max)
-      .def_readwrite("grip", &C::grip)
-      .def_readwrite("kp_position", &C::kp_position)
-      .def_readwrite("kv_position", &C::kv_position)
-      .def_readwrite("kp_rotation", &C::kp_rotation)
-      .def_readwrite("kv_rotation", &C::kv_rotation)
-      .def_readwrite("ks_internal", &C::ks_internal)
-      .def_readwrite("ki_position", &C::ki_position)
-      .def_readwrite("ki_rotation", &C::ki_rotation)
-      .def_readwrite("qp_time_limit_us", &C::qp_time_limit_us)
-      .def_readwrite("grasp_stiffness", &C::grasp_stiffness, "N/m per finger (HOLD, MANIPULATE)")
-      .def_readwrite("grasp_damping", &C::grasp_damping, "N s/m per finger")
-      .def_readwrite("object_rotation_stiffness", &C::object_rotation_stiffness, "N m/rad")
-      .def_readwrite("object_rotation_damping", &C::object_rotation_damping, "N m s/rad")
-      .def_readwrite("max_internal_correction", &C::max_internal_correction)
-      .def_readwrite("max_object_acceleration", &C::max_object_acceleration)
-      .def_readwrite("posture_kp", &C::posture_kp)
-      .def_readwrite("posture_kd", &C::posture_kd)
-      .def_readwrite("damping_lambda", &C::damping_lambda)
-      .def_readwrite("finger_kd", &C::finger_kd)
-      .def_readwrite("close_speed", &C::close_speed)
-      .def_readwrite("close_stiffness", &C::close_stiffness)
-      .def_readwrite("close_damping", &C::close_damping)
-      .def_readwrite("close_max_force", &C::close_max_force)
-      .def_readwrite("close_threshold", &C::close_threshold)
-      .def_readwrite("close_debounce_ticks", &C::close_debounce_ticks)
-      .def_readwrite("hybrid_stiffness", &C::hybrid_stiffness)
-      .def_readwrite("hybrid_damping", &C::hybrid_damping)
-      .def_readwrite("hybrid_force_gain", &C::hybrid_force_gain)
-      .def_readwrite("stale_after", &C::stale_after)
-      .def_readwrite("joint_margin", &C::joint_margin)
-      .def_readwrite("max_joint_velocity", &C::max_joint_velocity)
-      .def_readwrite("max_tension_reading", &C::max_tension_reading)
-      .def_readwrite("max_object_distance", &C::max_object_distance)
-      .def_readwrite("joint_limit_stiffness", &C::joint_limit_stiffness)
-      .def_readwrite("estimator", &C::estimator)
+  py::class_<C> controller(m, "ControllerConfig", "Gains, thresholds and limits of the GraspController.");
+  controller.def(py::init<>());
+  bind_parameters(controller, ConfigSection::kController);
+  controller.def_readwrite("estimator", &C::estimator)
       .def_readwrite("slip", &C::slip)
       .def_readwrite("contact", &C::contact)
       .def("validate", [](const C& c, const PyHandModel& h) { c.validate(*h.model); }, py::arg("hand"),
            "Raise ValueError naming the first field out of range.");
+
+  m.def("controller_parameters", [] {
+    py::list out;
+    for (const ConfigParameter& p : controller_parameters()) {
+      static const char* types[] = {"float", "int", "unsigned", "str", "vector3"};
+      py::dict d;
+      d["name"] = p.name();
+      d["type"] = types[static_cast<int>(p.type)];
+      d["lo"] = p.lo;
+      d["hi"] = p.hi;
+      d["lo_open"] = p.lo_open;
+      d["hi_open"] = p.hi_open;
+      d["unit"] = p.unit;
+      d["doc"] = p.doc;
+      d["range"] = p.range_text();
+      d["in_file"] = p.in_file;
+      out.append(d);
+    }
+    return out;
+  }, "The parameter table of ControllerConfig: one dict per field (name, type, lo, hi, "
+     "lo_open, hi_open, unit, doc, range, in_file), the ranges validate() checks.");
 
   py::enum_<FingerRole>(m, "FingerRole")
       .value("FREE", FingerRole::kFree)

@@ -1,5 +1,7 @@
 #include "dexhand/io/daemon_config.hpp"
 
+#include "dexhand/control/controller_parameters.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -22,9 +24,12 @@ struct Key {
   enum Type { kDouble, kInt, kUnsigned, kString, kBool, kVector3 } type;
   double lo, hi;  // allowed closed range for numbers (each component of a vector)
   std::function<void*(DaemonConfig&)> field;
+  // controller.*: the row of the controller's parameter table that holds the range.
+  const ConfigParameter* param = nullptr;
 };
 
 std::string range_text(const Key& k) {
+  if (k.param != nullptr) return k.param->range_text();
   std::ostringstream s;
   if (k.type == Key::kString) return "a string";
   if (k.type == Key::kBool) return "true or false";
@@ -54,7 +59,7 @@ std::string range_text(const Key& k) {
 #define V(name, expr, lo, hi) \
   Key{name, Key::kVector3, lo, hi, [](DaemonConfig& c) -> void* { return &(expr); }}
 
-const std::vector<Key>& keys() {
+const std::vector<Key>& daemon_keys() {
   static const std::vector<Key> k = {
       S("daemon.lcm_url", c.daemon.lcm_url),
       D("daemon.rate_hz", c.daemon.rate_hz, 100.0, 5000.0),
@@ -74,64 +79,30 @@ const std::vector<Key>& keys() {
       S("daemon.channels.grasp_status", c.daemon.outputs.grasp_status),
       S("daemon.channels.slip_event", c.daemon.outputs.slip_event),
       S("daemon.channels.controller_stats", c.daemon.outputs.controller_stats),
-      S("controller.object", c.controller.object),
-      V("controller.gravity", c.controller.gravity, -100.0, 100.0),
-      D("controller.pretension", c.controller.pretension, 0.0, 100.0),
-      D("controller.max_tension_rate", c.controller.max_tension_rate, 1.0, 1e6),
-      U("controller.grasp_fingers", c.controller.grasp_fingers, 1, 15),
-      D("controller.mu", c.controller.mu, 0.01, 2.0),
-      I("controller.cone_sides", c.controller.cone_sides, 3, 32),
-      D("controller.f_min", c.controller.f_min, 0.0, 100.0),
-      D("controller.f_max", c.controller.f_max, 0.01, 200.0),
-      D("controller.grip", c.controller.grip, 0.0, 200.0),
-      D("controller.kp_position", c.controller.kp_position, 1e-6, 1e5),
-      D("controller.kv_position", c.controller.kv_position, 1e-6, 1e4),
-      D("controller.kp_rotation", c.controller.kp_rotation, 1e-6, 1e5),
-      D("controller.kv_rotation", c.controller.kv_rotation, 1e-6, 1e4),
-      D("controller.ks_internal", c.controller.ks_internal, 0.0, 999.0),
-      D("controller.max_internal_correction", c.controller.max_internal_correction, 0.0, 100.0),
-      D("controller.max_object_acceleration", c.controller.max_object_acceleration, 1e-6, 1e3),
-      D("controller.ki_position", c.controller.ki_position, 0.0, 1e6),
-      D("controller.ki_rotation", c.controller.ki_rotation, 0.0, 1e6),
-      D("controller.qp_time_limit_us", c.controller.qp_time_limit_us, 0.0, 1e4),
-      D("controller.grasp_stiffness", c.controller.grasp_stiffness, 0.0, 1e5),
-      D("controller.grasp_damping", c.controller.grasp_damping, 0.0, 1e3),
-      D("controller.object_rotation_stiffness", c.controller.object_rotation_stiffness, 0.0, 100.0),
-      D("controller.object_rotation_damping", c.controller.object_rotation_damping, 0.0, 10.0),
-      D("controller.posture_kp", c.controller.posture_kp, 0.0, 100.0),
-      D("controller.posture_kd", c.controller.posture_kd, 0.0, 10.0),
-      D("controller.damping_lambda", c.controller.damping_lambda, 1e-9, 1.0),
-      D("controller.finger_kd", c.controller.finger_kd, 0.0, 10.0),
-      D("controller.close_speed", c.controller.close_speed, 1e-6, 10.0),
-      D("controller.close_stiffness", c.controller.close_stiffness, 1e-6, 1e5),
-      D("controller.close_damping", c.controller.close_damping, 0.0, 1e3),
-      D("controller.close_max_force", c.controller.close_max_force, 1e-6, 100.0),
-      D("controller.close_threshold", c.controller.close_threshold, 1e-6, 100.0),
-      I("controller.close_debounce_ticks", c.controller.close_debounce_ticks, 1, 10000),
-      D("controller.hybrid_stiffness", c.controller.hybrid_stiffness, 0.0, 1e5),
-      D("controller.hybrid_damping", c.controller.hybrid_damping, 0.0, 1e3),
-      D("controller.hybrid_force_gain", c.controller.hybrid_force_gain, 0.0, 1.999),
-      D("controller.stale_after", c.controller.stale_after, 0.001, 1.0),
-      D("controller.joint_margin", c.controller.joint_margin, 0.0, 3.2),
-      D("controller.max_joint_velocity", c.controller.max_joint_velocity, 1e-3, 1e4),
-      D("controller.max_tension_reading", c.controller.max_tension_reading, 1e-3, 1e4),
-      D("controller.max_object_distance", c.controller.max_object_distance, 1e-3, 10.0),
-      D("controller.joint_limit_stiffness", c.controller.joint_limit_stiffness, 0.0, 100.0),
-      D("controller.slip.threshold", c.controller.slip.threshold, 1e-3, 4.999),
-      D("controller.slip.hysteresis", c.controller.slip.hysteresis, 0.0, 0.999),
-      I("controller.slip.debounce_ticks", c.controller.slip.debounce_ticks, 1, 10000),
-      D("controller.slip.raise_rate", c.controller.slip.raise_rate, 0.0, 1e4),
-      D("controller.slip.decay_rate", c.controller.slip.decay_rate, 0.0, 1e4),
-      D("controller.slip.max_grip", c.controller.slip.max_grip, 0.0, 200.0),
-      D("controller.slip.min_normal_force", c.controller.slip.min_normal_force, 0.0, 100.0),
-      D("controller.contact.force_on", c.controller.contact.force_on, 1e-6, 100.0),
-      D("controller.contact.force_off", c.controller.contact.force_off, 0.0, 100.0),
-      D("controller.contact.max_gap", c.controller.contact.max_gap, 1e-6, 1.0),
-      D("controller.estimator.singular_threshold", c.controller.estimator.singular_threshold,
-        1e-9, 1.0),
-      D("controller.estimator.max_damping", c.controller.estimator.max_damping, 0.0, 1.0),
-      D("controller.estimator.filter_hz", c.controller.estimator.filter_hz, 0.0, 1000.0),
   };
+  return k;
+}
+
+// The daemon's own keys, then every controller.* key from the controller's parameter
+// table (controller_parameters.hpp), which holds their types and ranges.
+const std::vector<Key>& keys() {
+  static const std::vector<Key> k = [] {
+    std::vector<Key> all = daemon_keys();
+    for (const ConfigParameter& p : controller_parameters()) {
+      if (!p.in_file) continue;
+      Key key{"controller." + p.name(), Key::kDouble, p.lo, p.hi,
+              [q = &p](DaemonConfig& c) -> void* { return q->field_in(c.controller); }, &p};
+      switch (p.type) {
+        case ConfigParameter::Type::kDouble: key.type = Key::kDouble; break;
+        case ConfigParameter::Type::kInt: key.type = Key::kInt; break;
+        case ConfigParameter::Type::kUnsigned: key.type = Key::kUnsigned; break;
+        case ConfigParameter::Type::kString: key.type = Key::kString; break;
+        case ConfigParameter::Type::kVector3: key.type = Key::kVector3; break;
+      }
+      all.push_back(std::move(key));
+    }
+    return all;
+  }();
   return k;
 }
 
@@ -163,6 +134,7 @@ double number(const Key& k, const YAML::Node& node, const std::string& source) {
 
 // Within [lo, hi], and a whole number for the integer keys.
 bool in_range(const Key& k, double v) {
+  if (k.param != nullptr) return k.param->accepts(v);
   const bool integer = k.type == Key::kInt || k.type == Key::kUnsigned;
   return std::isfinite(v) && v >= k.lo && v <= k.hi && (!integer || v == std::floor(v));
 }
