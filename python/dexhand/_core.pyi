@@ -299,6 +299,322 @@ def distribute_forces(
     time_limit_us: float = 0.0,
 ) -> ForceDistributionResult: ...
 
+# --- Controller configuration: generated from dexhand.controller_parameters() (the
+# parameter table, cpp/include/dexhand/control/controller_parameters.hpp); the setters
+# raise ValueError outside the row's range.
+class EstimatorConfig:
+    """Tendon force estimator settings (seed 004 sec. 6)."""
+    def __init__(self) -> None: ...
+    @property
+    def singular_threshold(self) -> float:
+        """smallest singular value of a finger Jacobian below which it is near-singular ((0, 1] m/rad)"""
+    @singular_threshold.setter
+    def singular_threshold(self, value: float) -> None: ...
+    @property
+    def max_damping(self) -> float:
+        """damping at a singularity ([0, 1] m/rad)"""
+    @max_damping.setter
+    def max_damping(self, value: float) -> None: ...
+    @property
+    def filter_hz(self) -> float:
+        """low-pass cut-off of the force estimate (0 = off) ([0, 1000] Hz)"""
+    @filter_hz.setter
+    def filter_hz(self, value: float) -> None: ...
+    @property
+    def dt(self) -> float:
+        """tick period, equal to dt ((0, 0.01] s)"""
+    @dt.setter
+    def dt(self, value: float) -> None: ...
+
+class SlipReflexConfig:
+    """Slip reflex settings (seed 004 sec. 6.1)."""
+    def __init__(self) -> None: ...
+    @property
+    def threshold(self) -> float:
+        """|f_t| / f_n above which the slip reflex fires (seed 004: 0.35) ((0, 5))"""
+    @threshold.setter
+    def threshold(self, value: float) -> None: ...
+    @property
+    def hysteresis(self) -> float:
+        """a firing finger releases below threshold * (1 - hysteresis) ([0, 1))"""
+    @hysteresis.setter
+    def hysteresis(self, value: float) -> None: ...
+    @property
+    def debounce_ticks(self) -> int:
+        """ticks a crossing must persist before it counts (an integer in [1, 10000])"""
+    @debounce_ticks.setter
+    def debounce_ticks(self, value: int) -> None: ...
+    @property
+    def raise_rate(self) -> float:
+        """grip rise while any finger fires ([0, 10000] N/s)"""
+    @raise_rate.setter
+    def raise_rate(self, value: float) -> None: ...
+    @property
+    def decay_rate(self) -> float:
+        """grip decay toward the nominal grip after ([0, 10000] N/s)"""
+    @decay_rate.setter
+    def decay_rate(self, value: float) -> None: ...
+    @property
+    def max_grip(self) -> float:
+        """the grip never exceeds this; in [grip, f_max] ([0, 200] N)"""
+    @max_grip.setter
+    def max_grip(self, value: float) -> None: ...
+    @property
+    def min_normal_force(self) -> float:
+        """contacts with a smaller normal force are not judged ([0, 100] N)"""
+    @min_normal_force.setter
+    def min_normal_force(self, value: float) -> None: ...
+
+class ContactConfig:
+    """Contact detection on the estimated force."""
+    def __init__(self) -> None: ...
+    @property
+    def force_on(self) -> float:
+        """estimated normal force above which a finger is in contact (> force_off) ((0, 100] N)"""
+    @force_on.setter
+    def force_on(self, value: float) -> None: ...
+    @property
+    def force_off(self) -> float:
+        """... and below which it is out again ([0, 100] N)"""
+    @force_off.setter
+    def force_off(self, value: float) -> None: ...
+    @property
+    def max_gap(self) -> float:
+        """a finger farther than this from the object is never in contact ((0, 1] m)"""
+    @max_gap.setter
+    def max_gap(self, value: float) -> None: ...
+
+class ControllerConfig:
+    """Gains, thresholds and limits of the GraspController."""
+    def __init__(self) -> None: ...
+    @property
+    def dt(self) -> float:
+        """tick period (the daemon sets it to 1 / daemon.rate_hz) ((0, 0.01] s)"""
+    @dt.setter
+    def dt(self, value: float) -> None: ...
+    @property
+    def object(self) -> str:
+        """the grasped object: a bundled name (block, cassette, card, soda_can, sphere, pen) or a URDF path (a non-empty string)"""
+    @object.setter
+    def object(self, value: str) -> None: ...
+    @property
+    def gravity(self) -> _F:
+        """gravity in the palm frame (the wrist's orientation), |g| < 100 (three numbers, each in [-100, 100] m/s^2)"""
+    @gravity.setter
+    def gravity(self, value: _Vec) -> None: ...
+    @property
+    def pretension(self) -> float:
+        """tension in every tendon of the safe command, within the hand's [T_min, T_max) ([0, 100] N)"""
+    @pretension.setter
+    def pretension(self, value: float) -> None: ...
+    @property
+    def max_tension_rate(self) -> float:
+        """rate limit of each commanded tension ([1, 1e+06] N/s)"""
+    @max_tension_rate.setter
+    def max_tension_rate(self, value: float) -> None: ...
+    @property
+    def grasp_fingers(self) -> int:
+        """fingers in the grasp, bit f for finger f: thumb 1, index 2, middle 4, ring 8 (an integer in [1, 15])"""
+    @grasp_fingers.setter
+    def grasp_fingers(self, value: int) -> None: ...
+    @property
+    def mu(self) -> float:
+        """friction coefficient of the force distribution's cones (keep it below slip.threshold) ((0, 2])"""
+    @mu.setter
+    def mu(self, value: float) -> None: ...
+    @property
+    def cone_sides(self) -> int:
+        """sides of the linearised friction pyramids (an integer in [3, 32])"""
+    @cone_sides.setter
+    def cone_sides(self, value: int) -> None: ...
+    @property
+    def f_min(self) -> float:
+        """least normal force per contact in the distribution (< f_max) ([0, 100] N)"""
+    @f_min.setter
+    def f_min(self, value: float) -> None: ...
+    @property
+    def f_max(self) -> float:
+        """most normal force per contact (> f_min) ((0, 200] N)"""
+    @f_max.setter
+    def f_max(self, value: float) -> None: ...
+    @property
+    def grip(self) -> float:
+        """nominal grip: desired normal force of the internal force, in [f_min, f_max] ([0, 200] N)"""
+    @grip.setter
+    def grip(self, value: float) -> None: ...
+    @property
+    def kp_position(self) -> float:
+        """K_u of the object position (seed 003) ((0, 100000] 1/s^2)"""
+    @kp_position.setter
+    def kp_position(self, value: float) -> None: ...
+    @property
+    def kv_position(self) -> float:
+        """K_v of the object position (seed 003) ((0, 10000] 1/s)"""
+    @kv_position.setter
+    def kv_position(self, value: float) -> None: ...
+    @property
+    def kp_rotation(self) -> float:
+        """K_u of the object orientation (seed 003) ((0, 100000] 1/s^2)"""
+    @kp_rotation.setter
+    def kp_rotation(self, value: float) -> None: ...
+    @property
+    def kv_rotation(self) -> float:
+        """K_v of the object orientation (seed 003) ((0, 10000] 1/s)"""
+    @kv_rotation.setter
+    def kv_rotation(self, value: float) -> None: ...
+    @property
+    def ks_internal(self) -> float:
+        """K_s of the internal force error (seed 003); ks_internal * dt < 1 ([0, 10000] 1/s)"""
+    @ks_internal.setter
+    def ks_internal(self, value: float) -> None: ...
+    @property
+    def ki_position(self) -> float:
+        """integral action on the object position error; < kv_position * kp_position ([0, 1e+06] 1/s^3)"""
+    @ki_position.setter
+    def ki_position(self, value: float) -> None: ...
+    @property
+    def ki_rotation(self) -> float:
+        """integral action on the object rotation error; < kv_rotation * kp_rotation ([0, 1e+06] 1/s^3)"""
+    @ki_rotation.setter
+    def ki_rotation(self, value: float) -> None: ...
+    @property
+    def grasp_stiffness(self) -> float:
+        """fingertip stiffness per grasp finger in HOLD and MANIPULATE (seed 004 sec. 6) ([0, 100000] N/m)"""
+    @grasp_stiffness.setter
+    def grasp_stiffness(self, value: float) -> None: ...
+    @property
+    def grasp_damping(self) -> float:
+        """fingertip damping per grasp finger ([0, 1000] N s/m)"""
+    @grasp_damping.setter
+    def grasp_damping(self, value: float) -> None: ...
+    @property
+    def object_rotation_stiffness(self) -> float:
+        """object rotational stiffness added to the distributed wrench ([0, 100] N m/rad)"""
+    @object_rotation_stiffness.setter
+    def object_rotation_stiffness(self, value: float) -> None: ...
+    @property
+    def object_rotation_damping(self) -> float:
+        """object rotational damping added to the distributed wrench ([0, 10] N m s/rad)"""
+    @object_rotation_damping.setter
+    def object_rotation_damping(self, value: float) -> None: ...
+    @property
+    def max_internal_correction(self) -> float:
+        """bound on |K_s integral e_h| ([0, 100] N)"""
+    @max_internal_correction.setter
+    def max_internal_correction(self, value: float) -> None: ...
+    @property
+    def max_object_acceleration(self) -> float:
+        """bound on the commanded object acceleration (and rad/s^2) ((0, 1000] m/s^2)"""
+    @max_object_acceleration.setter
+    def max_object_acceleration(self, value: float) -> None: ...
+    @property
+    def qp_time_limit_us(self) -> float:
+        """wall-clock bound on one force-distribution solve (0 = none) ([0, 10000] us)"""
+    @qp_time_limit_us.setter
+    def qp_time_limit_us(self, value: float) -> None: ...
+    @property
+    def posture_kp(self) -> float:
+        """null-space posture stiffness toward the posture captured at the mode change ([0, 100] N m/rad)"""
+    @posture_kp.setter
+    def posture_kp(self, value: float) -> None: ...
+    @property
+    def posture_kd(self) -> float:
+        """null-space posture damping ([0, 10] N m s/rad)"""
+    @posture_kd.setter
+    def posture_kd(self, value: float) -> None: ...
+    @property
+    def damping_lambda(self) -> float:
+        """damping of the per-finger pseudo-inverses near a singularity ((0, 1] m/rad)"""
+    @damping_lambda.setter
+    def damping_lambda(self, value: float) -> None: ...
+    @property
+    def finger_kd(self) -> float:
+        """joint damping of the fingers not in the grasp ([0, 10] N m s/rad)"""
+    @finger_kd.setter
+    def finger_kd(self, value: float) -> None: ...
+    @property
+    def close_speed(self) -> float:
+        """CLOSE: fingertip set-point speed toward the object ((0, 10] m/s)"""
+    @close_speed.setter
+    def close_speed(self, value: float) -> None: ...
+    @property
+    def close_stiffness(self) -> float:
+        """CLOSE: fingertip stiffness ((0, 100000] N/m)"""
+    @close_stiffness.setter
+    def close_stiffness(self, value: float) -> None: ...
+    @property
+    def close_damping(self) -> float:
+        """CLOSE: fingertip damping ([0, 1000] N s/m)"""
+    @close_damping.setter
+    def close_damping(self, value: float) -> None: ...
+    @property
+    def close_max_force(self) -> float:
+        """CLOSE: bound on a closing fingertip force ((0, 100] N)"""
+    @close_max_force.setter
+    def close_max_force(self, value: float) -> None: ...
+    @property
+    def close_threshold(self) -> float:
+        """CLOSE: the thumb's normal force that ends closing ((0, 100] N)"""
+    @close_threshold.setter
+    def close_threshold(self, value: float) -> None: ...
+    @property
+    def close_debounce_ticks(self) -> int:
+        """CLOSE: ticks the thumb's force must stay above the threshold (an integer in [1, 10000])"""
+    @close_debounce_ticks.setter
+    def close_debounce_ticks(self, value: int) -> None: ...
+    @property
+    def hybrid_stiffness(self) -> float:
+        """HYBRID: stiffness along position-controlled axes (F = K dx) ([0, 100000] N/m)"""
+    @hybrid_stiffness.setter
+    def hybrid_stiffness(self, value: float) -> None: ...
+    @property
+    def hybrid_damping(self) -> float:
+        """HYBRID: damping ([0, 1000] N s/m)"""
+    @hybrid_damping.setter
+    def hybrid_damping(self, value: float) -> None: ...
+    @property
+    def hybrid_force_gain(self) -> float:
+        """HYBRID: proportional gain on the force error (stable below 2) ([0, 2))"""
+    @hybrid_force_gain.setter
+    def hybrid_force_gain(self, value: float) -> None: ...
+    @property
+    def stale_after(self) -> float:
+        """a state older than this is stale: safe command (>= dt) ((0, 1] s)"""
+    @stale_after.setter
+    def stale_after(self, value: float) -> None: ...
+    @property
+    def joint_margin(self) -> float:
+        """q beyond the joint limits by more is rejected ([0, 3.2] rad)"""
+    @joint_margin.setter
+    def joint_margin(self, value: float) -> None: ...
+    @property
+    def max_joint_velocity(self) -> float:
+        """|qd| above is rejected ((0, 10000] rad/s)"""
+    @max_joint_velocity.setter
+    def max_joint_velocity(self, value: float) -> None: ...
+    @property
+    def max_tension_reading(self) -> float:
+        """a tension reading above (or below -5 N) is rejected ((0, 10000] N)"""
+    @max_tension_reading.setter
+    def max_tension_reading(self, value: float) -> None: ...
+    @property
+    def max_object_distance(self) -> float:
+        """an object farther from the palm is rejected ((0, 10] m)"""
+    @max_object_distance.setter
+    def max_object_distance(self, value: float) -> None: ...
+    @property
+    def joint_limit_stiffness(self) -> float:
+        """push back within 0.05 rad of a joint limit ([0, 100] N m/rad)"""
+    @joint_limit_stiffness.setter
+    def joint_limit_stiffness(self, value: float) -> None: ...
+    estimator: EstimatorConfig
+    slip: SlipReflexConfig
+    contact: ContactConfig
+    def validate(self, hand: HandModel) -> None: ...
+
+def controller_parameters() -> list[dict[str, object]]: ...
+
+
 class TendonCommandCounters:
     nonfinite: int
     negative: int

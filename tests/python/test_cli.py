@@ -15,10 +15,29 @@ def run(*args: str) -> subprocess.CompletedProcess:
                           text=True, timeout=120)
 
 
-@pytest.mark.parametrize("args", [["--help"], ["info", "--help"], ["demo", "--help"]])
-def test_help(args):
-    r = run(*args)
+def _commands() -> list[str]:
+    """The commands `dexhand --help` lists (so a new command is covered without editing this)."""
+    import re
+    r = run("--help")
+    assert r.returncode == 0 and r.stdout.startswith("usage: dexhand")
+    block = r.stdout.split("  COMMAND\n", 1)[1].split("\noptions:")[0]
+    return re.findall(r"^    (\w+) ", block, re.M)
+
+
+def test_help():
+    r = run("--help")
     assert r.returncode == 0 and "usage: dexhand" in r.stdout
+
+
+def test_every_command_prints_its_usage(capsys):
+    commands = _commands()
+    assert {"info", "run", "demo", "sim", "daemon", "task", "spy", "record", "plot"} <= set(commands)
+    for command in commands:
+        with pytest.raises(SystemExit) as e:
+            main([command, "--help"])
+        out = capsys.readouterr().out
+        assert e.value.code == 0, command
+        assert out.startswith(f"usage: dexhand {command}"), (command, out[:80])
 
 
 def test_info_prints_joints_tendons_and_tips(capsys):

@@ -95,10 +95,7 @@ def test_force_closure_closed_forms() -> None:
 
 
 def test_hand_jacobian_is_dual_to_fingertip_forces() -> None:
-    try:
-        hand = dexhand.utah_mit_hand()
-    except FileNotFoundError:
-        pytest.skip("hand URDF not available")
+    hand = dexhand.utah_mit_hand()  # the bundled URDF ships with the package: missing = failure
     lo, hi = hand.joint_limits()
     q = 0.5 * (lo + hi)
     fingers = ["thumb", "index", "middle"]

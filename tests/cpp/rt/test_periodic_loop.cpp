@@ -9,11 +9,17 @@ namespace {
 
 TEST(PeriodicLoop, RunsUntilTheTickSaysStop) {
   PeriodicLoop loop(1'000'000);
-  std::int64_t seen = 0, last_deadline = 0;
+  std::int64_t seen = 0, last_deadline = 0, late = 0, skipped = 0;
   bool ordered = true;
   loop.run([&](const TickTiming& t) {
     ordered = ordered && t.deadline_ns > last_deadline && t.wakeup_ns >= t.deadline_ns;
     last_deadline = t.deadline_ns;
+    // Late: woke more than one period after its deadline (then deadlines were skipped).
+    if (t.wakeup_ns - t.deadline_ns > 1'000'000) {
+      ++late;
+      ordered = ordered && t.skipped >= 1;
+    }
+    skipped += t.skipped;
     return ++seen < 200;
   });
   EXPECT_TRUE(ordered);
@@ -21,7 +27,9 @@ TEST(PeriodicLoop, RunsUntilTheTickSaysStop) {
   EXPECT_EQ(loop.stats().ticks, 200);
   EXPECT_EQ(loop.stats().wakeup.count(), 200);
   EXPECT_EQ(loop.stats().compute.count(), 200);
-  EXPECT_LE(loop.stats().late_ticks, 200);
+  // The counters agree with what the ticks saw (however loaded the machine was).
+  EXPECT_EQ(loop.stats().late_ticks, late);
+  EXPECT_EQ(loop.stats().skipped, skipped);
 }
 
 TEST(PeriodicLoop, AStallSkipsDeadlinesInsteadOfBursting) {
