@@ -11,8 +11,8 @@ target_include_directories(dexhand PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_compile_options(dexhand PRIVATE ${DEXHAND_WARNINGS})
 target_link_libraries(dexhand PUBLIC Eigen3::Eigen orocos-kdl yaml-cpp
                       PRIVATE urdfdom::urdfdom_model osqp::osqpstatic Qhull::qhull_r)
-target_compile_definitions(dexhand PUBLIC
-  DEXHAND_SOURCE_URDF_DIR="${PROJECT_SOURCE_DIR}/urdf")
+# The bundled urdf/ is found at run time (model/data_dir.hpp), not baked in here.
+target_link_libraries(dexhand PRIVATE ${CMAKE_DL_LIBS})
 
 # The LCM bridge and the daemon's configuration (the only code that includes LCM).
 file(GLOB DEXHAND_IO_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/io/*.cpp")

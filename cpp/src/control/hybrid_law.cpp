@@ -18,13 +18,7 @@ Eigen::Vector3d role_selection(FingerRole role) noexcept {
 
 HybridTasks::HybridTasks()
     : task_frame{Contact({0, 0, 0}, {1, 0, 0}), Contact({0, 0, 0}, {1, 0, 0}),
-                 Contact({0, 0, 0}, {1, 0, 0}), Contact({0, 0, 0}, {1, 0, 0})} {
-  for (int f = 0; f < kNumFingers; ++f) {
-    selection[f].setZero();
-    position[f].setZero();
-    force[f].setZero();
-  }
-}
+                 Contact({0, 0, 0}, {1, 0, 0}), Contact({0, 0, 0}, {1, 0, 0})} {}
 
 void hybrid_law(const TickContext& ctx, const ControllerConfig& config, const JointVector& posture,
                 HybridTasks& tasks, LawOutput& out) noexcept {

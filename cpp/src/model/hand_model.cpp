@@ -1,5 +1,7 @@
 #include "dexhand/model/hand_model.hpp"
 
+#include "dexhand/model/data_dir.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -35,7 +37,7 @@ std::string default_tendon_path(const std::string& urdf_path) {
 }  // namespace
 
 std::string HandModel::default_urdf_path() {
-  return std::string(DEXHAND_SOURCE_URDF_DIR) + "/utah_mit_hand.urdf";
+  return bundled_data_dir() + "/utah_mit_hand.urdf";
 }
 
 int HandModel::finger_index(const std::string& name) const {

@@ -1,5 +1,7 @@
 #include "dexhand/model/object_model.hpp"
 
+#include "dexhand/model/data_dir.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -11,7 +13,7 @@
 namespace dexhand {
 
 ObjectModel ObjectModel::bundled(const std::string& name) {
-  return from_urdf(std::string(DEXHAND_SOURCE_URDF_DIR) + "/objects/" + name + ".urdf");
+  return from_urdf(bundled_data_dir() + "/objects/" + name + ".urdf");
 }
 
 ObjectModel ObjectModel::from_urdf(const std::string& path) {

@@ -37,7 +37,7 @@ TEST(ForceDistributionBank, ForcesBalanceTheWrenchInsideTheCones) {
   ForceDistributionBank bank(s);
   Eigen::Matrix<double, 6, 1> wrench;
   wrench << 0.2, -0.1, 0.98, 0.002, -0.001, 0.0005;
-  std::array<Eigen::Vector3d, kNumFingers> force{};
+  std::array<Eigen::Vector3d, kNumFingers> force = zero_per_finger<Eigen::Vector3d>();
   force[3] = Eigen::Vector3d(7, 7, 7);  // not in the set: left alone
   const BankSolve r = bank.distribute(0x7, fx.ctx.contact, fx.pose0, 2.0, wrench, force);
   ASSERT_TRUE(r.solved && r.feasible);
@@ -63,7 +63,7 @@ TEST(ForceDistributionBank, ForcesBalanceTheWrenchInsideTheCones) {
   // m . a alone is exact only when the object origin o is on the line; see the report.)
   Eigen::Matrix<double, 6, 1> moment = Eigen::Matrix<double, 6, 1>::Zero();
   moment.tail<3>() = Eigen::Vector3d(0.002, -0.001, 0.0005);
-  std::array<Eigen::Vector3d, kNumFingers> pinch{};
+  std::array<Eigen::Vector3d, kNumFingers> pinch = zero_per_finger<Eigen::Vector3d>();
   const BankSolve r2 = pinch_bank.distribute(0x3, fx.ctx.contact, fx.pose0, 2.0, moment, pinch);
   ASSERT_TRUE(r2.solved && r2.feasible);
   const Eigen::Vector3d a = (fx.ctx.contact[1].point - fx.ctx.contact[0].point).normalized();

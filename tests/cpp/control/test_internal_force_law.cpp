@@ -15,7 +15,7 @@ TEST(InternalForceLaw, ErrorIsTheInternalPartAndTheIntegralTracksIt) {
   // Measured forces: the desired ones plus a squeeze of 0.5 N between the thumb and the
   // index along the line through their contacts (internal: no net force, and no moment
   // since both act on one line) plus a net push along x (not internal).
-  std::array<Eigen::Vector3d, kNumFingers> desired{};
+  std::array<Eigen::Vector3d, kNumFingers> desired = zero_per_finger<Eigen::Vector3d>();
   const Eigen::Vector3d d =
       0.5 * (fx.ctx.contact[1].point - fx.ctx.contact[0].point).normalized();
   FingerForces squeeze = FingerForces::Zero();
@@ -52,7 +52,7 @@ TEST(InternalForceLaw, CorrectionIsBoundedByScalingSoItStaysInternal) {
   testing::TickFixture fx;
   fx.config.ks_internal = 900.0;
   fx.config.max_internal_correction = 0.2;
-  std::array<Eigen::Vector3d, kNumFingers> desired{};
+  std::array<Eigen::Vector3d, kNumFingers> desired = zero_per_finger<Eigen::Vector3d>();
   for (int f = 0; f < 3; ++f) fx.ctx.force[f] = 3.0 * fx.ctx.contact[f].normal;
   InternalForceState state;
   InternalForceOutput out;

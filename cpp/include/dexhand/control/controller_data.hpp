@@ -52,7 +52,7 @@ struct ControllerData {
   LawOutput law;
 
   // --- HOLD and MANIPULATE: the last feasible distribution, kept as the fallback.
-  std::array<Eigen::Vector3d, kNumFingers> fallback_force{};
+  std::array<Eigen::Vector3d, kNumFingers> fallback_force = zero_per_finger<Eigen::Vector3d>();
   unsigned fallback_mask = 0;
   bool grasp_established = false;  ///< a feasible distribution since the mode was entered
   unsigned active_mask_prev = 0;

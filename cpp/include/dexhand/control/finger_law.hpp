@@ -49,7 +49,7 @@ void free_finger_law(const TickContext& ctx, const ControllerConfig& config, int
 /// of the reference) when the finger joins the grasp; the fingertip stiffness pulls it
 /// back there.
 struct GraspFingerState {
-  std::array<Eigen::Vector3d, kNumFingers> contact_on_object{};
+  std::array<Eigen::Vector3d, kNumFingers> contact_on_object = zero_per_finger<Eigen::Vector3d>();
   unsigned captured_mask = 0;
   void reset() noexcept { captured_mask = 0; }
 };

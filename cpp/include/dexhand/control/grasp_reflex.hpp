@@ -14,7 +14,7 @@ namespace dexhand {
 
 /// What persists between ticks of CLOSE.
 struct GraspReflexState {
-  std::array<Eigen::Vector3d, kNumFingers> setpoint{};  ///< fingertip set-points (palm frame, m)
+  std::array<Eigen::Vector3d, kNumFingers> setpoint = zero_per_finger<Eigen::Vector3d>();  ///< fingertip set-points (palm frame, m)
   bool started = false;  ///< set-points taken from the fingertips
   bool done = false;     ///< the thumb's force passed the threshold (debounced)
   int count = 0;         ///< consecutive ticks above the threshold

@@ -34,9 +34,9 @@ Eigen::Vector3d role_selection(FingerRole role) noexcept;
 struct HybridTasks {
   HybridTasks();
   std::array<FingerRole, kNumFingers> role{};
-  std::array<Eigen::Vector3d, kNumFingers> selection{};  ///< diag(S), in [0, 1]
-  std::array<Eigen::Vector3d, kNumFingers> position{};   ///< desired fingertip (palm frame, m)
-  std::array<Eigen::Vector3d, kNumFingers> force{};      ///< desired force (task frame, N)
+  std::array<Eigen::Vector3d, kNumFingers> selection = zero_per_finger<Eigen::Vector3d>();  ///< diag(S), in [0, 1]
+  std::array<Eigen::Vector3d, kNumFingers> position = zero_per_finger<Eigen::Vector3d>();   ///< desired fingertip (palm frame, m)
+  std::array<Eigen::Vector3d, kNumFingers> force = zero_per_finger<Eigen::Vector3d>();      ///< desired force (task frame, N)
   std::array<Contact, kNumFingers> task_frame;
 };
 

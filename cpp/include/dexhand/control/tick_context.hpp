@@ -22,6 +22,14 @@ using FingerVector = Eigen::Matrix<double, kJointsPerFinger, 1>;
 using FingerMatrix = Eigen::Matrix<double, kJointsPerFinger, kJointsPerFinger>;
 using Twist6 = Eigen::Matrix<double, 6, 1>;
 
+/// One zero \p V per finger (Eigen's fixed-size types are not zeroed by `{}`).
+template <class V>
+std::array<V, kNumFingers> zero_per_finger() {
+  std::array<V, kNumFingers> a;
+  for (V& v : a) v.setZero();
+  return a;
+}
+
 struct TickContext {
   /// \param[in] model_data the HandData that compute_all_terms() filled at q, qd this tick
   explicit TickContext(const HandData& model_data) : model(model_data) {}
@@ -32,16 +40,17 @@ struct TickContext {
   JointVector qd = JointVector::Zero();  ///< rad/s
   /// M (16 x 16), C qd, g (dim 16, N m), tip poses and Jacobians, gravity (palm frame).
   const HandData& model;
-  std::array<Eigen::Vector3d, kNumFingers> tip{};  ///< fingertip sphere centres (palm frame, m)
+  std::array<Eigen::Vector3d, kNumFingers> tip = zero_per_finger<Eigen::Vector3d>();  ///< fingertip sphere centres (palm frame, m)
   /// Contact-point Jacobians this tick and last tick (contact_point_jacobian()).
-  std::array<ContactJacobian, kNumFingers> Jc{}, Jc_prev{};
+  std::array<ContactJacobian, kNumFingers> Jc = zero_per_finger<ContactJacobian>();
+  std::array<ContactJacobian, kNumFingers> Jc_prev = zero_per_finger<ContactJacobian>();
   bool have_prev_jacobian = false;  ///< Jc_prev is from the last commanded tick
   Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();  ///< palm frame
   Twist6 object_twist = Twist6::Zero();  ///< [v; w] (m/s, rad/s), palm frame
   std::array<FingertipContact, kNumFingers> contact{};  ///< points, inward normals, gaps
   std::array<bool, kNumFingers> in_contact{};  ///< the ContactTracker's decision
   std::array<double, kNumFingers> normal_force{};  ///< estimated f . n (N)
-  std::array<Eigen::Vector3d, kNumFingers> force{};  ///< estimated fingertip forces (palm frame, N)
+  std::array<Eigen::Vector3d, kNumFingers> force = zero_per_finger<Eigen::Vector3d>();  ///< estimated fingertip forces (palm frame, N)
   std::array<bool, kNumFingers> near_singular{};  ///< the estimator's flags
   double grip = 0.0;  ///< N: the commanded grip after the slip reflex
 
@@ -59,7 +68,7 @@ struct TickContext {
 struct LawOutput {
   JointVector tau = JointVector::Zero();        ///< N m
   JointVector tau_model = JointVector::Zero();  ///< N m
-  std::array<Eigen::Vector3d, kNumFingers> force_command{};  ///< palm frame, N
+  std::array<Eigen::Vector3d, kNumFingers> force_command = zero_per_finger<Eigen::Vector3d>();  ///< palm frame, N
 };
 
 }  // namespace dexhand

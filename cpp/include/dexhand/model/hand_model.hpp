@@ -58,7 +58,8 @@ class HandModel {
   /// \throws std::runtime_error naming the file and what is wrong in it.
   static HandModel from_urdf(const std::string& urdf_path, const std::string& tendon_path = "");
 
-  /// Path of the bundled Utah-MIT hand URDF in the source tree.
+  /// Path of the bundled Utah-MIT hand URDF, found at run time (bundled_data_dir()).
+  /// \throws std::runtime_error if the bundled files are not found.
   static std::string default_urdf_path();
 
   int num_joints() const { return kNumJoints; }
