@@ -34,6 +34,16 @@ find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(osqp REQUIRED)
 find_package(Qhull REQUIRED)
+# cddlib (Debian libcdd-dev) in its GMP-rational build, for exact LPs (grasp/exact_lp.hpp).
+# Only libcddgmp: libcdd exports the same dd_* names in floating point.
+find_path(CDDLIB_INCLUDE_DIR cddlib/cdd.h REQUIRED)
+find_library(CDDLIB_GMP_LIBRARY cddgmp REQUIRED)
+find_library(GMP_LIBRARY gmp REQUIRED)
+find_library(GMPXX_LIBRARY gmpxx REQUIRED)
+find_path(GMPXX_INCLUDE_DIR gmpxx.h REQUIRED)
+add_library(dexhand_cddgmp INTERFACE)
+target_include_directories(dexhand_cddgmp INTERFACE "${CDDLIB_INCLUDE_DIR}" "${GMPXX_INCLUDE_DIR}")
+target_link_libraries(dexhand_cddgmp INTERFACE "${CDDLIB_GMP_LIBRARY}" "${GMPXX_LIBRARY}" "${GMP_LIBRARY}")
 find_package(lcm REQUIRED)
 find_package(Java COMPONENTS Development)
 

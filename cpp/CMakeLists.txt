@@ -9,7 +9,7 @@ add_library(dexhand STATIC ${DEXHAND_SOURCES})
 add_library(dexhand::dexhand ALIAS dexhand)
 target_include_directories(dexhand PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_compile_options(dexhand PRIVATE ${DEXHAND_WARNINGS})
-target_link_libraries(dexhand PUBLIC Eigen3::Eigen orocos-kdl yaml-cpp
+target_link_libraries(dexhand PUBLIC Eigen3::Eigen orocos-kdl yaml-cpp dexhand_cddgmp
                       PRIVATE urdfdom::urdfdom_model osqp::osqpstatic Qhull::qhull_r)
 target_compile_definitions(dexhand PUBLIC
   DEXHAND_SOURCE_URDF_DIR="${PROJECT_SOURCE_DIR}/urdf")

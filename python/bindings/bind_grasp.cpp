@@ -110,8 +110,11 @@ void bind_grasp(py::module_& m) {
   py::class_<ForceClosureResult>(m, "ForceClosureResult")
       .def_readonly("force_closure", &ForceClosureResult::force_closure)
       .def_readonly("rank", &ForceClosureResult::rank)
+      .def_readonly("decided", &ForceClosureResult::decided)
+      .def_readonly("cone_sides", &ForceClosureResult::cone_sides)
       .def_readonly("margin", &ForceClosureResult::margin)
       .def_readonly("internal_force", &ForceClosureResult::internal_force)
+      .def_readonly("separating_wrench", &ForceClosureResult::separating_wrench)
       .def_readonly("lp_solves", &ForceClosureResult::lp_solves)
       .def("__bool__", [](const ForceClosureResult& r) { return r.force_closure; });
 
@@ -161,10 +164,11 @@ void bind_grasp(py::module_& m) {
            "Orthonormal basis of N(G) (m x (m - rank G)), seed 003 eq. 4.")
       .def("is_non_indeterminate", [](const Grasp& g) { return is_non_indeterminate(g.grasp_matrix()); })
       .def("is_graspable", [](const Grasp& g) { return is_graspable(g.grasp_matrix()); })
-      .def("is_force_closure", [](const Grasp& g, double tol) { return is_force_closure(g, tol); },
-           py::arg("tol") = 1e-7, "Frictional force closure, decided by LPs (OSQP).")
-      .def("force_closure", [](const Grasp& g, double tol) { return force_closure(g, tol); }, py::arg("tol") = 1e-7,
-           "Force closure with its certificate (an internal force) and margin.")
+      .def("is_force_closure", [](const Grasp& g) { return is_force_closure(g); },
+           "Frictional force closure, decided exactly (rational LPs, certificates checked on the round "
+           "cones). Raises ValueError in the 4.7e-6 band the 1024-sided pyramids cannot decide.")
+      .def("force_closure", [](const Grasp& g) { return force_closure(g); },
+           "Force closure with its certificate: internal_force (yes) or separating_wrench (no).")
       .def(
           "ferrari_canny",
           [](const Grasp& g, int sides, const std::string& kind, std::optional<double> rho) {
@@ -191,6 +195,9 @@ void bind_grasp(py::module_& m) {
         py::arg("tol") = kRankTolerance, "Numerical rank (singular values > tol * max(1, sigma_max)).");
   m.def("null_space", [](const Eigen::MatrixXd& M, double tol) { return null_space(M, tol); }, py::arg("M"),
         py::arg("tol") = kRankTolerance, "Orthonormal basis of N(M).");
+  m.def("wrench_hull_epsilon", &wrench_hull_epsilon, py::arg("W"),
+        "Distance from the origin to the boundary of the convex hull of the columns of W (6 x K); 0 if "
+        "the hull is flat (affine rank < 6) or does not contain the origin strictly. No closure gate.");
   m.def("is_non_defective", [](const Eigen::MatrixXd& J, double tol) { return is_non_defective(J, tol); },
         py::arg("J"), py::arg("tol") = kRankTolerance, "Seed 003: N(J^T) = 0.");
   m.def("cone_margin", [](const Contact& c, const Eigen::VectorXd& l) {

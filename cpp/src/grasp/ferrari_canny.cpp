@@ -12,6 +12,7 @@ extern "C" {
 #include <libqhull_r/qhull_ra.h>
 }
 
+#include "dexhand/grasp/force_closure.hpp"
 #include "dexhand/grasp/grasp_properties.hpp"
 
 namespace dexhand {
@@ -57,23 +58,21 @@ Eigen::MatrixXd primitive_wrenches(const Grasp& grasp, const FerrariCannyOptions
   return W;
 }
 
-double ferrari_canny(const Grasp& grasp, const FerrariCannyOptions& options) {
-  const Eigen::MatrixXd W = primitive_wrenches(grasp, options);
-  // A flat hull (the primitive wrenches span less than R^6) has no interior.
-  if (rank(W) < 6 || W.cols() < 7) return 0.0;
+namespace {
 
+// qhull's epsilon for full-dimensional W; false if qhull failed with these options.
+bool qhull_epsilon(const Eigen::MatrixXd& W, const char* options, double& eps) {
   std::vector<coordT> points(static_cast<size_t>(W.size()));
   for (Eigen::Index j = 0; j < W.cols(); ++j)
     for (int d = 0; d < 6; ++d) points[static_cast<size_t>(6 * j + d)] = W(d, j);
-
   std::unique_ptr<FILE, FileCloser> devnull(std::fopen("/dev/null", "w"));
   qhT qh_storage;
   qhT* qh = &qh_storage;
   qh_zero(qh, devnull.get());
-  char cmd[] = "qhull Qt";
-  const int exitcode = qh_new_qhull(qh, 6, static_cast<int>(W.cols()), points.data(), False, cmd,
+  std::string cmd = std::string("qhull ") + options;
+  const int exitcode = qh_new_qhull(qh, 6, static_cast<int>(W.cols()), points.data(), False, cmd.data(),
                                     nullptr, devnull.get());
-  double eps = std::numeric_limits<double>::infinity();
+  eps = std::numeric_limits<double>::infinity();
   if (exitcode == 0) {
     facetT* facet;
     FORALLfacets {
@@ -85,10 +84,42 @@ double ferrari_canny(const Grasp& grasp, const FerrariCannyOptions& options) {
   qh_freeqhull(qh, !qh_ALL);
   int curlong = 0, totlong = 0;
   qh_memfreeshort(qh, &curlong, &totlong);
-  if (exitcode != 0) {
-    throw std::runtime_error("Ferrari-Canny: qhull failed with exit code " + std::to_string(exitcode));
+  return exitcode == 0;
+}
+
+}  // namespace
+
+double wrench_hull_epsilon(const Eigen::MatrixXd& W) {
+  if (W.rows() != 6 || W.cols() < 7) return 0.0;
+  // Flatness is affine: the hull has an interior iff the differences W_j - W_0 span R^6
+  // (the linear rank of W can be 6 while every W_j lies on one hyperplane n . f = 1).
+  const Eigen::MatrixXd D = W.rightCols(W.cols() - 1).colwise() - W.col(0);
+  if (rank(D) < 6) return 0.0;
+  double eps = 0.0;
+  if (!qhull_epsilon(W, "Qt", eps) && !qhull_epsilon(W, "QJ", eps)) {
+    throw std::runtime_error("wrench_hull_epsilon: qhull failed on a full-dimensional set of " +
+                             std::to_string(W.cols()) + " wrenches");
   }
   return eps > 0.0 ? eps : 0.0;
+}
+
+double ferrari_canny(const Grasp& grasp, const FerrariCannyOptions& options) {
+  check_sides(options.cone_sides);
+  const ForceClosureResult fc = force_closure(grasp);
+  if (!fc.force_closure) return 0.0;
+  FerrariCannyOptions o = options;
+  o.cone_sides = std::max(options.cone_sides, fc.cone_sides);
+  double eps = 0.0;
+  try {
+    eps = wrench_hull_epsilon(primitive_wrenches(grasp, o));
+    if (eps <= 0.0 && 2 * o.cone_sides <= 64) {
+      o.cone_sides *= 2;
+      eps = wrench_hull_epsilon(primitive_wrenches(grasp, o));
+    }
+  } catch (const std::runtime_error&) {
+    eps = 0.0;  // qhull could not resolve a margin at rounding level
+  }
+  return eps;
 }
 
 }  // namespace dexhand

@@ -32,11 +32,23 @@ Eigen::MatrixXd primitive_wrenches(const Grasp& grasp, const FerrariCannyOptions
 /// The torque length rho the options resolve to for \p grasp (m).
 double torque_length(const Grasp& grasp, const FerrariCannyOptions& options = {});
 
-/// \brief Ferrari-Canny epsilon, L1 (N, with moments scaled by 1/rho). 0 if the hull of
-/// the primitive wrenches is flat (rank < 6) or does not contain the origin strictly.
+/// \brief Distance (in the units of \p W) from the origin to the boundary of the convex
+/// hull of the columns of \p W (6 x K); 0 if the hull is flat (affine rank < 6, e.g.
+/// every contact shares one normal, so n . f = 1 on every primitive wrench) or does not
+/// contain the origin strictly. No force-closure decision: see ferrari_canny().
 /// Not real-time safe (allocates; qhull).
-/// \throws std::invalid_argument if cone_sides < 3; std::runtime_error on a qhull failure
-///         other than a flat hull.
+/// \throws std::runtime_error only if qhull fails on a full-dimensional set both with
+///         and without joggling (not seen).
+double wrench_hull_epsilon(const Eigen::MatrixXd& W);
+
+/// \brief Ferrari-Canny epsilon, L1 (N, with moments scaled by 1/rho). 0 exactly when the
+/// grasp is not force closure (force_closure.hpp, the exact decision, also when it is
+/// undecided), so that ferrari_canny > 0 iff is_force_closure. For a force-closure grasp:
+/// wrench_hull_epsilon of the primitive wrenches with max(cone_sides, the sides that
+/// certified closure) sides, so that the inscribed hull contains the origin (doubled once
+/// if qhull's rounding still sees it on the boundary; a margin below that returns 0).
+/// Never raises for a valid grasp. Not real-time safe (allocates; exact LPs; qhull).
+/// \throws std::invalid_argument if cone_sides < 3.
 double ferrari_canny(const Grasp& grasp, const FerrariCannyOptions& options = {});
 
 }  // namespace dexhand
