@@ -107,13 +107,15 @@ double ferrari_canny(const Grasp& grasp, const FerrariCannyOptions& options) {
   check_sides(options.cone_sides);
   const ForceClosureResult fc = force_closure(grasp);
   if (!fc.force_closure) return 0.0;
+  // The requested pyramids first; if their hull misses the origin (the grasp is closure
+  // only with finer ones), the sides that certified closure, then twice those.
   FerrariCannyOptions o = options;
-  o.cone_sides = std::max(options.cone_sides, fc.cone_sides);
   double eps = 0.0;
   try {
     eps = wrench_hull_epsilon(primitive_wrenches(grasp, o));
-    if (eps <= 0.0 && 2 * o.cone_sides <= 64) {
-      o.cone_sides *= 2;
+    for (int L : {fc.cone_sides, 2 * fc.cone_sides}) {
+      if (eps > 0.0 || L <= o.cone_sides || L > 64) continue;
+      o.cone_sides = L;
       eps = wrench_hull_epsilon(primitive_wrenches(grasp, o));
     }
   } catch (const std::runtime_error&) {

@@ -44,9 +44,10 @@ double wrench_hull_epsilon(const Eigen::MatrixXd& W);
 /// \brief Ferrari-Canny epsilon, L1 (N, with moments scaled by 1/rho). 0 exactly when the
 /// grasp is not force closure (force_closure.hpp, the exact decision, also when it is
 /// undecided), so that ferrari_canny > 0 iff is_force_closure. For a force-closure grasp:
-/// wrench_hull_epsilon of the primitive wrenches with max(cone_sides, the sides that
-/// certified closure) sides, so that the inscribed hull contains the origin (doubled once
-/// if qhull's rounding still sees it on the boundary; a margin below that returns 0).
+/// wrench_hull_epsilon of the primitive wrenches with cone_sides sides; if that hull
+/// misses the origin (closure needs finer pyramids), with the sides that certified closure
+/// (whose inscribed hull contains the origin), then twice those (up to 64), for qhull's
+/// rounding; a margin below that returns 0.
 /// Never raises for a valid grasp. Not real-time safe (allocates; exact LPs; qhull).
 /// \throws std::invalid_argument if cone_sides < 3.
 double ferrari_canny(const Grasp& grasp, const FerrariCannyOptions& options = {});
