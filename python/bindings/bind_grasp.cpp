@@ -49,7 +49,8 @@ struct PyForceDistribution {
 ForceDistributionSettings make_settings(int cone_sides, const std::string& kind, double eps_abs, double eps_rel,
                                         double rho, int max_iter, double time_limit_us,
                                         std::optional<std::vector<double>> weights, bool reuse_active_set,
-                                        int polish_interval, double cone_margin) {
+                                        int polish_interval, double cone_margin, int adaptive_rho_interval,
+                                        int max_polish_solves) {
   ForceDistributionSettings s;
   s.cone_sides = cone_sides;
   s.kind = kind_from_string(kind);
@@ -62,6 +63,8 @@ ForceDistributionSettings make_settings(int cone_sides, const std::string& kind,
   s.reuse_active_set = reuse_active_set;
   s.polish_interval = polish_interval;
   s.cone_margin = cone_margin;
+  s.adaptive_rho_interval = adaptive_rho_interval;
+  s.max_polish_solves = max_polish_solves;
   return s;
 }
 
@@ -232,6 +235,7 @@ void bind_grasp(py::module_& m) {
       .def_readonly("solve_time_us", &ForceDistributionResult::solve_time_us)
       .def_readonly("polished", &ForceDistributionResult::polished)
       .def_readonly("active_constraints", &ForceDistributionResult::active_constraints)
+      .def_readonly("polish_solves", &ForceDistributionResult::polish_solves)
       .def("__bool__", [](const ForceDistributionResult& r) { return r.feasible; })
       .def("__repr__", [](const ForceDistributionResult& r) {
         return "<dexhand.ForceDistributionResult " + std::string(to_string(r.status)) +
@@ -245,17 +249,20 @@ void bind_grasp(py::module_& m) {
   )pbdoc")
       .def(py::init([](const Grasp& g, int cone_sides, const std::string& kind, double eps_abs, double eps_rel,
                        double rho, int max_iter, double time_limit_us, std::optional<std::vector<double>> weights,
-                       bool reuse_active_set, int polish_interval, double cone_margin) {
+                       bool reuse_active_set, int polish_interval, double cone_margin, int adaptive_rho_interval,
+                       int max_polish_solves) {
              PyForceDistribution p;
              p.fd = std::make_unique<ForceDistribution>(
                  g, make_settings(cone_sides, kind, eps_abs, eps_rel, rho, max_iter, time_limit_us, weights,
-                                  reuse_active_set, polish_interval, cone_margin));
+                                  reuse_active_set, polish_interval, cone_margin, adaptive_rho_interval,
+                                  max_polish_solves));
              return p;
            }),
            py::arg("grasp"), py::arg("cone_sides") = 8, py::arg("kind") = "inscribed", py::arg("eps_abs") = 1e-6,
            py::arg("eps_rel") = 1e-6, py::arg("rho") = 2.0, py::arg("max_iter") = 400,
            py::arg("time_limit_us") = 500.0, py::arg("weights") = py::none(), py::arg("reuse_active_set") = true,
-           py::arg("polish_interval") = 5, py::arg("cone_margin") = 0.0)
+           py::arg("polish_interval") = 5, py::arg("cone_margin") = 0.0, py::arg("adaptive_rho_interval") = 0,
+           py::arg("max_polish_solves") = 400)
       .def(
           "solve",
           [](PyForceDistribution& p, const Grasp& g, const Eigen::VectorXd& w, double f_min, double f_max,
@@ -271,15 +278,15 @@ void bind_grasp(py::module_& m) {
       "distribute_forces",
       [](const Grasp& g, const Eigen::VectorXd& w, double f_min, double f_max, std::optional<Eigen::VectorXd> desired,
          int cone_sides, const std::string& kind, std::optional<std::vector<double>> weights, double eps_abs,
-         double eps_rel, int max_iter, double time_limit_us) {
+         double eps_rel, int max_iter, double time_limit_us, int adaptive_rho_interval) {
         ForceDistribution fd(g, make_settings(cone_sides, kind, eps_abs, eps_rel, 2.0, max_iter, time_limit_us,
-                                              weights, true, 5, 0.0));
+                                              weights, true, 5, 0.0, adaptive_rho_interval, 400));
         return run(fd, g, w, f_min, f_max, desired);
       },
       py::arg("grasp"), py::arg("external_wrench"), py::arg("f_min") = 0.1, py::arg("f_max") = inf,
       py::arg("desired_internal") = py::none(), py::arg("cone_sides") = 8, py::arg("kind") = "inscribed",
       py::arg("weights") = py::none(), py::arg("eps_abs") = 1e-6, py::arg("eps_rel") = 1e-6,
-      py::arg("max_iter") = 4000, py::arg("time_limit_us") = 0.0,
+      py::arg("max_iter") = 4000, py::arg("time_limit_us") = 0.0, py::arg("adaptive_rho_interval") = 5,
       R"pbdoc(
     Contact forces lambda with G @ lambda + external_wrench = 0, inside the linearised
     cones, f_min <= f_n <= f_max, closest to desired_internal (default 0: the gentlest

@@ -59,6 +59,12 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
   if (s.max_iter < 1) bad("max_iter must be >= 1");
   if (s.check_termination < 1) bad("check_termination must be >= 1");
   if (!(s.time_limit_us >= 0.0)) bad("time_limit_us must be >= 0");
+  if (s.adaptive_rho_interval < 0) bad("adaptive_rho_interval must be >= 0");
+  if (s.adaptive_rho_interval > 0 && s.polish_interval > 0 && s.polish_interval % s.adaptive_rho_interval != 0) {
+    bad("adaptive_rho_interval (" + std::to_string(s.adaptive_rho_interval) + ") must divide polish_interval (" +
+        std::to_string(s.polish_interval) + ")");
+  }
+  if (s.max_polish_solves < 0) bad("max_polish_solves must be >= 0");
   if (!(s.check_tolerance >= 0.0) || !(s.balance_tolerance >= 0.0)) bad("tolerances must be >= 0");
 
   nc_ = grasp.num_contacts();
@@ -124,8 +130,10 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
   Pvals_.setZero(k_ * (k_ + 1) / 2);
   q_.setZero(k_);
   z0_.setZero(k_);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(k_);
-  ldlt_ = Eigen::LDLT<Eigen::MatrixXd>(k_);
+  // Factorise once (identity) rather than move-assign a sized but never-computed LLT or
+  // LDLT: that copies an uninitialised ComputationInfo (UBSan, issue 12 item 9).
+  llt_.compute(Eigen::MatrixXd::Identity(k_, k_));
+  ldlt_.compute(Eigen::MatrixXd::Identity(k_, k_));
   AS_.setZero(k_, k_);
   PiAS_.setZero(k_, k_);
   S_.setZero(k_, k_);
@@ -135,7 +143,7 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
   Piq_.setZero(k_);
   Az_.setZero(rows_);
   y_full_.setZero(rows_);
-  ldlt_big_ = Eigen::LDLT<Eigen::MatrixXd>(rows_);
+  ldlt_big_.compute(Eigen::MatrixXd::Identity(rows_, rows_));
   PiAS_big_.setZero(k_, rows_);
   S_big_.setZero(rows_, rows_);
   rhs_big_.setZero(rows_);
@@ -202,7 +210,10 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
   os.sigma = s.sigma;
   os.alpha = s.alpha;
   os.scaling = 0;
-  os.adaptive_rho = 0;
+  // Repeatable: rho is fixed, or adapted on an iteration count. (With
+  // adaptive_rho_interval = 0 OSQP would pick the update from measured time.)
+  os.adaptive_rho = s.adaptive_rho_interval > 0 ? 1 : 0;
+  os.adaptive_rho_interval = s.adaptive_rho_interval;
   os.max_iter = s.max_iter;
   os.eps_abs = s.eps_abs;
   os.eps_rel = s.eps_rel;
@@ -212,7 +223,7 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
   os.warm_start = 1;
   os.polish = 0;  // polishing allocates
   os.verbose = 0;
-  os.time_limit = s.time_limit_us * 1e-6;
+  os.time_limit = 0.0;  // set before each chunk to what is left of time_limit_us
   OSQPWorkspace* work = nullptr;
   const c_int err = osqp_setup(&work, &data, &os);
   work_ = work;
@@ -293,7 +304,9 @@ const ForceDistributionResult& ForceDistribution::solve(const Grasp& grasp, cons
 void ForceDistribution::finish(ForceStatus status, std::chrono::steady_clock::time_point t0) noexcept {
   result_.status = status;
   result_.feasible = status == ForceStatus::kSolved;
-  if (!result_.feasible) {
+  const bool iterate_kept = status == ForceStatus::kMaxIterations || status == ForceStatus::kTimeLimit;
+  if (!result_.feasible) last_failed_ = true;
+  if (!result_.feasible && !iterate_kept) {
     result_.forces.setConstant(kNaN);
     result_.margin = kNaN;
     last_failed_ = true;
@@ -306,6 +319,10 @@ const ForceDistributionResult& ForceDistribution::solve(
     const Grasp& grasp, const Wrench& w, double f_min, double f_max,
     const Eigen::Ref<const Eigen::VectorXd>& desired) noexcept {
   const auto t0 = std::chrono::steady_clock::now();
+  t0_ = t0;
+  max_unit_us_ = 0.0;
+  out_of_time_ = false;
+  result_.polish_solves = 0;
   result_.osqp_status = 0;
   result_.iterations = 0;
   result_.polished = false;
@@ -394,6 +411,7 @@ const ForceDistributionResult& ForceDistribution::solve(
       done = polish_with_steps();
     }
     c_int st = OSQP_SOLVED;
+    bool ran = false;  // OSQP ran at least one chunk in this call
     if (!done) {
       push_to_osqp();
       if (osqp_error_) {
@@ -403,27 +421,52 @@ const ForceDistributionResult& ForceDistribution::solve(
       const int budget = settings_.max_iter;
       const int chunk = settings_.polish_interval > 0 ? settings_.polish_interval : budget;
       int iters = 0;
+      double eps_scale = 1.0;
       while (true) {
+        if (settings_.time_limit_us > 0.0) {
+          // Start a chunk only if the longest unit so far still fits; OSQP's own limit is
+          // what is left (it checks after every iteration).
+          const double left = settings_.time_limit_us -
+                              std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+          if (out_of_time_ || left <= max_unit_us_) {
+            st = OSQP_TIME_LIMIT_REACHED;
+            out_of_time_ = true;
+            break;
+          }
+          osqp_update_time_limit(ws(work_), left * 1e-6);
+        }
+        const auto tc = std::chrono::steady_clock::now();
         osqp_update_max_iter(ws(work_), std::min(chunk, budget - iters));
         osqp_solve(ws(work_));
+        account_unit(tc);
+        ran = true;
         iters += static_cast<int>(ws(work_)->info->iter);
         st = ws(work_)->info->status_val;
         const bool unfinished = st == OSQP_MAX_ITER_REACHED || st == OSQP_SOLVED_INACCURATE ||
-                                st == OSQP_PRIMAL_INFEASIBLE_INACCURATE;
+                                st == OSQP_PRIMAL_INFEASIBLE_INACCURATE || st == OSQP_TIME_LIMIT_REACHED;
         if (settings_.polish_interval > 0 && (st == OSQP_SOLVED || unfinished) &&
             select_active_from_osqp() && polish_with_steps()) {
           done = true;
           break;
         }
-        if (!unfinished || iters >= budget) break;
-        if (settings_.time_limit_us > 0.0 &&
-            std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() >
-                settings_.time_limit_us) {
-          st = OSQP_TIME_LIMIT_REACHED;
-          break;
+        if (st == OSQP_TIME_LIMIT_REACHED) break;
+        if (st == OSQP_SOLVED && iters < budget && eps_scale > 1e-6 && !iterate_passes(grasp, w, f_min, f_max)) {
+          // Converged to eps, but the forces fail the exact check (large forces: eps_rel
+          // of 500 N exceeds check_tolerance). Tighten and go on from this iterate.
+          eps_scale *= 1e-2;
+          osqp_update_eps_abs(ws(work_), settings_.eps_abs * eps_scale);
+          osqp_update_eps_rel(ws(work_), settings_.eps_rel * eps_scale);
+          continue;
         }
+        if (!unfinished || iters >= budget) break;
+      }
+      if (eps_scale != 1.0) {
+        osqp_update_eps_abs(ws(work_), settings_.eps_abs);
+        osqp_update_eps_rel(ws(work_), settings_.eps_rel);
       }
       result_.iterations = iters;
+      if (!done && out_of_time_ && st != OSQP_SOLVED && st != OSQP_PRIMAL_INFEASIBLE) st = OSQP_TIME_LIMIT_REACHED;
+      if (!done && !ran) st = OSQP_TIME_LIMIT_REACHED;
     }
     result_.osqp_status = static_cast<int>(st);
     if (done) {
@@ -442,6 +485,16 @@ const ForceDistributionResult& ForceDistribution::solve(
         case OSQP_PRIMAL_INFEASIBLE_INACCURATE: status = ForceStatus::kInaccurate; break;
         default: status = ForceStatus::kSolverError; break;
       }
+      if (status == ForceStatus::kMaxIterations || status == ForceStatus::kTimeLimit) {
+        // Not converged: the last iterate balances the wrench by construction; return it
+        // with its margin (possibly < 0) so the caller sees how far it got.
+        lam_ = lam_p_;
+        if (ran) lam_.noalias() += N.lazyProduct(Eigen::Map<const Eigen::VectorXd>(ws(work_)->solution->x, k_));
+        else lam_.noalias() += N.lazyProduct(z0_);
+        report_iterate(grasp, w);
+        finish(status, t0);
+        return result_;
+      }
       if (status != ForceStatus::kSolved) {
         finish(status, t0);
         return result_;
@@ -458,7 +511,8 @@ const ForceDistributionResult& ForceDistribution::solve(
   res6.noalias() = G.lazyProduct(lam_out_);
   res6 += w;
   result_.balance_residual = res6.cwiseAbs().maxCoeff();
-  const double tol = settings_.check_tolerance;
+  // Slack relative to the largest force (at least 1 N): rounding in N(G) grows with it.
+  const double tol = settings_.check_tolerance * std::max(1.0, lam_out_.cwiseAbs().maxCoeff());
   bool ok = result_.balance_residual <= settings_.balance_tolerance * wscale;
   double margin = std::numeric_limits<double>::infinity();
   for (int i = 0; i < nc_; ++i) {
@@ -469,7 +523,11 @@ const ForceDistributionResult& ForceDistribution::solve(
   }
   if (margin < -tol || !lam_out_.allFinite()) ok = false;
   if (!ok) {
-    finish(ForceStatus::kCheckFailed, t0);
+    // Without internal forces (k = 0) the balancing forces are unique: if they leave a
+    // cone or a bound, no forces can do better, and that is infeasibility, not a check
+    // that failed.
+    const bool balanced = result_.balance_residual <= settings_.balance_tolerance * wscale && lam_out_.allFinite();
+    finish(k_ == 0 && balanced ? ForceStatus::kInfeasible : ForceStatus::kCheckFailed, t0);
     return result_;
   }
   result_.forces = lam_out_;
@@ -551,6 +609,16 @@ bool ForceDistribution::polish() noexcept {
   // The Schur complement is padded with the identity to a fixed size (k, or all rows
   // for a degenerate vertex with more active rows than variables, where the pivoted
   // LDLT's zero pivots give a least-norm multiplier), so no size ever changes.
+  worst_dual_ = worst_primal_ = -1;
+  if (!polish_budget_left()) return false;
+  ++result_.polish_solves;
+  const auto tp = std::chrono::steady_clock::now();
+  const bool ok = polish_once();
+  account_unit(tp);
+  return ok;
+}
+
+bool ForceDistribution::polish_once() noexcept {
   const int n = n_act_;
   const bool big = n > k_;
   Eigen::MatrixXd& PiAS = big ? PiAS_big_ : PiAS_;
@@ -634,6 +702,7 @@ bool ForceDistribution::polish_degenerate() noexcept {
   // left out; polish() checks every row, the left-out one included.
   const int n = n_act_;
   for (int skip = n - 1; skip >= 0; --skip) {
+    if (!polish_budget_left()) break;
     const int idx = act_idx_[static_cast<size_t>(skip)];
     const signed char sgn = act_sign_[static_cast<size_t>(skip)];
     for (int a = skip; a + 1 < n; ++a) {
@@ -679,6 +748,55 @@ bool ForceDistribution::polish_with_steps() noexcept {
       return false;
     }
   }
+}
+
+void ForceDistribution::report_iterate(const Grasp& grasp, const Wrench& w) noexcept {
+  lam_out_ = sigma_.cwiseProduct(lam_);
+  Eigen::Matrix<double, 6, 1> res6;
+  res6.noalias() = grasp.grasp_matrix().lazyProduct(lam_out_);
+  res6 += w;
+  result_.balance_residual = res6.cwiseAbs().maxCoeff();
+  double margin = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < nc_; ++i) {
+    const Contact& c = grasp.contact(i);
+    margin = std::min(margin, cone_margin(c, lam_out_.segment(offset_[static_cast<size_t>(i)], c.size())));
+  }
+  result_.forces = lam_out_;
+  result_.margin = margin;
+}
+
+bool ForceDistribution::iterate_passes(const Grasp& grasp, const Wrench& w, double f_min, double f_max) noexcept {
+  // The exact check of solve() on OSQP's current solution (balance holds by construction).
+  (void)w;
+  const auto N = Q_.rightCols(k_);
+  tmp_m_ = lam_p_;
+  tmp_m_.noalias() += N.lazyProduct(Eigen::Map<const Eigen::VectorXd>(ws(work_)->solution->x, k_));
+  tmp_m_.array() *= sigma_.array();
+  const double tol = settings_.check_tolerance * std::max(1.0, tmp_m_.cwiseAbs().maxCoeff());
+  for (int i = 0; i < nc_; ++i) {
+    const Contact& c = grasp.contact(i);
+    const auto li = tmp_m_.segment(offset_[static_cast<size_t>(i)], c.size());
+    if (cone_margin(c, li) < -tol || li[0] < f_min - tol || li[0] > f_max + tol) return false;
+  }
+  return tmp_m_.allFinite();
+}
+
+void ForceDistribution::account_unit(std::chrono::steady_clock::time_point start) noexcept {
+  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  max_unit_us_ = std::max(max_unit_us_, us);
+}
+
+bool ForceDistribution::polish_budget_left() noexcept {
+  if (result_.polish_solves >= settings_.max_polish_solves) return false;
+  if (settings_.time_limit_us > 0.0) {
+    if (out_of_time_) return false;
+    const double used = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0_).count();
+    if (used + max_unit_us_ >= settings_.time_limit_us) {
+      out_of_time_ = true;
+      return false;
+    }
+  }
+  return true;
 }
 
 void ForceDistribution::reset_warm_start() noexcept {

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "dexhand/grasp/ferrari_canny.hpp"
+#include "dexhand/grasp/grasp_properties.hpp"
 #include "grasp/grasp_fixtures.hpp"
 
 namespace dexhand {
@@ -95,6 +96,28 @@ TEST(FerrariCanny, GrowsWithFrictionAndRejectsBadSides) {
             ferrari_canny(Grasp(testing::equator_contacts(3, 0.8)), o));
   o.cone_sides = 2;
   EXPECT_THROW(ferrari_canny(Grasp(testing::equator_contacts(3)), o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dexhand
+
+namespace dexhand {
+namespace {
+
+TEST(FerrariCanny, Issue11ContactsSharingOneNormalGiveZeroNotAnError) {
+  // Issue 11 item 4: every primitive wrench has n . f = 1, so the hull is flat (affine
+  // rank 5) although the wrenches span R^6 linearly; qhull failed on it. Not force
+  // closure (nothing pulls along -n), so epsilon is 0.
+  std::vector<Contact> cs;
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.01, 0, 0.02), Eigen::Vector3d(-0.01, 0.01, 0.02), Eigen::Vector3d(0, -0.01, 0.02)})
+    cs.emplace_back(p, Eigen::Vector3d(0, 0, -1), ContactModel::kHardFinger, 0.5);
+  const Grasp g(cs);
+  EXPECT_EQ(ferrari_canny(g), 0.0);
+  EXPECT_EQ(wrench_hull_epsilon(primitive_wrenches(g)), 0.0);
+  EXPECT_EQ(rank(primitive_wrenches(g)), 6);  // linear rank 6: the old flatness test passed
+  FerrariCannyOptions o;
+  o.kind = PyramidKind::kCircumscribed;
+  EXPECT_EQ(ferrari_canny(g, o), 0.0);
 }
 
 }  // namespace

@@ -79,7 +79,7 @@ TEST(ForceClosure, GenericFourFingerGraspIs) {
 }
 
 TEST(ForceClosure, AgreesWithTheConvexHullsOfInnerAndOuterPyramids) {
-  // An independent decision by qhull (ferrari_canny.hpp): with inscribed pyramids the
+  // An independent decision by qhull (wrench_hull_epsilon, no closure gate): with inscribed pyramids the
   // primitive wrenches' hull containing the origin strictly (epsilon > 0) proves force
   // closure; with circumscribed pyramids epsilon = 0 proves its absence. The LP must
   // agree with both on random grasps.
@@ -96,17 +96,128 @@ TEST(ForceClosure, AgreesWithTheConvexHullsOfInnerAndOuterPyramids) {
     inner.cone_sides = outer.cone_sides = 8;
     outer.kind = PyramidKind::kCircumscribed;
     const bool fc = is_force_closure(g);
-    if (ferrari_canny(g, inner) > 1e-6) {
+    if (wrench_hull_epsilon(primitive_wrenches(g, inner)) > 1e-6) {
       ++proven_in;
       EXPECT_TRUE(fc) << k;
     }
-    if (ferrari_canny(g, outer) == 0.0) {
+    if (wrench_hull_epsilon(primitive_wrenches(g, outer)) == 0.0) {
       ++proven_out;
       EXPECT_FALSE(fc) << k;
     }
   }
   EXPECT_GT(proven_in, 10);
   EXPECT_GT(proven_out, 10);
+}
+
+}  // namespace
+}  // namespace dexhand
+
+// ---- issue 11: the reproducers (each failed before the exact decision) ----
+
+namespace dexhand {
+namespace {
+
+using testing::kPi;
+using testing::sphere_contact;
+
+Grasp issue11_soft_grasp() {
+  // Issue 11 item 1: one soft finger (mu_t = 8.7 mm) and two hard fingers. A 64-sided
+  // inscribed-pyramid LP (the issue's reference) certifies closure; Ferrari-Canny 0.0450.
+  const std::vector<Eigen::Vector3d> P = {{0.0032, 0.0013, -0.0065}, {-0.0001, -0.0090, -0.0073}, {0.0190, -0.0083, 0.0209}};
+  const std::vector<Eigen::Vector3d> N = {{0.6604, -0.5584, 0.5021}, {0.8402, -0.0017, 0.5423}, {-0.1891, -0.0373, -0.9812}};
+  const ContactModel M[3] = {ContactModel::kSoftFinger, ContactModel::kHardFinger, ContactModel::kHardFinger};
+  const double mu[3] = {0.43, 0.55, 0.91}, mt[3] = {0.0087, 0.0, 0.0};
+  std::vector<Contact> cs;
+  for (int i = 0; i < 3; ++i) cs.emplace_back(P[i], N[i], M[i], mu[i], mt[i]);
+  Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();
+  pose.topRightCorner<3, 1>() = Eigen::Vector3d(0.0122, -0.0065, 0.0043);
+  return Grasp(cs, pose);
+}
+
+TEST(ForceClosure, Issue11SoftFingerGraspIsForceClosureWithItsCertificate) {
+  const Grasp g = issue11_soft_grasp();
+  const ForceClosureResult r = force_closure(g);
+  ASSERT_TRUE(r.decided);
+  EXPECT_TRUE(r.force_closure);
+  // The certificate, checked again here in floating point: an internal force strictly
+  // inside every exact cone.
+  ASSERT_EQ(r.internal_force.size(), g.num_forces());
+  EXPECT_LT((g.grasp_matrix() * r.internal_force).cwiseAbs().maxCoeff(), 1e-12);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_GT(cone_margin(g.contact(i), r.internal_force.segment(g.offset(i), g.contact(i).size())), 0.0) << i;
+  EXPECT_GT(r.margin, 0.0);
+  EXPECT_GT(ferrari_canny(g), 0.0);
+}
+
+TEST(ForceClosure, Issue11RepeatedCallsGiveIdenticalResults) {
+  // Issue 11 item 2: the answer flipped between calls (OSQP's time-based adaptive rho).
+  const Grasp g = issue11_soft_grasp();
+  const ForceClosureResult a = force_closure(g);
+  const double fc = ferrari_canny(g);
+  for (int k = 0; k < 25; ++k) {
+    const ForceClosureResult b = force_closure(g);
+    EXPECT_EQ(b.force_closure, a.force_closure);
+    EXPECT_EQ(b.cone_sides, a.cone_sides);
+    EXPECT_EQ(b.margin, a.margin);  // bit-identical
+    EXPECT_TRUE(b.internal_force == a.internal_force);
+    EXPECT_EQ(ferrari_canny(g), fc);
+  }
+}
+
+TEST(ForceClosure, Issue11SoftFingerWithoutTorsionIsAHardFinger) {
+  // Issue 11 item 3: the README's tripod (three fingers at 120 deg on the equator,
+  // mu 0.5) is force closure as hard fingers; as soft fingers with mu_torsion = 0 the
+  // torsion bound has zero width, so it is the same grasp.
+  std::vector<Contact> hard, soft;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d p = 0.03 * Eigen::Vector3d(std::cos(2 * kPi * i / 3), std::sin(2 * kPi * i / 3), 0.0);
+    hard.emplace_back(p, -p, ContactModel::kHardFinger, 0.5);
+    soft.emplace_back(p, -p, ContactModel::kSoftFinger, 0.5, 0.0);
+  }
+  EXPECT_TRUE(is_force_closure(Grasp(hard)));
+  EXPECT_TRUE(is_force_closure(Grasp(soft)));
+  EXPECT_EQ(ferrari_canny(Grasp(soft)), ferrari_canny(Grasp(hard)));
+  EXPECT_NEAR(ferrari_canny(Grasp(hard)), 0.2759, 5e-5);  // the issue's value
+}
+
+TEST(ForceClosure, FrictionlessBoxGraspIsForceClosureAndMuZeroHardFingersAgree) {
+  // Seven frictionless contacts on the faces of a cube (7 is the least for a 3-D object,
+  // Markenscoff et al. 1990). Hard fingers with mu = 0 have zero-width friction, so they
+  // are the same grasp: the same decision and the same Ferrari-Canny sign.
+  const double a = 0.02;
+  const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pn = {
+      {{a, 0.01, 0.01}, {-1, 0, 0}},  {{-a, -0.01, 0.01}, {1, 0, 0}}, {{0.01, a, -0.01}, {0, -1, 0}},
+      {{-0.01, -a, -0.01}, {0, 1, 0}}, {{-0.01, 0.01, a}, {0, 0, -1}}, {{0.01, -0.01, -a}, {0, 0, 1}},
+      {{-a, 0.01, -0.01}, {1, 0, 0}}};
+  std::vector<Contact> fl, h0;
+  for (const auto& [p, n] : pn) {
+    fl.emplace_back(p, n, ContactModel::kFrictionless);
+    h0.emplace_back(p, n, ContactModel::kHardFinger, 0.0);
+  }
+  const ForceClosureResult r = force_closure(Grasp(fl));
+  EXPECT_EQ(is_force_closure(Grasp(h0)), r.force_closure);
+  EXPECT_EQ(ferrari_canny(Grasp(h0)) > 0.0, r.force_closure);
+  // Six frictionless contacts are never force closure (six wrenches positively spanning
+  // R^6 would need a strictly positive null vector, so they would be dependent).
+  fl.pop_back();
+  EXPECT_FALSE(is_force_closure(Grasp(fl)));
+}
+
+TEST(ForceClosure, NoCertificateSeparates) {
+  // The separating wrench of a "no": w . (G lambda) >= 0 for every lambda in the cones;
+  // checked here on the pyramid edges (inscribed in the cones) in floating point.
+  std::vector<Contact> up;
+  for (int i = 0; i < 3; ++i) up.push_back(sphere_contact(2 * kPi * i / 3, -kPi / 2 + 0.5, 0.03, ContactModel::kHardFinger, 0.3));
+  const Grasp g(up);
+  const ForceClosureResult r = force_closure(g);
+  ASSERT_FALSE(r.force_closure);
+  ASSERT_TRUE(r.decided);
+  EXPECT_GT(r.separating_wrench.cwiseAbs().maxCoeff(), 0.0);
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::MatrixXd V = pyramid_generators(g.contact(i), 64, PyramidKind::kInscribed);
+    const Eigen::RowVectorXd s = r.separating_wrench.transpose() * g.grasp_matrix().middleCols(g.offset(i), 3) * V;
+    EXPECT_GE(s.minCoeff(), -1e-12) << i;
+  }
 }
 
 }  // namespace

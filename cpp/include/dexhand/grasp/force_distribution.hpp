@@ -55,8 +55,17 @@
 /// (e.g. a torque about a pinch axis) returns kUnbalanceable.
 ///
 /// Failure. An infeasible, non-converged, or failing-the-check solve returns
-/// feasible = false, a status saying why, and forces set to NaN: it never returns forces
-/// that look valid. The caller decides (the controller keeps its last feasible forces).
+/// feasible = false and a status saying why. Infeasible without internal forces (rank G =
+/// m: the balancing forces are unique) is kInfeasible when those forces leave a cone or
+/// a bound. A solve that ran out of iterations or time returns its last iterate (exact
+/// balance, margin possibly < 0) so that a caller sees how far it got; every other
+/// failure returns NaN forces. The caller decides (the controller reads feasible only
+/// and keeps its last feasible forces).
+///
+/// Time. With time_limit_us > 0 the whole call, polishing included, stays within it:
+/// OSQP's own limit is set to what is left before each chunk, and no chunk or polish is
+/// started when the longest unit of work so far would cross the limit
+/// (bench_force_distribution.cpp measures p50 / p99 / p99.9 / max against it).
 
 #include <chrono>
 #include <cstdint>
@@ -75,9 +84,9 @@ namespace dexhand {
 /// Why a distribution succeeded or not.
 enum class ForceStatus {
   kSolved,            ///< feasible: a verified (polished) or converged optimum that passed the exact checks
-  kInfeasible,        ///< OSQP: primal infeasible (no forces meet cones, bounds and balance)
-  kMaxIterations,     ///< OSQP stopped at max_iter without converging
-  kTimeLimit,         ///< OSQP stopped at the time limit without converging
+  kInfeasible,        ///< no forces meet cones, bounds and balance (OSQP's certificate, or the unique balancing forces violate them)
+  kMaxIterations,     ///< not converged in max_iter (forces: the last iterate, see ForceDistributionResult)
+  kTimeLimit,         ///< not converged within time_limit_us (forces: the last iterate)
   kInaccurate,        ///< OSQP: solved or infeasible only to the relaxed tolerance
   kCheckFailed,       ///< OSQP solved, but the forces fail the exact cone/bound/balance check
   kUnbalanceable,     ///< w_ext has a component G cannot produce (rank G < 6)
@@ -98,7 +107,11 @@ struct ForceDistributionSettings {
   double cone_margin = 0.0;   ///< N: required distance from each pyramid face (>= 0)
   double eps_abs = 1e-6;      ///< OSQP absolute tolerance (N)
   double eps_rel = 1e-6;      ///< OSQP relative tolerance
-  double rho = 2.0;           ///< ADMM step (fixed; no adaptive rho in the loop)
+  double rho = 2.0;           ///< ADMM step (fixed unless adaptive_rho_interval > 0)
+  /// OSQP's adaptive rho, updated every n ADMM iterations (counted, never timed, so the
+  /// answer is repeatable); 0 = fixed rho (the loop's default). Must divide
+  /// polish_interval when both are > 0 (rho is adapted at the end of each chunk).
+  int adaptive_rho_interval = 0;
   double sigma = 1e-6;        ///< ADMM regularisation
   double alpha = 1.6;         ///< ADMM relaxation
   int max_iter = 400;         ///< bound on ADMM iterations per call
@@ -106,8 +119,16 @@ struct ForceDistributionSettings {
   int polish_interval = 5;    ///< try an exact active-set polish every n ADMM iterations; 0 = never
   bool reuse_active_set = true;  ///< try the previous call's active set before ADMM
   int max_active_set_steps = 6;  ///< add/drop steps when a guessed active set fails the KKT check
-  double time_limit_us = 500.0;  ///< bound on OSQP's solve time per call (us); 0 = none
-  double check_tolerance = 1e-5;  ///< N: slack allowed in the exact cone/bound check
+  /// Bound on the exact active-set solves (polish attempts) per call: the polishing
+  /// work is bounded by a count, whatever the clock says.
+  int max_polish_solves = 400;
+  /// Wall-clock bound on the whole call (us), ADMM and polishing included; 0 = none (lock-
+  /// step hosts: iterations and max_polish_solves bound the work). A unit of work (an
+  /// ADMM chunk, a polish) is not started if the longest one so far would cross it.
+  double time_limit_us = 500.0;
+  /// Slack allowed in the exact cone/bound check, N per N of the largest force component
+  /// (at least 1 N): 1e-5 N below 1 N, 5e-3 N at 500 N.
+  double check_tolerance = 1e-5;
   double balance_tolerance = 1e-6;  ///< N, N m: allowed |G lambda + w_ext|_inf (x (1 + |w|))
   double rank_tolerance = 1e-9;     ///< relative pivot threshold of the QR of G^T
   /// W diagonal (dim m, > 0); empty = all ones. A soft finger's m_n enters the
@@ -117,18 +138,22 @@ struct ForceDistributionSettings {
 
 struct ForceDistributionResult {
   /// Contact forces lambda (dim m, contact-frame components [f_n, f_t, f_o (, m_n)],
-  /// N and N m, applied by the hand to the object); NaN unless feasible.
+  /// N and N m, applied by the hand to the object). Feasible: the verified optimum.
+  /// kMaxIterations / kTimeLimit: the last ADMM iterate, which balances the wrench (to
+  /// rounding, by construction) but may leave the cones by -margin: the best balance
+  /// found, never to be used as a command without looking at margin. NaN otherwise.
   Eigen::VectorXd forces;
   bool feasible = false;
   ForceStatus status = ForceStatus::kBadInput;
   int osqp_status = 0;            ///< OSQP's status_val (1 solved, -3 infeasible, ...)
-  /// min over contacts of the distance to the exact cone wall (N; cone_margin()), NaN
-  /// unless feasible.
+  /// min over contacts of the distance to the exact cone wall (N; cone_margin()) of
+  /// forces; NaN when forces are NaN.
   double margin = 0.0;
   double balance_residual = 0.0;  ///< |G lambda + w_ext|_inf of the returned forces
   int iterations = 0;             ///< ADMM iterations of this call (0: the previous active set verified)
   bool polished = false;          ///< the forces are the verified exact active-set optimum
   int active_constraints = 0;     ///< rows active at the optimum (if polished)
+  int polish_solves = 0;          ///< exact active-set solves of this call (<= max_polish_solves)
   double solve_time_us = 0.0;     ///< wall time of the whole call (us)
 };
 
@@ -179,8 +204,13 @@ class ForceDistribution {
   void push_to_osqp() noexcept;
   bool select_active_from_osqp() noexcept;
   bool polish() noexcept;
+  bool polish_once() noexcept;
+  void report_iterate(const Grasp& grasp, const Wrench& w) noexcept;
+  bool iterate_passes(const Grasp& grasp, const Wrench& w, double f_min, double f_max) noexcept;
   bool polish_with_steps() noexcept;
   bool polish_degenerate() noexcept;
+  bool polish_budget_left() noexcept;
+  void account_unit(std::chrono::steady_clock::time_point start) noexcept;
 
   ForceDistributionSettings settings_;
   std::vector<ContactModel> models_;
@@ -217,6 +247,9 @@ class ForceDistribution {
   std::vector<signed char> act_sign_, prev_sign_;
   int n_act_ = 0, n_prev_ = 0;
   bool osqp_error_ = false;
+  std::chrono::steady_clock::time_point t0_{};  // start of the current call
+  double max_unit_us_ = 0.0;                     // longest unit of work (chunk, polish) so far
+  bool out_of_time_ = false;
   int worst_dual_ = -1, worst_primal_ = -1;
   signed char worst_primal_sign_ = 0;
 
