@@ -181,26 +181,36 @@ TEST(ForceClosure, Issue11SoftFingerWithoutTorsionIsAHardFinger) {
 }
 
 TEST(ForceClosure, FrictionlessBoxGraspIsForceClosureAndMuZeroHardFingersAgree) {
-  // Seven frictionless contacts on the faces of a cube (7 is the least for a 3-D object,
-  // Markenscoff et al. 1990). Hard fingers with mu = 0 have zero-width friction, so they
-  // are the same grasp: the same decision and the same Ferrari-Canny sign.
-  const double a = 0.02;
-  const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pn = {
-      {{a, 0.01, 0.01}, {-1, 0, 0}},  {{-a, -0.01, 0.01}, {1, 0, 0}}, {{0.01, a, -0.01}, {0, -1, 0}},
-      {{-0.01, -a, -0.01}, {0, 1, 0}}, {{-0.01, 0.01, a}, {0, 0, -1}}, {{0.01, -0.01, -a}, {0, 0, 1}},
-      {{-a, 0.01, -0.01}, {1, 0, 0}}};
+  // Twelve frictionless contacts on a cube of half-size a, two per face, offset by d
+  // within the face: the +-x faces push +-x with moments +-d about z, the +-y faces give
+  // +-y and moments about x, the +-z faces +-z and moments about y. Every +-e_k of R^6 is
+  // a positive combination (e.g. (a, d, 0) pushing -x plus (-a, -d, 0) pushing +x is a
+  // pure moment +2d about z), so it is force closure. Hard fingers with mu = 0 have a
+  // zero-width friction bound: the same grasp, the same decision and Ferrari-Canny.
+  const double a = 0.02, d = 0.01;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pn;
+  for (double s : {1.0, -1.0})
+    for (double o : {d, -d}) {
+      pn.push_back({{s * a, o, 0.0}, {-s, 0.0, 0.0}});
+      pn.push_back({{0.0, s * a, o}, {0.0, -s, 0.0}});
+      pn.push_back({{o, 0.0, s * a}, {0.0, 0.0, -s}});
+    }
   std::vector<Contact> fl, h0;
   for (const auto& [p, n] : pn) {
     fl.emplace_back(p, n, ContactModel::kFrictionless);
     h0.emplace_back(p, n, ContactModel::kHardFinger, 0.0);
   }
-  const ForceClosureResult r = force_closure(Grasp(fl));
-  EXPECT_EQ(is_force_closure(Grasp(h0)), r.force_closure);
-  EXPECT_EQ(ferrari_canny(Grasp(h0)) > 0.0, r.force_closure);
-  // Six frictionless contacts are never force closure (six wrenches positively spanning
-  // R^6 would need a strictly positive null vector, so they would be dependent).
-  fl.pop_back();
-  EXPECT_FALSE(is_force_closure(Grasp(fl)));
+  EXPECT_TRUE(is_force_closure(Grasp(fl)));
+  EXPECT_TRUE(is_force_closure(Grasp(h0)));
+  EXPECT_GT(ferrari_canny(Grasp(fl)), 0.0);
+  EXPECT_EQ(ferrari_canny(Grasp(h0)), ferrari_canny(Grasp(fl)));
+  // Without the two contacts pushing -x nothing resists +x: not closure.
+  std::vector<Contact> no_minus_x;
+  for (size_t k = 0; k < pn.size(); ++k)
+    if (pn[k].second.x() >= 0.0) no_minus_x.emplace_back(pn[k].first, pn[k].second, ContactModel::kFrictionless);
+  const ForceClosureResult r = force_closure(Grasp(no_minus_x));
+  EXPECT_FALSE(r.force_closure);
+  EXPECT_TRUE(r.decided);
 }
 
 TEST(ForceClosure, NoCertificateSeparates) {

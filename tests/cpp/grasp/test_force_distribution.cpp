@@ -337,3 +337,117 @@ TEST(ForceDistribution, AllocatesNothingPerCall) {
 
 }  // namespace
 }  // namespace dexhand
+
+// ---- issue 11: the reproducers of items 5-7 ----
+
+namespace dexhand {
+namespace {
+
+TEST(ForceDistribution, Issue11PolishingIsBoundedByACount) {
+  // Item 5: an infeasible pure grip (1 hard + 4 soft contacts on the lower cap, all
+  // pushing up: nothing balances their normal forces) spent 2-3 ms polishing after a
+  // 500 us limit. The polishing work is now bounded by max_polish_solves whatever the
+  // clock says (the wall-clock bound is measured in bench_force_distribution.cpp).
+  std::vector<Contact> cs{sphere_contact(0.0, -1.2, 0.03, ContactModel::kHardFinger, 0.3)};
+  for (int i = 1; i <= 4; ++i) cs.push_back(sphere_contact(1.0 * i, -1.0 - 0.1 * i, 0.03, ContactModel::kSoftFinger, 0.3, 0.005));
+  const Grasp g(cs);
+  ForceDistributionSettings s = det();
+  s.max_polish_solves = 40;
+  ForceDistribution fd(g, s);
+  for (int k = 0; k < 3; ++k) {
+    const ForceDistributionResult& r = fd.solve(g, Wrench::Zero(), 1.0, 50.0);
+    EXPECT_FALSE(r.feasible);
+    EXPECT_LE(r.polish_solves, 40);
+    EXPECT_TRUE(r.status == ForceStatus::kInfeasible || r.status == ForceStatus::kMaxIterations) << to_string(r.status);
+  }
+  // A limit below any unit of work: no ADMM chunk and no polish is started (the first
+  // check after the set-up arithmetic already finds the limit passed, on any machine).
+  s.time_limit_us = 1e-3;
+  ForceDistribution fd1(g, s);
+  const ForceDistributionResult& r = fd1.solve(g, Wrench::Zero(), 1.0, 50.0);
+  EXPECT_EQ(r.status, ForceStatus::kTimeLimit);
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_EQ(r.polish_solves, 0);
+}
+
+Grasp issue11_large_force_grasp() {
+  // Item 6: three hard fingers, a wrench with 0.8 N m of moment 3 cm from the contacts:
+  // the gentlest grip needs normal forces of ~550 N (f_max = inf).
+  const Eigen::Vector3d P[3] = {{0.0287436061541594, 0.00603258715569775, -0.00611661650452932},
+                                {0.01832514828541584, 0.0101240229748185, 0.02148704491368852},
+                                {0.00483761635204675, 0.02221218214604407, -0.01957591459782584}};
+  const Eigen::Vector3d N[3] = {{-0.6040623014758844, 0.5402490724624314, -0.07623613595972814},
+                                {-0.7095251662835644, 0.06462628203507464, -0.6486252805785272},
+                                {0.14893485325397557, -1.0801116771338457, 0.48624496204076645}};
+  const double mu[3] = {0.4716806797449634, 0.6544052448883035, 0.9662863268782403};
+  std::vector<Contact> cs;
+  for (int i = 0; i < 3; ++i) cs.emplace_back(P[i], N[i], ContactModel::kHardFinger, mu[i]);
+  return Grasp(cs);
+}
+
+TEST(ForceDistribution, Issue11FeasibleLargeForceProblemIsNeverGivenUpWithNaN) {
+  const Grasp g = issue11_large_force_grasp();
+  Wrench w;
+  w << -0.08242245755605841, -0.02260902824068794, 1.4496697610216893, -0.306125612864292, -0.8340052152277532,
+      -0.19218740287379402;
+  const double inf = std::numeric_limits<double>::infinity();
+  // Reference: the same QP run to convergence (17,825 ADMM iterations at fixed rho).
+  ForceDistributionSettings ref = det();
+  ref.max_iter = 200000;
+  ForceDistribution fr(g, ref);
+  const ForceDistributionResult rr = fr.solve(g, w, 0.1, inf);
+  ASSERT_EQ(rr.status, ForceStatus::kSolved);
+  EXPECT_GT(rr.forces[0], 500.0);
+  // 4,000 iterations (the one-shot's budget), fixed or iteration-adapted rho: solved
+  // (it was max_iterations with NaN forces: OSQP's eps_rel at 550 N exceeded the
+  // absolute check slack), and equal to the reference.
+  for (int ari : {0, 5}) {
+    ForceDistributionSettings s = det();
+    s.max_iter = 4000;
+    s.adaptive_rho_interval = ari;
+    ForceDistribution fd(g, s);
+    const ForceDistributionResult& r = fd.solve(g, w, 0.1, inf);
+    ASSERT_EQ(r.status, ForceStatus::kSolved) << ari;
+    EXPECT_LE((r.forces - rr.forces).cwiseAbs().maxCoeff(), 1e-4 * rr.forces.cwiseAbs().maxCoeff()) << ari;
+  }
+  // 20 iterations: not converged, and said so, with the last iterate: finite,
+  // balancing exactly, its margin reported.
+  ForceDistributionSettings s = det();
+  s.max_iter = 20;
+  ForceDistribution fd(g, s);
+  const ForceDistributionResult& r = fd.solve(g, w, 0.1, inf);
+  EXPECT_EQ(r.status, ForceStatus::kMaxIterations);
+  EXPECT_FALSE(r.feasible);
+  ASSERT_TRUE(r.forces.allFinite());
+  EXPECT_LE(r.balance_residual, 1e-9);
+  EXPECT_TRUE(std::isfinite(r.margin));
+}
+
+TEST(ForceDistribution, Issue11UniqueForcesOutsideTheConesAreInfeasible) {
+  // Item 7: six frictionless contacts on a cube with rank G = 6: no internal forces, so
+  // lambda = -G^-1 w is unique. For w = -G lambda0 with one negative normal force in
+  // lambda0, no forces can do better: infeasible (it was reported as check_failed).
+  const double a = 0.02, d = 0.01;
+  const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pn = {
+      {{a, d, 0}, {-1, 0, 0}}, {{-a, -d, 0}, {1, 0, 0}}, {{0, a, d}, {0, -1, 0}},
+      {{0, -a, -d}, {0, 1, 0}}, {{d, 0, a}, {0, 0, -1}}, {{-d, 0, -a}, {0, 0, 1}}};
+  std::vector<Contact> cs;
+  for (const auto& [p, n] : pn) cs.emplace_back(p, n, ContactModel::kFrictionless);
+  const Grasp g(cs);
+  ForceDistribution fd(g, det());
+  ASSERT_EQ(fd.num_variables(), 0);
+  Eigen::VectorXd lam0(6);
+  lam0 << 1, 1, 1, 1, 1, -1;
+  const Wrench w = -g.grasp_matrix() * lam0;
+  const ForceDistributionResult& r = fd.solve(g, w, 0.0, 50.0);
+  EXPECT_EQ(r.status, ForceStatus::kInfeasible);
+  EXPECT_EQ(r.iterations, 0);
+  // With lambda0 >= 0 the same grasp is solved, with exactly lambda0.
+  const Wrench w2 = -g.grasp_matrix() * Eigen::VectorXd::Ones(6);
+  const ForceDistributionResult& r2 = fd.solve(g, w2, 0.0, 50.0);
+  ASSERT_EQ(r2.status, ForceStatus::kSolved);
+  EXPECT_TRUE(r2.forces.isApprox(Eigen::VectorXd::Ones(6), 1e-12));
+}
+
+}  // namespace
+}  // namespace dexhand
