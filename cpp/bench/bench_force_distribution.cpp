@@ -19,6 +19,8 @@
 #include <cstdlib>
 #include <ctime>
 #include <map>
+#include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -148,6 +150,101 @@ BENCHMARK(BM_DistributeForces)
     ->ArgNames({"variant", "squeeze"})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
+
+// The time bound (issue 11): 10^5 solves with the loop's settings (time_limit_us = 500,
+// polishing on) over 500 random grasps (2-5 contacts on a 3 cm sphere, hard, soft with
+// and without torsion, frictionless; normals tilted up to ~17 deg), each with its own
+// workspace made once, called in turn with a random wrench (weight-like 0.1-10 N,
+// moments to 30 mN m) and f_min in 0.1-3 N, so that both feasible and infeasible calls
+// occur. Reports p50 / p99 / p99.9 / max of the whole call, wall and thread CPU, the
+// counts over the limit, and the statuses. DEXHAND_BENCH_SOLVES changes the count.
+void BM_RandomSolvesAgainstTheLimit(benchmark::State& state) {
+  const char* env = std::getenv("DEXHAND_BENCH_SOLVES");
+  const long solves = env ? std::max(1000L, std::atol(env)) : 100000L;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  auto u = [&](double a, double b) { return a + (b - a) * uni(rng); };
+  struct Case {
+    std::unique_ptr<Grasp> grasp;
+    std::unique_ptr<ForceDistribution> fd;
+  };
+  std::vector<Case> cases;
+  ForceDistributionSettings s;  // the loop's defaults: 500 us, polishing, fixed rho
+  while (cases.size() < 500) {
+    const int n = 2 + static_cast<int>(cases.size() % 4);
+    std::vector<Contact> cs;
+    for (int i = 0; i < n; ++i) {
+      const double az = u(0.0, 2 * kPi), el = u(-1.2, 1.2);
+      const Eigen::Vector3d p(0.03 * std::cos(el) * std::cos(az), 0.03 * std::cos(el) * std::sin(az), 0.03 * std::sin(el));
+      const Eigen::Vector3d nrm = -p.normalized() + 0.3 * Eigen::Vector3d(u(-1, 1), u(-1, 1), u(-1, 1));
+      const double pick = uni(rng);
+      const ContactModel m = pick < 0.4 ? ContactModel::kHardFinger
+                             : pick < 0.9 ? ContactModel::kSoftFinger : ContactModel::kFrictionless;
+      const double mt = m == ContactModel::kSoftFinger && uni(rng) < 0.7 ? u(0.001, 0.01) : 0.0;
+      cs.emplace_back(p, nrm, m, u(0.2, 1.0), mt);
+    }
+    Case c;
+    c.grasp = std::make_unique<Grasp>(cs);
+    try {
+      c.fd = std::make_unique<ForceDistribution>(*c.grasp, s);
+    } catch (const std::exception&) {
+      continue;
+    }
+    cases.push_back(std::move(c));
+  }
+  std::vector<double> us, cpu;
+  us.reserve(static_cast<size_t>(solves));
+  cpu.reserve(static_cast<size_t>(solves));
+  std::map<std::string, long> status;
+  double worst_cpu = 0.0;
+  long worst_k = -1;
+  int worst_iters = 0, worst_polish = 0;
+  for (auto _ : state) {
+    us.clear();
+    cpu.clear();
+    for (long k = 0; k < solves; ++k) {
+      Case& c = cases[static_cast<size_t>(k % static_cast<long>(cases.size()))];
+      const double mass = u(0.01, 1.0);
+      Wrench w;
+      w << u(-1, 1), u(-1, 1), -9.81 * mass + u(-1, 1), u(-0.03, 0.03), u(-0.03, 0.03), u(-0.03, 0.03);
+      const double f_min = u(0.1, 3.0);
+      const double c0 = thread_cpu_us();
+      const auto t0 = std::chrono::steady_clock::now();
+      const ForceDistributionResult& res = c.fd->solve(*c.grasp, w, f_min, 50.0);
+      const auto t1 = std::chrono::steady_clock::now();
+      cpu.push_back(thread_cpu_us() - c0);
+      us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      ++status[to_string(res.status)];
+      if (cpu.back() > worst_cpu) {
+        worst_cpu = cpu.back();
+        worst_k = k;
+        worst_iters = res.iterations;
+        worst_polish = res.polish_solves;
+      }
+    }
+  }
+  std::sort(us.begin(), us.end());
+  std::sort(cpu.begin(), cpu.end());
+  const auto q = [](const std::vector<double>& v, double p) { return v[static_cast<size_t>(p * static_cast<double>(v.size() - 1))]; };
+  const double limit = s.time_limit_us;
+  state.counters["limit_us"] = limit;
+  state.counters["p50_us"] = q(us, 0.5);
+  state.counters["p99_us"] = q(us, 0.99);
+  state.counters["p999_us"] = q(us, 0.999);
+  state.counters["max_us"] = us.back();
+  state.counters["cpu_p50_us"] = q(cpu, 0.5);
+  state.counters["cpu_p99_us"] = q(cpu, 0.99);
+  state.counters["cpu_p999_us"] = q(cpu, 0.999);
+  state.counters["cpu_max_us"] = cpu.back();
+  state.counters["over_limit"] = static_cast<double>(us.end() - std::upper_bound(us.begin(), us.end(), limit));
+  state.counters["cpu_over_limit"] = static_cast<double>(cpu.end() - std::upper_bound(cpu.begin(), cpu.end(), limit));
+  for (const auto& f : status) state.counters[std::string("n_") + f.first] = static_cast<double>(f.second);
+  state.counters["worst_call"] = static_cast<double>(worst_k);
+  state.counters["worst_iters"] = worst_iters;
+  state.counters["worst_polish"] = worst_polish;
+  state.SetItemsProcessed(solves * static_cast<int64_t>(state.iterations()));
+}
+BENCHMARK(BM_RandomSolvesAgainstTheLimit)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -114,6 +114,7 @@ void bind_grasp(py::module_& m) {
       .def_readonly("force_closure", &ForceClosureResult::force_closure)
       .def_readonly("rank", &ForceClosureResult::rank)
       .def_readonly("decided", &ForceClosureResult::decided)
+      .def_readonly("below_floor", &ForceClosureResult::below_floor)
       .def_readonly("cone_sides", &ForceClosureResult::cone_sides)
       .def_readonly("margin", &ForceClosureResult::margin)
       .def_readonly("internal_force", &ForceClosureResult::internal_force)

@@ -352,3 +352,169 @@ def test_pinch_closed_form_and_unbalanceable_torque() -> None:
     np.testing.assert_allclose(r.forces[[0, 3]], 0.981 / 0.5, atol=1e-9)
     r = dexhand.distribute_forces(g, [0, 0, 0, 0.01, 0, 0])
     assert r.status == "unbalanceable" and not r.feasible
+
+
+# ---- issue 11: force closure against LP certificates built here (scipy's HiGHS) ----
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v)
+
+
+def _random_contact(rng: np.random.Generator, p: np.ndarray, n: np.ndarray) -> dexhand.Contact:
+    kind = rng.choice(["hard", "soft_t", "soft_0", "frictionless"], p=[0.35, 0.3, 0.2, 0.15])
+    mu = float(rng.uniform(0.1, 1.0))
+    if kind == "frictionless":
+        return dexhand.Contact(p, n, model="frictionless")
+    if kind == "hard":
+        return dexhand.Contact(p, n, model="hard", mu=mu)
+    mu_t = float(rng.uniform(0.001, 0.01)) if kind == "soft_t" else 0.0
+    return dexhand.Contact(p, n, model="soft", mu=mu, mu_torsion=mu_t)
+
+
+def _property_grasps(count: int = 520, seed: int = 11) -> list[tuple[str, dexhand.Grasp]]:
+    """Random grasps of 2-5 contacts and the near-degenerate families of issue 11."""
+    rng = np.random.default_rng(seed)
+    out: list[tuple[str, dexhand.Grasp]] = []
+    families = ["random", "antipodal", "collinear", "one_face", "planar_ring"]
+    while len(out) < count:
+        fam = families[len(out) % len(families)]
+        nc = int(rng.integers(2, 6))
+        cs = []
+        if fam == "random":
+            for _ in range(nc):
+                d = _unit(rng.normal(size=3))
+                cs.append(_random_contact(rng, R_SPHERE * d, -d + 0.3 * rng.normal(size=3)))
+        elif fam == "antipodal":  # two (or more) contacts on a line through the centre, +- 1e-4 rad
+            d = _unit(rng.normal(size=3))
+            for k in range(nc):
+                dk = _unit((1 if k % 2 == 0 else -1) * d + 1e-4 * rng.normal(size=3) * (k > 1))
+                cs.append(_random_contact(rng, R_SPHERE * dk, -dk))
+        elif fam == "collinear":  # points on one line, normals perpendicular to it (+ 1e-4 tilt)
+            a = _unit(rng.normal(size=3))
+            for k in range(nc):
+                nk = _unit(np.cross(a, rng.normal(size=3))) + 1e-4 * rng.normal(size=3)
+                cs.append(_random_contact(rng, 0.01 * (k - nc / 2) * a - 0.02 * _unit(nk), nk))
+        elif fam == "one_face":  # one shared normal (exactly), points on the face
+            nrm = _unit(rng.normal(size=3))
+            for _ in range(nc):
+                cs.append(_random_contact(rng, -0.02 * nrm + 0.01 * np.cross(nrm, rng.normal(size=3)), nrm))
+        else:  # planar ring: points on a circle, normals in its plane (+ 1e-4 tilt)
+            for k in range(max(nc, 3)):
+                ang = 2 * math.pi * k / max(nc, 3) + 0.2 * rng.normal()
+                d = np.array([math.cos(ang), math.sin(ang), 0.0])
+                cs.append(_random_contact(rng, R_SPHERE * d, -d + 1e-4 * rng.normal(size=3)))
+        pose = np.eye(4)
+        pose[:3, 3] = 0.005 * rng.normal(size=3)
+        out.append((fam, dexhand.Grasp(cs, pose)))
+    return out
+
+
+def _closure_lp(g: dexhand.Grasp, sides: int, kind: str) -> tuple[int, float]:
+    """rank of G over the components with nonzero width, and the LP optimum
+    max s: G lambda = 0, sum f_n <= 1, f_n >= s, every face of the L-sided pyramid
+    (inscribed: slope mu cos(pi / L); circumscribed: mu) and torsion bound >= s inside.
+    Zero-width bounds (mu = 0, mu_torsion = 0) fix their components to 0."""
+    G = g.grasp_matrix()
+    m = g.num_forces
+    n = m + 1
+    A_eq, b_eq, A_ub, b_ub, keep = [], [], [], [], []
+    for r in range(6):
+        A_eq.append(np.concatenate([G[r], [0.0]]))
+        b_eq.append(0.0)
+    row = np.zeros(n)
+    for i in range(g.num_contacts):
+        row[g.offset(i)] = 1.0
+    A_ub.append(row)
+    b_ub.append(1.0)
+
+    def fix(j: int) -> None:
+        r = np.zeros(n)
+        r[j] = 1.0
+        A_eq.append(r)
+        b_eq.append(0.0)
+
+    for i, c in enumerate(g.contacts):
+        o = g.offset(i)
+        keep.append(o)
+        r = np.zeros(n)
+        r[o], r[m] = -1.0, 1.0
+        A_ub.append(r)
+        b_ub.append(0.0)
+        if c.model == "frictionless":
+            continue
+        if c.mu > 0:
+            keep += [o + 1, o + 2]
+            slope = c.mu * math.cos(math.pi / sides) if kind == "inscribed" else c.mu
+            for k in range(sides):
+                th = 2 * math.pi * (k + 0.5) / sides
+                r = np.zeros(n)
+                r[o], r[o + 1], r[o + 2], r[m] = -slope, math.cos(th), math.sin(th), 1.0
+                A_ub.append(r)
+                b_ub.append(0.0)
+        else:
+            fix(o + 1)
+            fix(o + 2)
+        if c.model == "soft":
+            if c.mu_torsion > 0:
+                keep.append(o + 3)
+                for sg in (1.0, -1.0):
+                    r = np.zeros(n)
+                    r[o], r[o + 3], r[m] = -c.mu_torsion, sg, 1.0
+                    A_ub.append(r)
+                    b_ub.append(0.0)
+            else:
+                fix(o + 3)
+    s = np.linalg.svd(G[:, keep], compute_uv=False)
+    rank = int(np.sum(s > 1e-9 * max(1.0, s[0])))
+    cost = np.zeros(n)
+    cost[m] = -1.0
+    res = scipy.optimize.linprog(cost, A_ub=np.array(A_ub), b_ub=b_ub, A_eq=np.array(A_eq), b_eq=b_eq,
+                                 bounds=[(None, None)] * n, method="highs")
+    assert res.status == 0, res.message
+    return rank, -res.fun
+
+
+def test_force_closure_agrees_with_pyramid_lp_certificates() -> None:
+    """Issue 11: on 520 grasps, is_force_closure is True wherever the inscribed-pyramid
+    LP certifies closure (s* > 1e-7, rank 6) and False wherever the circumscribed one
+    refutes it (s* < 1e-9 or rank < 6); ferrari_canny > 0 exactly when force closure."""
+    grasps = _property_grasps()
+    assert len(grasps) >= 500
+    certified_yes = certified_no = between = 0
+    by_family: dict[str, list[int]] = {}
+    for fam, g in grasps:
+        rank, s_in = _closure_lp(g, 64, "inscribed")
+        _, s_out = _closure_lp(g, 64, "circumscribed")
+        r = g.force_closure()
+        assert r.decided, fam
+        fc = g.ferrari_canny()
+        assert (fc > 0.0) == r.force_closure, (fam, fc, r.force_closure)
+        if rank == 6 and s_in > 1e-7:
+            certified_yes += 1
+            assert r.force_closure, (fam, s_in)
+        elif rank < 6 or s_out < 1e-9:
+            certified_no += 1
+            assert not r.force_closure, (fam, rank, s_out)
+        else:
+            between += 1
+        by_family.setdefault(fam, [0, 0])[int(r.force_closure)] += 1
+    # Both answers occur, and the references leave (almost) nothing undecided.
+    assert certified_yes >= 50 and certified_no >= 200, (certified_yes, certified_no)
+    assert between <= 5, between
+    assert by_family["random"][1] > 0 and by_family["one_face"][1] == 0, by_family
+
+
+def test_force_closure_and_ferrari_canny_repeat_exactly() -> None:
+    """Issue 11 item 2: 20 calls on the same grasp give identical results (every 26th
+    grasp of the property set, 20 grasps of all families)."""
+    for _fam, g in _property_grasps()[::26]:
+        first = g.force_closure()
+        fc = g.ferrari_canny()
+        for _ in range(19):
+            r = g.force_closure()
+            assert r.force_closure == first.force_closure and r.cone_sides == first.cone_sides
+            assert r.margin == first.margin
+            assert np.array_equal(r.internal_force, first.internal_force)
+            assert np.array_equal(r.separating_wrench, first.separating_wrench)
+            assert g.ferrari_canny() == fc

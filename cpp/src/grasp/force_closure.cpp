@@ -22,6 +22,11 @@ constexpr int kLastSides = 1024;
 // Widening of the circumscribed faces: covers the rounding of cos, sin and mu * (.)
 // (a few 1e-16), so that the dual pyramid lies inside the round dual cone exactly.
 constexpr double kOuterWidening = 1e-12;
+// A margin s* (N per N of total normal force) at or below this is rounding in G, not a
+// grasp: e.g. three contacts in a plane whose normals tilt out of it by 1e-4 have exact
+// rational margins of ~1e-17 although the grasp cannot resist a moment about the line
+// through two of them. Closure needs s* > kMarginFloor on the inscribed pyramids.
+constexpr double kMarginFloor = 1e-12;
 
 // Which components of a contact have a bound of nonzero width.
 struct Widths {
@@ -37,8 +42,9 @@ Widths widths(const Contact& c) {
   return w;
 }
 
-// The yes-LP on inscribed L-sided pyramids: variables [lambda (m); s].
-ExactLp inscribed_lp(const Grasp& g, int L) {
+// The margin LP on L-sided pyramids (inscribed: the yes-LP; circumscribed: an upper
+// bound of the round-cone margin): variables [lambda (m); s].
+ExactLp pyramid_lp(const Grasp& g, int L, PyramidKind kind) {
   const int m = g.num_forces(), n = m + 1, nc = g.num_contacts();
   std::vector<Eigen::RowVectorXd> eq, in;
   std::vector<double> beq, bin;
@@ -69,7 +75,8 @@ ExactLp inscribed_lp(const Grasp& g, int L) {
     bin.push_back(0.0);
     if (c.model() == ContactModel::kFrictionless) continue;
     if (w.friction) {
-      const double slope = c.mu() * std::cos(kPi / L);
+      const double slope =
+          kind == PyramidKind::kInscribed ? c.mu() * std::cos(kPi / L) : c.mu() * (1.0 + kOuterWidening);
       for (int k = 0; k < L; ++k) {  // cos th f_t + sin th f_o - mu cos(pi/L) f_n + s <= 0
         const double th = 2.0 * kPi * (k + 0.5) / L;
         Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(n);
@@ -243,6 +250,24 @@ bool separates(const Grasp& g, const RationalVector& w) {
   return true;
 }
 
+// cone_margin() over the bounds of nonzero width only (a zero-width bound holds its
+// component at exactly 0 and is not a cone to be inside of).
+double nonzero_width_margin(const Grasp& g, const Eigen::VectorXd& lam) {
+  double margin = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < g.num_contacts(); ++i) {
+    const Contact& c = g.contact(i);
+    const Widths w = widths(c);
+    const auto li = lam.segment(g.offset(i), c.size());
+    margin = std::min(margin, li[0]);
+    if (w.friction) margin = std::min(margin, (c.mu() * li[0] - std::hypot(li[1], li[2])) / std::sqrt(1.0 + c.mu() * c.mu()));
+    if (w.torsion) {
+      const double mt = c.mu_torsion();
+      margin = std::min(margin, (mt * li[0] - std::abs(li[3])) / std::sqrt(1.0 + mt * mt));
+    }
+  }
+  return margin;
+}
+
 Eigen::Matrix<double, 6, 1> normalised(const Eigen::Matrix<double, 6, 1>& w) {
   const double s = w.cwiseAbs().maxCoeff();
   return s > 0.0 ? Eigen::Matrix<double, 6, 1>(w / s) : w;
@@ -277,19 +302,14 @@ ForceClosureResult force_closure(const Grasp& grasp) {
   }
   for (int L = kFirstSides; L <= kLastSides; L *= 2) {
     res.cone_sides = L;
-    const ExactLpSolution yes = solve_exact_lp(inscribed_lp(grasp, L));
+    const ExactLpSolution yes = solve_exact_lp(pyramid_lp(grasp, L, PyramidKind::kInscribed));
     ++res.lp_solves;
-    if (yes.status == ExactLpStatus::kOptimal && yes.objective > 0) {
+    if (yes.status == ExactLpStatus::kOptimal && yes.objective > mpq_class(kMarginFloor)) {
       RationalVector lam(yes.x.begin(), yes.x.end() - 1);
       if (strictly_inside_every_cone(grasp, lam)) {
         res.force_closure = true;
         res.internal_force = yes.x_rounded.head(grasp.num_forces());
-        double margin = std::numeric_limits<double>::infinity();
-        for (int i = 0; i < nc; ++i) {
-          const Contact& c = grasp.contact(i);
-          margin = std::min(margin, cone_margin(c, res.internal_force.segment(grasp.offset(i), c.size())));
-        }
-        res.margin = margin;
+        res.margin = nonzero_width_margin(grasp, res.internal_force);
         return res;
       }
     }
@@ -301,6 +321,14 @@ ForceClosureResult force_closure(const Grasp& grasp) {
         res.separating_wrench = normalised(no.x_rounded.head<6>());
         return res;
       }
+    }
+    // Neither certificate: if even the circumscribed pyramids allow no margin above the
+    // floor, the round cones do not either (they lie inside): no, at rounding level.
+    const ExactLpSolution out = solve_exact_lp(pyramid_lp(grasp, L, PyramidKind::kCircumscribed));
+    ++res.lp_solves;
+    if (out.status == ExactLpStatus::kOptimal && out.objective <= mpq_class(kMarginFloor)) {
+      res.below_floor = true;
+      return res;
     }
   }
   res.decided = false;

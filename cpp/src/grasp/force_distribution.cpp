@@ -20,6 +20,9 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kPolishTolerance = 1e-9;
+// A unit of work (ADMM chunk, polish) is started only if twice the longest one so far
+// still fits in the time limit: units vary (a polish of a degenerate vertex costs more).
+constexpr double kUnitGuard = 2.0;
 
 OSQPWorkspace* ws(void* p) { return static_cast<OSQPWorkspace*>(p); }
 
@@ -428,7 +431,7 @@ const ForceDistributionResult& ForceDistribution::solve(
           // what is left (it checks after every iteration).
           const double left = settings_.time_limit_us -
                               std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-          if (out_of_time_ || left <= max_unit_us_) {
+          if (out_of_time_ || left <= kUnitGuard * max_unit_us_) {
             st = OSQP_TIME_LIMIT_REACHED;
             out_of_time_ = true;
             break;
@@ -791,7 +794,7 @@ bool ForceDistribution::polish_budget_left() noexcept {
   if (settings_.time_limit_us > 0.0) {
     if (out_of_time_) return false;
     const double used = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0_).count();
-    if (used + max_unit_us_ >= settings_.time_limit_us) {
+    if (used + kUnitGuard * max_unit_us_ >= settings_.time_limit_us) {
       out_of_time_ = true;
       return false;
     }

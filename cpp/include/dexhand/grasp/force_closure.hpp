@@ -26,6 +26,13 @@
 ///   components of zero-width bounds), y, z >= 0, sum y + sum z = 1, with g_ik the edges
 ///   of the dual of the CIRCUMSCRIBED pyramid (its faces widened by 1e-12 so that the
 ///   rounding of cos and sin cannot make it cut the round cone).
+/// The floor. An exact yes needs the inscribed optimum s* > 1e-12: the data are rounded
+/// doubles, and a grasp that is degenerate by construction (coplanar contacts whose
+/// normals tilt by 1e-4, which cannot resist a moment about the line through two of them)
+/// has exact rational margins of 1e-17 that are rounding, not grip. When neither
+/// certificate holds and the circumscribed optimum is <= 1e-12 as well, the answer is no
+/// (below_floor = true). This floor is the one tolerance of the decision besides the rank's.
+///
 /// L = 8, 16, ... 1024: at each L the inscribed LP is tried, then the circumscribed one;
 /// a round-cone answer lies between the two, so one of them decides unless the grasp
 /// is within the band between the 1024-sided pyramids (relative width 1 - cos(pi /
@@ -48,6 +55,10 @@ struct ForceClosureResult {
   /// false only if the 1024-sided pyramids could not decide (see the file comment);
   /// force_closure is then false and is_force_closure() throws.
   bool decided = true;
+  /// no, because even the circumscribed pyramids allow no internal force with margin
+  /// above 1e-12 (N per N of total normal force), though no exact separating wrench was
+  /// found: the grasp is degenerate to rounding (see the file comment).
+  bool below_floor = false;
   int rank = 0;          ///< numerical rank of G over the components with nonzero width
   int cone_sides = 0;    ///< L of the pyramids whose LP decided (0: decided by rank)
   /// Exact-cone margin (cone_margin(), N) of internal_force, which is normalised to
@@ -64,7 +75,8 @@ struct ForceClosureResult {
 };
 
 /// \brief Decide force closure of \p grasp exactly (see the file comment).
-/// Same input, same output: no tolerance but the rank's, no wall-clock, no iteration limit.
+/// Same input, same output: no tolerance but the rank's and the floor's, no wall-clock, no
+/// iteration limit.
 /// Not real-time safe (allocates; exact LPs take 1-50 ms).
 ForceClosureResult force_closure(const Grasp& grasp);
 

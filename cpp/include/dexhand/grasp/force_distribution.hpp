@@ -64,7 +64,7 @@
 ///
 /// Time. With time_limit_us > 0 the whole call, polishing included, stays within it:
 /// OSQP's own limit is set to what is left before each chunk, and no chunk or polish is
-/// started when the longest unit of work so far would cross the limit
+/// started when twice the longest unit of work so far would cross the limit
 /// (bench_force_distribution.cpp measures p50 / p99 / p99.9 / max against it).
 
 #include <chrono>
