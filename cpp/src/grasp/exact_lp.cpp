@@ -107,8 +107,12 @@ ExactLpSolution solve_exact_lp(const ExactLp& lp) {
   CddLp L;
   L.p = dd_Matrix2LP(M.p, &err);
   if (err != dd_NoError || !L.p) throw std::runtime_error("solve_exact_lp: cddlib could not set up the LP (error " + std::to_string(static_cast<int>(err)) + ")");
-  // The dual simplex in exact arithmetic: it terminates (cddlib's anti-cycling rules)
-  // with one of the statuses below; there is no limit that could stop it early.
+  // In its GMP build dd_LPSolve first runs the simplex in floating point for a basis,
+  // then checks that basis in exact arithmetic and pivots on exactly from it until it is
+  // optimal (or infeasibility is proven): the status and x are exact. The float phase
+  // may print "max number ... of pivots performed by the criss-cross method" to stdout
+  // when it gives up; the exact phase then does the work (dd_LPSolve0, exact from the
+  // start, gives the same answers 1.5x slower on the property test's grasps).
   if (!dd_LPSolve(L.p, dd_DualSimplex, &err) || err != dd_NoError) {
     throw std::runtime_error("solve_exact_lp: cddlib failed (error " + std::to_string(static_cast<int>(err)) + ")");
   }
