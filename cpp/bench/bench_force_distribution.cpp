@@ -198,7 +198,7 @@ void BM_RandomSolvesAgainstTheLimit(benchmark::State& state) {
   std::map<std::string, long> status;
   double worst_cpu = 0.0;
   long worst_k = -1;
-  int worst_iters = 0, worst_polish = 0;
+  int worst_iters = 0, worst_polish = 0, worst_status = -1, worst_k_vars = -1;
   for (auto _ : state) {
     us.clear();
     cpu.clear();
@@ -220,6 +220,8 @@ void BM_RandomSolvesAgainstTheLimit(benchmark::State& state) {
         worst_k = k;
         worst_iters = res.iterations;
         worst_polish = res.polish_solves;
+        worst_status = static_cast<int>(res.status);
+        worst_k_vars = c.fd->num_variables();
       }
     }
   }
@@ -242,6 +244,8 @@ void BM_RandomSolvesAgainstTheLimit(benchmark::State& state) {
   state.counters["worst_call"] = static_cast<double>(worst_k);
   state.counters["worst_iters"] = worst_iters;
   state.counters["worst_polish"] = worst_polish;
+  state.counters["worst_status"] = worst_status;  // ForceStatus as an integer
+  state.counters["worst_num_variables"] = worst_k_vars;
   state.SetItemsProcessed(solves * static_cast<int64_t>(state.iterations()));
 }
 BENCHMARK(BM_RandomSolvesAgainstTheLimit)->Iterations(1)->Unit(benchmark::kMillisecond);
