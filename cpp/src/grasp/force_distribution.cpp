@@ -324,6 +324,9 @@ const ForceDistributionResult& ForceDistribution::solve(
   const auto t0 = std::chrono::steady_clock::now();
   t0_ = t0;
   max_unit_us_ = 0.0;
+  // The longest polish of earlier calls, forgotten slowly (e-fold in 1000 calls) and
+  // capped so that one preempted polish cannot switch polishing off.
+  polish_cost_us_ = std::min(0.999 * polish_cost_us_, 0.25 * settings_.time_limit_us);
   out_of_time_ = false;
   result_.polish_solves = 0;
   result_.osqp_status = 0;
@@ -618,6 +621,8 @@ bool ForceDistribution::polish() noexcept {
   const auto tp = std::chrono::steady_clock::now();
   const bool ok = polish_once();
   account_unit(tp);
+  polish_cost_us_ = std::max(polish_cost_us_,
+                             std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - tp).count());
   return ok;
 }
 
@@ -794,7 +799,7 @@ bool ForceDistribution::polish_budget_left() noexcept {
   if (settings_.time_limit_us > 0.0) {
     if (out_of_time_) return false;
     const double used = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0_).count();
-    if (used + kUnitGuard * max_unit_us_ >= settings_.time_limit_us) {
+    if (used + kUnitGuard * std::max(max_unit_us_, polish_cost_us_) >= settings_.time_limit_us) {
       out_of_time_ = true;
       return false;
     }

@@ -249,6 +249,7 @@ class ForceDistribution {
   bool osqp_error_ = false;
   std::chrono::steady_clock::time_point t0_{};  // start of the current call
   double max_unit_us_ = 0.0;                     // longest unit of work (chunk, polish) so far
+  double polish_cost_us_ = 0.0;                  // longest polish of earlier calls (decaying)
   bool out_of_time_ = false;
   int worst_dual_ = -1, worst_primal_ = -1;
   signed char worst_primal_sign_ = 0;
