@@ -32,44 +32,18 @@
 #include "dexhand/io/input_bridge.hpp"
 #include "dexhand/io/lcm_codec.hpp"
 #include "dexhand/io/message_transport.hpp"
+#include "dexhand/io/udpm_receiver.hpp"
 #include "dexhand/rt/latency_histogram.hpp"
 #include "dexhand/rt/periodic_loop.hpp"
 #include "dexhand/rt/spsc_ring.hpp"
 #include "dexhand/rt/wakeup_signal.hpp"
 #include "dexhand/rt/watchdog.hpp"
 
-// --- Allocation guard of the loop (STYLE.md: prove the real-time path allocates nothing).
-// The C allocator is interposed for the whole process, forwarding to glibc's __libc_*;
-// calls made by the loop thread while it is inside a tick are counted and reported in the
-// exit summary ("allocations in ticks: N"; the end-to-end tests expect 0). Other threads
-// (LCM decoding, publishing) may allocate freely.
-namespace {
-__thread bool t_in_tick __attribute__((tls_model("initial-exec"))) = false;
-std::atomic<long> g_tick_allocations{0};
-inline void note_allocation() {
-  if (t_in_tick) g_tick_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(size_t);
-void* __libc_calloc(size_t, size_t);
-void* __libc_realloc(void*, size_t);
-void __libc_free(void*);
-void* malloc(size_t n) {
-  note_allocation();
-  return __libc_malloc(n);
-}
-void* calloc(size_t n, size_t m) {
-  note_allocation();
-  return __libc_calloc(n, m);
-}
-void* realloc(void* p, size_t n) {
-  note_allocation();
-  return __libc_realloc(p, n);
-}
-void free(void* p) { __libc_free(p); }
-}
+// --- Allocation guard of the loop (STYLE.md: prove the real-time path allocates nothing):
+// the loop thread counts its allocations while inside a tick (a ThreadAllocationScope), and
+// the exit summary reports them ("allocations in ticks: N"; the end-to-end tests expect 0).
+// Other threads (LCM decoding, publishing) may allocate freely.
+#include "dexhand/rt/allocation_counter.hpp"
 
 namespace {
 
@@ -291,7 +265,7 @@ class Daemon {
   /// period closes (state_wait_fraction of it) is answered at once; a tick with none
   /// repeats the last command (or sends the safe one). Status and stats at their rates.
   bool tick(const TickTiming& t) noexcept {
-    t_in_tick = true;
+    const ThreadAllocationScope counting;
     // 1. Tasks (in order; none is lost while the ring has room).
     TaskRequest task;
     while (input_.tasks().pop(task)) apply_task(task);
@@ -324,7 +298,6 @@ class Daemon {
     }
     if (t.tick % stats_every_ == 0) stats_box_.write_from_producer(make_stats());
     outputs_.notify();
-    t_in_tick = false;
     return monotonic_ns() < end_ns_;
   }
 
@@ -494,12 +467,27 @@ class Daemon {
                  static_cast<long long>(commands_.dropped()),
                  static_cast<long long>(limit_violations_),
                  static_cast<long long>(publish_errors_.load()));
+  if (const UdpmCounters* u = transport_->udpm_counters()) {
+    std::fprintf(stderr,
+                 "  udpm: %lld datagrams, %lld messages, %lld unsubscribed; refused %lld (bad "
+                 "header %lld, bad channel %lld, too large %lld, bad fragment %lld), %lld "
+                 "incomplete evicted\n",
+                 static_cast<long long>(u->datagrams.load()),
+                 static_cast<long long>(u->messages.load()),
+                 static_cast<long long>(u->unsubscribed.load()),
+                 static_cast<long long>(u->refused()),
+                 static_cast<long long>(u->bad_header.load()),
+                 static_cast<long long>(u->bad_channel.load()),
+                 static_cast<long long>(u->too_large.load()),
+                 static_cast<long long>(u->bad_fragment.load()),
+                 static_cast<long long>(u->evicted.load()));
+  }
   std::fprintf(stderr,
                "  state age at step p50 %.1f us, p99 %.1f us, max %.1f us; command publish delay "
                "p50 %.1f us, p99 %.1f us, max %.1f us; allocations in ticks: %ld\n",
                state_age_.percentile(0.5), state_age_.percentile(0.99), state_age_.max(),
                publish_delay_.percentile(0.5), publish_delay_.percentile(0.99),
-               publish_delay_.max(), g_tick_allocations.load());
+               publish_delay_.max(), counted_allocations());
   }
 
   const HandModel& hand_;
@@ -542,12 +530,7 @@ class Daemon {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Self-check of the allocation guard: one counted allocation, then reset.
-  t_in_tick = true;
-  void* volatile probe = std::malloc(16);
-  t_in_tick = false;
-  std::free(probe);
-  const bool guard_active = g_tick_allocations.exchange(0) == 1;
+  const bool guard_active = allocation_counting_active();
   // SIGINT / SIGTERM from the start: one during start-up stops the daemon right after it
   // (a last safe command, the final stats, exit 0) instead of killing it.
   struct sigaction sa {};

@@ -3,15 +3,19 @@
 /// MessageTransport: the publish / subscribe interface the daemon talks through
 /// (Drake's DrakeLcmInterface idea). The one implementation is LCM
 /// (make_lcm_transport); unit tests use it on memq://, end-to-end tests on udpm with
-/// ttl=0. Nothing outside cpp/src/io includes LCM.
+/// ttl=0. Nothing outside cpp/src/io includes LCM. On udpm the receiving side is ours
+/// (UdpmReceiver, bounded buffers), LCM only publishes.
 
 #include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <map>
 #include <string>
 
 namespace dexhand {
+
+struct UdpmCounters;
 
 class MessageTransport {
  public:
@@ -28,6 +32,8 @@ class MessageTransport {
   virtual int handle(int timeout_ms) = 0;
   /// The URL the transport was opened with (with the options it added).
   virtual const std::string& url() const = 0;
+  /// The udpm receiver's counters of refused datagrams (nullptr on memq).
+  virtual const UdpmCounters* udpm_counters() const { return nullptr; }
 };
 
 struct LcmTransportOptions {
@@ -38,8 +44,24 @@ struct LcmTransportOptions {
   int queue_capacity = 1000;
 };
 
-/// Check that \p url is memq:// or udpm://...?ttl=0 (no packet may leave the machine).
+/// An LCM URL as LCM 1.5 reads it (lcm.c lcm_parse_url, lcm_udpm.c): provider "://"
+/// network, then options after '?' split on '&' into key=value.
+struct LcmUrl {
+  std::string provider;           ///< "udpm" or "memq"
+  std::string group = "239.255.76.67";  ///< udpm multicast group (LCM's default)
+  int port = 7667;                ///< udpm port (LCM's default)
+  std::map<std::string, std::string> options;
+};
+
+/// Parse \p url and refuse what LCM would read differently from us or what could let a
+/// packet leave the machine: only memq:// or udpm://GROUP[:PORT]?ttl=0[&recv_buf_size=N];
+/// an option given twice is refused (LCM keeps the last one, so "?ttl=0&ttl=1" sends with
+/// TTL 1), as is a second '?' (LCM reads every '?' part as options), an unknown option, an
+/// option without '=' and a ttl other than exactly "0".
 /// \throws std::invalid_argument naming the URL and what is wrong.
+LcmUrl parse_lcm_url(const std::string& url);
+
+/// parse_lcm_url, discarding the result.
 void check_lcm_url(const std::string& url);
 
 /// An LCM transport on \p url (checked by check_lcm_url).

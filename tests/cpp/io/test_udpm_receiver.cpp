@@ -1,0 +1,180 @@
+// UdpmReceiver on real udpm (loopback multicast, ttl=0, a port per process): what real LCM
+// publishes (short and fragmented) arrives byte for byte; hostile datagrams (issue 12) are
+// refused, counted, and allocate nothing: a fragment header claiming 256 MiB, a channel
+// that is not NUL-terminated after a longer datagram, fragments outside their message.
+#include <gtest/gtest.h>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "alloc_counter.hpp"
+#include "dexhand/io/message_transport.hpp"
+#include "dexhand/io/udpm_receiver.hpp"
+
+namespace dexhand {
+namespace {
+
+int test_port() { return 20000 + static_cast<int>(getpid() % 20000); }
+std::string test_url() {
+  return "udpm://239.255.76.67:" + std::to_string(test_port()) + "?ttl=0";
+}
+
+void put32(std::vector<std::uint8_t>& b, std::uint32_t v) {
+  for (int s = 24; s >= 0; s -= 8) b.push_back(static_cast<std::uint8_t>(v >> s));
+}
+void put16(std::vector<std::uint8_t>& b, std::uint16_t v) {
+  b.push_back(static_cast<std::uint8_t>(v >> 8));
+  b.push_back(static_cast<std::uint8_t>(v));
+}
+std::vector<std::uint8_t> short_datagram(const std::string& channel, bool terminate,
+                                         const std::vector<std::uint8_t>& payload) {
+  std::vector<std::uint8_t> b;
+  put32(b, 0x4c433032);
+  put32(b, 1);
+  b.insert(b.end(), channel.begin(), channel.end());
+  if (terminate) b.push_back(0);
+  b.insert(b.end(), payload.begin(), payload.end());
+  return b;
+}
+std::vector<std::uint8_t> fragment(std::uint32_t seqno, std::uint32_t size, std::uint32_t offset,
+                                   std::uint16_t no, std::uint16_t count, const std::string& channel,
+                                   std::size_t payload_bytes) {
+  std::vector<std::uint8_t> b;
+  put32(b, 0x4c433033);
+  put32(b, seqno);
+  put32(b, size);
+  put32(b, offset);
+  put16(b, no);
+  put16(b, count);
+  if (no == 0) {
+    b.insert(b.end(), channel.begin(), channel.end());
+    b.push_back(0);
+  }
+  b.insert(b.end(), payload_bytes, 0xAB);
+  return b;
+}
+
+struct Received {
+  std::vector<std::vector<std::uint8_t>> messages;
+  void add(const void* d, std::size_t n) {
+    const auto* p = static_cast<const std::uint8_t*>(d);
+    messages.emplace_back(p, p + n);
+  }
+};
+
+TEST(UdpmReceiver, ReceivesWhatLcmPublishesShortAndFragmented) {
+  // Expected: the bytes given to LCM's publish, exactly (LCM fragments above 1400 bytes).
+  std::unique_ptr<MessageTransport> t = make_lcm_transport(test_url());
+  ASSERT_NE(t->udpm_counters(), nullptr);
+  Received got;
+  t->subscribe("ABC", [&](const void* d, std::size_t n) { got.add(d, n); });
+  std::vector<std::uint8_t> small(200), large(20000);
+  for (std::size_t i = 0; i < small.size(); ++i) small[i] = static_cast<std::uint8_t>(i * 7);
+  for (std::size_t i = 0; i < large.size(); ++i) large[i] = static_cast<std::uint8_t>(i * 13 + 1);
+  ASSERT_EQ(t->publish("ABC", small.data(), small.size()), 0);
+  ASSERT_EQ(t->publish("OTHER", small.data(), small.size()), 0);
+  ASSERT_EQ(t->publish("ABC", large.data(), large.size()), 0);
+  for (int i = 0; i < 50 && got.messages.size() < 2; ++i) t->handle(100);
+  ASSERT_EQ(got.messages.size(), 2u);
+  EXPECT_EQ(got.messages[0], small);
+  EXPECT_EQ(got.messages[1], large);
+  EXPECT_EQ(t->udpm_counters()->refused(), 0);
+  EXPECT_GE(t->udpm_counters()->unsubscribed.load(), 1);
+}
+
+struct Hostile : ::testing::Test {
+  UdpmReceiver rx{"239.255.76.67", test_port()};
+  Received got;
+  sockaddr_in from{};
+  void SetUp() override {
+    rx.subscribe("HAND_COMMAND", [&](const void* d, std::size_t n) { got.add(d, n); });
+    from.sin_family = AF_INET;
+    from.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    from.sin_port = htons(4242);
+  }
+  int feed(const std::vector<std::uint8_t>& b) { return rx.on_datagram(b.data(), b.size(), from); }
+};
+
+TEST_F(Hostile, A256MiBClaimIsRefusedWithoutAllocating) {
+  // LCM 1.5.3 allocates the claimed size (up to LCM_MAX_MESSAGE_SIZE = 2^28) for this
+  // 131-byte datagram; here it must be refused before anything is stored.
+  const auto b = fragment(9, 1u << 28, 0, 0, 2, "HAND_COMMAND", 131 - 20 - 13);
+  ASSERT_EQ(b.size(), 131u);
+  testing::AllocationCounter counter;
+  EXPECT_EQ(feed(b), 0);
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_EQ(rx.counters().too_large.load(), 1);
+  EXPECT_TRUE(got.messages.empty());
+}
+
+TEST_F(Hostile, AChannelNotTerminatedInsideItsDatagramIsRefused) {
+  // LCM 1.5.3 reads the channel with strlen past the datagram into the previous, longer
+  // one's bytes and computes a payload size of (uint32)-1. First a long, valid datagram,
+  // then a short one that is only the header and channel bytes, without the NUL.
+  EXPECT_EQ(feed(short_datagram("HAND_COMMAND", true, std::vector<std::uint8_t>(300, 1))), 1);
+  EXPECT_EQ(feed(short_datagram("HAND_COMMAND", false, {})), 0);
+  EXPECT_EQ(feed(short_datagram(std::string(64, 'X'), true, {1, 2})), 0);  // > 63 bytes
+  EXPECT_EQ(feed(short_datagram("", true, {1, 2})), 0);                     // empty
+  EXPECT_EQ(rx.counters().bad_channel.load(), 3);
+  ASSERT_EQ(got.messages.size(), 1u);
+  EXPECT_EQ(got.messages[0].size(), 300u);
+}
+
+TEST_F(Hostile, FragmentsOutsideTheirMessageOrWithoutFragmentZeroAreRefused) {
+  EXPECT_EQ(feed(fragment(1, 1000, 900, 1, 2, "", 200)), 0);  // past the claimed end
+  EXPECT_EQ(rx.counters().bad_fragment.load(), 1);
+  EXPECT_EQ(feed(fragment(2, 1000, 0, 3, 2, "", 10)), 0);     // fragment_no >= count
+  EXPECT_EQ(feed(std::vector<std::uint8_t>{0x4c, 0x43, 0x30, 0x33, 0, 0, 0, 1}), 0);  // short
+  EXPECT_EQ(feed(std::vector<std::uint8_t>(40, 0x55)), 0);    // no magic
+  EXPECT_EQ(rx.counters().bad_header.load(), 3);
+  // Two fragments of a two-fragment message, neither fragment 0: never dispatched.
+  EXPECT_EQ(feed(fragment(3, 100, 0, 1, 2, "", 50)), 0);
+  EXPECT_EQ(feed(fragment(3, 100, 50, 1, 2, "", 50)), 0);
+  EXPECT_EQ(rx.counters().bad_fragment.load(), 2);
+  EXPECT_TRUE(got.messages.empty());
+  // A well-formed two-fragment message still arrives, in either order.
+  EXPECT_EQ(feed(fragment(4, 100, 50, 1, 2, "", 50)), 0);
+  EXPECT_EQ(feed(fragment(4, 100, 0, 0, 2, "HAND_COMMAND", 50)), 1);
+  ASSERT_EQ(got.messages.size(), 1u);
+  EXPECT_EQ(got.messages[0], std::vector<std::uint8_t>(100, 0xAB));
+}
+
+TEST_F(Hostile, AFloodOfIncompleteMessagesEvictsWithoutGrowing) {
+  // Each claims a full 64 KiB message and never completes: the slots are reused.
+  std::vector<std::vector<std::uint8_t>> flood;
+  for (std::uint32_t s = 0; s < 1000; ++s) flood.push_back(fragment(s, 65536, 0, 0, 50, "HAND_COMMAND", 1000));
+  int dispatched = 0;
+  testing::AllocationCounter counter;
+  for (const auto& b : flood) dispatched += feed(b);
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_EQ(dispatched, 0);
+  EXPECT_EQ(rx.counters().evicted.load(), 1000 - 4);
+}
+
+TEST(LcmUrl, ParsesWhatLcmParsesAndRefusesWhatItWouldReadOtherwise) {
+  const LcmUrl u = parse_lcm_url("udpm://239.255.76.68:7700?ttl=0&recv_buf_size=100");
+  EXPECT_EQ(u.group, "239.255.76.68");
+  EXPECT_EQ(u.port, 7700);
+  EXPECT_EQ(u.options.at("recv_buf_size"), "100");
+  EXPECT_NO_THROW(check_lcm_url("memq://"));
+  // LCM keeps the last of a repeated option: ttl=0&ttl=1 sends with TTL 1.
+  EXPECT_THROW(check_lcm_url("udpm://239.255.76.67:7667?ttl=0&ttl=1"), std::invalid_argument);
+  // LCM reads every '?' part as options.
+  EXPECT_THROW(check_lcm_url("udpm://239.255.76.67:7667?ttl=0?ttl=1"), std::invalid_argument);
+  EXPECT_THROW(check_lcm_url("udpm://239.255.76.67:7667?ttl=00"), std::invalid_argument);
+  EXPECT_THROW(check_lcm_url("udpm://239.255.76.67:7667?ttl"), std::invalid_argument);
+  EXPECT_THROW(check_lcm_url("udpm://239.255.76.67:7667?ttl=0&mtu=9000"), std::invalid_argument);
+  EXPECT_THROW(check_lcm_url("udpm://10.0.0.1:7667?ttl=0"), std::invalid_argument);
+  EXPECT_THROW(check_lcm_url("udpm://239.255.76.67:0?ttl=0"), std::invalid_argument);
+  EXPECT_THROW(check_lcm_url("udpm://239.255.76.67:7667?ttl=0&recv_buf_size=1e9"),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dexhand
