@@ -357,6 +357,8 @@ void bind_sim(py::module_& m) {
       .def_property_readonly("counters", [](const SimulatedHand& h) { return h.actuators().counters(); })
       .def_property_readonly("stale_commands", &SimulatedHand::stale_commands)
       .def_property_readonly("ticks_recorded", &SimulatedHand::ticks_recorded)
+      .def("clear_recording", &SimulatedHand::clear_recording,
+           "Forget the rows recorded so far, keeping their memory (long runs drain in chunks).")
       .def("recording",
            [](const SimulatedHand& h) {
              // Copies: the recorder keeps growing.

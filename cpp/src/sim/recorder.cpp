@@ -43,4 +43,8 @@ void Recorder::reserve(std::size_t rows) {
   for (Channel& c : channels_) c.data.reserve(rows * static_cast<std::size_t>(c.width));
 }
 
+void Recorder::clear() {
+  for (Channel& c : channels_) c.data.clear();
+}
+
 }  // namespace dexhand::sim

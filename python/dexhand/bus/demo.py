@@ -3,7 +3,7 @@
 The daemon starts; CLOSE is sent (the grasp reflex, seed 004 sec. 6.1); the simulator
 starts with the block between the fingers; the daemon closes, switches to HOLD when the
 thumb's force passes the threshold, and HOLD is sent; then the simulator pulls the block
-(a ramp to --pull N) and lets go. lcm-logger records everything. At the end the outcome
+(a ramp to --pull N) and lets go. the logger (dexhand.bus.logger) records everything. At the end the outcome
 (how far the block moved during the pull, slip events, grip) and the daemon's timing
 statistics are printed and a plot is written (dexhand.bus.logs.plot_log).
 
@@ -31,15 +31,17 @@ def run_demo(*, duration: float = 6.0, pull=(1.5, 0.0, 0.0), pull_at: float = 2.
     from dexhand.bus import logs, procs
     from dexhand.bus.task_client import TaskClient
 
-    url = url or "udpm://239.255.76.67:7671?ttl=0"
+    from dexhand.bus.udpm import check_url
+
+    url = check_url(url or "udpm://239.255.76.67:7671?ttl=0")  # before anything starts
     tmp = Path(tempfile.mkdtemp(prefix="dexhand_demo_"))
     log_path = Path(log_path) if log_path else tmp / "demo.lcmlog"
     say = lambda *a: print("[dexhand demo]", *a, file=out, flush=True)  # noqa: E731
-    logger = procs.start_logger(url, log_path, rt_priority=70)
-    daemon = procs.start_daemon(url, log=tmp / "daemon.log")
-    tc = TaskClient(url)
-    sim = None
+    logger = daemon = tc = sim = None
     try:
+        logger = procs.start_logger(url, log_path, rt_priority=70)
+        daemon = procs.start_daemon(url, log=tmp / "daemon.log")
+        tc = TaskClient(url)
         say(f"dexhand-daemon ({procs.daemon_path()}) on {url}")
         if not tc.wait_stats(lambda s: True, 15):
             raise RuntimeError("the daemon did not start:\n" + (tmp / "daemon.log").read_text())
@@ -55,7 +57,8 @@ def run_demo(*, duration: float = 6.0, pull=(1.5, 0.0, 0.0), pull_at: float = 2.
         say("closed: the daemon switched to HOLD; HOLD sent; waiting for the pull and the end")
         sim.wait(duration + 60)  # the sim stops itself after `duration` simulated seconds
     finally:
-        tc.close()
+        if tc is not None:
+            tc.close()
         procs.stop_session(sim, daemon, logger=logger)
     log = logs.read_log(log_path)
     res = logs.analyse(log)

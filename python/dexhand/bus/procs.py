@@ -1,4 +1,4 @@
-"""Start and stop the LCM processes: dexhand-daemon, `dexhand sim --lcm` and lcm-logger.
+"""Start and stop the LCM processes: dexhand-daemon, `dexhand sim --lcm` and the logger.
 
 Used by the demo, the benchmark and the end-to-end tests. Every wait is bounded; every
 process is stopped by its own pid (SIGINT first, then SIGKILL after a timeout).
@@ -74,9 +74,9 @@ def start_daemon(url: str, *, config: str | Path | None = None, urdf: str | Path
                  log: str | Path | None = None, extra: list[str] | None = None) -> subprocess.Popen:
     cmd = [str(daemon_path()), "--urdf", str(urdf or default_urdf()),
            "--config", str(config or default_config()), "--lcm-url", url]
-    if rate:
+    if rate is not None:
         cmd += ["--rate", str(rate)]
-    if duration:
+    if duration is not None:
         cmd += ["--duration", str(duration)]
     cmd += extra or []
     return _popen(cmd, log)
@@ -94,7 +94,7 @@ def start_sim(url: str, *, duration: float | None = None, log: str | Path | None
     """`dexhand sim --lcm` as its own process (through dexhand.bus.sim_runner, which runs
     dexhand.bus.sim_lcm and can add a pull; it works whether or not the cli has `sim`)."""
     cmd = [sys.executable, "-m", "dexhand.bus.sim_runner", "--url", url]
-    if duration:
+    if duration is not None:
         cmd += ["--duration", str(duration)]
     cmd += extra or []
     return _popen(cmd, log)
@@ -102,16 +102,28 @@ def start_sim(url: str, *, duration: float | None = None, log: str | Path | None
 
 def start_logger(url: str, path: str | Path, channels: str = ".*", *,
                  rt_priority: int = 0) -> subprocess.Popen:
-    """lcm-logger on url into path (overwritten), with a 4 MiB receive buffer. With
-    rt_priority > 0 it runs under SCHED_FIFO (chrt) if allowed, so that its receive time
-    stamps measure the daemon, not the logger's own wait for a CPU."""
-    cmd = [str(lcm_bin("lcm-logger")), "-f", "-l", with_recv_buf(url), "-c", channels,
-           "--flush-interval=50", str(path)]
+    """The project's logger (python -m dexhand.bus.logger: the LCM log format, received
+    through dexhand.bus.udpm so that no packet crashes it, unlike the wheel's lcm-logger) on
+    url into path (overwritten), with a 4 MiB receive buffer. With rt_priority > 0 it runs
+    under SCHED_FIFO (chrt) if allowed, so that its receive time stamps measure the daemon,
+    not the logger's own wait for a CPU."""
+    cmd = [sys.executable, "-m", "dexhand.bus.logger", "--url", with_recv_buf(url),
+           "--channels", channels, str(path)]
     if rt_priority > 0 and shutil.which("chrt"):
         probe = subprocess.run(["chrt", "-f", str(rt_priority), "true"], capture_output=True)
         if probe.returncode == 0:
             cmd = ["chrt", "-f", str(rt_priority)] + cmd
-    return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    path = Path(path)
+    path.unlink(missing_ok=True)
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    # Ready when the log exists (it is created after the socket joined the group): what is
+    # published after this returns is recorded. Bounded; a logger that died is an error.
+    if not wait_for(lambda: path.exists() or proc.poll() is not None, 60.0):
+        stop(proc)
+        raise RuntimeError(f"the logger did not start within 60 s ({' '.join(cmd)})")
+    if proc.poll() is not None:
+        raise RuntimeError(f"the logger exited with status {proc.returncode} ({' '.join(cmd)})")
+    return proc
 
 
 def stop(proc: subprocess.Popen | None, timeout: float = 5.0) -> int | None:

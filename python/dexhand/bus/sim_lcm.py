@@ -17,14 +17,24 @@ fixture), so a controller that starts late still finds it in the grasp; at the f
 command it is released and the actuators start at that command's tensions (--no-pin: the
 object is free from the start and falls if nothing holds it).
 
-The LCM URL must carry ttl=0 (DESIGN.md: no packet leaves the machine). SIGINT or
-SIGTERM stop it cleanly (exit status 0) with a summary; --record saves the run.
+Command watchdog (wall-clock pacing, as a hardware driver would): when no HAND_COMMAND
+has arrived for --command-timeout seconds (default 0.1) after the first one, the tensions
+fall back to the pretension (--fallback-tension, default ControllerConfig().pretension =
+2 N, clamped to the tendon limits) until commands come again; each fall-back is counted.
+
+Recording: nothing is kept without --record (the simulator's rows are dropped every
+100 ticks, their memory reused); with --record PATH they are streamed to PATH every 100
+ticks (dexhand.sim.recording.RecordingStream; Recording.load reads it). Either way memory
+is bounded for runs of hours, and the time of that bookkeeping is reported (max, ms).
+
+The LCM URL must carry ttl=0 (DESIGN.md: no packet leaves the machine); commands are
+received through dexhand.bus.udpm (no packet can crash it). SIGINT or SIGTERM stop it
+cleanly (exit status 0) with a summary.
 """
 
 from __future__ import annotations
 
 import argparse
-import select
 import signal
 import sys
 import time
@@ -35,27 +45,29 @@ DEFAULT_URL = "udpm://239.255.76.67:7667?ttl=0"
 
 
 def check_url(url: str) -> str:
-    """Accept only LCM URLs with ttl=0 (or in-process memq://)."""
-    if url.startswith("memq://"):
-        return url
-    query = url.split("?", 1)[1] if "?" in url else ""
-    opts = dict(kv.split("=", 1) for kv in query.split("&") if "=" in kv)
-    if not url.startswith("udpm://") or opts.get("ttl") != "0":
-        raise ValueError(f"LCM URL {url!r} must be udpm://...?ttl=0 (packets must not leave "
-                         f"the machine), e.g. {DEFAULT_URL}")
-    return url
+    """Accept only LCM URLs with ttl=0 (or in-process memq://): dexhand.bus.udpm.parse_url."""
+    from dexhand.bus.udpm import check_url as check
+
+    return check(url)
 
 
 class SimLcmServer:
     """Runs a dexhand.sim.Simulation as LCM hardware (see the module doc)."""
 
+    CHUNK_TICKS = 100  # rows drained (streamed or dropped) at a time
+
     def __init__(self, sim, url: str = DEFAULT_URL, *, lockstep: bool = False,
-                 log=sys.stderr, progress_every: float = 5.0, pin: bool = True):
-        import lcm
+                 log=sys.stderr, progress_every: float = 5.0, pin: bool = True,
+                 record=None, command_timeout: float = 0.1,
+                 fallback_tension: float | None = None):
+        """record: None (keep nothing), a RecordingStream (stream every CHUNK_TICKS), or
+        "memory" (keep everything in the Simulation, for short in-process runs)."""
+        import dexhand
+        from dexhand.bus.udpm import Bus
 
         self.sim = sim
         self.url = check_url(url)
-        self.lc = lcm.LCM(self.url)
+        self.lc = Bus(self.url)  # receives through UdpmReceiver: no packet crashes it
         self.lockstep = lockstep
         self.log = log
         self.progress_every = progress_every
@@ -67,6 +79,17 @@ class SimLcmServer:
         self.overruns = 0
         self.sent = 0
         self.resent = 0
+        if not (command_timeout > 0):
+            raise ValueError(f"command_timeout must be > 0 s, got {command_timeout}")
+        self.record = record
+        self.command_timeout = command_timeout
+        pre = dexhand.ControllerConfig().pretension if fallback_tension is None else fallback_tension
+        lo, hi = (np.asarray(a, float) for a in sim.hand.tension_limits())
+        self.fallback = np.clip(np.full(sim.hand.num_tendons, float(pre)), lo, hi)
+        self.last_command_wall = None
+        self.fallbacks = 0           # times the watchdog fell back to the pretension
+        self.in_fallback = False
+        self.bookkeeping_max = 0.0   # s, the longest drain of the recording
         self.lc.subscribe("HAND_COMMAND", self._on_command)
         self.utime0 = int(time.time() * 1e6)
         self.pinned = bool(pin and sim.object_id is not None)
@@ -87,6 +110,8 @@ class SimLcmServer:
         self.received += 1
         self.command = np.asarray(msg.tendon_tension, dtype=float)
         self.command_state_seq = msg.state_seq
+        self.last_command_wall = time.perf_counter()
+        self.in_fallback = False
 
     def _publish_state(self) -> int:
         from dexhand_lcm import hand_state_t, object_state_t
@@ -117,11 +142,7 @@ class SimLcmServer:
 
     def _handle(self, timeout: float) -> bool:
         """Handle one pending message, waiting up to timeout seconds; True if one came."""
-        ready, _, _ = select.select([self.lc.fileno()], [], [], max(0.0, timeout))
-        if ready:
-            self.lc.handle()
-            return True
-        return False
+        return self.lc.handle_timeout(max(0.0, timeout) * 1000.0) > 0
 
     def request_stop(self, *_args) -> None:
         self.stop_requested = True
@@ -148,12 +169,19 @@ class SimLcmServer:
             else:
                 while self._handle(0.0):  # drain what has arrived
                     pass
+            if (not self.lockstep and self.last_command_wall is not None and not self.in_fallback
+                    and time.perf_counter() - self.last_command_wall > self.command_timeout):
+                self.command = self.fallback   # commands stopped: the safe tensions
+                self.in_fallback = True
+                self.fallbacks += 1
             if self.pinned and self.command is not None:
                 sim.step(self.command)
                 sim.release_object(preload=True)
                 self.pinned = False
             else:
                 sim.step(self.command)
+            if self.record != "memory" and sim.tick % self.CHUNK_TICKS == 0:
+                self._drain()
             if not self.lockstep:
                 deadline += dt
                 now = time.perf_counter()
@@ -168,8 +196,18 @@ class SimLcmServer:
             if self.log is not None and sim.time >= next_progress:
                 next_progress += self.progress_every
                 self._report("running")
+        if self.record != "memory":
+            self._drain()
         self._report("stopped")
         return 0
+
+    def _drain(self) -> None:
+        """Take the recorded rows; stream them (record is a RecordingStream) or drop them."""
+        t0 = time.perf_counter()
+        chunk = self.sim.take_recording()
+        if self.record is not None:
+            self.record.append(chunk)
+        self.bookkeeping_max = max(self.bookkeeping_max, time.perf_counter() - t0)
 
     def _report(self, what: str) -> None:
         if self.log is None:
@@ -178,7 +216,10 @@ class SimLcmServer:
         print(f"[dexhand sim] {what}: t = {self.sim.time:.3f} s, {self.sent} states sent, "
               f"{self.received} commands received ({self.malformed} malformed, "
               f"{c.total} bad tension entries clamped), {self.overruns} ticks overrun"
-              + (f", {self.resent} states re-sent" if self.lockstep else ""),
+              + (f", {self.resent} states re-sent" if self.lockstep else "")
+              + f"; command watchdog: {self.fallbacks} fall-backs to {self.fallback[0]:g} N"
+              + (" (now)" if self.in_fallback else "")
+              + f"; recording bookkeeping max {self.bookkeeping_max * 1e3:.2f} ms",
               file=self.log, flush=True)
 
 
@@ -203,7 +244,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-pin", action="store_true",
                         help="do not hold the object in place until the first HAND_COMMAND")
     parser.add_argument("--record", metavar="PATH", default=None,
-                        help="save the run's Recording (.npz) at exit")
+                        help="stream the run's Recording to PATH as it goes (Recording.load "
+                             "reads it); without it nothing is kept")
+    parser.add_argument("--command-timeout", type=float, default=0.1, metavar="S",
+                        help="fall back to the pretension when no HAND_COMMAND came for S "
+                             "seconds (default 0.1; wall-clock pacing only)")
+    parser.add_argument("--fallback-tension", type=float, default=None, metavar="N",
+                        help="the fall-back tension (default ControllerConfig().pretension, 2 N)")
     parser.add_argument("--gui", action="store_true", help="pybullet GUI (if a display exists)")
 
 
@@ -215,12 +262,32 @@ def cli_main(args: argparse.Namespace) -> int:
     if args.duration is not None and not args.duration > 0:
         raise ValueError(f"--duration must be > 0 seconds, got {args.duration}")
     check_url(args.url)
+    if not args.command_timeout > 0:
+        raise ValueError(f"--command-timeout must be > 0 s, got {args.command_timeout}")
+    if args.fallback_tension is not None and not (np.isfinite(args.fallback_tension)
+                                                  and args.fallback_tension >= 0):
+        raise ValueError(f"--fallback-tension must be a finite number >= 0 N, got "
+                         f"{args.fallback_tension}")
     from dexhand.sim import Simulation
+    from dexhand.sim.recording import RecordingStream
 
+    stream = None
+    if args.record:
+        try:
+            stream = RecordingStream(args.record)  # before the simulator starts
+        except OSError as e:
+            raise ValueError(f"--record {args.record}: cannot write: {e}") from e
     obj = None if args.object.lower() == "none" else args.object
-    sim = Simulation(obj, seed=args.seed, grasp=not args.no_grasp, gui=args.gui)
     try:
-        server = SimLcmServer(sim, args.url, lockstep=args.lockstep, pin=not args.no_pin)
+        sim = Simulation(obj, seed=args.seed, grasp=not args.no_grasp, gui=args.gui)
+    except BaseException:
+        if stream is not None:
+            stream.close()
+        raise
+    try:
+        server = SimLcmServer(sim, args.url, lockstep=args.lockstep, pin=not args.no_pin,
+                              record=stream, command_timeout=args.command_timeout,
+                              fallback_tension=args.fallback_tension)
         old_int = signal.signal(signal.SIGINT, server.request_stop)
         old_term = signal.signal(signal.SIGTERM, server.request_stop)
         print(f"[dexhand sim] serving {obj or 'no object'} (seed {args.seed}) on {args.url}, "
@@ -232,9 +299,11 @@ def cli_main(args: argparse.Namespace) -> int:
         finally:
             signal.signal(signal.SIGINT, old_int)
             signal.signal(signal.SIGTERM, old_term)
-        if args.record:
-            path = sim.recording().save(args.record)
-            print(f"[dexhand sim] recording saved to {path}", file=sys.stderr)
+        if stream is not None:
+            print(f"[dexhand sim] recording streamed to {args.record} ({stream.rows} ticks)",
+                  file=sys.stderr)
         return status
     finally:
+        if stream is not None:
+            stream.close()
         sim.close()

@@ -46,11 +46,9 @@ class TaskClient:
     """Publishes TASK_COMMAND and keeps the latest GRASP_STATUS and CONTROLLER_STATS."""
 
     def __init__(self, url: str, *, channel: str = "TASK_COMMAND"):
-        import lcm
+        from dexhand.bus.udpm import Bus
 
-        from dexhand.bus.sim_lcm import check_url
-
-        self.lc = lcm.LCM(check_url(url))
+        self.lc = Bus(url)
         self.channel = channel
         self.status = None
         self.stats = None
@@ -116,6 +114,7 @@ class TaskClient:
     def close(self) -> None:
         self._stop = True
         self._thread.join(1.0)
+        self.lc.close()
 
     def __enter__(self):
         return self
@@ -136,19 +135,34 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="CLOSE ends when the thumb's normal force passes this (N); 0 keeps")
 
 
+def check_task_numbers(args: argparse.Namespace) -> None:
+    """Refuse a number the daemon could not use: finite and >= 0 (0 keeps the daemon's)."""
+    import math
+
+    for flag, v in (("--grip", args.grip), ("--slip-threshold", args.slip_threshold),
+                    ("--close-threshold", args.close_threshold)):
+        if not (math.isfinite(v) and v >= 0.0):
+            raise ValueError(f"{flag} must be a finite number >= 0 (0 keeps the daemon's value), "
+                             f"got {v}")
+
+
 def cli_main(args: argparse.Namespace) -> int:
     """`dexhand task`: send one TASK_COMMAND to dexhand-daemon."""
+    from dexhand.bus.udpm import check_url
+
+    t = args.task.upper()
+    if t not in MODES and t not in ("ESTOP", "RESET"):
+        raise ValueError(f"task {args.task!r}: expected one of {', '.join(MODES)}, estop, reset")
+    check_task_numbers(args)
+    check_url(args.url)
     with TaskClient(args.url) as tc:
-        t = args.task.upper()
         if t == "ESTOP":
             tc.estop()
         elif t == "RESET":
             tc.reset()
-        elif t in MODES:
+        else:
             tc.mode(t, grip=args.grip, slip_threshold=args.slip_threshold,
                     close_threshold=args.close_threshold)
-        else:
-            raise ValueError(f"task {args.task!r}: expected one of {', '.join(MODES)}, estop, reset")
         time.sleep(0.05)  # let the datagram leave before the socket closes
     print(f"[dexhand task] sent {t} on {args.url}")
     return 0

@@ -2,8 +2,9 @@
 
 - spy:    lcm-spy from the lcm wheel with dexhand_lcm.jar (installed with the package as
           dexhand/java/dexhand_lcm.jar) on its CLASSPATH, so every channel decodes.
-- record: lcm-logger from the wheel with a 4 MiB receive buffer (plain lcm-logger works too:
-          `lcm-logger -l 'udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304' run.lcmlog`).
+- record: the project's logger (dexhand.bus.logger: the LCM log format, 4 MiB receive
+          buffer, received through dexhand.bus.udpm so that no packet crashes it; the wheel's
+          lcm-logger writes the same format but two hostile datagrams crash it).
 - daemon: runs the dexhand-daemon executable (dexhand/bin/dexhand-daemon in the package,
           or build/cpp/apps/dexhand-daemon) with the bundled hand and config by default.
 """
@@ -63,23 +64,25 @@ def add_record_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def record_main(args: argparse.Namespace) -> int:
-    """`dexhand record LOG`: lcm-logger with a 4 MiB receive buffer."""
-    import time
+    """`dexhand record LOG`: record the bus into an LCM log (fails if LOG cannot be written)."""
+    from dexhand.bus import udpm
 
-    from dexhand.bus.sim_lcm import check_url
-
-    check_url(args.url)
-    p = procs.start_logger(args.url, args.log, args.channels)
+    udpm.check_url(args.url)
+    if args.duration is not None and not args.duration > 0:
+        raise ValueError(f"--duration must be > 0 s, got {args.duration}")
+    parent = Path(args.log).resolve().parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK):
+        raise ValueError(f"dexhand record: cannot write {args.log}: {parent} is not a writable "
+                         f"directory")
     print(f"[dexhand record] logging {args.channels} on {args.url} to {args.log}", file=sys.stderr)
     try:
-        if args.duration:
-            time.sleep(args.duration)
-        else:
-            p.wait()
+        counts = udpm.run_logger(procs.with_recv_buf(args.url), args.log, args.channels,
+                                 args.duration)
     except KeyboardInterrupt:
-        pass
-    finally:
-        procs.stop(p)
+        return 0
+    except OSError as e:
+        raise ValueError(f"dexhand record: cannot write {args.log}: {e}") from e
+    print(f"[dexhand record] {counts.get('events', 0)} events written to {args.log}", file=sys.stderr)
     return 0
 
 
@@ -97,9 +100,9 @@ def daemon_main(args: argparse.Namespace) -> int:
            "--config", str(args.config or procs.default_config())]
     if args.lcm_url:
         cmd += ["--lcm-url", args.lcm_url]
-    if args.rate:
+    if args.rate is not None:          # 0 is a value (the daemon refuses it), not "unset"
         cmd += ["--rate", str(args.rate)]
-    if args.duration:
+    if args.duration is not None:
         cmd += ["--duration", str(args.duration)]
     try:
         return subprocess.call(cmd)

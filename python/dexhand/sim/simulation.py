@@ -197,6 +197,7 @@ class Simulation:
         self.tick = 0
         self._obs = None
         self._python_status: dict[int, dict[str, np.ndarray]] = {}  # tick -> fields
+        self._recording_start = 0  # the tick of the recording's first row (take_recording)
 
     # ---------------------------------------------------------------- lifecycle
     @property
@@ -343,7 +344,7 @@ class Simulation:
             return
         fields = _status_fields(status)
         if fields:
-            self._python_status[self.tick] = fields  # a second one in a tick replaces the first
+            self._python_status[self.tick - self._recording_start] = fields  # a second one replaces the first
 
     def _status_recorder(self, status):
         """A callable recording `status` once per tick (None: nothing to record). A callable
@@ -445,3 +446,13 @@ class Simulation:
                 "joint_names": list(self.hand.joint_names),
                 "tendon_names": list(self.hand.tendon_names)}
         return Recording(arrays, meta)
+
+    def take_recording(self) -> Recording:
+        """The rows recorded since the last take (or the start) as a Recording, then forget
+        them, keeping their memory: a long run (dexhand sim --lcm) drains its recording in
+        chunks, streams or drops them, and stays bounded with no reallocation."""
+        rec = self.recording()
+        self.plant.clear_recording()
+        self._python_status.clear()
+        self._recording_start = self.tick
+        return rec

@@ -31,5 +31,23 @@ TEST(Recorder, KeepsRowsInOrderAndPadsWithNaN) {
   EXPECT_THROW(r.add("a", {1}), std::invalid_argument);
 }
 
+TEST(Recorder, ClearDropsTheRowsAndKeepsTheMemory) {
+  // A long run drains its rows in chunks: after clear() the same memory is reused (the
+  // buffer's address is unchanged), so the recording is bounded and never reallocates.
+  Recorder r;
+  const int a = r.add("a", {4});
+  r.reserve(100);
+  for (int k = 0; k < 100; ++k) r.append(a)[0] = k;
+  const double* before = r.channel(a).data.data();
+  r.clear();
+  EXPECT_EQ(r.channel(a).rows(), 0u);
+  for (int chunk = 0; chunk < 50; ++chunk) {
+    for (int k = 0; k < 100; ++k) r.append(a)[0] = k;
+    EXPECT_EQ(r.channel(a).data.data(), before);
+    EXPECT_EQ(r.channel(a).rows(), 100u);
+    r.clear();
+  }
+}
+
 }  // namespace
 }  // namespace dexhand::sim

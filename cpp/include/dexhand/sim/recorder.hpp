@@ -34,6 +34,9 @@ class Recorder {
   void pad(int id, std::size_t rows);
   /// Expected number of rows (memory is reserved for it in every channel).
   void reserve(std::size_t rows);
+  /// Drop every row, keeping the memory (a long run drains its rows in chunks, so the
+  /// recording stays bounded and never reallocates: see SimulatedHand::clear_recording).
+  void clear();
 
   const std::vector<Channel>& channels() const { return channels_; }
   const Channel& channel(int id) const { return channels_[static_cast<std::size_t>(id)]; }

@@ -116,6 +116,12 @@ class SimulatedHand {
   std::int64_t ticks_recorded() const { return rows_; }
   /// Reserve the recording's memory for \p ticks more ticks (no reallocation in the loop).
   void reserve(std::size_t ticks) { recorder_.reserve(static_cast<std::size_t>(rows_) + ticks); }
+  /// Forget the rows recorded so far (their memory is kept): a long run takes its rows in
+  /// chunks (recording(), then this) and its recording stays bounded.
+  void clear_recording() {
+    recorder_.clear();
+    rows_ = 0;
+  }
 
  private:
   void add_channels();
