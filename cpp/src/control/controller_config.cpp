@@ -75,6 +75,9 @@ void ControllerConfig::validate(const HandModel& hand) const {
   positive(max_object_distance, "max_object_distance");
   non_negative(joint_limit_stiffness, "joint_limit_stiffness");
   check(slip.threshold > 0.0 && slip.threshold < 5.0, "slip.threshold", slip.threshold, "(0, 5)");
+  // The cross-field rule the config states (controller_config.hpp, config/daemon.yaml):
+  // forces planned inside the cone |f_t|/f_n <= mu must not already look like slip.
+  check(mu < slip.threshold, "mu", mu, "below slip.threshold (planned forces must not read as slip)");
   check(slip.hysteresis >= 0.0 && slip.hysteresis < 1.0, "slip.hysteresis", slip.hysteresis,
         "[0, 1)");
   check(slip.debounce_ticks >= 1, "slip.debounce_ticks", slip.debounce_ticks, ">= 1");

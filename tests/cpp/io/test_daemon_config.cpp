@@ -107,6 +107,10 @@ TEST(DaemonConfig, RefusesCrossKeyViolationsFromTheControllerCheck) {
   expect_error("daemon:\n  lcm_url: \"udpm://239.255.76.67:7667\"\n", {"ttl=0"});
   expect_error("daemon:\n  watchdog: {timeout: 0.3, resume_within: 0.2}\n",
                {"watchdog.resume_within", "allowed"});
+  // config/daemon.yaml: "mu: ... (< slip.threshold)"; the default threshold is 0.35.
+  expect_error("controller:\n  mu: 0.5\n", {"mu", "below slip.threshold"});
+  expect_error("controller:\n  mu: 0.3\n  slip: {threshold: 0.3}\n", {"mu", "below slip.threshold"});
+  EXPECT_EQ(error_of("controller:\n  mu: 0.34\n"), "");
 }
 
 TEST(DaemonConfig, MissingFileIsNamed) {
