@@ -1,5 +1,10 @@
 #include "dexhand/io/daemon_config.hpp"
 
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstring>
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -211,9 +216,12 @@ void set_key(const Key& k, const YAML::Node& node, const std::string& source, Da
 
 void walk(const YAML::Node& map, const std::string& prefix, const std::string& source,
           const std::set<std::string>& sections, DaemonConfig& c) {
+  std::set<std::string> seen;
   for (const auto& kv : map) {
     const std::string name = kv.first.as<std::string>();
     const std::string path = prefix.empty() ? name : prefix + "." + name;
+    // yaml-cpp keeps both entries of a repeated key; the later would silently win.
+    if (!seen.insert(name).second) fail(source, kv.first, "key '" + path + "' appears twice");
     const Key* key = nullptr;
     for (const auto& k : keys()) {
       if (k.name == path) key = &k;
@@ -293,6 +301,14 @@ DaemonConfig parse_daemon_config(const std::string& yaml_text, const std::string
 }
 
 DaemonConfig load_daemon_config(const std::string& path, const HandModel& hand) {
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0) {
+    throw std::invalid_argument(path + ": cannot read the config file (" + std::strerror(errno) + ")");
+  }
+  if (!S_ISREG(st.st_mode)) {
+    throw std::invalid_argument(path + ": the config must be a regular file (this is " +
+                                (S_ISDIR(st.st_mode) ? "a directory" : "not a regular file") + ")");
+  }
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot read the config file");
   std::stringstream s;

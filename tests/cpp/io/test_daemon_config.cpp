@@ -122,6 +122,28 @@ TEST(DaemonConfig, MissingFileIsNamed) {
   }
 }
 
+TEST(DaemonConfig, ADirectoryIsNotAConfigFile) {
+  // Before: an ifstream on a directory "opens" and reads nothing: all defaults, default port.
+  try {
+    load_daemon_config(DEXHAND_SOURCE_URDF_DIR, hand());
+    FAIL() << "a directory was accepted as the config";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("regular file"), std::string::npos) << e.what();
+  }
+}
+
+TEST(DaemonConfig, RefusesADuplicateKey) {
+  // Before: the later value won silently.
+  expect_error("controller:\n  kp_position: 50\n  kp_position: 60\n",
+               {"test.yaml:3", "controller.kp_position", "twice"});
+  expect_error("daemon:\n  rate_hz: 500\ndaemon:\n  rate_hz: 600\n", {"'daemon' appears twice"});
+}
+
+TEST(DaemonConfig, TheUrlCheckIsLcmsParse) {
+  // LCM keeps the last of a repeated option: the file's ttl=0&ttl=1 would send with TTL 1.
+  expect_error("daemon:\n  lcm_url: \"udpm://239.255.76.67:7667?ttl=0&ttl=1\"\n", {"given twice"});
+}
+
 TEST(DaemonConfig, GravityIsAThreeVectorInThePalmFrame) {
   // A wrist mounted palm-sideways: gravity along the palm's +y (urdf/README.md frames).
   const DaemonConfig c = parse_daemon_config("controller:\n  gravity: [0, 9.81, 0]\n", "test.yaml", hand());
