@@ -48,6 +48,7 @@ int HandModel::finger_index(const std::string& name) const {
 
 HandModel HandModel::from_urdf(const std::string& urdf_path, const std::string& tendon_path_in) {
   const std::string xml = read_file(urdf_path, "URDF");
+  check_joint_limits_name_both_bounds(xml, urdf_path);
   const urdf::ModelInterfaceSharedPtr urdf_model = urdf::parseURDF(xml);
   if (!urdf_model) {
     throw std::runtime_error("URDF '" + urdf_path +

@@ -1,5 +1,6 @@
 #include "dexhand/model/urdf_to_kdl.hpp"
 
+#include <regex>
 #include <stdexcept>
 
 namespace dexhand {
@@ -72,6 +73,35 @@ KDL::Tree urdf_to_kdl_tree(const urdf::ModelInterface& model, const std::string&
   KDL::Tree tree(root->name);
   add_children(root, tree, source);
   return tree;
+}
+
+namespace {
+std::string attribute(const std::string& tag, const std::string& name) {
+  const std::regex re("\\s" + name + "\\s*=\\s*([\"'])([^\"']*)\\1");
+  std::smatch m;
+  return std::regex_search(tag, m, re) ? m[2].str() : std::string("\x01");  // \x01: absent
+}
+}  // namespace
+
+void check_joint_limits_name_both_bounds(const std::string& xml_in, const std::string& source) {
+  // Strip comments, then look at each <joint ...> ... </joint> (or self-closed) element.
+  const std::string xml = std::regex_replace(xml_in, std::regex("<!--[\\s\\S]*?-->"), " ");
+  const std::regex joint_re("<joint\\b([^>]*?)(/>|>([\\s\\S]*?)</joint\\s*>)");
+  const std::regex limit_re("<limit\\b([^>]*)>");
+  for (std::sregex_iterator it(xml.begin(), xml.end(), joint_re), end; it != end; ++it) {
+    const std::string head = (*it)[1].str();
+    const std::string type = attribute(head, "type");
+    if (type != "revolute" && type != "prismatic") continue;
+    const std::string body = (*it)[3].str();
+    std::smatch lm;
+    if (!std::regex_search(body, lm, limit_re)) continue;  // urdfdom refuses a missing <limit>
+    for (const char* bound : {"lower", "upper"}) {
+      if (attribute(lm[1].str(), bound) == "\x01") {
+        throw std::runtime_error("URDF '" + source + "': joint '" + attribute(head, "name") +
+                                 "': <limit> has no " + bound + "= (urdfdom would read it as 0)");
+      }
+    }
+  }
 }
 
 }  // namespace dexhand

@@ -123,5 +123,32 @@ TEST(UrdfToKdlErrors, FloatingJointIsRefusedWithItsName) {
   }
 }
 
+TEST(UrdfToKdlErrors, AJointLimitMustNameBothBounds) {
+  // urdfdom itself accepts `lowr=` and reads lower = 0 (the thumb's abduction then becomes
+  // [0, 34.4] deg instead of [-34.4, 34.4]); shown here, then refused by the check.
+  std::string bad = kUrdf;
+  bad.replace(bad.find("lower=\"-1\""), 10, "lowr=\"-1\"");
+  auto m = urdf::parseURDF(bad);
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->getJoint("j1")->limits->lower, 0.0);
+  try {
+    check_joint_limits_name_both_bounds(bad, "two_link.urdf");
+    FAIL() << "a limit without lower= was accepted";
+  } catch (const std::runtime_error& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("two_link.urdf"), std::string::npos) << w;
+    EXPECT_NE(w.find("'j1'"), std::string::npos) << w;
+    EXPECT_NE(w.find("lower="), std::string::npos) << w;
+  }
+  std::string no_upper = kUrdf;
+  no_upper.replace(no_upper.find("upper=\"1\""), 9, "");
+  EXPECT_THROW(check_joint_limits_name_both_bounds(no_upper, "t"), std::runtime_error);
+  // The model as written, a commented-out joint, and a fixed joint are fine.
+  EXPECT_NO_THROW(check_joint_limits_name_both_bounds(kUrdf, "t"));
+  EXPECT_NO_THROW(check_joint_limits_name_both_bounds(
+      std::string("<robot><!-- <joint name=\"x\" type=\"revolute\"><limit upper=\"1\"/></joint> -->") +
+          "</robot>", "t"));
+}
+
 }  // namespace
 }  // namespace dexhand

@@ -33,4 +33,10 @@ KDL::RigidBodyInertia to_kdl(const urdf::InertialSharedPtr& inertial);
 ///         KDL cannot represent.
 KDL::Tree urdf_to_kdl_tree(const urdf::ModelInterface& model, const std::string& source);
 
+/// \brief Check, on the URDF text, that every revolute and prismatic joint's <limit> names
+/// both bounds: urdfdom reads a missing lower or upper attribute as 0 without a word, so a
+/// misspelt `lowr=` turns [-0.6, 0.6] rad into [0, 0.6]. (XML comments are skipped.)
+/// \throws std::runtime_error naming \p source, the joint and the missing attribute.
+void check_joint_limits_name_both_bounds(const std::string& urdf_xml, const std::string& source);
+
 }  // namespace dexhand
