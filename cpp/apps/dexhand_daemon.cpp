@@ -164,7 +164,8 @@ class Daemon {
             config.daemon.lcm_url,
             LcmTransportOptions{config.daemon.receive_buffer_bytes, config.daemon.queue_capacity})),
         input_(*transport_, config.daemon.inputs,
-               static_cast<std::int64_t>(config.daemon.watchdog.timeout * 1e9)),
+               static_cast<std::int64_t>(config.daemon.watchdog.timeout * 1e9),
+               StateLimits::from(hand, config.controller)),
         watchdog_(config.daemon.watchdog),
         loop_(static_cast<std::int64_t>(std::llround(1e9 / config.daemon.rate_hz))) {
     safe_.tension = config.controller.pretension * TendonVector::Ones();
@@ -440,8 +441,8 @@ class Daemon {
                  "  compute p50 %.1f us, p99 %.1f us, max %.1f us; wake-up p50 %.1f us, p99 %.1f "
                  "us, max %.1f us\n"
                  "  inputs: %lld states, %lld objects, %lld tasks; rejected %lld (malformed %lld, "
-                 "bad size %lld, non-finite %lld, out of range %lld, out of order %lld; by the "
-                 "controller %lld); skipped states %lld; source restarts %lld\n"
+                 "bad size %lld, non-finite %lld, out of range %lld, out of order %lld (seq jumps "
+                 "%lld); by the controller %lld); skipped states %lld; source restarts %lld\n"
                  "  watchdog: %lld trips, %lld resumes, state %d; estops %lld; CLOSE -> HOLD %lld; "
                  "commands dropped %lld; limit violations %lld; publish errors %lld\n",
                  static_cast<long long>(s.ticks), static_cast<long long>(steps_),
@@ -458,6 +459,7 @@ class Daemon {
                  static_cast<long long>(c.non_finite.load()),
                  static_cast<long long>(c.out_of_range.load()),
                  static_cast<long long>(c.out_of_order.load()),
+                 static_cast<long long>(c.seq_jumps.load()),
                  static_cast<long long>(controller_.status().rejected_inputs),
                  static_cast<long long>(s.skipped_states),
                  static_cast<long long>(c.source_restarts.load()),

@@ -4,9 +4,30 @@
 
 namespace dexhand {
 
+StateLimits StateLimits::from(const HandModel& hand, const ControllerConfig& config) {
+  StateLimits l;
+  l.enabled = true;
+  l.lower = hand.lower_limits().array() - config.joint_margin;
+  l.upper = hand.upper_limits().array() + config.joint_margin;
+  l.max_joint_velocity = config.max_joint_velocity;
+  l.max_tension = config.max_tension_reading;
+  return l;
+}
+
+bool StateLimits::admits(const HandState& s) const noexcept {
+  if (!enabled) return true;
+  return !((s.q.array() < lower.array()).any() || (s.q.array() > upper.array()).any() ||
+           (s.qd.cwiseAbs().array() > max_joint_velocity).any() ||
+           (s.tension.array() < min_tension).any() || (s.tension.array() > max_tension).any());
+}
+
 InputBridge::InputBridge(MessageTransport& transport, const InputChannels& channels,
-                         std::int64_t restart_after_ns)
-    : transport_(transport), restart_after_ns_(restart_after_ns) {
+                         std::int64_t restart_after_ns, const StateLimits& limits)
+    : InputBridge(transport, channels, OrderRules{restart_after_ns}, limits) {}
+
+InputBridge::InputBridge(MessageTransport& transport, const InputChannels& channels,
+                         const OrderRules& rules, const StateLimits& limits)
+    : transport_(transport), rules_(rules), limits_(limits) {
   transport_.subscribe(channels.hand_state,
                        [this](const void* d, std::size_t n) { on_hand_state(d, n); });
   transport_.subscribe(channels.object_state,
@@ -27,9 +48,12 @@ bool InputBridge::count(DecodeStatus status) {
 }
 
 bool InputBridge::in_order(Order& o, std::int64_t seq, std::int64_t utime, std::int64_t now_ns) {
-  if (o.any && (seq <= o.seq || utime < o.utime)) {
-    if (now_ns - o.received_ns < restart_after_ns_) {
+  const bool back = seq <= o.seq || utime < o.utime;
+  const bool jump = seq - o.seq > rules_.max_seq_jump || utime - o.utime > rules_.max_utime_jump_us;
+  if (o.any && (back || jump)) {
+    if (now_ns - o.received_ns < rules_.restart_after_ns) {
       ++counters_.out_of_order;
+      if (jump && !back) ++counters_.seq_jumps;
       return false;
     }
     ++counters_.source_restarts;  // silent for a while, then from the start: a new source
@@ -44,6 +68,10 @@ bool InputBridge::in_order(Order& o, std::int64_t seq, std::int64_t utime, std::
 void InputBridge::on_hand_state(const void* data, std::size_t size) {
   const std::int64_t now = monotonic_ns();
   if (!count(decode_hand_state(data, size, hs_.message))) return;
+  if (!limits_.admits(hs_.message.state)) {
+    ++counters_.out_of_range;  // before the order: it cannot move the source's seq
+    return;
+  }
   if (!in_order(hand_order_, hs_.message.state.seq, hs_.message.utime, now)) return;
   hs_.received_ns = now;
   ++counters_.hand_states;

@@ -162,6 +162,60 @@ TEST_F(MemqFixture, RandomBytesNeverGetThrough) {
   EXPECT_EQ(bridge.counters().rejected(), 2000);
 }
 
+// Issue 12 item 6: a decodable but out-of-range HAND_STATE with a seq ahead used to reach
+// the controller (its tick became the pretension labelled HOLD) and move the order, so
+// the real hand's next states read as out of order. Now it changes nothing but a counter.
+TEST(InputBridgeLimits, AnOutOfRangeStateChangesNothingButACounter) {
+  static const HandModel hand = HandModel::from_urdf(HandModel::default_urdf_path());
+  std::unique_ptr<MessageTransport> lcm = make_lcm_transport("memq://");
+  InputBridge bridge(*lcm, InputChannels{}, 50'000'000, StateLimits::from(hand, ControllerConfig()));
+  MessageEncoder enc;
+  auto send = [&](const HandState& s, std::int64_t utime) {
+    const auto& b = enc.hand_state(s, utime);
+    ASSERT_EQ(lcm->publish("HAND_STATE", b.data(), b.size()), 0);
+    ASSERT_GT(lcm->handle(1000), 0);
+  };
+  send(make_state(10), 1000);
+  HandState bad = make_state(500);
+  bad.q[0] = hand.upper_limits()[0] + 1.0;  // beyond the limit + the 0.3 rad margin
+  send(bad, 1001);
+  HandState fast = make_state(501);
+  fast.qd[5] = 1e3;  // rad/s, above max_joint_velocity (60)
+  send(fast, 1002);
+  send(make_state(11), 1003);  // the real hand's next state: accepted
+  const auto& c = bridge.counters();
+  EXPECT_EQ(c.out_of_range.load(), 2);
+  EXPECT_EQ(c.out_of_order.load(), 0);
+  EXPECT_EQ(c.hand_states.load(), 2);
+  StampedHandState got;
+  ASSERT_TRUE(bridge.hand_state().try_read_from_consumer(got));
+  EXPECT_EQ(got.message.state.seq, 11);
+}
+
+TEST_F(MemqFixture, AForgedSeqFarAheadDoesNotLockTheRealSourceOut) {
+  // OrderRules: seq may jump by at most 1000, utime by at most 1 s, unless the source was
+  // silent for restart_after (50 ms in this fixture).
+  send("HAND_STATE", enc.hand_state(make_state(10), 1000));
+  send("HAND_STATE", enc.hand_state(make_state(std::int64_t{1} << 50), 1001));  // forged seq
+  send("HAND_STATE", enc.hand_state(make_state(12), 5'000'000'000));            // forged utime
+  send("HAND_STATE", enc.hand_state(make_state(11), 1002));  // the real hand goes on
+  send("HAND_STATE", enc.hand_state(make_state(1011), 1003));  // a jump of 1000: still fine
+  const auto& c = bridge.counters();
+  EXPECT_EQ(c.seq_jumps.load(), 2);
+  EXPECT_EQ(c.out_of_order.load(), 2);
+  EXPECT_EQ(c.hand_states.load(), 3);
+  StampedHandState got;
+  ASSERT_TRUE(bridge.hand_state().try_read_from_consumer(got));
+  EXPECT_EQ(got.message.state.seq, 1011);
+  // After the source's silence a jump is a restart, as before.
+  const std::int64_t t0 = monotonic_ns();
+  while (monotonic_ns() - t0 < 60'000'000) {
+  }
+  send("HAND_STATE", enc.hand_state(make_state(5'000'000), 9'000'000'000));
+  EXPECT_EQ(c.source_restarts.load(), 1);
+  EXPECT_EQ(c.hand_states.load(), 4);
+}
+
 TEST(LcmTransport, RefusesUrlsWithoutTtl0) {
   EXPECT_THROW(make_lcm_transport("udpm://239.255.76.67:7667"), std::invalid_argument);
   EXPECT_THROW(make_lcm_transport("udpm://239.255.76.67:7667?ttl=1"), std::invalid_argument);

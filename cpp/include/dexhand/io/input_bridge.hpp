@@ -2,15 +2,27 @@
 /// \file
 /// InputBridge: the daemon's receiving side. On the LCM thread it decodes HAND_STATE,
 /// OBJECT_STATE and TASK_COMMAND (lcm_codec checks), drops what is malformed, stale or
-/// out of order (seq must grow, utime must not go back; a source that was silent for
-/// restart_after and comes back with a lower seq counts as restarted), stamps the receive
-/// time, and hands the newest state to the 1 kHz loop through lock-free boxes.
+/// out of order, stamps the receive time, and hands the newest state to the 1 kHz loop
+/// through lock-free boxes. A refused input changes nothing but a counter: the loop goes on
+/// with the last good state until the watchdog's timeout.
+///
+/// Order rules (per source: HAND_STATE, OBJECT_STATE):
+///  - seq must grow and utime must not go back;
+///  - seq may not jump ahead by more than max_seq_jump, nor utime by more than
+///    max_utime_jump_us (a forged state with a huge seq would otherwise lock the real
+///    source out: every later real state would read as out of order);
+///  - a source that was silent for restart_after and comes back breaking either rule
+///    counts as restarted (its new seq and utime are taken as they come).
+/// A HAND_STATE is also checked against StateLimits (the controller's own input ranges)
+/// before it counts for the order, so an out-of-range state cannot move the order either.
 
 #include <atomic>
 #include <cstdint>
 #include <string>
 
+#include "dexhand/control/controller_config.hpp"
 #include "dexhand/io/lcm_codec.hpp"
+#include "dexhand/model/hand_model.hpp"
 #include "dexhand/io/message_transport.hpp"
 #include "dexhand/rt/latest_value.hpp"
 #include "dexhand/rt/spsc_ring.hpp"
@@ -34,11 +46,30 @@ struct StampedObjectState {
   std::int64_t received_ns = 0;
 };
 
+/// The HAND_STATE ranges the bridge refuses outside of (GraspController::check_input's
+/// state ranges, from the hand and ControllerConfig); empty limits check nothing.
+struct StateLimits {
+  bool enabled = false;
+  JointVector lower = JointVector::Zero(), upper = JointVector::Zero();  ///< rad, with margin
+  double max_joint_velocity = 0.0;                                       ///< rad/s
+  double min_tension = -5.0, max_tension = 0.0;                          ///< N
+  /// From the hand's joint limits widened by config.joint_margin, and config's ranges.
+  static StateLimits from(const HandModel& hand, const ControllerConfig& config);
+  bool admits(const HandState& s) const noexcept;
+};
+
+struct OrderRules {
+  std::int64_t restart_after_ns = 100'000'000;  ///< silence after which a source may restart
+  std::int64_t max_seq_jump = 1000;             ///< seq may grow by at most this at once
+  std::int64_t max_utime_jump_us = 1'000'000;   ///< utime may grow by at most this at once
+};
+
 /// Counters of the inputs (read from any thread).
 struct InputCounters {
   std::atomic<std::int64_t> hand_states{0}, object_states{0}, tasks{0};
   std::atomic<std::int64_t> malformed{0}, bad_size{0}, non_finite{0}, out_of_range{0};
   std::atomic<std::int64_t> out_of_order{0};      ///< seq not above the last, or utime back
+  std::atomic<std::int64_t> seq_jumps{0};         ///< seq or utime far ahead (part of out_of_order)
   std::atomic<std::int64_t> source_restarts{0};   ///< a silent source came back from seq 0
   std::atomic<std::int64_t> tasks_dropped{0};     ///< task ring full
   /// Every input refused (malformed + bad size + non-finite + out of range + out of order).
@@ -53,7 +84,9 @@ class InputBridge {
   /// Subscribes the channels on \p transport (which must outlive the bridge).
   /// \param restart_after_ns a source silent this long may restart its seq from anywhere.
   InputBridge(MessageTransport& transport, const InputChannels& channels,
-              std::int64_t restart_after_ns = 100'000'000);
+              std::int64_t restart_after_ns = 100'000'000, const StateLimits& limits = {});
+  InputBridge(MessageTransport& transport, const InputChannels& channels, const OrderRules& rules,
+              const StateLimits& limits = {});
 
   /// The LCM thread: wait up to \p timeout_ms and dispatch. \return as MessageTransport.
   int handle(int timeout_ms) { return transport_.handle(timeout_ms); }
@@ -83,7 +116,8 @@ class InputBridge {
   bool in_order(Order& order, std::int64_t seq, std::int64_t utime, std::int64_t now_ns);
 
   MessageTransport& transport_;
-  std::int64_t restart_after_ns_;
+  OrderRules rules_;
+  StateLimits limits_;
   InputCounters counters_;
   LatestValue<StampedHandState> hand_state_;
   LatestValue<StampedObjectState> object_state_;
