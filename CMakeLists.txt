@@ -16,6 +16,7 @@ endif()
 option(DEXHAND_BUILD_TESTS "Build the GoogleTest suites (ctest)" ON)
 option(DEXHAND_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(DEXHAND_BUILD_PYTHON "Build the pybind11 module dexhand._core" ON)
+option(DEXHAND_SANITIZE "AddressSanitizer + UndefinedBehaviorSanitizer build (scripts/test --sanitize)" OFF)
 set(DEXHAND_DEPS_PREFIX "${PROJECT_SOURCE_DIR}/build/deps/osqp" CACHE PATH
     "Where scripts/bootstrap installed OSQP")
 
@@ -36,6 +37,15 @@ find_package(osqp REQUIRED)
 find_package(Qhull REQUIRED)
 find_package(lcm REQUIRED)
 find_package(Java COMPONENTS Development)
+
+# scripts/test --sanitize builds this into build-sanitize/ (C++ library, daemon, ctest; no
+# Python module): every report is an error. The allocation counters then read ASan's
+# allocation hook instead of replacing malloc (cpp/include/dexhand/rt/allocation_counter.hpp),
+# and the one file that includes lcm-cpp is built without -fsanitize=vptr (cpp/CMakeLists.txt).
+if(DEXHAND_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 set(DEXHAND_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
     -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wconversion -Wno-sign-conversion)

@@ -20,5 +20,12 @@ add_library(dexhand_io STATIC ${DEXHAND_IO_SOURCES})
 add_library(dexhand::io ALIAS dexhand_io)
 target_compile_options(dexhand_io PRIVATE ${DEXHAND_WARNINGS})
 target_link_libraries(dexhand_io PUBLIC dexhand PRIVATE dexhand_lcm_types lcm yaml-cpp)
+if(DEXHAND_SANITIZE)
+  # lcm-cpp (header-only, in LCM's wheel) dispatches a message to its handler through a
+  # void* cast to a class that is not the object's dynamic type (LCMHandler's templates),
+  # which -fsanitize=vptr reports on every message: that is LCM's code, not ours.
+  set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/src/io/lcm_transport.cpp"
+                              PROPERTIES COMPILE_OPTIONS "-fno-sanitize=vptr")
+endif()
 
 add_subdirectory(apps)

@@ -267,9 +267,15 @@ class Daemon {
   /// repeats the last command (or sends the safe one). Status and stats at their rates.
   bool tick(const TickTiming& t) noexcept {
     const ThreadAllocationScope counting;
+    // Compute time of the tick without the designed wait for a state: overruns are ticks
+    // whose compute ran past the period (the loop's own count, deadline_misses, includes
+    // the wait).
+    tick_compute_ns_ = 0;
+    const std::int64_t tasks_start = monotonic_ns();
     // 1. Tasks (in order; none is lost while the ring has room).
     TaskRequest task;
     while (input_.tasks().pop(task)) apply_task(task);
+    tick_compute_ns_ += monotonic_ns() - tasks_start;
 
     // 2. Serve the states of this period as they come, until the window closes.
     const std::int64_t window_end = t.deadline_ns + t.skipped * loop_.period_ns() + wait_ns_;
@@ -291,6 +297,7 @@ class Daemon {
     if (served == 0) serve(false, lateness);
 
     // 3. Status and stats at their rates.
+    const std::int64_t tail_start = monotonic_ns();
     if (t.tick % status_every_ == 0) {
       status_sample_.status = controller_.status();
       status_sample_.mode = watchdog_.stale() ? Mode::kSafe : controller_.mode();
@@ -299,7 +306,10 @@ class Daemon {
     }
     if (t.tick % stats_every_ == 0) stats_box_.write_from_producer(make_stats());
     outputs_.notify();
-    return monotonic_ns() < end_ns_;
+    const std::int64_t end = monotonic_ns();
+    tick_compute_ns_ += end - tail_start;
+    if (tick_compute_ns_ > loop_.period_ns()) ++compute_overruns_;
+    return end < end_ns_;
   }
 
   /// Watchdog, then the command for a fresh state (step), or the safe or repeated one.
@@ -359,7 +369,9 @@ class Daemon {
     cmd.time = static_cast<double>(monotonic_ns() - t0_ns_) * 1e-9;
     commands_.push(cmd);
     outputs_.notify();
-    compute_.add(static_cast<double>(monotonic_ns() - start) * 1e-3);
+    const std::int64_t spent = monotonic_ns() - start;
+    tick_compute_ns_ += spent;
+    compute_.add(static_cast<double>(spent) * 1e-3);
   }
 
   ControllerStatsSample make_stats() const noexcept {
@@ -367,7 +379,8 @@ class Daemon {
     const LoopStats& ls = loop_.stats();
     s.utime = wall_utime();
     s.ticks = ls.ticks + 1;
-    s.overruns = ls.overruns;
+    s.overruns = compute_overruns_;
+    s.deadline_misses = ls.overruns;
     s.late_ticks = ls.late_ticks;
     s.host_stalls = watchdog_.host_stalls();
     s.compute_p50_us = compute_.percentile(0.5);
@@ -376,8 +389,17 @@ class Daemon {
     s.wakeup_p50_us = ls.wakeup.percentile(0.5);
     s.wakeup_p99_us = ls.wakeup.percentile(0.99);
     s.wakeup_max_us = ls.wakeup.max();
-    s.rejected_inputs = input_.counters().rejected() + controller_.status().rejected_inputs +
-                        limit_violations_;
+    const InputCounters& c = input_.counters();
+    s.rejected_malformed = c.malformed.load();
+    s.rejected_bad_size = c.bad_size.load();
+    s.rejected_non_finite = c.non_finite.load();
+    s.rejected_out_of_range = c.out_of_range.load();
+    s.rejected_out_of_order = c.out_of_order.load();
+    s.rejected_by_controller = controller_.status().rejected_inputs;
+    s.limit_violations = limit_violations_;
+    s.rejected_inputs = c.rejected() + s.rejected_by_controller + s.limit_violations;
+    s.tasks_dropped = c.tasks_dropped.load();
+    if (const UdpmCounters* u = transport_->udpm_counters()) s.rejected_datagrams = u->refused();
     s.skipped_states = input_.skipped_states();
     s.watchdog_state = static_cast<std::int8_t>(watchdog_.state());
     return s;
@@ -436,7 +458,8 @@ class Daemon {
     const auto& c = input_.counters();
     std::fprintf(stderr,
                  "[dexhand-daemon] stopped: %lld ticks (%lld controller steps, %lld repeated "
-                 "commands), %lld overruns, %lld late ticks, %lld skipped deadlines, %lld host "
+                 "commands), %lld overruns (compute past the period), %lld deadline misses "
+                 "(state wait included), %lld late ticks, %lld skipped deadlines, %lld host "
                  "stalls\n"
                  "  compute p50 %.1f us, p99 %.1f us, max %.1f us; wake-up p50 %.1f us, p99 %.1f "
                  "us, max %.1f us\n"
@@ -444,10 +467,11 @@ class Daemon {
                  "bad size %lld, non-finite %lld, out of range %lld, out of order %lld (seq jumps "
                  "%lld); by the controller %lld); skipped states %lld; source restarts %lld\n"
                  "  watchdog: %lld trips, %lld resumes, state %d; estops %lld; CLOSE -> HOLD %lld; "
-                 "commands dropped %lld; limit violations %lld; publish errors %lld\n",
+                 "commands dropped %lld; tasks dropped %lld; limit violations %lld; publish "
+                 "errors %lld\n",
                  static_cast<long long>(s.ticks), static_cast<long long>(steps_),
                  static_cast<long long>(repeats_), static_cast<long long>(s.overruns),
-                 static_cast<long long>(s.late_ticks),
+                 static_cast<long long>(s.deadline_misses), static_cast<long long>(s.late_ticks),
                  static_cast<long long>(loop_.stats().skipped),
                  static_cast<long long>(s.host_stalls), s.compute_p50_us, s.compute_p99_us,
                  s.compute_max_us, s.wakeup_p50_us, s.wakeup_p99_us, s.wakeup_max_us,
@@ -467,6 +491,7 @@ class Daemon {
                  static_cast<long long>(watchdog_.resumes()), static_cast<int>(s.watchdog_state),
                  static_cast<long long>(estops_), static_cast<long long>(auto_holds_),
                  static_cast<long long>(commands_.dropped()),
+                 static_cast<long long>(s.tasks_dropped),
                  static_cast<long long>(limit_violations_),
                  static_cast<long long>(publish_errors_.load()));
   if (const UdpmCounters* u = transport_->udpm_counters()) {
@@ -510,6 +535,7 @@ class Daemon {
   HandCommand safe_, last_command_;
   std::int64_t command_seq_ = 0, last_state_seq_ = -1;
   std::int64_t steps_ = 0, repeats_ = 0, auto_holds_ = 0, limit_violations_ = 0, estops_ = 0;
+  std::int64_t tick_compute_ns_ = 0, compute_overruns_ = 0;
   Mode interrupted_mode_ = Mode::kIdle;
   LatencyHistogram compute_;
   LatencyHistogram state_age_;  // receive -> step start (us)

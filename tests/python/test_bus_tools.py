@@ -91,3 +91,102 @@ def test_plot_writes_a_png_and_analyse_counts(tmp_path, capsys):
     png = (tmp_path / "p.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
     assert "300 states" in capsys.readouterr().out
+
+
+# ---------------------------------------------------------------- issue 12: edges, udpm
+def test_task_refuses_bad_numbers(capsys):
+    """Before: `dexhand task HOLD --grip -5` (and nan) printed "sent"."""
+    for flag, value in (("--grip", "-5"), ("--grip", "nan"), ("--slip-threshold", "inf"),
+                        ("--close-threshold", "-1")):
+        assert cli.main(["task", "HOLD", flag, value, "--url",
+                         "udpm://239.255.76.67:7699?ttl=0"]) == 2
+        err = capsys.readouterr().err
+        assert flag in err and "finite number >= 0" in err and "sent" not in err
+
+
+def test_record_fails_when_it_cannot_write(tmp_path, capsys):
+    """Before: `dexhand record /nonexistent/dir/x.lcmlog` exited 0 and recorded nothing."""
+    assert cli.main(["record", str(tmp_path / "no" / "such" / "x.lcmlog"), "--duration", "0.2"]) == 2
+    assert "cannot write" in capsys.readouterr().err
+
+
+def test_record_writes_a_log_that_reads_back(tmp_path):
+    """dexhand record (our logger): what LCM publishes is in the log, byte for byte."""
+    import threading
+
+    import lcm
+
+    url = "udpm://239.255.76.67:7698?ttl=0"
+    path = tmp_path / "r.lcmlog"
+    t = threading.Thread(target=cli.main, args=(["record", str(path), "--url", url,
+                                                 "--duration", "3"],))
+    t.start()
+    lc = lcm.LCM(url)
+    deadline = __import__("time").monotonic() + 2.5
+    while not path.exists() and __import__("time").monotonic() < deadline:
+        __import__("time").sleep(0.02)
+    for i in range(20):
+        lc.publish("ABC", bytes([i]) * 100)
+    t.join(10)
+    events = [(e.channel, e.data) for e in lcm.EventLog(str(path))]
+    assert events == [("ABC", bytes([i]) * 100) for i in range(20)]
+
+
+def test_demo_with_a_url_without_ttl_starts_nothing():
+    """Before: exit 2 but an orphaned lcm-logger went on writing."""
+    url = "udpm://239.255.76.67:7697"
+    r = subprocess.run([sys.executable, "-m", "dexhand", "demo", "--url", url],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and "ttl=0" in r.stderr
+    left = subprocess.run(["pgrep", "-f", f"dexhand.bus.logger --url {url}"], capture_output=True,
+                          text=True)
+    assert left.stdout.strip() == "", left.stdout
+    left = subprocess.run(["pgrep", "-f", f"lcm-logger.*{url}"], capture_output=True, text=True)
+    assert left.stdout.strip() == "", left.stdout
+
+
+def test_urls_are_read_as_lcm_reads_them():
+    """Issue 12 item 5: LCM keeps the last of a repeated option, so ttl=0&ttl=1 sends with
+    TTL 1; the same cases as the C++ parse_lcm_url test."""
+    from dexhand.bus.udpm import parse_url
+
+    u = parse_url("udpm://239.255.76.68:7700?ttl=0&recv_buf_size=100")
+    assert (u.group, u.port, u.options["recv_buf_size"]) == ("239.255.76.68", 7700, "100")
+    assert parse_url("memq://").provider == "memq"
+    for bad in ("udpm://239.255.76.67:7667?ttl=0&ttl=1", "udpm://239.255.76.67:7667?ttl=0?ttl=1",
+                "udpm://239.255.76.67:7667?ttl=00", "udpm://239.255.76.67:7667?ttl",
+                "udpm://239.255.76.67:7667?ttl=0&mtu=9000", "udpm://10.0.0.1:7667?ttl=0",
+                "udpm://239.255.76.67:0?ttl=0", "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=1e9",
+                "udpm://239.255.76.67:7667", "tcpq://localhost"):
+        with pytest.raises(ValueError):
+            parse_url(bad)
+
+
+def test_udpm_receiver_refuses_what_crashes_lcm_1_5_3():
+    """The two datagrams that crash LCM 1.5.3's Python receivers (a channel not NUL-terminated
+    after a longer datagram) and a fragment claiming 256 MiB: refused, counted; nothing
+    dispatched, nothing of the claimed size stored. Then real LCM traffic still arrives."""
+    import struct
+
+    import lcm
+
+    from dexhand.bus.udpm import UdpmReceiver
+
+    port = 24000 + __import__("os").getpid() % 20000
+    rx = UdpmReceiver("239.255.76.67", port)
+    got = []
+    rx.subscribe("HAND_COMMAND", lambda c, d: got.append(d))
+    assert rx.on_datagram(struct.pack(">II", 0x4C433032, 1) + b"HAND_COMMAND\0" + b"\1" * 300) == 1
+    assert rx.on_datagram(struct.pack(">II", 0x4C433032, 2) + b"HAND_COMMAND") == 0
+    assert rx.on_datagram(struct.pack(">IIIIHH", 0x4C433033, 3, 1 << 28, 0, 0, 2)
+                          + b"HAND_COMMAND\0" + b"\xab" * 98) == 0
+    assert (rx.counters["bad_channel"], rx.counters["too_large"]) == (1, 1)
+    assert [len(d) for d in got] == [300]
+    assert all(len(s.data) == 64 * 1024 for s in rx._slots)
+    lc = lcm.LCM(f"udpm://239.255.76.67:{port}?ttl=0")
+    lc.publish("HAND_COMMAND", b"\2" * 50)
+    for _ in range(100):
+        if rx.handle_timeout(50) or len(got) > 1:
+            break
+    assert got[-1] == b"\2" * 50
+    rx.close()

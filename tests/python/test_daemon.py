@@ -18,6 +18,7 @@ import random
 import shutil
 import struct
 import subprocess
+import sys
 import time
 import zipfile
 
@@ -356,3 +357,70 @@ def test_sigterm_sends_a_last_safe_command_and_final_stats(tmp_path):
     assert last_cmd[1].mode == 5 and max(last_cmd[1].tendon_tension) <= 2.0 + 1e-9
     assert last_stats[0] >= last_cmd[0]  # the final stats come after the last command
     assert "stopped:" in (tmp_path / "d.log").read_text()
+
+
+def test_counters_mean_what_they_say_and_count_by_category(tmp_path):
+    """Issue 12 item 8. At 5 kHz with no input every tick waits 85 % of its 200 us period
+    for a state: before, "overruns" counted those ticks (4,862 of 4,909); now overruns are
+    ticks whose compute ran past the period (the no-input tick computes a repeated command,
+    microseconds), and the wait shows in deadline_misses. Rejected inputs come by category
+    (one malformed, one out of range, one out of order sent here) and so do dropped tasks."""
+    from dexhand_lcm import hand_state_t
+
+    from dexhand.bus.udpm import Bus
+
+    url = new_url()
+    logger = procs.start_logger(url, tmp_path / "c.lcmlog")
+    daemon = procs.start_daemon(url, rate=5000, log=tmp_path / "d.log")
+    try:
+        with TaskClient(url) as tc:
+            assert tc.wait_stats(lambda s: True, 15), (tmp_path / "d.log").read_text()
+            bus = Bus(url)
+            m = hand_state_t()
+            m.utime, m.seq, m.num_joints, m.q, m.qd = 10, 10, 16, [0.0] * 16, [0.0] * 16
+            m.num_tendons, m.tendon_tension = 32, [2.0] * 32
+            bus.publish("HAND_STATE", m.encode())            # accepted
+            m.seq, m.utime = 9, 11
+            bus.publish("HAND_STATE", m.encode())            # out of order
+            m.seq, m.utime, m.q = 11, 12, [50.0] * 16
+            bus.publish("HAND_STATE", m.encode())            # out of range (q far past limits)
+            bus.publish("HAND_STATE", b"\x00" * 7)           # malformed
+            bus.close()
+            assert tc.wait_stats(lambda s: s.rejected_malformed >= 1 and s.rejected_out_of_order >= 1
+                                 and s.rejected_out_of_range >= 1, 10), vars(tc.stats)
+            time.sleep(1.0)
+        daemon.send_signal(__import__("signal").SIGINT)
+        assert daemon.wait(10) == 0, (tmp_path / "d.log").read_text()
+        time.sleep(0.3)
+    finally:
+        procs.stop(daemon)
+        procs.stop(logger)
+    s = logs.read_log(tmp_path / "c.lcmlog")["CONTROLLER_STATS"][-1][1]
+    assert (s.rejected_malformed, s.rejected_out_of_order, s.rejected_out_of_range) == (1, 1, 1), vars(s)
+    assert s.rejected_inputs == (s.rejected_malformed + s.rejected_bad_size + s.rejected_non_finite
+                                 + s.rejected_out_of_range + s.rejected_out_of_order
+                                 + s.rejected_by_controller + s.limit_violations)
+    assert s.tasks_dropped == 0
+    assert s.ticks > 1000
+    # The designed wait makes most 5 kHz ticks end past their deadline; compute does not.
+    assert s.overruns <= 0.1 * s.ticks, vars(s)
+    assert s.deadline_misses >= s.overruns
+    text = (tmp_path / "d.log").read_text()
+    assert "deadline misses (state wait included)" in text and "tasks dropped 0" in text
+
+
+def test_a_directory_as_config_and_zero_rate_or_duration_are_refused(tmp_path):
+    """Issue 12 item 7: a directory given as --config started the daemon on every default;
+    `dexhand daemon --rate 0 --duration 0` silently dropped both zeros (`if args.rate:`)."""
+    r = subprocess.run([str(procs.daemon_path()), "--urdf", str(procs.default_urdf()), "--config",
+                        str(tmp_path)], capture_output=True, text=True, timeout=20)
+    assert r.returncode == 2 and "regular file" in r.stderr, r.stderr
+    for flag, want in (("--rate", "--rate 0 is out of range"), ("--duration", "--duration must be > 0")):
+        r = subprocess.run([sys.executable, "-m", "dexhand", "daemon", flag, "0", "--lcm-url",
+                            new_url()], capture_output=True, text=True, timeout=30)
+        assert r.returncode == 2 and want in r.stderr, (flag, r.returncode, r.stderr)
+    r = subprocess.run([str(procs.daemon_path()), "--urdf", str(procs.default_urdf()), "--config",
+                        str(procs.default_config()), "--lcm-url",
+                        "udpm://239.255.76.67:7667?ttl=0&ttl=1"], capture_output=True, text=True,
+                       timeout=20)
+    assert r.returncode == 2 and "given twice" in r.stderr, r.stderr

@@ -6,6 +6,7 @@ to ride out host stalls); nothing asserts wall-clock speed."""
 from __future__ import annotations
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -148,3 +149,51 @@ def test_sim_without_lcm_is_a_clear_error():
     r = subprocess.run([sys.executable, "-m", "dexhand", "sim"], capture_output=True, text=True,
                        timeout=60)
     assert r.returncode == 2 and "pass --lcm" in r.stderr
+
+
+def test_command_watchdog_falls_back_to_the_pretension_when_commands_stop():
+    """Issue 12 item 4: when the daemon died the simulated hand applied its last tensions
+    forever; a hardware driver falls back to a safe command. After --command-timeout (0.1 s)
+    without a HAND_COMMAND the tensions go to the pretension (2 N, ControllerConfig's)."""
+    url = unique_url(2)
+    bus = Bus(url)
+    proc = start(url, "--object", "none")
+    try:
+        assert bus.wait(lambda: len(bus.states) >= 20, 60, proc), "no HAND_STATE"
+        T = np.ones(32)
+        T[TENDON] = 20.0
+
+        def raised():
+            bus.command(T, bus.states[-1].seq)
+            return bus.states[-1].tendon_tension[TENDON] > 15.0
+        assert bus.wait(raised, 30, proc), "HAND_COMMAND did not raise the tendon's tension"
+        # No more commands: every tendon settles at the 2 N pretension (the 1 N ones rise).
+        assert bus.wait(lambda: abs(bus.states[-1].tendon_tension[TENDON] - 2.0) < 0.6
+                        and abs(bus.states[-1].tendon_tension[0] - 2.0) < 0.6, 30, proc), \
+            bus.states[-1].tendon_tension
+    finally:
+        rc, err = stop(proc)
+    assert rc == 0, err
+    m = re.search(r"command watchdog: (\d+) fall-backs to 2 N", err)
+    assert m and int(m.group(1)) >= 1, err
+
+
+def test_sim_keeps_no_recording_without_record_and_streams_with_it(tmp_path):
+    """Issue 12 item 3: without --record nothing is kept (the recorder is drained every 100
+    ticks); with it the run is streamed and reads back tick for tick."""
+    from dexhand.sim.recording import Recording
+
+    url = unique_url(3)
+    bus = Bus(url)
+    path = tmp_path / "run.dhrec"
+    proc = start(url, "--object", "none", "--record", str(path))
+    try:
+        assert bus.wait(lambda: len(bus.states) >= 450, 90, proc), "no HAND_STATE"
+    finally:
+        rc, err = stop(proc)
+    assert rc == 0, err
+    rec = Recording.load(path)
+    n = int(re.search(r"streamed to .* \((\d+) ticks\)", err).group(1))
+    assert len(rec) == n >= 400
+    assert np.all(np.diff(rec.t) > 0) and rec.t[0] == 0.0
+    assert rec.q.shape == (n, 16) and rec.mode.dtype == np.int64

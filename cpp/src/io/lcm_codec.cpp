@@ -236,6 +236,7 @@ const std::vector<std::uint8_t>& MessageEncoder::controller_stats(const Controll
   m.utime = s.utime;
   m.ticks = s.ticks;
   m.overruns = s.overruns;
+  m.deadline_misses = s.deadline_misses;
   m.late_ticks = s.late_ticks;
   m.host_stalls = s.host_stalls;
   m.compute_p50_us = s.compute_p50_us;
@@ -245,6 +246,15 @@ const std::vector<std::uint8_t>& MessageEncoder::controller_stats(const Controll
   m.wakeup_p99_us = s.wakeup_p99_us;
   m.wakeup_max_us = s.wakeup_max_us;
   m.rejected_inputs = s.rejected_inputs;
+  m.rejected_malformed = s.rejected_malformed;
+  m.rejected_bad_size = s.rejected_bad_size;
+  m.rejected_non_finite = s.rejected_non_finite;
+  m.rejected_out_of_range = s.rejected_out_of_range;
+  m.rejected_out_of_order = s.rejected_out_of_order;
+  m.rejected_by_controller = s.rejected_by_controller;
+  m.limit_violations = s.limit_violations;
+  m.rejected_datagrams = s.rejected_datagrams;
+  m.tasks_dropped = s.tasks_dropped;
   m.skipped_states = s.skipped_states;
   m.watchdog_state = s.watchdog_state;
   encode_into(m, impl_->buf);

@@ -204,9 +204,10 @@ class SimLcmServer:
     def _drain(self) -> None:
         """Take the recorded rows; stream them (record is a RecordingStream) or drop them."""
         t0 = time.perf_counter()
-        chunk = self.sim.take_recording()
         if self.record is not None:
-            self.record.append(chunk)
+            self.record.append(self.sim.take_recording())
+        else:
+            self.sim.drop_recording()
         self.bookkeeping_max = max(self.bookkeeping_max, time.perf_counter() - t0)
 
     def _report(self, what: str) -> None:

@@ -452,7 +452,11 @@ class Simulation:
         them, keeping their memory: a long run (dexhand sim --lcm) drains its recording in
         chunks, streams or drops them, and stays bounded with no reallocation."""
         rec = self.recording()
+        self.drop_recording()
+        return rec
+
+    def drop_recording(self) -> None:
+        """Forget the rows recorded so far (no copy; their memory is kept for the next)."""
         self.plant.clear_recording()
         self._python_status.clear()
         self._recording_start = self.tick
-        return rec

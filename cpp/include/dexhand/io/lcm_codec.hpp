@@ -65,10 +65,13 @@ struct TaskRequest {
 /// The numbers of CONTROLLER_STATS.
 struct ControllerStatsSample {
   std::int64_t utime = 0;
-  std::int64_t ticks = 0, overruns = 0, late_ticks = 0, host_stalls = 0;
+  std::int64_t ticks = 0, overruns = 0, deadline_misses = 0, late_ticks = 0, host_stalls = 0;
   double compute_p50_us = 0, compute_p99_us = 0, compute_max_us = 0;
   double wakeup_p50_us = 0, wakeup_p99_us = 0, wakeup_max_us = 0;
   std::int64_t rejected_inputs = 0, skipped_states = 0;
+  std::int64_t rejected_malformed = 0, rejected_bad_size = 0, rejected_non_finite = 0,
+               rejected_out_of_range = 0, rejected_out_of_order = 0, rejected_by_controller = 0,
+               limit_violations = 0, rejected_datagrams = 0, tasks_dropped = 0;
   std::int8_t watchdog_state = 0;
 };
 

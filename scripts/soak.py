@@ -1,0 +1,154 @@
+#!/usr/bin/env python3
+"""Soak: dexhand-daemon and `dexhand sim --lcm` holding the block for --duration seconds
+(issue 12's long-run goal), optionally with a core loaded (--load N busy processes) and a
+hostile udpm flood alongside (--hostile-rate HZ of scripts/hostile_udpm.py --kind mixed).
+
+It closes the hand (CLOSE, then the daemon's own CLOSE -> HOLD), then watches: the block's
+position (OBJECT_STATE) against where it was when HOLD began, the daemon's mode
+(GRASP_STATUS), the watchdog state (CONTROLLER_STATS), and the RSS of the daemon and the
+simulator every 10 s. At the end it stops both by pid and reads their summaries (watchdog
+trips, the simulator's recording bookkeeping max, its command-watchdog fall-backs).
+
+Usage: .venv/bin/python scripts/soak.py --duration 3600 --load 1 [--hostile [--hostile-rate HZ]]
+       [--out soak.json]
+Everything goes to loopback multicast with ttl=0, on a port of its own; bounded in time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+
+def rss_mb(pid: int) -> float:
+    try:
+        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    return float("nan")
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--duration", type=float, default=600.0, help="seconds of HOLD (max 7200)")
+    p.add_argument("--load", type=int, default=0, help="busy-loop processes alongside")
+    p.add_argument("--hostile", action="store_true", help="a hostile flood alongside")
+    p.add_argument("--hostile-rate", type=float, default=0.0,
+                   help="hostile packets per second (0: as fast as this machine sends)")
+    p.add_argument("--hostile-count", type=int, default=100_000)
+    p.add_argument("--out", default=None, help="write the result as JSON here")
+    args = p.parse_args(argv)
+    if not 0 < args.duration <= 7200:
+        raise SystemExit("--duration must be in (0, 7200] s")
+    from dexhand.bus import procs
+    from dexhand.bus.task_client import TaskClient
+    from dexhand.bus.udpm import Bus
+    from dexhand_lcm import object_state_t
+
+    port = 30000 + os.getpid() % 20000
+    url = f"udpm://239.255.76.67:{port}?ttl=0"
+    tmp = Path(tempfile.mkdtemp(prefix="dexhand_soak_"))
+    say = lambda *a: print("[soak]", *a, file=sys.stderr, flush=True)  # noqa: E731
+    loads = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(args.load)]
+    daemon = procs.start_daemon(url, log=tmp / "daemon.log")
+    sim_log = tmp / "sim.log"
+    sim = hostile = None
+    tc = TaskClient(url)
+    bus = Bus(url)
+    pos: list = []
+    bus.subscribe("OBJECT_STATE", lambda c, d: pos.append(object_state_t.decode(d).position))
+    result: dict = {"url": url, "duration_s": args.duration, "load": args.load,
+                    "hostile_rate": args.hostile_rate, "tmp": str(tmp)}
+    try:
+        if not tc.wait_stats(lambda s: True, 30):
+            raise RuntimeError("the daemon did not start: " + (tmp / "daemon.log").read_text())
+        tc.mode("CLOSE")
+        sim = procs.start_sim(url, log=sim_log)
+        if not tc.wait_status(lambda s: s.mode == 2, 120):
+            raise RuntimeError("no HOLD: " + (tmp / "daemon.log").read_text())
+        tc.mode("HOLD")
+        say(f"holding; daemon {daemon.pid}, sim {sim.pid}, {args.duration:.0f} s, tmp {tmp}")
+        while bus.handle_timeout(10) or len(pos) < 50:
+            pass
+        p0 = np.array(pos[-1])
+        pos.clear()
+        if args.hostile:
+            hostile = subprocess.Popen([sys.executable, str(Path(__file__).with_name("hostile_udpm.py")),
+                                        "--url", url, "--kind", "mixed", "--rate", str(args.hostile_rate),
+                                        "--count", str(args.hostile_count),
+                                        "--max-seconds", str(args.duration)],
+                                       stdout=subprocess.PIPE, text=True)
+        t0 = time.monotonic()
+        samples, not_hold, stale = [], 0, 0
+        max_err = 0.0
+        next_sample = t0
+        while time.monotonic() - t0 < args.duration:
+            if daemon.poll() is not None or sim.poll() is not None:
+                raise RuntimeError(f"a process ended: daemon {daemon.poll()}, sim {sim.poll()}")
+            bus.handle_timeout(20)
+            if pos:
+                max_err = max(max_err, float(np.linalg.norm(np.array(pos[-1]) - p0)))
+                pos.clear()
+            if time.monotonic() >= next_sample:
+                next_sample += 10.0
+                st, stats = tc.status, tc.stats
+                not_hold += int(st is None or st.mode != 2)
+                stale += int(stats is None or stats.watchdog_state != 0)
+                samples.append((round(time.monotonic() - t0, 1), rss_mb(daemon.pid), rss_mb(sim.pid)))
+        st = tc.status
+        end_err = float(np.linalg.norm(np.array(pos[-1]) - p0)) if pos else max_err
+        result.update(
+            held_at_end=bool(st is not None and st.mode == 2 and end_err < 0.005),
+            object_error_max_m=max_err, object_error_end_m=end_err,
+            samples_not_hold=not_hold, samples_watchdog_not_ok=stale, rss_samples=samples)
+        after = [s for s in samples if s[0] >= 60.0] or samples
+        for i, who in ((1, "daemon"), (2, "sim")):
+            first, last = after[0][i], after[-1][i]
+            result[f"{who}_rss_mb_first_last"] = (first, last)
+            result[f"{who}_rss_growth_pct"] = 100.0 * (last - first) / first
+    finally:
+        tc.close()
+        bus.close()
+        if hostile is not None:
+            hostile.terminate()
+            out, _ = hostile.communicate(timeout=10)
+            result["hostile"] = out.strip()
+        codes = procs.stop_session(sim, daemon)
+        for q in loads:
+            q.kill()
+            q.wait()
+        result["exit_codes"] = {"sim": codes[0], "daemon": codes[1]}
+        dlog = (tmp / "daemon.log").read_text() if (tmp / "daemon.log").exists() else ""
+        slog = sim_log.read_text() if sim_log.exists() else ""
+        m = re.search(r"watchdog: (\d+) trips", dlog)
+        result["daemon_watchdog_trips"] = int(m.group(1)) if m else None
+        m = re.search(r"allocations in ticks: (\d+)", dlog)
+        result["daemon_allocations_in_ticks"] = int(m.group(1)) if m else None
+        m = re.findall(r"recording bookkeeping max ([\d.]+) ms", slog)
+        result["sim_bookkeeping_max_ms"] = float(m[-1]) if m else None
+        m = re.findall(r"(\d+) ticks overrun", slog)
+        result["sim_ticks_overrun"] = int(m[-1]) if m else None
+        m = re.findall(r"command watchdog: (\d+) fall-backs", slog)
+        result["sim_command_fallbacks"] = int(m[-1]) if m else None
+        result["daemon_summary"] = dlog[dlog.find("[dexhand-daemon] stopped"):].strip()
+        result["sim_summary"] = slog.strip().splitlines()[-1] if slog.strip() else ""
+        text = json.dumps(result, indent=1)
+        print(text)
+        if args.out:
+            Path(args.out).write_text(text)
+    return 0 if result.get("held_at_end") else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
