@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import os
 import random
+import re
 import shutil
 import struct
 import subprocess
@@ -424,3 +425,44 @@ def test_a_directory_as_config_and_zero_rate_or_duration_are_refused(tmp_path):
                         "udpm://239.255.76.67:7667?ttl=0&ttl=1"], capture_output=True, text=True,
                        timeout=20)
     assert r.returncode == 2 and "given twice" in r.stderr, r.stderr
+
+
+def _rss_mb(pid: int) -> float:
+    with open(f"/proc/{pid}/status") as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024.0
+    return float("nan")
+
+
+def test_packets_claiming_256_mib_do_not_grow_the_daemon(tmp_path):
+    """Issue 12 item 1: LCM 1.5.3 allocated the size a fragment header claims (up to 256 MiB)
+    and mlockall(MCL_FUTURE) faulted it in (one 131-byte packet: RSS +150 MB, 87 SAFE
+    ticks). The daemon's own udpm receiver refuses the claim before storing anything:
+    RSS within 20 MB (the issue's bound) after 200 such packets, each one counted."""
+    url = new_url()
+    daemon = procs.start_daemon(url, log=tmp_path / "d.log")
+    try:
+        with TaskClient(url) as tc:
+            assert tc.wait_stats(lambda s: True, 15), (tmp_path / "d.log").read_text()
+            before = _rss_mb(daemon.pid)
+            r = subprocess.run([sys.executable, "scripts/hostile_udpm.py", "--url", url, "--kind",
+                                "claim", "--count", "200", "--rate", "2000"],
+                               capture_output=True, text=True, timeout=60)
+            assert r.returncode == 0, r.stderr
+            assert tc.wait_stats(lambda s: s.rejected_datagrams >= 150, 10), vars(tc.stats)
+            r = subprocess.run([sys.executable, "scripts/hostile_udpm.py", "--url", url, "--kind",
+                                "unterminated", "--count", "100"], capture_output=True, text=True,
+                               timeout=60)
+            assert r.returncode == 0, r.stderr
+            time.sleep(0.5)
+            after = _rss_mb(daemon.pid)
+        assert daemon.poll() is None, (tmp_path / "d.log").read_text()
+        assert after - before < 20.0, (before, after)
+    finally:
+        assert procs.stop(daemon) == 0
+    text = (tmp_path / "d.log").read_text()
+    m = re.search(r"too large (\d+), bad fragment", text)
+    assert m and int(m.group(1)) >= 150, text  # loopback may drop a few under load
+    m = re.search(r"bad channel (\d+)", text)
+    assert m and int(m.group(1)) >= 50, text
