@@ -4,7 +4,7 @@
 For each load case (the other core idle; the other core loaded by a busy process) it
 runs, at the same time:
   - dexhand-daemon and the simulator, the block grasped (CLOSE -> HOLD) for --duration s;
-  - lcm-logger (4 MiB buffer, SCHED_FIFO 70 via chrt when allowed) recording every channel;
+  - the logger (dexhand.bus.logger, 4 MiB buffer, SCHED_FIFO 70 via chrt when allowed) recording every channel;
   - dexhand-loop-baseline: a bare clock_nanosleep loop at the same rate and priority.
 and reports: round trip HAND_STATE -> HAND_COMMAND at the logger (p50/p99/p99.9), dropped
 messages (states the sim sent that the daemon did not receive, commands the daemon sent

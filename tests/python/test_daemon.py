@@ -1,5 +1,5 @@
 """dexhand-daemon end to end: the daemon and `dexhand sim --lcm` as separate processes on
-udpm with ttl=0 on loopback (each test on its own port), recorded with lcm-logger.
+udpm with ttl=0 on loopback (each test on its own port), recorded with the project logger (dexhand.bus.logger).
 
 Timing bounds and why (this host stalls 10-140 ms at random; 2 shared cores):
 - every wait is bounded (process start-up: pybullet loads in 1-3 s; 30 s bound);

@@ -1,4 +1,4 @@
-"""Read lcm-logger logs of the dexhand channels, measure them, and plot them.
+"""Read LCM event logs (dexhand record, lcm-logger) of the dexhand channels, measure them, and plot them.
 
     from dexhand.bus.logs import read_log, analyse, plot_log
     log = read_log("run.lcmlog")          # channel -> list of (receive utime, message)
