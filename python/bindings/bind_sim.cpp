@@ -359,6 +359,11 @@ void bind_sim(py::module_& m) {
       .def_property_readonly("ticks_recorded", &SimulatedHand::ticks_recorded)
       .def("clear_recording", &SimulatedHand::clear_recording,
            "Forget the rows recorded so far, keeping their memory (long runs drain in chunks).")
+      .def("stream_recording", &SimulatedHand::stream_recording, py::arg("path"), py::arg("meta_json"),
+           "Write every tick to path from now on (Recording.load reads it); keep only the current "
+           "tick in memory.")
+      .def("close_recording_stream", &SimulatedHand::close_recording_stream)
+      .def_property_readonly("streamed_ticks", &SimulatedHand::streamed_ticks)
       .def("recording",
            [](const SimulatedHand& h) {
              // Copies: the recorder keeps growing.

@@ -1,5 +1,8 @@
 #include "dexhand/sim/recorder.hpp"
 
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -41,6 +44,47 @@ void Recorder::pad(int id, std::size_t rows) {
 void Recorder::reserve(std::size_t rows) {
   reserve_ = rows;
   for (Channel& c : channels_) c.data.reserve(rows * static_cast<std::size_t>(c.width));
+}
+
+void Recorder::open_stream(const std::string& path, const std::string& meta_json) {
+  close_stream();
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) {
+    throw std::runtime_error("Recorder: cannot write '" + path + "': " + std::strerror(errno));
+  }
+  stream_.reset(f);
+  stream_buffer_.resize(1 << 20);
+  std::setvbuf(f, stream_buffer_.data(), _IOFBF, stream_buffer_.size());
+  std::string header = "DEXHAND-RECORDING-STREAM 2\n{\"fields\": {";
+  std::size_t widest = 0;
+  for (std::size_t i = 0; i < channels_.size(); ++i) {
+    const Channel& c = channels_[i];
+    header += (i ? ", \"" : "\"") + c.name + "\": [";
+    for (std::size_t k = 0; k < c.shape.size(); ++k) header += (k ? ", " : "") + std::to_string(c.shape[k]);
+    header += "]";
+    widest = std::max(widest, static_cast<std::size_t>(c.width));
+  }
+  header += "}, \"meta\": " + (meta_json.empty() ? std::string("{}") : meta_json) + "}\n";
+  nan_row_.assign(widest, std::numeric_limits<double>::quiet_NaN());
+  std::fwrite(header.data(), 1, header.size(), f);
+  streamed_ = 0;
+}
+
+void Recorder::stream_row(std::size_t index) {
+  if (!stream_) return;
+  for (const Channel& c : channels_) {
+    const auto w = static_cast<std::size_t>(c.width);
+    const double* row = c.rows() > index ? c.data.data() + index * w : nan_row_.data();
+    std::fwrite(row, sizeof(double), w, stream_.get());  // x86-64 and aarch64: little-endian
+  }
+  ++streamed_;
+}
+
+void Recorder::close_stream() {
+  if (!stream_) return;
+  const bool ok = std::fflush(stream_.get()) == 0 && !std::ferror(stream_.get());
+  stream_.reset();
+  if (!ok) throw std::runtime_error("Recorder: writing the stream failed");
 }
 
 void Recorder::clear() {

@@ -234,6 +234,7 @@ void SimulatedHand::record_status(const ControllerStatus& s) {
 void SimulatedHand::record(const TendonVector& sent, int mode, const Eigen::Vector3d& force_world,
                            const Eigen::Vector3d& torque_world) {
   Recorder& r = recorder_;
+  if (r.streaming()) clear_recording();  // only this tick in memory; it goes to the stream
   const PlantTruth& tr = truth_;
   *r.append(ch_.t) = time_;
   put(r.append(ch_.q), hand_state_.q.data(), kNumJoints);
@@ -274,6 +275,7 @@ void SimulatedHand::record(const TendonVector& sent, int mode, const Eigen::Vect
       }
     }
   }
+  r.stream_row(static_cast<std::size_t>(rows_));
   ++rows_;
 }
 

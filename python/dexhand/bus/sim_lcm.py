@@ -23,9 +23,10 @@ fall back to the pretension (--fallback-tension, default ControllerConfig().pret
 2 N, clamped to the tendon limits) until commands come again; each fall-back is counted.
 
 Recording: nothing is kept without --record (the simulator's rows are dropped every
-100 ticks, their memory reused); with --record PATH they are streamed to PATH every 100
-ticks (dexhand.sim.recording.RecordingStream; Recording.load reads it). Either way memory
-is bounded for runs of hours, and the time of that bookkeeping is reported (max, ms).
+100 ticks, their memory reused); with --record PATH every tick is written to PATH as it
+goes (C++ Recorder stream, 1 MiB buffered; Recording.load reads it) and only the current
+tick is kept. Either way memory is bounded for runs of hours; the longest drop of the
+rows is reported (max, ms).
 
 The LCM URL must carry ttl=0 (DESIGN.md: no packet leaves the machine); commands are
 received through dexhand.bus.udpm (no packet can crash it). SIGINT or SIGTERM stop it
@@ -35,6 +36,7 @@ cleanly (exit status 0) with a summary.
 from __future__ import annotations
 
 import argparse
+import os
 import signal
 import sys
 import time
@@ -60,8 +62,9 @@ class SimLcmServer:
                  log=sys.stderr, progress_every: float = 5.0, pin: bool = True,
                  record=None, command_timeout: float = 0.1,
                  fallback_tension: float | None = None):
-        """record: None (keep nothing), a RecordingStream (stream every CHUNK_TICKS), or
-        "memory" (keep everything in the Simulation, for short in-process runs)."""
+        """record: None (keep nothing: drop the rows every CHUNK_TICKS), "stream" (the
+        Simulation streams to a file: see Simulation.stream_recording), or "memory" (keep
+        everything in the Simulation, for short in-process runs)."""
         import dexhand
         from dexhand.bus.udpm import Bus
 
@@ -180,7 +183,7 @@ class SimLcmServer:
                 self.pinned = False
             else:
                 sim.step(self.command)
-            if self.record != "memory" and sim.tick % self.CHUNK_TICKS == 0:
+            if self.record is None and sim.tick % self.CHUNK_TICKS == 0:
                 self._drain()
             if not self.lockstep:
                 deadline += dt
@@ -196,18 +199,15 @@ class SimLcmServer:
             if self.log is not None and sim.time >= next_progress:
                 next_progress += self.progress_every
                 self._report("running")
-        if self.record != "memory":
+        if self.record is None:
             self._drain()
         self._report("stopped")
         return 0
 
     def _drain(self) -> None:
-        """Take the recorded rows; stream them (record is a RecordingStream) or drop them."""
+        """Drop the recorded rows (their memory is kept for the next ones)."""
         t0 = time.perf_counter()
-        if self.record is not None:
-            self.record.append(self.sim.take_recording())
-        else:
-            self.sim.drop_recording()
+        self.sim.drop_recording()
         self.bookkeeping_max = max(self.bookkeeping_max, time.perf_counter() - t0)
 
     def _report(self, what: str) -> None:
@@ -269,25 +269,25 @@ def cli_main(args: argparse.Namespace) -> int:
                                                   and args.fallback_tension >= 0):
         raise ValueError(f"--fallback-tension must be a finite number >= 0 N, got "
                          f"{args.fallback_tension}")
-    from dexhand.sim import Simulation
-    from dexhand.sim.recording import RecordingStream
+    from pathlib import Path
 
-    stream = None
+    from dexhand.sim import Simulation
+
     if args.record:
-        try:
-            stream = RecordingStream(args.record)  # before the simulator starts
-        except OSError as e:
-            raise ValueError(f"--record {args.record}: cannot write: {e}") from e
+        parent = Path(args.record).resolve().parent
+        if not parent.is_dir() or not os.access(parent, os.W_OK):
+            raise ValueError(f"--record {args.record}: {parent} is not a writable directory")
     obj = None if args.object.lower() == "none" else args.object
+    sim = Simulation(obj, seed=args.seed, grasp=not args.no_grasp, gui=args.gui)
     try:
-        sim = Simulation(obj, seed=args.seed, grasp=not args.no_grasp, gui=args.gui)
-    except BaseException:
-        if stream is not None:
-            stream.close()
-        raise
-    try:
+        if args.record:
+            try:
+                sim.stream_recording(args.record)
+            except OSError as e:
+                raise ValueError(f"--record {args.record}: {e}") from e
         server = SimLcmServer(sim, args.url, lockstep=args.lockstep, pin=not args.no_pin,
-                              record=stream, command_timeout=args.command_timeout,
+                              record="stream" if args.record else None,
+                              command_timeout=args.command_timeout,
                               fallback_tension=args.fallback_tension)
         old_int = signal.signal(signal.SIGINT, server.request_stop)
         old_term = signal.signal(signal.SIGTERM, server.request_stop)
@@ -300,11 +300,9 @@ def cli_main(args: argparse.Namespace) -> int:
         finally:
             signal.signal(signal.SIGINT, old_int)
             signal.signal(signal.SIGTERM, old_term)
-        if stream is not None:
-            print(f"[dexhand sim] recording streamed to {args.record} ({stream.rows} ticks)",
-                  file=sys.stderr)
+        if args.record:
+            n = sim.close_recording_stream()
+            print(f"[dexhand sim] recording streamed to {args.record} ({n} ticks)", file=sys.stderr)
         return status
     finally:
-        if stream is not None:
-            stream.close()
         sim.close()

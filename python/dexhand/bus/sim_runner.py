@@ -35,9 +35,6 @@ def main(argv=None) -> int:
     if len(force) != 3:
         raise SystemExit(f"--pull expects FX,FY,FZ, got {args.pull!r}")
     sim_lcm.check_url(args.url)
-    from dexhand.sim.recording import RecordingStream
-
-    stream = RecordingStream(args.record) if args.record else None  # before anything starts
     obj = None if args.object.lower() == "none" else args.object
     sim = Simulation(obj, seed=args.seed, grasp=not args.no_grasp, gui=args.gui)
     n = 20  # the ramp up and down as small steps (pulses would not ramp)
@@ -47,7 +44,10 @@ def main(argv=None) -> int:
                                         duration=args.pull_ramp * (1 - i / n) + args.pull_for,
                                         kind="pulse"))
     try:
-        server = sim_lcm.SimLcmServer(sim, args.url, lockstep=args.lockstep, record=stream,
+        if args.record:
+            sim.stream_recording(args.record)
+        server = sim_lcm.SimLcmServer(sim, args.url, lockstep=args.lockstep,
+                                      record="stream" if args.record else None,
                                       command_timeout=args.command_timeout,
                                       fallback_tension=args.fallback_tension)
         signal.signal(signal.SIGINT, server.request_stop)
@@ -56,8 +56,8 @@ def main(argv=None) -> int:
               f"t = {args.pull_at} s for {args.pull_for} s", file=sys.stderr, flush=True)
         return server.run(args.duration)
     finally:
-        if stream is not None:
-            stream.close()
+        if args.record:
+            sim.close_recording_stream()
         sim.close()
 
 if __name__ == "__main__":

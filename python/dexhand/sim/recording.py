@@ -72,13 +72,13 @@ class Recording:
 
     @classmethod
     def load(cls, path: str | Path) -> Recording:
-        """Read an .npz written by save(), or a stream written by RecordingStream."""
+        """Read an .npz written by save(), or a stream (read_stream)."""
         path = Path(path)
         if not path.is_file():
             raise FileNotFoundError(f"no recording {path}")
         with open(path, "rb") as f:
             if f.read(len(STREAM_MAGIC)) == STREAM_MAGIC:
-                return RecordingStream.read(path)
+                return read_stream(path)
         with np.load(path, allow_pickle=False) as z:
             arrays = {k: z[k] for k in z.files if k != "__meta__"}
             meta = json.loads(str(z["__meta__"])) if "__meta__" in z.files else {}
@@ -96,65 +96,26 @@ class Recording:
         return f"<Recording {len(self)} ticks, {span}, {len(self.arrays)} fields>"
 
 
-STREAM_MAGIC = b"DEXHAND-RECORDING-STREAM 1\n"
+STREAM_MAGIC = b"DEXHAND-RECORDING-STREAM 2\n"
+INT_FIELDS = ("mode", "command_rejected", "contact_count")
 
 
-class RecordingStream:
-    """A Recording written to a file chunk by chunk as a long run goes (dexhand sim --lcm
-    --record): memory stays bounded whatever the run's length, and each append is one
-    small write. Recording.load reads it back.
-
-    File: STREAM_MAGIC, one JSON line {"fields": {name: [row shape...]}, "meta": {...}},
-    then chunks: int64 rows (little-endian), then each field's rows as little-endian
-    float64 in the header's field order. Integer fields (mode, ...) come back as int64.
-    """
-
-    INT_FIELDS = ("mode", "command_rejected", "contact_count")
-
-    def __init__(self, path: str | Path):
-        self.path = Path(path)
-        self._file = open(self.path, "wb")  # fails here, before the run, if not writable
-        self._fields: dict[str, tuple] | None = None
-        self.rows = 0
-
-    def append(self, rec: Recording) -> None:
-        """Write the rows of rec (every chunk must have the first chunk's fields)."""
-        if self._fields is None:
-            self._fields = {k: tuple(rec.arrays[k].shape[1:]) for k in sorted(rec.arrays)}
-            header = {"fields": {k: list(v) for k, v in self._fields.items()}, "meta": rec.meta}
-            self._file.write(STREAM_MAGIC + json.dumps(header).encode() + b"\n")
-        if set(rec.arrays) != set(self._fields):
-            raise ValueError(f"RecordingStream: a chunk with fields {sorted(rec.arrays)}, "
-                             f"the stream has {sorted(self._fields)}")
-        n = len(rec)
-        if n == 0:
-            return
-        parts = [np.int64(n).astype("<i8").tobytes()]
-        parts += [np.ascontiguousarray(rec.arrays[k], dtype="<f8").tobytes() for k in self._fields]
-        self._file.write(b"".join(parts))
-        self.rows += n
-
-    def close(self) -> None:
-        self._file.close()
-
-    @staticmethod
-    def read(path: str | Path) -> Recording:
-        data = Path(path).read_bytes()
-        pos = len(STREAM_MAGIC)
-        end = data.index(b"\n", pos)
-        header = json.loads(data[pos:end])
-        pos = end + 1
-        fields = {k: tuple(v) for k, v in header["fields"].items()}
-        chunks: dict[str, list] = {k: [] for k in fields}
-        while pos < len(data):
-            n = int(np.frombuffer(data, "<i8", 1, pos)[0])
-            pos += 8
-            for k, shape in fields.items():
-                count = n * int(np.prod(shape, dtype=np.int64))
-                chunks[k].append(np.frombuffer(data, "<f8", count, pos).reshape((n,) + shape))
-                pos += 8 * count
-        arrays = {}
-        for k, shape in fields.items():
-            a = np.concatenate(chunks[k]) if chunks[k] else np.zeros((0,) + shape)
-            arrays[k] = a.astype(np.int64) if k in RecordingStream.INT_FIELDS else a
-        return Recording(arrays, header.get("meta"))
+def read_stream(path: str | Path) -> Recording:
+    """A recording streamed tick by tick (cpp Recorder::open_stream; Simulation.
+    stream_recording; dexhand sim --lcm --record): STREAM_MAGIC, one JSON line {"fields":
+    {name: [row shape]}, "meta": {...}}, then per tick every field's row in that order as
+    little-endian float64. A last, partly written tick (a run that was killed) is dropped."""
+    data = Path(path).read_bytes()
+    pos = len(STREAM_MAGIC)
+    end = data.index(b"\n", pos)
+    header = json.loads(data[pos:end])
+    fields = {k: tuple(v) for k, v in header["fields"].items()}
+    dtype = np.dtype([(k, "<f8", shape) for k, shape in fields.items()])
+    body = memoryview(data)[end + 1:]
+    n = len(body) // dtype.itemsize
+    rows = np.frombuffer(body[:n * dtype.itemsize], dtype=dtype)
+    arrays = {}
+    for k in fields:
+        a = np.array(rows[k])
+        arrays[k] = a.astype(np.int64) if k in INT_FIELDS else a
+    return Recording(arrays, header.get("meta"))

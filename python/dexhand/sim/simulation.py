@@ -438,14 +438,37 @@ class Simulation:
             full[ticks] = values
             arrays[f"status_{name}"] = full
         c = self.plant.counters
-        meta = {"object": self.object_name, "seed": self.seed, "dt": self.dt,
-                "substeps": self.world.substeps, "stale_commands": self.stale_commands,
-                "rejected": {"nonfinite": c.nonfinite, "negative": c.negative,
-                             "above_max": c.above_max},
+        meta = self._meta()
+        meta.update(stale_commands=self.stale_commands,
+                    rejected={"nonfinite": c.nonfinite, "negative": c.negative,
+                              "above_max": c.above_max})
+        return Recording(arrays, meta)
+
+    def _meta(self) -> dict:
+        return {"object": self.object_name, "seed": self.seed, "dt": self.dt,
+                "substeps": self.world.substeps,
                 "contact_groups": ["thumb", "index", "middle", "ring", "palm"],
                 "joint_names": list(self.hand.joint_names),
                 "tendon_names": list(self.hand.tendon_names)}
-        return Recording(arrays, meta)
+
+    def stream_recording(self, path) -> None:
+        """From now on write every tick to ``path`` (Recording.load reads it) and keep only
+        the current tick in memory: constant memory and a constant cost per tick for runs of
+        hours (dexhand sim --lcm --record). Python-side statuses are not streamed.
+        Raises OSError naming the path if it cannot be written."""
+        import json
+
+        try:
+            self.plant.stream_recording(str(path), json.dumps(self._meta()))
+        except RuntimeError as e:
+            raise OSError(str(e)) from e
+        self._python_status.clear()
+        self._recording_start = self.tick
+
+    def close_recording_stream(self) -> int:
+        """Flush and close the stream; returns the ticks written."""
+        self.plant.close_recording_stream()
+        return self.plant.streamed_ticks
 
     def take_recording(self) -> Recording:
         """The rows recorded since the last take (or the start) as a Recording, then forget

@@ -1,5 +1,9 @@
 // Recorder: rows land where appended, padding is NaN, names are unique.
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -47,6 +51,43 @@ TEST(Recorder, ClearDropsTheRowsAndKeepsTheMemory) {
     EXPECT_EQ(r.channel(a).rows(), 100u);
     r.clear();
   }
+}
+
+TEST(Recorder, StreamsEveryRowInChannelOrderWithNaNForMissingRows) {
+  // Expected bytes built here: the header line, then per row a's 2 numbers and b's 1.
+  Recorder r;
+  const int a = r.add("a", {2});
+  const int b = r.add("b", {});
+  const std::string path = ::testing::TempDir() + "recorder_stream.bin";
+  r.open_stream(path, "{\"k\": 1}");
+  for (int k = 0; k < 3; ++k) {
+    double* row = r.append(a);
+    row[0] = k;
+    row[1] = 10 + k;
+    if (k != 1) *r.append(b) = 100 + k;
+    r.stream_row(0);
+    r.clear();
+  }
+  EXPECT_EQ(r.streamed_rows(), 3u);
+  r.close_stream();
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  ASSERT_NE(f, nullptr);
+  std::string bytes;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof(buf), f)) > 0;) bytes.append(buf, n);
+  std::fclose(f);
+  const std::string header =
+      "DEXHAND-RECORDING-STREAM 2\n{\"fields\": {\"a\": [2], \"b\": []}, \"meta\": {\"k\": 1}}\n";
+  ASSERT_EQ(bytes.substr(0, header.size()), header);
+  ASSERT_EQ(bytes.size(), header.size() + 3 * 3 * sizeof(double));
+  std::vector<double> v(9);
+  std::memcpy(v.data(), bytes.data() + header.size(), 9 * sizeof(double));
+  EXPECT_EQ(v[0], 0.0);
+  EXPECT_EQ(v[1], 10.0);
+  EXPECT_EQ(v[2], 100.0);
+  EXPECT_TRUE(std::isnan(v[5]));  // b had no row at k = 1
+  EXPECT_EQ(v[8], 102.0);
+  EXPECT_THROW(r.open_stream("/nonexistent/dir/x.bin", ""), std::runtime_error);
 }
 
 }  // namespace

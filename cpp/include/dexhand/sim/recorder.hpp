@@ -4,6 +4,8 @@
 /// Recording of a simulated run (python/dexhand/sim/recording.py names the fields).
 
 #include <cstddef>
+#include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,12 +40,33 @@ class Recorder {
   /// recording stays bounded and never reallocates: see SimulatedHand::clear_recording).
   void clear();
 
+  /// Stream rows to \p path from now on (recording.py reads it: Recording.load). File:
+  /// "DEXHAND-RECORDING-STREAM 2\n", one JSON line {"fields": {name: [row shape]}, "meta":
+  /// \p meta_json}, then one record per tick: every channel's row in channel order,
+  /// little-endian float64 (NaN where a channel has no row). Written through a 1 MiB stdio
+  /// buffer: one write call per ~400 ticks of the hand's channels.
+  /// \throws std::runtime_error naming the path if it cannot be opened.
+  void open_stream(const std::string& path, const std::string& meta_json);
+  /// Append row \p index of every channel to the stream (no-op without one).
+  void stream_row(std::size_t index);
+  bool streaming() const { return stream_ != nullptr; }
+  std::size_t streamed_rows() const { return streamed_; }
+  /// Flush and close the stream. \throws std::runtime_error if the data could not be written.
+  void close_stream();
+
   const std::vector<Channel>& channels() const { return channels_; }
   const Channel& channel(int id) const { return channels_[static_cast<std::size_t>(id)]; }
 
  private:
   std::vector<Channel> channels_;
   std::size_t reserve_ = 0;
+  struct FileCloser {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  std::unique_ptr<std::FILE, FileCloser> stream_;
+  std::vector<char> stream_buffer_;
+  std::vector<double> nan_row_;
+  std::size_t streamed_ = 0;
 };
 
 }  // namespace dexhand::sim

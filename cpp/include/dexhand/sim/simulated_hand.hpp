@@ -14,6 +14,7 @@
 /// The physics engine itself (pybullet) stays with the host.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -122,6 +123,15 @@ class SimulatedHand {
     recorder_.clear();
     rows_ = 0;
   }
+  /// From now on write every tick to \p path (Recorder::open_stream) and keep only the
+  /// current tick in memory: a run of hours streams at a constant cost per tick. For hosts
+  /// that record no controller status (dexhand sim --lcm).
+  void stream_recording(const std::string& path, const std::string& meta_json) {
+    recorder_.open_stream(path, meta_json);
+    clear_recording();
+  }
+  void close_recording_stream() { recorder_.close_stream(); }
+  std::size_t streamed_ticks() const { return recorder_.streamed_rows(); }
 
  private:
   void add_channels();
