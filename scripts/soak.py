@@ -47,6 +47,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--hostile-rate", type=float, default=0.0,
                    help="hostile packets per second (0: as fast as this machine sends)")
     p.add_argument("--hostile-count", type=int, default=100_000)
+    p.add_argument("--hostile-kind", default="mixed", choices=("mixed", "claim", "unterminated"),
+                   help="what scripts/hostile_udpm.py sends (default mixed)")
     p.add_argument("--out", default=None, help="write the result as JSON here")
     args = p.parse_args(argv)
     if not 0 < args.duration <= 7200:
@@ -85,11 +87,12 @@ def main(argv: list[str] | None = None) -> int:
         pos.clear()
         if args.hostile:
             hostile = subprocess.Popen([sys.executable, str(Path(__file__).with_name("hostile_udpm.py")),
-                                        "--url", url, "--kind", "mixed", "--rate", str(args.hostile_rate),
+                                        "--url", url, "--kind", args.hostile_kind, "--rate", str(args.hostile_rate),
                                         "--count", str(args.hostile_count),
                                         "--max-seconds", str(args.duration)],
                                        stdout=subprocess.PIPE, text=True)
         t0 = time.monotonic()
+        rss0 = rss_mb(daemon.pid)
         samples, not_hold, stale = [], 0, 0
         max_err = 0.0
         next_sample = t0
@@ -106,6 +109,8 @@ def main(argv: list[str] | None = None) -> int:
                 not_hold += int(st is None or st.mode != 2)
                 stale += int(stats is None or stats.watchdog_state != 0)
                 samples.append((round(time.monotonic() - t0, 1), rss_mb(daemon.pid), rss_mb(sim.pid)))
+        result["daemon_rss_mb_before_hostile"] = rss0
+        result["daemon_rss_mb_max"] = max(x[1] for x in samples) if samples else None
         st = tc.status
         end_err = float(np.linalg.norm(np.array(pos[-1]) - p0)) if pos else max_err
         result.update(
