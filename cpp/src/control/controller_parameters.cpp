@@ -223,6 +223,10 @@ void check_controller_rules(const ControllerConfig& c, const HandModel& hand) {
   rule(c.ki_rotation < c.kv_rotation * c.kp_rotation, "ki_rotation", c.ki_rotation,
        "[0, kv_rotation * kp_rotation)");
   rule(c.stale_after >= c.dt, "stale_after", c.stale_after, ">= dt");
+  // The rule controller_config.hpp and config/daemon.yaml state: forces planned inside the
+  // cone |f_t|/f_n <= mu must not already read as slip.
+  rule(c.mu < c.slip.threshold, "mu", c.mu,
+       "below slip.threshold (planned forces must not read as slip)");
   rule(c.slip.max_grip >= c.grip && c.slip.max_grip <= c.f_max, "slip.max_grip", c.slip.max_grip,
        "[grip, f_max]");
   rule(c.contact.force_on > c.contact.force_off, "contact.force_on", c.contact.force_on,

@@ -44,18 +44,21 @@ def main(argv=None) -> int:
                                         duration=args.pull_ramp * (1 - i / n) + args.pull_for,
                                         kind="pulse"))
     try:
-        server = sim_lcm.SimLcmServer(sim, args.url, lockstep=args.lockstep)
+        if args.record:
+            sim.stream_recording(args.record)
+        server = sim_lcm.SimLcmServer(sim, args.url, lockstep=args.lockstep,
+                                      record="stream" if args.record else None,
+                                      command_timeout=args.command_timeout,
+                                      fallback_tension=args.fallback_tension)
         signal.signal(signal.SIGINT, server.request_stop)
         signal.signal(signal.SIGTERM, server.request_stop)
         print(f"[dexhand sim] serving {obj} on {args.url} with a pull of {force} N at "
               f"t = {args.pull_at} s for {args.pull_for} s", file=sys.stderr, flush=True)
-        status = server.run(args.duration)
-        if args.record:
-            sim.recording().save(args.record)
-        return status
+        return server.run(args.duration)
     finally:
+        if args.record:
+            sim.close_recording_stream()
         sim.close()
-
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -72,9 +72,13 @@ class Recording:
 
     @classmethod
     def load(cls, path: str | Path) -> Recording:
+        """Read an .npz written by save(), or a stream (read_stream)."""
         path = Path(path)
         if not path.is_file():
             raise FileNotFoundError(f"no recording {path}")
+        with open(path, "rb") as f:
+            if f.read(len(STREAM_MAGIC)) == STREAM_MAGIC:
+                return read_stream(path)
         with np.load(path, allow_pickle=False) as z:
             arrays = {k: z[k] for k in z.files if k != "__meta__"}
             meta = json.loads(str(z["__meta__"])) if "__meta__" in z.files else {}
@@ -90,3 +94,28 @@ class Recording:
     def __repr__(self) -> str:
         span = f"{self.t[0]:.3f}..{self.t[-1]:.3f} s" if len(self) else "empty"
         return f"<Recording {len(self)} ticks, {span}, {len(self.arrays)} fields>"
+
+
+STREAM_MAGIC = b"DEXHAND-RECORDING-STREAM 2\n"
+INT_FIELDS = ("mode", "command_rejected", "contact_count")
+
+
+def read_stream(path: str | Path) -> Recording:
+    """A recording streamed tick by tick (cpp Recorder::open_stream; Simulation.
+    stream_recording; dexhand sim --lcm --record): STREAM_MAGIC, one JSON line {"fields":
+    {name: [row shape]}, "meta": {...}}, then per tick every field's row in that order as
+    little-endian float64. A last, partly written tick (a run that was killed) is dropped."""
+    data = Path(path).read_bytes()
+    pos = len(STREAM_MAGIC)
+    end = data.index(b"\n", pos)
+    header = json.loads(data[pos:end])
+    fields = {k: tuple(v) for k, v in header["fields"].items()}
+    dtype = np.dtype([(k, "<f8", shape) for k, shape in fields.items()])
+    body = memoryview(data)[end + 1:]
+    n = len(body) // dtype.itemsize
+    rows = np.frombuffer(body[:n * dtype.itemsize], dtype=dtype)
+    arrays = {}
+    for k in fields:
+        a = np.array(rows[k])
+        arrays[k] = a.astype(np.int64) if k in INT_FIELDS else a
+    return Recording(arrays, header.get("meta"))

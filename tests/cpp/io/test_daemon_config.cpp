@@ -107,6 +107,10 @@ TEST(DaemonConfig, RefusesCrossKeyViolationsFromTheControllerCheck) {
   expect_error("daemon:\n  lcm_url: \"udpm://239.255.76.67:7667\"\n", {"ttl=0"});
   expect_error("daemon:\n  watchdog: {timeout: 0.3, resume_within: 0.2}\n",
                {"watchdog.resume_within", "allowed"});
+  // config/daemon.yaml: "mu: ... (< slip.threshold)"; the default threshold is 0.35.
+  expect_error("controller:\n  mu: 0.5\n", {"mu", "below slip.threshold"});
+  expect_error("controller:\n  mu: 0.3\n  slip: {threshold: 0.3}\n", {"mu", "below slip.threshold"});
+  EXPECT_EQ(error_of("controller:\n  mu: 0.34\n"), "");
 }
 
 TEST(DaemonConfig, MissingFileIsNamed) {
@@ -116,6 +120,28 @@ TEST(DaemonConfig, MissingFileIsNamed) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("no/such/daemon.yaml"), std::string::npos);
   }
+}
+
+TEST(DaemonConfig, ADirectoryIsNotAConfigFile) {
+  // Before: an ifstream on a directory "opens" and reads nothing: all defaults, default port.
+  try {
+    load_daemon_config(DEXHAND_SOURCE_URDF_DIR, hand());
+    FAIL() << "a directory was accepted as the config";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("regular file"), std::string::npos) << e.what();
+  }
+}
+
+TEST(DaemonConfig, RefusesADuplicateKey) {
+  // Before: the later value won silently.
+  expect_error("controller:\n  kp_position: 50\n  kp_position: 60\n",
+               {"test.yaml:3", "controller.kp_position", "twice"});
+  expect_error("daemon:\n  rate_hz: 500\ndaemon:\n  rate_hz: 600\n", {"'daemon' appears twice"});
+}
+
+TEST(DaemonConfig, TheUrlCheckIsLcmsParse) {
+  // LCM keeps the last of a repeated option: the file's ttl=0&ttl=1 would send with TTL 1.
+  expect_error("daemon:\n  lcm_url: \"udpm://239.255.76.67:7667?ttl=0&ttl=1\"\n", {"given twice"});
 }
 
 TEST(DaemonConfig, GravityIsAThreeVectorInThePalmFrame) {
