@@ -8,6 +8,7 @@
 #include <string>
 
 #include "dexhand/io/daemon_config.hpp"
+#include "dexhand/model/data_dir.hpp"
 
 namespace dexhand {
 namespace {
@@ -125,7 +126,7 @@ TEST(DaemonConfig, MissingFileIsNamed) {
 TEST(DaemonConfig, ADirectoryIsNotAConfigFile) {
   // Before: an ifstream on a directory "opens" and reads nothing: all defaults, default port.
   try {
-    load_daemon_config(DEXHAND_SOURCE_URDF_DIR, hand());
+    load_daemon_config(dexhand::bundled_data_dir(), hand());
     FAIL() << "a directory was accepted as the config";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("regular file"), std::string::npos) << e.what();
