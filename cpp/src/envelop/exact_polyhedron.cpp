@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <memory>
-#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -11,22 +10,12 @@
 #include <cddlib/setoper.h>
 #include <cddlib/cdd.h>
 
+#include "../internal/cddlib_session.hpp"
 #include "cdd_exact.hpp"
 
 namespace dexhand {
 namespace internal {
 namespace {
-
-// cddlib keeps global constants and is not documented as thread-safe: one call at a time.
-std::mutex& cdd_mutex() {
-  static std::mutex m;
-  return m;
-}
-
-void init_cdd() {
-  static std::once_flag once;
-  std::call_once(once, [] { dd_set_global_constants(); });
-}
 
 void check_finite(const Eigen::MatrixXd& M, const char* what) {
   if (!M.allFinite()) {
@@ -114,8 +103,7 @@ ExactGenerators exact_generators(const Eigen::MatrixXd& A_eq, const Eigen::Vecto
                                  const Eigen::MatrixXd& A_in, const Eigen::VectorXd& b_in) {
   const long n = A_eq.rows() > 0 ? A_eq.cols() : A_in.cols();
   check_sizes(A_eq, b_eq, A_in, b_in, n);
-  std::lock_guard<std::mutex> lock(cdd_mutex());
-  init_cdd();
+  const auto cdd = cddlib_session();
   MatrixHandle H = make_h_matrix(A_eq, b_eq, A_in, b_in, n);
   dd_ErrorType err = dd_NoError;
   dd_PolyhedraPtr P = dd_DDMatrix2Poly(H.get(), &err);
@@ -194,8 +182,7 @@ LinearProgramResult exact_lp_maximize(const Eigen::VectorXd& c, const Eigen::Mat
   const long n = c.size();
   internal::check_sizes(A_eq, b_eq, A_in, b_in, n);
   internal::check_finite(c, "LP objective c");
-  std::lock_guard<std::mutex> lock(internal::cdd_mutex());
-  internal::init_cdd();
+  const auto cdd = internal::cddlib_session();
   internal::MatrixHandle H = internal::make_h_matrix(A_eq, b_eq, A_in, b_in, n);
   H->objective = dd_LPmax;
   dd_set_d(H->rowvec[0], 0.0);

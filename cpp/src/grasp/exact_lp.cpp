@@ -4,7 +4,6 @@
 #include "dexhand/grasp/exact_lp.hpp"
 
 #include <cmath>
-#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -13,14 +12,11 @@ extern "C" {
 #include <cddlib/cdd.h>
 }
 
+#include "../internal/cddlib_session.hpp"
+
 namespace dexhand {
 
 namespace {
-
-std::mutex& cdd_mutex() {
-  static std::mutex m;
-  return m;
-}
 
 void check_finite(const Eigen::MatrixXd& M, const char* name) {
   if (!M.allFinite()) throw std::invalid_argument(std::string("solve_exact_lp: ") + name + " has a non-finite entry");
@@ -72,9 +68,7 @@ ExactLpSolution solve_exact_lp(const ExactLp& lp) {
   check_finite(lp.A_in, "A_in");
   check_finite(lp.b_in, "b_in");
 
-  std::lock_guard<std::mutex> lock(cdd_mutex());
-  static std::once_flag once;
-  std::call_once(once, [] { dd_set_global_constants(); });
+  const auto cdd = internal::cddlib_session();
 
   // cddlib's H-representation: each row [b, -a] means b - a x >= 0; rows in linset
   // are equalities. A row of all zeros is allowed (0 <= b or 0 = b).

@@ -1,7 +1,6 @@
 #include "dexhand/slip/twist_cone.hpp"
 
 #include <cmath>
-#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -14,15 +13,12 @@ extern "C" {
 #include <cddlib/cdd.h>
 }
 
+#include "../internal/cddlib_session.hpp"
+
 namespace dexhand::slip {
 namespace {
 
 constexpr double kRowQuantum = 0x1p-40;
-
-void ensure_cdd() {
-  static std::once_flag once;
-  std::call_once(once, [] { dd_set_global_constants(); });
-}
 
 // Scale by a power of two (exact) so the largest |entry| is in [0.5, 1), then round.
 Wrench round_row(const Wrench& w) {
@@ -109,7 +105,7 @@ ConeGenerators TwistCone::generators(const Wrench& probe) const {
 }
 
 ConeGenerators TwistCone::enumerate(const Wrench* probe) const {
-  ensure_cdd();
+  const auto cdd = internal::cddlib_session();
   ConeGenerators out;
   const long m = num_rows();
   // cddlib wants at least one row; the whole space is 0 >= 0.
