@@ -1,5 +1,7 @@
 """Type stub of the compiled module dexhand._core (python/bindings)."""
 
+from typing import Any, ClassVar
+
 import numpy as np
 import numpy.typing as npt
 
@@ -11,7 +13,25 @@ NUM_FINGERS: int
 _Vec = npt.ArrayLike
 _F = npt.NDArray[np.float64]
 
-class HandModel:
+# pybind11 makes every bound class an instance of its metaclass pybind11_type (not
+# importable); stubtest checks that the stub declares a metaclass.
+class _pybind11_type(type): ...
+
+class _PybindEnum(metaclass=_pybind11_type):
+    """What pybind11's py::enum_ gives every enum (not a runtime class)."""
+    __members__: ClassVar[dict[str, Any]]
+    def __init__(self, value: int) -> None: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __ne__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
+    def __index__(self) -> int: ...
+    def __int__(self) -> int: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def value(self) -> int: ...
+
+class HandModel(metaclass=_pybind11_type):
     @staticmethod
     def from_urdf(urdf_path: str, tendon_path: str = "") -> HandModel: ...
     @property
@@ -46,8 +66,8 @@ class HandModel:
 
 def default_urdf_path() -> str: ...
 
-class ObjectModel:
-    class Shape:
+class ObjectModel(metaclass=_pybind11_type):
+    class Shape(_PybindEnum):
         BOX: ObjectModel.Shape
         SPHERE: ObjectModel.Shape
         CYLINDER: ObjectModel.Shape
@@ -55,30 +75,33 @@ class ObjectModel:
     def from_urdf(path: str) -> ObjectModel: ...
     @staticmethod
     def bundled(name: str) -> ObjectModel: ...
-    name: str
-    shape: ObjectModel.Shape
-    half_extents: _F
-    mass: float
-    inertia: _F
+    @property
+    def name(self) -> str: ...
+    @property
+    def shape(self) -> ObjectModel.Shape: ...
+    @property
+    def half_extents(self) -> _F: ...
+    @property
+    def mass(self) -> float: ...
+    @property
+    def inertia(self) -> _F: ...
 
-class Mode:
+class Mode(_PybindEnum):
     IDLE: Mode
     CLOSE: Mode
     HOLD: Mode
     MANIPULATE: Mode
     HYBRID: Mode
     SAFE: Mode
-    value: int
-    name: str
 
-class HandState:
+class HandState(metaclass=_pybind11_type):
     time: float
     seq: int
     q: _F
     qd: _F
     tension: _F
 
-class ObjectState:
+class ObjectState(metaclass=_pybind11_type):
     time: float
     valid: bool
     position: _F
@@ -86,7 +109,7 @@ class ObjectState:
     linear_velocity: _F
     angular_velocity: _F
 
-class HandCommand:
+class HandCommand(metaclass=_pybind11_type):
     time: float
     seq: int
     state_seq: int
@@ -94,7 +117,7 @@ class HandCommand:
     joint_torque: _F
     mode: Mode
 
-class TendonAllocator:
+class TendonAllocator(metaclass=_pybind11_type):
     def __init__(self, hand: HandModel, pretension: float = 2.0) -> None: ...
     def allocate(self, tau: _Vec) -> tuple[_F, bool]: ...
     @property
@@ -106,7 +129,7 @@ def slip_ratio(force: _Vec, normal: _Vec) -> float: ...
 # Twists are [v; w], wrenches [f; m] (6-vectors); seed 000 screw coordinates of a
 # twist are [w; v].
 
-class Screw:
+class Screw(metaclass=_pybind11_type):
     direction: _F
     moment: _F
     pitch: float
@@ -127,7 +150,7 @@ def skew(x: _Vec) -> _F: ...
 def screw_transform(R: _Vec, x: _Vec) -> _F: ...
 def screw_transform_inverse(R: _Vec, x: _Vec) -> _F: ...
 
-class SpatialTransform:
+class SpatialTransform(metaclass=_pybind11_type):
     def __init__(self, R: _Vec = ..., x: _Vec = ...) -> None: ...
     @staticmethod
     def from_pose(pose: _Vec) -> SpatialTransform: ...
@@ -147,7 +170,7 @@ class SpatialTransform:
 
 # --- grasp (python/bindings/bind_grasp.cpp) -----------------------------------------
 
-class Contact:
+class Contact(metaclass=_pybind11_type):
     def __init__(
         self,
         point: _Vec,
@@ -176,7 +199,7 @@ class Contact:
     @property
     def size(self) -> int: ...
 
-class ForceClosureResult:
+class ForceClosureResult(metaclass=_pybind11_type):
     @property
     def force_closure(self) -> bool: ...
     @property
@@ -197,7 +220,7 @@ class ForceClosureResult:
     def lp_solves(self) -> int: ...
     def __bool__(self) -> bool: ...
 
-class Grasp:
+class Grasp(metaclass=_pybind11_type):
     def __init__(self, contacts: list[Contact], object_pose: _Vec = ...) -> None: ...
     @property
     def num_contacts(self) -> int: ...
@@ -238,7 +261,7 @@ def cone_margin(contact: Contact, lambda_i: _Vec) -> float: ...
 def pyramid_rows(contact: Contact, cone_sides: int = 8, kind: str = "inscribed") -> _F: ...
 def pyramid_generators(contact: Contact, cone_sides: int = 8, kind: str = "inscribed") -> _F: ...
 
-class ForceDistributionResult:
+class ForceDistributionResult(metaclass=_pybind11_type):
     @property
     def forces(self) -> _F: ...
     @property
@@ -263,7 +286,7 @@ class ForceDistributionResult:
     def polish_solves(self) -> int: ...
     def __bool__(self) -> bool: ...
 
-class ForceDistribution:
+class ForceDistribution(metaclass=_pybind11_type):
     def __init__(
         self,
         grasp: Grasp,
@@ -316,7 +339,7 @@ def distribute_forces(
 # --- Controller configuration: generated from dexhand.controller_parameters() (the
 # parameter table, cpp/include/dexhand/control/controller_parameters.hpp); the setters
 # raise ValueError outside the row's range.
-class EstimatorConfig:
+class EstimatorConfig(metaclass=_pybind11_type):
     """Tendon force estimator settings (seed 004 sec. 6)."""
     def __init__(self) -> None: ...
     @property
@@ -340,7 +363,7 @@ class EstimatorConfig:
     @dt.setter
     def dt(self, value: float) -> None: ...
 
-class SlipReflexConfig:
+class SlipReflexConfig(metaclass=_pybind11_type):
     """Slip reflex settings (seed 004 sec. 6.1)."""
     def __init__(self) -> None: ...
     @property
@@ -379,7 +402,7 @@ class SlipReflexConfig:
     @min_normal_force.setter
     def min_normal_force(self, value: float) -> None: ...
 
-class ContactConfig:
+class ContactConfig(metaclass=_pybind11_type):
     """Contact detection on the estimated force."""
     def __init__(self) -> None: ...
     @property
@@ -398,7 +421,7 @@ class ContactConfig:
     @max_gap.setter
     def max_gap(self, value: float) -> None: ...
 
-class ControllerConfig:
+class ControllerConfig(metaclass=_pybind11_type):
     """Gains, thresholds and limits of the GraspController."""
     def __init__(self) -> None: ...
     @property
@@ -628,19 +651,129 @@ class ControllerConfig:
 
 def controller_parameters() -> list[dict[str, object]]: ...
 
+# --- controller (python/bindings/bind_control.cpp) ----------------------------------
 
-class TendonCommandCounters:
-    nonfinite: int
-    negative: int
-    above_max: int
-    commands: int
-    rejected_commands: int
+class FingerRole(_PybindEnum):
+    """A finger's role in HYBRID (seed 004); role_selection(role) is its default S."""
+    FREE: FingerRole
+    MOVER: FingerRole
+    FOLLOWER: FingerRole
+    FULCRUM: FingerRole
+    P_FINGER: FingerRole
+    T_FINGER: FingerRole
+
+def role_selection(role: FingerRole) -> _F: ...
+
+class ControllerStatus(metaclass=_pybind11_type):
+    """What the last tick did (arrays over fingers, palm frame)."""
+    @property
+    def time(self) -> float: ...
+    @property
+    def mode(self) -> Mode: ...
+    @property
+    def closing_done(self) -> bool: ...
+    @property
+    def faults(self) -> int: ...
+    @property
+    def num_contacts(self) -> int: ...
+    @property
+    def grip(self) -> float: ...
+    @property
+    def position_error(self) -> _F: ...
+    @property
+    def rotation_error(self) -> _F: ...
+    @property
+    def internal_force_error(self) -> _F: ...
+    @property
+    def internal_force_error_norm(self) -> float: ...
+    @property
+    def qp_solved(self) -> bool: ...
+    @property
+    def qp_feasible(self) -> bool: ...
+    @property
+    def qp_status(self) -> int: ...
+    @property
+    def qp_iterations(self) -> int: ...
+    @property
+    def qp_solve_time_us(self) -> float: ...
+    @property
+    def qp_margin(self) -> float: ...
+    @property
+    def used_fallback_forces(self) -> bool: ...
+    @property
+    def allocation_saturated(self) -> bool: ...
+    @property
+    def ticks(self) -> int: ...
+    @property
+    def rejected_inputs(self) -> int: ...
+    @property
+    def safe_ticks(self) -> int: ...
+    @property
+    def qp_failures(self) -> int: ...
+    @property
+    def slip_firings(self) -> int: ...
+    @property
+    def stage_us(self) -> _F: ...
+    @property
+    def compute_us(self) -> float: ...
+    @property
+    def in_contact(self) -> list[bool]: ...
+    @property
+    def contact_point(self) -> _F: ...
+    @property
+    def contact_normal(self) -> _F: ...
+    @property
+    def force(self) -> _F: ...
+    @property
+    def force_command(self) -> _F: ...
+    @property
+    def slip_ratio(self) -> _F: ...
+    @property
+    def gap(self) -> _F: ...
+    @property
+    def near_singular(self) -> list[bool]: ...
+
+class GraspController(metaclass=_pybind11_type):
+    """The 1 kHz grasp controller; keeps its hand alive for its lifetime."""
+    def __init__(self, hand: HandModel, config: ControllerConfig = ...) -> None: ...
+    def step(self, state: HandState, object_state: ObjectState, t: float) -> HandCommand: ...
+    def status(self) -> ControllerStatus: ...
+    def set_mode(self, mode: Mode) -> None: ...
+    @property
+    def mode(self) -> Mode: ...
+    def estop(self) -> None: ...
+    def reset(self) -> None: ...
+    def set_grip(self, grip: float) -> None: ...
+    def set_slip_threshold(self, threshold: float) -> None: ...
+    def set_close_threshold(self, threshold: float) -> None: ...
+    def set_object_reference(self, pose: _Vec, twist: _Vec = ..., acceleration: _Vec = ...) -> None: ...
+    def set_finger_task(self, finger: str, role: FingerRole, selection: _Vec | None = None,
+                        position: _Vec = ..., force: _Vec = ...) -> None: ...
+    def clear_slip_events(self) -> None: ...
+    @property
+    def num_slip_events(self) -> int: ...
+    def slip_events(self) -> list[dict[str, object]]: ...
+    @property
+    def config(self) -> ControllerConfig: ...
+
+
+class TendonCommandCounters(metaclass=_pybind11_type):
+    @property
+    def nonfinite(self) -> int: ...
+    @property
+    def negative(self) -> int: ...
+    @property
+    def above_max(self) -> int: ...
+    @property
+    def commands(self) -> int: ...
+    @property
+    def rejected_commands(self) -> int: ...
     @property
     def per_tendon(self) -> list[int]: ...
     @property
     def total(self) -> int: ...
 
-class PybulletCapi:
+class PybulletCapi(metaclass=_pybind11_type):
     """pybullet's C client API on a client the pybullet module connected."""
     def __init__(self, module_path: str, client: int, torque_control: int) -> None: ...
     def set_bodies(self, hand: int, q_index: list[int], u_index: list[int], object: int) -> None: ...
@@ -649,7 +782,7 @@ class PybulletCapi:
     def contact_points(self) -> list[tuple]: ...
     def torques_and_step(self, tau: _Vec, substeps: int) -> None: ...
 
-class SimulatedHand:
+class SimulatedHand(metaclass=_pybind11_type):
     """The simulated hand's per-tick plant models (cpp/include/dexhand/sim)."""
     def __init__(self, hand: HandModel, dt: float, has_object: bool, record_contacts: bool,
                  actuators: dict[str, float], explicit_friction: bool, sensors: dict[str, float],
@@ -700,7 +833,7 @@ class SimulatedHand:
 
 # --- envelop (seed 001: enveloping grasps; bind_envelop.cpp) ------------------------
 
-class PolyhedronGenerators:
+class PolyhedronGenerators(metaclass=_pybind11_type):
     @property
     def vertices(self) -> _F: ...
     @property
@@ -712,7 +845,7 @@ class PolyhedronGenerators:
 
 def polyhedron_generators(A_eq: _Vec, b_eq: _Vec, A_in: _Vec, b_in: _Vec) -> PolyhedronGenerators: ...
 
-class LinearProgramResult:
+class LinearProgramResult(metaclass=_pybind11_type):
     @property
     def status(self) -> str: ...
     @property
@@ -724,7 +857,7 @@ class LinearProgramResult:
 
 def exact_lp_maximize(c: _Vec, A_eq: _Vec, b_eq: _Vec, A_in: _Vec, b_in: _Vec) -> LinearProgramResult: ...
 
-class FingerContacts:
+class FingerContacts(metaclass=_pybind11_type):
     def __init__(self, contacts: list[Contact], jacobian: _Vec) -> None: ...
     @property
     def contacts(self) -> list[Contact]: ...
@@ -740,7 +873,7 @@ def link_point_jacobian(hand: HandModel, q: _Vec, link: str,
                         point_in_link: _Vec) -> tuple[int, _F, _F]: ...
 def polyhedral_cone_span(contact: Contact, sides: int = 4, kind: str = "circumscribed") -> _F: ...
 
-class ContactForceSet:
+class ContactForceSet(metaclass=_pybind11_type):
     @property
     def span(self) -> _F: ...
     @property
@@ -759,7 +892,7 @@ class ContactForceSet:
 def contact_force_set(finger: FingerContacts, tau: _Vec, sides: int = 4,
                       kind: str = "circumscribed") -> ContactForceSet: ...
 
-class TotalForceSet:
+class TotalForceSet(metaclass=_pybind11_type):
     @property
     def vertices(self) -> _F: ...
     @property
@@ -773,14 +906,14 @@ def total_wrench_map(finger: FingerContacts, center: _Vec) -> _F: ...
 def total_force_set(fingers: list[FingerContacts], taus: list[_Vec], center: _Vec, sides: int = 4,
                     kind: str = "circumscribed") -> TotalForceSet: ...
 
-class DesiredRegion:
+class DesiredRegion(metaclass=_pybind11_type):
     def __init__(self, force_normals: _Vec, moment_normals: _Vec = ...) -> None: ...
     @property
     def force_normals(self) -> _F: ...
     @property
     def moment_normals(self) -> _F: ...
 
-class TorqueSetMembership:
+class TorqueSetMembership(metaclass=_pybind11_type):
     @property
     def in_set(self) -> bool: ...
     @property
@@ -800,7 +933,7 @@ def torque_set_membership(fingers: list[FingerContacts], taus: list[_Vec], cente
                           region: DesiredRegion, tau_min: list[_Vec] = ..., tau_max: list[_Vec] = ...,
                           sides: int = 4, kind: str = "circumscribed") -> TorqueSetMembership: ...
 
-class ProjectionPlane:
+class ProjectionPlane(metaclass=_pybind11_type):
     def __init__(self, push: _Vec, up: _Vec, friction_angle: float, edge1: _Vec,
                  edge2: _Vec) -> None: ...
     @property
@@ -816,7 +949,7 @@ class ProjectionPlane:
 
 def desired_region(planes: list[ProjectionPlane]) -> DesiredRegion: ...
 
-class ManipulationCheck:
+class ManipulationCheck(metaclass=_pybind11_type):
     @property
     def force_in_region(self) -> bool: ...
     @property
@@ -838,19 +971,31 @@ def positive_manipulation(fingers: list[FingerContacts], taus: list[_Vec], cente
                           planes: list[ProjectionPlane], sides: int = 4,
                           kind: str = "circumscribed") -> ManipulationCheck: ...
 
-class SphereEnvelopExample:
-    radius: float
-    finger_distance: float
-    friction_angle: float
-    sides: int
-    theta1: float
-    theta2: float
-    base_angle: float
-    center: _F
-    fingers: list[FingerContacts]
-    finger_points: list[_F]
-    p_finger_contact: Contact
-    planes: list[ProjectionPlane]
+class SphereEnvelopExample(metaclass=_pybind11_type):
+    @property
+    def radius(self) -> float: ...
+    @property
+    def finger_distance(self) -> float: ...
+    @property
+    def friction_angle(self) -> float: ...
+    @property
+    def sides(self) -> int: ...
+    @property
+    def theta1(self) -> float: ...
+    @property
+    def theta2(self) -> float: ...
+    @property
+    def base_angle(self) -> float: ...
+    @property
+    def center(self) -> _F: ...
+    @property
+    def fingers(self) -> list[FingerContacts]: ...
+    @property
+    def finger_points(self) -> list[_F]: ...
+    @property
+    def p_finger_contact(self) -> Contact: ...
+    @property
+    def planes(self) -> list[ProjectionPlane]: ...
     def torques(self, tau11: float, tau12: float) -> list[_F]: ...
 
 def sphere_envelop_example(plane_tilt: float = ..., base_angle: float = ...,
@@ -858,7 +1003,7 @@ def sphere_envelop_example(plane_tilt: float = ..., base_angle: float = ...,
 
 # --- multi_object (seed 002: several objects, rolling contacts; bind_multi_object.cpp)
 
-class GraspObject:
+class GraspObject(metaclass=_pybind11_type):
     def __init__(self, center: _Vec, mass: float = 1.0, inertia: _Vec = ...) -> None: ...
     @property
     def center(self) -> _F: ...
@@ -867,7 +1012,7 @@ class GraspObject:
     @property
     def inertia(self) -> _F: ...
 
-class FingerObjectContact:
+class FingerObjectContact(metaclass=_pybind11_type):
     def __init__(self, object: int, point: _Vec, normal: _Vec, mu: float = 0.5,
                  mu_torsion: float = 0.0) -> None: ...
     @property
@@ -881,7 +1026,7 @@ class FingerObjectContact:
     @property
     def mu_torsion(self) -> float: ...
 
-class ObjectObjectContact:
+class ObjectObjectContact(metaclass=_pybind11_type):
     def __init__(self, object_i: int, object_l: int, point: _Vec, normal: _Vec, mu: float = 0.5,
                  mu_torsion: float = 0.0) -> None: ...
     @property
@@ -897,7 +1042,7 @@ class ObjectObjectContact:
     @property
     def mu_torsion(self) -> float: ...
 
-class Condition3Result:
+class Condition3Result(metaclass=_pybind11_type):
     @property
     def evaluated(self) -> bool: ...
     @property
@@ -912,7 +1057,7 @@ class Condition3Result:
     def v1_columns(self) -> list[int]: ...
     def __bool__(self) -> bool: ...
 
-class MultiObjectGrasp:
+class MultiObjectGrasp(metaclass=_pybind11_type):
     def __init__(self, space: str, objects: list[GraspObject],
                  finger_contacts: list[FingerObjectContact],
                  object_contacts: list[ObjectObjectContact] = ...) -> None: ...
@@ -941,7 +1086,7 @@ class MultiObjectGrasp:
 
 def table1_grasp(which: str) -> MultiObjectGrasp: ...
 
-class RollingController:
+class RollingController(metaclass=_pybind11_type):
     def __init__(self, grasp: MultiObjectGrasp, finger_jacobian: _Vec, finger_inertia: _Vec) -> None: ...
     @property
     def motion_dimension(self) -> int: ...
@@ -965,7 +1110,7 @@ class RollingController:
 # The submodule is written as a class namespace here so that one stub file covers it;
 # dexhand.slip re-exports it (with int -> ContactType conversion and numpy returns).
 class slip:
-    class ContactType:
+    class ContactType(_PybindEnum):
         SOFT_FINGER: slip.ContactType
         POINT_WITH_FRICTION: slip.ContactType
         POINT_WITHOUT_FRICTION: slip.ContactType
@@ -978,20 +1123,25 @@ class slip:
         def value(self) -> int: ...
         @property
         def name(self) -> str: ...
-    class SlipOutcome:
+    class SlipOutcome(_PybindEnum):
         HELD: slip.SlipOutcome
         UNIQUE_TWIST: slip.SlipOutcome
         MULTIPLE_TWISTS: slip.SlipOutcome
         @property
         def value(self) -> int: ...
-    class ConeGenerators:
-        lineality: list[_F]
-        rays: list[_F]
-        dimension: int
-        lineality_probe_sign: list[int]
-        ray_probe_sign: list[int]
+    class ConeGenerators(metaclass=_pybind11_type):
+        @property
+        def lineality(self) -> list[_F]: ...
+        @property
+        def rays(self) -> list[_F]: ...
+        @property
+        def dimension(self) -> int: ...
+        @property
+        def lineality_probe_sign(self) -> list[int]: ...
+        @property
+        def ray_probe_sign(self) -> list[int]: ...
         def is_zero(self) -> bool: ...
-    class TwistCone:
+    class TwistCone(metaclass=_pybind11_type):
         def __init__(self, rows: _Vec = ...) -> None: ...
         @property
         def rows(self) -> _F: ...
@@ -1000,58 +1150,84 @@ class slip:
         def contains(self, twist: _Vec) -> bool: ...
         def generators(self) -> slip.ConeGenerators: ...
         def intersect(self, other: slip.TwistCone) -> slip.TwistCone: ...
-    class SlipMotion:
-        outcome: slip.SlipOutcome
-        twist: _F
-        closure: slip.ConeGenerators
-    class GravityAngles:
-        theta: float
-        phi: float
-        max_work_per_weight: float
-    class GraspForce:
-        forces: _F
-        magnitudes: _F
-        wrenches: list[_F]
-        contact_wrenches: list[_F]
-        all_pressing: bool
-    class ContactWrenches:
-        displacement: _F
-        contact_wrenches: list[_F]
-        stiffness: _F
-    class LocalSurface:
-        radius: float
+    class SlipMotion(metaclass=_pybind11_type):
+        @property
+        def outcome(self) -> slip.SlipOutcome: ...
+        @property
+        def twist(self) -> _F: ...
+        @property
+        def closure(self) -> slip.ConeGenerators: ...
+    class GravityAngles(metaclass=_pybind11_type):
+        @property
+        def theta(self) -> float: ...
+        @property
+        def phi(self) -> float: ...
+        @property
+        def max_work_per_weight(self) -> float: ...
+    class GraspForce(metaclass=_pybind11_type):
+        @property
+        def forces(self) -> _F: ...
+        @property
+        def magnitudes(self) -> _F: ...
+        @property
+        def wrenches(self) -> list[_F]: ...
+        @property
+        def contact_wrenches(self) -> list[_F]: ...
+        @property
+        def all_pressing(self) -> bool: ...
+    class ContactWrenches(metaclass=_pybind11_type):
+        @property
+        def displacement(self) -> _F: ...
+        @property
+        def contact_wrenches(self) -> list[_F]: ...
+        @property
+        def stiffness(self) -> _F: ...
+    class LocalSurface(metaclass=_pybind11_type):
+        @property
+        def radius(self) -> float: ...
         @staticmethod
         def plane() -> slip.LocalSurface: ...
         @staticmethod
         def sphere(radius: float) -> slip.LocalSurface: ...
         @staticmethod
         def cylinder(radius: float, axis: _Vec = ...) -> slip.LocalSurface: ...
-    class SlipContact:
+    class SlipContact(metaclass=_pybind11_type):
         frame: SpatialTransform
         stiffness: _F
         mu: float
         twisting_coefficient: float
         surface: slip.LocalSurface
-    class SlipGrasp:
+    class SlipGrasp(metaclass=_pybind11_type):
         contacts: list[slip.SlipContact]
         planar: bool
         finite_step: float
         def __init__(self, contacts: list[slip.SlipContact] = ..., planar: bool = False,
                      finite_step: float = 1e-3) -> None: ...
-    class StateMotion:
-        outcome: slip.SlipOutcome
-        twist: _F
-        finite_blocked: bool
-    class ConstraintStateMap:
-        magnitudes: list[float]
-        external_wrenches: list[_F]
-        codes: npt.NDArray[np.int32]
-        outcomes: npt.NDArray[np.int32]
-        states: list[list[slip.ContactType]]
-        twists: list[_F]
-    class MagnitudeInterval:
-        lo: float
-        hi: float
+    class StateMotion(metaclass=_pybind11_type):
+        @property
+        def outcome(self) -> slip.SlipOutcome: ...
+        @property
+        def twist(self) -> _F: ...
+        @property
+        def finite_blocked(self) -> bool: ...
+    class ConstraintStateMap(metaclass=_pybind11_type):
+        @property
+        def magnitudes(self) -> list[float]: ...
+        @property
+        def external_wrenches(self) -> list[_F]: ...
+        @property
+        def codes(self) -> npt.NDArray[np.int32]: ...
+        @property
+        def outcomes(self) -> npt.NDArray[np.int32]: ...
+        @property
+        def states(self) -> list[list[slip.ContactType]]: ...
+        @property
+        def twists(self) -> list[_F]: ...
+    class MagnitudeInterval(metaclass=_pybind11_type):
+        @property
+        def lo(self) -> float: ...
+        @property
+        def hi(self) -> float: ...
     @staticmethod
     def contact_type(number: int) -> slip.ContactType: ...
     @staticmethod
