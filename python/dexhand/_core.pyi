@@ -338,7 +338,8 @@ def distribute_forces(
 
 # --- Controller configuration: generated from dexhand.controller_parameters() (the
 # parameter table, cpp/include/dexhand/control/controller_parameters.hpp); the setters
-# raise ValueError outside the row's range.
+# raise ValueError outside the row's range. Each class carries pybind11's metaclass, as
+# every class here (tests/python/test_stub.py runs stubtest).
 class EstimatorConfig(metaclass=_pybind11_type):
     """Tendon force estimator settings (seed 004 sec. 6)."""
     def __init__(self) -> None: ...
