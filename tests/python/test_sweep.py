@@ -205,3 +205,84 @@ def test_cli_sweep_help_and_bad_vary():
     assert e.value.code == 0
     assert main(["sweep", "hold", "--vary", "mu=0:1", "--trials", "2"]) == 2   # no such parameter
     assert main(["sweep", "hold", "--vary", "pull_force=1:0", "--trials", "2"]) == 2  # lo > hi
+
+
+#: Short slip and torque-sense runs (about 0.5 s of wall time each): a 2 N pull ramped
+#: over 0.5 s in 1.2 s simulated; two torque trials after 0.3 s of holding.
+SLIP_FIXED = dict(duration=1.2, pull_start=0.3, ramp=0.5, force=2.0)
+TORQUE_FIXED = dict(trials=2, settle=0.3)
+
+
+@pytest.mark.parametrize("name, fixed", [("slip", SLIP_FIXED), ("torque-sense", TORQUE_FIXED)])
+def test_slip_and_torque_sense_summaries_are_deterministic(name, fixed):
+    from dexhand.tasks import COMMON_KEYS
+
+    spec = get_task(name)
+    params = dict(spec.defaults(), **fixed, seed=3)
+    a, b = spec.summary(**params), spec.summary(**params)
+    assert set(COMMON_KEYS) | set(TIMING_KEYS) <= set(a)
+    assert a["task"] == name and a["seed"] == 3
+    assert without_timing(a) == without_timing(b)
+    assert a["outcome"] in ("held", "slid", "missed", "dropped")
+    assert a["completed"] == (a["outcome"] == "held")
+    # flat values only: a row must fit a CSV
+    assert all(v is None or isinstance(v, (bool, int, float, str)) for v in a.values())
+
+
+@pytest.mark.parametrize("name, fixed, space", [
+    ("slip", SLIP_FIXED, ["mass=0.05:0.3", "noise.tension=0:0.2", "reflex=True,False"]),
+    ("torque-sense", TORQUE_FIXED, ["mass=0.05:0.3", "noise.tension=0:0.2"]),
+])
+def test_sweep_row_of_slip_and_torque_sense_reruns_from_its_command(name, fixed, space,
+                                                                     ray_two_workers, tmp_path):
+    table = sweep.run(name, space, trials=4, seed=2, fixed=fixed, workers=2,
+                      out=tmp_path / f"{name}.csv")
+    assert set(table.column("status").to_pylist()) == {"ok"}, table.column("error").to_pylist()
+    rows = table.to_pylist()
+    # noise.tension is the task's tension_noise (its alias); both plant values reach the run
+    assert all(0.05 <= r["param_mass"] < 0.3 and r["mass"] == r["param_mass"] for r in rows)
+    assert all(0 <= r["param_tension_noise"] < 0.2 for r in rows)
+    again = sweep.run(name, space, trials=4, seed=2, fixed=fixed, workers=2)
+    assert comparable(again) == comparable(table)
+    row = rows[1]
+    words = shlex.split(row["command"])
+    assert words[:3] == ["dexhand", "run", name] and "--mass" in words
+    js = tmp_path / "alone.json"
+    subprocess.run([DEXHAND, *words[1:], "--json", str(js)], check=False, capture_output=True,
+                   timeout=600)
+    alone = without_timing(json.loads(js.read_text()))
+    alone.pop("trials", None)  # torque-sense's per-trial list: in the JSON, not in a row
+    assert alone == {k: row[k] for k in alone}
+
+
+@pytest.mark.parametrize("name, fixed", [("slip", SLIP_FIXED), ("torque-sense", TORQUE_FIXED)])
+def test_mass_and_tension_noise_change_the_run(name, fixed):
+    spec = get_task(name)
+    base = dict(spec.defaults(), **fixed, seed=4)
+    ref = without_timing(spec.summary(**base))
+    # the block's URDF mass is 0.1404 kg, the noise default 0.03 N: each changed alone
+    for change in (dict(mass=0.25), dict(tension_noise=0.15)):
+        d = without_timing(spec.summary(**dict(base, **change)))
+        moved = {k for k in d if d[k] != ref[k]} - set(change)
+        assert moved, change  # the physics or the sensing differ, not only the echo
+
+
+def test_set_object_mass_sets_pybullet_mass_and_scales_inertia():
+    import pybullet as p
+
+    from dexhand.tasks.report import task_simulation
+
+    sim = task_simulation("block", 0)
+    try:
+        m0, _, i0 = p.getDynamicsInfo(sim.object_id, -1, physicsClientId=sim.world.client)[:3]
+    finally:
+        sim.close()
+    sim = task_simulation("block", 0, mass=0.3)
+    try:
+        m, _, i = p.getDynamicsInfo(sim.object_id, -1, physicsClientId=sim.world.client)[:3]
+    finally:
+        sim.close()
+    assert m == pytest.approx(0.3) and sim.object_mass == 0.3
+    assert i == pytest.approx([0.3 / m0 * x for x in i0])  # a uniform body: I scales with m
+    with pytest.raises(ValueError, match="mass must be"):
+        task_simulation("block", 0, mass=0.0)

@@ -122,5 +122,5 @@ def test_cli_a_missed_target_exits_1_and_says_which(capsys, tmp_path):
     d = json.loads(out.read_text())
     assert rc == 1 and not d["held"] and d["reflex"]
     assert "MISSED: held" in stdout
-    assert d["missed"] and d["missed"][0].startswith("held")
+    assert d["missed"].startswith("held")  # the targets missed, joined by "; "
     assert d["slip_distance_m"] > HELD_DISPLACEMENT_M

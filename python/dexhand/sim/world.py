@@ -329,6 +329,20 @@ class World:
         p.changeDynamics(body, -1, lateralFriction=float(lateral_friction),
                          physicsClientId=self.client)
 
+    def set_object_mass(self, body: int, mass: float) -> None:
+        """Set an object's mass (kg) in pybullet, its inertia scaled by the same ratio (a
+        uniform body of the same shape, denser or lighter); used by sweeps over mass. The
+        controller is not told: it keeps the URDF's mass (a payload it does not know)."""
+        c = self.client
+        info = p.getDynamicsInfo(body, -1, physicsClientId=c)
+        m0, inertia = float(info[0]), info[2]
+        if not (m0 > 0 and mass > 0):
+            raise ValueError(f"set_object_mass: need a dynamic object and mass > 0, got {mass!r} "
+                             f"(URDF mass {m0})")
+        p.changeDynamics(body, -1, mass=float(mass),
+                         localInertiaDiagonal=[float(mass / m0) * float(i) for i in inertia],
+                         physicsClientId=c)
+
     def add_box(self, half_extents, position_world, orientation_xyzw=(0, 0, 0, 1), *,
                 lateral_friction: float = 0.5, name: str = "box") -> int:
         """A static box (mass 0) in the world frame: a table top or a wall (seed 004)."""

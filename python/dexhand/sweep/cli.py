@@ -9,7 +9,9 @@ crosses K points per range instead of drawing --trials random trials. Trial i dr
 values and its simulator seed from (--seed, i); the summary prints each worst trial's
 `dexhand run` command, which reproduces its row alone, bit for bit (but for the wall-clock
 keys tick_compute_us_*, real_time_factor, wall_s). Parameter names are the task's
-keywords (python names: pull_force for --pull); --set name=value holds one fixed.
+keywords (python names: pull_force for --pull; noise.tension for tension_noise, as the
+issue writes it); --set name=value holds one fixed. slip and torque-sense take mass (kg)
+and tension_noise (N), the plant's object mass and tension-sensor noise.
 """
 
 from __future__ import annotations
@@ -19,8 +21,8 @@ import json
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("task", help="a task of dexhand run (hold, pinch, twiddle, and those that "
-                   "register: dexhand.tasks.register_task)")
+    p.add_argument("task", help="a task of dexhand run (hold, pinch, twiddle, slip, "
+                   "torque-sense, and those that register: dexhand.tasks.register_task)")
     p.add_argument("--vary", action="append", default=[], metavar="NAME=RANGE",
                    help="a varied parameter: name=lo:hi, name=lo:hi:log or name=a,b,c (repeat)")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
@@ -54,6 +56,11 @@ def _fixed(pairs: list[str], spec) -> dict:
         if not eq:
             raise ValueError(f"--set {s!r}: expected name=value")
         prm = spec.param(name.strip())
+        if prm.type is bool:
+            if v.strip().lower() not in ("true", "false", "1", "0"):
+                raise ValueError(f"--set {s!r}: {v!r} is not true or false")
+            out[prm.name] = v.strip().lower() in ("true", "1")
+            continue
         try:
             out[prm.name] = prm.type(v)
         except ValueError:

@@ -202,12 +202,21 @@ def run(task: str, space, trials: int | None = None, address: str | None = None,
     fixed = dict(fixed or {})
     for name in [d.name for d in dims] + list(fixed):
         spec.param(name)  # a clear error for a parameter the task does not have
-    values = make_trials(dims, trials, seed, grid)
+    # the task's own names (an alias such as noise.tension becomes tension_noise)
+    fixed = {spec.param(k).name: v for k, v in fixed.items()}
+    values = [{spec.param(k).name: v for k, v in t.items()}
+              for t in make_trials(dims, trials, seed, grid)]
     params_of = [{**spec.defaults(), **fixed, **v} for v in values]
     for p in params_of:
         for prm in spec.params:
             if prm.type is int and p[prm.name] is not None:
                 p[prm.name] = int(round(p[prm.name]))
+            elif prm.type is bool and not isinstance(p[prm.name], bool):
+                # a --vary list's entries are ints, floats or strings: reflex=true,false
+                v = str(p[prm.name]).strip().lower()
+                if v not in ("true", "false", "1", "0"):
+                    raise ValueError(f"--vary {prm.name}: {p[prm.name]!r} is not true or false")
+                p[prm.name] = v in ("true", "1")
     header = {"task": task, "space": [d.spec() for d in dims], "trials": len(values),
               "seed": int(seed), "grid": grid, "fixed": fixed}
     journal = None

@@ -36,6 +36,8 @@ class TaskParam:
     type: type
     flag: str | None
     help: str = ""
+    #: other names a sweep may give it (``--vary noise.tension=...`` for tension_noise)
+    aliases: tuple = ()
 
 
 @dataclasses.dataclass(frozen=True)
@@ -49,7 +51,7 @@ class TaskSpec:
 
     def param(self, name: str) -> TaskParam:
         for p in self.params:
-            if p.name == name:
+            if p.name == name or name in p.aliases:
                 return p
         raise ValueError(f"task {self.name!r} has no parameter {name!r}; it has: "
                          f"{', '.join(p.name for p in self.params)}")
@@ -59,7 +61,8 @@ class TaskSpec:
 
     def command(self, params: dict, json_path: str | None = None) -> str:
         """The ``dexhand run`` command that reruns these parameters (floats written with
-        repr, which reads back to the same double)."""
+        repr, which reads back to the same double). A bool parameter's flag is a switch,
+        written when the value differs from the default (``--no-reflex`` for reflex=False)."""
         words = ["dexhand", "run", self.name]
         for p in self.params:
             v = params.get(p.name, p.default)
@@ -69,7 +72,13 @@ class TaskSpec:
                 continue
             if v is None:
                 continue
-            words += [p.flag, repr(float(v)) if p.type is float else str(v)]
+            if p.type is bool:
+                if bool(v) != bool(p.default):
+                    words.append(p.flag)
+                continue
+            text = repr(float(v)) if p.type is float else str(v)
+            # "--direction=-1,0,0": argparse would read a word starting "-" as an option
+            words += [f"{p.flag}={text}"] if text.startswith("-") and p.type is str else [p.flag, text]
         words += ["--plot", ""]
         if json_path is not None:
             words += ["--json", json_path]

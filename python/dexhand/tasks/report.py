@@ -44,6 +44,32 @@ def lock_step_config(cfg):
     return cfg
 
 
+def task_simulation(object: str, seed: int, mass: float | None = None,
+                    tension_noise: float | None = None):
+    """The Simulation a task runs in, with the two plant parameters a sweep varies:
+    ``mass`` (kg; the object's mass in pybullet, World.set_object_mass; None: the URDF's)
+    and ``tension_noise`` (N; SensorParams.tension_noise_std, the tension sensors' white
+    noise; None: its default). The controller keeps the URDF's mass either way."""
+    from dexhand.sim import SensorParams, Simulation
+
+    for name, v in (("mass", mass), ("tension_noise", tension_noise)):
+        if v is not None and not (np.isfinite(v) and v >= 0 and (name != "mass" or v > 0)):
+            raise ValueError(f"{name} must be a finite number {'> 0' if name == 'mass' else '>= 0'}"
+                             f", got {v!r}")
+    sensors = None
+    if tension_noise is not None:
+        sensors = SensorParams(tension_noise_std=float(tension_noise))
+    sim = Simulation(object=object, seed=seed, sensors=sensors)
+    if mass is not None:
+        try:
+            sim.world.set_object_mass(sim.object_id, float(mass))
+        except Exception:
+            sim.close()
+            raise
+        sim.object_mass = float(mass)
+    return sim
+
+
 def controller_counters(a: dict, i0: int) -> dict:
     """Slip, fault and timing counters of a recording's controller status; the compute
     percentiles over the ticks from ``i0`` on."""

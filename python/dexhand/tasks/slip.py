@@ -36,10 +36,11 @@ from pathlib import Path
 import numpy as np
 
 import dexhand
-from dexhand.sim import Ramp, Simulation, Step
+from dexhand.sim import Ramp, Step
 
 from .grasp_task import GraspTask
-from .report import ControllerCounters, controller_counters, finish_figure
+from .registry import TaskParam, TaskSpec, common_summary, register_task
+from .report import ControllerCounters, controller_counters, finish_figure, task_simulation
 
 #: Palm-frame pull directions by name. The thumb's contact normal is palm +x (it pushes the
 #: block toward the index and middle); z is tangential to all three contacts.
@@ -155,7 +156,8 @@ def run_slip(object: str = "block", force: float = 2.5, direction="tangential",
              profile: str = "ramp", pull_start: float = 0.5, ramp: float = 1.0,
              duration: float = 2.5, reflex: bool = True, seed: int = 0,
              config: dexhand.ControllerConfig | None = None, plot: str | Path | None = None,
-             progress: bool = False) -> SlipResult:
+             progress: bool = False, mass: float | None = None,
+             tension_noise: float | None = None) -> SlipResult:
     """Hold ``object``, pull it with ``force`` N along ``direction`` (palm frame; a name in
     DIRECTIONS or a vector), as a ramp from ``pull_start`` over ``ramp`` s then held, or a
     step at ``pull_start``, and summarise the slip reflex's answer.
@@ -163,10 +165,12 @@ def run_slip(object: str = "block", force: float = 2.5, direction="tangential",
     Target (``result.missed`` names what was not reached): with the reflex, the object is
     held (slip distance under HELD_DISPLACEMENT_M, the grasp never left) and the run
     completed. Without the reflex there is no target: sliding is the expected observation.
+    ``mass``, ``tension_noise``: the plant's object mass (kg) and tension-sensor noise (N)
+    instead of the defaults (report.task_simulation).
     """
     check_slip_arguments(force, pull_start, ramp, duration, profile)
     u = pull_direction(direction)
-    sim = Simulation(object=object, seed=seed)
+    sim = task_simulation(object, seed, mass, tension_noise)
     try:
         cfg = config
         if cfg is None:
@@ -228,6 +232,66 @@ def run_slip(object: str = "block", force: float = 2.5, direction="tangential",
     if plot is not None:
         plot_slip(result, Path(plot))
     return result
+
+
+def slip_summary(result: SlipResult, direction: str = "tangential", mass: float | None = None,
+                 tension_noise: float | None = None) -> dict:
+    """The slip run as a JSON-able dict (registry.COMMON_KEYS plus the slip's numbers).
+
+    completed: the run completed (grasp made, the whole pull applied) and the object was
+    held; outcome: dropped (a finger lost the object at the end), slid (moved
+    HELD_DISPLACEMENT_M or more from the hold pose) or held. max_force_ratio is
+    common_summary's (over HOLD), the same as SlipResult's. ``direction``: as asked (a name
+    or "X,Y,Z"); the unit vector is direction_x/y/z (flat columns: a CSV takes no lists).
+    This is what `dexhand run slip --json` writes and a sweep's row carries."""
+    a = result.recording.arrays
+    t = a["t"]
+    i0 = min(int(np.searchsorted(t, result.t_hold)), len(t) - 1)
+    in_grasp = bool(np.all(a["status_num_contacts"][t >= t[-1] - 0.2] == 3))
+    outcome = "dropped" if not in_grasp else "held" if result.held else "slid"
+    d = common_summary("slip", result.object, result.seed, result, a, i0,
+                       result.completed and result.held, outcome)
+    ux, uy, uz = result.direction
+    d.update(force_n=result.force_n, direction=direction, direction_x=ux, direction_y=uy,
+             direction_z=uz, profile=result.profile,
+             pull_start_s=result.pull_start_s, ramp_s=result.ramp_s, duration=result.duration,
+             reflex=result.reflex, mass=mass, tension_noise=tension_noise,
+             slip_distance_m=result.slip_distance_m,
+             final_displacement_m=result.final_displacement_m, peak_ratio=result.peak_ratio,
+             final_ratio=result.final_ratio, threshold=result.threshold,
+             peak_normal_force_n=result.peak_normal_force_n,
+             closing_time_s=result.closing_time_s, run_completed=result.completed,
+             missed="; ".join(result.missed))
+    return d
+
+
+def run_slip_summary(object: str = "block", force: float = 2.5, direction: str = "tangential",
+                     profile: str = "ramp", pull_start: float = 0.5, ramp: float = 1.0,
+                     duration: float = 2.5, reflex: bool = True, seed: int = 0,
+                     mass: float | None = None, tension_noise: float | None = None) -> dict:
+    """run_slip with these parameters (no plot), as slip_summary's dict; ``direction`` a
+    name in DIRECTIONS or "X,Y,Z" (palm frame), as `dexhand run slip --direction`."""
+    u = [float(x) for x in direction.split(",")] if "," in direction else direction
+    return slip_summary(run_slip(object=object, force=force, direction=u, profile=profile,
+                                 pull_start=pull_start, ramp=ramp, duration=duration, reflex=reflex,
+                                 seed=seed, mass=mass, tension_noise=tension_noise),
+                        direction, mass, tension_noise)
+
+
+register_task(TaskSpec("slip", run_slip_summary, (
+    TaskParam("object", "block", str, "--object"),
+    TaskParam("force", 2.5, float, "--force", "N pull"),
+    TaskParam("direction", "tangential", str, "--direction", "tangential, out, normal or X,Y,Z"),
+    TaskParam("profile", "ramp", str, "--profile", "ramp or step"),
+    TaskParam("pull_start", 0.5, float, "--pull-start", "s"),
+    TaskParam("ramp", 1.0, float, "--ramp", "s rise time"),
+    TaskParam("duration", 2.5, float, "--duration", "simulated s"),
+    TaskParam("reflex", True, bool, "--no-reflex", "the slip reflex raises the grip"),
+    TaskParam("seed", 0, int, "--seed"),
+    TaskParam("mass", None, float, "--mass", "object mass, kg (None: the URDF's)"),
+    TaskParam("tension_noise", None, float, "--tension-noise",
+              "tension sensor noise std, N (None: 0.03)", aliases=("noise.tension",)),
+), doc="hold, pull tangentially, the slip reflex answers (seed 004 fig. 5)"))
 
 
 def plot_slip(result: SlipResult, path: Path) -> Path:

@@ -57,16 +57,27 @@ def _common(p: argparse.ArgumentParser, task: str) -> None:
                    help=f"PNG to write (default out/{task}.png; '' for none)")
     p.add_argument("--json", default="", metavar="FILE", help="write the summary as JSON")
     p.add_argument("--save", default="", metavar="FILE", help="also save the recording (.npz)")
+    p.add_argument("--mass", type=float, default=None,
+                   help="the object's mass in the simulator, kg (default: the URDF's; the "
+                        "controller is not told)")
+    p.add_argument("--tension-noise", type=float, default=None,
+                   help="tension sensors' noise std, N (default 0.03)")
 
 
 def _check_common(args: argparse.Namespace) -> dict:
     if args.seed < 0:
         raise ArgumentError(f"--seed must be a non-negative integer, got {args.seed}")
+    if args.mass is not None:
+        number(args, "--mass", positive=True)
+    if args.tension_noise is not None:
+        number(args, "--tension-noise")
     return {"plot": output_path(args, "--plot"), "json": output_path(args, "--json"),
             "save": output_path(args, "--save")}
 
 
-def _finish(result, outputs: dict) -> int:
+def _finish(result, outputs: dict, summary: dict) -> int:
+    """Print, plot, save; --json writes ``summary`` (the sweep registry's dict, so a sweep
+    row and the run that reproduces it carry the same keys)."""
     print("\n".join(result.lines()))
     if outputs["plot"]:
         print(f"  plot: {outputs['plot']}")
@@ -76,7 +87,7 @@ def _finish(result, outputs: dict) -> int:
         print(f"  recording: {outputs['save']}")
     if outputs["json"]:
         outputs["json"].parent.mkdir(parents=True, exist_ok=True)
-        outputs["json"].write_text(json.dumps(result.as_dict(), indent=2) + "\n")
+        outputs["json"].write_text(json.dumps(summary, indent=2) + "\n")
         print(f"  summary: {outputs['json']}")
     return 0 if result.ok else 1
 
@@ -130,8 +141,11 @@ def cli_slip(args: argparse.Namespace) -> int:
           f"{duration:.1f} s simulated", flush=True)
     result = run_slip(object=args.object, force=force, direction=direction, profile=args.profile,
                       pull_start=start, ramp=ramp, duration=duration, reflex=not args.no_reflex,
-                      seed=args.seed, plot=out["plot"], progress=duration >= 10)
-    return _finish(result, out)
+                      seed=args.seed, plot=out["plot"], progress=duration >= 10,
+                      mass=args.mass, tension_noise=args.tension_noise)
+    from .slip import slip_summary
+
+    return _finish(result, out, slip_summary(result, args.direction, args.mass, args.tension_noise))
 
 
 # ------------------------------------------------------------------ torque-sense
@@ -165,8 +179,13 @@ def cli_torque_sense(args: argparse.Namespace) -> int:
           f"mN m about palm x, {duration:.1f} s simulated", flush=True)
     result = run_torque_sense(object=args.object, trials=args.trials, torque_min=1e-3 * lo,
                               torque_max=1e-3 * hi, settle=settle, seed=args.seed,
-                              plot=out["plot"], progress=duration >= 10)
-    return _finish(result, out)
+                              plot=out["plot"], progress=duration >= 10, mass=args.mass,
+                              tension_noise=args.tension_noise)
+    from .torque_sense import torque_sense_summary
+
+    summary = torque_sense_summary(result, settle, args.mass, args.tension_noise)
+    summary["trials"] = result.as_dict()["trials"]  # each trial's truth and answers
+    return _finish(result, out, summary)
 
 
 #: task name -> (help, add_arguments, cli_main)

@@ -36,10 +36,11 @@ from pathlib import Path
 import numpy as np
 
 import dexhand
-from dexhand.sim import Piecewise, Simulation
+from dexhand.sim import Piecewise
 
 from .grasp_task import GraspTask
-from .report import ControllerCounters, controller_counters, finish_figure
+from .registry import TaskParam, TaskSpec, common_summary, register_task
+from .report import ControllerCounters, controller_counters, finish_figure, task_simulation
 
 AXIS = np.array([1.0, 0.0, 0.0])  # palm x: the thumb's contact normal (twiddle.py's axis)
 
@@ -206,18 +207,22 @@ def classify(t: np.ndarray, tau_hat_of, trial: Trial) -> None:
 def run_torque_sense(object: str = "block", trials: int = 10, torque_min: float = 0.005,
                      torque_max: float = 0.02, settle: float = 0.5, seed: int = 0,
                      config: dexhand.ControllerConfig | None = None,
-                     plot: str | Path | None = None, progress: bool = False) -> TorqueSenseResult:
+                     plot: str | Path | None = None, progress: bool = False,
+                     mass: float | None = None,
+                     tension_noise: float | None = None) -> TorqueSenseResult:
     """Hold ``object`` and apply ``trials`` external torques about palm x (peak drawn in
     [torque_min, torque_max] N m, random sign and profile), telling each one's direction
     and trend from the estimated finger forces; score them against the applied torque.
 
     Targets (``result.missed`` names what was not reached): held through all trials,
     sign_accuracy >= TARGET_SIGN_ACCURACY, trend_accuracy >= TARGET_TREND_ACCURACY.
+    ``mass``, ``tension_noise``: the plant's object mass (kg) and tension-sensor noise (N)
+    instead of the defaults (report.task_simulation).
     """
     check_torque_sense_arguments(trials, torque_min, torque_max, settle)
     schedule = draw_trials(int(trials), torque_min, torque_max, settle, seed)
     duration = settle + int(trials) * TRIAL
-    sim = Simulation(object=object, seed=seed)
+    sim = task_simulation(object, seed, mass, tension_noise)
     try:
         cfg = config
         if cfg is None:
@@ -283,6 +288,54 @@ def run_torque_sense(object: str = "block", trials: int = 10, torque_min: float 
     if plot is not None:
         plot_torque_sense(result, Path(plot))
     return result
+
+
+def torque_sense_summary(result: TorqueSenseResult, settle: float, mass: float | None = None,
+                         tension_noise: float | None = None) -> dict:
+    """The torque-sensing run as a JSON-able dict (registry.COMMON_KEYS plus its numbers).
+
+    completed: every target met (held, completed, both accuracies); outcome: dropped (not
+    held), missed (held, a target missed) or held. Flat (a CSV takes no lists): missed is
+    the targets not reached joined by "; ", and the per-trial list is left to as_dict();
+    `dexhand run torque-sense --json` writes this dict plus as_dict()'s "trials"."""
+    a = result.recording.arrays
+    i0 = min(int(np.searchsorted(a["t"], result.t_hold)), len(a["t"]) - 1)
+    outcome = "dropped" if not result.held else "held" if result.ok else "missed"
+    d = common_summary("torque-sense", result.object, result.seed, result, a, i0, result.ok,
+                       outcome)
+    lo, hi = result.torque_range_nm
+    d.update(num_trials=len(result.trials), torque_min_mnm=1e3 * lo, torque_max_mnm=1e3 * hi,
+             settle=settle, duration=result.duration, mass=mass, tension_noise=tension_noise,
+             run_completed=result.completed, sign_accuracy=result.sign_accuracy,
+             trend_accuracy=result.trend_accuracy,
+             magnitude_ratio_median=result.magnitude_ratio_median,
+             closing_time_s=result.closing_time_s, missed="; ".join(result.missed))
+    return d
+
+
+def run_torque_sense_summary(object: str = "block", trials: int = 10, torque_min: float = 5.0,
+                             torque_max: float = 20.0, settle: float = 0.5, seed: int = 0,
+                             mass: float | None = None,
+                             tension_noise: float | None = None) -> dict:
+    """run_torque_sense with these parameters (no plot; torques in mN m, as the
+    `dexhand run torque-sense` flags), as torque_sense_summary's dict."""
+    return torque_sense_summary(
+        run_torque_sense(object=object, trials=trials, torque_min=1e-3 * torque_min,
+                         torque_max=1e-3 * torque_max, settle=settle, seed=seed, mass=mass,
+                         tension_noise=tension_noise), settle, mass, tension_noise)
+
+
+register_task(TaskSpec("torque-sense", run_torque_sense_summary, (
+    TaskParam("object", "block", str, "--object"),
+    TaskParam("trials", 10, int, "--trials", "torque trials in the one grasp"),
+    TaskParam("torque_min", 5.0, float, "--torque-min", "mN m, least peak torque"),
+    TaskParam("torque_max", 20.0, float, "--torque-max", "mN m, largest peak torque"),
+    TaskParam("settle", 0.5, float, "--settle", "s of holding before the first trial"),
+    TaskParam("seed", 0, int, "--seed"),
+    TaskParam("mass", None, float, "--mass", "object mass, kg (None: the URDF's)"),
+    TaskParam("tension_noise", None, float, "--tension-noise",
+              "tension sensor noise std, N (None: 0.03)", aliases=("noise.tension",)),
+), doc="tell an external torque's direction and trend from the finger forces (seed 004 6.2)"))
 
 
 def plot_torque_sense(result: TorqueSenseResult, path: Path) -> Path:
