@@ -286,3 +286,19 @@ def test_set_object_mass_sets_pybullet_mass_and_scales_inertia():
     assert i == pytest.approx([0.3 / m0 * x for x in i0])  # a uniform body: I scales with m
     with pytest.raises(ValueError, match="mass must be"):
         task_simulation("block", 0, mass=0.0)
+
+
+def test_slip_command_writes_switches_and_negative_directions():
+    from dexhand.tasks.task_cli import add_slip_arguments
+    import argparse
+
+    spec = get_task("slip")
+    cmd = spec.command(dict(spec.defaults(), reflex=False, direction="-1,0,0", mass=0.2))
+    words = shlex.split(cmd)
+    assert "--no-reflex" in words and "--direction=-1,0,0" in words
+    assert "--no-reflex" not in spec.command(spec.defaults())
+    # the words parse back to the same values with dexhand run slip's own parser
+    p = argparse.ArgumentParser()
+    add_slip_arguments(p)
+    args = p.parse_args(words[3:])
+    assert (args.no_reflex, args.direction, args.mass) == (True, "-1,0,0", 0.2)
