@@ -58,7 +58,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         result = run_hold(object=args.object, duration=args.duration, pull_force=args.pull,
                           pull_start=args.pull_start, pull_duration=args.pull_duration,
                           seed=args.seed, friction=args.friction, plot=args.plot or None,
-                          progress=True)
+                          progress=True, mass=args.mass, tension_noise=args.tension_noise)
     elif args.task == "pinch":
         args.period = args.period or 2.0
         print(f"dexhand run pinch: {args.object}, {1e3 * args.depth:.1f} mm toward the palm and "
@@ -113,6 +113,10 @@ def _add_run_arguments(p: argparse.ArgumentParser, task: bool) -> None:
     p.add_argument("--friction", type=float, default=None,
                    help="hold: the object's lateral friction, the effective fingertip mu "
                         "(default: the object URDF's)")
+    p.add_argument("--mass", type=float, default=None,
+                   help="hold: the object's simulated mass, kg (default: the URDF's)")
+    p.add_argument("--tension-noise", type=float, default=None,
+                   help="hold: tension sensors' noise std, N (default 0.03)")
     p.add_argument("--depth", type=float, default=0.01, help="pinch: travel toward the palm, m (default 0.01)")
     p.add_argument("--angle", type=float, default=10.0, help="twiddle: amplitude, deg (default 10)")
     p.add_argument("--period", type=float, default=None,

@@ -255,7 +255,8 @@ def test_sweep_row_of_slip_and_torque_sense_reruns_from_its_command(name, fixed,
     assert alone == {k: row[k] for k in alone}
 
 
-@pytest.mark.parametrize("name, fixed", [("slip", SLIP_FIXED), ("torque-sense", TORQUE_FIXED)])
+@pytest.mark.parametrize("name, fixed", [("slip", SLIP_FIXED), ("torque-sense", TORQUE_FIXED),
+                                         ("hold", dict(HOLD_FIXED, pull_force=3.0))])
 def test_mass_and_tension_noise_change_the_run(name, fixed):
     spec = get_task(name)
     base = dict(spec.defaults(), **fixed, seed=4)

@@ -14,11 +14,12 @@ from pathlib import Path
 import numpy as np
 
 import dexhand
-from dexhand.sim import Pulse, Simulation
+from dexhand.sim import Pulse
 
 from .grasp_task import GraspTask
 from .registry import TaskParam, TaskSpec, common_summary, register_task
-from .report import ControllerCounters, controller_counters, finish_figure, lock_step_config
+from .report import (ControllerCounters, controller_counters, finish_figure, lock_step_config,
+                     task_simulation)
 
 
 @dataclasses.dataclass
@@ -36,6 +37,8 @@ class HoldResult(ControllerCounters):
     real_time_factor: float
     t_hold: float = 0.0              # s, when HOLD began
     friction: float | None = None    # the object's lateral friction if set (None: the URDF's)
+    mass: float | None = None        # the object's simulated mass if set, kg (None: the URDF's)
+    tension_noise: float | None = None  # tension sensor noise std if set, N (None: 0.03)
     pull_start: float = 1.0
     pull_duration: float = 1.0
     recording: object = dataclasses.field(repr=False, default=None)
@@ -59,15 +62,18 @@ class HoldResult(ControllerCounters):
 def run_hold(object: str = "block", duration: float = 3.0, pull_force: float = 1.0,
              pull_start: float = 1.0, pull_duration: float = 1.0, seed: int = 0,
              friction: float | None = None, config: dexhand.ControllerConfig | None = None, plot: str | Path | None = None,
-             progress: bool = False) -> HoldResult:
+             progress: bool = False, mass: float | None = None,
+             tension_noise: float | None = None) -> HoldResult:
     """Run the hold task in-process against the simulated hand and summarise it.
 
     The pull is a force along the palm's -x (away from the fingers), on from
     ``pull_start`` for ``pull_duration`` seconds. ``friction``: the object's lateral
     friction coefficient in pybullet (the hand's links have 1.0 and Bullet multiplies the
     two, so it is the effective fingertip-object mu; None keeps the URDF's value).
+    ``mass``, ``tension_noise``: the plant's object mass (kg) and tension-sensor noise (N)
+    instead of the defaults (report.task_simulation).
     """
-    sim = Simulation(object=object, seed=seed)
+    sim = task_simulation(object, seed, mass, tension_noise)
     if friction is not None:
         if not (np.isfinite(friction) and friction >= 0):
             sim.close()
@@ -99,7 +105,8 @@ def run_hold(object: str = "block", duration: float = 3.0, pull_force: float = 1
         max_slip_ratio=float(slip.max()),
         **controller_counters(a, i0 if i0 < len(t) else 0),
         real_time_factor=float(duration / wall), t_hold=float(hold_from), friction=friction,
-        pull_start=pull_start, pull_duration=pull_duration, recording=rec,
+        pull_start=pull_start, pull_duration=pull_duration, recording=rec, mass=mass,
+        tension_noise=tension_noise,
         slip_events=list(task.events))
     if plot is not None:
         plot_hold(result, cfg, Path(plot), hold_from)
@@ -122,7 +129,8 @@ def hold_summary(result: HoldResult, seed: int) -> dict:
     d = common_summary("hold", result.object, seed, result, a, i0, completed, outcome)
     d.update(duration=result.duration, pull_force=result.pull_force,
              pull_start=result.pull_start, pull_duration=result.pull_duration,
-             friction=result.friction, max_displacement_mm=result.max_displacement_mm,
+             friction=result.friction, mass=result.mass, tension_noise=result.tension_noise,
+             max_displacement_mm=result.max_displacement_mm,
              final_displacement_mm=result.final_displacement_mm,
              closing_time_s=result.closing_time_s, max_slip_ratio=result.max_slip_ratio)
     return d
@@ -130,11 +138,12 @@ def hold_summary(result: HoldResult, seed: int) -> dict:
 
 def run_hold_summary(object: str = "block", duration: float = 3.0, pull_force: float = 1.0,
                      pull_start: float = 1.0, pull_duration: float = 1.0, seed: int = 0,
-                     friction: float | None = None) -> dict:
+                     friction: float | None = None, mass: float | None = None,
+                     tension_noise: float | None = None) -> dict:
     """run_hold with these parameters (no plot), as hold_summary's dict."""
     return hold_summary(run_hold(object=object, duration=duration, pull_force=pull_force,
                                  pull_start=pull_start, pull_duration=pull_duration, seed=seed,
-                                 friction=friction), seed)
+                                 friction=friction, mass=mass, tension_noise=tension_noise), seed)
 
 
 register_task(TaskSpec("hold", run_hold_summary, (
@@ -145,6 +154,9 @@ register_task(TaskSpec("hold", run_hold_summary, (
     TaskParam("pull_duration", 1.0, float, "--pull-duration", "s"),
     TaskParam("seed", 0, int, "--seed"),
     TaskParam("friction", None, float, "--friction", "object lateral friction (effective mu)"),
+    TaskParam("mass", None, float, "--mass", "object mass, kg (None: the URDF's)"),
+    TaskParam("tension_noise", None, float, "--tension-noise",
+              "tension sensor noise std, N (None: 0.03)", aliases=("noise.tension",)),
 ), doc="grasp, hold, ride out a pull"))
 
 
