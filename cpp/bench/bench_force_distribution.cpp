@@ -22,6 +22,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -41,6 +42,26 @@ double thread_cpu_us() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return 1e6 * static_cast<double>(ts.tv_sec) + 1e-3 * static_cast<double>(ts.tv_nsec);
+}
+
+// The machine's own stalls, charged to this thread: spin for cpu_seconds reading the
+// thread CPU clock; consecutive reads are ~0.1 us of code apart, so a larger gap is time
+// the thread was charged without running its code (interrupts, the hypervisor, the
+// kernel's work on its behalf). No solver can keep a limit tighter than this: a stall
+// inside a unit of work that has started is past its control. Returns the max gap and
+// the count of gaps over `over_us` (us).
+std::pair<double, long> cpu_clock_stalls(double cpu_seconds, double over_us) {
+  double prev = thread_cpu_us();
+  const double end = prev + 1e6 * cpu_seconds;
+  double worst = 0.0;
+  long over = 0;
+  while (prev < end) {
+    const double now = thread_cpu_us();
+    worst = std::max(worst, now - prev);
+    if (now - prev > over_us) ++over;
+    prev = now;
+  }
+  return {worst, over};
 }
 
 Contact on_sphere(double az, double el, double r, double mu) {
@@ -199,6 +220,9 @@ void BM_RandomSolvesAgainstTheLimit(benchmark::State& state) {
   double worst_cpu = 0.0;
   long worst_k = -1;
   int worst_iters = 0, worst_polish = 0, worst_status = -1, worst_k_vars = -1;
+  // The machine's stalls in the same run, over a CPU time like the solves' (1 s per
+  // 10^4 solves at ~100-200 us each would be too long on a shared machine: 1 s in all).
+  const auto stalls = cpu_clock_stalls(1.0, 20.0);
   for (auto _ : state) {
     us.clear();
     cpu.clear();
@@ -241,6 +265,8 @@ void BM_RandomSolvesAgainstTheLimit(benchmark::State& state) {
   state.counters["over_limit"] = static_cast<double>(us.end() - std::upper_bound(us.begin(), us.end(), limit));
   state.counters["cpu_over_limit"] = static_cast<double>(cpu.end() - std::upper_bound(cpu.begin(), cpu.end(), limit));
   for (const auto& f : status) state.counters[std::string("n_") + f.first] = static_cast<double>(f.second);
+  state.counters["probe_stall_max_us"] = stalls.first;      // max CPU-clock gap in 1 s of spinning
+  state.counters["probe_stalls_over_20us"] = static_cast<double>(stalls.second);  // per CPU second
   state.counters["worst_call"] = static_cast<double>(worst_k);
   state.counters["worst_iters"] = worst_iters;
   state.counters["worst_polish"] = worst_polish;

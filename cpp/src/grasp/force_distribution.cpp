@@ -419,10 +419,21 @@ const ForceDistributionResult& ForceDistribution::solve(
     c_int st = OSQP_SOLVED;
     bool ran = false;  // OSQP ran at least one chunk in this call
     if (!done) {
-      push_to_osqp();
-      if (osqp_error_) {
-        finish(ForceStatus::kSolverError, t0);
-        return result_;
+      // The update is a unit of its own: osqp_update_A re-factorises the KKT matrix
+      // (median 5.6 us, max 30 us in the random bench), so it is guarded and counted like a chunk.
+      if (settings_.time_limit_us > 0.0 && !out_of_time_ &&
+          settings_.time_limit_us - std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() <=
+              kUnitGuard * max_unit_us_) {
+        out_of_time_ = true;
+      }
+      if (!out_of_time_) {
+        const auto tu = std::chrono::steady_clock::now();
+        push_to_osqp();
+        account_unit(tu);
+        if (osqp_error_) {
+          finish(ForceStatus::kSolverError, t0);
+          return result_;
+        }
       }
       const int budget = settings_.max_iter;
       const int chunk = settings_.polish_interval > 0 ? settings_.polish_interval : budget;
