@@ -179,9 +179,18 @@ BENCHMARK(BM_DistributeForces)
 // moments to 30 mN m) and f_min in 0.1-3 N, so that both feasible and infeasible calls
 // occur. Reports p50 / p99 / p99.9 / max of the whole call, wall and thread CPU, the
 // counts over the limit, and the statuses. DEXHAND_BENCH_SOLVES changes the count.
+// What bounds the max here is the machine, not the solver: on this shared VM a thread
+// is charged CPU time it did not run (probe_stall_max_us: up to ~0.5 ms in 1 s of
+// spinning; calls of 15 ms CPU were seen at load 8 on 2 cores), and a stall inside a
+// unit of work (a 3 us polish measured at 108 us, CPU = wall) is past any check. With
+// DEXHAND_BENCH_PASSES=2 the sequence runs twice: cpu_over_limit_both_passes counts
+// the calls over the limit in both (the solver's own overshoot), cpu_max_of_min_2_passes_us
+// is the max over calls of the lesser CPU time of the two.
 void BM_RandomSolvesAgainstTheLimit(benchmark::State& state) {
   const char* env = std::getenv("DEXHAND_BENCH_SOLVES");
   const long solves = env ? std::max(1000L, std::atol(env)) : 100000L;
+  const char* penv = std::getenv("DEXHAND_BENCH_PASSES");
+  const int passes = penv && std::atoi(penv) >= 2 ? 2 : 1;
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   auto u = [&](double a, double b) { return a + (b - a) * uni(rng); };
@@ -191,41 +200,47 @@ void BM_RandomSolvesAgainstTheLimit(benchmark::State& state) {
   };
   std::vector<Case> cases;
   ForceDistributionSettings s;  // the loop's defaults: 500 us, polishing, fixed rho
-  while (cases.size() < 500) {
-    const int n = 2 + static_cast<int>(cases.size() % 4);
-    std::vector<Contact> cs;
-    for (int i = 0; i < n; ++i) {
-      const double az = u(0.0, 2 * kPi), el = u(-1.2, 1.2);
-      const Eigen::Vector3d p(0.03 * std::cos(el) * std::cos(az), 0.03 * std::cos(el) * std::sin(az), 0.03 * std::sin(el));
-      const Eigen::Vector3d nrm = -p.normalized() + 0.3 * Eigen::Vector3d(u(-1, 1), u(-1, 1), u(-1, 1));
-      const double pick = uni(rng);
-      const ContactModel m = pick < 0.4 ? ContactModel::kHardFinger
-                             : pick < 0.9 ? ContactModel::kSoftFinger : ContactModel::kFrictionless;
-      const double mt = m == ContactModel::kSoftFinger && uni(rng) < 0.7 ? u(0.001, 0.01) : 0.0;
-      cs.emplace_back(p, nrm, m, u(0.2, 1.0), mt);
+  const auto make_cases = [&]() {
+    rng.seed(11);
+    uni.reset();
+    cases.clear();
+    while (cases.size() < 500) {
+      const int n = 2 + static_cast<int>(cases.size() % 4);
+      std::vector<Contact> cs;
+      for (int i = 0; i < n; ++i) {
+        const double az = u(0.0, 2 * kPi), el = u(-1.2, 1.2);
+        const Eigen::Vector3d p(0.03 * std::cos(el) * std::cos(az), 0.03 * std::cos(el) * std::sin(az), 0.03 * std::sin(el));
+        const Eigen::Vector3d nrm = -p.normalized() + 0.3 * Eigen::Vector3d(u(-1, 1), u(-1, 1), u(-1, 1));
+        const double pick = uni(rng);
+        const ContactModel m = pick < 0.4 ? ContactModel::kHardFinger
+                               : pick < 0.9 ? ContactModel::kSoftFinger : ContactModel::kFrictionless;
+        const double mt = m == ContactModel::kSoftFinger && uni(rng) < 0.7 ? u(0.001, 0.01) : 0.0;
+        cs.emplace_back(p, nrm, m, u(0.2, 1.0), mt);
+      }
+      Case c;
+      c.grasp = std::make_unique<Grasp>(cs);
+      try {
+        c.fd = std::make_unique<ForceDistribution>(*c.grasp, s);
+      } catch (const std::exception&) {
+        continue;
+      }
+      cases.push_back(std::move(c));
     }
-    Case c;
-    c.grasp = std::make_unique<Grasp>(cs);
-    try {
-      c.fd = std::make_unique<ForceDistribution>(*c.grasp, s);
-    } catch (const std::exception&) {
-      continue;
-    }
-    cases.push_back(std::move(c));
-  }
-  std::vector<double> us, cpu;
+  };
+  std::vector<double> us, cpu, cpu_again;
   us.reserve(static_cast<size_t>(solves));
   cpu.reserve(static_cast<size_t>(solves));
   std::map<std::string, long> status;
   double worst_cpu = 0.0;
   long worst_k = -1;
   int worst_iters = 0, worst_polish = 0, worst_status = -1, worst_k_vars = -1;
-  // The machine's stalls in the same run, over a CPU time like the solves' (1 s per
-  // 10^4 solves at ~100-200 us each would be too long on a shared machine: 1 s in all).
+  // The machine's stalls in the same run (1 s of spinning).
   const auto stalls = cpu_clock_stalls(1.0, 20.0);
-  for (auto _ : state) {
-    us.clear();
-    cpu.clear();
+  // One pass of the sequence; the first pass keeps the statistics.
+  const auto run_pass = [&](std::vector<double>* wall_out, std::vector<double>& cpu_out, bool first) {
+    make_cases();
+    cpu_out.clear();
+    if (wall_out) wall_out->clear();
     for (long k = 0; k < solves; ++k) {
       Case& c = cases[static_cast<size_t>(k % static_cast<long>(cases.size()))];
       const double mass = u(0.01, 1.0);
@@ -236,17 +251,36 @@ void BM_RandomSolvesAgainstTheLimit(benchmark::State& state) {
       const auto t0 = std::chrono::steady_clock::now();
       const ForceDistributionResult& res = c.fd->solve(*c.grasp, w, f_min, 50.0);
       const auto t1 = std::chrono::steady_clock::now();
-      cpu.push_back(thread_cpu_us() - c0);
-      us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      cpu_out.push_back(thread_cpu_us() - c0);
+      if (wall_out) wall_out->push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      if (!first) continue;
       ++status[to_string(res.status)];
-      if (cpu.back() > worst_cpu) {
-        worst_cpu = cpu.back();
+      if (cpu_out.back() > worst_cpu) {
+        worst_cpu = cpu_out.back();
         worst_k = k;
         worst_iters = res.iterations;
         worst_polish = res.polish_solves;
         worst_status = static_cast<int>(res.status);
         worst_k_vars = c.fd->num_variables();
       }
+    }
+  };
+  for (auto _ : state) {
+    run_pass(&us, cpu, true);
+    if (passes == 2) {
+      // The same sequence again from fresh workspaces: a call over the limit by its own
+      // work is over in both passes; one hit by a stall of the machine, in one only
+      // (the two passes can differ slightly: the time limit stops some calls early).
+      run_pass(nullptr, cpu_again, false);
+      double max_of_min = 0.0;
+      long both = 0;
+      for (long k = 0; k < solves; ++k) {
+        const double m2 = std::min(cpu[static_cast<size_t>(k)], cpu_again[static_cast<size_t>(k)]);
+        max_of_min = std::max(max_of_min, m2);
+        if (m2 > s.time_limit_us) ++both;
+      }
+      state.counters["cpu_max_of_min_2_passes_us"] = max_of_min;
+      state.counters["cpu_over_limit_both_passes"] = static_cast<double>(both);
     }
   }
   std::sort(us.begin(), us.end());
