@@ -64,8 +64,12 @@
 ///
 /// Time. With time_limit_us > 0 the whole call, polishing included, stays within it:
 /// OSQP's own limit is set to what is left before each chunk, and no chunk or polish is
-/// started when twice the longest unit of work so far would cross the limit
-/// (bench_force_distribution.cpp measures p50 / p99 / p99.9 / max against it).
+/// started when twice the longest unit of work so far would cross the limit (the units:
+/// an ADMM chunk, a polish, the OSQP update with its KKT re-factorisation). So the call
+/// ends within the limit plus what one unit's own work can exceed it by; a stall of the
+/// machine inside a unit that has started (an interrupt, preemption, the hypervisor) is
+/// past any check and adds to it. bench_force_distribution.cpp measures p50 / p99 /
+/// p99.9 / max against the limit, and tells the two apart (DEXHAND_BENCH_PASSES=2).
 
 #include <chrono>
 #include <cstdint>
@@ -124,7 +128,8 @@ struct ForceDistributionSettings {
   int max_polish_solves = 400;
   /// Wall-clock bound on the whole call (us), ADMM and polishing included; 0 = none (lock-
   /// step hosts: iterations and max_polish_solves bound the work). A unit of work (an
-  /// ADMM chunk, a polish) is not started if the longest one so far would cross it.
+  /// ADMM chunk, a polish, the OSQP update) is not started if twice the longest one so
+  /// far would cross it.
   double time_limit_us = 500.0;
   /// Slack allowed in the exact cone/bound check, N per N of the largest force component
   /// (at least 1 N): 1e-5 N below 1 N, 5e-3 N at 500 N.
