@@ -130,7 +130,7 @@ def test_close_then_hold_holds_the_block_and_answers_every_state(pair):
     assert stats["overruns"] <= 0.1 * stats["ticks"], stats
     # At start-up the first HAND_STATE may come before the first OBJECT_STATE, and CLOSE
     # needs the object: the controller rejects that tick (safe command). Nothing else.
-    assert stats["rejected_inputs"] <= 5, stats
+    assert stats["rejected_inputs"] <= 5, {k: v for k, v in stats.items() if k.startswith("rejected")}
     # The loop allocated nothing in any tick (the daemon's own malloc guard, self-checked).
     text = pair.daemon_log()
     assert "allocations in ticks: 0" in text and "allocation guard is not active" not in text, text
