@@ -40,7 +40,8 @@ from dexhand.sim import Ramp, Step
 
 from .grasp_task import GraspTask
 from .registry import TaskParam, TaskSpec, common_summary, register_task
-from .report import ControllerCounters, controller_counters, finish_figure, task_simulation
+from .report import (ControllerCounters, controller_counters, finish_figure, lock_step_config,
+                     task_simulation)
 
 #: Palm-frame pull directions by name. The thumb's contact normal is palm +x (it pushes the
 #: block toward the index and middle); z is tangential to all three contacts.
@@ -172,12 +173,7 @@ def run_slip(object: str = "block", force: float = 2.5, direction="tangential",
     u = pull_direction(direction)
     sim = task_simulation(object, seed, mass, tension_noise)
     try:
-        cfg = config
-        if cfg is None:
-            cfg = dexhand.ControllerConfig()
-            # Lock-step: no wall-clock bound on a QP solve, so a run repeats bit for bit on a
-            # loaded machine (the 200 us default belongs to the daemon).
-            cfg.qp_time_limit_us = 0.0
+        cfg = config if config is not None else lock_step_config(dexhand.ControllerConfig())
         cfg.object = object
         cfg.gravity = sim.gravity_palm
         if not reflex:

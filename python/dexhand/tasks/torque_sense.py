@@ -40,7 +40,8 @@ from dexhand.sim import Piecewise
 
 from .grasp_task import GraspTask
 from .registry import TaskParam, TaskSpec, common_summary, register_task
-from .report import ControllerCounters, controller_counters, finish_figure, task_simulation
+from .report import (ControllerCounters, controller_counters, finish_figure, lock_step_config,
+                     task_simulation)
 
 AXIS = np.array([1.0, 0.0, 0.0])  # palm x: the thumb's contact normal (twiddle.py's axis)
 
@@ -224,12 +225,7 @@ def run_torque_sense(object: str = "block", trials: int = 10, torque_min: float 
     duration = settle + int(trials) * TRIAL
     sim = task_simulation(object, seed, mass, tension_noise)
     try:
-        cfg = config
-        if cfg is None:
-            cfg = dexhand.ControllerConfig()
-            # Lock-step: no wall-clock bound on a QP solve, so a run repeats bit for bit on a
-            # loaded machine (the 200 us default belongs to the daemon).
-            cfg.qp_time_limit_us = 0.0
+        cfg = config if config is not None else lock_step_config(dexhand.ControllerConfig())
         cfg.object = object
         cfg.gravity = sim.gravity_palm
         ctrl = dexhand.GraspController(sim.hand, cfg)
