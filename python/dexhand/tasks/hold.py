@@ -8,7 +8,6 @@ grip when |f_t|/f_n passes the threshold (0.35) and lets it decay afterwards.
 from __future__ import annotations
 
 import dataclasses
-import time
 from pathlib import Path
 
 import numpy as np
@@ -16,10 +15,9 @@ import numpy as np
 import dexhand
 from dexhand.sim import Pulse
 
-from .grasp_task import GraspTask
 from .registry import TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, lock_step_config,
-                     task_simulation)
+                     run_grasp_hold, task_simulation)
 
 
 @dataclasses.dataclass
@@ -80,16 +78,9 @@ def run_hold(object: str = "block", duration: float = 3.0, pull_force: float = 1
             raise ValueError(f"run_hold: friction must be a finite number >= 0, got {friction!r}")
         sim.world.set_object_friction(sim.object_id, float(friction))
     cfg = config or lock_step_config(dexhand.ControllerConfig())
-    cfg.object = object
-    cfg.gravity = sim.gravity_palm
-    ctrl = dexhand.GraspController(sim.hand, cfg)
-    task = GraspTask(ctrl)
-    if pull_force > 0:
-        sim.add_disturbance(Pulse(force=(-pull_force, 0.0, 0.0), start=pull_start,
-                                  duration=pull_duration, frame="palm"))
-    wall = time.perf_counter()
-    rec = sim.run(task, duration=duration, progress=progress)
-    wall = time.perf_counter() - wall
+    pull = ([Pulse(force=(-pull_force, 0.0, 0.0), start=pull_start, duration=pull_duration,
+                   frame="palm")] if pull_force > 0 else [])
+    rec, task, wall = run_grasp_hold(sim, cfg, object, pull, duration, progress)
     a = rec.arrays
     t = a["t"]
     hold_from = task.t_hold if task.t_hold is not None else t[-1]

@@ -44,6 +44,28 @@ def lock_step_config(cfg):
     return cfg
 
 
+def run_grasp_hold(sim, cfg, object: str, disturbances, duration: float,
+                   progress: bool = False):
+    """The run the hold, slip and torque-sense tasks share: ``cfg`` set to the object and
+    the world's palm-frame gravity, a GraspController and its GraspTask (CLOSE, then HOLD),
+    the disturbances added, ``duration`` simulated seconds. Returns (recording, task, wall
+    seconds of the run). The caller closes ``sim``."""
+    import time
+
+    import dexhand
+
+    from .grasp_task import GraspTask
+
+    cfg.object = object
+    cfg.gravity = sim.gravity_palm
+    task = GraspTask(dexhand.GraspController(sim.hand, cfg))
+    for d in disturbances:
+        sim.add_disturbance(d)
+    wall = time.perf_counter()
+    rec = sim.run(task, duration=duration, progress=progress)
+    return rec, task, time.perf_counter() - wall
+
+
 def task_simulation(object: str, seed: int, mass: float | None = None,
                     tension_noise: float | None = None):
     """The Simulation a task runs in, with the two plant parameters a sweep varies:

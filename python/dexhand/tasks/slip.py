@@ -30,7 +30,6 @@ dexhand.sim Ramp or Step on the object's centre of mass in the palm frame.
 from __future__ import annotations
 
 import dataclasses
-import time
 from pathlib import Path
 
 import numpy as np
@@ -38,10 +37,9 @@ import numpy as np
 import dexhand
 from dexhand.sim import Ramp, Step
 
-from .grasp_task import GraspTask
 from .registry import TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, lock_step_config,
-                     task_simulation)
+                     run_grasp_hold, task_simulation)
 
 #: Palm-frame pull directions by name. The thumb's contact normal is palm +x (it pushes the
 #: block toward the index and middle); z is tangential to all three contacts.
@@ -174,21 +172,15 @@ def run_slip(object: str = "block", force: float = 2.5, direction="tangential",
     sim = task_simulation(object, seed, mass, tension_noise)
     try:
         cfg = config if config is not None else lock_step_config(dexhand.ControllerConfig())
-        cfg.object = object
-        cfg.gravity = sim.gravity_palm
         if not reflex:
             # The switch: the reflex still judges |f_t|/f_n (and counts firings) but never
             # raises the grip (slip_reflex.cpp: grip += raise_rate * dt while firing).
             cfg.slip.raise_rate = 0.0
-        ctrl = dexhand.GraspController(sim.hand, cfg)
-        task = GraspTask(ctrl)
         f = tuple(force * u)
-        if force > 0:
-            sim.add_disturbance(Ramp(force=f, start=pull_start, duration=ramp, frame="palm")
-                                if profile == "ramp" else Step(force=f, start=pull_start, frame="palm"))
-        wall = time.perf_counter()
-        rec = sim.run(task, duration=duration, progress=progress)
-        wall = time.perf_counter() - wall
+        pull = ([Ramp(force=f, start=pull_start, duration=ramp, frame="palm")
+                 if profile == "ramp" else Step(force=f, start=pull_start, frame="palm")]
+                if force > 0 else [])
+        rec, task, wall = run_grasp_hold(sim, cfg, object, pull, duration, progress)
     finally:
         sim.close()
     a = rec.arrays

@@ -30,7 +30,6 @@ simulator's ground truth (the applied torque) only scores the answers.
 from __future__ import annotations
 
 import dataclasses
-import time
 from pathlib import Path
 
 import numpy as np
@@ -38,10 +37,9 @@ import numpy as np
 import dexhand
 from dexhand.sim import Piecewise
 
-from .grasp_task import GraspTask
 from .registry import TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, lock_step_config,
-                     task_simulation)
+                     run_grasp_hold, task_simulation)
 
 AXIS = np.array([1.0, 0.0, 0.0])  # palm x: the thumb's contact normal (twiddle.py's axis)
 
@@ -226,15 +224,8 @@ def run_torque_sense(object: str = "block", trials: int = 10, torque_min: float 
     sim = task_simulation(object, seed, mass, tension_noise)
     try:
         cfg = config if config is not None else lock_step_config(dexhand.ControllerConfig())
-        cfg.object = object
-        cfg.gravity = sim.gravity_palm
-        ctrl = dexhand.GraspController(sim.hand, cfg)
-        task = GraspTask(ctrl)
-        for tr in schedule:
-            sim.add_disturbance(tr.disturbance())
-        wall = time.perf_counter()
-        rec = sim.run(task, duration=duration, progress=progress)
-        wall = time.perf_counter() - wall
+        rec, task, wall = run_grasp_hold(sim, cfg, object, [tr.disturbance() for tr in schedule],
+                                         duration, progress)
     finally:
         sim.close()
     a = rec.arrays
