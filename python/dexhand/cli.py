@@ -168,7 +168,8 @@ def main(argv: list[str] | None = None) -> int:
                    help="posture for the fingertip poses: all joints zero, or mid-range")
     p.set_defaults(func=cmd_info)
     p = sub.add_parser("run", help=cmd_run.__doc__.splitlines()[0], description=cmd_run.__doc__,
-                       epilog="also: " + ", ".join(f"dexhand run {t} --help" for t in RUN_OWN_OPTIONS))
+                       epilog="also: " + ", ".join(f"dexhand run {t} --help"
+                                                   for t in RUN_OWN_OPTIONS + ("controlled-slip",)))
     _add_run_arguments(p, task=True)
     p.set_defaults(func=cmd_run)
     from dexhand.bus import demo as bus_demo  # the README demo: daemon + sim over LCM (issue 6)
@@ -184,6 +185,10 @@ def main(argv: list[str] | None = None) -> int:
 
     bus_tools.register(sub)
     argv = sys.argv[1:] if argv is None else list(argv)
+    if len(argv) >= 2 and argv[0] == "run" and argv[1] == "controlled-slip":
+        from dexhand.tasks import controlled_slip  # issue 16: its own options
+
+        return controlled_slip.cli_main(argv[2:])
     if len(argv) >= 2 and argv[0] == "run" and argv[1] in RUN_OWN_OPTIONS:
         from dexhand.tasks import task_cli  # issue 14: tasks with their own options
 

@@ -5,6 +5,7 @@ Simulation's controller protocol) that drives a ``dexhand.GraspController`` thro
 modes; ``run_*`` functions run one against the simulated hand and summarise it.
 """
 
+from .controlled_slip import ControlledSlipResult, run_controlled_slip
 from .grasp_task import GraspTask, Phase
 from .hold import HoldResult, hold_summary, run_hold, run_hold_summary
 from .manipulate import ObjectTrajectoryTask
@@ -14,7 +15,7 @@ from .slip import SlipResult, run_slip
 from .torque_sense import TorqueSenseResult, run_torque_sense
 from .twiddle import TwiddleResult, run_twiddle, run_twiddle_summary, twiddle_summary
 
-__all__ = ["COMMON_KEYS", "GraspTask", "HoldResult", "ObjectTrajectoryTask", "Phase",
+__all__ = ["COMMON_KEYS", "ControlledSlipResult", "run_controlled_slip", "GraspTask", "HoldResult", "ObjectTrajectoryTask", "Phase",
            "PinchResult", "SlipResult", "TASKS", "TIMING_KEYS", "TaskParam", "TaskSpec",
            "TorqueSenseResult", "TwiddleResult", "get_task", "hold_summary", "pinch_summary",
            "register_task", "run_hold", "run_hold_summary", "run_pinch", "run_pinch_summary",

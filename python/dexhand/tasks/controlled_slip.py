@@ -1,0 +1,632 @@
+"""The controlled-slip task (seed 000, Brock 1987): choose the grip so that the object
+slips the way we want, and check in simulation that the predicted constraint state is
+what happens.
+
+The grasp: the block between the thumb (one face) and the index and middle (the other
+face), the palm up, the load along palm -z (gravity, 1.38 N, plus a pull ramped on):
+tangent to all three contacts. Seen in the grasp plane (palm x, z) it is seed 000's
+sec. 7.2 example: two point contacts with friction on opposite faces (the index and
+middle merged into one planar contact at their force-weighted mean point, with their
+summed normal force). Reference frame of the analysis: origin at the object's centre of
+mass, X = palm x, Y = palm z, Z = -palm y (SlipGrasp planar: the X-Y plane).
+
+The analysis (dexhand.slip, all from the grasp as measured in the simulator just before
+the grip is lowered: contact points, face normals, normal forces; mu the simulator's):
+- contact types from the contact wrenches (eq. 5.9 + 6.2): 2 stick, 3 slide, 4 lost;
+- the motion each state leaves under the load (eq. 3.2, 2.43): [2, 2] held; [3, 3] two
+  sliding faces leave more than one twist (the slide along the load and rotations about
+  points of the contact line); the rotations are blocked at second order by the flat
+  faces (eq. 2.42 on the cone's generators, narrow_by_finite_motion below), which leaves
+  the one twist: translation along the load;
+- grasp_force_range: the grip band in which the grasp is in the desired state.
+
+The task: close and hold at ``hold_grip``, ramp the pull on (still held, [2, 2]), then
+lower the grip (the slip reflex's raise off: it judges but never raises) to the grip the
+analysis picks inside the desired band (``desired='slide'``: [3, 3], the block slides
+along the load; ``desired='hold'``: [2, 2], it stays), and, for the slide, raise the
+grip back to ``hold_grip`` when the block has slid ``target_distance`` in the hand.
+
+Friction sharing, measured (the spring model of eq. 5.9 needs one): in pybullet with this
+controller the tangential load splits among the three contacts in proportion to their
+normal forces (grip 2 N, 1.5 N pull: |f_t|/f_n 0.48, 0.49, 0.48 at thumb, index,
+middle), so the prediction gives each contact a tangential stiffness proportional to its
+normal force; then every contact reaches mu at the same load, as in the simulator.
+
+What is measured against it: each contact's drift in the object frame (true contact
+point, from the lowering on): over SLIDE_DRIFT_M it slid (3), else it stuck (2); a contact
+with no touching point at the end is lost (4). The obtained twist is the object's true
+motion in the palm frame over the slip, compared with the predicted twist's axis.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+
+import dexhand
+from dexhand.sim import Ramp
+
+from .registry import TaskParam, TaskSpec, common_summary, register_task
+from .report import ControllerCounters, controller_counters, finish_figure, lock_step_config
+
+#: Contact drift in the object frame (m) beyond which the simulated contact slid. A held
+#: block's contacts drift 0.1-0.6 mm under the full load here (the fingertips roll).
+SLIDE_DRIFT_M = 0.002
+#: Desired states by name, as the thesis's contact type numbers (thumb, fingers).
+DESIRED = {"slide": (3, 3), "hold": (2, 2)}
+#: Palm frame -> the analysis's frame (X = palm x, Y = palm z, Z = -palm y).
+PALM_TO_REF = np.array([[1.0, 0, 0], [0, 0, 1.0], [0, -1.0, 0]])
+#: Fingertip stiffness of the prediction (eq. 5.1; contact frame x, y tangent, z normal):
+#: tangential per newton of normal force (N/m per N), normal, and about the normal.
+K_T_PER_N = 1000.0
+K_N = 2000.0
+K_TWIST = 0.05
+#: The controller's friction cones in this task (ControllerConfig.mu; see start()).
+CONTROLLER_MU = 2.0
+#: How early the grip is raised before the target distance, in seconds of the current
+#: sliding speed (_LowerThenRaise).
+RAISE_LEAD_S = 0.02
+#: Clearance tolerance of the finite-motion check (m), see narrow_by_finite_motion.
+FINITE_TOL_M = 1e-12
+
+
+def _quat_matrix(q) -> np.ndarray:
+    w, x, y, z = q
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+@dataclasses.dataclass
+class MeasuredGrasp:
+    """The planar grasp as the simulator has it at one tick (reference frame above)."""
+
+    points: np.ndarray        # 2 x 3, m: thumb, fingers (force-weighted mean of index, middle)
+    normals: np.ndarray       # 2 x 3, outward unit face normals
+    normal_forces: np.ndarray  # 2, N (thumb; index + middle)
+    grip: float               # the controller's grip at that tick, N
+    mu: float
+    weight: np.ndarray        # 3, N: gravity on the object, palm frame
+
+    def scaled(self, grip: float) -> np.ndarray:
+        """The normal forces at another grip: measured proportional (grip 2 N: thumb 3.02,
+        index + middle 2.98 N; 4 N: 6.0, 5.9)."""
+        return self.normal_forces * (grip / self.grip)
+
+
+def measure_grasp(a: dict, i: int, mu: float, mass: float, gravity_palm) -> MeasuredGrasp:
+    """The planar grasp at tick ``i`` of a recording's arrays ``a`` (true values)."""
+    p = a["object_position_true"][i]
+    R = _quat_matrix(a["object_quaternion_true"][i])
+    cp = a["contact_point_true"][i, :3]
+    fn = a["contact_normal_force_true"][i, :3]
+    if not np.all(a["contact_count"][i, :3] > 0):
+        raise RuntimeError(f"controlled-slip: a grasp finger is not touching at t = "
+                           f"{a['t'][i]:.3f} s (contact counts {a['contact_count'][i, :3]})")
+    fingers = (fn[1] * cp[1] + fn[2] * cp[2]) / (fn[1] + fn[2])
+    pts = np.array([cp[0] - p, fingers - p])
+    # The face normal: the object axis closest to palm x, outward on each contact's side.
+    k = int(np.argmax(np.abs(R[0, :])))
+    ax = R[:, k]
+    normals = np.array([ax * np.sign(ax @ pts[j]) for j in range(2)])
+    return MeasuredGrasp(points=pts @ PALM_TO_REF.T, normals=normals @ PALM_TO_REF.T,
+                         normal_forces=np.array([fn[0], fn[1] + fn[2]]),
+                         grip=float(a["status_grip"][i]), mu=mu,
+                         weight=mass * np.asarray(gravity_palm, dtype=float))
+
+
+def slip_grasp(m: MeasuredGrasp, normal_forces) -> "dexhand.slip.SlipGrasp":
+    """The dexhand.slip SlipGrasp (planar, flat faces) with tangential stiffness
+    proportional to ``normal_forces`` (the measured sharing, module doc)."""
+    from dexhand import slip
+
+    contacts = []
+    for j in range(2):
+        kt = K_T_PER_N * max(float(normal_forces[j]), 1e-6)
+        contacts.append(slip.make_slip_contact(m.points[j], m.normals[j],
+                                               np.array([kt, kt, K_N, 0, 0, K_TWIST]), m.mu,
+                                               0.0, slip.LocalSurface.plane()))
+    return slip.SlipGrasp(contacts, planar=True)
+
+
+def load_wrench(m: MeasuredGrasp, pull_palm) -> np.ndarray:
+    """Gravity plus the pull (palm frame, at the centre of mass) in the reference frame."""
+    f = PALM_TO_REF @ (m.weight + np.asarray(pull_palm, dtype=float))
+    return np.concatenate([f, np.zeros(3)])
+
+
+def grasp_wrenches(normal_forces) -> list:
+    """Contact-frame grasp wrenches: the finger pushes along the contact's -z."""
+    return [np.array([0, 0, -float(F), 0, 0, 0]) for F in normal_forces]
+
+
+def narrow_by_finite_motion(grasp, state, motion) -> np.ndarray | None:
+    """Seed 000 eq. 2.42 on a "more than one twist" result: the generators of T (rays, and
+    both signs of lineality vectors) whose finite motion every touching contact's local
+    surface permits; the one that is left (as a unit twist) if exactly one direction is
+    left, else None. Checked on the generators only, not on the cone's interior.
+    FINITE_TOL_M absorbs rounding (a translation along a face: clearance +-1.6e-16 m),
+    not the second-order penetration of a rotation (7.5e-9 m at a 1 mrad step, 15 mm arm)."""
+    from dexhand._core import slip as _s
+
+    gens = motion.closure
+    cands = [np.asarray(r) for r in gens.rays]
+    for v in gens.lineality:
+        cands += [np.asarray(v), -np.asarray(v)]
+    touching = [c for c, t in zip(grasp.contacts, state) if int(t) != 4]
+    ok = []
+    for t in cands:
+        n = np.linalg.norm(t)
+        if n < 1e-12:
+            continue
+        t = t / n
+        if all(_s.finite_motion_permitted(c.surface, c.frame, t, grasp.finite_step, 8,
+                                          FINITE_TOL_M) for c in touching):
+            if not any(np.allclose(t, u, atol=1e-9) for u in ok):
+                ok.append(t)
+    return ok[0] if len(ok) == 1 else None
+
+
+@dataclasses.dataclass
+class Prediction:
+    state: tuple            # thesis numbers (thumb, fingers)
+    outcome: str            # held, unique, multiple
+    twist: np.ndarray | None  # unit twist [v; w] in the reference frame (unique or narrowed)
+    narrowed: bool          # the twist came from narrow_by_finite_motion
+
+
+def predict(m: MeasuredGrasp, grip: float, pull_palm) -> Prediction:
+    """The constraint state and its motion at ``grip`` under gravity + ``pull_palm``."""
+    from dexhand import slip
+
+    F = m.scaled(grip)
+    g = slip_grasp(m, F)
+    w = load_wrench(m, pull_palm)
+    state = slip.constraint_state(g, grasp_wrenches(F), w)
+    types = [slip.contact_type(c) for c in state]
+    mo = slip.state_motion(g, types, w)
+    out = {0: "held", 1: "unique", 2: "multiple"}[int(mo.outcome.value)]
+    twist, narrowed = None, False
+    if out == "unique":
+        twist = np.asarray(mo.twist) / np.linalg.norm(mo.twist)
+    elif out == "multiple":
+        twist = narrow_by_finite_motion(g, state, slip.slip_motion(
+            slip._s.grasp_permissible_twists(g, types), w))
+        narrowed = twist is not None
+    return Prediction(tuple(int(c) for c in state), out, twist, narrowed)
+
+
+def grip_band(m: MeasuredGrasp, pull_palm, desired, lo: float, hi: float) -> list:
+    """grasp_force_range in grip units: the grips in [lo, hi] (N) at which the grasp is
+    in ``desired``. The magnitude m_g is the total normal force, linear in the grip."""
+    from dexhand import slip
+
+    total = float(m.normal_forces.sum())
+    unit = m.normal_forces / total
+    g = slip_grasp(m, unit)  # stiffness proportional: the scale of unit does not matter
+    per_grip = total / m.grip
+    out = slip.grasp_force_range(g, grasp_wrenches(unit), load_wrench(m, pull_palm), desired,
+                                 lo * per_grip, hi * per_grip)
+    return [(a / per_grip, b / per_grip) for a, b in out]
+
+
+def simulated_state(a: dict, i0: int, i1: int) -> tuple[tuple, np.ndarray]:
+    """(thumb, fingers) contact types from the object-frame drift of the true contact
+    points between ticks i0 and i1, and each grasp finger's drift (m)."""
+    def obj(i, k):
+        return _quat_matrix(a["object_quaternion_true"][i]).T @ (
+            a["contact_point_true"][i, k] - a["object_position_true"][i])
+
+    drift = np.zeros(3)
+    lost = np.zeros(3, dtype=bool)
+    for k in range(3):
+        lost[k] = a["contact_count"][i1, k] == 0
+        if not lost[k]:
+            drift[k] = np.linalg.norm(obj(i1, k) - obj(i0, k))
+    def kind(d, l):
+        return 4 if l else (3 if d > SLIDE_DRIFT_M else 2)
+    fingers = 4 if lost[1] and lost[2] else (3 if max(drift[1], drift[2]) > SLIDE_DRIFT_M else 2)
+    return (kind(drift[0], lost[0]), fingers), drift
+
+
+@dataclasses.dataclass
+class ControlledSlipResult(ControllerCounters):
+    object: str
+    seed: int
+    desired: str
+    desired_state: tuple
+    pull_n: float
+    hold_grip_n: float
+    slip_grip_n: float
+    grip_chosen: bool                 # slip_grip_n chosen by the analysis (not given)
+    predicted_band_n: list            # grips at which the desired state is predicted
+    predicted_onset_n: float          # grip at which the held state ends (nan: none)
+    onset_n: float                    # grip at which a contact first slid (nan: none)
+    predicted_state: tuple
+    predicted_outcome: str
+    predicted_twist: list | None
+    simulated_state: tuple
+    drift_mm: list                    # thumb, index, middle
+    obtained_twist: list              # object motion [v (m); angle-axis (rad)], palm frame
+    twist_axis_error_deg: float       # between predicted and obtained translation (nan: n/a)
+    target_distance_m: float
+    slid_distance_m: float            # the object's motion in the hand, from lowering on
+    final_distance_m: float
+    unwanted_slip: bool               # a slip other than the desired one happened
+    held: bool
+    real_time_factor: float
+    missed: list = dataclasses.field(default_factory=list)
+    recording: object = dataclasses.field(repr=False, default=None)
+    t_hold: float = 0.0
+    t_lower: float = 0.0
+    t_raise: float | None = None
+
+    @property
+    def ok(self) -> bool:
+        return not self.missed
+
+    def lines(self) -> list[str]:
+        band = ", ".join(f"{a:.2f}-{b:.2f}" for a, b in self.predicted_band_n) or "none"
+        tw = ("none" if self.predicted_twist is None else
+              "[" + ", ".join(f"{x:+.2f}" for x in self.predicted_twist) + "]")
+        return [
+            f"controlled-slip {self.object}: desired {self.desired} {list(self.desired_state)}, "
+            f"pull {self.pull_n:.2f} N + gravity along palm -z",
+            f"  predicted grip band {band} N; grip {'chosen' if self.grip_chosen else 'given'} "
+            f"{self.slip_grip_n:.2f} N (held at {self.hold_grip_n:.2f} N)",
+            f"  predicted onset {self.predicted_onset_n:.2f} N, simulated onset {self.onset_n:.2f} N",
+            f"  predicted state {list(self.predicted_state)} ({self.predicted_outcome}), twist {tw}"
+            f"; simulated state {list(self.simulated_state)}, drift "
+            + ", ".join(f"{d:.1f}" for d in self.drift_mm) + " mm",
+            f"  twist axis error {self.twist_axis_error_deg:.1f} deg; slid "
+            f"{1e3 * self.slid_distance_m:.1f} mm, final {1e3 * self.final_distance_m:.1f} mm"
+            + (f" (target {1e3 * self.target_distance_m:.1f} mm)" if self.target_distance_m else "")
+            + f"; unwanted slip: {'yes' if self.unwanted_slip else 'no'}",
+            *self.counter_lines(),
+            *(f"  MISSED: {m}" for m in self.missed),
+        ]
+
+
+def _check(**kw) -> None:
+    for k, v in kw.items():
+        if v is not None and not (np.isfinite(v) and v >= 0):
+            raise ValueError(f"controlled-slip: {k} must be a finite number >= 0, got {v!r}")
+
+
+class _LowerThenRaise:
+    """After HOLD: ramp the grip from hold to slip grip over ``lower_s``; once the object
+    has moved ``target`` (m) in the palm frame from where lowering began, raise it back."""
+
+    def __init__(self, sim, hold_grip, slip_grip, lower_s, target):
+        self.sim, self.hold, self.slip, self.lower_s, self.target = sim, hold_grip, slip_grip, lower_s, target
+        self.t0 = None
+        self.p0 = None
+        self.t_raise = None
+
+    def __call__(self, task, t):
+        c = task.controller
+        p = np.asarray(self.sim.truth()["object_position"])
+        if self.t0 is None:
+            self.t0, self.p0 = t, p
+        v = np.asarray(self.sim.truth()["object_linear_velocity"])
+        # Raised RAISE_LEAD_S early: the grip takes ~20 ms to stop a block sliding at
+        # 140 mm/s (measured, seed 0: 3 mm past the target without the lead).
+        if (self.t_raise is None and self.target
+                and np.linalg.norm(p - self.p0) + RAISE_LEAD_S * np.linalg.norm(v) >= self.target):
+            self.t_raise = t
+        if self.t_raise is not None:
+            c.set_grip(self.hold)
+        else:
+            s = min(1.0, (t - self.t0) / self.lower_s)
+            c.set_grip(self.hold + s * (self.slip - self.hold))
+
+
+def run_controlled_slip(object: str = "block", desired: str = "slide", pull: float = 1.0,
+                        hold_grip: float = 4.0, slip_grip: float | None = None,
+                        target_distance: float = 0.01, pull_start: float = 0.1,
+                        ramp: float = 0.3, lower_start: float = 0.6, lower_s: float = 0.5,
+                        duration: float = 2.0, seed: int = 0, plot: str | Path | None = None,
+                        progress: bool = False) -> ControlledSlipResult:
+    """Hold ``object``, pull it along palm -z with ``pull`` N (ramped from ``pull_start``
+    over ``ramp`` s), then from ``lower_start`` lower the grip over ``lower_s`` s to
+    ``slip_grip`` (None: chosen by the analysis inside the ``desired`` band) and, for a
+    slide, raise it back to ``hold_grip`` after ``target_distance`` m (0: never).
+
+    Targets (``missed``): the simulated state is the predicted one; for 'slide' the
+    predicted twist's axis within 20 deg of the obtained motion and the final distance
+    within 5 mm of the target, held again at the end; no unwanted slip."""
+    import time
+
+    import pybullet as pb
+
+    from dexhand.sim import Simulation
+
+    from .grasp_task import GraspTask
+
+    if desired not in DESIRED:
+        raise ValueError(f"controlled-slip: desired must be one of {', '.join(DESIRED)}, "
+                         f"got {desired!r}")
+    _check(pull=pull, hold_grip=hold_grip, slip_grip=slip_grip, target_distance=target_distance,
+           pull_start=pull_start, ramp=ramp, lower_start=lower_start, lower_s=lower_s,
+           duration=duration)
+    if not (0.3 <= hold_grip <= 10.0):
+        raise ValueError(f"controlled-slip: hold_grip must be in [0.3, 10] N, got {hold_grip}")
+    if slip_grip is not None and not (0.3 <= slip_grip <= 10.0):
+        raise ValueError(f"controlled-slip: slip_grip must be in [0.3, 10] N (the "
+                         f"controller's f_min is 0.3 N), got {slip_grip}")
+    if not (pull_start + ramp < lower_start and lower_start + lower_s < duration and ramp > 0
+            and lower_s > 0):
+        raise ValueError("controlled-slip: need pull_start + ramp < lower_start and "
+                         "lower_start + lower_s < duration, ramp and lower_s > 0")
+    pull_palm = np.array([0.0, 0.0, -pull])
+    want = DESIRED[desired]
+
+    def new_sim():
+        sim = Simulation(object=object, seed=seed)
+        mu = float(pb.getDynamicsInfo(sim.object_id, -1, physicsClientId=sim.world.client)[1])
+        return sim, mu
+
+    def controller_config():
+        cfg = lock_step_config(dexhand.ControllerConfig())
+        cfg.grip = hold_grip
+        # The slip reflex off: it would raise the grip (raise_rate) and, while a finger
+        # fires, hold it from decaying toward the nominal grip we set (slip_reflex.cpp);
+        # a threshold over any ratio and a fast decay make the grip follow set_grip.
+        cfg.slip.raise_rate = 0.0
+        cfg.slip.threshold = 4.99
+        cfg.slip.decay_rate = 1000.0
+        # The force distribution raises the normal forces until the load it knows (gravity,
+        # the object law's correction) fits its friction cones (mu 0.3 by default): at grip
+        # 0.65 N it kept 5.4 N total normal force and the block held. Cones of mu 2 never
+        # bind here, so the grip sets the grasp force, as the analysis assumes.
+        cfg.mu = CONTROLLER_MU
+        return cfg
+
+    def start(sim, then=None):
+        cfg = controller_config()
+        cfg.object = object
+        cfg.gravity = sim.gravity_palm
+        task = GraspTask(dexhand.GraspController(sim.hand, cfg), then=then,
+                         hold_before_then=0.0)
+        sim.add_disturbance(Ramp(force=tuple(pull_palm), start=pull_start, duration=ramp,
+                                 frame="palm"))
+        return task
+
+    # 1. The grasp as it is under the load, before lowering: a short run of the same seed.
+    sim, mu = new_sim()
+    try:
+        rec = sim.run(start(sim), duration=lower_start)
+        mass = sim.object_mass
+        m = measure_grasp(rec.arrays, len(rec.arrays["t"]) - 1, mu, mass, sim.gravity_palm)
+    finally:
+        sim.close()
+    lo = 0.3
+    band = grip_band(m, pull_palm, want, lo, hold_grip)
+    held_band = grip_band(m, pull_palm, DESIRED["hold"], lo, hold_grip)
+    predicted_onset = max((a for a, b in held_band), default=math.nan) if held_band else math.nan
+    chosen = slip_grip is None
+    if chosen:
+        if not band:
+            raise RuntimeError(f"controlled-slip: the analysis finds no grip in [{lo}, "
+                               f"{hold_grip}] N with the state {list(want)} under this load")
+        a, b = max(band, key=lambda ab: ab[1] - ab[0])
+        # Inside the band, clear of its boundaries by a third of its width at least
+        # (the boundaries are where the simulator and the model may differ).
+        slip_grip = a + (b - a) * (0.5 if desired == "hold" else 0.75)
+        if desired == "hold":
+            slip_grip = max(slip_grip, predicted_onset * 1.3)
+    pred = predict(m, slip_grip, pull_palm)
+
+    # 2. The run.
+    sim, mu = new_sim()
+    try:
+        ctl = _LowerThenRaise(sim, hold_grip, slip_grip, lower_s,
+                              target_distance if desired == "slide" else 0.0)
+        task = start(sim)
+        i_t = [None]
+
+        def then(task_, t):
+            if t >= lower_start:
+                ctl(task_, t)
+        task.then = then
+        wall = time.perf_counter()
+        rec = sim.run(task, duration=duration, progress=progress)
+        wall = time.perf_counter() - wall
+    finally:
+        sim.close()
+    del i_t
+    a = rec.arrays
+    t = a["t"]
+    i_l = int(np.searchsorted(t, lower_start))
+    i_r = int(np.searchsorted(t, ctl.t_raise)) if ctl.t_raise is not None else len(t) - 1
+    # The state judged while the slip grip acts: from lowering to the raise (or the end).
+    sim_state, drift = simulated_state(a, i_l, i_r)
+    # Onset: the grip when any grasp contact's drift first passes 1 mm.
+    onset = math.nan
+    for i in range(i_l, i_r + 1):
+        _, d = simulated_state(a, i_l, i)
+        if d.max() > 1e-3:
+            onset = float(a["status_grip"][i])
+            break
+    p = a["object_position_true"]
+    dp = p[i_r] - p[i_l]
+    Rrel = _quat_matrix(a["object_quaternion_true"][i_r]) @ _quat_matrix(a["object_quaternion_true"][i_l]).T
+    ang = math.acos(max(-1.0, min(1.0, (np.trace(Rrel) - 1) / 2)))
+    axis = np.array([Rrel[2, 1] - Rrel[1, 2], Rrel[0, 2] - Rrel[2, 0], Rrel[1, 0] - Rrel[0, 1]])
+    rot = axis / np.linalg.norm(axis) * ang if np.linalg.norm(axis) > 1e-12 else np.zeros(3)
+    err = math.nan
+    if pred.twist is not None and np.linalg.norm(dp) > 1e-4:
+        v = PALM_TO_REF.T @ pred.twist[:3]  # back to the palm frame
+        if np.linalg.norm(v) > 1e-9:
+            c = float(v @ dp / (np.linalg.norm(v) * np.linalg.norm(dp)))
+            err = math.degrees(math.acos(max(-1.0, min(1.0, c))))
+    slid = float(np.linalg.norm(p[i_l:] - p[i_l], axis=1).max())
+    final = float(np.linalg.norm(p[-1] - p[i_l]))
+    tail = t >= t[-1] - 0.2
+    in_grasp = bool(np.all(a["contact_count"][tail, :3] > 0))
+    v_tail = np.linalg.norm(a["object_linear_velocity_true"][tail], axis=1).max()
+    held_end = in_grasp and v_tail < 0.005
+    unwanted = sim_state != want
+    missed = []
+    if sim_state != pred.state:
+        missed.append(f"state: simulated {list(sim_state)}, predicted {list(pred.state)}")
+    if unwanted:
+        missed.append(f"desired slip: simulated {list(sim_state)}, desired {list(want)}")
+    if desired == "slide":
+        if not (err <= 20.0):
+            missed.append(f"twist axis: {err:.1f} deg from the predicted (target <= 20)")
+        if target_distance and not abs(final - target_distance) <= 0.005:
+            missed.append(f"distance: final {1e3 * final:.1f} mm, target "
+                          f"{1e3 * target_distance:.1f} +- 5 mm")
+        if target_distance and not held_end:
+            missed.append("held again: the object is still moving or left the grasp at the end")
+    elif not held_end:
+        missed.append("held: the object is moving or left the grasp at the end")
+    i0 = min(int(np.searchsorted(t, task.t_hold or 0.0)), len(t) - 1)
+    result = ControlledSlipResult(
+        object=object, seed=seed, desired=desired, desired_state=want, pull_n=float(pull),
+        hold_grip_n=float(hold_grip), slip_grip_n=float(slip_grip), grip_chosen=chosen,
+        predicted_band_n=[(float(x), float(y)) for x, y in band],
+        predicted_onset_n=float(predicted_onset), onset_n=onset, predicted_state=pred.state,
+        predicted_outcome=pred.outcome + (" (narrowed by finite motion)" if pred.narrowed else ""),
+        predicted_twist=None if pred.twist is None else [float(x) for x in
+                                                         np.concatenate([PALM_TO_REF.T @ pred.twist[:3],
+                                                                         PALM_TO_REF.T @ pred.twist[3:]])],
+        simulated_state=sim_state, drift_mm=[float(1e3 * d) for d in drift],
+        obtained_twist=[float(x) for x in np.concatenate([dp, rot])], twist_axis_error_deg=err,
+        target_distance_m=float(target_distance if desired == "slide" else 0.0),
+        slid_distance_m=slid, final_distance_m=final, unwanted_slip=bool(unwanted),
+        held=bool(held_end), real_time_factor=float(duration / wall),
+        **controller_counters(a, i0), missed=missed, recording=rec,
+        t_hold=float(task.t_hold or 0.0), t_lower=float(lower_start), t_raise=ctl.t_raise)
+    if plot is not None:
+        plot_controlled_slip(result, Path(plot))
+    return result
+
+
+def controlled_slip_summary(r: ControlledSlipResult) -> dict:
+    """The JSON summary (registry COMMON_KEYS plus the task's numbers)."""
+    a = r.recording.arrays
+    i0 = min(int(np.searchsorted(a["t"], r.t_hold)), len(a["t"]) - 1)
+    outcome = ("held" if r.simulated_state == (2, 2) else "dropped" if 4 in r.simulated_state
+               else "slid")
+    d = common_summary("controlled-slip", r.object, r.seed, r, a, i0, r.ok, outcome)
+    d.update(desired=r.desired, desired_state=list(r.desired_state), pull_n=r.pull_n,
+             hold_grip_n=r.hold_grip_n, slip_grip_n=r.slip_grip_n, grip_chosen=r.grip_chosen,
+             predicted_band_n=[list(x) for x in r.predicted_band_n],
+             predicted_onset_N=r.predicted_onset_n, onset_N=r.onset_n,
+             predicted_state=list(r.predicted_state), predicted_outcome=r.predicted_outcome,
+             predicted_twist=r.predicted_twist, simulated_state=list(r.simulated_state),
+             state_agrees=r.simulated_state == r.predicted_state,
+             drift_mm=r.drift_mm, obtained_twist=r.obtained_twist,
+             twist_axis_error_deg=r.twist_axis_error_deg,
+             target_distance_m=r.target_distance_m, slid_distance_m=r.slid_distance_m,
+             final_distance_m=r.final_distance_m, unwanted_slip=r.unwanted_slip,
+             missed="; ".join(r.missed))
+    return d
+
+
+def run_controlled_slip_summary(object: str = "block", desired: str = "slide", pull: float = 1.0,
+                                hold_grip: float = 4.0, slip_grip: float | None = None,
+                                target_distance: float = 0.01, duration: float = 2.0,
+                                seed: int = 0) -> dict:
+    return controlled_slip_summary(run_controlled_slip(
+        object=object, desired=desired, pull=pull, hold_grip=hold_grip, slip_grip=slip_grip,
+        target_distance=target_distance, duration=duration, seed=seed))
+
+
+register_task(TaskSpec("controlled-slip", run_controlled_slip_summary, (
+    TaskParam("object", "block", str, "--object"),
+    TaskParam("desired", "slide", str, "--desired", "slide or hold"),
+    TaskParam("pull", 1.0, float, "--pull", "N along palm -z, with gravity"),
+    TaskParam("hold_grip", 4.0, float, "--hold-grip", "N"),
+    TaskParam("slip_grip", None, float, "--slip-grip", "N (None: the analysis chooses)"),
+    TaskParam("target_distance", 0.01, float, "--target-distance", "m (0: no raise)"),
+    TaskParam("duration", 2.0, float, "--duration", "simulated s"),
+    TaskParam("seed", 0, int, "--seed"),
+), doc="lower the grip into the band the constraint state map predicts (seed 000)"))
+
+
+def plot_controlled_slip(r: ControlledSlipResult, path: Path) -> Path:
+    """The grip and the predicted band; the contacts' drift; the object's motion."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    a = r.recording.arrays
+    t = a["t"]
+    fig, ax = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
+    ax[0].plot(t, a["status_grip"], "C3", label="grip")
+    for lo, hi in r.predicted_band_n:
+        ax[0].axhspan(lo, hi, color="C2", alpha=0.2, label=f"predicted {list(r.desired_state)} band")
+    ax[0].set_ylabel("N")
+    ax[0].legend(loc="upper right", fontsize=8)
+    i_l = int(np.searchsorted(t, r.t_lower))
+    idx = np.arange(i_l, len(t), 10)
+    d = np.array([simulated_state(a, i_l, i)[1] for i in idx])
+    for k, n in enumerate(("thumb", "index", "middle")):
+        ax[1].plot(t[idx], 1e3 * d[:, k], label=n)
+    ax[1].axhline(1e3 * SLIDE_DRIFT_M, color="k", ls="--", lw=1, label="slid above")
+    ax[1].set_ylabel("contact drift, object frame (mm)")
+    ax[1].legend(loc="upper left", fontsize=8)
+    p = a["object_position_true"]
+    ax[2].plot(t, 1e3 * (p[:, 2] - p[i_l, 2]), label="object z from lowering (palm)")
+    ax[2].set_ylabel("mm")
+    ax[2].set_xlabel("time (s)")
+    ax[2].legend(loc="lower left", fontsize=8)
+    title = (f"controlled-slip {r.object}: desired {r.desired}, predicted "
+             f"{list(r.predicted_state)}, simulated {list(r.simulated_state)}")
+    return finish_figure(fig, ax, r.t_lower, title, path)
+
+
+# ------------------------------------------------------------------ CLI
+def add_arguments(p) -> None:
+    p.add_argument("--object", default="block", help="bundled object (default block)")
+    p.add_argument("--desired", choices=tuple(DESIRED), default="slide",
+                   help="slide: [3, 3], the block slides along the load; hold: [2, 2]")
+    p.add_argument("--pull", type=float, default=1.0, help="pull along palm -z, N (default 1)")
+    p.add_argument("--hold-grip", type=float, default=4.0, help="grip before and after, N")
+    p.add_argument("--slip-grip", type=float, default=None,
+                   help="grip to lower to, N (default: chosen by the analysis)")
+    p.add_argument("--target-distance", type=float, default=10.0,
+                   help="slide this far, mm, then raise the grip (default 10; 0: never)")
+    p.add_argument("--duration", type=float, default=2.0, help="simulated s (default 2)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--plot", default="out/controlled-slip.png", help="PNG ('' for none)")
+    p.add_argument("--json", default="", metavar="FILE", help="write the summary as JSON")
+
+
+def cli_main(argv: list[str]) -> int:
+    """``dexhand run controlled-slip ...``: 0 when every target is met, 1 (MISSED lines)
+    when not, 2 on a bad option."""
+    import argparse
+    import json
+    import sys
+
+    p = argparse.ArgumentParser(prog="dexhand run controlled-slip",
+                                description=__doc__.split("\n\n")[0])
+    add_arguments(p)
+    args = p.parse_args(argv)
+    try:
+        if args.seed < 0:
+            raise ValueError(f"--seed must be >= 0, got {args.seed}")
+        r = run_controlled_slip(object=args.object, desired=args.desired, pull=args.pull,
+                                hold_grip=args.hold_grip, slip_grip=args.slip_grip,
+                                target_distance=1e-3 * args.target_distance,
+                                duration=args.duration, seed=args.seed,
+                                plot=args.plot or None)
+    except (RuntimeError, ValueError, FileNotFoundError) as e:
+        print(f"dexhand run controlled-slip: error: {e}", file=sys.stderr)
+        return 2
+    print("\n".join(r.lines()))
+    if args.plot:
+        print(f"  plot: {args.plot}")
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(controlled_slip_summary(r), indent=2) + "\n")
+        print(f"  summary: {args.json}")
+    return 0 if r.ok else 1
