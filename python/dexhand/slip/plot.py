@@ -15,7 +15,8 @@ def plot_constraint_state_map(codes, x, y, path, *, xlabel="grasp force magnitud
     """Write the map ``codes`` (len(y) x len(x) state codes) to ``path``.
 
     ``curves``: {label: (xs, ys)} lines drawn over the map (e.g. closed-form boundaries);
-    ``marks``: {label: (xs, ys)} points (e.g. simulated runs)."""
+    ``marks``: {label: (xs, ys)} or {label: (xs, ys, fmt)} points (e.g. simulated runs;
+    fmt a matplotlib format string, default "k.")."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -33,8 +34,9 @@ def plot_constraint_state_map(codes, x, y, path, *, xlabel="grasp force magnitud
         ax.plot([], [], "s", color=cmap(index[c]), label="[" + ", ".join(str(c)) + "]")
     for label, (xs, ys) in (curves or {}).items():
         ax.plot(xs, ys, "k--", lw=1)
-    for label, (xs, ys) in (marks or {}).items():
-        ax.plot(xs, ys, "k.", label=label)
+    for label, mark in (marks or {}).items():
+        xs, ys, fmt = mark if len(mark) == 3 else (*mark, "k.")
+        ax.plot(xs, ys, fmt, label=label)
     ax.set_xlim(min(x), max(x))
     ax.set_ylim(min(y), max(y))
     ax.set_xlabel(xlabel)

@@ -26,11 +26,14 @@ analysis picks inside the desired band (``desired='slide'``: [3, 3], the block s
 along the load; ``desired='hold'``: [2, 2], it stays), and, for the slide, raise the
 grip back to ``hold_grip`` when the block has slid ``target_distance`` in the hand.
 
-Friction sharing, measured (the spring model of eq. 5.9 needs one): in pybullet with this
-controller the tangential load splits among the three contacts in proportion to their
-normal forces (grip 2 N, 1.5 N pull: |f_t|/f_n 0.48, 0.49, 0.48 at thumb, index,
-middle), so the prediction gives each contact a tangential stiffness proportional to its
-normal force; then every contact reaches mu at the same load, as in the simulator.
+Load sharing (what eq. 5.9 gives and what the simulator does): the two planar contacts
+lie on one line through (1 mm from) the centre of mass, so moment balance alone splits the
+tangential load in halves between the thumb and the pair of fingers, whatever the springs;
+the simulator agrees (grip 2 N, 2.88 N load: thumb 1.45, index + middle 1.43 N tangential;
+|f_t|/f_n 0.48, 0.49, 0.48). A contact slides when load / 2 >= mu F_i, so the held
+boundary is set by the smaller normal force of the two; the measured thumb and finger
+normal forces differ by about 1 % (the faces tilt 1.5 deg in the hand), which leaves a
+narrow [2, 3] band between [3, 3] and [2, 2] in the map.
 
 What is measured against it: each contact's drift in the object frame (true contact
 point, from the lowering on): over SLIDE_DRIFT_M it slid (3), else it stuck (2); a contact
@@ -60,8 +63,9 @@ DESIRED = {"slide": (3, 3), "hold": (2, 2)}
 #: Palm frame -> the analysis's frame (X = palm x, Y = palm z, Z = -palm y).
 PALM_TO_REF = np.array([[1.0, 0, 0], [0, 0, 1.0], [0, -1.0, 0]])
 #: Fingertip stiffness of the prediction (eq. 5.1; contact frame x, y tangent, z normal):
-#: tangential per newton of normal force (N/m per N), normal, and about the normal.
-K_T_PER_N = 1000.0
+#: tangential, normal (N/m), and about the normal (N m/rad). The states do not depend on
+#: them here (moment balance sets the shares, module doc); they only make K invertible.
+K_T = 1000.0
 K_N = 2000.0
 K_TWIST = 0.05
 #: The controller's friction cones in this task (ControllerConfig.mu; see start()).
@@ -118,17 +122,13 @@ def measure_grasp(a: dict, i: int, mu: float, mass: float, gravity_palm) -> Meas
                          weight=mass * np.asarray(gravity_palm, dtype=float))
 
 
-def slip_grasp(m: MeasuredGrasp, normal_forces) -> "dexhand.slip.SlipGrasp":
-    """The dexhand.slip SlipGrasp (planar, flat faces) with tangential stiffness
-    proportional to ``normal_forces`` (the measured sharing, module doc)."""
+def slip_grasp(m: MeasuredGrasp) -> "dexhand.slip.SlipGrasp":
+    """The dexhand.slip SlipGrasp of ``m`` (planar, flat faces, the simulator's mu)."""
     from dexhand import slip
 
-    contacts = []
-    for j in range(2):
-        kt = K_T_PER_N * max(float(normal_forces[j]), 1e-6)
-        contacts.append(slip.make_slip_contact(m.points[j], m.normals[j],
-                                               np.array([kt, kt, K_N, 0, 0, K_TWIST]), m.mu,
-                                               0.0, slip.LocalSurface.plane()))
+    k = np.array([K_T, K_T, K_N, 0, 0, K_TWIST])
+    contacts = [slip.make_slip_contact(m.points[j], m.normals[j], k, m.mu, 0.0,
+                                       slip.LocalSurface.plane()) for j in range(2)]
     return slip.SlipGrasp(contacts, planar=True)
 
 
@@ -183,7 +183,7 @@ def predict(m: MeasuredGrasp, grip: float, pull_palm) -> Prediction:
     from dexhand import slip
 
     F = m.scaled(grip)
-    g = slip_grasp(m, F)
+    g = slip_grasp(m)
     w = load_wrench(m, pull_palm)
     state = slip.constraint_state(g, grasp_wrenches(F), w)
     types = [slip.contact_type(c) for c in state]
@@ -206,7 +206,7 @@ def grip_band(m: MeasuredGrasp, pull_palm, desired, lo: float, hi: float) -> lis
 
     total = float(m.normal_forces.sum())
     unit = m.normal_forces / total
-    g = slip_grasp(m, unit)  # stiffness proportional: the scale of unit does not matter
+    g = slip_grasp(m)
     per_grip = total / m.grip
     out = slip.grasp_force_range(g, grasp_wrenches(unit), load_wrench(m, pull_palm), desired,
                                  lo * per_grip, hi * per_grip)
@@ -324,6 +324,60 @@ class _LowerThenRaise:
             c.set_grip(self.hold + s * (self.slip - self.hold))
 
 
+def _task_sim(object: str, seed: int):
+    from dexhand.sim import Simulation
+
+    return Simulation(object=object, seed=seed)
+
+
+def _controller_config(hold_grip: float):
+    cfg = lock_step_config(dexhand.ControllerConfig())
+    cfg.grip = hold_grip
+    # The slip reflex off: it would raise the grip (raise_rate) and, while a finger
+    # fires, hold it from decaying toward the nominal grip we set (slip_reflex.cpp);
+    # a threshold over any ratio and a fast decay make the grip follow set_grip.
+    cfg.slip.raise_rate = 0.0
+    cfg.slip.threshold = 4.99
+    cfg.slip.decay_rate = 1000.0
+    # The force distribution raises the normal forces until the load it knows (gravity,
+    # the object law's correction) fits its friction cones (mu 0.3 by default): at grip
+    # 0.65 N it kept 5.4 N total normal force and the block held. Cones of mu 2 never
+    # bind here, so the grip sets the grasp force, as the analysis assumes.
+    cfg.mu = CONTROLLER_MU
+    return cfg
+
+
+def _start(sim, object, hold_grip, pull_palm, pull_start, ramp):
+    from .grasp_task import GraspTask
+
+    cfg = _controller_config(hold_grip)
+    cfg.object = object
+    cfg.gravity = sim.gravity_palm
+    task = GraspTask(dexhand.GraspController(sim.hand, cfg), hold_before_then=0.0)
+    sim.add_disturbance(Ramp(force=tuple(pull_palm), start=pull_start, duration=ramp,
+                             frame="palm"))
+    return task
+
+
+def measure_under_load(object: str = "block", pull: float = 1.0, hold_grip: float = 4.0,
+                       seed: int = 0, pull_start: float = 0.1, ramp: float = 0.3,
+                       lower_start: float = 0.6) -> MeasuredGrasp:
+    """The grasp of the task's first ``lower_start`` s (closed, held at ``hold_grip``, the
+    pull ramped on), measured at its last tick; mu is the simulator's (the object's lateral
+    friction times the hand links' 1.0)."""
+    import pybullet as pb
+
+    sim = _task_sim(object, seed)
+    try:
+        mu = float(pb.getDynamicsInfo(sim.object_id, -1, physicsClientId=sim.world.client)[1])
+        rec = sim.run(_start(sim, object, hold_grip, np.array([0.0, 0.0, -pull]), pull_start,
+                             ramp), duration=lower_start)
+        return measure_grasp(rec.arrays, len(rec.arrays["t"]) - 1, mu, sim.object_mass,
+                             sim.gravity_palm)
+    finally:
+        sim.close()
+
+
 def run_controlled_slip(object: str = "block", desired: str = "slide", pull: float = 1.0,
                         hold_grip: float = 4.0, slip_grip: float | None = None,
                         target_distance: float = 0.01, pull_start: float = 0.1,
@@ -339,12 +393,6 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
     predicted twist's axis within 20 deg of the obtained motion and the final distance
     within 5 mm of the target, held again at the end; no unwanted slip."""
     import time
-
-    import pybullet as pb
-
-    from dexhand.sim import Simulation
-
-    from .grasp_task import GraspTask
 
     if desired not in DESIRED:
         raise ValueError(f"controlled-slip: desired must be one of {', '.join(DESIRED)}, "
@@ -364,45 +412,8 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
     pull_palm = np.array([0.0, 0.0, -pull])
     want = DESIRED[desired]
 
-    def new_sim():
-        sim = Simulation(object=object, seed=seed)
-        mu = float(pb.getDynamicsInfo(sim.object_id, -1, physicsClientId=sim.world.client)[1])
-        return sim, mu
-
-    def controller_config():
-        cfg = lock_step_config(dexhand.ControllerConfig())
-        cfg.grip = hold_grip
-        # The slip reflex off: it would raise the grip (raise_rate) and, while a finger
-        # fires, hold it from decaying toward the nominal grip we set (slip_reflex.cpp);
-        # a threshold over any ratio and a fast decay make the grip follow set_grip.
-        cfg.slip.raise_rate = 0.0
-        cfg.slip.threshold = 4.99
-        cfg.slip.decay_rate = 1000.0
-        # The force distribution raises the normal forces until the load it knows (gravity,
-        # the object law's correction) fits its friction cones (mu 0.3 by default): at grip
-        # 0.65 N it kept 5.4 N total normal force and the block held. Cones of mu 2 never
-        # bind here, so the grip sets the grasp force, as the analysis assumes.
-        cfg.mu = CONTROLLER_MU
-        return cfg
-
-    def start(sim, then=None):
-        cfg = controller_config()
-        cfg.object = object
-        cfg.gravity = sim.gravity_palm
-        task = GraspTask(dexhand.GraspController(sim.hand, cfg), then=then,
-                         hold_before_then=0.0)
-        sim.add_disturbance(Ramp(force=tuple(pull_palm), start=pull_start, duration=ramp,
-                                 frame="palm"))
-        return task
-
     # 1. The grasp as it is under the load, before lowering: a short run of the same seed.
-    sim, mu = new_sim()
-    try:
-        rec = sim.run(start(sim), duration=lower_start)
-        mass = sim.object_mass
-        m = measure_grasp(rec.arrays, len(rec.arrays["t"]) - 1, mu, mass, sim.gravity_palm)
-    finally:
-        sim.close()
+    m = measure_under_load(object, pull, hold_grip, seed, pull_start, ramp, lower_start)
     lo = 0.3
     band = grip_band(m, pull_palm, want, lo, hold_grip)
     held_band = grip_band(m, pull_palm, DESIRED["hold"], lo, hold_grip)
@@ -421,12 +432,11 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
     pred = predict(m, slip_grip, pull_palm)
 
     # 2. The run.
-    sim, mu = new_sim()
+    sim = _task_sim(object, seed)
     try:
         ctl = _LowerThenRaise(sim, hold_grip, slip_grip, lower_s,
                               target_distance if desired == "slide" else 0.0)
-        task = start(sim)
-        i_t = [None]
+        task = _start(sim, object, hold_grip, pull_palm, pull_start, ramp)
 
         def then(task_, t):
             if t >= lower_start:
@@ -437,7 +447,6 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
         wall = time.perf_counter() - wall
     finally:
         sim.close()
-    del i_t
     a = rec.arrays
     t = a["t"]
     i_l = int(np.searchsorted(t, lower_start))
@@ -507,6 +516,16 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
     return result
 
 
+#: Components of a twist in the summary: translation (m, or m/s for a unit twist), then
+#: rotation (rad, angle-axis), palm frame.
+TWIST_KEYS = ("vx", "vy", "vz", "wx", "wy", "wz")
+
+
+def code(state) -> int:
+    """A state's code, the contact type numbers as digits ([3, 3] -> 33)."""
+    return int("".join(str(int(c)) for c in state))
+
+
 def controlled_slip_summary(r: ControlledSlipResult) -> dict:
     """The JSON summary (registry COMMON_KEYS plus the task's numbers)."""
     a = r.recording.arrays
@@ -514,14 +533,20 @@ def controlled_slip_summary(r: ControlledSlipResult) -> dict:
     outcome = ("held" if r.simulated_state == (2, 2) else "dropped" if 4 in r.simulated_state
                else "slid")
     d = common_summary("controlled-slip", r.object, r.seed, r, a, i0, r.ok, outcome)
-    d.update(desired=r.desired, desired_state=list(r.desired_state), pull_n=r.pull_n,
+    # Flat values only (a sweep row is a CSV row): states as codes ([3, 3] -> 33), the
+    # band as text, vectors by component (palm frame; nan where there is none).
+    pt = r.predicted_twist if r.predicted_twist is not None else [math.nan] * 6
+    d.update(desired=r.desired, desired_state=code(r.desired_state), pull_n=r.pull_n,
              hold_grip_n=r.hold_grip_n, slip_grip_n=r.slip_grip_n, grip_chosen=r.grip_chosen,
-             predicted_band_n=[list(x) for x in r.predicted_band_n],
+             predicted_band_n=" ".join(f"{a:.4f}-{b:.4f}" for a, b in r.predicted_band_n),
              predicted_onset_N=r.predicted_onset_n, onset_N=r.onset_n,
-             predicted_state=list(r.predicted_state), predicted_outcome=r.predicted_outcome,
-             predicted_twist=r.predicted_twist, simulated_state=list(r.simulated_state),
+             predicted_state=code(r.predicted_state), predicted_outcome=r.predicted_outcome,
+             simulated_state=code(r.simulated_state),
              state_agrees=r.simulated_state == r.predicted_state,
-             drift_mm=r.drift_mm, obtained_twist=r.obtained_twist,
+             **{f"predicted_twist_{k}": float(x) for k, x in zip(TWIST_KEYS, pt)},
+             **{f"obtained_twist_{k}": float(x) for k, x in zip(TWIST_KEYS, r.obtained_twist)},
+             **{f"drift_{n}_mm": float(x) for n, x in zip(("thumb", "index", "middle"),
+                                                          r.drift_mm)},
              twist_axis_error_deg=r.twist_axis_error_deg,
              target_distance_m=r.target_distance_m, slid_distance_m=r.slid_distance_m,
              final_distance_m=r.final_distance_m, unwanted_slip=r.unwanted_slip,
@@ -592,8 +617,8 @@ def add_arguments(p) -> None:
     p.add_argument("--hold-grip", type=float, default=4.0, help="grip before and after, N")
     p.add_argument("--slip-grip", type=float, default=None,
                    help="grip to lower to, N (default: chosen by the analysis)")
-    p.add_argument("--target-distance", type=float, default=10.0,
-                   help="slide this far, mm, then raise the grip (default 10; 0: never)")
+    p.add_argument("--target-distance", type=float, default=0.01,
+                   help="slide this far, m, then raise the grip (default 0.01; 0: never)")
     p.add_argument("--duration", type=float, default=2.0, help="simulated s (default 2)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--plot", default="out/controlled-slip.png", help="PNG ('' for none)")
@@ -616,7 +641,7 @@ def cli_main(argv: list[str]) -> int:
             raise ValueError(f"--seed must be >= 0, got {args.seed}")
         r = run_controlled_slip(object=args.object, desired=args.desired, pull=args.pull,
                                 hold_grip=args.hold_grip, slip_grip=args.slip_grip,
-                                target_distance=1e-3 * args.target_distance,
+                                target_distance=args.target_distance,
                                 duration=args.duration, seed=args.seed,
                                 plot=args.plot or None)
     except (RuntimeError, ValueError, FileNotFoundError) as e:
