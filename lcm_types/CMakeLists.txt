@@ -3,7 +3,7 @@
 # that adding one is a reviewed change.
 set(DEXHAND_LCM_TYPES
   hand_state_t object_state_t hand_command_t task_command_t
-  contact_status_t grasp_status_t slip_event_t controller_stats_t)
+  contact_status_t grasp_status_t slip_event_t controller_stats_t constraint_state_t)
 
 set(_gen "${CMAKE_CURRENT_BINARY_DIR}/gen")
 set(_lcm_files "")

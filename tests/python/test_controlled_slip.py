@@ -159,3 +159,70 @@ def test_bad_arguments_are_named():
     with pytest.raises(ValueError, match="lower_start"):
         cs.run_controlled_slip(lower_start=0.2)
     assert math.isfinite(cs.SLIDE_DRIFT_M)
+
+
+def test_the_predicted_state_goes_out_on_lcm():
+    # In-process memq:// (the subscriber and the task share the LCM instance).
+    import lcm
+
+    from dexhand_lcm import constraint_state_t
+
+    lc = lcm.LCM("memq://")
+    got = []
+    lc.subscribe(cs.CHANNEL, lambda ch, data: got.append(constraint_state_t.decode(data)))
+    r = cs.run_controlled_slip(lcm=lc)
+    while lc.handle_timeout(0) > 0:
+        pass
+    assert r.ok, r.missed
+    # From HOLD on, every PUBLISH_TICKS ticks: t_hold = 28 ms, 2 s run.
+    assert len(got) == math.ceil((2.0 - r.t_hold - 1e-9) / (cs.PUBLISH_TICKS * 1e-3))
+    assert all(g.desired_code == 33 and g.num_contacts == 2 for g in got)
+    assert got[0].band_hi == pytest.approx(r.predicted_band_n[0][1])
+    t = [g.utime * 1e-6 for g in got]
+    # Held under the load before the lowering: predicted and observed [2, 2].
+    before = [g for g, ti in zip(got, t) if r.t_hold + 0.4 < ti < r.t_lower]
+    assert before and all(g.predicted_code == 22 == g.observed_code for g in before)
+    # In the band during the slide: [3, 3], narrowed to the slide along palm -z.
+    sliding = [g for g, ti in zip(got, t) if g.grip < g.band_hi and ti < r.t_raise]
+    assert sliding and all(g.predicted_code == 33 and g.narrowed for g in sliding)
+    assert np.asarray(sliding[-1].twist) @ [0, 0, -1, 0, 0, 0] > 0.99
+    # After the raise: it did slide since the lowering.
+    assert got[-1].observed_code == 33 and got[-1].predicted_code == 22
+
+
+def test_cli_publishes_on_udpm_and_refuses_a_url_without_ttl():
+    import os
+    import threading
+
+    import lcm
+
+    from dexhand_lcm import constraint_state_t
+
+    url = f"udpm://239.255.76.67:{7000 + os.getpid() % 900}?ttl=0"  # a port per pid
+    lc = lcm.LCM(url)
+    got = []
+    lc.subscribe(cs.CHANNEL, lambda ch, data: got.append(constraint_state_t.decode(data)))
+    stop = threading.Event()
+
+    def listen():
+        while not stop.is_set():
+            lc.handle_timeout(50)
+
+    th = threading.Thread(target=listen)
+    th.start()
+    try:
+        r = subprocess.run([DEXHAND, "run", "controlled-slip", "--desired", "hold", "--lcm", url,
+                            "--plot", ""], capture_output=True, text=True, timeout=600)
+    finally:
+        import time
+
+        time.sleep(0.3)
+        stop.set()
+        th.join(5)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert len(got) >= 150  # 198 sent on loopback; a few may be dropped under load
+    assert all(g.desired_code == 22 for g in got)
+    bad = subprocess.run([DEXHAND, "run", "controlled-slip", "--lcm",
+                          "udpm://239.255.76.67:7667", "--plot", ""], capture_output=True,
+                         text=True, timeout=60)
+    assert bad.returncode == 2 and "ttl=0" in bad.stderr

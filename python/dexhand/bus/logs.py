@@ -25,6 +25,7 @@ TYPES = {
     "GRASP_STATUS": "grasp_status_t",
     "SLIP_EVENT": "slip_event_t",
     "CONTROLLER_STATS": "controller_stats_t",
+    "CONSTRAINT_STATE": "constraint_state_t",  # dexhand run controlled-slip --lcm
 }
 
 

@@ -122,6 +122,18 @@ def measure_grasp(a: dict, i: int, mu: float, mass: float, gravity_palm) -> Meas
                          weight=mass * np.asarray(gravity_palm, dtype=float))
 
 
+def measure_grasp_truth(truth: dict, grip: float, mu: float, mass: float,
+                        gravity_palm) -> MeasuredGrasp:
+    """measure_grasp on one tick's Simulation.truth() (palm frame)."""
+    a = {"object_position_true": truth["object_position"][None],
+         "object_quaternion_true": truth["object_quaternion"][None],
+         "contact_point_true": truth["contact_point"][None],
+         "contact_normal_force_true": truth["contact_normal_force"][None],
+         "contact_count": truth["contact_count"][None], "status_grip": np.array([grip]),
+         "t": np.array([math.nan])}
+    return measure_grasp(a, 0, mu, mass, gravity_palm)
+
+
 def slip_grasp(m: MeasuredGrasp) -> "dexhand.slip.SlipGrasp":
     """The dexhand.slip SlipGrasp of ``m`` (planar, flat faces, the simulator's mu)."""
     from dexhand import slip
@@ -226,10 +238,16 @@ def simulated_state(a: dict, i0: int, i1: int) -> tuple[tuple, np.ndarray]:
         lost[k] = a["contact_count"][i1, k] == 0
         if not lost[k]:
             drift[k] = np.linalg.norm(obj(i1, k) - obj(i0, k))
-    def kind(d, l):
-        return 4 if l else (3 if d > SLIDE_DRIFT_M else 2)
-    fingers = 4 if lost[1] and lost[2] else (3 if max(drift[1], drift[2]) > SLIDE_DRIFT_M else 2)
-    return (kind(drift[0], lost[0]), fingers), drift
+    return state_from_drift(drift, lost), drift
+
+
+def state_from_drift(drift, lost) -> tuple:
+    """(thumb, fingers) types from the three grasp fingers' object-frame drift (m) and
+    whether each lost contact: 4 lost (the fingers: both), 3 slid, 2 stuck."""
+    thumb = 4 if lost[0] else (3 if drift[0] > SLIDE_DRIFT_M else 2)
+    fingers = (4 if lost[1] and lost[2] else
+               3 if max(d for d, l in zip(drift[1:], lost[1:]) if not l) > SLIDE_DRIFT_M else 2)
+    return thumb, fingers
 
 
 @dataclasses.dataclass
@@ -324,6 +342,72 @@ class _LowerThenRaise:
             c.set_grip(self.hold + s * (self.slip - self.hold))
 
 
+#: CONSTRAINT_STATE is published every this many ticks (100 Hz of simulated time, the rate
+#: of GRASP_STATUS; each message costs one analysis, about 1 ms).
+PUBLISH_TICKS = 10
+CHANNEL = "CONSTRAINT_STATE"
+
+
+class StatePublisher:
+    """Publishes constraint_state_t on CONSTRAINT_STATE from the task's tick: the analysis
+    on the grasp as it is at that tick (measured contacts and normal forces, the grip now)
+    and the state observed since the reference tick (``reset`` moves it)."""
+
+    def __init__(self, lc, mu: float, mass: float, gravity_palm, pull_palm, desired, band):
+        self.lc, self.mu, self.mass, self.g = lc, mu, mass, np.asarray(gravity_palm, dtype=float)
+        self.pull = np.asarray(pull_palm, dtype=float)
+        self.desired, self.band = desired, band
+        self.ref = None
+        self.count = 0
+        self.tick = 0
+
+    def reset(self, truth) -> None:
+        self.ref = self._object_points(truth)
+
+    @staticmethod
+    def _object_points(tr) -> np.ndarray:
+        R = _quat_matrix(tr["object_quaternion"])
+        return (np.asarray(tr["contact_point"])[:3] - tr["object_position"]) @ R
+
+    def __call__(self, truth, grip: float, t: float) -> None:
+        if self.ref is None:
+            self.reset(truth)
+        self.tick += 1
+        if (self.tick - 1) % PUBLISH_TICKS:
+            return
+        from dexhand_lcm import constraint_state_t
+
+        msg = constraint_state_t()
+        msg.utime = int(round(t * 1e6))
+        msg.grip = float(grip)
+        msg.num_contacts = 2
+        lost = np.asarray(truth["contact_count"])[:3] == 0
+        drift = np.where(lost, 0.0,
+                         np.linalg.norm(self._object_points(truth) - self.ref, axis=1))
+        observed = state_from_drift(drift, lost)
+        msg.observed = list(observed)
+        msg.observed_code = code(observed)
+        try:
+            m = measure_grasp_truth(truth, grip, self.mu, self.mass, self.g)
+            pr = predict(m, grip, self.pull)
+            msg.predicted = list(pr.state)
+            msg.predicted_code = code(pr.state)
+            msg.outcome = {"held": 0, "unique": 1, "multiple": 2}[pr.outcome]
+            msg.narrowed = bool(pr.narrowed)
+            if pr.twist is not None:
+                msg.twist = [float(x) for x in np.concatenate([PALM_TO_REF.T @ pr.twist[:3],
+                                                               PALM_TO_REF.T @ pr.twist[3:]])]
+        except RuntimeError:  # a finger off the object: nothing to analyse
+            msg.predicted = [4, 4]
+            msg.predicted_code = 44
+            msg.outcome = constraint_state_t.OUTCOME_MULTIPLE_TWISTS
+        msg.desired_code = code(self.desired)
+        lo, hi = max(self.band, key=lambda ab: ab[1] - ab[0]) if self.band else (math.nan, math.nan)
+        msg.band_lo, msg.band_hi = float(lo), float(hi)
+        self.lc.publish(CHANNEL, msg.encode())
+        self.count += 1
+
+
 def _task_sim(object: str, seed: int):
     from dexhand.sim import Simulation
 
@@ -383,7 +467,8 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
                         target_distance: float = 0.01, pull_start: float = 0.1,
                         ramp: float = 0.3, lower_start: float = 0.6, lower_s: float = 0.5,
                         duration: float = 2.0, seed: int = 0, plot: str | Path | None = None,
-                        progress: bool = False) -> ControlledSlipResult:
+                        progress: bool = False, lcm_url: str | None = None,
+                        lcm=None) -> ControlledSlipResult:
     """Hold ``object``, pull it along palm -z with ``pull`` N (ramped from ``pull_start``
     over ``ramp`` s), then from ``lower_start`` lower the grip over ``lower_s`` s to
     ``slip_grip`` (None: chosen by the analysis inside the ``desired`` band) and, for a
@@ -391,7 +476,10 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
 
     Targets (``missed``): the simulated state is the predicted one; for 'slide' the
     predicted twist's axis within 20 deg of the obtained motion and the final distance
-    within 5 mm of the target, held again at the end; no unwanted slip."""
+    within 5 mm of the target, held again at the end; no unwanted slip.
+
+    ``lcm_url`` (ttl=0, or memq://) or an ``lcm`` instance: publish constraint_state_t on
+    CONSTRAINT_STATE every PUBLISH_TICKS ticks from HOLD on (StatePublisher)."""
     import time
 
     if desired not in DESIRED:
@@ -411,6 +499,12 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
                          "lower_start + lower_s < duration, ramp and lower_s > 0")
     pull_palm = np.array([0.0, 0.0, -pull])
     want = DESIRED[desired]
+    if lcm is None and lcm_url is not None:
+        import lcm as lcm_module
+
+        from dexhand.bus.udpm import check_url
+
+        lcm = lcm_module.LCM(check_url(lcm_url))  # a URL without ttl=0: before anything runs
 
     # 1. The grasp as it is under the load, before lowering: a short run of the same seed.
     m = measure_under_load(object, pull, hold_grip, seed, pull_start, ramp, lower_start)
@@ -437,10 +531,16 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
         ctl = _LowerThenRaise(sim, hold_grip, slip_grip, lower_s,
                               target_distance if desired == "slide" else 0.0)
         task = _start(sim, object, hold_grip, pull_palm, pull_start, ramp)
+        publisher = (StatePublisher(lcm, m.mu, sim.object_mass, sim.gravity_palm, pull_palm,
+                                    want, band) if lcm is not None else None)
 
         def then(task_, t):
             if t >= lower_start:
+                if publisher is not None and ctl.t0 is None:
+                    publisher.reset(sim.truth())
                 ctl(task_, t)
+            if publisher is not None:
+                publisher(sim.truth(), task_.status().grip, t)
         task.then = then
         wall = time.perf_counter()
         rec = sim.run(task, duration=duration, progress=progress)
@@ -623,6 +723,10 @@ def add_arguments(p) -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--plot", default="out/controlled-slip.png", help="PNG ('' for none)")
     p.add_argument("--json", default="", metavar="FILE", help="write the summary as JSON")
+    p.add_argument("--lcm", default=None, metavar="URL",
+                   help="publish the predicted and observed constraint state on "
+                        "CONSTRAINT_STATE (constraint_state_t) at 100 Hz of simulated time; "
+                        "the URL must carry ttl=0")
 
 
 def cli_main(argv: list[str]) -> int:
@@ -643,7 +747,7 @@ def cli_main(argv: list[str]) -> int:
                                 hold_grip=args.hold_grip, slip_grip=args.slip_grip,
                                 target_distance=args.target_distance,
                                 duration=args.duration, seed=args.seed,
-                                plot=args.plot or None)
+                                plot=args.plot or None, lcm_url=args.lcm)
     except (RuntimeError, ValueError, FileNotFoundError) as e:
         print(f"dexhand run controlled-slip: error: {e}", file=sys.stderr)
         return 2
