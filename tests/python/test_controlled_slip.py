@@ -42,11 +42,34 @@ def test_finite_motion_narrows_the_two_sliding_faces_to_the_slide():
     ex = block_example()
     state = [slip.contact_type(3)] * 2
     w = ex.gravity(0.0)
-    motion = slip.slip_motion(slip._s.grasp_permissible_twists(ex.grasp, state), w)
+    motion = slip.slip_motion(slip.grasp_permissible_twists(ex.grasp, state), w)
     assert motion.outcome == slip.SlipOutcome.MULTIPLE_TWISTS
-    t = cs.narrow_by_finite_motion(ex.grasp, state, motion)
+    t = slip.narrow_by_finite_motion(ex.grasp, state, motion)
     assert t is not None
     np.testing.assert_allclose(t, [0, -1, 0, 0, 0, 0], atol=1e-12)
+
+
+
+def test_the_finite_motion_tolerance_is_for_rounding_only():
+    # The same faces tilted by 1.5 deg (as the block sits in the simulated hand): the slide
+    # along them has a clearance of +-1e-16 m (rounding), which tol = 0 reads as blocked.
+    a = np.radians(1.5)
+    n = np.array([np.cos(a), np.sin(a), 0.0])
+    k = np.array([1000.0, 1000.0, 2000.0, 0, 0, 0.05])
+    g = slip.SlipGrasp([slip.make_slip_contact(-0.015 * n, -n, k, 0.6, 0.0),
+                        slip.make_slip_contact(0.015 * n, n, k, 0.6, 0.0)], planar=True)
+    state = [slip.contact_type(3)] * 2
+    w = np.array([0, -1.0, 0, 0, 0, 0])
+    motion = slip.slip_motion(slip.grasp_permissible_twists(g, state), w)
+    t = slip.narrow_by_finite_motion(g, state, motion, tol=cs.FINITE_TOL_M)
+    np.testing.assert_allclose(t, [np.sin(a), -np.cos(a), 0, 0, 0, 0], atol=1e-12)  # along the faces
+    assert slip.narrow_by_finite_motion(g, state, motion, tol=0.0) is None
+    clear = [slip.finite_clearance(c.surface, c.frame, t, g.finite_step) for c in g.contacts]
+    assert max(abs(c) for c in clear) < 1e-15
+    # A rotation about the contact line: 15 mm (1 - cos 1 mrad) = 7.5e-9 m into each face.
+    rot = np.array([0, 0, 0, 0, 0, 1.0])
+    assert [slip.finite_clearance(c.surface, c.frame, rot, g.finite_step)
+            for c in g.contacts] == pytest.approx([-7.5e-9] * 2, rel=1e-3)
 
 
 @pytest.mark.parametrize("f_thumb, f_fingers", [(6.0, 6.0), (6.0, 5.8)])
@@ -152,6 +175,8 @@ def test_cli_json_exit_codes_and_registry(tmp_path):
 
 
 def test_bad_arguments_are_named():
+    with pytest.raises(ValueError, match="only the block"):
+        cs.run_controlled_slip(object="pen")
     with pytest.raises(ValueError, match="desired"):
         cs.run_controlled_slip(desired="spin")
     with pytest.raises(ValueError, match="slip_grip"):

@@ -47,6 +47,7 @@ coulomb_contact_type_2d = _s.coulomb_contact_type_2d
 finite_clearance = _s.finite_clearance
 finite_motion_permitted = _s.finite_motion_permitted
 fingertip_contact_types = _s.fingertip_contact_types
+grasp_permissible_twists = _s.grasp_permissible_twists
 gravity_hand_rotation = _s.gravity_hand_rotation
 gravity_strategy_angles = _s.gravity_strategy_angles
 gravity_wrench = _s.gravity_wrench
@@ -167,6 +168,35 @@ def grasp_force_range(grasp: SlipGrasp, unit_grasp_wrenches, external_wrench,
     return [(i.lo, i.hi) for i in out]
 
 
+def narrow_by_finite_motion(grasp: SlipGrasp, state: Sequence[ContactType | int],
+                            motion: SlipMotion, tol: float = 1e-12) -> np.ndarray | None:
+    """Seed 000 eq. 2.42 on a "more than one twist" result (eq. 3.2): of the generators of
+    ``motion``'s T (its rays, and both signs of its lineality vectors), those whose finite
+    motion (at grasp.finite_step) every touching contact's local surface permits, with a
+    clearance tolerance ``tol`` (m) for rounding. Returns the unit twist left if exactly one
+    direction is left, else None.
+
+    Not exact for the whole cone: only its generators are checked (a twist inside T that is
+    a combination of blocked generators could be permitted, and the other way round). For
+    two sliding contacts on flat parallel faces (the sec. 7.2 block, [3, 3]) it leaves the
+    slide: a rotation about the contact line penetrates both faces at second order."""
+    state = _state(state)
+    cands = [np.asarray(r) for r in motion.closure.rays]
+    for v in motion.closure.lineality:
+        cands += [np.asarray(v), -np.asarray(v)]
+    touching = [c for c, t in zip(grasp.contacts, state) if t != ContactType.NO_CONTACT]
+    left: list[np.ndarray] = []
+    for t in cands:
+        n = np.linalg.norm(t)
+        if n < 1e-12:
+            continue
+        t = t / n
+        if all(_s.finite_motion_permitted(c.surface, c.frame, t, grasp.finite_step, 8, tol)
+               for c in touching) and not any(np.allclose(t, u, atol=1e-9) for u in left):
+            left.append(t)
+    return left[0] if len(left) == 1 else None
+
+
 __all__ = [
     "ConeGenerators", "ConstraintStateMap", "ContactType", "ContactWrenches", "GraspForce",
     "GravityAngles", "LocalSurface", "MagnitudeInterval", "SlipContact", "SlipGrasp",
@@ -175,7 +205,8 @@ __all__ = [
     "constraint_state_code", "constraint_state_map", "constraint_state_string", "contact_frame",
     "contact_type", "contact_type_from_wrench", "contact_wrenches", "coulomb_contact_type_2d",
     "finite_clearance", "finite_motion_permitted", "fingertip_contact_types", "grasp_force",
-    "grasp_force_range", "grasp_force_three", "grasp_force_two", "gravity_hand_rotation",
+    "grasp_force_range", "grasp_force_three", "grasp_force_two", "grasp_permissible_twists",
+    "gravity_hand_rotation", "narrow_by_finite_motion",
     "gravity_strategy_angles", "gravity_work", "gravity_wrench", "hertz_compliance",
     "hertz_contact_radius", "hertz_max_twisting_moment", "hertz_peak_pressure",
     "hertz_twisting_coefficient", "internal_force_dimension", "make_slip_contact",

@@ -73,7 +73,9 @@ CONTROLLER_MU = 2.0
 #: How early the grip is raised before the target distance, in seconds of the current
 #: sliding speed (_LowerThenRaise).
 RAISE_LEAD_S = 0.02
-#: Clearance tolerance of the finite-motion check (m), see narrow_by_finite_motion.
+#: Clearance tolerance of the finite-motion check (m; dexhand.slip.narrow_by_finite_motion):
+#: above rounding (a translation along a face: +-1.6e-16 m), far below the second-order
+#: penetration of a rotation (7.5e-9 m at a 1 mrad step, 15 mm arm).
 FINITE_TOL_M = 1e-12
 
 
@@ -155,33 +157,6 @@ def grasp_wrenches(normal_forces) -> list:
     return [np.array([0, 0, -float(F), 0, 0, 0]) for F in normal_forces]
 
 
-def narrow_by_finite_motion(grasp, state, motion) -> np.ndarray | None:
-    """Seed 000 eq. 2.42 on a "more than one twist" result: the generators of T (rays, and
-    both signs of lineality vectors) whose finite motion every touching contact's local
-    surface permits; the one that is left (as a unit twist) if exactly one direction is
-    left, else None. Checked on the generators only, not on the cone's interior.
-    FINITE_TOL_M absorbs rounding (a translation along a face: clearance +-1.6e-16 m),
-    not the second-order penetration of a rotation (7.5e-9 m at a 1 mrad step, 15 mm arm)."""
-    from dexhand._core import slip as _s
-
-    gens = motion.closure
-    cands = [np.asarray(r) for r in gens.rays]
-    for v in gens.lineality:
-        cands += [np.asarray(v), -np.asarray(v)]
-    touching = [c for c, t in zip(grasp.contacts, state) if int(t) != 4]
-    ok = []
-    for t in cands:
-        n = np.linalg.norm(t)
-        if n < 1e-12:
-            continue
-        t = t / n
-        if all(_s.finite_motion_permitted(c.surface, c.frame, t, grasp.finite_step, 8,
-                                          FINITE_TOL_M) for c in touching):
-            if not any(np.allclose(t, u, atol=1e-9) for u in ok):
-                ok.append(t)
-    return ok[0] if len(ok) == 1 else None
-
-
 @dataclasses.dataclass
 class Prediction:
     state: tuple            # thesis numbers (thumb, fingers)
@@ -205,8 +180,8 @@ def predict(m: MeasuredGrasp, grip: float, pull_palm) -> Prediction:
     if out == "unique":
         twist = np.asarray(mo.twist) / np.linalg.norm(mo.twist)
     elif out == "multiple":
-        twist = narrow_by_finite_motion(g, state, slip.slip_motion(
-            slip._s.grasp_permissible_twists(g, types), w))
+        twist = slip.narrow_by_finite_motion(g, types, slip.slip_motion(
+            slip.grasp_permissible_twists(g, types), w), FINITE_TOL_M)
         narrowed = twist is not None
     return Prediction(tuple(int(c) for c in state), out, twist, narrowed)
 
@@ -482,6 +457,9 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
     CONSTRAINT_STATE every PUBLISH_TICKS ticks from HOLD on (StatePublisher)."""
     import time
 
+    if object != "block":
+        raise ValueError(f"controlled-slip: only the block is modelled (two flat faces, seed "
+                         f"000 sec. 7.2); got object {object!r} (the can and the pen: not done)")
     if desired not in DESIRED:
         raise ValueError(f"controlled-slip: desired must be one of {', '.join(DESIRED)}, "
                          f"got {desired!r}")
@@ -511,18 +489,20 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
     lo = 0.3
     band = grip_band(m, pull_palm, want, lo, hold_grip)
     held_band = grip_band(m, pull_palm, DESIRED["hold"], lo, hold_grip)
-    predicted_onset = max((a for a, b in held_band), default=math.nan) if held_band else math.nan
+    # Lowering from hold_grip, the held state ends at the bottom of its interval.
+    predicted_onset = next((a for a, b in held_band if b >= hold_grip - 1e-9), math.nan)
     chosen = slip_grip is None
     if chosen:
         if not band:
             raise RuntimeError(f"controlled-slip: the analysis finds no grip in [{lo}, "
                                f"{hold_grip}] N with the state {list(want)} under this load")
         a, b = max(band, key=lambda ab: ab[1] - ab[0])
-        # Inside the band, clear of its boundaries by a third of its width at least
-        # (the boundaries are where the simulator and the model may differ).
+        # A slide at 3/4 of its band, a slow one (seed 0's default: 1.06 N, 0.3 N under the
+        # predicted boundary 1.37 N, which the simulated one exceeds by 2.7 %); a hold in
+        # the middle of its band and 30 % above its bottom at least.
         slip_grip = a + (b - a) * (0.5 if desired == "hold" else 0.75)
         if desired == "hold":
-            slip_grip = max(slip_grip, predicted_onset * 1.3)
+            slip_grip = min(max(slip_grip, predicted_onset * 1.3), hold_grip)
     pred = predict(m, slip_grip, pull_palm)
 
     # 2. The run.
@@ -710,7 +690,8 @@ def plot_controlled_slip(r: ControlledSlipResult, path: Path) -> Path:
 
 # ------------------------------------------------------------------ CLI
 def add_arguments(p) -> None:
-    p.add_argument("--object", default="block", help="bundled object (default block)")
+    p.add_argument("--object", default="block",
+                   help="the block (the only object modelled: two flat faces)")
     p.add_argument("--desired", choices=tuple(DESIRED), default="slide",
                    help="slide: [3, 3], the block slides along the load; hold: [2, 2]")
     p.add_argument("--pull", type=float, default=1.0, help="pull along palm -z, N (default 1)")
