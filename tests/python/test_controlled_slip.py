@@ -118,9 +118,10 @@ def test_the_block_slides_the_chosen_way_and_is_held_again():
     assert r.predicted_state == r.simulated_state == (3, 3)
     assert r.twist_axis_error_deg < 20.0
     assert abs(r.final_distance_m - 0.01) < 0.005 and r.held
-    # The onset of the slide while the grip is lowered: within 15 % of the prediction
-    # (the sim's onset is read when a contact has drifted 1 mm, so it lags low).
-    assert r.onset_n == pytest.approx(r.predicted_onset_n, rel=0.15)
+    # The onset of the slide while the grip is lowered (the object past 10 mm/s): within
+    # 3 % of the prediction, the band in which the fixed-grip runs found the simulated
+    # boundary (1.4-2.7 % above the predicted, README).
+    assert r.onset_n == pytest.approx(r.predicted_onset_n, rel=0.03)
 
 
 def test_the_held_case_and_a_miss():

@@ -58,6 +58,10 @@ from .report import ControllerCounters, controller_counters, finish_figure, lock
 #: Contact drift in the object frame (m) beyond which the simulated contact slid. A held
 #: block's contacts drift 0.1-0.6 mm under the full load here (the fingertips roll).
 SLIDE_DRIFT_M = 0.002
+#: Object speed (m/s, true, palm frame) that marks the onset of the slide while the grip is
+#: lowered. Seed 0: 10 mm/s is passed at grip 1.364 N (predicted 1.370 N); 3 mm/s at 1.411 N,
+#: in the creep just above the boundary (a held run at 1.41 N moves 1-2 mm at up to 20 mm/s).
+ONSET_SPEED_M_S = 0.01
 #: Desired states by name, as the thesis's contact type numbers (thumb, fingers).
 DESIRED = {"slide": (3, 3), "hold": (2, 2)}
 #: Palm frame -> the analysis's frame (X = palm x, Y = palm z, Z = -palm y).
@@ -237,7 +241,7 @@ class ControlledSlipResult(ControllerCounters):
     grip_chosen: bool                 # slip_grip_n chosen by the analysis (not given)
     predicted_band_n: list            # grips at which the desired state is predicted
     predicted_onset_n: float          # grip at which the held state ends (nan: none)
-    onset_n: float                    # grip at which a contact first slid (nan: none)
+    onset_n: float                    # grip when the object first moved at ONSET_SPEED_M_S
     predicted_state: tuple
     predicted_outcome: str
     predicted_twist: list | None
@@ -533,13 +537,11 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
     i_r = int(np.searchsorted(t, ctl.t_raise)) if ctl.t_raise is not None else len(t) - 1
     # The state judged while the slip grip acts: from lowering to the raise (or the end).
     sim_state, drift = simulated_state(a, i_l, i_r)
-    # Onset: the grip when any grasp contact's drift first passes 1 mm.
-    onset = math.nan
-    for i in range(i_l, i_r + 1):
-        _, d = simulated_state(a, i_l, i)
-        if d.max() > 1e-3:
-            onset = float(a["status_grip"][i])
-            break
+    # Onset: the grip when the object's speed first passes ONSET_SPEED_M_S after lowering
+    # began (a contact-drift threshold reads the fingertips' rolling first, module doc).
+    speed = np.linalg.norm(a["object_linear_velocity_true"][i_l:i_r + 1], axis=1)
+    fast = np.nonzero(speed > ONSET_SPEED_M_S)[0]
+    onset = float(a["status_grip"][i_l + fast[0]]) if fast.size else math.nan
     p = a["object_position_true"]
     dp = p[i_r] - p[i_l]
     Rrel = _quat_matrix(a["object_quaternion_true"][i_r]) @ _quat_matrix(a["object_quaternion_true"][i_l]).T
