@@ -249,6 +249,13 @@ class ControlledSlipResult(ControllerCounters):
     drift_mm: list                    # thumb, index, middle
     obtained_twist: list              # object motion [v (m); angle-axis (rad)], palm frame
     twist_axis_error_deg: float       # between predicted and obtained translation (nan: n/a)
+    #: Eq. 3.7 for the predicted twist (palm frame = the hand frame, z up with the palm up):
+    #: the hand angles theta, phi (deg) at which gravity does the most work along it, and
+    #: the share of that work gravity does in the palm-up hand of the task (nan: no twist).
+    #: The task does not turn the wrist.
+    gravity_theta_deg: float
+    gravity_phi_deg: float
+    gravity_work_share: float
     target_distance_m: float
     slid_distance_m: float            # the object's motion in the hand, from lowering on
     final_distance_m: float
@@ -282,6 +289,10 @@ class ControlledSlipResult(ControllerCounters):
             f"{1e3 * self.slid_distance_m:.1f} mm, final {1e3 * self.final_distance_m:.1f} mm"
             + (f" (target {1e3 * self.target_distance_m:.1f} mm)" if self.target_distance_m else "")
             + f"; unwanted slip: {'yes' if self.unwanted_slip else 'no'}",
+            *([] if math.isnan(self.gravity_work_share) else [
+                f"  gravity strategy (eq. 3.7): theta {self.gravity_theta_deg:.1f} deg, phi "
+                f"{self.gravity_phi_deg:.1f} deg; the palm-up hand gets "
+                f"{100 * self.gravity_work_share:.2f} % of that work (the wrist is not turned)"]),
             *self.counter_lines(),
             *(f"  MISSED: {m}" for m in self.missed),
         ]
@@ -554,6 +565,15 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
         if np.linalg.norm(v) > 1e-9:
             c = float(v @ dp / (np.linalg.norm(v) * np.linalg.norm(dp)))
             err = math.degrees(math.acos(max(-1.0, min(1.0, c))))
+    g_theta = g_phi = g_share = math.nan
+    if pred.twist is not None:
+        from dexhand import slip
+
+        tw = np.concatenate([PALM_TO_REF.T @ pred.twist[:3], PALM_TO_REF.T @ pred.twist[3:]])
+        ga = slip.gravity_strategy_angles(tw)
+        g_theta, g_phi = math.degrees(ga.theta), math.degrees(ga.phi)
+        if ga.max_work_per_weight > 0:
+            g_share = float(slip.gravity_work(0.0, 0.0, 1.0, tw, 1.0) / ga.max_work_per_weight)
     slid = float(np.linalg.norm(p[i_l:] - p[i_l], axis=1).max())
     final = float(np.linalg.norm(p[-1] - p[i_l]))
     tail = t >= t[-1] - 0.2
@@ -588,6 +608,7 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
                                                                          PALM_TO_REF.T @ pred.twist[3:]])],
         simulated_state=sim_state, drift_mm=[float(1e3 * d) for d in drift],
         obtained_twist=[float(x) for x in np.concatenate([dp, rot])], twist_axis_error_deg=err,
+        gravity_theta_deg=g_theta, gravity_phi_deg=g_phi, gravity_work_share=g_share,
         target_distance_m=float(target_distance if desired == "slide" else 0.0),
         slid_distance_m=slid, final_distance_m=final, unwanted_slip=bool(unwanted),
         held=bool(held_end), real_time_factor=float(duration / wall),
@@ -630,6 +651,8 @@ def controlled_slip_summary(r: ControlledSlipResult) -> dict:
              **{f"drift_{n}_mm": float(x) for n, x in zip(("thumb", "index", "middle"),
                                                           r.drift_mm)},
              twist_axis_error_deg=r.twist_axis_error_deg,
+             gravity_theta_deg=r.gravity_theta_deg, gravity_phi_deg=r.gravity_phi_deg,
+             gravity_work_share=r.gravity_work_share,
              target_distance_m=r.target_distance_m, slid_distance_m=r.slid_distance_m,
              final_distance_m=r.final_distance_m, unwanted_slip=r.unwanted_slip,
              missed="; ".join(r.missed))
