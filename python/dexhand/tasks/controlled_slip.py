@@ -72,7 +72,7 @@ PALM_TO_REF = np.array([[1.0, 0, 0], [0, 0, 1.0], [0, -1.0, 0]])
 K_T = 1000.0
 K_N = 2000.0
 K_TWIST = 0.05
-#: The controller's friction cones in this task (ControllerConfig.mu; see start()).
+#: The controller's friction cones in this task (ControllerConfig.mu; see _controller_config).
 CONTROLLER_MU = 2.0
 #: How early the grip is raised before the target distance, in seconds of the current
 #: sliding speed (_LowerThenRaise).
