@@ -6,6 +6,12 @@ daemon:
   rate_hz: 1000.0               # loop rate [100, 5000]; the controller's dt = 1 / rate
   realtime_priority: 80         # SCHED_FIFO priority of the loop [0, 99]; 0 = do not ask
   state_wait_fraction: 0.85     # part of a period a tick waits for its HAND_STATE [0, 0.9]
+  direct_io: true               # udpm: the loop reads the socket and sends HAND_COMMAND itself
+  state_lead_us: 50.0           # us: the loop locks its phase so states arrive this long after its wake-up [0, 500]
+  state_spin_us: 150.0          # us after the deadline the loop busy-polls for the state, then sleeps on the socket [0, 900]
+  cpu_dma_latency_us: 0         # /dev/cpu_dma_latency held while running [-1 = do not ask, 10000]
+  loop_cpu: -1                  # loop thread's CPU (-1: last allowed CPU, -2: do not pin)
+  io_cpu: -1                    # I/O threads' CPU (-1: first allowed CPU, -2: do not pin)
   receive_buffer_bytes: 4194304 # udpm kernel receive buffer (LCM's default 212 kB loses bursts)
   queue_capacity: 1000          # LCM subscription queue (LCM's default: 30)
   hold_after_close: true        # CLOSE -> HOLD when the grasp reflex reports closing done

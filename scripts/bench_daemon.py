@@ -80,6 +80,12 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
                "publish_delay_p50_us": float(m.group(3)), "publish_delay_p99_us": float(m.group(4))}
               if m else {})
 
+    m = re.search(r"state arrival after the deadline p1 (-?[\d.]+) us, p50 (-?[\d.]+) us, p99 (-?[\d.]+) us"
+                  r".*?; (\d+) phase acquisitions; ([\d.]+) spin polls per tick; realtime missing (\d+)", d_text)
+    if m:
+        inside.update({"arrival_p1_us": float(m.group(1)), "arrival_p50_us": float(m.group(2)),
+                       "arrival_p99_us": float(m.group(3)), "phase_acquisitions": int(m.group(4)),
+                       "spin_polls_per_tick": float(m.group(5)), "realtime_missing": int(m.group(6))})
     log = logs.read_log(log_path)
     # HAND_COMMAND seq counts every command the daemon published (the last is its exit's).
     daemon_commands = log["HAND_COMMAND"][-1][1].seq if log.get("HAND_COMMAND") else 0

@@ -1,14 +1,21 @@
 // dexhand-daemon: the GraspController on a wall-clock loop over LCM (DESIGN.md).
 //
 // Threads:
-//   loop       PeriodicLoop at the configured rate (SCHED_FIFO + mlockall when allowed):
-//              takes the newest HAND_STATE / OBJECT_STATE / TASK_COMMAND from lock-free
-//              boxes, runs the watchdog and GraspController::step(), and hands the command,
-//              status, slip events and stats to the publisher through lock-free boxes. No
-//              allocation, lock, exception or I/O in a tick.
-//   publisher  encodes and publishes HAND_COMMAND (every tick), GRASP_STATUS, SLIP_EVENT and
-//              CONTROLLER_STATS.
-//   main       the LCM receive thread (handle with a timeout), signals, start and exit.
+//   loop       PeriodicLoop at the configured rate (SCHED_FIFO + mlockall when allowed,
+//              pinned to its CPU): runs the watchdog and GraspController::step() for the
+//              newest HAND_STATE. With direct I/O (udpm, daemon.direct_io) it reads the
+//              socket itself (non-blocking recvmsg; the last stretch before the state is
+//              due busy-polled, then a bounded ppoll) and sends HAND_COMMAND itself (one
+//              non-blocking sendto from a buffer made once), and locks its phase to the
+//              state stream (deadlines nudged so states arrive state_lead_us after its
+//              wake-up). No allocation, lock, exception or blocking call in a tick; the
+//              only I/O is non-blocking socket reads and one send (DESIGN.md's "no I/O"
+//              read as "no I/O that can wait": issue 19).
+//   publisher  encodes and publishes GRASP_STATUS, SLIP_EVENT and CONTROLLER_STATS (and
+//              HAND_COMMAND when the transport cannot send from the loop, memq).
+//   main       signals, start and exit; without direct I/O the receive thread (handle
+//              with a timeout) that fills the loop's lock-free boxes.
+#include <poll.h>
 #include <pthread.h>
 #include <sched.h>
 #include <signal.h>
@@ -35,6 +42,7 @@
 #include "dexhand/io/udpm_receiver.hpp"
 #include "dexhand/rt/latency_histogram.hpp"
 #include "dexhand/rt/periodic_loop.hpp"
+#include "dexhand/rt/realtime_host.hpp"
 #include "dexhand/rt/spsc_ring.hpp"
 #include "dexhand/rt/wakeup_signal.hpp"
 #include "dexhand/rt/watchdog.hpp"
@@ -133,15 +141,37 @@ struct SlipSample {
 
 // SCHED_FIFO for an I/O thread (below the loop): on a loaded 2-core host a SCHED_OTHER
 // receive or publish thread waits behind the other processes for milliseconds.
-void realtime_io_thread(const char* name, int priority) {
-  if (priority <= 0) return;
-  sched_param sp{};
-  sp.sched_priority = priority;
-  const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-  if (err != 0) {
-    std::fprintf(stderr, "[dexhand-daemon] warning: %s thread: no SCHED_FIFO (%s), running on "
-                 "with normal priority\n", name, std::strerror(err));
+/// \return the RealtimeMissing bits of what it did not get.
+std::int32_t realtime_io_thread(const char* name, int priority, int cpu) {
+  std::int32_t missing = 0;
+  if (priority > 0) {
+    sched_param sp{};
+    sp.sched_priority = priority;
+    const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+    if (err != 0) {
+      std::fprintf(stderr, "[dexhand-daemon] warning: %s thread: no SCHED_FIFO (%s), running "
+                   "on with normal priority\n", name, std::strerror(err));
+      missing |= kMissingIoFifo;
+    }
   }
+  if (cpu >= 0) {
+    const std::string err = pin_this_thread(cpu);
+    if (!err.empty()) {
+      std::fprintf(stderr, "[dexhand-daemon] warning: %s thread: not pinned to CPU %d (%s)\n",
+                   name, cpu, err.c_str());
+      missing |= kMissingIoPinning;
+    }
+  }
+  return missing;
+}
+
+int loop_cpu_of(const DaemonSettings& d) { return d.loop_cpu == -2 ? -1 : choose_cpu(d.loop_cpu, true); }
+int io_cpu_of(const DaemonSettings& d) { return d.io_cpu == -2 ? -1 : choose_cpu(d.io_cpu, false); }
+
+std::int64_t realtime_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
 std::int64_t wall_utime() {
@@ -175,18 +205,39 @@ class Daemon {
     last_command_ = safe_;
     const auto period = static_cast<double>(loop_.period_ns());
     wait_ns_ = static_cast<std::int64_t>(config.daemon.state_wait_fraction * period);
+    loop_cpu_ = loop_cpu_of(config.daemon);
+    io_cpu_ = io_cpu_of(config.daemon);
+    direct_ = config.daemon.direct_io && transport_->can_publish_now() &&
+              transport_->receive_fd() >= 0;
+    lead_ns_ = static_cast<std::int64_t>(config.daemon.state_lead_us * 1e3);
+    spin_ns_ = static_cast<std::int64_t>(config.daemon.state_spin_us * 1e3);
+    // The loop's encoder makes its buffer now, not in the first tick.
+    (void)loop_encoder_.hand_command(safe_, 0);
     status_every_ = std::max<std::int64_t>(1, std::llround(config.daemon.rate_hz / config.daemon.status_rate_hz));
     stats_every_ = std::max<std::int64_t>(1, std::llround(config.daemon.rate_hz / config.daemon.stats_rate_hz));
     t0_ns_ = monotonic_ns();
   }
 
   const std::string& url() const { return transport_->url(); }
+  bool direct_io() const { return direct_; }
+  void add_missing(std::int32_t bits) { realtime_missing_.fetch_or(bits); }
 
   int run(std::optional<double> duration) {
     const std::int64_t end_ns =
         duration ? monotonic_ns() + static_cast<std::int64_t>(*duration * 1e9) : INT64_MAX;
+    // Held while the loop runs (released when run() returns).
+    CpuLatencyRequest cpu_latency(config_.daemon.cpu_dma_latency_us);
+    if (cpu_latency.asked() && !cpu_latency.held()) {
+      std::fprintf(stderr, "[dexhand-daemon] warning: CPU latency %d us not held (%s): idle CPUs "
+                   "may sleep deep and wake late\n", config_.daemon.cpu_dma_latency_us,
+                   cpu_latency.error().c_str());
+      add_missing(kMissingCpuLatency);
+    }
     std::thread loop_thread([this, end_ns] { run_loop(end_ns); });
-    std::thread publisher([this] { run_publisher(); });
+    std::thread publisher([this] {
+      add_missing(realtime_io_thread("publisher", config_.daemon.realtime_priority - 2, io_cpu_));
+      run_publisher();
+    });
     // The threads inherited SIGINT / SIGTERM blocked: only this (the receiving) thread
     // takes them.
     sigset_t set;
@@ -194,10 +245,19 @@ class Daemon {
     sigaddset(&set, SIGINT);
     sigaddset(&set, SIGTERM);
     pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
-    // This thread receives.
-    while (!loop_done_.load()) {
-      if (g_stop.load()) loop_.stop();
-      input_.handle(20);
+    if (direct_) {
+      // The loop receives; this thread only watches for the stop (a signal cuts the sleep).
+      while (!loop_done_.load()) {
+        if (g_stop.load()) loop_.stop();
+        timespec ts{0, 20'000'000};
+        nanosleep(&ts, nullptr);
+      }
+    } else {
+      // This thread receives.
+      while (!loop_done_.load()) {
+        if (g_stop.load()) loop_.stop();
+        input_.handle(20);
+      }
     }
     loop_thread.join();
     publisher_stop_.store(true);
@@ -211,6 +271,7 @@ class Daemon {
   // ------------------------------------------------------------------ the loop thread
   void run_loop(std::int64_t end_ns) {
     const int prio = config_.daemon.realtime_priority;
+    std::string granted;
     if (prio > 0) {
       const std::string missing = configure_realtime(prio);
       if (!missing.empty()) {
@@ -219,9 +280,41 @@ class Daemon {
                      "normal priority: %s(grant CAP_SYS_NICE / rtprio and memlock limits to "
                      "get them)\n",
                      missing.c_str());
+        if (missing.find("SCHED_FIFO") != std::string::npos) add_missing(kMissingLoopFifo);
+        if (missing.find("mlockall") != std::string::npos) add_missing(kMissingMemoryLock);
+        if (missing.find("timer slack") != std::string::npos) add_missing(kMissingTimerSlack);
       } else {
-        std::fprintf(stderr, "[dexhand-daemon] loop: SCHED_FIFO %d, memory locked\n", prio);
+        granted = "SCHED_FIFO " + std::to_string(prio) + ", memory locked, timer slack 1 us";
       }
+    }
+    if (loop_cpu_ >= 0) {
+      const std::string err = pin_this_thread(loop_cpu_);
+      if (err.empty()) {
+        granted += (granted.empty() ? "" : ", ") + std::string("on CPU ") + std::to_string(loop_cpu_);
+      } else {
+        std::fprintf(stderr, "[dexhand-daemon] warning: loop not pinned to CPU %d (%s)\n",
+                     loop_cpu_, err.c_str());
+        add_missing(kMissingLoopPinning);
+      }
+    } else if (config_.daemon.loop_cpu != -2) {
+      std::fprintf(stderr, "[dexhand-daemon] warning: loop CPU %d is not one this process may "
+                   "use (%s)\n", config_.daemon.loop_cpu, allowed_cpus().c_str());
+      add_missing(kMissingLoopPinning);
+    }
+    std::fprintf(stderr,
+                 "[dexhand-daemon] loop: %s; cpu_dma_latency %s; I/O threads %s%s; %s\n",
+                 granted.empty() ? "normal priority" : granted.c_str(),
+                 (realtime_missing_.load() & kMissingCpuLatency) ? "not held"
+                 : config_.daemon.cpu_dma_latency_us < 0
+                     ? "not asked"
+                     : (std::to_string(config_.daemon.cpu_dma_latency_us) + " us held").c_str(),
+                 io_cpu_ >= 0 ? "on CPU " : "not pinned",
+                 io_cpu_ >= 0 ? std::to_string(io_cpu_).c_str() : "",
+                 direct_ ? "direct I/O (the loop reads the socket and sends HAND_COMMAND)"
+                         : "I/O through the receive and publisher threads");
+    if (realtime_missing_.load() != 0) {
+      std::fprintf(stderr, "[dexhand-daemon] warning: real-time levers missing (bits %d, "
+                   "CONTROLLER_STATS.realtime_missing)\n", realtime_missing_.load());
     }
     end_ns_ = end_ns;
     loop_.run([this](const TickTiming& t) { return tick(t); });
@@ -272,6 +365,7 @@ class Daemon {
     // the wait).
     tick_compute_ns_ = 0;
     const std::int64_t tasks_start = monotonic_ns();
+    if (direct_) realtime_offset_ns_ = realtime_ns() - monotonic_ns();
     // 1. Tasks (in order; none is lost while the ring has room).
     TaskRequest task;
     while (input_.tasks().pop(task)) apply_task(task);
@@ -282,13 +376,21 @@ class Daemon {
     std::int64_t lateness = t.wakeup_ns - t.deadline_ns;
     int served = 0;
     while (served < kMaxStatesPerTick) {
-      const std::uint32_t seen = input_.state_signal().value();
-      bool fresh = input_.hand_state().try_read_from_consumer(state_);
-      if (!fresh && wait_ns_ > 0 && monotonic_ns() < window_end) {
-        input_.state_signal().wait_until(seen, window_end);
+      bool fresh;
+      if (direct_) {
+        // Spinning for the first state only; later ones (a sender catching up after a
+        // stall sends two in a period) are waited for on the socket.
+        fresh = next_state_direct(t, window_end, served == 0);
+      } else {
+        const std::uint32_t seen = input_.state_signal().value();
         fresh = input_.hand_state().try_read_from_consumer(state_);
+        if (!fresh && wait_ns_ > 0 && monotonic_ns() < window_end) {
+          input_.state_signal().wait_until(seen, window_end);
+          fresh = input_.hand_state().try_read_from_consumer(state_);
+        }
       }
       if (!fresh) break;
+      if (direct_ && served == 0) lock_phase(t);
       serve(true, lateness);
       lateness = 0;  // a stall is counted once, at the tick's wake-up
       ++served;
@@ -298,18 +400,81 @@ class Daemon {
 
     // 3. Status and stats at their rates.
     const std::int64_t tail_start = monotonic_ns();
+    bool outputs = !direct_ || slips_pushed_;
+    slips_pushed_ = false;
     if (t.tick % status_every_ == 0) {
       status_sample_.status = controller_.status();
       status_sample_.mode = watchdog_.stale() ? Mode::kSafe : controller_.mode();
       status_sample_.utime = wall_utime();
       status_box_.write_from_producer(status_sample_);
+      outputs = true;
     }
-    if (t.tick % stats_every_ == 0) stats_box_.write_from_producer(make_stats());
-    outputs_.notify();
+    if (t.tick % stats_every_ == 0) {
+      stats_box_.write_from_producer(make_stats());
+      outputs = true;
+    }
+    if (outputs) outputs_.notify();
     const std::int64_t end = monotonic_ns();
     tick_compute_ns_ += end - tail_start;
     if (tick_compute_ns_ > loop_.period_ns()) ++compute_overruns_;
     return end < end_ns_;
+  }
+
+  /// Direct I/O: the newest HAND_STATE, read from the socket by this thread. Until
+  /// state_spin_us after the deadline (while states come) it busy-polls the socket, so the
+  /// state is taken the moment it lands, by a core that did not go idle; after that it
+  /// sleeps on the socket (ppoll) until \p window_end. With several states queued (a burst
+  /// after a stall) the newest wins and the others are counted as skipped.
+  /// @note Real-time safe: no allocation, no locks; non-blocking reads and a bounded ppoll.
+  bool next_state_direct(const TickTiming& t, std::int64_t window_end, bool may_spin) noexcept {
+    const bool spin =
+        may_spin && spin_ns_ > 0 && t.deadline_ns - last_state_ns_ < kSpinWhileStatesWithinNs;
+    const std::int64_t spin_end = t.deadline_ns + spin_ns_;
+    while (true) {
+      if (input_.hand_state().try_read_from_consumer(state_)) {
+        // Anything queued behind it (bounded): a newer state replaces this one.
+        while (input_.handle_ready(kMaxMessagesPerDrain) > 0) {
+        }
+        input_.hand_state().try_read_from_consumer(state_);
+        last_state_ns_ = monotonic_ns();
+        return true;
+      }
+      if (input_.handle_ready(1) > 0) continue;
+      const std::int64_t now = monotonic_ns();
+      if (now >= window_end) return false;
+      if (spin && now < spin_end) {
+        ++spin_polls_;
+        continue;
+      }
+      const std::int64_t left = window_end - now;
+      timespec ts{static_cast<time_t>(left / 1'000'000'000), static_cast<long>(left % 1'000'000'000)};
+      pollfd p{transport_->receive_fd(), POLLIN, 0};
+      ppoll(&p, 1, &ts, nullptr);
+    }
+  }
+
+  /// Direct I/O: nudge the deadlines so that states land state_lead_us after them (the
+  /// sender's clock and ours both tick at the rate, so the phase holds between stalls).
+  /// The error is the kernel's receive time of the tick's first state against deadline +
+  /// lead, taken modulo the period. A median tracker: each state moves the deadlines
+  /// kPhaseStepNs towards it, so the sender's late outliers (a Python simulator's
+  /// wake-ups) do not drag the phase; after a silence of the sender the phase is taken
+  /// at once from the first state.
+  void lock_phase(const TickTiming& t) noexcept {
+    if (state_.kernel_realtime_ns == 0) return;
+    const std::int64_t period = loop_.period_ns();
+    std::int64_t err =
+        (state_.kernel_realtime_ns - realtime_offset_ns_ - t.deadline_ns - lead_ns_) % period;
+    if (err >= period / 2) err -= period;
+    if (err < -period / 2) err += period;
+    phase_error_.add(static_cast<double>(err + period / 2) * 1e-3);
+    if (t.deadline_ns - phase_locked_ns_ > kSpinWhileStatesWithinNs) {
+      loop_.shift_deadlines(err);  // (re)acquire
+      ++phase_acquisitions_;
+    } else {
+      loop_.shift_deadlines(err > 0 ? kPhaseStepNs : -kPhaseStepNs);
+    }
+    phase_locked_ns_ = t.deadline_ns;
   }
 
   /// Watchdog, then the command for a fresh state (step), or the safe or repeated one.
@@ -336,7 +501,11 @@ class Daemon {
       if (!have_object_) o.valid = false;
       o.time = static_cast<double>(object_.received_ns - t0_ns_) * 1e-9;
       const double now = static_cast<double>(start - t0_ns_) * 1e-9;
-      state_age_.add(static_cast<double>(start - state_.received_ns) * 1e-3);
+      // From the kernel's receive time when known (direct I/O), else from the handler's.
+      const std::int64_t age = state_.kernel_realtime_ns > 0
+                                   ? start + realtime_offset_ns_ - state_.kernel_realtime_ns
+                                   : start - state_.received_ns;
+      state_age_.add(static_cast<double>(age) * 1e-3);
       cmd = controller_.step(s, o, now);
       cmd.state_seq = s.seq;
       last_state_seq_ = s.seq;
@@ -349,6 +518,7 @@ class Daemon {
       const SlipReflex& slip = controller_.slip_reflex();
       for (int i = 0; i < slip.num_events(); ++i) {
         slips_.push(SlipSample{slip.event(i), wall_utime()});
+        slips_pushed_ = true;
       }
       controller_.clear_slip_events();
     } else {
@@ -366,12 +536,22 @@ class Daemon {
     }
     last_command_ = cmd;
     cmd.seq = ++command_seq_;
-    cmd.time = static_cast<double>(monotonic_ns() - t0_ns_) * 1e-9;
-    commands_.push(cmd);
-    outputs_.notify();
-    const std::int64_t spent = monotonic_ns() - start;
-    tick_compute_ns_ += spent;
-    compute_.add(static_cast<double>(spent) * 1e-3);
+    const std::int64_t ready = monotonic_ns();
+    cmd.time = static_cast<double>(ready - t0_ns_) * 1e-9;
+    compute_.add(static_cast<double>(ready - start) * 1e-3);
+    if (direct_) {
+      // Sent from here: no publisher thread to wake. A full socket buffer drops this one
+      // command (counted); the next tick sends the next.
+      const auto& b = loop_encoder_.hand_command(cmd, wall_utime());
+      if (transport_->publish_now(config_.daemon.outputs.hand_command, b.data(), b.size()) != 0) {
+        ++publish_errors_;
+      }
+      publish_delay_.add(static_cast<double>(monotonic_ns() - ready) * 1e-3);
+    } else {
+      commands_.push(cmd);
+      outputs_.notify();
+    }
+    tick_compute_ns_ += monotonic_ns() - start;
   }
 
   ControllerStatsSample make_stats() const noexcept {
@@ -402,12 +582,12 @@ class Daemon {
     if (const UdpmCounters* u = transport_->udpm_counters()) s.rejected_datagrams = u->refused();
     s.skipped_states = input_.skipped_states();
     s.watchdog_state = static_cast<std::int8_t>(watchdog_.state());
+    s.realtime_missing = realtime_missing_.load();
     return s;
   }
 
   // ------------------------------------------------------------- the publisher thread
   void run_publisher() {
-    realtime_io_thread("publisher", config_.daemon.realtime_priority - 2);
     HandCommand cmd;
     StatusSample status;
     SlipSample slip;
@@ -439,6 +619,9 @@ class Daemon {
       outputs_.wait_until(seen, monotonic_ns() + 20'000'000);
     }
   }
+
+  double lead_us() const { return static_cast<double>(lead_ns_) * 1e-3; }
+  double half_period_us() const { return static_cast<double>(loop_.period_ns()) * 0.5e-3; }
 
   std::int64_t cmd_ready_ns(const HandCommand& c) const {
     return t0_ns_ + static_cast<std::int64_t>(c.time * 1e9);
@@ -515,6 +698,18 @@ class Daemon {
                state_age_.percentile(0.5), state_age_.percentile(0.99), state_age_.max(),
                publish_delay_.percentile(0.5), publish_delay_.percentile(0.99),
                publish_delay_.max(), counted_allocations());
+  if (direct_) {
+    std::fprintf(stderr,
+                 "  direct I/O: state arrival after the deadline p1 %.0f us, p50 %.0f us, p99 %.0f "
+                 "us (lead %.0f us, spin to %.0f us); %lld phase acquisitions; %.1f spin polls "
+                 "per tick; realtime missing %d\n",
+                 phase_error_.percentile(0.01) - half_period_us() + lead_us(),
+                 phase_error_.percentile(0.5) - half_period_us() + lead_us(),
+                 phase_error_.percentile(0.99) - half_period_us() + lead_us(), lead_us(),
+                 static_cast<double>(spin_ns_) * 1e-3, static_cast<long long>(phase_acquisitions_),
+                 static_cast<double>(spin_polls_) / static_cast<double>(std::max<std::int64_t>(1, s.ticks)),
+                 realtime_missing_.load());
+  }
   }
 
   const HandModel& hand_;
@@ -525,6 +720,21 @@ class Daemon {
   Watchdog watchdog_;
   PeriodicLoop loop_;
   MessageEncoder encoder_;  // publisher thread (and finish() after it stopped)
+  MessageEncoder loop_encoder_;  // the loop's HAND_COMMAND (direct I/O)
+
+  // Direct I/O and the phase lock.
+  static constexpr int kMaxMessagesPerDrain = 64;
+  static constexpr std::int64_t kSpinWhileStatesWithinNs = 20'000'000;  // no spin without a hand
+  static constexpr std::int64_t kPhaseStepNs = 2'000;
+  bool direct_ = false;
+  int loop_cpu_ = -1, io_cpu_ = -1;
+  std::int64_t lead_ns_ = 0, spin_ns_ = 0, last_state_ns_ = INT64_MIN / 2;
+  std::int64_t realtime_offset_ns_ = 0;  // CLOCK_REALTIME - CLOCK_MONOTONIC, per tick
+  std::int64_t phase_locked_ns_ = INT64_MIN / 2, phase_acquisitions_ = 0;
+  std::int64_t spin_polls_ = 0;
+  bool slips_pushed_ = false;
+  LatencyHistogram phase_error_;  // state's arrival - (deadline + lead) + period / 2 (us)
+  std::atomic<std::int32_t> realtime_missing_{0};
 
   // Loop-thread state.
   std::int64_t t0_ns_ = 0, end_ns_ = INT64_MAX, wait_ns_ = 0;
@@ -595,10 +805,12 @@ int main(int argc, char** argv) {
     sigaddset(&set, SIGINT);
     sigaddset(&set, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &set, nullptr);
-    // The receiving thread, and LCM's own udpm reader thread that inherits its policy
-    // when the transport is made, run SCHED_FIFO just below the loop.
-    realtime_io_thread("receive", config.daemon.realtime_priority - 1);
     daemon = std::make_unique<Daemon>(*hand, config);
+    // This thread (the receiving one without direct I/O) runs SCHED_FIFO just below the
+    // loop, on the I/O CPU; after the Daemon chose the loop's CPU from the process's set.
+    // (LCM only publishes: it has no reader thread to inherit this.)
+    daemon->add_missing(realtime_io_thread("receive", config.daemon.realtime_priority - 1,
+                                           io_cpu_of(config.daemon)));
     std::fprintf(stderr,
                  "[dexhand-daemon] %s at %.0f Hz on %s; watchdog %.0f ms (resume within %.0f "
                  "ms); object %s\n",

@@ -74,6 +74,7 @@ void InputBridge::on_hand_state(const void* data, std::size_t size) {
   }
   if (!in_order(hand_order_, hs_.message.state.seq, hs_.message.utime, now)) return;
   hs_.received_ns = now;
+  hs_.kernel_realtime_ns = transport_.last_receive_realtime_ns();
   ++counters_.hand_states;
   hand_state_.write_from_producer(hs_);
   state_signal_.notify();

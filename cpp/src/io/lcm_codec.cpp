@@ -1,6 +1,7 @@
 #include "dexhand/io/lcm_codec.hpp"
 
 #include <cmath>
+#include <cstring>
 
 #include "dexhand_lcm/controller_stats_t.hpp"
 #include "dexhand_lcm/grasp_status_t.hpp"
@@ -22,6 +23,50 @@ std::int32_t read_i32(const void* data, std::size_t offset) {
                           (std::uint32_t{b[2]} << 8) | std::uint32_t{b[3]};
   return static_cast<std::int32_t>(v);
 }
+
+// Reads LCM's big-endian fields in order without allocating; a read past the end
+// marks the reader bad (the sizes are checked before, so that is a bug, not an input).
+class BigEndianReader {
+ public:
+  BigEndianReader(const void* data, std::size_t size)
+      : p_(static_cast<const std::uint8_t*>(data)), n_(size) {}
+  std::uint64_t u64() {
+    if (pos_ + 8 > n_) return bad();
+    std::uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v = (v << 8) | p_[pos_ + static_cast<std::size_t>(i)];
+    pos_ += 8;
+    return v;
+  }
+  std::int64_t i64() { return static_cast<std::int64_t>(u64()); }
+  std::int32_t i32() {
+    if (pos_ + 4 > n_) return static_cast<std::int32_t>(bad());
+    const std::int32_t v = read_i32(p_, pos_);
+    pos_ += 4;
+    return v;
+  }
+  std::int8_t i8() {
+    if (pos_ + 1 > n_) return static_cast<std::int8_t>(bad());
+    return static_cast<std::int8_t>(p_[pos_++]);
+  }
+  double f64() {
+    const std::uint64_t bits = u64();
+    double v;
+    std::memcpy(&v, &bits, sizeof(v));
+    return v;
+  }
+  /// Every byte read, none past the end.
+  bool done() const { return ok_ && pos_ == n_; }
+
+ private:
+  std::uint64_t bad() {
+    ok_ = false;
+    pos_ = n_;
+    return 0;
+  }
+  const std::uint8_t* p_;
+  std::size_t n_, pos_ = 0;
+  bool ok_ = true;
+};
 
 template <typename Msg>
 bool decode_exact(Msg& msg, const void* data, std::size_t size) {
@@ -64,20 +109,24 @@ DecodeStatus decode_hand_state(const void* data, std::size_t size, HandStateMess
   if (size < 288) return DecodeStatus::kMalformed;
   if (read_i32(data, 284) != kNumTendons) return DecodeStatus::kBadSize;
   if (size != kHandStateBytes) return DecodeStatus::kMalformed;
-  dexhand_lcm::hand_state_t m;
-  if (!decode_exact(m, data, size)) return DecodeStatus::kMalformed;
-  if (!finite(m.q.data(), m.q.size()) || !finite(m.qd.data(), m.qd.size()) ||
-      !finite(m.tendon_tension.data(), m.tendon_tension.size())) {
+  // Read in place (the generated decode resizes its vectors: an allocation per message,
+  // and this runs in the daemon's tick).
+  BigEndianReader r(data, size);
+  if (r.i64() != dexhand_lcm::hand_state_t::getHash()) return DecodeStatus::kMalformed;
+  HandStateMessage m;
+  m.utime = r.i64();
+  m.state.seq = r.i64();
+  r.i32();  // num_joints, checked above
+  for (int i = 0; i < kNumJoints; ++i) m.state.q[i] = r.f64();
+  for (int i = 0; i < kNumJoints; ++i) m.state.qd[i] = r.f64();
+  r.i32();  // num_tendons, checked above
+  for (int k = 0; k < kNumTendons; ++k) m.state.tension[k] = r.f64();
+  if (!r.done()) return DecodeStatus::kMalformed;
+  if (!m.state.q.allFinite() || !m.state.qd.allFinite() || !m.state.tension.allFinite()) {
     return DecodeStatus::kNonFinite;
   }
-  out.utime = m.utime;
-  out.state.seq = m.seq;
-  out.state.time = 0.0;
-  for (int i = 0; i < kNumJoints; ++i) {
-    out.state.q[i] = m.q[static_cast<std::size_t>(i)];
-    out.state.qd[i] = m.qd[static_cast<std::size_t>(i)];
-  }
-  for (int k = 0; k < kNumTendons; ++k) out.state.tension[k] = m.tendon_tension[static_cast<std::size_t>(k)];
+  m.state.time = 0.0;
+  out = m;
   return DecodeStatus::kOk;
 }
 
@@ -112,43 +161,60 @@ DecodeStatus decode_task_command(const void* data, std::size_t size, TaskRequest
   const std::int32_t nf = read_i32(data, kFingersAt);
   if (nf != 0 && nf != kNumFingers) return DecodeStatus::kBadSize;
   if (size != kFingersAt + 4 + static_cast<std::size_t>(nf) * 25 + 16) return DecodeStatus::kMalformed;
-  dexhand_lcm::task_command_t m;
-  if (!decode_exact(m, data, size)) return DecodeStatus::kMalformed;
-  if (!finite(m.object_position, 3) || !finite(m.object_quaternion, 4) ||
-      !finite(m.object_twist, 6) || !std::isfinite(m.grip_force) ||
-      !std::isfinite(m.slip_threshold) || !std::isfinite(m.grasp_force_threshold)) {
+  // In place, in task_command_t's field order (the generated decode allocates its
+  // finger_role and selection vectors, and this runs in the daemon's tick).
+  BigEndianReader r(data, size);
+  if (r.i64() != dexhand_lcm::task_command_t::getHash()) return DecodeStatus::kMalformed;
+  const std::int64_t utime = r.i64();
+  const std::int8_t request = r.i8();
+  const std::int8_t mode = r.i8();
+  double position[3], quaternion[4], twist[6];
+  for (double& v : position) v = r.f64();
+  for (double& v : quaternion) v = r.f64();
+  for (double& v : twist) v = r.f64();
+  const double grip_force = r.f64();
+  r.i32();  // num_fingers, checked above
+  std::int8_t role[kNumFingers] = {0, 0, 0, 0};
+  double selection[kNumFingers][3] = {};
+  for (int f = 0; f < nf; ++f) role[f] = r.i8();
+  for (int f = 0; f < nf; ++f) {
+    for (double& v : selection[f]) v = r.f64();
+  }
+  const double slip_threshold = r.f64();
+  const double grasp_force_threshold = r.f64();
+  if (!r.done()) return DecodeStatus::kMalformed;
+  if (!finite(position, 3) || !finite(quaternion, 4) || !finite(twist, 6) ||
+      !std::isfinite(grip_force) || !std::isfinite(slip_threshold) ||
+      !std::isfinite(grasp_force_threshold)) {
     return DecodeStatus::kNonFinite;
   }
-  for (const auto& row : m.selection) {
-    if (!finite(row.data(), row.size())) return DecodeStatus::kNonFinite;
+  for (int f = 0; f < nf; ++f) {
+    if (!finite(selection[f], 3)) return DecodeStatus::kNonFinite;
   }
-  if (m.request < 0 || m.request > 2 || m.mode < 0 || m.mode > 5 || m.grip_force < 0.0 ||
-      m.slip_threshold < 0.0 || m.grasp_force_threshold < 0.0) {
+  if (request < 0 || request > 2 || mode < 0 || mode > 5 || grip_force < 0.0 ||
+      slip_threshold < 0.0 || grasp_force_threshold < 0.0) {
     return DecodeStatus::kOutOfRange;
   }
   for (int f = 0; f < nf; ++f) {
-    const auto role = m.finger_role[static_cast<std::size_t>(f)];
-    if (role < 0 || role > 5) return DecodeStatus::kOutOfRange;
-    for (double s : m.selection[static_cast<std::size_t>(f)]) {
+    if (role[f] < 0 || role[f] > 5) return DecodeStatus::kOutOfRange;
+    for (double s : selection[f]) {
       if (s < 0.0 || s > 1.0) return DecodeStatus::kOutOfRange;
     }
   }
-  out.utime = m.utime;
-  out.request = static_cast<TaskRequest::Request>(m.request);
-  out.mode = static_cast<Mode>(m.mode);
-  out.object_position = Eigen::Vector3d(m.object_position[0], m.object_position[1], m.object_position[2]);
-  out.object_quaternion = Eigen::Vector4d(m.object_quaternion[0], m.object_quaternion[1],
-                                          m.object_quaternion[2], m.object_quaternion[3]);
-  for (int i = 0; i < 6; ++i) out.object_twist[i] = m.object_twist[i];
-  out.grip_force = m.grip_force;
+  out.utime = utime;
+  out.request = static_cast<TaskRequest::Request>(request);
+  out.mode = static_cast<Mode>(mode);
+  out.object_position = Eigen::Vector3d(position[0], position[1], position[2]);
+  out.object_quaternion = Eigen::Vector4d(quaternion[0], quaternion[1], quaternion[2], quaternion[3]);
+  for (int i = 0; i < 6; ++i) out.object_twist[i] = twist[i];
+  out.grip_force = grip_force;
   out.num_fingers = nf;
   for (int f = 0; f < nf; ++f) {
-    out.finger_role[f] = m.finger_role[static_cast<std::size_t>(f)];
-    const auto& row = m.selection[static_cast<std::size_t>(f)];
-    out.selection[f] = Eigen::Vector3d(row[0], row[1], row[2]);
+    out.finger_role[f] = role[f];
+    out.selection[f] = Eigen::Vector3d(selection[f][0], selection[f][1], selection[f][2]);
   }
-  out.slip_threshold = m.slip_threshold;
-  out.grasp_force_threshold = m.grasp_force_threshold;
+  out.slip_threshold = slip_threshold;
+  out.grasp_force_threshold = grasp_force_threshold;
   return DecodeStatus::kOk;
 }
 
@@ -257,6 +323,7 @@ const std::vector<std::uint8_t>& MessageEncoder::controller_stats(const Controll
   m.tasks_dropped = s.tasks_dropped;
   m.skipped_states = s.skipped_states;
   m.watchdog_state = s.watchdog_state;
+  m.realtime_missing = s.realtime_missing;
   encode_into(m, impl_->buf);
   return impl_->buf;
 }

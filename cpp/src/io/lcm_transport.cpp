@@ -50,6 +50,7 @@ class LcmTransport final : public MessageTransport {
       const auto it = parsed.options.find("recv_buf_size");
       if (it != parsed.options.end()) ro.receive_buffer_bytes = std::atoi(it->second.c_str());
       receiver_ = std::make_unique<UdpmReceiver>(parsed.group, parsed.port, ro);
+      sender_ = std::make_unique<UdpmSender>(parsed.group, parsed.port);
     }
   }
 
@@ -76,6 +77,17 @@ class LcmTransport final : public MessageTransport {
   const UdpmCounters* udpm_counters() const override {
     return receiver_ ? &receiver_->counters() : nullptr;
   }
+  int receive_fd() const override { return receiver_ ? receiver_->fd() : -1; }
+  int handle_ready(int max_messages) noexcept override {
+    return receiver_ ? receiver_->handle_ready(max_messages) : -1;
+  }
+  std::int64_t last_receive_realtime_ns() const override {
+    return receiver_ ? receiver_->last_receive_realtime_ns() : 0;
+  }
+  bool can_publish_now() const override { return sender_ != nullptr; }
+  int publish_now(const std::string& channel, const void* data, std::size_t size) noexcept override {
+    return sender_ ? sender_->send(channel, data, size) : -1;
+  }
 
  private:
   struct Entry {
@@ -88,6 +100,7 @@ class LcmTransport final : public MessageTransport {
   LcmTransportOptions options_;
   lcm::LCM lcm_;
   std::unique_ptr<UdpmReceiver> receiver_;
+  std::unique_ptr<UdpmSender> sender_;
   std::vector<std::unique_ptr<Entry>> handlers_;
 };
 

@@ -71,6 +71,8 @@ UdpmReceiver::UdpmReceiver(const std::string& group, int port, const UdpmReceive
   addr.sin_addr.s_addr = htonl(INADDR_ANY);
   addr.sin_port = htons(static_cast<std::uint16_t>(port));
   if (bind(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) < 0) fail("bind");
+  // The kernel's receive time of each datagram: the daemon's state age starts there.
+  if (setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof(one)) < 0) fail("SO_TIMESTAMPNS");
   ip_mreq mreq{};
   mreq.imr_multiaddr = group_addr;
   mreq.imr_interface.s_addr = htonl(INADDR_ANY);
@@ -105,6 +107,30 @@ int UdpmReceiver::dispatch(int sub, const std::uint8_t* data, std::size_t size) 
   return 1;
 }
 
+long UdpmReceiver::read_one(sockaddr_in& from) noexcept {
+  iovec iov{datagram_.data(), kMaxDatagram};
+  msghdr msg{};
+  msg.msg_name = &from;
+  msg.msg_namelen = sizeof(from);
+  msg.msg_iov = &iov;
+  msg.msg_iovlen = 1;
+  msg.msg_control = control_;
+  msg.msg_controllen = sizeof(control_);
+  const ssize_t n = recvmsg(fd_, &msg, MSG_DONTWAIT);
+  if (n < 0) {
+    return (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) ? -1 : -2;
+  }
+  last_stamp_ns_ = 0;
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_TIMESTAMPNS) {
+      timespec ts{};
+      std::memcpy(&ts, CMSG_DATA(c), sizeof(ts));
+      last_stamp_ns_ = static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+    }
+  }
+  return static_cast<long>(n);
+}
+
 int UdpmReceiver::handle(int timeout_ms) {
   pollfd p{fd_, POLLIN, 0};
   const int ready = poll(&p, 1, timeout_ms);
@@ -113,13 +139,21 @@ int UdpmReceiver::handle(int timeout_ms) {
   int dispatched = 0;
   for (int i = 0; i < kMaxDatagramsPerHandle; ++i) {
     sockaddr_in from{};
-    socklen_t from_len = sizeof(from);
-    const ssize_t n = recvfrom(fd_, datagram_.data(), kMaxDatagram, MSG_DONTWAIT,
-                               reinterpret_cast<sockaddr*>(&from), &from_len);
-    if (n < 0) {
-      if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) break;
-      return -1;
-    }
+    const long n = read_one(from);
+    if (n == -1) break;
+    if (n < 0) return -1;
+    dispatched += on_datagram(datagram_.data(), static_cast<std::size_t>(n), from);
+  }
+  return dispatched;
+}
+
+int UdpmReceiver::handle_ready(int max_messages, int max_datagrams) noexcept {
+  int dispatched = 0;
+  for (int i = 0; i < max_datagrams && dispatched < max_messages; ++i) {
+    sockaddr_in from{};
+    const long n = read_one(from);
+    if (n == -1) break;
+    if (n < 0) return -1;
     dispatched += on_datagram(datagram_.data(), static_cast<std::size_t>(n), from);
   }
   return dispatched;
@@ -242,6 +276,63 @@ int UdpmReceiver::on_fragment(const std::uint8_t* d, std::size_t n, const sockad
     return 0;
   }
   return dispatch(slot->channel, slot->data.data(), slot->size);
+}
+
+// ------------------------------------------------------------------------ UdpmSender
+
+UdpmSender::UdpmSender(const std::string& group, int port) : buffer_(kMaxDatagram, 0) {
+  const std::string where = "udpm sender " + group + ":" + std::to_string(port);
+  in_addr group_addr{};
+  if (inet_aton(group.c_str(), &group_addr) == 0) {
+    throw std::runtime_error(where + ": not an IPv4 address");
+  }
+  if (port <= 0 || port > 65535) throw std::runtime_error(where + ": port out of 1..65535");
+  fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
+  if (fd_ < 0) throw std::runtime_error(where + ": socket: " + errno_text());
+  auto fail = [&](const char* what) {
+    const std::string msg = where + ": " + what + ": " + errno_text();
+    close(fd_);
+    fd_ = -1;
+    throw std::runtime_error(msg);
+  };
+  // As lcm_udpm.c's send socket: TTL 0 (no packet leaves the machine), loop on (the
+  // receivers on this host get it).
+  const unsigned char ttl = 0, loop = 1;
+  if (setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof(ttl)) < 0) fail("IP_MULTICAST_TTL");
+  if (setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_LOOP, &loop, sizeof(loop)) < 0) fail("IP_MULTICAST_LOOP");
+  to_.sin_family = AF_INET;
+  to_.sin_addr = group_addr;
+  to_.sin_port = htons(static_cast<std::uint16_t>(port));
+}
+
+UdpmSender::~UdpmSender() {
+  if (fd_ >= 0) close(fd_);
+}
+
+std::size_t UdpmSender::max_payload(const std::string& channel) {
+  // LCM's short-message limit: one datagram of at most 65507 bytes (IPv4 UDP).
+  constexpr std::size_t kMaxUdp = 65507;
+  const std::size_t head = kShortHeader + channel.size() + 1;
+  return head < kMaxUdp ? kMaxUdp - head : 0;
+}
+
+int UdpmSender::send(const std::string& channel, const void* data, std::size_t size) noexcept {
+  if (channel.empty() || channel.size() > kLcmMaxChannelLength) return -EINVAL;
+  if (size > max_payload(channel)) return -EMSGSIZE;
+  std::uint8_t* b = buffer_.data();
+  const std::uint32_t seq = seqno_++;
+  const std::uint32_t words[2] = {kMagicShort, seq};
+  for (int w = 0; w < 2; ++w) {
+    for (int i = 0; i < 4; ++i) b[4 * w + i] = static_cast<std::uint8_t>(words[w] >> (24 - 8 * i));
+  }
+  std::memcpy(b + kShortHeader, channel.data(), channel.size());
+  b[kShortHeader + channel.size()] = 0;
+  const std::size_t head = kShortHeader + channel.size() + 1;
+  if (size > 0) std::memcpy(b + head, data, size);
+  const ssize_t n = sendto(fd_, b, head + size, MSG_DONTWAIT,
+                           reinterpret_cast<const sockaddr*>(&to_), sizeof(to_));
+  if (n < 0) return -errno;
+  return 0;
 }
 
 }  // namespace dexhand

@@ -62,7 +62,8 @@ void PeriodicLoop::run(const std::function<bool(const TickTiming&)>& tick) {
     stats_.compute.add(static_cast<double>(done - wake) * 1e-3);
     ++stats_.ticks;
     ++t.tick;
-    deadline += period_ns_;
+    deadline += period_ns_ + shift_ns_;
+    shift_ns_ = 0;
     if (done > deadline) ++stats_.overruns;
     if (!more) break;
   }

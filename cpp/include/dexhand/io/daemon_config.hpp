@@ -35,6 +35,22 @@ struct DaemonSettings {
   /// Fraction of a period a tick waits for the HAND_STATE of its period before it
   /// repeats the last command (0: never wait).
   double state_wait_fraction = 0.85;
+  /// On udpm, the loop reads the socket and sends HAND_COMMAND itself (no thread hop
+  /// either way); false: a receive thread and a publisher thread, as on memq.
+  bool direct_io = true;
+  /// Where the loop places its wake-up before the HAND_STATE stream (us): it nudges its
+  /// deadlines until states arrive this long after them (direct_io only).
+  double state_lead_us = 50.0;
+  /// How long after its deadline the loop busy-polls the socket for the state before it
+  /// sleeps on it (us; 0: never spin). Only while states come (direct_io only).
+  double state_spin_us = 150.0;
+  /// /dev/cpu_dma_latency held at this many us while running (-1: do not ask).
+  int cpu_dma_latency_us = 0;
+  /// The loop thread's CPU (-1: the last CPU the process may use; -2: do not pin).
+  int loop_cpu = -1;
+  /// The I/O threads' CPU (receive, publish, main; -1: the first allowed CPU; -2: do
+  /// not pin).
+  int io_cpu = -1;
   int receive_buffer_bytes = 4 * 1024 * 1024;  ///< udpm kernel receive buffer (bytes)
   int queue_capacity = 1000;             ///< LCM subscription queue (messages)
   /// CLOSE -> HOLD as soon as the controller reports closing done (the grasp reflex of

@@ -40,6 +40,8 @@ struct InputChannels {
 struct StampedHandState {
   HandStateMessage message;
   std::int64_t received_ns = 0;
+  /// The kernel's receive time (CLOCK_REALTIME, ns) when the transport knows it, else 0.
+  std::int64_t kernel_realtime_ns = 0;
 };
 struct StampedObjectState {
   ObjectStateMessage message;
@@ -90,6 +92,10 @@ class InputBridge {
 
   /// The LCM thread: wait up to \p timeout_ms and dispatch. \return as MessageTransport.
   int handle(int timeout_ms) { return transport_.handle(timeout_ms); }
+  /// The loop itself, when the transport allows it (MessageTransport::handle_ready):
+  /// dispatch up to \p max_messages queued messages without waiting.
+  /// @note Real-time safe on udpm: the handlers decode in place and write lock-free boxes.
+  int handle_ready(int max_messages) noexcept { return transport_.handle_ready(max_messages); }
 
   // The loop's side (single consumer each).
   LatestValue<StampedHandState>& hand_state() { return hand_state_; }

@@ -6,8 +6,10 @@
 /// so a hostile length never allocates), the type's fingerprint, finite values and
 /// enumerations in range. Ordering (seq, utime) is the InputBridge's job.
 ///
-/// Decoding and encoding run on the daemon's LCM and publisher threads, never in the
-/// 1 kHz tick.
+/// With the daemon's direct I/O the tick itself decodes the inputs and encodes
+/// HAND_COMMAND: decode_hand_state and decode_task_command read in place (the generated
+/// decode allocates its vectors), decode_object_state's type has fixed arrays, and a
+/// MessageEncoder allocates only for the first message of each type.
 
 #include <array>
 #include <cstddef>
@@ -73,6 +75,7 @@ struct ControllerStatsSample {
                rejected_out_of_range = 0, rejected_out_of_order = 0, rejected_by_controller = 0,
                limit_violations = 0, rejected_datagrams = 0, tasks_dropped = 0;
   std::int8_t watchdog_state = 0;
+  std::int32_t realtime_missing = 0;  ///< RealtimeMissing bits (rt/realtime_host.hpp)
 };
 
 /// Byte sizes of the fixed-size inputs.

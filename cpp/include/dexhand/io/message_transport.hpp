@@ -34,6 +34,29 @@ class MessageTransport {
   virtual const std::string& url() const = 0;
   /// The udpm receiver's counters of refused datagrams (nullptr on memq).
   virtual const UdpmCounters* udpm_counters() const { return nullptr; }
+
+  // The real-time side: what a loop may call itself instead of handing off to a thread.
+  // A transport without it (memq, whose LCM queues allocate) returns -1 / false.
+
+  /// The file descriptor to wait on for input (poll), or -1 if the loop cannot receive.
+  virtual int receive_fd() const { return -1; }
+  /// Dispatch up to \p max_messages queued messages without waiting (see
+  /// UdpmReceiver::handle_ready). \return the number dispatched, < 0 if unsupported.
+  /// @note Real-time safe on udpm: no allocation, no locks, non-blocking reads.
+  virtual int handle_ready(int /*max_messages*/) noexcept { return -1; }
+  /// The kernel's receive time (CLOCK_REALTIME, ns) of the message being dispatched, 0
+  /// when unknown.
+  virtual std::int64_t last_receive_realtime_ns() const { return 0; }
+  /// Whether publish_now() works on this transport.
+  virtual bool can_publish_now() const { return false; }
+  /// Publish one small message now from the calling thread, never waiting (udpm: one
+  /// non-blocking sendto from a buffer made once). \return 0 on success, < 0 (-errno) if
+  /// the kernel did not take it or the transport cannot.
+  /// @note Real-time safe on udpm: no allocation, no locks.
+  virtual int publish_now(const std::string& /*channel*/, const void* /*data*/,
+                          std::size_t /*size*/) noexcept {
+    return -1;
+  }
 };
 
 struct LcmTransportOptions {

@@ -17,7 +17,8 @@
 ///   fragment:              u32 magic "LC03", u32 seqno, u32 msg_size, u32 fragment_offset,
 ///                          u16 fragment_no, u16 fragments_in_msg, [channel '\0' in
 ///                          fragment 0], payload bytes [offset, offset + n) of the message
-/// Publishing stays with LCM (a publish-only lcm_t opens no receive socket).
+/// Publishing stays with LCM (a publish-only lcm_t opens no receive socket), except the
+/// daemon's per-tick HAND_COMMAND, sent by UdpmSender from the loop itself.
 
 #include <netinet/in.h>
 
@@ -77,6 +78,16 @@ class UdpmReceiver {
   /// Wait up to \p timeout_ms for datagrams, then read all that are queued and dispatch
   /// the complete messages. \return the number dispatched, 0 on timeout, < 0 on an error.
   int handle(int timeout_ms);
+  /// Read what is queued without waiting, until \p max_messages complete messages were
+  /// dispatched, nothing is queued, or \p max_datagrams were read (bounded time under a
+  /// flood; the rest stay in the kernel's buffer). \return the number dispatched, < 0 on an
+  /// error.
+  /// @note Real-time safe: no allocation, no locks; non-blocking recvmsg only (the handlers
+  /// must be real-time safe too).
+  int handle_ready(int max_messages, int max_datagrams = 64) noexcept;
+  /// The kernel's receive time (CLOCK_REALTIME, ns; SO_TIMESTAMPNS) of the datagram being
+  /// dispatched or last read; 0 if the kernel gave none.
+  std::int64_t last_receive_realtime_ns() const { return last_stamp_ns_; }
   /// Parse one datagram as if it had been received from \p from (tests, and handle()).
   /// \return 1 if a complete message was dispatched, else 0.
   int on_datagram(const std::uint8_t* data, std::size_t size, const sockaddr_in& from);
@@ -100,6 +111,9 @@ class UdpmReceiver {
   int find_subscription(const char* channel, std::size_t length) const;
   int dispatch(int sub, const std::uint8_t* data, std::size_t size);
   int on_fragment(const std::uint8_t* d, std::size_t n, const sockaddr_in& from);
+  /// One non-blocking recvmsg into datagram_, with its kernel time stamp. \return its size,
+  /// -1 if nothing is queued, -2 on an error.
+  long read_one(sockaddr_in& from) noexcept;
 
   int fd_ = -1;
   UdpmReceiverOptions options_;
@@ -107,7 +121,36 @@ class UdpmReceiver {
   std::vector<Slot> slots_;
   std::uint64_t clock_ = 0;
   std::vector<std::uint8_t> datagram_;  // one datagram (64 KiB + 1)
+  alignas(8) unsigned char control_[64] = {};  // recvmsg's ancillary data (the time stamp)
+  std::int64_t last_stamp_ns_ = 0;
   UdpmCounters counters_;
+};
+
+/// UdpmSender: sends LCM short messages (one datagram, "LC02") on a non-blocking UDP socket
+/// with TTL 0 and multicast loop on, as LCM's udpm publisher does, from a buffer made once:
+/// the daemon's loop sends HAND_COMMAND itself instead of waking a publisher thread.
+class UdpmSender {
+ public:
+  /// \throws std::runtime_error naming the group and port if the socket cannot be set up.
+  UdpmSender(const std::string& group, int port);
+  ~UdpmSender();
+  UdpmSender(const UdpmSender&) = delete;
+  UdpmSender& operator=(const UdpmSender&) = delete;
+
+  /// Send \p size bytes on \p channel now. \return 0 when the kernel took the datagram,
+  /// -EMSGSIZE if it does not fit one datagram (LCM would fragment it), -EAGAIN if the
+  /// socket's buffer is full (never waits), another -errno on an error.
+  /// @note Real-time safe: no allocation, no locks; one non-blocking sendto.
+  int send(const std::string& channel, const void* data, std::size_t size) noexcept;
+
+  /// Largest payload of one datagram for \p channel (bytes).
+  static std::size_t max_payload(const std::string& channel);
+
+ private:
+  int fd_ = -1;
+  sockaddr_in to_{};
+  std::uint32_t seqno_ = 0;
+  std::vector<std::uint8_t> buffer_;  // one datagram, made once
 };
 
 }  // namespace dexhand

@@ -48,6 +48,10 @@ class PeriodicLoop {
   /// skipped, not run in a burst, and counted.
   void run(const std::function<bool(const TickTiming&)>& tick);
   void stop() { running_.store(false); }
+  /// Move every following deadline by \p ns (from the tick callback only): a loop that
+  /// locks its phase to an input stream nudges it a few microseconds at a time. A tick
+  /// is late (LoopStats::late_ticks) against its own shifted deadline.
+  void shift_deadlines(std::int64_t ns) { shift_ns_ += ns; }
 
   /// Statistics; read from the loop thread, or after run() returned.
   const LoopStats& stats() const { return stats_; }
@@ -56,6 +60,7 @@ class PeriodicLoop {
  private:
   std::int64_t period_ns_;
   std::atomic<bool> running_{false};
+  std::int64_t shift_ns_ = 0;  // asked by the tick, applied after it
   LoopStats stats_;
 };
 

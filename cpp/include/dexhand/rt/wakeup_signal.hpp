@@ -16,7 +16,8 @@ class WakeupSignal {
   std::uint32_t value() const noexcept { return word_.load(std::memory_order_acquire); }
 
   /// Bump the counter and wake a waiter.
-  /// @note Real-time safe: no allocation, no locks, no I/O (one futex syscall).
+  /// @note Real-time safe: no allocation, no locks, no I/O (one futex syscall, none when
+  /// nobody waits).
   void notify() noexcept;
 
   /// Sleep until the counter differs from \p seen or until \p deadline_ns (monotonic).
@@ -26,6 +27,7 @@ class WakeupSignal {
 
  private:
   std::atomic<std::uint32_t> word_{0};
+  std::atomic<int> waiters_{0};
 };
 
 }  // namespace dexhand

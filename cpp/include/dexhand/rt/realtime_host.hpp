@@ -1,0 +1,54 @@
+#pragma once
+/// \file
+/// The host's real-time levers beyond the scheduler (PeriodicLoop's configure_realtime):
+/// the CPU wake-up latency request (/dev/cpu_dma_latency, PM QoS) and CPU pinning. Each
+/// says what it could not get, so the daemon can report it at start and in
+/// CONTROLLER_STATS (realtime_missing, the bits below).
+
+#include <cstdint>
+#include <string>
+
+namespace dexhand {
+
+/// Bits of CONTROLLER_STATS.realtime_missing: what the daemon asked for and did not get.
+enum RealtimeMissing : std::int32_t {
+  kMissingLoopFifo = 1 << 0,       ///< SCHED_FIFO for the loop
+  kMissingMemoryLock = 1 << 1,     ///< mlockall(MCL_CURRENT | MCL_FUTURE)
+  kMissingTimerSlack = 1 << 2,     ///< 1 us timer slack
+  kMissingCpuLatency = 1 << 3,     ///< /dev/cpu_dma_latency held at the asked value
+  kMissingLoopPinning = 1 << 4,    ///< the loop thread on its CPU
+  kMissingIoPinning = 1 << 5,      ///< the I/O threads on theirs
+  kMissingIoFifo = 1 << 6,         ///< SCHED_FIFO for the I/O threads
+};
+
+/// Holds a PM QoS CPU latency request while it lives: the kernel's cpuidle keeps every CPU
+/// in idle states that wake within the asked time (0 us: polling idle only; on this VM's
+/// haltpoll driver, no halt). Released when destroyed (the kernel drops it on close).
+class CpuLatencyRequest {
+ public:
+  /// \param max_latency_us the latency to hold (>= 0); < 0 asks for nothing.
+  explicit CpuLatencyRequest(int max_latency_us);
+  ~CpuLatencyRequest();
+  CpuLatencyRequest(const CpuLatencyRequest&) = delete;
+  CpuLatencyRequest& operator=(const CpuLatencyRequest&) = delete;
+
+  bool asked() const { return asked_; }
+  bool held() const { return fd_ >= 0; }
+  /// Why it is not held (empty if held or not asked).
+  const std::string& error() const { return error_; }
+
+ private:
+  int fd_ = -1;
+  bool asked_ = false;
+  std::string error_;
+};
+
+/// The CPUs this process may run on, lowest first ("0,1"); empty if unknown.
+std::string allowed_cpus();
+/// \p cpu if >= 0; for -1 the last allowed CPU (\p last = true) or the first one.
+/// \return -1 if there is no such CPU.
+int choose_cpu(int cpu, bool last);
+/// Pin the calling thread to \p cpu. \return empty on success, else why not.
+std::string pin_this_thread(int cpu);
+
+}  // namespace dexhand

@@ -1,0 +1,72 @@
+#include "dexhand/rt/realtime_host.hpp"
+
+#include <fcntl.h>
+#include <pthread.h>
+#include <sched.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace dexhand {
+
+CpuLatencyRequest::CpuLatencyRequest(int max_latency_us) {
+  if (max_latency_us < 0) return;
+  asked_ = true;
+  fd_ = open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
+  if (fd_ < 0) {
+    error_ = std::string("/dev/cpu_dma_latency: ") + std::strerror(errno);
+    return;
+  }
+  // The value is a binary s32 in microseconds; the request lasts while the file is open.
+  const std::int32_t v = max_latency_us;
+  if (write(fd_, &v, sizeof(v)) != static_cast<ssize_t>(sizeof(v))) {
+    error_ = std::string("/dev/cpu_dma_latency write: ") + std::strerror(errno);
+    close(fd_);
+    fd_ = -1;
+  }
+}
+
+CpuLatencyRequest::~CpuLatencyRequest() {
+  if (fd_ >= 0) close(fd_);
+}
+
+namespace {
+bool allowed(int cpu, const cpu_set_t& set) { return cpu >= 0 && cpu < CPU_SETSIZE && CPU_ISSET(cpu, &set); }
+}  // namespace
+
+std::string allowed_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) != 0) return "";
+  std::string out;
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (CPU_ISSET(c, &set)) out += (out.empty() ? "" : ",") + std::to_string(c);
+  }
+  return out;
+}
+
+int choose_cpu(int cpu, bool last) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) != 0) return -1;
+  if (cpu >= 0) return allowed(cpu, set) ? cpu : -1;
+  int found = -1;
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (!CPU_ISSET(c, &set)) continue;
+    found = c;
+    if (!last) break;
+  }
+  return found;
+}
+
+std::string pin_this_thread(int cpu) {
+  if (cpu < 0 || cpu >= CPU_SETSIZE) return "no such CPU";
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  const int err = pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
+  return err == 0 ? std::string() : std::string(std::strerror(err));
+}
+
+}  // namespace dexhand
