@@ -6,12 +6,25 @@ runs, at the same time:
   - dexhand-daemon and the simulator, the block grasped (CLOSE -> HOLD) for --duration s;
   - the logger (dexhand.bus.logger, 4 MiB buffer, SCHED_FIFO 70 via chrt when allowed) recording every channel;
   - dexhand-loop-baseline: a bare clock_nanosleep loop at the same rate and priority.
-and reports: round trip HAND_STATE -> HAND_COMMAND at the logger (p50/p99/p99.9), dropped
-messages (states the sim sent that the daemon did not receive, commands the daemon sent
-that the sim did not receive), late ticks (woke > 1 period late) and the ratio to the bare
-loop's, wake-up latency, compute time, overruns.
+and reports: round trip HAND_STATE -> HAND_COMMAND at the logger (kernel receive stamps;
+p50/p99/p99.9), dropped messages (states the sim sent that the daemon did not receive,
+commands the daemon sent that the sim did not receive), late ticks (woke > 1 period late)
+and the ratio to the bare loop's, wake-up latency, compute time, overruns, and the three
+parts of the round trip the daemon measures itself: state age at step (kernel receive ->
+step start), compute (step start -> command ready) and publish delay (command ready ->
+the kernel took it).
 
-Usage: .venv/bin/python scripts/bench_daemon.py [--duration 60] [--rate 1000] [--json OUT]
+It runs every case --runs times (default 3), prints the load average with each run, the
+spread (min / median / max) of every figure per case, whether each run met issue 19's
+goals (round trip p50 < 120 us and p99 < 300 us, late ticks within 1.1x of the bare
+loop's or within two standard deviations of its count, 0 states lost, block held, 0
+allocations in ticks), and which part of the round trip moved between the fastest and
+slowest run of a case and between idle and loaded.
+
+Usage: .venv/bin/python scripts/bench_daemon.py [--duration 60] [--runs 3] [--rate 1000]
+           [--set daemon.KEY=VALUE ...] [--json OUT]
+--set overrides a daemon.* key of config/daemon.yaml (e.g. daemon.direct_io=false, the
+path through the receive and publisher threads), to measure one lever at a time.
 Run it with nothing else running (no build): it measures the host.
 """
 
@@ -19,6 +32,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+import os
 import re
 import subprocess
 import sys
@@ -29,7 +44,33 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, tmp: Path) -> dict:
+GOAL_P50_US, GOAL_P99_US, GOAL_LATE_RATIO = 120.0, 300.0, 1.1
+PARTS = ("state_age_p50_us", "compute_p50_us", "publish_delay_p50_us", "outside_p50_us")
+
+
+def write_config(tmp: Path, overrides: list[str]) -> Path | None:
+    """config/daemon.yaml with daemon.KEY=VALUE overrides (top-level daemon keys only)."""
+    if not overrides:
+        return None
+    from dexhand.bus import procs
+
+    text = Path(procs.default_config()).read_text()
+    for o in overrides:
+        key, sep, value = o.partition("=")
+        if not sep or not key.startswith("daemon.") or key.count(".") != 1:
+            raise SystemExit(f"--set {o!r}: expected daemon.KEY=VALUE")
+        name = key.split(".", 1)[1]
+        text, n = re.subn(rf"^(  {re.escape(name)}:)[^#\n]*", rf"\g<1> {value} ", text, count=1,
+                          flags=re.MULTILINE)
+        if n != 1:
+            raise SystemExit(f"--set {o!r}: no key {key} in {procs.default_config()}")
+    path = tmp / "daemon.yaml"
+    path.write_text(text)
+    return path
+
+
+def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, tmp: Path,
+             config: Path | None = None) -> dict:
     from dexhand.bus import logs, procs
     from dexhand.bus.task_client import TaskClient
 
@@ -39,7 +80,8 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
     if loaded:
         burner = subprocess.Popen([sys.executable, "-c", "while True: pass"])
     logger = procs.start_logger(url, log_path, rt_priority=70)
-    daemon = procs.start_daemon(url, rate=rate, log=tmp / f"{name}_daemon.log")
+    daemon = procs.start_daemon(url, rate=rate, log=tmp / f"{name}_daemon.log", config=config)
+    load_before = os.getloadavg()
     tc = TaskClient(url)
     sim = base = None
     try:
@@ -62,6 +104,7 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
         baseline = json.loads(out)
         t1 = time.time()
         held = tc.status.mode == 2 and sum(c.in_contact for c in tc.status.contacts) >= 3
+        load_after = os.getloadavg()
     finally:
         tc.close()
         procs.stop_session(sim, daemon, logger=logger)
@@ -80,6 +123,12 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
                "publish_delay_p50_us": float(m.group(3)), "publish_delay_p99_us": float(m.group(4))}
               if m else {})
 
+    m = re.search(r"allocations in ticks: (\d+)", d_text)
+    allocations = int(m.group(1)) if m else -1
+    direct = "direct I/O (the loop" in d_text
+    m = re.search(r"state received -> command sent p50 ([\d.]+) us, p99 ([\d.]+) us", d_text)
+    if m:
+        inside.update({"in_daemon_p50_us": float(m.group(1)), "in_daemon_p99_us": float(m.group(2))})
     m = re.search(r"state arrival after the deadline p1 (-?[\d.]+) us, p50 (-?[\d.]+) us, p99 (-?[\d.]+) us"
                   r".*?; (\d+) phase acquisitions; ([\d.]+) spin polls per tick; realtime missing (\d+)", d_text)
     if m:
@@ -101,6 +150,10 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
     late = last.late_ticks - first.late_ticks
     r = {
         "case": name,
+        "load_average": {"before": [round(x, 2) for x in load_before],
+                         "after": [round(x, 2) for x in load_after]},
+        "direct_io": direct,
+        "allocations_in_ticks": allocations,
         "window_s": round(t1 - t0, 2),
         "held": bool(held),
         "round_trip_us": {k: round(res.get(f"rtt_{k}_us", float("nan")), 1) for k in ("p50", "p99", "p999")},
@@ -133,7 +186,116 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
     b = r["baseline"]["late_rate"]
     r["late_ratio_to_baseline"] = (r["daemon"]["late_rate"] / b) if b > 0 else (
         0.0 if r["daemon"]["late_rate"] == 0 else float("inf"))
+    # The parts: the daemon's whole-run p50s. What is left of the window's round trip p50
+    # is outside the daemon (the kernel's loopback delivery to the logger and to us, the
+    # logger's own stamps): the round trip minus the daemon's kernel-to-sent p50 where
+    # it measures that (direct I/O), else minus the sum of the three parts' p50s.
+    d = r["daemon"]
+    d["compute_p50_us"] = d["compute_us_run"]["p50"]
+    if "in_daemon_p50_us" in d:
+        d["outside_p50_us"] = round(r["round_trip_us"]["p50"] - d["in_daemon_p50_us"], 1)
+    elif "state_age_p50_us" in d:
+        d["outside_p50_us"] = round(r["round_trip_us"]["p50"] - d["state_age_p50_us"] - d["compute_p50_us"]
+                                    - d["publish_delay_p50_us"], 1)
+    r["goals"] = goals(r)
     return r
+
+
+def goals(r: dict) -> dict:
+    """Issue 19's goals for one case of one run."""
+    d, b = r["daemon"], r["baseline"]
+    # Late ticks: within 1.1x of the bare loop's rate, or (small counts) within two
+    # standard deviations of the bare count (Poisson: sqrt(n)), scaled to the daemon's ticks.
+    bare = b["late"] * d["ticks"] / max(1, b["ticks"])
+    late_ok = r["late_ratio_to_baseline"] <= GOAL_LATE_RATIO or d["late_ticks"] <= bare + 2 * math.sqrt(max(bare, 1.0))
+    g = {
+        "rtt_p50": r["round_trip_us"]["p50"] < GOAL_P50_US,
+        "rtt_p99": r["round_trip_us"]["p99"] < GOAL_P99_US,
+        "late_ticks": bool(late_ok),
+        "no_state_lost": r["dropped"]["states_lost"] == 0,
+        "held": r["held"],
+        "no_allocation": r["allocations_in_ticks"] == 0,
+    }
+    g["all"] = all(g.values())
+    return g
+
+
+FIGURES = [
+    ("round trip p50 (us)", lambda r: r["round_trip_us"]["p50"]),
+    ("round trip p99 (us)", lambda r: r["round_trip_us"]["p99"]),
+    ("round trip p99.9 (us)", lambda r: r["round_trip_us"]["p999"]),
+    ("state age p50 (us)", lambda r: r["daemon"].get("state_age_p50_us", float("nan"))),
+    ("state age p99 (us)", lambda r: r["daemon"].get("state_age_p99_us", float("nan"))),
+    ("compute p50 (us)", lambda r: r["daemon"]["compute_us_run"]["p50"]),
+    ("compute p99 (us)", lambda r: r["daemon"]["compute_us_run"]["p99"]),
+    ("publish delay p50 (us)", lambda r: r["daemon"].get("publish_delay_p50_us", float("nan"))),
+    ("publish delay p99 (us)", lambda r: r["daemon"].get("publish_delay_p99_us", float("nan"))),
+    ("in the daemon p50 (kernel -> sent, us)", lambda r: r["daemon"].get("in_daemon_p50_us", float("nan"))),
+    ("in the daemon p99 (kernel -> sent, us)", lambda r: r["daemon"].get("in_daemon_p99_us", float("nan"))),
+    ("outside the daemon p50 (us)", lambda r: r["daemon"].get("outside_p50_us", float("nan"))),
+    ("state arrival after deadline p50 (us)", lambda r: r["daemon"].get("arrival_p50_us", float("nan"))),
+    ("spin polls per tick", lambda r: r["daemon"].get("spin_polls_per_tick", float("nan"))),
+    ("wake-up p50 (us)", lambda r: r["daemon"]["wakeup_us_run"]["p50"]),
+    ("wake-up p99 (us)", lambda r: r["daemon"]["wakeup_us_run"]["p99"]),
+    ("bare loop wake-up p50 (us)", lambda r: r["baseline"]["wakeup_p50_us"]),
+    ("bare loop wake-up p99 (us)", lambda r: r["baseline"]["wakeup_p99_us"]),
+    ("late ticks", lambda r: r["daemon"]["late_ticks"]),
+    ("bare loop late ticks", lambda r: r["baseline"]["late"]),
+    ("late ratio to bare", lambda r: r["late_ratio_to_baseline"]),
+    ("overruns", lambda r: r["daemon"]["overruns"]),
+    ("states lost", lambda r: r["dropped"]["states_lost"]),
+    ("allocations in ticks", lambda r: r["allocations_in_ticks"]),
+    ("load average (1 min, after)", lambda r: r["load_average"]["after"][0]),
+]
+
+
+def spread(values: list[float]) -> str:
+    v = sorted(x for x in values if not (isinstance(x, float) and math.isnan(x)))
+    if not v:
+        return "-"
+    med = v[len(v) // 2] if len(v) % 2 else 0.5 * (v[len(v) // 2 - 1] + v[len(v) // 2])
+    return f"{v[0]:.1f} / {med:.1f} / {v[-1]:.1f}"
+
+
+def moved(a: dict, b: dict) -> str:
+    """Which part of the round trip p50 changed most from run a to run b."""
+    da, db = a["daemon"], b["daemon"]
+    if not all(k in da and k in db for k in PARTS):
+        return "parts not measured"
+    deltas = {k: db[k] - da[k] for k in PARTS}
+    big = max(deltas, key=lambda k: abs(deltas[k]))
+    names = {"state_age_p50_us": "state age", "compute_p50_us": "compute",
+             "publish_delay_p50_us": "publish delay", "outside_p50_us": "outside the daemon"}
+    parts = ", ".join(f"{names[k]} {deltas[k]:+.0f}" for k in PARTS)
+    return (f"round trip p50 {a['round_trip_us']['p50']:.0f} -> {b['round_trip_us']['p50']:.0f} us "
+            f"({parts} us): {names[big]} moved most")
+
+
+def summarize(results: list[dict]) -> list[str]:
+    lines = []
+    cases = list(dict.fromkeys(r["case"] for r in results))
+    for case in cases:
+        rs = [r for r in results if r["case"] == case]
+        lines.append(f"[bench] {case}: {len(rs)} runs, min / median / max:")
+        for name, f in FIGURES:
+            vals = [f(r) for r in rs]
+            lines.append(f"[bench]   {name:40s} {spread(vals):>26s}   runs: " +
+                         ", ".join(f"{v:.1f}" if isinstance(v, float) else str(v) for v in vals))
+        met = [r["goals"]["all"] for r in rs]
+        lines.append(f"[bench]   goals met in {sum(met)}/{len(rs)} runs" + "".join(
+            f"; run {i + 1} missed " + ", ".join(k for k, v in r["goals"].items() if not v and k != "all")
+            for i, r in enumerate(rs) if not r["goals"]["all"]))
+        if len(rs) > 1:
+            fast = min(rs, key=lambda r: r["round_trip_us"]["p50"])
+            slow = max(rs, key=lambda r: r["round_trip_us"]["p50"])
+            lines.append(f"[bench]   fastest -> slowest run: {moved(fast, slow)}")
+    if len(cases) == 2:
+        med = {}
+        for case in cases:
+            rs = sorted((r for r in results if r["case"] == case), key=lambda r: r["round_trip_us"]["p50"])
+            med[case] = rs[len(rs) // 2]
+        lines.append(f"[bench] {cases[0]} -> {cases[1]} (median runs): {moved(med[cases[0]], med[cases[1]])}")
+    return lines
 
 
 def main(argv=None) -> int:
@@ -141,35 +303,54 @@ def main(argv=None) -> int:
     p.add_argument("--duration", type=float, default=60.0, help="measured seconds per case (default 60)")
     p.add_argument("--rate", type=float, default=1000.0, help="loop rate (Hz, default 1000)")
     p.add_argument("--cases", default="idle,loaded", help="comma list of idle, loaded")
+    p.add_argument("--runs", type=int, default=3, help="runs of every case (default 3)")
+    p.add_argument("--set", action="append", default=[], metavar="daemon.KEY=VALUE",
+                   help="override a daemon key of config/daemon.yaml (repeatable)")
     p.add_argument("--json", default=None, help="also write the results here")
     args = p.parse_args(argv)
     if not args.duration > 0:
         p.error("--duration must be > 0")
+    if args.runs < 1:
+        p.error("--runs must be >= 1")
+    cases = [c.strip() for c in args.cases.split(",")]
+    for case in cases:
+        if case not in ("idle", "loaded"):
+            p.error(f"unknown case {case!r}")
     results = []
     with tempfile.TemporaryDirectory(prefix="bench_daemon_") as tmpd:
         tmp = Path(tmpd)
-        for i, case in enumerate(c.strip() for c in args.cases.split(",")):
-            if case not in ("idle", "loaded"):
-                p.error(f"unknown case {case!r}")
-            print(f"[bench] {case}: daemon + sim, {args.duration:.0f} s at {args.rate:.0f} Hz ...",
-                  file=sys.stderr, flush=True)
-            r = run_case(case, args.duration, args.rate, case == "loaded", 7760 + i, tmp)
-            results.append(r)
-            d, b = r["daemon"], r["baseline"]
-            print(f"[bench] {case}: round trip p50 {r['round_trip_us']['p50']} us, p99 "
-                  f"{r['round_trip_us']['p99']} us, p99.9 {r['round_trip_us']['p999']} us; "
-                  f"states lost {r['dropped']['states_lost']}, command seq gaps "
-                  f"{r['dropped']['command_seq_gaps_at_logger']}, commands lost ~{r['dropped']['commands_lost_approx']}; late ticks {d['late_ticks']}/"
-                  f"{d['ticks']} ({100 * d['late_rate']:.2f} %) vs bare loop {b['late']}/{b['ticks']} "
-                  f"({100 * b['late_rate']:.2f} %): ratio {r['late_ratio_to_baseline']:.2f}; "
-                  f"overruns {d['overruns']}; wake-up p50/p99/max {d['wakeup_us_run']['p50']:.0f}/"
-                  f"{d['wakeup_us_run']['p99']:.0f}/{d['wakeup_us_run']['max']:.0f} us (bare "
-                  f"{b['wakeup_p50_us']:.0f}/{b['wakeup_p99_us']:.0f}/{b['wakeup_max_us']:.0f}); "
-                  f"compute p50/p99 {d['compute_us_run']['p50']:.0f}/{d['compute_us_run']['p99']:.0f} us; "
-                  f"state age p50/p99 {d.get('state_age_p50_us', 0):.0f}/{d.get('state_age_p99_us', 0):.0f} us, "
-                  f"publish delay p50/p99 {d.get('publish_delay_p50_us', 0):.0f}/"
-                  f"{d.get('publish_delay_p99_us', 0):.0f} us; held {r['held']}", flush=True)
+        config = write_config(tmp, args.set)
+        for run in range(args.runs):
+            for i, case in enumerate(cases):
+                print(f"[bench] run {run + 1}/{args.runs}, {case}: daemon + sim, {args.duration:.0f} s at "
+                      f"{args.rate:.0f} Hz (load average {os.getloadavg()[0]:.2f}) ...",
+                      file=sys.stderr, flush=True)
+                r = run_case(case, args.duration, args.rate, case == "loaded", 7760 + i, tmp, config)
+                r["run"] = run + 1
+                r["settings"] = args.set
+                results.append(r)
+                d, b = r["daemon"], r["baseline"]
+                print(f"[bench] run {run + 1} {case} (load {r['load_average']['before'][0]:.2f} -> "
+                      f"{r['load_average']['after'][0]:.2f}, {'direct I/O' if r['direct_io'] else 'I/O threads'}): "
+                      f"round trip p50 {r['round_trip_us']['p50']} us, p99 "
+                      f"{r['round_trip_us']['p99']} us, p99.9 {r['round_trip_us']['p999']} us; "
+                      f"states lost {r['dropped']['states_lost']}, command seq gaps "
+                      f"{r['dropped']['command_seq_gaps_at_logger']}, commands lost ~{r['dropped']['commands_lost_approx']}; late ticks {d['late_ticks']}/"
+                      f"{d['ticks']} ({100 * d['late_rate']:.2f} %) vs bare loop {b['late']}/{b['ticks']} "
+                      f"({100 * b['late_rate']:.2f} %): ratio {r['late_ratio_to_baseline']:.2f}; "
+                      f"overruns {d['overruns']}; wake-up p50/p99/max {d['wakeup_us_run']['p50']:.0f}/"
+                      f"{d['wakeup_us_run']['p99']:.0f}/{d['wakeup_us_run']['max']:.0f} us (bare "
+                      f"{b['wakeup_p50_us']:.0f}/{b['wakeup_p99_us']:.0f}/{b['wakeup_max_us']:.0f}); "
+                      f"state age p50/p99 {d.get('state_age_p50_us', 0):.0f}/{d.get('state_age_p99_us', 0):.0f} us, "
+                      f"compute p50/p99 {d['compute_us_run']['p50']:.0f}/{d['compute_us_run']['p99']:.0f} us, "
+                      f"publish delay p50/p99 {d.get('publish_delay_p50_us', 0):.0f}/"
+                      f"{d.get('publish_delay_p99_us', 0):.0f} us, outside the daemon p50 "
+                      f"{d.get('outside_p50_us', float('nan')):.0f} us; allocations in ticks "
+                      f"{r['allocations_in_ticks']}; held {r['held']}; goals "
+                      f"{'met' if r['goals']['all'] else 'missed'}", flush=True)
     print(json.dumps(results, indent=1))
+    for line in summarize(results):
+        print(line, flush=True)
     if args.json:
         Path(args.json).write_text(json.dumps(results, indent=1))
     return 0

@@ -538,7 +538,7 @@ class Daemon {
     cmd.seq = ++command_seq_;
     const std::int64_t ready = monotonic_ns();
     cmd.time = static_cast<double>(ready - t0_ns_) * 1e-9;
-    compute_.add(static_cast<double>(ready - start) * 1e-3);
+    if (fresh) compute_.add(static_cast<double>(ready - start) * 1e-3);  // step()'s ticks only
     if (direct_) {
       // Sent from here: no publisher thread to wake. A full socket buffer drops this one
       // command (counted); the next tick sends the next.
@@ -546,7 +546,11 @@ class Daemon {
       if (transport_->publish_now(config_.daemon.outputs.hand_command, b.data(), b.size()) != 0) {
         ++publish_errors_;
       }
-      publish_delay_.add(static_cast<double>(monotonic_ns() - ready) * 1e-3);
+      const std::int64_t sent = monotonic_ns();
+      publish_delay_.add(static_cast<double>(sent - ready) * 1e-3);
+      if (fresh && state_.kernel_realtime_ns > 0) {
+        in_daemon_.add(static_cast<double>(sent + realtime_offset_ns_ - state_.kernel_realtime_ns) * 1e-3);
+      }
     } else {
       commands_.push(cmd);
       outputs_.notify();
@@ -700,9 +704,11 @@ class Daemon {
                publish_delay_.max(), counted_allocations());
   if (direct_) {
     std::fprintf(stderr,
-                 "  direct I/O: state arrival after the deadline p1 %.0f us, p50 %.0f us, p99 %.0f "
+                 "  direct I/O: state received -> command sent p50 %.1f us, p99 %.1f us; state "
+                 "arrival after the deadline p1 %.0f us, p50 %.0f us, p99 %.0f "
                  "us (lead %.0f us, spin to %.0f us); %lld phase acquisitions; %.1f spin polls "
                  "per tick; realtime missing %d\n",
+                 in_daemon_.percentile(0.5), in_daemon_.percentile(0.99),
                  phase_error_.percentile(0.01) - half_period_us() + lead_us(),
                  phase_error_.percentile(0.5) - half_period_us() + lead_us(),
                  phase_error_.percentile(0.99) - half_period_us() + lead_us(), lead_us(),
@@ -750,6 +756,7 @@ class Daemon {
   LatencyHistogram compute_;
   LatencyHistogram state_age_;  // receive -> step start (us)
   LatencyHistogram publish_delay_;  // command ready -> published (us), publisher thread
+  LatencyHistogram in_daemon_;  // direct I/O: kernel receive of the state -> command sent (us)
   StatusSample status_sample_;
 
   // Loop -> publisher.

@@ -7,8 +7,12 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
+#include <poll.h>
+#include <time.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -174,6 +178,82 @@ TEST(LcmUrl, ParsesWhatLcmParsesAndRefusesWhatItWouldReadOtherwise) {
   EXPECT_THROW(check_lcm_url("udpm://239.255.76.67:0?ttl=0"), std::invalid_argument);
   EXPECT_THROW(check_lcm_url("udpm://239.255.76.67:7667?ttl=0&recv_buf_size=1e9"),
                std::invalid_argument);
+}
+
+
+TEST(UdpmSender, WhatTheLoopSendsArrivesAsLcmWouldDeliverIt) {
+  // Expected: the payload byte for byte on the channel, through the project's receiver on
+  // real loopback multicast; without waiting (handle_ready) once the kernel has it; the
+  // kernel's receive time stamp set and within a second of this clock (SO_TIMESTAMPNS).
+  std::unique_ptr<MessageTransport> t = make_lcm_transport(test_url());
+  ASSERT_TRUE(t->can_publish_now());
+  ASSERT_GE(t->receive_fd(), 0);
+  Received got;
+  std::int64_t stamp = 0;
+  t->subscribe("HAND_COMMAND", [&](const void* d, std::size_t n) {
+    got.add(d, n);
+    stamp = t->last_receive_realtime_ns();
+  });
+  std::vector<std::uint8_t> payload(425);
+  for (std::size_t i = 0; i < payload.size(); ++i) payload[i] = static_cast<std::uint8_t>(i * 31 + 5);
+  got.messages.reserve(4);
+  // The first send, outside the counter (the kernel's own first-use work is not ours).
+  ASSERT_EQ(t->publish_now("HAND_COMMAND", payload.data(), payload.size()), 0);
+  testing::AllocationCounter counter;
+  ASSERT_EQ(t->publish_now("HAND_COMMAND", payload.data(), payload.size()), 0);
+  ASSERT_EQ(t->publish_now("OTHER", payload.data(), payload.size()), 0);
+  const long sends_allocated = counter.count();
+  EXPECT_EQ(sends_allocated, 0);
+  for (int i = 0; i < 50 && got.messages.size() < 2; ++i) {
+    pollfd p{t->receive_fd(), POLLIN, 0};
+    poll(&p, 1, 100);
+    ASSERT_GE(t->handle_ready(8), 0);
+  }
+  ASSERT_EQ(got.messages.size(), 2u);
+  EXPECT_EQ(got.messages[0], payload);
+  EXPECT_EQ(got.messages[1], payload);
+  EXPECT_EQ(t->udpm_counters()->refused(), 0);
+  timespec now{};
+  clock_gettime(CLOCK_REALTIME, &now);
+  const std::int64_t now_ns = static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
+  EXPECT_GT(stamp, 0);
+  EXPECT_LT(std::llabs(now_ns - stamp), 1'000'000'000LL);
+  // Nothing queued: returns at once with nothing dispatched.
+  EXPECT_EQ(t->handle_ready(8), 0);
+}
+
+TEST(UdpmSender, RefusesWhatDoesNotFitOneDatagramInsteadOfFragmenting) {
+  // LCM fragments above one datagram; the loop's sender never does (its messages are
+  // ~0.5 kB): 65507 bytes of UDP minus the 8-byte header and "HAND_COMMAND\0".
+  UdpmSender tx("239.255.76.67", test_port());
+  EXPECT_EQ(UdpmSender::max_payload("HAND_COMMAND"), 65507u - 8u - 13u);
+  std::vector<std::uint8_t> big(UdpmSender::max_payload("HAND_COMMAND") + 1);
+  EXPECT_EQ(tx.send("HAND_COMMAND", big.data(), big.size()), -EMSGSIZE);
+  EXPECT_EQ(tx.send(std::string(64, 'X'), big.data(), 10), -EINVAL);
+  EXPECT_EQ(tx.send("", big.data(), 10), -EINVAL);
+}
+
+TEST_F(Hostile, HandleReadyReadsAtMostItsBudgetOfMessages) {
+  // Three queued datagrams of the channel, a budget of one message per call: one each time.
+  UdpmSender tx("239.255.76.67", test_port());
+  const std::vector<std::uint8_t> payload(16, 7);
+  for (int i = 0; i < 3; ++i) ASSERT_EQ(tx.send("HAND_COMMAND", payload.data(), payload.size()), 0);
+  int total = 0;
+  for (int i = 0; i < 100 && total < 1; ++i) {
+    pollfd p{rx.fd(), POLLIN, 0};
+    poll(&p, 1, 100);
+    total += rx.handle_ready(1);
+  }
+  EXPECT_EQ(total, 1);
+  EXPECT_EQ(got.messages.size(), 1u);
+  for (int i = 0; i < 100 && total < 3; ++i) {
+    pollfd p{rx.fd(), POLLIN, 0};
+    poll(&p, 1, 100);
+    const int n = rx.handle_ready(1);
+    EXPECT_LE(n, 1);
+    total += n;
+  }
+  EXPECT_EQ(total, 3);
 }
 
 }  // namespace

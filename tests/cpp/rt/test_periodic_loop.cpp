@@ -2,6 +2,8 @@
 // deadline is asserted (the machine stalls at random): only counts and consistency.
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "dexhand/rt/periodic_loop.hpp"
 
 namespace dexhand {
@@ -60,6 +62,29 @@ TEST(PeriodicLoop, StopEndsTheLoop) {
     return true;
   });
   EXPECT_EQ(n, 10);
+}
+
+TEST(PeriodicLoop, ShiftedDeadlinesMoveByTheShiftAndStayOnTheNewPhase) {
+  // Expected from the definition: deadline(k+1) = deadline(k) + period + shift(k) + the
+  // periods skipped after a stall (whole periods, however loaded the machine is).
+  const std::int64_t period = 1'000'000;
+  PeriodicLoop loop(period);
+  const std::int64_t shifts[] = {0, 20'000, -7'000, 0, 150'000, -2'000, 0, 0};
+  std::vector<std::int64_t> deadlines, skipped;
+  int k = 0;
+  loop.run([&](const TickTiming& t) {
+    deadlines.push_back(t.deadline_ns);
+    skipped.push_back(t.skipped);
+    loop.shift_deadlines(shifts[k]);
+    return ++k < 8;
+  });
+  ASSERT_EQ(deadlines.size(), 8u);
+  for (std::size_t i = 0; i + 1 < deadlines.size(); ++i) {
+    // t.deadline_ns is the deadline before the tick's own skip.
+    const std::int64_t expected = period + shifts[i];
+    const std::int64_t extra = deadlines[i + 1] - deadlines[i] - expected;
+    EXPECT_EQ(extra, skipped[i] * period) << i;
+  }
 }
 
 }  // namespace

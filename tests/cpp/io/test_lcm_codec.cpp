@@ -1,0 +1,150 @@
+// The in-place decoders of HAND_STATE and TASK_COMMAND (the daemon's tick runs them with
+// direct I/O, issue 19) against the generated LCM encoding: MessageEncoder encodes with
+// lcm-gen's code, so a round trip through it checks the field order, the byte order and
+// the fingerprint; and neither decoder allocates.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "alloc_counter.hpp"
+#include "dexhand/io/lcm_codec.hpp"
+
+namespace dexhand {
+namespace {
+
+HandState random_state(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  HandState s;
+  s.seq = static_cast<std::int64_t>(rng() % 100000);
+  for (int i = 0; i < kNumJoints; ++i) {
+    s.q[i] = u(rng);
+    s.qd[i] = 3.0 * u(rng);
+  }
+  for (int k = 0; k < kNumTendons; ++k) s.tension[k] = 5.0 + 4.0 * u(rng);
+  return s;
+}
+
+TEST(LcmCodec, HandStateDecodesInPlaceAsLcmEncodedIt) {
+  std::mt19937 rng(19);
+  MessageEncoder enc;
+  for (int trial = 0; trial < 20; ++trial) {
+    const HandState s = random_state(rng);
+    const std::int64_t utime = 1'700'000'000'000'000LL + trial;
+    const std::vector<std::uint8_t> bytes = enc.hand_state(s, utime);
+    ASSERT_EQ(bytes.size(), kHandStateBytes);
+    HandStateMessage out;
+    testing::AllocationCounter counter;
+    const DecodeStatus st = decode_hand_state(bytes.data(), bytes.size(), out);
+    const long allocated = counter.count();
+    ASSERT_EQ(st, DecodeStatus::kOk);
+    EXPECT_EQ(allocated, 0);
+    EXPECT_EQ(out.utime, utime);
+    EXPECT_EQ(out.state.seq, s.seq);
+    EXPECT_EQ(out.state.q, s.q);  // bit for bit: doubles are copied, not converted
+    EXPECT_EQ(out.state.qd, s.qd);
+    EXPECT_EQ(out.state.tension, s.tension);
+  }
+}
+
+TEST(LcmCodec, HandStateRefusesAnotherFingerprintTrailingBytesAndNaN) {
+  std::mt19937 rng(7);
+  MessageEncoder enc;
+  const HandState s = random_state(rng);
+  std::vector<std::uint8_t> bytes = enc.hand_state(s, 1);
+  HandStateMessage out;
+  std::vector<std::uint8_t> b = bytes;
+  b[3] ^= 0x10;  // the fingerprint (first 8 bytes)
+  EXPECT_EQ(decode_hand_state(b.data(), b.size(), out), DecodeStatus::kMalformed);
+  b = bytes;
+  b.push_back(0);
+  EXPECT_EQ(decode_hand_state(b.data(), b.size(), out), DecodeStatus::kMalformed);
+  b = bytes;
+  b.pop_back();
+  EXPECT_EQ(decode_hand_state(b.data(), b.size(), out), DecodeStatus::kMalformed);
+  HandState bad = s;
+  bad.qd[3] = std::numeric_limits<double>::quiet_NaN();
+  b = enc.hand_state(bad, 1);
+  EXPECT_EQ(decode_hand_state(b.data(), b.size(), out), DecodeStatus::kNonFinite);
+  bad = s;
+  bad.tension[31] = std::numeric_limits<double>::infinity();
+  b = enc.hand_state(bad, 1);
+  EXPECT_EQ(decode_hand_state(b.data(), b.size(), out), DecodeStatus::kNonFinite);
+}
+
+TaskRequest sample_task(int num_fingers) {
+  TaskRequest t;
+  t.utime = 123456789;
+  t.request = TaskRequest::kMode;
+  t.mode = Mode::kManipulate;
+  t.object_position = Eigen::Vector3d(0.01, -0.02, 0.07);
+  t.object_quaternion = Eigen::Vector4d(0.9, 0.1, -0.3, 0.2).normalized();
+  for (int i = 0; i < 6; ++i) t.object_twist[i] = 0.1 * (i - 2.5);
+  t.grip_force = 2.5;
+  t.num_fingers = num_fingers;
+  for (int f = 0; f < num_fingers; ++f) {
+    t.finger_role[f] = static_cast<std::int8_t>(f + 1);
+    t.selection[f] = Eigen::Vector3d(f % 2, 1.0, 0.5);
+  }
+  t.slip_threshold = 0.4;
+  t.grasp_force_threshold = 1.2;
+  return t;
+}
+
+TEST(LcmCodec, TaskCommandDecodesInPlaceWithAndWithoutRoles) {
+  MessageEncoder enc;
+  for (int nf : {0, kNumFingers, 0}) {  // 4 after 0 and back: the generated decode reallocates
+    const TaskRequest t = sample_task(nf);
+    const std::vector<std::uint8_t> bytes = enc.task_command(t);
+    TaskRequest out;
+    testing::AllocationCounter counter;
+    const DecodeStatus st = decode_task_command(bytes.data(), bytes.size(), out);
+    const long allocated = counter.count();
+    ASSERT_EQ(st, DecodeStatus::kOk) << nf;
+    EXPECT_EQ(allocated, 0);
+    EXPECT_EQ(out.utime, t.utime);
+    EXPECT_EQ(out.request, t.request);
+    EXPECT_EQ(out.mode, t.mode);
+    EXPECT_EQ(out.object_position, t.object_position);
+    EXPECT_EQ(out.object_quaternion, t.object_quaternion);
+    EXPECT_EQ(out.object_twist, t.object_twist);
+    EXPECT_EQ(out.grip_force, t.grip_force);
+    EXPECT_EQ(out.num_fingers, nf);
+    for (int f = 0; f < nf; ++f) {
+      EXPECT_EQ(out.finger_role[f], t.finger_role[f]);
+      EXPECT_EQ(out.selection[f], t.selection[f]);
+    }
+    EXPECT_EQ(out.slip_threshold, t.slip_threshold);
+    EXPECT_EQ(out.grasp_force_threshold, t.grasp_force_threshold);
+  }
+}
+
+TEST(LcmCodec, TaskCommandRefusesOutOfRangeRolesNaNAndAnotherFingerprint) {
+  MessageEncoder enc;
+  TaskRequest out;
+  TaskRequest t = sample_task(kNumFingers);
+  t.finger_role[2] = 9;
+  std::vector<std::uint8_t> b = enc.task_command(t);
+  EXPECT_EQ(decode_task_command(b.data(), b.size(), out), DecodeStatus::kOutOfRange);
+  t = sample_task(kNumFingers);
+  t.selection[1][2] = 1.5;
+  b = enc.task_command(t);
+  EXPECT_EQ(decode_task_command(b.data(), b.size(), out), DecodeStatus::kOutOfRange);
+  t = sample_task(kNumFingers);
+  t.selection[3][0] = std::numeric_limits<double>::quiet_NaN();
+  b = enc.task_command(t);
+  EXPECT_EQ(decode_task_command(b.data(), b.size(), out), DecodeStatus::kNonFinite);
+  t = sample_task(0);
+  t.grasp_force_threshold = std::numeric_limits<double>::infinity();
+  b = enc.task_command(t);
+  EXPECT_EQ(decode_task_command(b.data(), b.size(), out), DecodeStatus::kNonFinite);
+  b = enc.task_command(sample_task(0));
+  b[0] ^= 0x01;
+  EXPECT_EQ(decode_task_command(b.data(), b.size(), out), DecodeStatus::kMalformed);
+}
+
+}  // namespace
+}  // namespace dexhand
