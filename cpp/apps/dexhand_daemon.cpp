@@ -431,15 +431,14 @@ class Daemon {
         may_spin && spin_ns_ > 0 && t.deadline_ns - last_state_ns_ < kSpinWhileStatesWithinNs;
     const std::int64_t spin_end = t.deadline_ns + spin_ns_;
     while (true) {
+      // Everything queued first (bounded): of several states the newest is taken and the
+      // others counted as skipped by the box.
+      const int got = input_.handle_ready(kMaxMessagesPerDrain);
       if (input_.hand_state().try_read_from_consumer(state_)) {
-        // Anything queued behind it (bounded): a newer state replaces this one.
-        while (input_.handle_ready(kMaxMessagesPerDrain) > 0) {
-        }
-        input_.hand_state().try_read_from_consumer(state_);
         last_state_ns_ = monotonic_ns();
         return true;
       }
-      if (input_.handle_ready(1) > 0) continue;
+      if (got > 0) continue;
       const std::int64_t now = monotonic_ns();
       if (now >= window_end) return false;
       if (spin && now < spin_end) {

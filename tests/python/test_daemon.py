@@ -466,3 +466,94 @@ def test_packets_claiming_256_mib_do_not_grow_the_daemon(tmp_path):
     assert m and int(m.group(1)) >= 150, text  # loopback may drop a few under load
     m = re.search(r"bad channel (\d+)", text)
     assert m and int(m.group(1)) >= 50, text
+
+
+def _config_with(tmp_path, **daemon_keys) -> "Path":
+    """config/daemon.yaml with some daemon.* keys changed (top-level daemon keys only)."""
+    text = procs.default_config().read_text()
+    for key, value in daemon_keys.items():
+        text, n = re.subn(rf"^(  {key}:)[^#\n]*", rf"\g<1> {value} ", text, count=1, flags=re.MULTILINE)
+        assert n == 1, key
+    path = tmp_path / "daemon.yaml"
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize("direct_io", ["true", "false"])
+def test_every_state_is_answered_or_counted_skipped_on_both_io_paths(tmp_path, direct_io):
+    """Issue 19: with direct I/O the loop reads the socket and sends HAND_COMMAND itself;
+    without, a receive thread and a publisher thread do. Either way each accepted
+    HAND_STATE is answered by a HAND_COMMAND echoing its seq, or counted as skipped (a newer
+    one came before the loop took it): answered + skipped = sent, exactly, however the
+    machine stalls (a stall only turns answers into skips). Expected counts come from what
+    this test sent."""
+    from dexhand_lcm import hand_command_t, hand_state_t
+
+    from dexhand.bus.udpm import Bus
+
+    url = new_url()
+    config = _config_with(tmp_path, direct_io=direct_io)
+    daemon = procs.start_daemon(url, config=config, log=tmp_path / "d.log")
+    bus = Bus(url)
+    answered: set[int] = set()
+    bus.subscribe("HAND_COMMAND", lambda ch, data: answered.add(hand_command_t.decode(data).state_seq))
+    n = 200
+    try:
+        with TaskClient(url) as tc:
+            assert tc.wait_stats(lambda s: True, 15), (tmp_path / "d.log").read_text()
+            m = hand_state_t()
+            m.num_joints, m.q, m.qd = 16, [0.0] * 16, [0.0] * 16
+            m.num_tendons, m.tendon_tension = 32, [2.0] * 32
+            for k in range(1, n + 1):
+                m.utime, m.seq = 1000 * k, k
+                bus.publish("HAND_STATE", m.encode())
+                time.sleep(0.001)
+                while bus.handle_timeout(0) > 0:
+                    pass
+            # The last state cannot be skipped (nothing came after it): wait for its answer.
+            end = time.monotonic() + 15
+            while n not in answered and time.monotonic() < end:
+                bus.handle_timeout(50)
+            assert n in answered, (tmp_path / "d.log").read_text()
+            assert tc.wait_stats(lambda s: s.utime > 0, 5)
+            time.sleep(0.3)  # a CONTROLLER_STATS after the last answer (10 Hz)
+            stats = tc.stats
+            assert tc.wait_stats(lambda s: s.ticks > stats.ticks, 5)
+            stats = tc.stats
+        daemon.send_signal(__import__("signal").SIGINT)
+        assert daemon.wait(10) == 0, (tmp_path / "d.log").read_text()
+    finally:
+        bus.close()
+        procs.stop(daemon)
+    text = (tmp_path / "d.log").read_text()
+    mine = {s for s in answered if 1 <= s <= n}
+    assert (stats.rejected_malformed, stats.rejected_bad_size, stats.rejected_non_finite,
+            stats.rejected_out_of_range, stats.rejected_out_of_order) == (0, 0, 0, 0, 0), vars(stats)
+    assert len(mine) + stats.skipped_states == n, (len(mine), vars(stats))
+    assert len(mine) >= 1
+    assert ("direct I/O (the loop reads the socket" in text) == (direct_io == "true"), text
+    assert "allocations in ticks: 0" in text, text
+
+
+def test_a_real_time_lever_not_granted_is_reported_at_start_and_in_the_stats(tmp_path):
+    """Issue 19: each lever the daemon asks for and does not get is named at start and set
+    in CONTROLLER_STATS.realtime_missing. A loop CPU no process may use (1023) cannot be
+    granted on any machine: the pinning bit (16) must be set and the log must name it; the
+    bits of the levers the log reports as granted must be clear."""
+    url = new_url()
+    config = _config_with(tmp_path, loop_cpu=1023)
+    daemon = procs.start_daemon(url, config=config, log=tmp_path / "d.log")
+    try:
+        with TaskClient(url) as tc:
+            assert tc.wait_stats(lambda s: True, 15), (tmp_path / "d.log").read_text()
+            missing = tc.stats.realtime_missing
+    finally:
+        procs.stop(daemon)
+    text = (tmp_path / "d.log").read_text()
+    assert missing & 16, (missing, text)
+    assert "loop CPU 1023 is not one this process may use" in text, text
+    assert f"real-time levers missing (bits {missing}," in text, text
+    if "0 us held" in text:
+        assert not missing & 8, (missing, text)
+    if "SCHED_FIFO 80, memory locked" in text:
+        assert not missing & 3, (missing, text)
