@@ -69,6 +69,15 @@ def write_config(tmp: Path, overrides: list[str]) -> Path | None:
     return path
 
 
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU time of a process so far (s; /proc/PID/stat fields 14 and 15)."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, IndexError, ValueError):
+        return float("nan")
+
+
 def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, tmp: Path,
              config: Path | None = None) -> dict:
     from dexhand.bus import logs, procs
@@ -98,11 +107,13 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
             base_bin = ROOT / "build" / "cpp" / "apps" / "dexhand-loop-baseline"
         # The measured window starts now: the baseline runs alongside for the same time.
         t0 = time.time()
+        cpu0 = cpu_seconds(daemon.pid)
         base = subprocess.Popen([str(base_bin), "--rate", str(rate), "--duration", str(duration)],
                                 stdout=subprocess.PIPE, text=True)
         out, _ = base.communicate(timeout=duration + 30)
         baseline = json.loads(out)
         t1 = time.time()
+        cpu1 = cpu_seconds(daemon.pid)
         held = tc.status.mode == 2 and sum(c.in_contact for c in tc.status.contacts) >= 3
         load_after = os.getloadavg()
     finally:
@@ -130,11 +141,14 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
     if m:
         inside.update({"in_daemon_p50_us": float(m.group(1)), "in_daemon_p99_us": float(m.group(2))})
     m = re.search(r"state arrival after the deadline p1 (-?[\d.]+) us, p50 (-?[\d.]+) us, p99 (-?[\d.]+) us"
-                  r".*?; (\d+) phase acquisitions; ([\d.]+) spin polls per tick; realtime missing (\d+)", d_text)
+                  r".*?; (\d+) phase acquisitions; ([\d.]+) spin polls per tick; spun in (\d+) ticks, slept in "
+                  r"(\d+) \(phase scatter ([\d.]+) us\); realtime missing (\d+)", d_text)
     if m:
         inside.update({"arrival_p1_us": float(m.group(1)), "arrival_p50_us": float(m.group(2)),
                        "arrival_p99_us": float(m.group(3)), "phase_acquisitions": int(m.group(4)),
-                       "spin_polls_per_tick": float(m.group(5)), "realtime_missing": int(m.group(6))})
+                       "spin_polls_per_tick": float(m.group(5)), "spin_ticks": int(m.group(6)),
+                       "sleep_ticks": int(m.group(7)), "phase_scatter_us": float(m.group(8)),
+                       "realtime_missing": int(m.group(9))})
     log = logs.read_log(log_path)
     # HAND_COMMAND seq counts every command the daemon published (the last is its exit's).
     daemon_commands = log["HAND_COMMAND"][-1][1].seq if log.get("HAND_COMMAND") else 0
@@ -153,6 +167,8 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
         "load_average": {"before": [round(x, 2) for x in load_before],
                          "after": [round(x, 2) for x in load_after]},
         "direct_io": direct,
+        # The daemon's CPU use in the window (% of one core; the busy-polling shows here).
+        "daemon_cpu_percent": round(100.0 * (cpu1 - cpu0) / max(1e-9, t1 - t0), 1),
         "allocations_in_ticks": allocations,
         "window_s": round(t1 - t0, 2),
         "held": bool(held),
@@ -235,6 +251,9 @@ FIGURES = [
     ("outside the daemon p50 (us)", lambda r: r["daemon"].get("outside_p50_us", float("nan"))),
     ("state arrival after deadline p50 (us)", lambda r: r["daemon"].get("arrival_p50_us", float("nan"))),
     ("spin polls per tick", lambda r: r["daemon"].get("spin_polls_per_tick", float("nan"))),
+    ("ticks that spun (%)", lambda r: 100.0 * r["daemon"].get("spin_ticks", float("nan")) / max(
+        1, r["daemon"].get("spin_ticks", 0) + r["daemon"].get("sleep_ticks", 0))),
+    ("phase scatter (us)", lambda r: r["daemon"].get("phase_scatter_us", float("nan"))),
     ("wake-up p50 (us)", lambda r: r["daemon"]["wakeup_us_run"]["p50"]),
     ("wake-up p99 (us)", lambda r: r["daemon"]["wakeup_us_run"]["p99"]),
     ("bare loop wake-up p50 (us)", lambda r: r["baseline"]["wakeup_p50_us"]),
@@ -245,6 +264,7 @@ FIGURES = [
     ("overruns", lambda r: r["daemon"]["overruns"]),
     ("states lost", lambda r: r["dropped"]["states_lost"]),
     ("allocations in ticks", lambda r: r["allocations_in_ticks"]),
+    ("daemon CPU (% of a core)", lambda r: r.get("daemon_cpu_percent", float("nan"))),
     ("load average (1 min, after)", lambda r: r["load_average"]["after"][0]),
 ]
 
@@ -346,7 +366,7 @@ def main(argv=None) -> int:
                       f"publish delay p50/p99 {d.get('publish_delay_p50_us', 0):.0f}/"
                       f"{d.get('publish_delay_p99_us', 0):.0f} us, outside the daemon p50 "
                       f"{d.get('outside_p50_us', float('nan')):.0f} us; allocations in ticks "
-                      f"{r['allocations_in_ticks']}; held {r['held']}; goals "
+                      f"{r['allocations_in_ticks']}; daemon CPU {r['daemon_cpu_percent']:.0f} %; held {r['held']}; goals "
                       f"{'met' if r['goals']['all'] else 'missed'}", flush=True)
     print(json.dumps(results, indent=1))
     for line in summarize(results):

@@ -365,7 +365,7 @@ class Daemon {
     // the wait).
     tick_compute_ns_ = 0;
     const std::int64_t tasks_start = monotonic_ns();
-    if (direct_) realtime_offset_ns_ = realtime_ns() - monotonic_ns();
+    realtime_offset_ns_ = realtime_ns() - monotonic_ns();  // for the kernel's stamps
     // 1. Tasks (in order; none is lost while the ring has room).
     TaskRequest task;
     while (input_.tasks().pop(task)) apply_task(task);
@@ -427,8 +427,13 @@ class Daemon {
   /// after a stall) the newest wins and the others are counted as skipped.
   /// @note Real-time safe: no allocation, no locks; non-blocking reads and a bounded ppoll.
   bool next_state_direct(const TickTiming& t, std::int64_t window_end, bool may_spin) noexcept {
-    const bool spin =
-        may_spin && spin_ns_ > 0 && t.deadline_ns - last_state_ns_ < kSpinWhileStatesWithinNs;
+    // Spin only while states come and their phase holds: a sender whose states scatter
+    // over the period (mean absolute phase error above half the spin) would be missed by
+    // the spin as often as caught, for the CPU it costs.
+    const bool spin = may_spin && spin_ns_ > 0 &&
+                      t.deadline_ns - last_state_ns_ < kSpinWhileStatesWithinNs &&
+                      phase_scatter_ns_ < 0.5 * static_cast<double>(spin_ns_);
+    if (may_spin) spin ? ++spin_ticks_ : ++sleep_ticks_;
     const std::int64_t spin_end = t.deadline_ns + spin_ns_;
     while (true) {
       // Everything queued first (bounded): of several states the newest is taken and the
@@ -467,6 +472,7 @@ class Daemon {
     if (err >= period / 2) err -= period;
     if (err < -period / 2) err += period;
     phase_error_.add(static_cast<double>(err + period / 2) * 1e-3);
+    phase_scatter_ns_ += (std::fabs(static_cast<double>(err)) - phase_scatter_ns_) / 16.0;
     if (t.deadline_ns - phase_locked_ns_ > kSpinWhileStatesWithinNs) {
       loop_.shift_deadlines(err);  // (re)acquire
       ++phase_acquisitions_;
@@ -706,13 +712,16 @@ class Daemon {
                  "  direct I/O: state received -> command sent p50 %.1f us, p99 %.1f us; state "
                  "arrival after the deadline p1 %.0f us, p50 %.0f us, p99 %.0f "
                  "us (lead %.0f us, spin to %.0f us); %lld phase acquisitions; %.1f spin polls "
-                 "per tick; realtime missing %d\n",
+                 "per tick; spun in %lld ticks, slept in %lld (phase scatter %.0f us); realtime "
+                 "missing %d\n",
                  in_daemon_.percentile(0.5), in_daemon_.percentile(0.99),
                  phase_error_.percentile(0.01) - half_period_us() + lead_us(),
                  phase_error_.percentile(0.5) - half_period_us() + lead_us(),
                  phase_error_.percentile(0.99) - half_period_us() + lead_us(), lead_us(),
                  static_cast<double>(spin_ns_) * 1e-3, static_cast<long long>(phase_acquisitions_),
                  static_cast<double>(spin_polls_) / static_cast<double>(std::max<std::int64_t>(1, s.ticks)),
+                 static_cast<long long>(spin_ticks_), static_cast<long long>(sleep_ticks_),
+                 phase_scatter_ns_ * 1e-3,
                  realtime_missing_.load());
   }
   }
@@ -734,9 +743,10 @@ class Daemon {
   bool direct_ = false;
   int loop_cpu_ = -1, io_cpu_ = -1;
   std::int64_t lead_ns_ = 0, spin_ns_ = 0, last_state_ns_ = INT64_MIN / 2;
-  std::int64_t realtime_offset_ns_ = 0;  // CLOCK_REALTIME - CLOCK_MONOTONIC, per tick
+  std::int64_t realtime_offset_ns_ = 0;  // CLOCK_REALTIME - CLOCK_MONOTONIC, each tick
   std::int64_t phase_locked_ns_ = INT64_MIN / 2, phase_acquisitions_ = 0;
-  std::int64_t spin_polls_ = 0;
+  std::int64_t spin_polls_ = 0, spin_ticks_ = 0, sleep_ticks_ = 0;
+  double phase_scatter_ns_ = 0.0;  // low-passed |phase error|
   bool slips_pushed_ = false;
   LatencyHistogram phase_error_;  // state's arrival - (deadline + lead) + period / 2 (us)
   std::atomic<std::int32_t> realtime_missing_{0};
