@@ -174,6 +174,9 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
         "held": bool(held),
         "round_trip_us": {k: round(res.get(f"rtt_{k}_us", float("nan")), 1) for k in ("p50", "p99", "p999")},
         "states_in_window": res["states"],
+        # The Python simulator's speed: states it sent per period of the window (1 = real
+        # time). Below ~0.7 (a loaded host starves it) the block may not be held at the end.
+        "sim_real_time_factor": round(res["states"] / max(1.0, (t1 - t0) * rate), 2),
         "unanswered_in_window": res["unanswered"],
         "skipped_states_in_window": last.skipped_states - first.skipped_states,
         "dropped": {
@@ -264,6 +267,7 @@ FIGURES = [
     ("overruns", lambda r: r["daemon"]["overruns"]),
     ("states lost", lambda r: r["dropped"]["states_lost"]),
     ("allocations in ticks", lambda r: r["allocations_in_ticks"]),
+    ("simulator real-time factor", lambda r: r.get("sim_real_time_factor", float("nan"))),
     ("daemon CPU (% of a core)", lambda r: r.get("daemon_cpu_percent", float("nan"))),
     ("load average (1 min, after)", lambda r: r["load_average"]["after"][0]),
 ]
@@ -366,7 +370,8 @@ def main(argv=None) -> int:
                       f"publish delay p50/p99 {d.get('publish_delay_p50_us', 0):.0f}/"
                       f"{d.get('publish_delay_p99_us', 0):.0f} us, outside the daemon p50 "
                       f"{d.get('outside_p50_us', float('nan')):.0f} us; allocations in ticks "
-                      f"{r['allocations_in_ticks']}; daemon CPU {r['daemon_cpu_percent']:.0f} %; held {r['held']}; goals "
+                      f"{r['allocations_in_ticks']}; daemon CPU {r['daemon_cpu_percent']:.0f} %; simulator at "
+                      f"{r['sim_real_time_factor']:.2f}x real time; held {r['held']}; goals "
                       f"{'met' if r['goals']['all'] else 'missed'}", flush=True)
     print(json.dumps(results, indent=1))
     for line in summarize(results):

@@ -190,3 +190,54 @@ def test_udpm_receiver_refuses_what_crashes_lcm_1_5_3():
             break
     assert got[-1] == b"\2" * 50
     rx.close()
+
+
+def _bench_module():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "scripts" / "bench_daemon.py"
+    spec = importlib.util.spec_from_file_location("bench_daemon", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _bench_result(rtt50, rtt99, late, bare_late, parts=(40.0, 30.0, 20.0, 5.0)):
+    ticks = 20000
+    r = {"case": "idle", "round_trip_us": {"p50": rtt50, "p99": rtt99, "p999": rtt99},
+         "dropped": {"states_lost": 0}, "held": True, "allocations_in_ticks": 0,
+         "daemon": {"ticks": ticks, "late_ticks": late, "late_rate": late / ticks,
+                    "compute_us_run": {"p50": parts[1]}, "state_age_p50_us": parts[0],
+                    "compute_p50_us": parts[1], "publish_delay_p50_us": parts[2],
+                    "outside_p50_us": parts[3]},
+         "baseline": {"ticks": ticks, "late": bare_late, "late_rate": bare_late / ticks}}
+    r["late_ratio_to_baseline"] = (late / bare_late) if bare_late else (0.0 if late == 0 else float("inf"))
+    return r
+
+
+def test_bench_daemon_goals_spread_and_the_part_that_moved(tmp_path):
+    """Issue 19's goals as bench_daemon judges them (numbers made here, the expected verdicts
+    from the issue's rules): p50 < 120 us and p99 < 300 us; late ticks within 1.1x of the bare
+    loop's, or, for small counts, within two standard deviations (sqrt) of the bare count."""
+    b = _bench_module()
+    ok = b.goals(_bench_result(80.0, 200.0, late=33, bare_late=31))
+    assert ok["all"], ok
+    assert not b.goals(_bench_result(121.0, 200.0, 10, 10))["rtt_p50"]
+    assert not b.goals(_bench_result(80.0, 300.0, 10, 10))["rtt_p99"]
+    # 4 vs 2: ratio 2, but within 2 sqrt(2) = 2.8 of the bare count -> met; 5 is not.
+    assert b.goals(_bench_result(80.0, 200.0, 4, 2))["late_ticks"]
+    assert not b.goals(_bench_result(80.0, 200.0, 5, 2))["late_ticks"]
+    # 125 vs 39: ratio 3.2, and 125 > 39 + 2 sqrt(39) = 51.5 -> missed.
+    assert not b.goals(_bench_result(80.0, 200.0, 125, 39))["late_ticks"]
+    assert b.spread([3.0, 1.0, 2.0]) == "1.0 / 2.0 / 3.0"
+    assert b.spread([1.0, 4.0]) == "1.0 / 2.5 / 4.0"
+    fast = _bench_result(70.0, 200.0, 1, 1, parts=(40.0, 30.0, 20.0, -20.0))
+    slow = _bench_result(95.0, 200.0, 1, 1, parts=(42.0, 52.0, 21.0, -20.0))
+    assert "compute moved most" in b.moved(fast, slow), b.moved(fast, slow)
+    # --set rewrites one daemon key of the shipped config, and refuses an unknown one.
+    cfg = b.write_config(tmp_path, ["daemon.direct_io=false", "daemon.state_spin_us=0"])
+    text = cfg.read_text()
+    assert "  direct_io: false " in text and "  state_spin_us: 0 " in text
+    with pytest.raises(SystemExit):
+        b.write_config(tmp_path, ["daemon.no_such_key=1"])
