@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import itertools
+import os
+
 import numpy as np
 import pytest
 
@@ -16,6 +19,20 @@ def hand() -> dexhand.HandModel:
 @pytest.fixture()
 def rng() -> np.random.Generator:
     return np.random.default_rng(20261213)
+
+
+# One block of 64 UDP ports per pytest process, [10000 + 64 (pid % 800), +64): several
+# worktrees' suites run at once on this machine, and on Linux a socket bound to a port
+# receives every joined group's datagrams on it, so the port alone must differ. Blocks of
+# 4 at 7700 + 4 (pid % 50) overlapped for pids 1-3 apart (a daemon test then read another
+# suite's IDLE status).
+_lcm_ports = itertools.count(10000 + 64 * (os.getpid() % 800))
+
+
+def lcm_test_url() -> str:
+    """A loopback LCM URL (ttl=0) on a port no other test of this process uses."""
+    port = next(_lcm_ports)
+    return f"udpm://239.255.76.67:{port}?ttl=0"
 
 
 def random_postures(hand: dexhand.HandModel, rng: np.random.Generator, n: int) -> np.ndarray:

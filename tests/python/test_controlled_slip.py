@@ -23,6 +23,8 @@ from dexhand import slip
 from dexhand.slip.examples import block_example
 from dexhand.tasks import controlled_slip as cs
 
+from conftest import lcm_test_url
+
 DEXHAND = str(Path(sys.executable).with_name("dexhand"))
 
 
@@ -228,7 +230,7 @@ def test_cli_publishes_on_udpm_and_refuses_a_url_without_ttl():
 
     from dexhand_lcm import constraint_state_t
 
-    url = f"udpm://239.255.76.67:{7000 + os.getpid() % 900}?ttl=0"  # a port per pid
+    url = lcm_test_url()
     lc = lcm.LCM(url)
     got = []
     lc.subscribe(cs.CHANNEL, lambda ch, data: got.append(constraint_state_t.decode(data)))

@@ -30,6 +30,8 @@ import dexhand
 from dexhand.bus import logs, procs
 from dexhand.bus.task_client import TaskClient
 
+from conftest import lcm_test_url
+
 
 
 def _built() -> bool:
@@ -42,12 +44,8 @@ def _built() -> bool:
 
 pytestmark = pytest.mark.skipif(not _built(), reason="dexhand-daemon not built")
 
-_port = [7700 + (os.getpid() % 50) * 4]
-
-
 def new_url() -> str:
-    _port[0] += 1
-    return f"udpm://239.255.76.67:{_port[0]}?ttl=0"
+    return lcm_test_url()
 
 
 class Pair:

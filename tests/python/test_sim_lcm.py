@@ -19,12 +19,9 @@ from dexhand_lcm import hand_command_t, hand_state_t, object_state_t
 
 from dexhand.bus.sim_lcm import check_url
 
+from conftest import lcm_test_url
+
 TENDON = 10  # index_mcp_flexor (tendon order of urdf/utah_mit_hand.tendons.yaml)
-
-
-def unique_url(offset: int) -> str:
-    port = 21000 + (os.getpid() * 7 + offset) % 20000
-    return f"udpm://239.255.76.{(os.getpid() % 200) + 20}:{port}?ttl=0"
 
 
 class Bus:
@@ -73,7 +70,7 @@ def stop(proc) -> tuple[int, str]:
 
 
 def test_hand_state_arrives_and_a_command_changes_the_tensions():
-    url = unique_url(0)
+    url = lcm_test_url()
     bus = Bus(url)
     proc = start(url)
     try:
@@ -107,7 +104,7 @@ def test_hand_state_arrives_and_a_command_changes_the_tensions():
 
 
 def test_lockstep_steps_once_per_answered_state():
-    url = unique_url(1)
+    url = lcm_test_url()
     bus = Bus(url)
     proc = start(url, "--lockstep", "--object", "none")
     try:
@@ -155,7 +152,7 @@ def test_command_watchdog_falls_back_to_the_pretension_when_commands_stop():
     """Issue 12 item 4: when the daemon died the simulated hand applied its last tensions
     forever; a hardware driver falls back to a safe command. After --command-timeout (0.1 s)
     without a HAND_COMMAND the tensions go to the pretension (2 N, ControllerConfig's)."""
-    url = unique_url(2)
+    url = lcm_test_url()
     bus = Bus(url)
     proc = start(url, "--object", "none")
     try:
@@ -183,7 +180,7 @@ def test_sim_keeps_no_recording_without_record_and_streams_with_it(tmp_path):
     ticks); with it the run is streamed and reads back tick for tick."""
     from dexhand.sim.recording import Recording
 
-    url = unique_url(3)
+    url = lcm_test_url()
     bus = Bus(url)
     path = tmp_path / "run.dhrec"
     proc = start(url, "--object", "none", "--record", str(path))
