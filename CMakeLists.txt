@@ -61,14 +61,25 @@ endif()
 set(DEXHAND_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
     -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wconversion -Wno-sign-conversion)
 
+# install() rules without a COMPONENT are the wheel's (pyproject.toml installs only
+# this component); the C++ package for other projects is the `dev` component.
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME python)
 add_subdirectory(lcm_types)
 add_subdirectory(cpp)
+include(cmake/dexhand_package.cmake)
 if(DEXHAND_BUILD_PYTHON)
   add_subdirectory(python/bindings)
 endif()
 if(DEXHAND_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests/cpp)
+  # The installed C++ package, used by another project (tests/consumer/). Not in the
+  # sanitizer build: its libdexhand.a needs the sanitizer runtimes the consumer lacks.
+  if(NOT DEXHAND_SANITIZE)
+    add_test(NAME package_consumer COMMAND "${CMAKE_COMMAND}" "-DDEXHAND_BINARY_DIR=${PROJECT_BINARY_DIR}"
+             "-DCONSUMER_SOURCE_DIR=${PROJECT_SOURCE_DIR}/tests/consumer"
+             -P "${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer.cmake")
+  endif()
 endif()
 if(DEXHAND_BUILD_BENCHMARKS)
   add_subdirectory(cpp/bench)

@@ -7,7 +7,7 @@ list(FILTER DEXHAND_SOURCES EXCLUDE REGEX "/src/io/")
 
 add_library(dexhand STATIC ${DEXHAND_SOURCES})
 add_library(dexhand::dexhand ALIAS dexhand)
-target_include_directories(dexhand PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+target_include_directories(dexhand PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 target_compile_options(dexhand PRIVATE ${DEXHAND_WARNINGS})
 target_link_libraries(dexhand PUBLIC Eigen3::Eigen orocos-kdl yaml-cpp dexhand_cddgmp
                       PRIVATE urdfdom::urdfdom_model osqp::osqpstatic Qhull::qhull_r)
