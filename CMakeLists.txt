@@ -23,8 +23,11 @@ set(DEXHAND_DEPS_PREFIX "${PROJECT_SOURCE_DIR}/build/deps/osqp" CACHE PATH
 # The venv's site-packages holds the lcm wheel (lcmConfig.cmake, liblcm, lcm-gen)
 # and pybind11's CMake files.
 find_package(Python 3.10 REQUIRED COMPONENTS Interpreter Development.Module)
+# Under pip's build isolation they are in the isolated build environment (pyproject.toml's
+# build requirements), not in the venv's purelib: ask where the lcm package is.
 execute_process(
-  COMMAND "${Python_EXECUTABLE}" -c "import sysconfig; print(sysconfig.get_paths()['purelib'])"
+  COMMAND "${Python_EXECUTABLE}" -c
+    "import importlib.util as u, os, sysconfig; s = u.find_spec('lcm'); print(os.path.dirname(os.path.dirname(s.origin)) if s else sysconfig.get_paths()['purelib'])"
   OUTPUT_VARIABLE DEXHAND_SITE_PACKAGES OUTPUT_STRIP_TRAILING_WHITESPACE)
 list(APPEND CMAKE_PREFIX_PATH "${DEXHAND_DEPS_PREFIX}" "${DEXHAND_SITE_PACKAGES}"
      "${DEXHAND_SITE_PACKAGES}/lib/lcm/cmake" "${DEXHAND_SITE_PACKAGES}/pybind11/share/cmake")
@@ -33,7 +36,14 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(orocos_kdl REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
-find_package(osqp REQUIRED)
+find_package(osqp QUIET)
+if(NOT osqp_FOUND)
+  # Where scripts/bootstrap never ran (a plain `pip install .`): build it the same way.
+  set(PYTHON "${Python_EXECUTABLE}")
+  set(PREFIX "${DEXHAND_DEPS_PREFIX}")
+  include(cmake/osqp_from_sdist.cmake)
+  find_package(osqp REQUIRED PATHS "${DEXHAND_DEPS_PREFIX}" NO_DEFAULT_PATH)
+endif()
 find_package(Qhull REQUIRED)
 # cddlib (Debian libcdd-dev) in its GMP-rational build: exact LPs (grasp/exact_lp.hpp) and
 # exact vertex enumeration (slip/ twist cones, envelop/, multi_object/).
