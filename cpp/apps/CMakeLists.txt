@@ -17,3 +17,10 @@ set_target_properties(dexhand_loop_baseline PROPERTIES OUTPUT_NAME dexhand-loop-
 target_compile_options(dexhand_loop_baseline PRIVATE ${DEXHAND_WARNINGS})
 set_target_properties(dexhand_loop_baseline PROPERTIES INSTALL_RPATH "$ORIGIN/../../lib")
 install(TARGETS dexhand_loop_baseline RUNTIME DESTINATION dexhand/bin)
+
+# dexhand-generate-config: writes config/daemon.yaml from the parameter table (not installed;
+# test_daemon_config_text checks the committed file against it).
+add_executable(dexhand_generate_config generate_daemon_config.cpp)
+set_target_properties(dexhand_generate_config PROPERTIES OUTPUT_NAME dexhand-generate-config)
+target_compile_options(dexhand_generate_config PRIVATE ${DEXHAND_WARNINGS})
+target_link_libraries(dexhand_generate_config PRIVATE dexhand_io)
