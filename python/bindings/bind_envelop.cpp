@@ -16,6 +16,7 @@
 #include "dexhand/envelop/torque_set.hpp"
 #include "dexhand/envelop/total_force_set.hpp"
 #include "dexhand/model/link_point_jacobian.hpp"
+#include "named_enum.hpp"
 #include "python_hand_model.hpp"
 
 namespace py = pybind11;
@@ -24,12 +25,7 @@ namespace dexhand::python {
 
 namespace {
 
-PyramidKind cone_kind(const std::string& s) {
-  if (s == "inscribed" || s == "inner") return PyramidKind::kInscribed;
-  if (s == "circumscribed" || s == "outer") return PyramidKind::kCircumscribed;
-  throw std::invalid_argument("unknown cone kind '" + s +
-                              "': expected 'inscribed' or 'circumscribed'");
-}
+using Kind = NamedEnum<PyramidKind>;  // bound in bind_grasp.cpp
 
 }  // namespace
 
@@ -43,16 +39,19 @@ void bind_envelop(py::module_& m) {
   m.def("polyhedron_generators", &polyhedron_generators, py::arg("A_eq"), py::arg("b_eq"),
         py::arg("A_in"), py::arg("b_in"),
         "Exact (cddlib, GMP rational) vertices and rays of {x : A_eq x = b_eq, A_in x <= b_in}.");
+  py::enum_<LpStatus>(m, "LpStatus", "The answer of an exact LP.")
+      .value("OPTIMAL", LpStatus::kOptimal)
+      .value("INFEASIBLE", LpStatus::kInfeasible)
+      .value("UNBOUNDED", LpStatus::kUnbounded);
   py::class_<LinearProgramResult>(m, "LinearProgramResult")
-      .def_property_readonly("status",
-                             [](const LinearProgramResult& r) { return to_string(r.status); })
+      .def_readonly("status", &LinearProgramResult::status)
       .def_readonly("value", &LinearProgramResult::value)
       .def_readonly("value_sign", &LinearProgramResult::value_sign)
       .def_readonly("x", &LinearProgramResult::x);
   m.def("exact_lp_maximize", &exact_lp_maximize, py::arg("c"), py::arg("A_eq"), py::arg("b_eq"),
         py::arg("A_in"), py::arg("b_in"),
-        "Exact LP: maximize c^T x s.t. A_eq x = b_eq, A_in x <= b_in; status 'optimal', "
-        "'infeasible' or 'unbounded'.");
+        "Exact LP: maximize c^T x s.t. A_eq x = b_eq, A_in x <= b_in; status LpStatus.OPTIMAL, "
+        "INFEASIBLE or UNBOUNDED.");
 
   py::class_<FingerContacts>(m, "FingerContacts", R"pbdoc(
     One finger's contacts on an enveloped object (seed 001 eq. 1-2): contacts (palm
@@ -84,10 +83,10 @@ void bind_envelop(py::module_& m) {
 
   m.def(
       "polyhedral_cone_span",
-      [](const Contact& c, int sides, const std::string& kind) {
-        return polyhedral_cone_span(c, sides, cone_kind(kind));
+      [](const Contact& c, int sides, Kind kind) {
+        return polyhedral_cone_span(c, sides, kind);
       },
-      py::arg("contact"), py::arg("sides") = 4, py::arg("kind") = "circumscribed",
+      py::arg("contact"), py::arg("sides") = 4, py::arg("kind") = Kind(PyramidKind::kCircumscribed),
       "Seed 001 eq. 3-4: unit span vectors (3 x L, palm frame) of the L-faced cone.");
 
   py::class_<ContactForceSet>(m, "ContactForceSet")
@@ -100,10 +99,10 @@ void bind_envelop(py::module_& m) {
       .def_property_readonly("bounded", &ContactForceSet::bounded);
   m.def(
       "contact_force_set",
-      [](const FingerContacts& f, const Eigen::VectorXd& tau, int sides, const std::string& kind) {
-        return contact_force_set(f, tau, sides, cone_kind(kind));
+      [](const FingerContacts& f, const Eigen::VectorXd& tau, int sides, Kind kind) {
+        return contact_force_set(f, tau, sides, kind);
       },
-      py::arg("finger"), py::arg("tau"), py::arg("sides") = 4, py::arg("kind") = "circumscribed",
+      py::arg("finger"), py::arg("tau"), py::arg("sides") = 4, py::arg("kind") = Kind(PyramidKind::kCircumscribed),
       "Seed 001 eq. 7-9: {V lambda : J^T V lambda = tau, lambda >= 0}, exact vertices and rays.");
 
   py::class_<TotalForceSet>(m, "TotalForceSet")
@@ -116,11 +115,11 @@ void bind_envelop(py::module_& m) {
   m.def(
       "total_force_set",
       [](const std::vector<FingerContacts>& f, const std::vector<Eigen::VectorXd>& taus,
-         const Eigen::Vector3d& c, int sides, const std::string& kind) {
-        return total_force_set(f, taus, c, sides, cone_kind(kind));
+         const Eigen::Vector3d& c, int sides, Kind kind) {
+        return total_force_set(f, taus, c, sides, kind);
       },
       py::arg("fingers"), py::arg("taus"), py::arg("center"), py::arg("sides") = 4,
-      py::arg("kind") = "circumscribed",
+      py::arg("kind") = Kind(PyramidKind::kCircumscribed),
       "Seed 001 eq. 12-13: T-total force/moment set, 6 x k vertices [f; m] and rays.");
 
   py::class_<DesiredRegion>(m, "DesiredRegion",
@@ -144,13 +143,13 @@ void bind_envelop(py::module_& m) {
       [](const std::vector<FingerContacts>& f, const std::vector<Eigen::VectorXd>& taus,
          const Eigen::Vector3d& c, const DesiredRegion& region,
          const std::vector<Eigen::VectorXd>& lo, const std::vector<Eigen::VectorXd>& hi, int sides,
-         const std::string& kind) {
-        return torque_set_membership(f, taus, c, region, lo, hi, sides, cone_kind(kind));
+         Kind kind) {
+        return torque_set_membership(f, taus, c, region, lo, hi, sides, kind);
       },
       py::arg("fingers"), py::arg("taus"), py::arg("center"), py::arg("region"),
       py::arg("tau_min") = std::vector<Eigen::VectorXd>{},
       py::arg("tau_max") = std::vector<Eigen::VectorXd>{}, py::arg("sides") = 4,
-      py::arg("kind") = "circumscribed",
+      py::arg("kind") = Kind(PyramidKind::kCircumscribed),
       "Seed 001 Theorem 1 (eq. 14-18): whether the torques lie in T_c, exactly.");
 
   py::class_<ProjectionPlane>(m, "ProjectionPlane", "Seed 001 sec. 4.1: a plane Pi of Theorem 2.")
@@ -182,11 +181,11 @@ void bind_envelop(py::module_& m) {
       "positive_manipulation",
       [](const std::vector<FingerContacts>& f, const std::vector<Eigen::VectorXd>& taus,
          const Eigen::Vector3d& c, const std::vector<ProjectionPlane>& planes, int sides,
-         const std::string& kind) {
-        return positive_manipulation(f, taus, c, planes, sides, cone_kind(kind));
+         Kind kind) {
+        return positive_manipulation(f, taus, c, planes, sides, kind);
       },
       py::arg("fingers"), py::arg("taus"), py::arg("center"), py::arg("planes"),
-      py::arg("sides") = 4, py::arg("kind") = "circumscribed",
+      py::arg("sides") = 4, py::arg("kind") = Kind(PyramidKind::kCircumscribed),
       "Seed 001 Theorem 2 on every plane: positive manipulation along the P-finger.");
 
   py::class_<SphereEnvelopExample>(m, "SphereEnvelopExample",

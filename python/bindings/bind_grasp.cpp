@@ -20,6 +20,7 @@
 #include "dexhand/grasp/friction_cone.hpp"
 #include "dexhand/grasp/grasp.hpp"
 #include "dexhand/grasp/grasp_properties.hpp"
+#include "named_enum.hpp"
 #include "python_hand_model.hpp"
 
 namespace py = pybind11;
@@ -28,16 +29,13 @@ namespace dexhand::python {
 
 namespace {
 
-PyramidKind kind_from_string(const std::string& s) {
-  if (s == "inscribed" || s == "inner") return PyramidKind::kInscribed;
-  if (s == "circumscribed" || s == "outer") return PyramidKind::kCircumscribed;
-  throw std::invalid_argument("unknown pyramid kind '" + s + "': expected 'inscribed' or 'circumscribed'");
-}
+using Kind = NamedEnum<PyramidKind>;
+using Model = NamedEnum<ContactModel>;
 
-FerrariCannyOptions fc_options(int sides, const std::string& kind, std::optional<double> torque_length) {
+FerrariCannyOptions fc_options(int sides, Kind kind, std::optional<double> torque_length) {
   FerrariCannyOptions o;
   o.cone_sides = sides;
-  o.kind = kind_from_string(kind);
+  o.kind = kind;
   o.torque_length = torque_length.value_or(0.0);
   return o;
 }
@@ -46,14 +44,14 @@ struct PyForceDistribution {
   std::unique_ptr<ForceDistribution> fd;
 };
 
-ForceDistributionSettings make_settings(int cone_sides, const std::string& kind, double eps_abs, double eps_rel,
+ForceDistributionSettings make_settings(int cone_sides, Kind kind, double eps_abs, double eps_rel,
                                         double rho, int max_iter, double time_limit_us,
                                         std::optional<std::vector<double>> weights, bool reuse_active_set,
                                         int polish_interval, double cone_margin, int adaptive_rho_interval,
                                         int max_polish_solves) {
   ForceDistributionSettings s;
   s.cone_sides = cone_sides;
-  s.kind = kind_from_string(kind);
+  s.kind = kind;
   s.eps_abs = eps_abs;
   s.eps_rel = eps_rel;
   s.rho = rho;
@@ -81,28 +79,50 @@ ForceDistributionResult run(ForceDistribution& fd, const Grasp& g, const Eigen::
 }  // namespace
 
 void bind_grasp(py::module_& m) {
+  bind_named_enum<ContactModel>(m, "ContactModel", "contact model",
+                                "Contact models (seed 003): the transmitted components of a contact.",
+                                {{"FRICTIONLESS", ContactModel::kFrictionless, {"frictionless", "pcwof"}},
+                                 {"HARD", ContactModel::kHardFinger, {"hard", "hard_finger", "pcwf"}},
+                                 {"SOFT", ContactModel::kSoftFinger, {"soft", "soft_finger"}}});
+  bind_named_enum<PyramidKind>(m, "PyramidKind", "pyramid kind",
+                               "Linearised friction cone: inscribed in the exact cone (safe) or "
+                               "circumscribed about it (optimistic).",
+                               {{"INSCRIBED", PyramidKind::kInscribed, {"inscribed", "inner"}},
+                                {"CIRCUMSCRIBED", PyramidKind::kCircumscribed, {"circumscribed", "outer"}}});
+  py::enum_<ForceStatus>(m, "ForceStatus", "Why a force distribution succeeded or not.")
+      .value("SOLVED", ForceStatus::kSolved)
+      .value("INFEASIBLE", ForceStatus::kInfeasible)
+      .value("MAX_ITERATIONS", ForceStatus::kMaxIterations)
+      .value("TIME_LIMIT", ForceStatus::kTimeLimit)
+      .value("INACCURATE", ForceStatus::kInaccurate)
+      .value("CHECK_FAILED", ForceStatus::kCheckFailed)
+      .value("UNBALANCEABLE", ForceStatus::kUnbalanceable)
+      .value("RANK_CHANGED", ForceStatus::kRankChanged)
+      .value("BAD_INPUT", ForceStatus::kBadInput)
+      .value("SOLVER_ERROR", ForceStatus::kSolverError);
+
   py::class_<Contact>(m, "Contact", R"pbdoc(
     A contact in the palm frame: point (m), inward normal (toward the object), model
-    'frictionless' | 'hard' | 'soft', friction coefficient mu, torsional coefficient
+    (ContactModel, or 'frictionless' | 'hard' | 'soft'), friction coefficient mu, torsional coefficient
     mu_torsion (m, soft fingers: |m_n| <= mu_torsion f_n).
 
     Contact frame {n, t, o}: n the unit inward normal, t the projection of `tangent`
     (default: the palm axis with the smallest |n_k|) onto the tangent plane, o = n x t.
     Contact-frame components are [f_n, f_t, f_o (, m_n)].
   )pbdoc")
-      .def(py::init([](const Eigen::Vector3d& p, const Eigen::Vector3d& n, const std::string& model, double mu,
+      .def(py::init([](const Eigen::Vector3d& p, const Eigen::Vector3d& n, Model model, double mu,
                        double mu_torsion, std::optional<Eigen::Vector3d> tangent) {
-             return Contact(p, n, contact_model_from_string(model.c_str()), mu, mu_torsion,
+             return Contact(p, n, model, mu, mu_torsion,
                             tangent.value_or(Eigen::Vector3d::Zero()));
            }),
-           py::arg("point"), py::arg("normal"), py::arg("model") = "hard", py::arg("mu") = 0.5,
+           py::arg("point"), py::arg("normal"), py::arg("model") = Model(ContactModel::kHardFinger), py::arg("mu") = 0.5,
            py::arg("mu_torsion") = 0.0, py::arg("tangent") = py::none())
       .def_property_readonly("point", &Contact::point)
       .def_property_readonly("normal", &Contact::normal)
       .def_property_readonly("tangent", &Contact::tangent)
       .def_property_readonly("bitangent", &Contact::bitangent)
       .def_property_readonly("frame", &Contact::frame, "3 x 3 rotation, columns [n t o] in the palm frame.")
-      .def_property_readonly("model", [](const Contact& c) { return std::string(to_string(c.model())); })
+      .def_property_readonly("model", &Contact::model)
       .def_property_readonly("mu", &Contact::mu)
       .def_property_readonly("mu_torsion", &Contact::mu_torsion)
       .def_property_readonly("size", &Contact::size, "Number of transmitted components (1, 3 or 4).")
@@ -175,20 +195,20 @@ void bind_grasp(py::module_& m) {
            "Force closure with its certificate: internal_force (yes) or separating_wrench (no).")
       .def(
           "ferrari_canny",
-          [](const Grasp& g, int sides, const std::string& kind, std::optional<double> rho) {
+          [](const Grasp& g, int sides, Kind kind, std::optional<double> rho) {
             return ferrari_canny(g, fc_options(sides, kind, rho));
           },
-          py::arg("cone_sides") = 8, py::arg("kind") = "inscribed", py::arg("torque_length") = py::none(),
+          py::arg("cone_sides") = 8, py::arg("kind") = Kind(PyramidKind::kInscribed), py::arg("torque_length") = py::none(),
           "Ferrari-Canny epsilon, L1 (moments divided by torque_length, default the largest contact distance).")
       .def(
           "primitive_wrenches",
-          [](const Grasp& g, int sides, const std::string& kind, std::optional<double> rho) {
+          [](const Grasp& g, int sides, Kind kind, std::optional<double> rho) {
             return primitive_wrenches(g, fc_options(sides, kind, rho));
           },
-          py::arg("cone_sides") = 8, py::arg("kind") = "inscribed", py::arg("torque_length") = py::none(),
+          py::arg("cone_sides") = 8, py::arg("kind") = Kind(PyramidKind::kInscribed), py::arg("torque_length") = py::none(),
           "The wrenches [f; m / rho] (6 x K) whose convex hull Ferrari-Canny measures.")
       .def("torque_length",
-           [](const Grasp& g, std::optional<double> rho) { return torque_length(g, fc_options(8, "inscribed", rho)); },
+           [](const Grasp& g, std::optional<double> rho) { return torque_length(g, fc_options(8, PyramidKind::kInscribed, rho)); },
            py::arg("torque_length") = py::none())
       .def("min_singular_value", [](const Grasp& g) { return min_singular_value(g.grasp_matrix()); })
       .def("__repr__", [](const Grasp& g) {
@@ -208,17 +228,17 @@ void bind_grasp(py::module_& m) {
         if (l.size() != c.size()) throw std::invalid_argument("lambda_i must have contact.size entries");
         return cone_margin(c, l);
       }, py::arg("contact"), py::arg("lambda_i"), "Distance (N) to the exact friction cone wall; < 0 outside.");
-  m.def("pyramid_rows", [](const Contact& c, int sides, const std::string& kind) {
+  m.def("pyramid_rows", [](const Contact& c, int sides, Kind kind) {
         if (sides < 3) throw std::invalid_argument("cone_sides must be >= 3");
         Eigen::MatrixXd A(num_pyramid_rows(c.model(), sides), c.size());
-        pyramid_rows(c, sides, kind_from_string(kind), A);
+        pyramid_rows(c, sides, kind, A);
         return A;
-      }, py::arg("contact"), py::arg("cone_sides") = 8, py::arg("kind") = "inscribed",
+      }, py::arg("contact"), py::arg("cone_sides") = 8, py::arg("kind") = Kind(PyramidKind::kInscribed),
       "Unit-norm rows A with A @ lambda_i <= 0 the linearised cone (+ torsion rows).");
-  m.def("pyramid_generators", [](const Contact& c, int sides, const std::string& kind) {
+  m.def("pyramid_generators", [](const Contact& c, int sides, Kind kind) {
         if (sides < 3) throw std::invalid_argument("cone_sides must be >= 3");
-        return pyramid_generators(c, sides, kind_from_string(kind));
-      }, py::arg("contact"), py::arg("cone_sides") = 8, py::arg("kind") = "inscribed",
+        return pyramid_generators(c, sides, kind);
+      }, py::arg("contact"), py::arg("cone_sides") = 8, py::arg("kind") = Kind(PyramidKind::kInscribed),
       "Pyramid edges with f_n = 1 (size x L, 2L for soft fingers).");
 
   py::class_<ForceDistributionResult>(m, "ForceDistributionResult", R"pbdoc(
@@ -228,7 +248,7 @@ void bind_grasp(py::module_& m) {
   )pbdoc")
       .def_readonly("forces", &ForceDistributionResult::forces)
       .def_readonly("feasible", &ForceDistributionResult::feasible)
-      .def_property_readonly("status", [](const ForceDistributionResult& r) { return std::string(to_string(r.status)); })
+      .def_property_readonly("status", [](const ForceDistributionResult& r) { return r.status; })
       .def_readonly("osqp_status", &ForceDistributionResult::osqp_status)
       .def_readonly("margin", &ForceDistributionResult::margin)
       .def_readonly("balance_residual", &ForceDistributionResult::balance_residual)
@@ -248,7 +268,7 @@ void bind_grasp(py::module_& m) {
     The force-distribution QP with a persistent OSQP workspace, set up for the contacts
     (count and models) of `grasp`; solve() may then be called with the grasp moved.
   )pbdoc")
-      .def(py::init([](const Grasp& g, int cone_sides, const std::string& kind, double eps_abs, double eps_rel,
+      .def(py::init([](const Grasp& g, int cone_sides, Kind kind, double eps_abs, double eps_rel,
                        double rho, int max_iter, double time_limit_us, std::optional<std::vector<double>> weights,
                        bool reuse_active_set, int polish_interval, double cone_margin, int adaptive_rho_interval,
                        int max_polish_solves) {
@@ -259,7 +279,7 @@ void bind_grasp(py::module_& m) {
                                   max_polish_solves));
              return p;
            }),
-           py::arg("grasp"), py::arg("cone_sides") = 8, py::arg("kind") = "inscribed", py::arg("eps_abs") = 1e-6,
+           py::arg("grasp"), py::arg("cone_sides") = 8, py::arg("kind") = Kind(PyramidKind::kInscribed), py::arg("eps_abs") = 1e-6,
            py::arg("eps_rel") = 1e-6, py::arg("rho") = 2.0, py::arg("max_iter") = 400,
            py::arg("time_limit_us") = 500.0, py::arg("weights") = py::none(), py::arg("reuse_active_set") = true,
            py::arg("polish_interval") = 5, py::arg("cone_margin") = 0.0, py::arg("adaptive_rho_interval") = 0,
@@ -278,14 +298,14 @@ void bind_grasp(py::module_& m) {
   m.def(
       "distribute_forces",
       [](const Grasp& g, const Eigen::VectorXd& w, double f_min, double f_max, std::optional<Eigen::VectorXd> desired,
-         int cone_sides, const std::string& kind, std::optional<std::vector<double>> weights, double eps_abs,
+         int cone_sides, Kind kind, std::optional<std::vector<double>> weights, double eps_abs,
          double eps_rel, int max_iter, double time_limit_us, int adaptive_rho_interval) {
         ForceDistribution fd(g, make_settings(cone_sides, kind, eps_abs, eps_rel, 2.0, max_iter, time_limit_us,
                                               weights, true, 5, 0.0, adaptive_rho_interval, 400));
         return run(fd, g, w, f_min, f_max, desired);
       },
       py::arg("grasp"), py::arg("external_wrench"), py::arg("f_min") = 0.1, py::arg("f_max") = inf,
-      py::arg("desired_internal") = py::none(), py::arg("cone_sides") = 8, py::arg("kind") = "inscribed",
+      py::arg("desired_internal") = py::none(), py::arg("cone_sides") = 8, py::arg("kind") = Kind(PyramidKind::kInscribed),
       py::arg("weights") = py::none(), py::arg("eps_abs") = 1e-6, py::arg("eps_rel") = 1e-6,
       py::arg("max_iter") = 4000, py::arg("time_limit_us") = 0.0, py::arg("adaptive_rho_interval") = 5,
       R"pbdoc(

@@ -13,6 +13,7 @@
 #include "dexhand/multi_object/multi_object_grasp.hpp"
 #include "dexhand/multi_object/rolling_controller.hpp"
 #include "dexhand/multi_object/table1_grasps.hpp"
+#include "named_enum.hpp"
 
 namespace py = pybind11;
 
@@ -20,15 +21,15 @@ namespace dexhand::python {
 
 namespace {
 
-GraspSpace space_from_string(const std::string& s) {
-  if (s == "planar") return GraspSpace::kPlanar;
-  if (s == "spatial") return GraspSpace::kSpatial;
-  throw std::invalid_argument("unknown grasp space '" + s + "': expected 'planar' or 'spatial'");
-}
+using Space = NamedEnum<GraspSpace>;
 
 }  // namespace
 
 void bind_multi_object(py::module_& m) {
+  bind_named_enum<GraspSpace>(m, "GraspSpace", "grasp space",
+                              "Planar (3 coordinates per object, 2 rows per contact) or spatial (6, 4).",
+                              {{"PLANAR", GraspSpace::kPlanar, {"planar"}},
+                               {"SPATIAL", GraspSpace::kSpatial, {"spatial"}}});
   py::class_<GraspObject>(m, "GraspObject", "An object: centre (m), mass (kg), inertia (kg m^2).")
       .def(py::init([](const Eigen::Vector3d& c, double mass, const Eigen::Matrix3d& I) {
              return GraspObject{c, mass, I};
@@ -73,17 +74,14 @@ void bind_multi_object(py::module_& m) {
     Seed 002: m objects, n finger contacts, r object-object contacts, rolling everywhere.
     space: 'planar' (3 coordinates per object, 2 rows per contact) or 'spatial' (6, 4).
   )pbdoc")
-      .def(py::init([](const std::string& space, std::vector<GraspObject> o,
+      .def(py::init([](Space space, std::vector<GraspObject> o,
                        std::vector<FingerObjectContact> f, std::vector<ObjectObjectContact> c) {
-             return MultiObjectGrasp(space_from_string(space), std::move(o), std::move(f),
+             return MultiObjectGrasp(space, std::move(o), std::move(f),
                                      std::move(c));
            }),
            py::arg("space"), py::arg("objects"), py::arg("finger_contacts"),
            py::arg("object_contacts") = std::vector<ObjectObjectContact>{})
-      .def_property_readonly("space",
-                             [](const MultiObjectGrasp& g) {
-                               return g.space() == GraspSpace::kPlanar ? "planar" : "spatial";
-                             })
+      .def_property_readonly("space", &MultiObjectGrasp::space)
       .def_property_readonly("num_objects", &MultiObjectGrasp::num_objects)
       .def_property_readonly("num_fingers", &MultiObjectGrasp::num_fingers)
       .def_property_readonly("num_object_contacts", &MultiObjectGrasp::num_object_contacts)

@@ -170,12 +170,38 @@ class SpatialTransform(metaclass=_pybind11_type):
 
 # --- grasp (python/bindings/bind_grasp.cpp) -----------------------------------------
 
+# Parameters typed `X | str` take the enum or one of the strings that name its values
+# (python/bindings/named_enum.hpp); an unknown string is a ValueError listing them.
+class ContactModel(_PybindEnum):
+    """Contact models (seed 003); also named 'frictionless', 'hard', 'soft'."""
+    FRICTIONLESS: ContactModel
+    HARD: ContactModel
+    SOFT: ContactModel
+
+class PyramidKind(_PybindEnum):
+    """Linearised friction cone; also named 'inscribed' ('inner'), 'circumscribed' ('outer')."""
+    INSCRIBED: PyramidKind
+    CIRCUMSCRIBED: PyramidKind
+
+class ForceStatus(_PybindEnum):
+    """Why a force distribution succeeded or not."""
+    SOLVED: ForceStatus
+    INFEASIBLE: ForceStatus
+    MAX_ITERATIONS: ForceStatus
+    TIME_LIMIT: ForceStatus
+    INACCURATE: ForceStatus
+    CHECK_FAILED: ForceStatus
+    UNBALANCEABLE: ForceStatus
+    RANK_CHANGED: ForceStatus
+    BAD_INPUT: ForceStatus
+    SOLVER_ERROR: ForceStatus
+
 class Contact(metaclass=_pybind11_type):
     def __init__(
         self,
         point: _Vec,
         normal: _Vec,
-        model: str = "hard",
+        model: ContactModel | str = ...,
         mu: float = 0.5,
         mu_torsion: float = 0.0,
         tangent: _Vec | None = None,
@@ -191,7 +217,7 @@ class Contact(metaclass=_pybind11_type):
     @property
     def frame(self) -> _F: ...
     @property
-    def model(self) -> str: ...
+    def model(self) -> ContactModel: ...
     @property
     def mu(self) -> float: ...
     @property
@@ -245,10 +271,10 @@ class Grasp(metaclass=_pybind11_type):
     def is_force_closure(self) -> bool: ...
     def force_closure(self) -> ForceClosureResult: ...
     def ferrari_canny(
-        self, cone_sides: int = 8, kind: str = "inscribed", torque_length: float | None = None
+        self, cone_sides: int = 8, kind: PyramidKind | str = ..., torque_length: float | None = None
     ) -> float: ...
     def primitive_wrenches(
-        self, cone_sides: int = 8, kind: str = "inscribed", torque_length: float | None = None
+        self, cone_sides: int = 8, kind: PyramidKind | str = ..., torque_length: float | None = None
     ) -> _F: ...
     def torque_length(self, torque_length: float | None = None) -> float: ...
     def min_singular_value(self) -> float: ...
@@ -258,8 +284,8 @@ def null_space(M: _Vec, tol: float = 1e-9) -> _F: ...
 def is_non_defective(J: _Vec, tol: float = 1e-9) -> bool: ...
 def wrench_hull_epsilon(W: _Vec) -> float: ...
 def cone_margin(contact: Contact, lambda_i: _Vec) -> float: ...
-def pyramid_rows(contact: Contact, cone_sides: int = 8, kind: str = "inscribed") -> _F: ...
-def pyramid_generators(contact: Contact, cone_sides: int = 8, kind: str = "inscribed") -> _F: ...
+def pyramid_rows(contact: Contact, cone_sides: int = 8, kind: PyramidKind | str = ...) -> _F: ...
+def pyramid_generators(contact: Contact, cone_sides: int = 8, kind: PyramidKind | str = ...) -> _F: ...
 
 class ForceDistributionResult(metaclass=_pybind11_type):
     @property
@@ -267,7 +293,7 @@ class ForceDistributionResult(metaclass=_pybind11_type):
     @property
     def feasible(self) -> bool: ...
     @property
-    def status(self) -> str: ...
+    def status(self) -> ForceStatus: ...
     @property
     def osqp_status(self) -> int: ...
     @property
@@ -291,7 +317,7 @@ class ForceDistribution(metaclass=_pybind11_type):
         self,
         grasp: Grasp,
         cone_sides: int = 8,
-        kind: str = "inscribed",
+        kind: PyramidKind | str = ...,
         eps_abs: float = 1e-6,
         eps_rel: float = 1e-6,
         rho: float = 2.0,
@@ -327,7 +353,7 @@ def distribute_forces(
     f_max: float = ...,
     desired_internal: _Vec | None = None,
     cone_sides: int = 8,
-    kind: str = "inscribed",
+    kind: PyramidKind | str = ...,
     weights: list[float] | None = None,
     eps_abs: float = 1e-6,
     eps_rel: float = 1e-6,
@@ -846,9 +872,14 @@ class PolyhedronGenerators(metaclass=_pybind11_type):
 
 def polyhedron_generators(A_eq: _Vec, b_eq: _Vec, A_in: _Vec, b_in: _Vec) -> PolyhedronGenerators: ...
 
+class LpStatus(_PybindEnum):
+    OPTIMAL: LpStatus
+    INFEASIBLE: LpStatus
+    UNBOUNDED: LpStatus
+
 class LinearProgramResult(metaclass=_pybind11_type):
     @property
-    def status(self) -> str: ...
+    def status(self) -> LpStatus: ...
     @property
     def value(self) -> float: ...
     @property
@@ -872,7 +903,7 @@ class FingerContacts(metaclass=_pybind11_type):
 def revolute_point_jacobian(joint_origins: _Vec, joint_axes: _Vec, link: int, point: _Vec) -> _F: ...
 def link_point_jacobian(hand: HandModel, q: _Vec, link: str,
                         point_in_link: _Vec) -> tuple[int, _F, _F]: ...
-def polyhedral_cone_span(contact: Contact, sides: int = 4, kind: str = "circumscribed") -> _F: ...
+def polyhedral_cone_span(contact: Contact, sides: int = 4, kind: PyramidKind | str = ...) -> _F: ...
 
 class ContactForceSet(metaclass=_pybind11_type):
     @property
@@ -891,7 +922,7 @@ class ContactForceSet(metaclass=_pybind11_type):
     def bounded(self) -> bool: ...
 
 def contact_force_set(finger: FingerContacts, tau: _Vec, sides: int = 4,
-                      kind: str = "circumscribed") -> ContactForceSet: ...
+                      kind: PyramidKind | str = ...) -> ContactForceSet: ...
 
 class TotalForceSet(metaclass=_pybind11_type):
     @property
@@ -905,7 +936,7 @@ class TotalForceSet(metaclass=_pybind11_type):
 
 def total_wrench_map(finger: FingerContacts, center: _Vec) -> _F: ...
 def total_force_set(fingers: list[FingerContacts], taus: list[_Vec], center: _Vec, sides: int = 4,
-                    kind: str = "circumscribed") -> TotalForceSet: ...
+                    kind: PyramidKind | str = ...) -> TotalForceSet: ...
 
 class DesiredRegion(metaclass=_pybind11_type):
     def __init__(self, force_normals: _Vec, moment_normals: _Vec = ...) -> None: ...
@@ -932,7 +963,7 @@ class TorqueSetMembership(metaclass=_pybind11_type):
 
 def torque_set_membership(fingers: list[FingerContacts], taus: list[_Vec], center: _Vec,
                           region: DesiredRegion, tau_min: list[_Vec] = ..., tau_max: list[_Vec] = ...,
-                          sides: int = 4, kind: str = "circumscribed") -> TorqueSetMembership: ...
+                          sides: int = 4, kind: PyramidKind | str = ...) -> TorqueSetMembership: ...
 
 class ProjectionPlane(metaclass=_pybind11_type):
     def __init__(self, push: _Vec, up: _Vec, friction_angle: float, edge1: _Vec,
@@ -970,7 +1001,7 @@ class ManipulationCheck(metaclass=_pybind11_type):
 
 def positive_manipulation(fingers: list[FingerContacts], taus: list[_Vec], center: _Vec,
                           planes: list[ProjectionPlane], sides: int = 4,
-                          kind: str = "circumscribed") -> ManipulationCheck: ...
+                          kind: PyramidKind | str = ...) -> ManipulationCheck: ...
 
 class SphereEnvelopExample(metaclass=_pybind11_type):
     @property
@@ -1058,12 +1089,17 @@ class Condition3Result(metaclass=_pybind11_type):
     def v1_columns(self) -> list[int]: ...
     def __bool__(self) -> bool: ...
 
+class GraspSpace(_PybindEnum):
+    """Also named 'planar', 'spatial'."""
+    PLANAR: GraspSpace
+    SPATIAL: GraspSpace
+
 class MultiObjectGrasp(metaclass=_pybind11_type):
-    def __init__(self, space: str, objects: list[GraspObject],
+    def __init__(self, space: GraspSpace | str, objects: list[GraspObject],
                  finger_contacts: list[FingerObjectContact],
                  object_contacts: list[ObjectObjectContact] = ...) -> None: ...
     @property
-    def space(self) -> str: ...
+    def space(self) -> GraspSpace: ...
     @property
     def num_objects(self) -> int: ...
     @property

@@ -50,7 +50,7 @@ def test_theorem1_membership_matches_exact_lp_and_certificates(ex):
         for h in range(region.force_normals.shape[1]):
             a = W.T @ np.concatenate([region.force_normals[:, h], np.zeros(3)])
             lp = envelop.exact_lp_maximize(-a, JtV, tau, -np.eye(K), np.zeros(K))
-            assert lp.status == "optimal"
+            assert lp.status == envelop.LpStatus.OPTIMAL
             assert -lp.value == pytest.approx(m.margins[h], abs=1e-9)
             assert m.hyperplane_holds[h] == (lp.value_sign <= 0)
         seen[m.in_set] += 1
@@ -84,7 +84,7 @@ def test_bad_input_is_named(ex):
         envelop.FingerContacts([], np.zeros((0, 2)))
     with pytest.raises(ValueError, match="tau has 3 entries"):
         envelop.contact_force_set(ex.fingers[0], np.ones(3))
-    with pytest.raises(ValueError, match="cone kind"):
+    with pytest.raises(ValueError, match="unknown pyramid kind .sideways."):
         envelop.contact_force_set(ex.fingers[0], np.ones(2), 4, "sideways")
     with pytest.raises(ValueError, match="no T-finger"):
         envelop.total_force_set([], [], np.zeros(3))

@@ -140,7 +140,7 @@ def test_bad_input_gives_clear_errors() -> None:
     with pytest.raises(ValueError, match="external_wrench"):
         dexhand.distribute_forces(equator(3), [0, 0, -1])
     r = dexhand.distribute_forces(equator(3), [0, 0, math.nan, 0, 0, 0])
-    assert not r.feasible and r.status == "bad_input" and np.isnan(r.forces).all()
+    assert not r.feasible and r.status == dexhand.ForceStatus.BAD_INPUT and np.isnan(r.forces).all()
 
 
 # --- Ferrari-Canny --------------------------------------------------------------------
@@ -210,13 +210,13 @@ def reference_problem(g: dexhand.Grasp, w: np.ndarray, f_min: float, f_max: floa
     for i, c in enumerate(g.contacts):
         o = g.offset(i)
         E[i, o] = 1.0
-        if c.model == "frictionless":
+        if c.model == dexhand.ContactModel.FRICTIONLESS:
             continue
         for face in pyramid(c, L):
             r = np.zeros(m)
             r[o : o + 3] = face
             rows.append(r)
-        if c.model == "soft":
+        if c.model == dexhand.ContactModel.SOFT:
             for sign in (1.0, -1.0):
                 r = np.zeros(m)
                 r[o] = -c.mu_torsion
@@ -230,7 +230,7 @@ def internal_units(g: dexhand.Grasp) -> np.ndarray:
     (force_distribution.hpp), which is also the metric of its objective."""
     sigma = np.ones(g.num_forces)
     for i, c in enumerate(g.contacts):
-        if c.model == "soft" and c.mu_torsion > 0:
+        if c.model == dexhand.ContactModel.SOFT and c.mu_torsion > 0:
             sigma[g.offset(i) + 3] = c.mu_torsion
     return sigma
 
@@ -315,7 +315,7 @@ def test_force_distribution_matches_a_second_solver_on_random_cases(models: tupl
         else:
             infeasible += 1
             assert np.isnan(ours.forces).all()
-            assert ours.status != "solved"
+            assert ours.status != dexhand.ForceStatus.SOLVED
     assert feasible >= 20 and infeasible >= 10, (feasible, infeasible)
 
 
@@ -348,7 +348,7 @@ def test_pinch_closed_form_and_unbalanceable_torque() -> None:
     assert r.feasible and r.polished
     np.testing.assert_allclose(r.forces[[0, 3]], 0.981 / 0.5, atol=1e-9)
     r = dexhand.distribute_forces(g, [0, 0, 0, 0.01, 0, 0])
-    assert r.status == "unbalanceable" and not r.feasible
+    assert r.status == dexhand.ForceStatus.UNBALANCEABLE and not r.feasible
 
 
 # ---- issue 11: force closure against LP certificates built here (scipy's HiGHS) ----
@@ -438,7 +438,7 @@ def _closure_lp(g: dexhand.Grasp, sides: int, kind: str) -> tuple[int, float]:
         r[o], r[m] = -1.0, 1.0
         A_ub.append(r)
         b_ub.append(0.0)
-        if c.model == "frictionless":
+        if c.model == dexhand.ContactModel.FRICTIONLESS:
             continue
         if c.mu > 0:
             keep += [o + 1, o + 2]
@@ -452,7 +452,7 @@ def _closure_lp(g: dexhand.Grasp, sides: int, kind: str) -> tuple[int, float]:
         else:
             fix(o + 1)
             fix(o + 2)
-        if c.model == "soft":
+        if c.model == dexhand.ContactModel.SOFT:
             if c.mu_torsion > 0:
                 keep.append(o + 3)
                 for sg in (1.0, -1.0):

@@ -129,6 +129,10 @@ def _kind(binding_type: str) -> str | None:
     """The stub's spelling of a binding's parameter type, or None where not compared."""
     optional = binding_type.endswith("| None")
     base = binding_type.removesuffix("| None").strip()
+    # An enum that also takes its names (python/bindings/named_enum.hpp): `E | str`.
+    named = re.fullmatch(r"(dexhand\._core(?:\.\w+)+) \| str", base)
+    if named:
+        return named.group(1).split(".")[-1] + " | str" + (" | None" if optional else "")
     if base == "typing.SupportsFloat | typing.SupportsIndex":
         kind = "float"
     elif base == "typing.SupportsInt | typing.SupportsIndex":
