@@ -17,7 +17,10 @@ if(DEFINED ENV{TMPDIR} AND IS_DIRECTORY "$ENV{TMPDIR}")
 else()
   set(_tmp "/tmp")
 endif()
-string(RANDOM LENGTH 10 _tag)
+# One fixed directory per dexhand build tree: the same paths on every run, so ccache can
+# serve the consumer's compile (a random name made it a miss, ~50 s on a loaded machine).
+string(SHA1 _tag "${DEXHAND_BINARY_DIR}")
+string(SUBSTRING "${_tag}" 0 12 _tag)
 set(work "${_tmp}/dexhand_consumer_${_tag}")
 set(prefix "${work}/prefix")
 file(REMOVE_RECURSE "${work}")
