@@ -144,6 +144,12 @@ void bind_multi_object(py::module_& m) {
       .def("torque", &RollingController::torque, py::arg("e"), py::arg("e_dot"),
            py::arg("zeta_dd_d"), py::arg("kp"), py::arg("kv"), py::arg("k"), py::arg("h"),
            "Eq. 22-23: joint torques.")
+      .def("torque_into", &RollingController::torque_into, py::arg("e"), py::arg("e_dot"),
+           py::arg("zeta_dd_d"), py::arg("kp"), py::arg("kv"), py::arg("k"), py::arg("h"),
+           py::arg("tau").noconvert(),
+           "Eq. 22-23 into tau (a float64 numpy vector of s entries, written in place, no "
+           "allocation in C++); False and tau zeroed on a bad size or non-finite input.")
+      .def_property_readonly("rejected_calls", &RollingController::rejected_calls)
       .def("contact_forces", &RollingController::contact_forces, py::arg("e"), py::arg("e_dot"),
            py::arg("zeta_dd_d"), py::arg("kp"), py::arg("kv"), py::arg("k"), py::arg("h"))
       .def("joint_velocity", &RollingController::joint_velocity, py::arg("zeta_d_minus_zeta"),

@@ -63,6 +63,36 @@ RollingController::RollingController(const MultiObjectGrasp& grasp,
   M_ = B_.transpose() * grasp.mass_matrix() * B_ + JL.transpose() * finger_inertia * JL;
   LtPinv_ = pinv(L_.transpose());
   N_ = kernel_basis(L_.transpose());
+  a_.setZero(B_.cols());
+  F_.setZero(B_.cols());
+  f_.setZero(cn);
+}
+
+bool RollingController::torque_into(const Eigen::Ref<const Eigen::VectorXd>& e,
+                                    const Eigen::Ref<const Eigen::VectorXd>& e_dot,
+                                    const Eigen::Ref<const Eigen::VectorXd>& zeta_dd_d,
+                                    const Eigen::Ref<const Eigen::VectorXd>& kp,
+                                    const Eigen::Ref<const Eigen::VectorXd>& kv,
+                                    const Eigen::Ref<const Eigen::VectorXd>& k,
+                                    const Eigen::Ref<const Eigen::VectorXd>& h,
+                                    Eigen::Ref<Eigen::VectorXd> tau) {
+  const long im = B_.cols();
+  const bool sizes = e.size() == im && e_dot.size() == im && zeta_dd_d.size() == im &&
+                     kp.size() == im && kv.size() == im && h.size() == im &&
+                     k.size() == N_.cols() && tau.size() == JF_.cols();
+  if (!sizes || !e.allFinite() || !e_dot.allFinite() || !zeta_dd_d.allFinite() ||
+      !kp.allFinite() || !kv.allFinite() || !k.allFinite() || !h.allFinite()) {
+    tau.setZero();
+    ++rejected_calls_;
+    return false;
+  }
+  a_ = zeta_dd_d - kv.cwiseProduct(e_dot) - kp.cwiseProduct(e);  // eq. 23's bracket
+  F_.noalias() = M_ * a_;                                         // eq. 23
+  F_ += h;
+  f_.noalias() = LtPinv_ * F_;                                    // eq. 22 before J_F^T
+  f_.noalias() += N_ * k;
+  tau.noalias() = JF_.transpose() * f_;                           // eq. 22
+  return true;
 }
 
 Eigen::VectorXd RollingController::contact_forces(const Eigen::VectorXd& e,

@@ -15,6 +15,7 @@
 #include "dexhand/multi_object/grasp_conditions.hpp"
 #include "dexhand/multi_object/rolling_controller.hpp"
 #include "dexhand/multi_object/table1_grasps.hpp"
+#include "alloc_counter.hpp"
 
 using namespace dexhand;
 
@@ -134,4 +135,49 @@ TEST(RollingController, RefusesGraspsWithoutConditionOneAndSingularFingers) {
   Eigen::VectorXd nan = z;
   nan(0) = NAN;
   EXPECT_THROW(ctl.torque(nan, z, z, z, z, z, z), std::invalid_argument);
+}
+
+TEST(RollingController, TorqueIntoMatchesTorqueWithoutAllocatingAndRejectsBadInput) {
+  // The loop's form: the same numbers as torque() (the allocating reference), zero heap
+  // allocations over 10,000 calls after construction, and a bad input gives zero
+  // torque, false and a count instead of an exception.
+  const MultiObjectGrasp g = table1_grasp('c');
+  Eigen::MatrixXd JF = Eigen::MatrixXd::Identity(8, 8);
+  JF(0, 1) = 0.3;  // not the identity, so J_F^T is exercised
+  JF(5, 2) = -0.2;
+  RollingController ctl(g, JF, 0.05 * Eigen::MatrixXd::Identity(8, 8));
+  const long im = ctl.motion_dimension(), ni = ctl.internal_dimension();
+  Eigen::VectorXd e = Eigen::VectorXd::LinSpaced(im, -0.002, 0.003);
+  Eigen::VectorXd ed = Eigen::VectorXd::LinSpaced(im, 0.01, -0.02);
+  const Eigen::VectorXd zdd = Eigen::VectorXd::Constant(im, 0.1);
+  const Eigen::VectorXd kp = Eigen::VectorXd::Constant(im, 100.0);
+  const Eigen::VectorXd kv = Eigen::VectorXd::Constant(im, 20.0);
+  const Eigen::VectorXd k = Eigen::VectorXd::LinSpaced(ni, 1.0, 2.0);
+  const Eigen::VectorXd h = Eigen::VectorXd::Constant(im, 0.01);
+  Eigen::VectorXd tau(8);
+  ASSERT_TRUE(ctl.torque_into(e, ed, zdd, kp, kv, k, h, tau));
+  EXPECT_LT((tau - ctl.torque(e, ed, zdd, kp, kv, k, h)).norm(), 1e-12 * tau.norm());
+  ASSERT_TRUE(dexhand::allocation_counting_active());
+  double sum = 0.0;
+  {
+    dexhand::testing::AllocationCounter counter;
+    for (int i = 0; i < 10000; ++i) {
+      e(0) = 1e-6 * i;  // a changing input, as a loop would give
+      ctl.torque_into(e, ed, zdd, kp, kv, k, h, tau);
+      sum += tau(0);
+    }
+    EXPECT_EQ(counter.count(), 0) << "torque_into allocated";
+  }
+  EXPECT_TRUE(std::isfinite(sum));
+  EXPECT_EQ(ctl.rejected_calls(), 0);
+  Eigen::VectorXd bad = e;
+  bad(1) = NAN;
+  {
+    dexhand::testing::AllocationCounter counter;
+    EXPECT_FALSE(ctl.torque_into(bad, ed, zdd, kp, kv, k, h, tau));
+    EXPECT_FALSE(ctl.torque_into(e.head(im - 1), ed, zdd, kp, kv, k, h, tau));
+    EXPECT_EQ(counter.count(), 0);
+  }
+  EXPECT_EQ(tau, Eigen::VectorXd::Zero(8));
+  EXPECT_EQ(ctl.rejected_calls(), 2);
 }

@@ -17,8 +17,12 @@
 /// full column rank) makes L^T (L^T)^+ = I, so zeta'' follows zeta''_d - K_v e' - K_p e.
 /// h~ holds the velocity (centrifugal, Coriolis, d/dt J_F and d/dt B) terms, which
 /// vanish at rest; the caller passes its own h~ when the grasp moves fast.
-/// Not for the 1 kHz loop as written: it allocates (Eigen dynamic sizes).
+/// The constructor allocates (bases, pseudo-inverses, workspaces); torque() and
+/// contact_forces() return new vectors (they allocate); torque_into() is the per-tick
+/// form for a 1 kHz loop: it writes into the caller's vector and allocates nothing.
 /// Velocity form (eq. 24, Hiroshima Hand experiment): th' = K J_F^+ L (zeta_d - zeta).
+
+#include <cstdint>
 
 #include <Eigen/Core>
 
@@ -62,12 +66,32 @@ class RollingController {
                                  const Eigen::VectorXd& kv, const Eigen::VectorXd& k,
                                  const Eigen::VectorXd& h) const;
 
+  /// \brief Eq. 22-23 for the control loop: the joint torques written into \p tau
+  /// (dim s), with the same arguments as torque().
+  /// \return false, with \p tau set to zero (no torque: the safe command), when a size
+  ///         is wrong or an input is not finite; rejected_calls() counts those.
+  /// @note Real-time safe: no allocation, no locks, no exceptions, no I/O (the
+  ///       workspaces are sized by the constructor). Not thread-safe: one caller.
+  bool torque_into(const Eigen::Ref<const Eigen::VectorXd>& e,
+                   const Eigen::Ref<const Eigen::VectorXd>& e_dot,
+                   const Eigen::Ref<const Eigen::VectorXd>& zeta_dd_d,
+                   const Eigen::Ref<const Eigen::VectorXd>& kp,
+                   const Eigen::Ref<const Eigen::VectorXd>& kv,
+                   const Eigen::Ref<const Eigen::VectorXd>& k,
+                   const Eigen::Ref<const Eigen::VectorXd>& h, Eigen::Ref<Eigen::VectorXd> tau);
+
+  /// Calls of torque_into() that were rejected (bad size or non-finite input).
+  std::int64_t rejected_calls() const { return rejected_calls_; }
+
   /// \brief Eq. 24: joint velocities th' = K J_F^+ L (zeta_d - zeta), K = diag(gain) (dim s).
   Eigen::VectorXd joint_velocity(const Eigen::VectorXd& zeta_error_d_minus_zeta,
                                  const Eigen::VectorXd& gain) const;
 
  private:
   Eigen::MatrixXd JF_, B_, L_, M_, N_, LtPinv_, JFpinv_;
+  // torque_into()'s workspaces: eq. 23's bracket and F (dim I_M), f_CB (dim cn).
+  Eigen::VectorXd a_, F_, f_;
+  std::int64_t rejected_calls_ = 0;
 };
 
 }  // namespace dexhand
