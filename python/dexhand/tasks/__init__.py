@@ -12,9 +12,10 @@ from .pinch import PinchResult, pinch_summary, run_pinch, run_pinch_summary
 from .registry import COMMON_KEYS, TASKS, TIMING_KEYS, TaskParam, TaskSpec, get_task, register_task
 from .slip import SlipResult, run_slip
 from .torque_sense import TorqueSenseResult, run_torque_sense
+from .envelop import EnvelopResult, envelop_summary, run_envelop, run_envelop_summary
 from .twiddle import TwiddleResult, run_twiddle, run_twiddle_summary, twiddle_summary
 
-__all__ = ["COMMON_KEYS", "GraspTask", "HoldResult", "ObjectTrajectoryTask", "Phase",
+__all__ = ["COMMON_KEYS", "EnvelopResult", "envelop_summary", "run_envelop", "run_envelop_summary", "GraspTask", "HoldResult", "ObjectTrajectoryTask", "Phase",
            "PinchResult", "SlipResult", "TASKS", "TIMING_KEYS", "TaskParam", "TaskSpec",
            "TorqueSenseResult", "TwiddleResult", "get_task", "hold_summary", "pinch_summary",
            "register_task", "run_hold", "run_hold_summary", "run_pinch", "run_pinch_summary",

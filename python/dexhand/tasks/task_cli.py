@@ -197,6 +197,13 @@ TASKS = {
                      add_torque_sense_arguments, cli_torque_sense),
 }
 
+# issue 17: the enveloping and two-object tasks (seeds 001, 002)
+from .envelop import add_envelop_arguments, cli_envelop  # noqa: E402
+
+TASKS["envelop"] = ("an enveloping grasp of a sphere: T-finger torques from Theorem 1's "
+                    "torque set move it along the palm (seed 001)", add_envelop_arguments,
+                    cli_envelop)
+
 
 def main(task: str, argv: list[str]) -> int:
     """``dexhand run <task> argv...``: parse, check, run; 2 on a bad option."""

@@ -1,0 +1,130 @@
+"""`dexhand run envelop` (issue 17, seed 001): the sphere enveloped by the index and ring
+fingers, their torques from Theorem 1's set, on the simulated hand.
+
+Where the expected values come from: pybullet's own contact forces (its constraint
+solver, independent of dexhand's model) against J^T f = tau with dexhand's link Jacobians
+(the static balance), against the friction cones and against the T-total set's bounds
+that the exact LPs predict; the motion's direction against Theorem 2's desired one (the
+palm's -x); torques outside T_c (exact membership) moving the sphere elsewhere or not at all.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from dexhand.cli import main
+from dexhand.tasks import envelop as E
+from dexhand.tasks.registry import TIMING_KEYS, get_task, without_timing
+
+
+@pytest.fixture(scope="module")
+def picked():
+    return E.run_envelop()
+
+
+def test_the_picked_torque_is_in_the_set_and_moves_the_sphere_toward_the_wrist(picked):
+    r = picked
+    assert r.picked and r.in_torque_set and r.theorem2_holds
+    assert min(r.predicted_margins_n) > 0  # weight included
+    assert r.held
+    assert r.direction_error_deg <= E.MAX_DIRECTION_ERROR_DEG
+    assert r.distance_m >= E.MIN_DISTANCE_M and r.progress_m > 0.9 * r.distance_m
+    assert r.ok and not r.missed
+
+
+def test_the_contacts_are_on_inner_links_throughout(picked):
+    assert {"index_middle", "ring_middle"} <= set(picked.contact_links)
+    assert picked.contacts_inner_links == 2
+    assert picked.inner_contact_ticks == 1.0  # every tick of the manipulate phase
+
+
+def test_pybullets_forces_balance_the_torques_through_the_link_jacobians(picked):
+    # tau = J^T f: pybullet's contact forces (per link, merged) and dexhand's Jacobians of
+    # the contact points on the middle and distal links, the fingers at rest on the fixed
+    # sphere. Measured 1.9e-3 N m at tau up to 0.05 N m (the fingers still settling).
+    assert picked.static_residual_nm < 5e-3
+    assert picked.forces_in_cones
+    # The simulated T-total force is inside the predicted set's bounds on every
+    # hyperplane (to the residual's 0.05 N): the exact LP's minimum is a lower bound.
+    assert picked.sim_within_prediction
+    assert np.all(np.array(picked.simulated_margins_n)
+                  >= np.array(picked.verify_margins_n) - E.SIM_TOLERANCE_N)
+
+
+def test_the_closing_torque_in_the_set_agrees_closely():
+    # The envelop phase's own torque (0.03, 0.02, 0.01) N m: the geometry does not move
+    # between analysis and verify, so the prediction at the analysis is the one checked.
+    r = E.run_envelop(tau=list(E.CLOSE_TORQUE), duration=0.2)
+    assert r.in_torque_set and r.held and r.ok
+    assert r.static_residual_nm < 1e-3  # measured 1.8e-4 N m
+    assert np.all(np.array(r.simulated_margins_n) >= np.array(r.predicted_margins_n) - 1e-3)
+
+
+def test_a_torque_outside_the_set_moves_the_sphere_the_other_way():
+    # (0.01, 0.03, 0.01): pip-heavy, outside T_c (the t_2 side of the region fails);
+    # measured: the sphere goes 14 mm toward the fingers (+x), 180 degrees off.
+    r = E.run_envelop(tau=[0.01, 0.03, 0.01])
+    assert not r.in_torque_set and not r.theorem2_holds
+    assert r.progress_m < -E.MIN_DISTANCE_M
+    assert r.direction_error_deg > 90
+    assert not r.ok and any(m.startswith("direction_error_deg") for m in r.missed)
+
+
+def test_a_distal_only_torque_outside_the_set_fails():
+    # (0, 0, 0.03): only the distal joints; not realizable as a T-total force in the
+    # region; measured: the fingers leave the sphere, which does not move.
+    r = E.run_envelop(tau=[0.0, 0.0, 0.03], duration=0.2)
+    assert not r.in_torque_set
+    assert not r.held or r.distance_m < E.MIN_DISTANCE_M
+    assert not r.ok
+
+
+def test_same_seed_same_summary_and_the_registry_reproduces_it():
+    spec = get_task("envelop")
+    a = spec.summary(**dict(spec.defaults(), seed=3, duration=0.1))
+    b = spec.summary(**dict(spec.defaults(), seed=3, duration=0.1))
+    assert without_timing(a) == without_timing(b)
+    assert set(TIMING_KEYS) <= set(a)
+    assert a["task"] == "envelop" and a["seed"] == 3
+    c = spec.summary(**dict(spec.defaults(), seed=0, duration=0.1))
+    assert without_timing(c)["progress_m"] != without_timing(a)["progress_m"]  # seed moves the start
+    assert "--seed 3" in spec.command(dict(spec.defaults(), seed=3))
+
+
+def test_cli_json_plot_and_exit_codes(capsys, tmp_path):
+    out, plot = tmp_path / "e.json", tmp_path / "e.png"
+    assert main(["run", "envelop", "--duration", "0.2", "--plot", str(plot),
+                 "--json", str(out)]) == 0
+    d = json.loads(out.read_text())
+    assert d["held"] and d["completed"] and d["in_torque_set"] and d["contacts_inner_links"] == 2
+    assert plot.stat().st_size > 10_000
+    assert main(["run", "envelop", "--tau", "0.01,0.03,0.01", "--plot", "", "--json",
+                 str(out)]) == 1
+    assert "MISSED: direction_error_deg" in capsys.readouterr().out
+    assert json.loads(out.read_text())["missed"].startswith("direction_error_deg")
+
+
+@pytest.mark.parametrize("argv, option", [
+    (["--tau", "1,2"], "--tau"),
+    (["--tau", "a,b,c"], "--tau"),
+    (["--duration", "0"], "--duration"),
+    (["--mass", "-1"], "--mass"),
+    (["--friction", "nan"], "--friction"),
+    (["--seed", "-2"], "--seed"),
+])
+def test_cli_rejects_bad_options_before_running(argv, option, capsys, tmp_path):
+    plot = tmp_path / "p.png"
+    assert main(["run", "envelop", "--plot", str(plot), *argv]) == 2
+    err = capsys.readouterr().err
+    assert option in err and "dexhand run envelop: error" in err
+    assert not plot.exists()
+
+
+def test_bad_arguments_name_what_is_wrong():
+    with pytest.raises(ValueError, match="tau"):
+        E.run_envelop(tau=[0.1, 0.2])
+    with pytest.raises(ValueError, match="duration"):
+        E.run_envelop(duration=-1.0)
