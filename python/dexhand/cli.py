@@ -153,7 +153,7 @@ def _add_sweep(sub) -> None:
 
 
 #: `dexhand run <task>` tasks with their own parsers (dexhand/tasks/task_cli.py).
-RUN_OWN_OPTIONS = ("slip", "torque-sense", "envelop")
+RUN_OWN_OPTIONS = ("slip", "torque-sense", "envelop", "two-objects")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -13,11 +13,13 @@ from .registry import COMMON_KEYS, TASKS, TIMING_KEYS, TaskParam, TaskSpec, get_
 from .slip import SlipResult, run_slip
 from .torque_sense import TorqueSenseResult, run_torque_sense
 from .envelop import EnvelopResult, envelop_summary, run_envelop, run_envelop_summary
+from .two_objects import TwoObjectsResult, run_two_objects, run_two_objects_summary, two_objects_summary
 from .twiddle import TwiddleResult, run_twiddle, run_twiddle_summary, twiddle_summary
 
 __all__ = ["COMMON_KEYS", "EnvelopResult", "envelop_summary", "run_envelop", "run_envelop_summary", "GraspTask", "HoldResult", "ObjectTrajectoryTask", "Phase",
            "PinchResult", "SlipResult", "TASKS", "TIMING_KEYS", "TaskParam", "TaskSpec",
-           "TorqueSenseResult", "TwiddleResult", "get_task", "hold_summary", "pinch_summary",
+           "TorqueSenseResult", "TwiddleResult", "TwoObjectsResult", "run_two_objects",
+           "run_two_objects_summary", "two_objects_summary", "get_task", "hold_summary", "pinch_summary",
            "register_task", "run_hold", "run_hold_summary", "run_pinch", "run_pinch_summary",
            "run_slip", "run_torque_sense", "run_twiddle", "run_twiddle_summary",
            "twiddle_summary"]

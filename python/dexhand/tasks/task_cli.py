@@ -199,10 +199,14 @@ TASKS = {
 
 # issue 17: the enveloping and two-object tasks (seeds 001, 002)
 from .envelop import add_envelop_arguments, cli_envelop  # noqa: E402
+from .two_objects import add_two_objects_arguments, cli_two_objects  # noqa: E402
 
 TASKS["envelop"] = ("an enveloping grasp of a sphere: T-finger torques from Theorem 1's "
                     "torque set move it along the palm (seed 001)", add_envelop_arguments,
                     cli_envelop)
+TASKS["two-objects"] = ("two cylinders rolling on each other in one hand, moved by seed 002's "
+                        "controller (eq. 22-23), Conditions 1-3 beside the outcome",
+                        add_two_objects_arguments, cli_two_objects)
 
 
 def main(task: str, argv: list[str]) -> int:
