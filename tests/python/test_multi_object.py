@@ -87,3 +87,22 @@ def test_rolling_controller_statics():
     assert np.allclose(wrench, 0, atol=1e-12)
     with pytest.raises(ValueError, match="Condition 1"):
         mo.RollingController(mo.table1_grasp("b"), np.eye(4), np.zeros((4, 4)))
+
+
+def test_rolling_controller_torque_into_matches_torque_and_rejects_bad_input():
+    # The loop's form (no allocation in C++; counted in tests/cpp): the same numbers as
+    # torque(), written into the caller's array; a NaN gives False, zeros and a count.
+    g = mo.table1_grasp("c")
+    ctl = mo.RollingController(g, np.eye(8), 0.05 * np.eye(8))
+    im, ni = ctl.motion_dimension, ctl.internal_dimension
+    e, z = np.linspace(-1e-3, 2e-3, im), np.zeros(im)
+    kp, kv, k = np.full(im, 100.0), np.full(im, 20.0), np.linspace(1.0, 2.0, ni)
+    tau = np.zeros(8)
+    assert ctl.torque_into(e, z, z, kp, kv, k, z, tau)
+    np.testing.assert_allclose(tau, ctl.torque(e, z, z, kp, kv, k, z), rtol=1e-12, atol=1e-15)
+    bad = e.copy()
+    bad[0] = np.nan
+    assert not ctl.torque_into(bad, z, z, kp, kv, k, z, tau)
+    assert not tau.any() and ctl.rejected_calls == 1
+    with pytest.raises(TypeError):  # not written in place: refused, not silently copied
+        ctl.torque_into(e, z, z, kp, kv, k, z, np.zeros(8, dtype=np.float32))

@@ -1,0 +1,103 @@
+"""`dexhand run two-objects` (issue 17, seed 002): two cylinders rolling on each other in
+one hand, moved by the controller of eq. 22-23 (RollingController.torque_into every tick).
+
+Where the expected values come from: seed 002's table 1 for the conditions of layouts
+(a) and (b) (our own table1_grasp builds the same grasps from the text); pybullet's
+dynamics for what the cylinders do (their poses, the relative sliding at their contact);
+the desired trajectory (minimum jerk, closed form) for the tracking error.
+"""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+import dexhand.multi_object as mo
+from dexhand.cli import main
+from dexhand.tasks import two_objects as T
+from dexhand.tasks.registry import get_task, without_timing
+
+
+@pytest.fixture(scope="module")
+def cradle():
+    return T.run_two_objects()
+
+
+def test_the_cradle_has_table_1a_conditions(cradle):
+    c = cradle.conditions
+    # Seed 002 table 1 (a): I_M = 4, I_I = 0, Conditions 1 and 2 hold, 3 fails.
+    assert (c["I_M"], c["I_I"], c["I_IO"]) == (4, 0, 0)
+    assert c["condition_1"] and c["condition_2"] and not c["condition_3"]
+    a = mo.table1_grasp("a")
+    assert (a.motion_dimension(), a.internal_force_dimensions()[0]) == (c["I_M"], c["I_I"])
+    assert a.condition_3() == c["condition_3"]
+
+
+def test_the_rolling_controller_lifts_the_pair_and_brings_it_back(cradle):
+    r = cradle
+    assert r.controller.startswith("rolling") and r.rejected_calls == 0
+    assert r.rebuilds == 160  # every 10 ms of the 1.6 s
+    assert r.held and r.ok
+    assert r.tracking_error_mm <= T.MAX_TRACKING_MM  # measured 0.85 mm
+    assert r.final_error_mm < 0.5                    # measured 0.05 mm
+    assert r.lift_mm_t.max() > 0.8 * r.lift_mm       # both went up most of the 5 mm
+
+
+def test_the_cylinders_roll_on_each_other(cradle):
+    # The material points at the A-B contact move together (rolling, eq. 1): the
+    # integrated relative tangential speed stays far below the 10 mm the pair travels
+    # (measured 0.16 mm).
+    assert cradle.rolling_slip_mm < 1.0
+
+
+def test_the_collinear_layout_fails_condition_1_and_is_not_held(capsys, tmp_path):
+    out = tmp_path / "t.json"
+    rc = main(["run", "two-objects", "--layout", "collinear", "--plot", "", "--json", str(out)])
+    d = json.loads(out.read_text())
+    # Table 1 (b): Conditions 1 and 3 fail; the rolling controller refuses the grasp and the
+    # feed-forward squeeze lets the pair fall (measured: 49 mm, onto the palm).
+    assert d["conditions"] == [False, True, False] and d["I_I"] == 1
+    assert d["controller"].startswith("refused")
+    assert rc == 1 and not d["held"]
+    assert "MISSED: held" in capsys.readouterr().out
+
+
+def test_same_seed_same_summary_and_the_registry_reproduces_it():
+    spec = get_task("two-objects")
+    p = dict(spec.defaults(), seed=2, period=0.2)
+    a, b = spec.summary(**p), spec.summary(**p)
+    assert without_timing(a) == without_timing(b)
+    assert a["held"] and a["conditions"] == [True, True, False]
+    assert "--seed 2" in spec.command(p) and "--layout cradle" in spec.command(p)
+
+
+def test_cli_writes_json_and_plot(tmp_path):
+    out, plot = tmp_path / "t.json", tmp_path / "t.png"
+    assert main(["run", "two-objects", "--period", "0.4", "--plot", str(plot),
+                 "--json", str(out)]) == 0
+    d = json.loads(out.read_text())
+    assert d["held"] and d["completed"] and d["tracking_error_mm"] <= T.MAX_TRACKING_MM
+    assert plot.stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("argv, option", [
+    (["--lift", "-0.001"], "--lift"),
+    (["--lift", "0.05"], "--lift"),
+    (["--period", "0"], "--period"),
+    (["--friction", "inf"], "--friction"),
+    (["--seed", "-1"], "--seed"),
+])
+def test_cli_rejects_bad_options_before_running(argv, option, capsys, tmp_path):
+    plot = tmp_path / "p.png"
+    assert main(["run", "two-objects", "--plot", str(plot), *argv]) == 2
+    err = capsys.readouterr().err
+    assert option in err and "dexhand run two-objects: error" in err
+    assert not plot.exists()
+
+
+def test_bad_arguments_name_what_is_wrong():
+    with pytest.raises(ValueError, match="layout"):
+        T.run_two_objects(layout="sideways")
+    with pytest.raises(ValueError, match="period"):
+        T.run_two_objects(period=0.0)
