@@ -89,6 +89,7 @@ def test_same_seed_same_summary_and_the_registry_reproduces_it():
     assert without_timing(a) == without_timing(b)
     assert set(TIMING_KEYS) <= set(a)
     assert a["task"] == "envelop" and a["seed"] == 3
+    assert all(isinstance(v, (bool, int, float, str)) for v in a.values())  # flat: a CSV row
     c = spec.summary(**dict(spec.defaults(), seed=0, duration=0.1))
     assert without_timing(c)["progress_m"] != without_timing(a)["progress_m"]  # seed moves the start
     assert "--seed 3" in spec.command(dict(spec.defaults(), seed=3))

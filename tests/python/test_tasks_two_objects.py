@@ -68,7 +68,8 @@ def test_same_seed_same_summary_and_the_registry_reproduces_it():
     p = dict(spec.defaults(), seed=2, period=0.2)
     a, b = spec.summary(**p), spec.summary(**p)
     assert without_timing(a) == without_timing(b)
-    assert a["held"] and a["conditions"] == [True, True, False]
+    assert a["held"] and (a["condition_1"], a["condition_2"], a["condition_3"]) == (True, True, False)
+    assert all(isinstance(v, (bool, int, float, str)) for v in a.values())  # flat: a CSV row
     assert "--seed 2" in spec.command(p) and "--layout cradle" in spec.command(p)
 
 

@@ -455,9 +455,10 @@ def plot_two_objects(result: TwoObjectsResult, path: Path) -> Path:
 
 
 def two_objects_summary(result: TwoObjectsResult) -> dict:
-    """The run as a JSON-able dict: registry.COMMON_KEYS (no GraspController here: its
-    counters 0, its step() timing NaN), ``conditions`` (the three booleans), I_M, I_I, I_IO
-    and the tracking numbers."""
+    """The run as a JSON-able dict of flat values (a sweep's table row): registry.COMMON_KEYS
+    (no GraspController here: its counters 0, its step() timing NaN), condition_1..3, I_M,
+    I_I, I_IO and the tracking numbers. `dexhand run two-objects --json` adds
+    ``conditions``, the three booleans as a list."""
     c = result.conditions
     completed = result.ok
     outcome = "held" if completed else ("dropped" if not result.held else "missed")
@@ -467,9 +468,8 @@ def two_objects_summary(result: TwoObjectsResult) -> dict:
              rejected_inputs=int(result.rejected_calls), slip_firings=0,
              peak_grip_n=result.peak_contact_n, tick_compute_us_p50=math.nan,
              tick_compute_us_p99=math.nan, real_time_factor=result.real_time_factor)
-    d.update(layout=result.layout,
-             conditions=[c["condition_1"], c["condition_2"], c["condition_3"]],
-             I_M=c["I_M"], I_I=c["I_I"], I_IO=c["I_IO"],
+    d.update(layout=result.layout, condition_1=c["condition_1"],
+             condition_2=c["condition_2"], condition_3=c["condition_3"], I_M=c["I_M"], I_I=c["I_I"], I_IO=c["I_IO"],
              condition_3_reason=c["condition_3_reason"], controller=result.controller,
              tracking_error_mm=result.tracking_error_mm, final_error_mm=result.final_error_mm,
              lift_mm=result.lift_mm, rolling_slip_mm=result.rolling_slip_mm,
@@ -535,6 +535,8 @@ def cli_two_objects(args) -> int:
         import json
 
         out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(json.dumps(two_objects_summary(result), indent=2) + "\n")
+        d = two_objects_summary(result)
+        d["conditions"] = [d["condition_1"], d["condition_2"], d["condition_3"]]
+        out.write_text(json.dumps(d, indent=2) + "\n")
         print(f"  summary: {out}")
     return 0 if result.ok else 1
