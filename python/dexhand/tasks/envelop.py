@@ -97,7 +97,8 @@ def _sphere_urdf(radius: float, mass: float, friction: float) -> str:
   <contact><lateral_friction value="{friction!r}"/><spinning_friction value="0.0001"/>
     <rolling_friction value="0.0001"/></contact>
   <inertial><origin xyz="0 0 0"/><mass value="{mass!r}"/>
-    <inertia ixx="{inertia!r}" ixy="0" ixz="0" iyy="{inertia!r}" iyz="0" izz="{inertia!r}"/></inertial>
+    <inertia ixx="{inertia!r}" ixy="0" ixz="0" iyy="{inertia!r}" iyz="0"
+             izz="{inertia!r}"/></inertial>
   <visual><geometry><sphere radius="{radius!r}"/></geometry></visual>
   <collision><geometry><sphere radius="{radius!r}"/></geometry></collision>
 </link></robot>
@@ -269,7 +270,8 @@ class EnvelopResult:
     contact_links: list         #: links touching the sphere at the analysis
     contacts_inner_links: int   #: of those, on inner links (proximal, middle)
     static_residual_nm: float   #: max |J^T f_sim - tau| over the T-joints, verify phase
-    sim_within_prediction: bool  #: simulated margins >= those predicted at the verify contacts - 0.05 N
+    #: simulated margins >= those predicted at the verify phase's contacts - SIM_TOLERANCE_N
+    sim_within_prediction: bool
     max_force_ratio: float      #: max |f_t| / f_n of the simulated T-contacts, verify phase
     peak_contact_n: float       #: largest simulated T-contact normal force, verify phase, N
     forces_in_cones: bool       #: every simulated T-contact force inside its friction cone
@@ -281,8 +283,9 @@ class EnvelopResult:
     duration: float
     t: np.ndarray = dataclasses.field(repr=False, default=None)
     position: np.ndarray = dataclasses.field(repr=False, default=None)      # (n, 3)
-    t_contacts: np.ndarray = dataclasses.field(repr=False, default=None)    # (n,) T-finger links touching
-    inner_contacts: np.ndarray = dataclasses.field(repr=False, default=None)  # (n,) inner links touching
+    #: (n,) per tick: T-finger links touching, inner links touching
+    t_contacts: np.ndarray = dataclasses.field(repr=False, default=None)
+    inner_contacts: np.ndarray = dataclasses.field(repr=False, default=None)
     grid: list = dataclasses.field(repr=False, default_factory=list)
     real_time_factor: float = float("nan")
 
@@ -349,7 +352,8 @@ def run_envelop(tau=None, duration: float = 0.3, seed: int = 0, friction: float 
 
     from dexhand.sim import World
 
-    for name, v, lo in (("duration", duration, 0.0), ("friction", friction, 0.0), ("mass", mass, 0.0)):
+    for name, v, lo in (("duration", duration, 0.0), ("friction", friction, 0.0),
+                        ("mass", mass, 0.0)):
         if not (isinstance(v, (int, float)) and math.isfinite(v) and v > lo):
             raise ValueError(f"run_envelop: {name} must be a finite number > {lo}, got {v!r}")
     if int(seed) != seed or seed < 0:
@@ -471,7 +475,8 @@ def run_envelop(tau=None, duration: float = 0.3, seed: int = 0, friction: float 
         contacts_inner_links=len(inner), static_residual_nm=residual,
         forces_in_cones=bool(in_cones), held=held,
         sim_within_prediction=bool(np.all(sim_margins >= verify_margins - SIM_TOLERANCE_N)),
-        max_force_ratio=float(ratio), peak_contact_n=float(peak), direction_error_deg=err, distance_m=dist,
+        max_force_ratio=float(ratio), peak_contact_n=float(peak), direction_error_deg=err,
+        distance_m=dist,
         progress_m=float(d @ DESIRED), inner_contact_ticks=float(np.mean(inner_links[1:] > 0)),
         duration=float(duration), t=np.arange(n + 1) * 1e-3, position=pos, t_contacts=t_links,
         inner_contacts=inner_links, grid=a.grid,
@@ -624,7 +629,8 @@ def cli_envelop(args) -> int:
         raise task_cli.ArgumentError(str(e)) from None
     plot = task_cli.output_path(args, "--plot")
     out = task_cli.output_path(args, "--json")
-    print(f"dexhand run envelop: sphere r = {RADIUS * 1e3:g} mm, {mass * 1e3:g} g, mu {friction:g}, "
+    print(f"dexhand run envelop: sphere r = {RADIUS * 1e3:g} mm, {mass * 1e3:g} g, "
+          f"mu {friction:g}, "
           f"T-fingers {' and '.join(T_FINGERS)}, "
           f"{'torques from T_c' if tau is None else f'given torques {tau}'}, "
           f"{duration:g} s", flush=True)

@@ -24,7 +24,8 @@ import pybullet as p
 class LinkContact:
     """The contact points of one hand link with the object, merged (palm frame)."""
 
-    link: str             #: URDF link name ("palm" for the base; a distal link carries the merged tip)
+    #: URDF link name ("palm" for the base; a distal link carries the merged tip)
+    link: str
     link_index: int       #: pybullet link index (-1: the palm)
     point: np.ndarray     #: (3,) m, on the hand link's surface, normal-force weighted mean
     normal: np.ndarray    #: (3,) unit, into the object (inward, grasp/ convention)

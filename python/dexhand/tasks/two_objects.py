@@ -23,11 +23,13 @@ link_contacts.py); planar coordinates X = palm x, Y = palm z, rotation about X x
 The control (lock-step, 1 ms): every 10 ms the grasp is rebuilt from pybullet's contacts
 (MultiObjectGrasp, RollingController with J_F the contacts' planar Jacobians for abd, mcp
 and pip and M_F from HandModel.mass_matrix); every tick RollingController.torque_into (no
-allocation in C++) gives those joints' torques for e = B^T (p - p_d), the objects' weight in h = -B^T w_g, and the
-internal force k = N^T f_squeeze (a squeeze along the inward normals), plus the fingers'
-own weight; the abductions, the dips and the ring are held in position (pybullet's
-position motors). The trajectory: settle,
-both cylinders up (palm +z) by ``lift`` and back (minimum jerk), settle.
+allocation in C++) gives those joints' torques for e = B^T (p - p_d), the objects' weight
+in h = -B^T w_g and the internal force k = N^T f_squeeze (a squeeze along the inward
+normals; none in the cradle, whose I_I is 0), plus the fingers' own weight; the index and
+the middle take half of the pair's torques each; the dips and the ring are held in
+position (pybullet's position motors). The trajectory: settle, both cylinders up (palm
++z) by ``lift`` and back (minimum jerk), settle. The RollingController is rebuilt (it
+allocates) every 10 ms in Python; only its per-tick torque_into is the loop's form.
 """
 
 from __future__ import annotations
@@ -103,8 +105,9 @@ def _planar(v) -> np.ndarray:
     return np.array([v[0], v[2], 0.0])
 
 
-def _posture(hand, layout: str) -> np.ndarray:
-    """Joint angles putting each finger's tip sphere on its cylinder at the layout's angle."""
+def _posture(hand, layout: str, shift=np.zeros(3)) -> np.ndarray:
+    """Joint angles putting each finger's tip sphere on its cylinder at the layout's angle,
+    the cylinders moved by ``shift`` (m, palm frame)."""
     from dexhand.sim.initial_grasp import finger_ik
 
     rng = np.random.default_rng(0)
@@ -114,7 +117,7 @@ def _posture(hand, layout: str) -> np.ndarray:
     r_tip = hand.fingertip_radius("index")
     y = {"thumb": -0.0135, "index": -0.027, "middle": 0.0}
     for f in FINGERS:
-        c = CENTER_A if f == "thumb" else CENTER_B
+        c = (CENTER_A if f == "thumb" else CENTER_B) + shift
         a = math.radians(LAYOUTS[layout][f])
         d = np.array([math.cos(a), 0.0, math.sin(a)])
         target = np.array([c[0], y[f], c[2]]) + (RADIUS + CYLINDER_MARGIN + r_tip - 2e-4) * d
@@ -278,8 +281,8 @@ def run_two_objects(layout: str = "cradle", lift: float = 0.005, period: float =
                     seed: int = 0, friction: float = FRICTION,
                     plot: str | Path | None = None) -> TwoObjectsResult:
     """Run the two-cylinder task (module docstring). ``lift`` (m): how far up and back;
-    ``period`` (s) of the out-and-back; ``seed`` > 0 shifts both cylinders by up to
-    +-0.3 mm in x and z (seed 0: nominal)."""
+    ``period`` (s) of the out-and-back; ``seed`` > 0 moves the whole set-up (both
+    cylinders and the fingers' contacts) by up to +-2 mm in x and z (seed 0: nominal)."""
     import pybullet as p
 
     from dexhand.sim import World
@@ -298,9 +301,9 @@ def run_two_objects(layout: str = "cradle", lift: float = 0.005, period: float =
     shift = np.zeros(3)
     if seed > 0:
         rng = np.random.default_rng(seed)
-        shift = np.array([rng.uniform(-3e-4, 3e-4), 0.0, rng.uniform(-3e-4, 3e-4)])
+        shift = np.array([rng.uniform(-2e-3, 2e-3), 0.0, rng.uniform(-2e-3, 2e-3)])
     hand = dexhand.utah_mit_hand()
-    q0 = _posture(hand, layout)
+    q0 = _posture(hand, layout, shift)
     world = World(hand, pybullet_capi=False)
     wall = time.perf_counter()
     try:
@@ -397,9 +400,10 @@ def run_two_objects(layout: str = "cradle", lift: float = 0.005, period: float =
             slip += abs(float((vA - vB) @ tdir)) * world.dt
             roll = math.degrees(math.atan2(d[1], d[0]))
             ab0 = roll if ab0 is None else ab0
-        final_contacts = {f: bool([lc for lc in hand_contacts(world, bodies[0 if f == "thumb" else 1],
-                                                              names) if lc.link.startswith(f + "_")])
-                          for f in FINGERS}
+        final_contacts = {
+            f: any(lc.link.startswith(f + "_")
+                   for lc in hand_contacts(world, bodies[0 if f == "thumb" else 1], names))
+            for f in FINGERS}
         touching = bool([cp for cp in p.getContactPoints(*bodies, physicsClientId=world.client)
                          if cp[8] < 1e-4])
         for b in bodies:
@@ -469,7 +473,8 @@ def two_objects_summary(result: TwoObjectsResult) -> dict:
              peak_grip_n=result.peak_contact_n, tick_compute_us_p50=math.nan,
              tick_compute_us_p99=math.nan, real_time_factor=result.real_time_factor)
     d.update(layout=result.layout, condition_1=c["condition_1"],
-             condition_2=c["condition_2"], condition_3=c["condition_3"], I_M=c["I_M"], I_I=c["I_I"], I_IO=c["I_IO"],
+             condition_2=c["condition_2"], condition_3=c["condition_3"], I_M=c["I_M"],
+             I_I=c["I_I"], I_IO=c["I_IO"],
              condition_3_reason=c["condition_3_reason"], controller=result.controller,
              tracking_error_mm=result.tracking_error_mm, final_error_mm=result.final_error_mm,
              lift_mm=result.lift_mm, rolling_slip_mm=result.rolling_slip_mm,
@@ -499,10 +504,11 @@ def add_two_objects_arguments(p) -> None:
     p.add_argument("--layout", choices=tuple(LAYOUTS), default="cradle",
                    help="cradle: table 1 (a), fingers below the line of centres (default); "
                         "collinear: table 1 (b), Condition 1 fails")
-    p.add_argument("--lift", type=float, default=0.005, help="m, up (palm +z) and back (default 0.005)")
+    p.add_argument("--lift", type=float, default=0.005,
+                   help="m, up (palm +z) and back (default 0.005)")
     p.add_argument("--period", type=float, default=1.0, help="s of the out-and-back (default 1)")
     p.add_argument("--seed", type=int, default=0,
-                   help="start offset of the cylinders, up to 0.3 mm (default 0: nominal)")
+                   help="moves the set-up by up to 2 mm in x and z (default 0: nominal)")
     p.add_argument("--friction", type=float, default=FRICTION,
                    help=f"each cylinder's lateral friction (default {FRICTION}: mu 0.8 with the "
                         f"hand, 0.64 between them)")
