@@ -28,6 +28,9 @@ def picked():
 def test_the_picked_torque_is_in_the_set_and_moves_the_sphere_toward_the_wrist(picked):
     r = picked
     assert r.picked and r.in_torque_set and r.theorem2_holds
+    # The gentlest in T_c with every contact pressed: measured, the envelop phase's own
+    # closing torque (0.03, 0.02, 0.01) N m, at seed 0 and at 8 random starts.
+    assert r.tau == pytest.approx(list(E.CLOSE_TORQUE))
     assert min(r.predicted_margins_n) > 0  # weight included
     assert r.held
     assert r.direction_error_deg <= E.MAX_DIRECTION_ERROR_DEG
@@ -44,8 +47,8 @@ def test_the_contacts_are_on_inner_links_throughout(picked):
 def test_pybullets_forces_balance_the_torques_through_the_link_jacobians(picked):
     # tau = J^T f: pybullet's contact forces (per link, merged) and dexhand's Jacobians of
     # the contact points on the middle and distal links, the fingers at rest on the fixed
-    # sphere. Measured 1.9e-3 N m at tau up to 0.05 N m (the fingers still settling).
-    assert picked.static_residual_nm < 5e-3
+    # sphere. Measured 1.8e-4 N m at the picked (0.03, 0.02, 0.01) N m.
+    assert picked.static_residual_nm < 1e-3
     assert picked.forces_in_cones
     # The simulated T-total force is inside the predicted set's bounds on every
     # hyperplane (to the residual's 0.05 N): the exact LP's minimum is a lower bound.
@@ -54,13 +57,25 @@ def test_pybullets_forces_balance_the_torques_through_the_link_jacobians(picked)
                   >= np.array(picked.verify_margins_n) - E.SIM_TOLERANCE_N)
 
 
-def test_the_closing_torque_in_the_set_agrees_closely():
-    # The envelop phase's own torque (0.03, 0.02, 0.01) N m: the geometry does not move
-    # between analysis and verify, so the prediction at the analysis is the one checked.
-    r = E.run_envelop(tau=list(E.CLOSE_TORQUE), duration=0.2)
+def test_a_harder_torque_in_the_set_also_moves_and_holds_it():
+    # (0.05, 0.03, 0.02) N m: in T_c, its contacts pressed; the fingers press harder, so
+    # the contacts shift between analysis and verify: the prediction at the verify
+    # phase's own contacts bounds pybullet's T-total force.
+    r = E.run_envelop(tau=[0.05, 0.03, 0.02])
     assert r.in_torque_set and r.held and r.ok
-    assert r.static_residual_nm < 1e-3  # measured 1.8e-4 N m
-    assert np.all(np.array(r.simulated_margins_n) >= np.array(r.predicted_margins_n) - 1e-3)
+    assert r.progress_m >= E.MIN_DISTANCE_M
+    assert r.static_residual_nm < 5e-3  # measured 1.9e-3 N m
+    assert r.sim_within_prediction
+
+
+def test_in_the_set_it_moves_as_theorem_2_says_but_a_torque_without_dip_lets_it_go():
+    # (0.05, 0.02, 0): in T_c, so the sphere moves toward the wrist (measured 78 mm), but
+    # the distal contacts are not pressed (0 N at a vertex of the contact force set) and
+    # the fingers lose it: T_c says where the motion goes, not that the grasp holds.
+    r = E.run_envelop(tau=[0.05, 0.02, 0.0])
+    assert r.in_torque_set
+    assert r.progress_m > E.MIN_DISTANCE_M
+    assert not r.held and not r.ok
 
 
 def test_a_torque_outside_the_set_moves_the_sphere_the_other_way():

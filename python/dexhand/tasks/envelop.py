@@ -24,7 +24,7 @@ The run, lock-step on simulated time (1 ms ticks, no wall-clock anywhere in it):
    direction); Theorem 1's T_c (torque_set_membership, exact) over a grid of torques
    (the same on both T-fingers, as in the paper), gravity on the sphere added to the
    T-total force as seed 001 sec. 4.1 (after Theorem 2) allows; the torque picked is
-   the grid torque in T_c deepest in the region that also keeps every contact pressed
+   the grid torque in T_c that keeps every contact pressed and pushes the least
    (pick_torque);
 3. verify: the sphere still fixed, the T-fingers at the picked torques: pybullet's
    contact forces against the prediction (static balance tau = J^T f, each force in its
@@ -84,6 +84,9 @@ VERIFY_S = 0.1
 #: How far below the margin predicted at its own contacts a simulated margin may fall
 #: (N): the verify phase's static residual (<= 2e-3 N m measured) over a ~40 mm lever.
 SIM_TOLERANCE_N = 0.05
+
+#: The least contact normal force (N) over the contact force set a picked torque keeps.
+MIN_PRESS_N = 0.3
 
 #: Targets.
 MAX_DIRECTION_ERROR_DEG = 30.0
@@ -203,19 +206,32 @@ def least_contact_force(a: Analysis, tau) -> float:
     return least
 
 
+def max_push(a: Analysis, tau) -> float:
+    """The largest T-total force along the desired direction over the whole set (N; inf
+    when the set is unbounded that way): how fast Theorem 2's motion may go at most."""
+    taus = [np.asarray(tau, dtype=float)] * len(a.fingers)
+    T = env.total_force_set(a.fingers, taus, a.center, SIDES, "circumscribed")
+    R = np.asarray(T.rays)
+    if R.size and (DESIRED @ R[0:3]).max() > 0:
+        return math.inf
+    return float((DESIRED @ np.asarray(T.vertices)[0:3]).max())
+
+
 def pick_torque(a: Analysis):
-    """The grid torque in T_c (weight included) that is deepest in two senses at once:
-    the largest min(worst region margin, least contact normal force), both in N over the
-    whole set. The second asks every link to keep pressing its contact: measured on the
-    nominal run (seed 0), all 16 grid torques in T_c moved the sphere toward the wrist
-    (direction error <= 31 deg), but the 8 with tau_dip = 0 (distal contact force 0 at a
-    vertex) let it escape (held 0 of 8), the other 8 held it in 6."""
+    """Among the grid torques in T_c (weight included) whose every contact keeps at least
+    MIN_PRESS_N of normal force over the whole contact force set, the one with the least
+    maximal push along the desired direction: the slowest motion Theorem 2 still
+    guarantees (its quasi-static assumption, sec. 4.1), with every link pressing its
+    contact. Measured at seed 0: all 16 grid torques in T_c moved the sphere toward the
+    wrist (direction error <= 31 deg), but 8 of them let it escape: the 8 with tau_dip = 0
+    (a distal contact force of 0 at a vertex) and the two with tau_pip / tau_mcp <= 0.5,
+    which push hardest (1.28-1.58 N at most along the palm against 0.98 N for the pick)."""
     best = None
-    for tau, ok, margin in a.grid:
-        if ok:
-            score = min(margin, least_contact_force(a, tau))
-            if best is None or score > best[0]:
-                best = (score, tau)
+    for tau, ok, _ in a.grid:
+        if ok and least_contact_force(a, tau) >= MIN_PRESS_N:
+            push = max_push(a, tau)
+            if best is None or push < best[0]:
+                best = (push, tau)
     return None if best is None else best[1]
 
 
