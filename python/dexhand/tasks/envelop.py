@@ -50,7 +50,7 @@ import dexhand
 from dexhand import envelop as env
 
 from .link_contacts import LinkContact, hand_contacts, link_names, point_in_link
-from .registry import TaskParam, TaskSpec, register_task
+from .registry import TaskParam, TaskSpec, controller_free_summary, register_task
 
 #: The sphere (m, kg) and its friction with the hand (pybullet multiplies the object's
 #: lateral friction with the hand links' 1.0, so this is the effective mu).
@@ -559,14 +559,9 @@ def plot_envelop(result: EnvelopResult, path: Path) -> Path:
 def envelop_summary(result: EnvelopResult) -> dict:
     """The run as a JSON-able dict: registry.COMMON_KEYS (no GraspController runs here:
     its counters are 0 and its step() timing NaN) and the envelop's numbers."""
-    completed = result.ok
-    outcome = "held" if completed else ("dropped" if not result.held else "missed")
-    d = dict(task="envelop", object=f"sphere r={RADIUS * 1e3:g} mm", seed=result.seed,
-             held=result.held, completed=completed, outcome=outcome,
-             max_force_ratio=result.max_force_ratio, qp_failures=0, tendon_saturated_ticks=0,
-             safe_ticks=0, rejected_inputs=0, slip_firings=0,
-             peak_grip_n=result.peak_contact_n, tick_compute_us_p50=math.nan,
-             tick_compute_us_p99=math.nan, real_time_factor=result.real_time_factor)
+    d = controller_free_summary("envelop", f"sphere r={RADIUS * 1e3:g} mm", result.seed,
+                                result.held, result.ok, result.max_force_ratio,
+                                result.peak_contact_n, result.real_time_factor)
     d.update(direction_error_deg=result.direction_error_deg, distance_m=result.distance_m,
              progress_m=result.progress_m, contacts_inner_links=result.contacts_inner_links,
              contact_links=",".join(result.contact_links),

@@ -126,3 +126,18 @@ def common_summary(task: str, object: str, seed: int, result, a: dict, i0: int,
 def without_timing(d: dict) -> dict:
     """The summary without its wall-clock keys (what two runs of one seed share)."""
     return {k: v for k, v in d.items() if k not in TIMING_KEYS}
+
+
+def controller_free_summary(task: str, object: str, seed: int, held: bool, ok: bool,
+                            max_force_ratio: float, peak_grip_n: float,
+                            real_time_factor: float, rejected_inputs: int = 0) -> dict:
+    """The COMMON_KEYS and TIMING_KEYS of a task that runs its own control law instead of
+    a GraspController (envelop, two-objects; issue 17): the controller's counters are 0,
+    its step() timing NaN. completed: every target met; outcome: held (completed),
+    dropped (not held) or missed (held, a target missed)."""
+    return dict(task=task, object=object, seed=int(seed), held=bool(held), completed=bool(ok),
+                outcome="held" if ok else ("dropped" if not held else "missed"),
+                max_force_ratio=float(max_force_ratio), qp_failures=0,
+                tendon_saturated_ticks=0, safe_ticks=0, rejected_inputs=int(rejected_inputs),
+                slip_firings=0, peak_grip_n=float(peak_grip_n), tick_compute_us_p50=math.nan,
+                tick_compute_us_p99=math.nan, real_time_factor=float(real_time_factor))

@@ -49,7 +49,7 @@ from dexhand import multi_object as mo
 
 from .link_contacts import hand_contacts, link_names, point_in_link
 from .manipulate import there_and_back
-from .registry import TaskParam, TaskSpec, register_task
+from .registry import TaskParam, TaskSpec, controller_free_summary, register_task
 
 RADIUS = 0.01
 LENGTH = 0.06
@@ -464,14 +464,10 @@ def two_objects_summary(result: TwoObjectsResult) -> dict:
     I_I, I_IO and the tracking numbers. `dexhand run two-objects --json` adds
     ``conditions``, the three booleans as a list."""
     c = result.conditions
-    completed = result.ok
-    outcome = "held" if completed else ("dropped" if not result.held else "missed")
-    d = dict(task="two-objects", object=f"2 cylinders r={RADIUS * 1e3:g} mm", seed=result.seed,
-             held=result.held, completed=completed, outcome=outcome,
-             max_force_ratio=math.nan, qp_failures=0, tendon_saturated_ticks=0, safe_ticks=0,
-             rejected_inputs=int(result.rejected_calls), slip_firings=0,
-             peak_grip_n=result.peak_contact_n, tick_compute_us_p50=math.nan,
-             tick_compute_us_p99=math.nan, real_time_factor=result.real_time_factor)
+    d = controller_free_summary("two-objects", f"2 cylinders r={RADIUS * 1e3:g} mm",
+                                result.seed, result.held, result.ok, math.nan,
+                                result.peak_contact_n, result.real_time_factor,
+                                rejected_inputs=result.rejected_calls)
     d.update(layout=result.layout, condition_1=c["condition_1"],
              condition_2=c["condition_2"], condition_3=c["condition_3"], I_M=c["I_M"],
              I_I=c["I_I"], I_IO=c["I_IO"],
