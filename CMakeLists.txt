@@ -47,6 +47,31 @@ add_library(dexhand_cddgmp INTERFACE)
 target_include_directories(dexhand_cddgmp SYSTEM INTERFACE "${CDDLIB_INCLUDE_DIR}" "${GMPXX_INCLUDE_DIR}")
 target_link_libraries(dexhand_cddgmp INTERFACE "${CDDLIB_GMP_LIBRARY}" "${GMPXX_LIBRARY}" "${GMP_LIBRARY}")
 find_package(lcm REQUIRED)
+# pybullet's C API and plugin headers, of exactly the pinned pybullet (scripts/requirements.txt),
+# from its PyPI sdist (scripts/bootstrap): the simulator's plugin and physics backend
+# (cpp/src/sim) are compiled against them.
+file(STRINGS "${PROJECT_SOURCE_DIR}/scripts/requirements.txt" DEXHAND_PYBULLET_PIN REGEX "^pybullet==")
+string(REGEX REPLACE "^pybullet==([^ ]+).*" "\\1" DEXHAND_PYBULLET_VERSION "${DEXHAND_PYBULLET_PIN}")
+set(DEXHAND_PYBULLET_INCLUDE "${PROJECT_SOURCE_DIR}/build/deps/pybullet-${DEXHAND_PYBULLET_VERSION}/include"
+    CACHE PATH "pybullet's C API headers (examples/SharedMemory of its sdist, scripts/bootstrap)")
+if(NOT EXISTS "${DEXHAND_PYBULLET_INCLUDE}/SharedMemory/plugins/b3PluginContext.h")
+  message(FATAL_ERROR "pybullet ${DEXHAND_PYBULLET_VERSION}'s C API headers are not in "
+                      "${DEXHAND_PYBULLET_INCLUDE}: run scripts/bootstrap (it takes them from the "
+                      "pybullet==${DEXHAND_PYBULLET_VERSION} sdist on PyPI)")
+endif()
+# Checked at build time against the installed module: the headers' magic number is the API
+# version pybullet reports (a mismatch is refused again at run time, by name).
+file(STRINGS "${DEXHAND_PYBULLET_INCLUDE}/SharedMemory/SharedMemoryPublic.h" DEXHAND_PYBULLET_MAGIC_LINE
+     REGEX "^#define SHARED_MEMORY_MAGIC_NUMBER ")
+string(REGEX REPLACE ".* ([0-9]+).*" "\\1" DEXHAND_PYBULLET_MAGIC "${DEXHAND_PYBULLET_MAGIC_LINE}")
+execute_process(COMMAND "${Python_EXECUTABLE}" -c "import pybullet; print(pybullet.getAPIVersion())"
+                OUTPUT_VARIABLE DEXHAND_PYBULLET_INSTALLED_MAGIC OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET RESULT_VARIABLE DEXHAND_PYBULLET_IMPORT)
+if(DEXHAND_PYBULLET_IMPORT EQUAL 0 AND NOT DEXHAND_PYBULLET_INSTALLED_MAGIC STREQUAL DEXHAND_PYBULLET_MAGIC)
+  message(WARNING "the installed pybullet's API version is ${DEXHAND_PYBULLET_INSTALLED_MAGIC}, the "
+                  "headers' (pybullet==${DEXHAND_PYBULLET_VERSION}) ${DEXHAND_PYBULLET_MAGIC}: pybullet "
+                  "will refuse the simulator's plugin and dexhand.sim will use pybullet's Python API")
+endif()
 find_package(Java COMPONENTS Development)
 
 # scripts/test --sanitize builds this into build-sanitize/ (C++ library, daemon, ctest; no

@@ -6,8 +6,8 @@ Prints the real-time factor (simulated time / wall time), one tick's wall time (
 p99) as a fraction of the 1 ms tick, and how a tick splits between pybullet's
 stepSimulation (physics, with the torque command that precedes it), the controller's
 step() and the rest (the pybullet queries, the C++ plant models of dexhand.SimulatedHand,
-the Python of Simulation.run). The loop's pybullet calls go through pybullet's C API
-(dexhand.PybulletCapi) unless --python-api.
+the Python of Simulation.run). The loop's pybullet calls go through pybullet's C API on
+the client pybullet hands the simulator's plugin (dexhand.PybulletPhysics) unless --python-api.
 Goal (issue 5): >= 5x real time. The controller is dexhand's C++ GraspController through
 the grasp sequence (--controller cpp, the default), the Python GripController of
 dexhand.sim (python), or a replay of the latter's commands (the simulator's share alone).

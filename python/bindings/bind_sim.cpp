@@ -16,8 +16,8 @@
 #include <utility>
 #include <vector>
 
+#include "dexhand/sim/pybullet_physics.hpp"
 #include "dexhand/sim/simulated_hand.hpp"
-#include "pybullet_capi.hpp"
 #include "python_hand_model.hpp"
 
 namespace py = pybind11;
@@ -26,6 +26,7 @@ namespace dexhand::python {
 
 namespace {
 using sim::ContactPoint;
+using sim::PybulletPhysics;
 using sim::SimulatedHand;
 
 constexpr int kMaxContacts = 256;
@@ -98,9 +99,15 @@ int read_contacts(const py::handle& contact_points, std::array<ContactPoint, kMa
       throw py::value_error("sense_pybullet: a contact point is not a pybullet tuple");
     }
     ContactPoint& p = out[static_cast<std::size_t>(n++)];
+    p.flags = static_cast<int>(PyLong_AsLong(PyTuple_GET_ITEM(c, 0)));
+    p.body_a = static_cast<int>(PyLong_AsLong(PyTuple_GET_ITEM(c, 1)));
+    p.body_b = static_cast<int>(PyLong_AsLong(PyTuple_GET_ITEM(c, 2)));
     p.link = static_cast<int>(PyLong_AsLong(PyTuple_GET_ITEM(c, 3)));
+    p.link_b = static_cast<int>(PyLong_AsLong(PyTuple_GET_ITEM(c, 4)));
+    read_vector<3>(PyTuple_GET_ITEM(c, 5), p.position_on_a, "contact position");
     read_vector<3>(PyTuple_GET_ITEM(c, 6), p.position_on_b, "contact position");
     read_vector<3>(PyTuple_GET_ITEM(c, 7), p.normal_on_b, "contact normal");
+    p.distance = PyFloat_AsDouble(PyTuple_GET_ITEM(c, 8));
     p.normal_force = PyFloat_AsDouble(PyTuple_GET_ITEM(c, 9));
     p.friction1 = PyFloat_AsDouble(PyTuple_GET_ITEM(c, 10));
     read_vector<3>(PyTuple_GET_ITEM(c, 11), p.dir1, "contact friction direction");
@@ -171,25 +178,43 @@ py::array_t<double> rows_of(const std::array<Eigen::Vector3d, sim::kNumContactGr
 }  // namespace
 
 void bind_sim(py::module_& m) {
-  py::class_<PybulletCapi>(m, "PybulletCapi", R"pbdoc(
-    pybullet's own C client API on a client the pybullet module connected: the lock-step
-    loop's queries and torque commands without the Python API's per-call tuples
-    (python/bindings/pybullet_capi.hpp). The constructor raises RuntimeError, naming the
-    reason, when this pybullet build does not allow it.
+  py::class_<PybulletPhysics>(m, "PybulletPhysics", R"pbdoc(
+    The simulator's physics backend: pybullet's C client API on the physics client that
+    pybullet handed to the simulator's plugin (loadPlugin), for the lock-step loop's
+    queries and torque commands without the Python API's per-call tuples
+    (cpp/include/dexhand/sim/pybullet_physics.hpp). dexhand.sim.pybullet_plugin opens it;
+    the constructor raises RuntimeError naming what is missing or does not match.
   )pbdoc")
-      .def(py::init<const std::string&, int, int>(), py::arg("module_path"), py::arg("client"),
-           py::arg("torque_control"))
-      .def("set_bodies", &PybulletCapi::set_bodies, py::arg("hand"), py::arg("q_index"), py::arg("u_index"),
+      .def(py::init<const std::string&, const std::string&, int, int>(), py::arg("pybullet_module"),
+           py::arg("plugin_path"), py::arg("slot"), py::arg("token"))
+      .def_static("header_api_version", &PybulletPhysics::header_api_version,
+                  "SHARED_MEMORY_MAGIC_NUMBER of the pybullet headers dexhand was built against")
+      .def_static("header_pybullet_version", &PybulletPhysics::header_pybullet_version,
+                  "The pinned pybullet version whose sdist gave those headers")
+      .def_static("plugin_api_version", &PybulletPhysics::plugin_api_version, py::arg("plugin_path"),
+                  "The magic number the plugin file returns to pybullet (loads the file)")
+      .def_static("next_token", &PybulletPhysics::next_token, "A fresh token for executePluginCommand")
+      .def_property_readonly("connected", &PybulletPhysics::connected,
+                             "The plugin still holds the physics client")
+      .def("set_bodies", &PybulletPhysics::set_bodies, py::arg("hand"), py::arg("q_index"), py::arg("u_index"),
            py::arg("object"))
       .def("joint_states",
-           [](const PybulletCapi& pb) {
+           [](const PybulletPhysics& pb) {
              JointVector q, qd;
              pb.joint_states(q, qd);
              return py::make_tuple(q, qd);
            },
            "(q, qd) of the hand's joints, model order")
+      .def("joint_state",
+           [](const PybulletPhysics& pb, int body, int q_index, int u_index) {
+             double q = 0.0, qd = 0.0;
+             pb.joint_state(body, q_index, u_index, q, qd);
+             return py::make_tuple(q, qd);
+           },
+           py::arg("body"), py::arg("q_index"), py::arg("u_index"),
+           "(q, qd) of one joint of any body (pybullet's q and u indices)")
       .def("base_state",
-           [](const PybulletCapi& pb, int body) {
+           [](const PybulletPhysics& pb, int body) {
              Eigen::Vector3d pos, v, w;
              Eigen::Vector4d orn;
              pb.base_state(body, pos, orn, v, w);
@@ -197,20 +222,24 @@ void bind_sim(py::module_& m) {
            },
            py::arg("body"), "(position, orientation x y z w, linear, angular velocity) of a base, world")
       .def("contact_points",
-           [](const PybulletCapi& pb) {
+           [](const PybulletPhysics& pb, int a, int b) {
              std::array<ContactPoint, kMaxContacts> cps;
-             const int n = std::min(pb.contact_points(cps.data(), kMaxContacts), kMaxContacts);
+             const int n = std::min(pb.contact_points(a == -2 ? pb.hand() : a, b == -2 ? pb.object() : b,
+                                                      cps.data(), kMaxContacts),
+                                    kMaxContacts);
              py::list out;
              for (int i = 0; i < n; ++i) {
                const ContactPoint& c = cps[static_cast<std::size_t>(i)];
-               out.append(py::make_tuple(c.link, c.position_on_b, c.normal_on_b, c.normal_force, c.friction1,
-                                         c.dir1, c.friction2, c.dir2));
+               out.append(py::make_tuple(c.flags, c.body_a, c.body_b, c.link, c.link_b, c.position_on_a,
+                                         c.position_on_b, c.normal_on_b, c.distance, c.normal_force,
+                                         c.friction1, c.dir1, c.friction2, c.dir2));
              }
              return out;
            },
-           "(linkA, positionOnB, normalOnB, normalForce, friction1, dir1, friction2, dir2) per "
-           "hand-object contact point")
-      .def("torques_and_step", &PybulletCapi::torques_and_step, py::arg("tau"), py::arg("substeps"),
+           py::arg("a") = -2, py::arg("b") = -2,
+           "getContactPoints(a, b)'s tuples; a, b = -2: the loop's "
+           "hand and object, -1: any body")
+      .def("torques_and_step", &PybulletPhysics::torques_and_step, py::arg("tau"), py::arg("substeps"),
            "TORQUE_CONTROL torques on the hand's joints (model order), then stepSimulation; "
            "`substeps` times");
 
@@ -282,7 +311,7 @@ void bind_sim(py::module_& m) {
            "order, (getBasePositionAndOrientation), (getBaseVelocity), getContactPoints(hand, "
            "object); None where there is no object) and run the sensor models.")
       .def("sense_capi",
-           [](SimulatedHand& h, const PybulletCapi& pb, std::int64_t tick, double t, bool contacts) {
+           [](SimulatedHand& h, const PybulletPhysics& pb, std::int64_t tick, double t, bool contacts) {
              JointVector q, qd;
              pb.joint_states(q, qd);
              Eigen::Vector3d pos = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero(),
@@ -298,7 +327,7 @@ void bind_sim(py::module_& m) {
              return py::make_tuple(h.hand_state(), h.object_state());
            },
            py::arg("pybullet"), py::arg("tick"), py::arg("t"), py::arg("contacts"),
-           "As sense_pybullet, the same queries made through pybullet's C API (PybulletCapi); "
+           "As sense_pybullet, the same queries made through pybullet's C API (PybulletPhysics); "
            "returns (hand_state, object_state), copies.")
       // Copies, as a fresh HandState per tick was before: a caller may keep them.
       .def_property_readonly("hand_state", [](const SimulatedHand& h) { return h.hand_state(); },

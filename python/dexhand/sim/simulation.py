@@ -91,8 +91,9 @@ class Simulation:
         been made before t = 0 (else they start at the tendon minimum and lag up).
     solver_iterations : Bullet's constraint-solver iterations per physics step (contacts
         and the implicit tendon friction); fewer is faster and softer.
-    pybullet_capi : the loop's pybullet calls through its C API (World); False: its Python
-        API (the same numbers, ~30 us a tick slower).
+    pybullet_capi : the loop's pybullet calls through its C API on the client pybullet hands
+        the simulator's plugin (World, pybullet_plugin.py); False: its Python API (the same
+        numbers, ~30 us a tick slower).
     """
 
     def __init__(self, object: str | Path | None = "block", seed: int = 0, *, grasp: bool = True,

@@ -21,8 +21,8 @@ about twice the cost of a step).
 from __future__ import annotations
 
 import os
-import sys
 import tempfile
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -109,10 +109,11 @@ class World:
         quaternion x, y, z, w).
     solver_iterations : Bullet's constraint-solver iterations (pybullet's default 50).
     pybullet_capi : make the per-tick queries and torque commands of the loop through
-        pybullet's C API (dexhand.PybulletCapi: the same commands to the same client,
-        without the Python API's tuples; ~30 us a tick less). It is checked against the Python
-        API when the world is made and left off, with a message, if this pybullet build
-        does not allow it. False: the Python API only.
+        pybullet's C API on the client pybullet hands the simulator's plugin
+        (dexhand.PybulletPhysics, pybullet_plugin.py: the same commands to the same server,
+        without the Python API's tuples; ~30 us a tick less). It is checked against the
+        Python API (contacts included) and left off, with a FastPathWarning saying why, if
+        this pybullet does not allow it; off in GUI mode. False: the Python API only.
     """
 
     def __init__(self, hand: dexhand.HandModel, *, dt: float = 1e-3, substeps: int = 1,
@@ -138,7 +139,7 @@ class World:
             raise RuntimeError("pybullet: could not connect a physics client")
         try:
             self._setup(hand, gravity, wrist_position, wrist_orientation, solver_iterations)
-            #: dexhand.PybulletCapi on this client, or None (the Python API).
+            #: dexhand.PybulletPhysics on this client's server, or None (the Python API).
             self.capi = self._open_capi() if pybullet_capi else None
         except Exception:
             self.close()
@@ -214,17 +215,21 @@ class World:
         self._forces: list[tuple[int, np.ndarray, np.ndarray]] = []
 
     def _open_capi(self):
-        try:
-            capi = dexhand.PybulletCapi(p.__file__, self.client, p.TORQUE_CONTROL)
-            capi.set_bodies(self.hand_id, self._q_index, self._u_index, -1)
-        except RuntimeError as e:
-            print(f"dexhand.sim: per-tick pybullet calls through the Python API ({e})", file=sys.stderr)
+        # The simulator's plugin (pybullet_plugin.py): pybullet hands it a client on the same
+        # server. Not in GUI mode, whose server runs beside the GUI's own thread.
+        if self.gui:
             return None
+        from .pybullet_plugin import FastPathWarning, open_checked
+
+        capi = open_checked(self.client)
+        if capi is None:
+            return None
+        capi.set_bodies(self.hand_id, self._q_index, self._u_index, -1)
         st = p.getJointStates(self.hand_id, self.joint_ids, physicsClientId=self.client)
         q, qd = capi.joint_states()
         if not (np.array_equal(q, [s[0] for s in st]) and np.array_equal(qd, [s[1] for s in st])):
-            print("dexhand.sim: pybullet's C API reads other joint states than its Python API; "
-                  "using the Python API", file=sys.stderr)
+            warnings.warn("dexhand.sim: pybullet's plugin client reads other joint states than its "
+                          "Python API; using the Python API", FastPathWarning, stacklevel=3)
             return None
         return capi
 
@@ -238,8 +243,11 @@ class World:
             mine = np.concatenate(self.capi.base_state(body))
             theirs = np.concatenate(self.body_pose(body) + self.body_velocity(body))
             if not np.array_equal(mine, theirs):
-                print("dexhand.sim: pybullet's C API reads another object state than its Python "
-                      "API; using the Python API", file=sys.stderr)
+                from .pybullet_plugin import FastPathWarning
+
+                warnings.warn("dexhand.sim: pybullet's plugin client reads another object state "
+                              "than its Python API; using the Python API", FastPathWarning,
+                              stacklevel=2)
                 self.capi = None
 
     # ---------------------------------------------------------------- lifecycle

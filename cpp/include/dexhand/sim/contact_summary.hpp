@@ -15,8 +15,14 @@ constexpr int kNumContactGroups = 5;  ///< the four fingers (model order), then 
 /// One contact point as the physics engine reports it (pybullet getContactPoints, with the
 /// hand as body A and the object as body B).
 struct ContactPoint {
-  int link = -1;                  ///< the hand's link (-1: the base, the palm)
+  int flags = 0;                  ///< pybullet's contactFlag
+  int body_a = -1;                ///< pybullet body A (the hand in the loop's query)
+  int body_b = -1;                ///< pybullet body B
+  int link = -1;                  ///< A's link (-1: the base; on the hand, the palm)
+  int link_b = -1;                ///< B's link (-1: the base)
+  Eigen::Vector3d position_on_a;  ///< world (m)
   Eigen::Vector3d position_on_b;  ///< world (m)
+  double distance = 0.0;          ///< m, negative: penetration
   Eigen::Vector3d normal_on_b;    ///< world, unit, on B pointing toward A
   double normal_force = 0.0;      ///< N
   double friction1 = 0.0;         ///< N along dir1, on A
