@@ -13,6 +13,7 @@
 #include "dexhand/control/hand_io.hpp"
 #include "dexhand/control/slip_reflex.hpp"
 #include "dexhand/control/tendon_allocator.hpp"
+#include "python_controller.hpp"
 #include "python_hand_model.hpp"
 
 namespace py = pybind11;
@@ -256,10 +257,6 @@ void bind_control(py::module_& m) {
       });
 
   // The Python controller keeps its hand alive (shared_ptr) for its lifetime.
-  struct PyController {
-    std::shared_ptr<const HandModel> hand;
-    std::unique_ptr<GraspController> ctrl;
-  };
   py::class_<PyController>(m, "GraspController", R"pbdoc(
     The 1 kHz grasp controller. step(state, object_state, t) -> HandCommand; status()
     tells what the tick did. Modes change only by set_mode / estop / reset.

@@ -1,6 +1,5 @@
-// dexhand._core: the simulated hand's per-tick plant models (cpp/include/dexhand/sim), for
-// python/dexhand/sim/simulation.py. The pybullet query results (tuples) are unpacked here
-// with the CPython API: that is what keeps the lock-step loop's glue in microseconds.
+// dexhand._core: the simulator (cpp/include/dexhand/sim, target dexhand_sim): the plant
+// models, the physics backend on pybullet's plugin client, for python/dexhand/sim.
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -16,8 +15,13 @@
 #include <utility>
 #include <vector>
 
+#include "dexhand/sim/grasp_sequence.hpp"
+#include "dexhand/sim/lock_step_loop.hpp"
+#include "dexhand/sim/object_trajectory.hpp"
 #include "dexhand/sim/pybullet_physics.hpp"
 #include "dexhand/sim/simulated_hand.hpp"
+#include "dexhand/sim/wrench_profile.hpp"
+#include "python_controller.hpp"
 #include "python_hand_model.hpp"
 
 namespace py = pybind11;
@@ -31,91 +35,46 @@ using sim::SimulatedHand;
 
 constexpr int kMaxContacts = 256;
 
-double item(PyObject* seq, Py_ssize_t i) {
-  const double v = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(seq, i));
-  if (v == -1.0 && PyErr_Occurred()) throw py::error_already_set();
-  return v;
-}
+// One row per contact point: pybullet getContactPoints' fields flattened in its order
+// (flag, bodyA, bodyB, linkA, linkB, positionOnA[3], positionOnB[3], normalOnB[3],
+// distance, normalForce, friction1, dir1[3], friction2, dir2[3]).
+constexpr int kContactColumns = 24;
 
-// A 3- or 4-sequence of numbers into v.
-template <int N>
-void read_vector(PyObject* obj, Eigen::Matrix<double, N, 1>& v, const char* what) {
-  py::object seq = py::reinterpret_steal<py::object>(PySequence_Fast(obj, what));
-  if (!seq) throw py::error_already_set();
-  if (PySequence_Fast_GET_SIZE(seq.ptr()) != N) {
-    throw py::value_error(std::string(what) + ": expected " + std::to_string(N) + " numbers");
+int read_contact_rows(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& rows,
+                      std::array<ContactPoint, kMaxContacts>& out) {
+  if (rows.rows() > 0 && rows.cols() != kContactColumns) {
+    throw py::value_error("SimulatedHand.sense: contacts need " + std::to_string(kContactColumns) +
+                          " columns (getContactPoints' fields flattened), got " + std::to_string(rows.cols()));
   }
-  for (int i = 0; i < N; ++i) v[i] = item(seq.ptr(), i);
-}
-
-// A (first, second) pair of vectors (pybullet's (position, orientation), (linear, angular)).
-template <int N1, int N2>
-void read_pair(const py::handle& pair, Eigen::Matrix<double, N1, 1>& a, Eigen::Matrix<double, N2, 1>& b,
-               const char* what) {
-  py::object seq = py::reinterpret_steal<py::object>(PySequence_Fast(pair.ptr(), what));
-  if (!seq || PySequence_Fast_GET_SIZE(seq.ptr()) != 2) {
-    throw py::value_error(std::string(what) + ": expected a pair");
+  const int n = static_cast<int>(std::min<Eigen::Index>(rows.rows(), kMaxContacts));
+  for (int i = 0; i < n; ++i) {
+    const double* r = rows.row(i).data();
+    ContactPoint& p = out[static_cast<std::size_t>(i)];
+    p.flags = static_cast<int>(r[0]);
+    p.body_a = static_cast<int>(r[1]);
+    p.body_b = static_cast<int>(r[2]);
+    p.link = static_cast<int>(r[3]);
+    p.link_b = static_cast<int>(r[4]);
+    p.position_on_a = Eigen::Vector3d(r[5], r[6], r[7]);
+    p.position_on_b = Eigen::Vector3d(r[8], r[9], r[10]);
+    p.normal_on_b = Eigen::Vector3d(r[11], r[12], r[13]);
+    p.distance = r[14];
+    p.normal_force = r[15];
+    p.friction1 = r[16];
+    p.dir1 = Eigen::Vector3d(r[17], r[18], r[19]);
+    p.friction2 = r[20];
+    p.dir2 = Eigen::Vector3d(r[21], r[22], r[23]);
   }
-  read_vector<N1>(PySequence_Fast_GET_ITEM(seq.ptr(), 0), a, what);
-  read_vector<N2>(PySequence_Fast_GET_ITEM(seq.ptr(), 1), b, what);
+  return n;
 }
 
 std::optional<Eigen::Vector3d> optional_vector(const py::handle& obj, const char* what) {
   if (obj.is_none()) return std::nullopt;
-  Eigen::Vector3d v;
-  read_vector<3>(obj.ptr(), v, what);
-  return v;
-}
-
-// pybullet getJointStates (model order): one (q, qd, reaction, applied torque) per joint.
-void read_joint_states(const py::handle& joint_states, JointVector& q, JointVector& qd) {
-  py::object js = py::reinterpret_steal<py::object>(PySequence_Fast(joint_states.ptr(), "joint_states"));
-  if (!js) throw py::error_already_set();
-  if (PySequence_Fast_GET_SIZE(js.ptr()) != kNumJoints) {
-    throw py::value_error("sense_pybullet: joint_states needs 16 joints");
+  try {
+    return obj.cast<Eigen::Vector3d>();
+  } catch (const py::cast_error&) {
+    throw py::value_error(std::string(what) + ": expected 3 numbers");
   }
-  for (int i = 0; i < kNumJoints; ++i) {
-    PyObject* s = PySequence_Fast_GET_ITEM(js.ptr(), i);
-    if (!PyTuple_Check(s) || PyTuple_GET_SIZE(s) < 2) {
-      throw py::value_error("sense_pybullet: a joint state is not a pybullet tuple");
-    }
-    q[i] = PyFloat_AsDouble(PyTuple_GET_ITEM(s, 0));
-    qd[i] = PyFloat_AsDouble(PyTuple_GET_ITEM(s, 1));
-  }
-  if (PyErr_Occurred()) throw py::error_already_set();
-}
-
-// pybullet getContactPoints(hand, object): (flag, idA, idB, linkA, linkB, posA, posB,
-// normalOnB, distance, normalForce, friction1, dir1, friction2, dir2) per point. At most
-// kMaxContacts are read: far more than the hand's links can make (4 per link pair).
-int read_contacts(const py::handle& contact_points, std::array<ContactPoint, kMaxContacts>& out) {
-  py::object cs = py::reinterpret_steal<py::object>(PySequence_Fast(contact_points.ptr(), "contact_points"));
-  if (!cs) throw py::error_already_set();
-  const Py_ssize_t count = PySequence_Fast_GET_SIZE(cs.ptr());
-  int n = 0;
-  for (Py_ssize_t i = 0; i < count && n < kMaxContacts; ++i) {
-    PyObject* c = PySequence_Fast_GET_ITEM(cs.ptr(), i);
-    if (!PyTuple_Check(c) || PyTuple_GET_SIZE(c) < 14) {
-      throw py::value_error("sense_pybullet: a contact point is not a pybullet tuple");
-    }
-    ContactPoint& p = out[static_cast<std::size_t>(n++)];
-    p.flags = static_cast<int>(PyLong_AsLong(PyTuple_GET_ITEM(c, 0)));
-    p.body_a = static_cast<int>(PyLong_AsLong(PyTuple_GET_ITEM(c, 1)));
-    p.body_b = static_cast<int>(PyLong_AsLong(PyTuple_GET_ITEM(c, 2)));
-    p.link = static_cast<int>(PyLong_AsLong(PyTuple_GET_ITEM(c, 3)));
-    p.link_b = static_cast<int>(PyLong_AsLong(PyTuple_GET_ITEM(c, 4)));
-    read_vector<3>(PyTuple_GET_ITEM(c, 5), p.position_on_a, "contact position");
-    read_vector<3>(PyTuple_GET_ITEM(c, 6), p.position_on_b, "contact position");
-    read_vector<3>(PyTuple_GET_ITEM(c, 7), p.normal_on_b, "contact normal");
-    p.distance = PyFloat_AsDouble(PyTuple_GET_ITEM(c, 8));
-    p.normal_force = PyFloat_AsDouble(PyTuple_GET_ITEM(c, 9));
-    p.friction1 = PyFloat_AsDouble(PyTuple_GET_ITEM(c, 10));
-    read_vector<3>(PyTuple_GET_ITEM(c, 11), p.dir1, "contact friction direction");
-    p.friction2 = PyFloat_AsDouble(PyTuple_GET_ITEM(c, 12));
-    read_vector<3>(PyTuple_GET_ITEM(c, 13), p.dir2, "contact friction direction");
-  }
-  if (PyErr_Occurred()) throw py::error_already_set();
-  return n;
 }
 
 py::list as_list(const JointVector& v) {
@@ -290,26 +249,23 @@ void bind_sim(py::module_& m) {
             return py::make_tuple(s.joint_draws(), s.tension_draws(), s.mocap_draws());
           },
           "Standard normal draws per tick of the (joint, tension, mocap) sensors: set_noise's columns.")
-      .def("sense_pybullet",
-           [](SimulatedHand& h, std::int64_t tick, double t, const py::handle& joint_states,
-              const py::handle& object_pose, const py::handle& object_velocity,
-              const py::handle& contact_points) {
-             JointVector q, qd;
-             read_joint_states(joint_states, q, qd);
-             Eigen::Vector3d pos = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero(),
-                             w = Eigen::Vector3d::Zero();
-             Eigen::Vector4d orn(0.0, 0.0, 0.0, 1.0);
-             if (!object_pose.is_none()) read_pair<3, 4>(object_pose, pos, orn, "object_pose");
-             if (!object_velocity.is_none()) read_pair<3, 3>(object_velocity, v, w, "object_velocity");
+      .def("sense",
+           [](SimulatedHand& h, std::int64_t tick, double t, const JointVector& q, const JointVector& qd,
+              const Eigen::Vector3d& object_position, const Eigen::Vector4d& object_quaternion_xyzw,
+              const Eigen::Vector3d& object_linear_velocity, const Eigen::Vector3d& object_angular_velocity,
+              const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>&
+                  contacts) {
              std::array<ContactPoint, kMaxContacts> cps;
-             const int n = contact_points.is_none() ? 0 : read_contacts(contact_points, cps);
-             h.sense(tick, t, q, qd, pos, orn, v, w, cps.data(), n);
+             const int n = read_contact_rows(contacts, cps);
+             h.sense(tick, t, q, qd, object_position, object_quaternion_xyzw, object_linear_velocity,
+                     object_angular_velocity, cps.data(), n);
            },
-           py::arg("tick"), py::arg("t"), py::arg("joint_states"), py::arg("object_pose"),
-           py::arg("object_velocity"), py::arg("contact_points"),
-           "Read tick `tick` at time t from pybullet's query results (getJointStates in model "
-           "order, (getBasePositionAndOrientation), (getBaseVelocity), getContactPoints(hand, "
-           "object); None where there is no object) and run the sensor models.")
+           py::arg("tick"), py::arg("t"), py::arg("q"), py::arg("qd"), py::arg("object_position"),
+           py::arg("object_quaternion_xyzw"), py::arg("object_linear_velocity"),
+           py::arg("object_angular_velocity"), py::arg("contacts"),
+           "Read tick `tick` at time t (the true joint states in model order, the object's base "
+           "pose and twist, world; contacts: (n, 24), getContactPoints(hand, object)'s fields "
+           "flattened in order) and run the sensor models.")
       .def("sense_capi",
            [](SimulatedHand& h, const PybulletPhysics& pb, std::int64_t tick, double t, bool contacts) {
              JointVector q, qd;
@@ -327,7 +283,7 @@ void bind_sim(py::module_& m) {
              return py::make_tuple(h.hand_state(), h.object_state());
            },
            py::arg("pybullet"), py::arg("tick"), py::arg("t"), py::arg("contacts"),
-           "As sense_pybullet, the same queries made through pybullet's C API (PybulletPhysics); "
+           "As sense, the same queries made through pybullet's C API (PybulletPhysics); "
            "returns (hand_state, object_state), copies.")
       // Copies, as a fresh HandState per tick was before: a caller may keep them.
       .def_property_readonly("hand_state", [](const SimulatedHand& h) { return h.hand_state(); },
@@ -412,6 +368,149 @@ void bind_sim(py::module_& m) {
              return out;
            },
            "Every channel so far as numpy arrays (ticks first); status rows without a status are NaN.");
+
+  py::class_<sim::WrenchProfile>(m, "WrenchProfile", R"pbdoc(
+    A force (at the object's COM) and torque scaled by a profile in time, for the C++
+    lock-step loop: the twin of dexhand.sim.Disturbance (step, ramp, pulse, piecewise).
+  )pbdoc")
+      .def(py::init([](const std::string& kind, const Eigen::Vector3d& force, const Eigen::Vector3d& torque,
+                       double start, double duration, const std::string& frame, std::vector<double> times,
+                       std::vector<double> values) {
+             sim::WrenchProfile w;
+             if (kind == "step") w.kind = sim::WrenchProfile::Kind::kStep;
+             else if (kind == "ramp") w.kind = sim::WrenchProfile::Kind::kRamp;
+             else if (kind == "pulse") w.kind = sim::WrenchProfile::Kind::kPulse;
+             else if (kind == "piecewise") w.kind = sim::WrenchProfile::Kind::kPiecewise;
+             else throw py::value_error("WrenchProfile: kind must be step, ramp, pulse or piecewise, got " + kind);
+             if (frame != "world" && frame != "palm") {
+               throw py::value_error("WrenchProfile: frame must be world or palm, got " + frame);
+             }
+             w.force = force;
+             w.torque = torque;
+             w.start = start;
+             w.duration = duration;
+             w.palm_frame = frame == "palm";
+             w.times = std::move(times);
+             w.values = std::move(values);
+             w.check();
+             return w;
+           }),
+           py::arg("kind"), py::arg("force"), py::arg("torque"), py::arg("start") = 0.0,
+           py::arg("duration") = 0.0, py::arg("frame") = "world", py::arg("times") = std::vector<double>{},
+           py::arg("values") = std::vector<double>{})
+      .def("scale", &sim::WrenchProfile::scale, py::arg("t"), "The profile at time t (s)");
+
+  py::class_<sim::ObjectTrajectory, std::shared_ptr<sim::ObjectTrajectory>>(
+      m, "ObjectTrajectory", "A MANIPULATE reference relative to the pose the manipulation starts from.")
+      .def("sample",
+           [](const sim::ObjectTrajectory& tr, double s, const Eigen::Matrix4d& base) {
+             Eigen::Isometry3d b, pose;
+             b.matrix() = base;
+             sim::Vector6d twist, accel;
+             tr.sample(s, b, pose, twist, accel);
+             return py::make_tuple(Eigen::Matrix4d(pose.matrix()), twist, accel);
+           },
+           py::arg("s"), py::arg("base"), "(pose 4x4, twist [v; w], its derivative) at s seconds, palm frame");
+  py::class_<sim::MinJerkThereAndBack, sim::ObjectTrajectory, std::shared_ptr<sim::MinJerkThereAndBack>>(
+      m, "MinJerkThereAndBack", "Pinch: depth m along direction and back, minimum jerk (tasks.manipulate.there_and_back).")
+      .def(py::init<const Eigen::Vector3d&, double, double, int, double>(), py::arg("direction"), py::arg("depth"),
+           py::arg("period"), py::arg("cycles"), py::arg("dwell") = 0.0)
+      .def("profile",
+           [](const sim::MinJerkThereAndBack& tr, double s) {
+             double u, du, ddu;
+             tr.profile(s, u, du, ddu);
+             return py::make_tuple(u, du, ddu);
+           },
+           py::arg("s"));
+  py::class_<sim::TurnBackAndForth, sim::ObjectTrajectory, std::shared_ptr<sim::TurnBackAndForth>>(
+      m, "TurnBackAndForth", "Twiddle: +amp, back, -amp, back about axis through pivot (tasks.twiddle.back_and_forth).")
+      .def(py::init<const Eigen::Vector3d&, double, const Eigen::Vector3d&, double, int>(), py::arg("axis"),
+           py::arg("amplitude"), py::arg("pivot"), py::arg("period"), py::arg("cycles"))
+      .def("profile",
+           [](const sim::TurnBackAndForth& tr, double s) {
+             double u, du, ddu;
+             tr.profile(s, u, du, ddu);
+             return py::make_tuple(u, du, ddu);
+           },
+           py::arg("s"));
+
+  py::class_<sim::GraspSequence>(m, "GraspSequence", R"pbdoc(
+    CLOSE -> HOLD (-> MANIPULATE along a trajectory) on a GraspController: the C++ twin of
+    dexhand.tasks.GraspTask / ObjectTrajectoryTask for the C++ lock-step loop.
+  )pbdoc")
+      .def(py::init([](PyController& c, double close_timeout, double hold_before_then, double dt,
+                       std::optional<std::shared_ptr<sim::ObjectTrajectory>> trajectory) {
+             sim::GraspSequenceOptions o;
+             o.close_timeout = close_timeout;
+             o.hold_before_then = hold_before_then;
+             o.dt = dt;
+             return std::make_unique<sim::GraspSequence>(*c.ctrl, o, trajectory.value_or(nullptr));
+           }),
+           py::arg("controller"), py::arg("close_timeout") = 1.0, py::arg("hold_before_then") = 0.5,
+           py::arg("dt") = 1e-3, py::arg("trajectory") = py::none(), py::keep_alive<1, 2>())
+      .def("after_step", &sim::GraspSequence::after_step, py::arg("t"), py::arg("object_state"),
+           "The decisions of one tick, after the controller's step at t (for a loop in Python)")
+      .def_property_readonly("phase", [](const sim::GraspSequence& s) { return static_cast<int>(s.phase()); },
+                             "0 closing, 1 holding, 2 manipulating")
+      .def_property_readonly("t_start", &sim::GraspSequence::t_start)
+      .def_property_readonly("t_hold", &sim::GraspSequence::t_hold)
+      .def_property_readonly("t_manipulate", &sim::GraspSequence::t_manipulate)
+      .def_property_readonly("base", [](const sim::GraspSequence& s) { return Eigen::Matrix4d(s.base().matrix()); })
+      .def_property_readonly("reference",
+                             [](const sim::GraspSequence& s) { return Eigen::Matrix4d(s.reference().matrix()); })
+      .def_property_readonly("t_reference", &sim::GraspSequence::t_reference);
+
+  py::class_<sim::LockStepLoop>(m, "LockStepLoop", R"pbdoc(
+    Physics, plant, controller and the sequence's reference for N ticks per call, no Python
+    per tick (cpp/include/dexhand/sim/lock_step_loop.hpp). dexhand.sim.Simulation.run_sequence
+    drives it.
+  )pbdoc")
+      .def(py::init([](const PybulletPhysics& physics, SimulatedHand& plant, PyController& c,
+                       sim::GraspSequence& sequence, double dt, int substeps, bool contacts) {
+             return std::make_unique<sim::LockStepLoop>(physics, plant, *c.ctrl, &sequence, dt, substeps, contacts);
+           }),
+           py::arg("physics"), py::arg("plant"), py::arg("controller"), py::arg("sequence"), py::arg("dt"),
+           py::arg("substeps"), py::arg("contacts"), py::keep_alive<1, 2>(), py::keep_alive<1, 3>(),
+           py::keep_alive<1, 4>(), py::keep_alive<1, 5>())
+      .def("set_disturbances", &sim::LockStepLoop::set_disturbances, py::arg("disturbances"))
+      .def("set_wrist_rotation", &sim::LockStepLoop::set_wrist_rotation, py::arg("rotation"))
+      .def("set_timed", &sim::LockStepLoop::set_timed, py::arg("on"))
+      .def("run",
+           [](sim::LockStepLoop& loop, std::int64_t tick, int n) {
+             const int done = loop.run(tick, n);
+             return py::make_tuple(done, tick);
+           },
+           py::arg("tick"), py::arg("n"),
+           "Run up to n ticks from tick number `tick`: (ticks run, next tick); fewer when the "
+           "plant's noise runs out (refill and call again).")
+      .def("slip_events",
+           [](const sim::LockStepLoop& loop) {
+             py::list out;
+             for (const SlipEvent& e : loop.slip_events()) {
+               py::dict d;
+               d["finger"] = e.finger;
+               d["ratio"] = e.ratio;
+               d["threshold"] = e.threshold;
+               d["action"] = e.action == SlipEvent::kRaiseGrip ? "raise_grip" : "release";
+               d["grip"] = e.grip_before;
+               d["time"] = e.time;
+               out.append(d);
+             }
+             return out;
+           })
+      .def("clear_slip_events", &sim::LockStepLoop::clear_slip_events)
+      .def_property_readonly("timing",
+                             [](const sim::LockStepLoop& loop) {
+                               const sim::LoopTiming& t = loop.timing();
+                               py::dict d;
+                               d["ticks"] = t.ticks;
+                               d["total_s"] = t.total_s;
+                               d["physics_s"] = t.physics_s;
+                               d["controller_s"] = t.controller_s;
+                               d["sense_s"] = t.sense_s;
+                               return d;
+                             })
+      .def("reset_timing", &sim::LockStepLoop::reset_timing);
 }
 
 }  // namespace dexhand::python

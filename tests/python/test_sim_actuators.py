@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import dexhand
-from dexhand.sim import (ActuatorParams, ElastoPlasticFriction, GripController, Simulation,
-                         TendonActuators)
+from dexhand.sim import ActuatorParams, GripController, Simulation
+from plant_reference import ElastoPlasticFriction, TendonActuators
 
 
 def test_first_order_lag_reaches_63_percent_after_one_time_constant(hand):

@@ -1,5 +1,5 @@
 """The C++ plant (dexhand.SimulatedHand, what Simulation runs every tick) against the numpy
-models of dexhand.sim.actuators and dexhand.sim.sensors, their readable reference: driven by
+models of tests/python/plant_reference.py, their readable reference: driven by
 the same true states and the same seeded generators, tick by tick, they must agree.
 
 The scene exercises every path: a tilted wrist (the palm-frame transforms), joint biases,
@@ -17,8 +17,9 @@ import numpy as np
 import pytest
 
 import dexhand
-from dexhand.sim import (ActuatorParams, ElastoPlasticFriction, JointSensors, MotionCapture,
-                         Pulse, SensorParams, Simulation, TendonActuators, TensionSensors)
+from dexhand.sim import ActuatorParams, Pulse, SensorParams, Simulation
+from plant_reference import (ElastoPlasticFriction, JointSensors, MotionCapture, TendonActuators,
+                             TensionSensors)
 from dexhand.sim.world import quat_to_matrix, wxyz_to_xyzw
 
 TICKS = 400
@@ -140,7 +141,8 @@ def test_noise_exhaustion_and_bad_noise_blocks_are_clear_errors():
         plant.set_noise(np.zeros((1, 16)), np.zeros((1, 32)), np.zeros((1, 6)))
         sim.step(None)  # uses the one row
         with pytest.raises(RuntimeError, match="no noise draws left"):
-            plant.sense_pybullet(1, 1e-3, [(0.0, 0.0, (0,) * 6, 0.0)] * 16, None, None, None)
+            plant.sense(1, 1e-3, np.zeros(16), np.zeros(16), np.zeros(3), np.array([0, 0, 0, 1.0]),
+                        np.zeros(3), np.zeros(3), np.empty((0, 24)))
 
 
 def test_controller_status_is_recorded_with_the_fields_python_sees():

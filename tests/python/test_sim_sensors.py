@@ -10,7 +10,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dexhand.sim import (JointSensors, MotionCapture, SensorParams, Simulation, TensionSensors)
+from dexhand.sim import SensorParams, Simulation
+from plant_reference import JointSensors, MotionCapture, TensionSensors
 
 N = 20000
 

@@ -50,6 +50,9 @@ struct PybulletPhysics::Api {
   DEXHAND_B3(b3JointControlCommandInit2);
   DEXHAND_B3(b3JointControlSetDesiredForceTorque);
   DEXHAND_B3(b3InitStepSimulationCommand);
+  DEXHAND_B3(b3ApplyExternalForceCommandInit);
+  DEXHAND_B3(b3ApplyExternalForce);
+  DEXHAND_B3(b3ApplyExternalTorque);
 #undef DEXHAND_B3
   DexhandPluginClientFn plugin_client = nullptr;
 
@@ -82,6 +85,9 @@ const PybulletPhysics::Api& PybulletPhysics::Api::of(const std::string& pybullet
   DEXHAND_BIND(b3JointControlCommandInit2);
   DEXHAND_BIND(b3JointControlSetDesiredForceTorque);
   DEXHAND_BIND(b3InitStepSimulationCommand);
+  DEXHAND_BIND(b3ApplyExternalForceCommandInit);
+  DEXHAND_BIND(b3ApplyExternalForce);
+  DEXHAND_BIND(b3ApplyExternalTorque);
 #undef DEXHAND_BIND
   DexhandPluginApiVersionFn plugin_version = nullptr;
   bind_symbol(plugin, plugin_version, DEXHAND_PLUGIN_API_VERSION_SYMBOL, "the plugin " + plugin_path);
@@ -232,14 +238,45 @@ int PybulletPhysics::contact_points(int a, int b, ContactPoint* out, int max) co
   return info.m_numContactPoints;
 }
 
+void PybulletPhysics::send_torques(void* client, const JointVector& tau) const {
+  auto* c = static_cast<b3PhysicsClientHandle>(client);
+  b3SharedMemoryCommandHandle cmd = api_->b3JointControlCommandInit2(c, hand_, CONTROL_MODE_TORQUE);
+  for (int i = 0; i < kNumJoints; ++i) {
+    api_->b3JointControlSetDesiredForceTorque(cmd, u_index_[static_cast<std::size_t>(i)], tau[i]);
+  }
+  api_->b3SubmitClientCommandAndWaitStatus(c, cmd);
+}
+
 void PybulletPhysics::torques_and_step(const JointVector& tau, int substeps) const {
   auto* c = static_cast<b3PhysicsClientHandle>(client());
   for (int s = 0; s < substeps; ++s) {
-    b3SharedMemoryCommandHandle cmd = api_->b3JointControlCommandInit2(c, hand_, CONTROL_MODE_TORQUE);
-    for (int i = 0; i < kNumJoints; ++i) {
-      api_->b3JointControlSetDesiredForceTorque(cmd, u_index_[static_cast<std::size_t>(i)], tau[i]);
+    send_torques(c, tau);
+    api_->b3SubmitClientCommandAndWaitStatus(c, api_->b3InitStepSimulationCommand(c));
+  }
+}
+
+void PybulletPhysics::torques_wrench_and_step(const JointVector& tau, int body, const Eigen::Vector3d& force,
+                                              const Eigen::Vector3d& torque, int substeps) const {
+  const bool has_force = (force.array() != 0.0).any(), has_torque = (torque.array() != 0.0).any();
+  if (!has_force && !has_torque) {
+    torques_and_step(tau, substeps);
+    return;
+  }
+  auto* c = static_cast<b3PhysicsClientHandle>(client());
+  for (int s = 0; s < substeps; ++s) {
+    send_torques(c, tau);
+    if (has_force) {
+      const ActualState st = actual_state(body);
+      if (st.nq < 3) throw std::runtime_error("pybullet C API: body " + std::to_string(body) + " has no base");
+      b3SharedMemoryCommandHandle cmd = api_->b3ApplyExternalForceCommandInit(c);
+      api_->b3ApplyExternalForce(cmd, body, -1, force.data(), st.q, EF_WORLD_FRAME);
+      api_->b3SubmitClientCommandAndWaitStatus(c, cmd);
     }
-    api_->b3SubmitClientCommandAndWaitStatus(c, cmd);
+    if (has_torque) {
+      b3SharedMemoryCommandHandle cmd = api_->b3ApplyExternalForceCommandInit(c);
+      api_->b3ApplyExternalTorque(cmd, body, -1, torque.data(), EF_WORLD_FRAME);
+      api_->b3SubmitClientCommandAndWaitStatus(c, cmd);
+    }
     api_->b3SubmitClientCommandAndWaitStatus(c, api_->b3InitStepSimulationCommand(c));
   }
 }

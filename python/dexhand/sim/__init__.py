@@ -1,25 +1,25 @@
 """dexhand.sim: the Utah-MIT hand in Bullet (issue 5).
 
-One concept per file: world.py (pybullet world), actuators.py (pneumatic tendon
-actuators and tendon friction), sensors.py (Hall-effect angles, tension sensors, mocap),
+One concept per file: world.py (pybullet world), pybullet_plugin.py (the fast path through
+pybullet's plugin interface), actuators.py (the parameters of the pneumatic tendon
+actuators and tendon friction), sensors.py (of the Hall-effect angles, tension sensors,
+mocap; the models themselves run in C++, dexhand.SimulatedHand),
 disturbances.py (force/torque on the object), initial_grasp.py (a three-finger grasp
 placement), grip_controller.py (a small Python controller for tests), recording.py and
 simulation.py (the lock-step host).
 """
 
-from .actuators import ActuatorParams, CommandCounters, ElastoPlasticFriction, TendonActuators
+from .actuators import ActuatorParams
 from .disturbances import Disturbance, Piecewise, Pulse, Ramp, Step
 from .grip_controller import GripController
 from .initial_grasp import GraspPlacement, three_finger_grasp
 from .recording import Recording
-from .sensors import JointSensors, MotionCapture, SensorParams, TensionSensors
+from .sensors import SensorParams
 from .simulation import Simulation
 from .world import BUNDLED_OBJECTS, CONTACT_GROUPS, World
 
 __all__ = [
-    "ActuatorParams", "BUNDLED_OBJECTS", "CONTACT_GROUPS", "CommandCounters", "Disturbance",
-    "ElastoPlasticFriction",
-    "GraspPlacement", "GripController", "JointSensors", "MotionCapture", "Piecewise", "Pulse", "Ramp",
-    "Recording", "SensorParams", "Simulation", "Step", "TendonActuators", "TensionSensors",
-    "World", "three_finger_grasp",
+    "ActuatorParams", "BUNDLED_OBJECTS", "CONTACT_GROUPS", "Disturbance", "GraspPlacement",
+    "GripController", "Piecewise", "Pulse", "Ramp", "Recording", "SensorParams", "Simulation",
+    "Step", "World", "three_finger_grasp",
 ]

@@ -62,6 +62,16 @@ class Disturbance:
         s = self.scale(t)
         return s * self.force, s * self.torque
 
+    def wrench_profile(self):
+        """The same profile as a dexhand.WrenchProfile, for the C++ lock-step loop."""
+        import dexhand
+
+        times = list(getattr(self, "times", ()))
+        values = list(getattr(self, "values", ()))
+        return dexhand.WrenchProfile(self.kind, self.force, self.torque, float(self.start),
+                                     float(self.duration), self.frame, [float(x) for x in times],
+                                     [float(x) for x in values])
+
 
 def Step(force=(0.0, 0.0, 0.0), torque=(0.0, 0.0, 0.0), start: float = 0.0, frame: str = "world") -> Disturbance:
     """A force/torque switched on at `start` and held."""

@@ -24,7 +24,7 @@ Where the time goes: pybullet owns the world (this module, world.py); the per-ti
 models (sensors, command check, actuators, tendon friction, contact summary, recording)
 run in C++ (dexhand._core.SimulatedHand, cpp/include/dexhand/sim), one call to sense and
 one to actuate per tick, so the loop's glue is a few pybullet queries and two C++ calls.
-actuators.py and sensors.py keep the same models in numpy as their readable reference.
+tests/python/plant_reference.py keeps the same models in numpy as their readable reference.
 """
 
 from __future__ import annotations
@@ -44,6 +44,21 @@ from .initial_grasp import GraspPlacement, three_finger_grasp
 from .recording import Recording
 from .sensors import SensorParams
 from .world import World, resolve_object_urdf, wxyz_to_xyzw
+
+
+_ZERO3 = np.zeros(3)
+_NO_TURN = np.array([0.0, 0.0, 0.0, 1.0])
+_NO_CONTACTS = np.empty((0, 24))
+
+
+def contact_rows(points) -> np.ndarray:
+    """pybullet getContactPoints tuples -> (n, 24): each tuple's fields flattened in order
+    (flag, bodyA, bodyB, linkA, linkB, positionOnA, positionOnB, normalOnB, distance,
+    normalForce, friction1, dir1, friction2, dir2), what SimulatedHand.sense takes."""
+    if not points:
+        return _NO_CONTACTS
+    return np.array([(*c[:5], *c[5], *c[6], *c[7], c[8], c[9], c[10], *c[11], c[12], *c[13])
+                     for c in points], dtype=float)
 
 
 def _status_fields(status) -> dict[str, np.ndarray]:
@@ -179,8 +194,8 @@ class Simulation:
         self._explicit_friction = prm.friction_model == "explicit"
         self._implicit_friction = prm.has_friction and not self._explicit_friction
         # The per-tick models (actuators, tendon friction, sensors, the recording) run in C++:
-        # dexhand._core.SimulatedHand (cpp/include/dexhand/sim), the same equations as
-        # actuators.py and sensors.py (tests/python/test_sim_plant.py holds them equal).
+        # dexhand._core.SimulatedHand (cpp/include/dexhand/sim), the same equations as the
+        # numpy reference tests/python/plant_reference.py (test_sim_plant.py holds them equal).
         self.plant = dexhand.SimulatedHand(
             self.hand, dt=self.dt, has_object=self.object_id is not None,
             record_contacts=bool(record_contacts),
@@ -307,17 +322,16 @@ class Simulation:
             if w.capi is not None:
                 self._obs = plant.sense_capi(w.capi, self.tick, self.time, self.record_contacts)
                 return self._obs
-            c = w.client
-            joints = p.getJointStates(w.hand_id, w.joint_ids, physicsClientId=c)
+            q, qd = w.joint_states()
             if self.object_id is None:
-                plant.sense_pybullet(self.tick, self.time, joints, None, None, None)
+                plant.sense(self.tick, self.time, q, qd, _ZERO3, _NO_TURN, _ZERO3, _ZERO3, _NO_CONTACTS)
             else:
-                o = self.object_id
-                plant.sense_pybullet(
-                    self.tick, self.time, joints,
-                    p.getBasePositionAndOrientation(o, physicsClientId=c),
-                    p.getBaseVelocity(o, physicsClientId=c),
-                    p.getContactPoints(w.hand_id, o, physicsClientId=c) if self.record_contacts else None)
+                o, c = self.object_id, w.client
+                pos, orn = p.getBasePositionAndOrientation(o, physicsClientId=c)
+                v, om = p.getBaseVelocity(o, physicsClientId=c)
+                contacts = (contact_rows(p.getContactPoints(w.hand_id, o, physicsClientId=c))
+                            if self.record_contacts else _NO_CONTACTS)
+                plant.sense(self.tick, self.time, q, qd, pos, orn, v, om, contacts)
             self._obs = (plant.hand_state, plant.object_state)
         return self._obs
 
@@ -421,6 +435,79 @@ class Simulation:
                 print(f"[sim] t = {self.time:7.3f} s  ({k + 1}/{n} ticks, "
                       f"{(k + 1) * self.dt / max(wall, 1e-9):.1f}x real time)", file=sys.stderr)
         return self.recording()
+
+    def lock_step_available(self) -> str | None:
+        """None when run_sequence can run in C++ here, else why not (the fast path is off, the
+        implicit friction or a pinned object need the Python loop)."""
+        if self.world.capi is None:
+            return "pybullet's fast path is off (see the FastPathWarning)"
+        if self._implicit_friction:
+            return "the implicit tendon friction is set through pybullet's Python API"
+        if self._pinned is not None:
+            return "a pinned object is put back through pybullet's Python API"
+        return None
+
+    def run_sequence(self, controller: dexhand.GraspController, duration: float, *,
+                     trajectory: dexhand.ObjectTrajectory | None = None, close_timeout: float = 1.0,
+                     hold_before_then: float = 0.5, ticks_per_call: int | None = None,
+                     timed: bool = False, sequence: dexhand.GraspSequence | None = None) -> Recording:
+        """Drive the C++ `controller` CLOSE -> HOLD (-> MANIPULATE along `trajectory`, a
+        dexhand.MinJerkThereAndBack or TurnBackAndForth) for `duration` s in the C++ lock-step
+        loop (dexhand.LockStepLoop): physics, plant, controller, reference and disturbances
+        with no Python per tick. The same run as ``run(GraspTask(...))`` or
+        ``run(ObjectTrajectoryTask(...))`` (tests/python/test_sim_lock_step.py). Where the C++
+        loop cannot run (lock_step_available()), the same sequence runs tick by tick in
+        Python, with a FastPathWarning. `ticks_per_call`: ticks per C++ call (default: up to
+        the noise block; 1 steps tick by tick from Python, the same numbers). `sequence`: go
+        on with the one of an earlier call (self.sequence) instead of a new one.
+        The sequence (t_hold, t_manipulate, base) is self.sequence afterwards, its loop
+        self.lock_step (timing, slip_events())."""
+        if not (duration >= 0 and np.isfinite(duration)):
+            raise ValueError(f"run_sequence: duration must be a finite number of seconds >= 0, got {duration!r}")
+        n = int(round(duration / self.dt))
+        if sequence is None:
+            sequence = dexhand.GraspSequence(controller, close_timeout=close_timeout,
+                                             hold_before_then=hold_before_then, dt=self.dt,
+                                             trajectory=trajectory)
+        self.sequence = sequence
+        why = self.lock_step_available()
+        if why is not None:
+            import warnings
+
+            from .pybullet_plugin import FastPathWarning
+
+            warnings.warn(f"Simulation.run_sequence: the C++ loop cannot run ({why}); running it "
+                          f"tick by tick in Python", FastPathWarning, stacklevel=2)
+            self.lock_step = None
+            self.plant.reserve(n)
+            for _ in range(n):
+                hs, os_ = self.observe()
+                cmd = controller.step(hs, os_, self.time)
+                self.plant.record_status(controller.status())
+                sequence.after_step(self.time, os_)
+                self.step(cmd)
+            return self.recording()
+        loop = dexhand.LockStepLoop(self.world.capi, self.plant, controller, sequence, self.dt,
+                                    self.world.substeps, bool(self.record_contacts))
+        loop.set_wrist_rotation(self.world.wrist_rotation)
+        loop.set_disturbances([d.wrench_profile() for d in self.disturbances])
+        loop.set_timed(timed)
+        self.lock_step = loop
+        self.plant.reserve(n)
+        if self._obs is not None:
+            raise RuntimeError("run_sequence: this tick was already observed from Python; "
+                               "step it first")
+        left = n
+        per_call = ticks_per_call or self.NOISE_BLOCK
+        while left > 0:
+            if self.plant.noise_ticks_left == 0:
+                self._refill_noise()
+            done, self.tick = loop.run(self.tick, min(left, per_call))
+            left -= done
+        return self.recording()
+
+    sequence: dexhand.GraspSequence | None = None
+    lock_step: dexhand.LockStepLoop | None = None
 
     def recording(self) -> Recording:
         """Everything recorded so far as a Recording (arrays over ticks)."""

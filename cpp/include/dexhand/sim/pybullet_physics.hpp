@@ -64,6 +64,11 @@ class PybulletPhysics {
   int contact_points(ContactPoint* out, int max) const { return contact_points(hand_, object_, out, max); }
   /// Torques on the hand's joints (TORQUE_CONTROL), then one physics step, \p substeps times.
   void torques_and_step(const JointVector& tau, int substeps) const;
+  /// As torques_and_step, with a force at \p body's centre of mass and a torque (world
+  /// frame, N and N m) applied before every step, as World.step applies them through the
+  /// Python API (each only when not all zero; the force at the base position read first).
+  void torques_wrench_and_step(const JointVector& tau, int body, const Eigen::Vector3d& force,
+                               const Eigen::Vector3d& torque, int substeps) const;
 
   /// The plugin still holds the client (false after pybullet unloaded it or disconnected).
   bool connected() const;
@@ -78,6 +83,7 @@ class PybulletPhysics {
     int nq = 0, nu = 0;
   };
   ActualState actual_state(int body) const;
+  void send_torques(void* client, const JointVector& tau) const;
   void* client() const;  // throws when the plugin no longer holds it
 
   const Api* api_ = nullptr;
