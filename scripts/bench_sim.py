@@ -1,6 +1,16 @@
 #!/usr/bin/env python3
-"""Benchmark of the lock-step loop (not a test): the block held by thumb, index and middle,
-the simulator + a controller + the Python glue, every simulated millisecond.
+"""Benchmark of the lock-step loop (not a test).
+
+Default (--loop cpp): each task (hold, pinch, twiddle: the block, the C++ GraspController
+and the task's reference, the tasks' default parameters) runs in the C++ lock-step loop
+(dexhand.LockStepLoop through Simulation.run_sequence), and the bench prints, in one run,
+each task's tick time against the bare physics step of the same run (torque commands +
+stepSimulation, timed inside the loop) and their ratio (issue 15's goal: >= 0.85), and what
+fills the rest of the tick (the controller's step, the physics queries and sensor models,
+the actuators and the recording).
+
+--loop python: the block held by thumb, index and middle through Simulation.run, the
+simulator + a controller + the Python glue, every simulated millisecond.
 
 Prints the real-time factor (simulated time / wall time), one tick's wall time (p50,
 p99) as a fraction of the 1 ms tick, and how a tick splits between pybullet's
@@ -12,9 +22,9 @@ Goal (issue 5): >= 5x real time. The controller is dexhand's C++ GraspController
 the grasp sequence (--controller cpp, the default), the Python GripController of
 dexhand.sim (python), or a replay of the latter's commands (the simulator's share alone).
 
-Usage: .venv/bin/python scripts/bench_sim.py [--duration S] [--controller cpp|python|replay]
-           [--no-contacts] [--no-friction] [--solver-iterations N] [--rolling-friction R]
-           [--python-api] [--repeat N]
+Usage: .venv/bin/python scripts/bench_sim.py [--loop cpp|python] [--duration S] [--repeat N]
+           [--controller cpp|python|replay] [--no-contacts] [--no-friction]
+           [--solver-iterations N] [--rolling-friction R] [--python-api]
 """
 
 from __future__ import annotations
@@ -151,9 +161,86 @@ def run_once(args, commands=None) -> dict:
             "p50": float(np.percentile(tick, 50)), "p99": float(np.percentile(tick, 99))}
 
 
+def task_runs(args):
+    """(name, Simulation, controller, run_sequence kwargs) of each task, as the tasks set
+    them up (their default parameters), the motion fitted into --duration."""
+    from dexhand.tasks.manipulate import manipulation_config
+    from dexhand.tasks.pinch import PINCH_DIRECTION
+    from dexhand.tasks.report import lock_step_config
+
+    def setup(manipulate: bool):
+        sim = Simulation("block", seed=0, record_contacts=not args.no_contacts,
+                         actuators=actuator_params(args), solver_iterations=args.solver_iterations)
+        cfg = lock_step_config(manipulation_config() if manipulate else dexhand.ControllerConfig())
+        cfg.object = "block"
+        cfg.gravity = sim.gravity_palm
+        return sim, dexhand.GraspController(sim.hand, cfg)
+
+    motion = max(0.5, args.duration - 1.5)  # closing < 0.5 s, then 0.5 s of HOLD first
+    sim, ctrl = setup(False)
+    yield "hold", sim, ctrl, {}
+    sim, ctrl = setup(True)
+    yield "pinch", sim, ctrl, {"trajectory": dexhand.MinJerkThereAndBack(PINCH_DIRECTION, 0.01, motion, 1)}
+    sim, ctrl = setup(True)
+    pivot = np.asarray(sim.placement.contact_points[0], dtype=float)  # the thumb's contact
+    yield "twiddle", sim, ctrl, {"trajectory": dexhand.TurnBackAndForth((1.0, 0.0, 0.0), np.radians(10.0),
+                                                                         pivot, motion, 1)}
+
+
+def bench_tasks(args) -> int:
+    print(f"bench_sim: tasks in the C++ lock-step loop, block, {args.duration} s simulated each, "
+          f"contacts {'off' if args.no_contacts else 'on'}, {args.solver_iterations} solver iterations")
+    rows = []
+    for name, sim, ctrl, kw in task_runs(args):
+        if sim.lock_step_available() is not None:
+            print(f"  {name}: the C++ loop is unavailable: {sim.lock_step_available()}")
+            sim.close()
+            return 1
+        best = None
+        for r in range(args.repeat):
+            if r:
+                sim.close()
+                sim, ctrl, kw = next((s, c, k) for n, s, c, k in task_runs(args) if n == name)
+            wall0 = time.perf_counter()
+            rec = sim.run_sequence(ctrl, args.duration, timed=True, **kw)
+            wall = time.perf_counter() - wall0
+            t = dict(sim.lock_step.timing)
+            t["wall_s"] = wall
+            t["drop_mm"] = 1e3 * (rec.object_position_true[0, 2] - rec.object_position_true[-1, 2])
+            t["manipulated"] = sim.sequence.t_manipulate is not None or name == "hold"
+            if best is None or t["total_s"] < best["total_s"]:
+                best = t
+        sim.close()
+        rows.append((name, best))
+    print(f"  {'task':8s} {'tick us':>8s} {'physics us':>11s} {'ratio':>6s}   the rest of the tick, us: "
+          f"controller  sense  actuate+record+reference")
+    worst = 1.0
+    for name, t in rows:
+        n = t["ticks"]
+        tick, phys = t["total_s"] / n * 1e6, t["physics_s"] / n * 1e6
+        ctrl_us, sense = t["controller_s"] / n * 1e6, t["sense_s"] / n * 1e6
+        other = tick - phys - ctrl_us - sense
+        ratio = phys / tick
+        worst = min(worst, ratio)
+        print(f"  {name:8s} {tick:8.1f} {phys:11.1f} {ratio:6.3f}   {ctrl_us:10.1f} {sense:6.1f} {other:6.1f}"
+              f"   ({1e-3 / (t['wall_s'] / n):.1f}x real time; block {'held' if t['drop_mm'] < 5 else 'DROPPED'},"
+              f" dropped {t['drop_mm']:.2f} mm)")
+    print(f"ratio line: worst task at {worst:.3f} of the bare physics step's speed "
+          f"(goal >= 0.85: {'met' if worst >= 0.85 else 'NOT met'})")
+    try:
+        import os
+        print(f"  machine load average: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
+    except OSError:
+        pass
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--loop", choices=("cpp", "python"), default="cpp",
+                    help="cpp (default): every task in the C++ lock-step loop, against the bare physics "
+                         "step; python: Simulation.run with a Python-stepped controller")
     ap.add_argument("--duration", type=float, default=5.0, help="simulated seconds per run (default 5)")
     ap.add_argument("--controller", choices=("cpp", "python", "replay"), default="cpp",
                     help="cpp (default): dexhand.GraspController through CLOSE -> HOLD; python: "
@@ -175,6 +262,8 @@ def main(argv=None) -> int:
                          "API (the same run, slower)")
     ap.add_argument("--repeat", type=int, default=1, help="runs; the fastest is reported")
     args = ap.parse_args(argv)
+    if args.loop == "cpp":
+        return bench_tasks(args)
     print(f"bench_sim: block held by thumb, index, middle; {args.duration} s simulated, "
           f"controller {args.controller}, contacts {'off' if args.no_contacts else 'on'}, "
           f"tendon friction {'off' if args.no_friction else ('implicit' if args.implicit_friction else 'explicit')}, "
