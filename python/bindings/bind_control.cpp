@@ -312,15 +312,7 @@ void bind_control(py::module_& m) {
         py::list out;
         const SlipReflex& r = p.ctrl->slip_reflex();
         for (int i = 0; i < r.num_events(); ++i) {
-          const SlipEvent& e = r.event(i);
-          py::dict d;
-          d["finger"] = e.finger;
-          d["ratio"] = e.ratio;
-          d["threshold"] = e.threshold;
-          d["action"] = e.action == SlipEvent::kRaiseGrip ? "raise_grip" : "release";
-          d["grip"] = e.grip_before;
-          d["time"] = e.time;
-          out.append(d);
+          out.append(slip_event_dict(r.event(i)));
         }
         return out;
       }, "Slip reflex events since the last clear_slip_events().")

@@ -134,6 +134,13 @@ py::array_t<double> rows_of(const std::array<Eigen::Vector3d, sim::kNumContactGr
   }
   return out;
 }
+// A trajectory's profile (u, du, ddu) at s.
+template <typename Trajectory>
+py::tuple profile_tuple(const Trajectory& tr, double s) {
+  double u, du, ddu;
+  tr.profile(s, u, du, ddu);
+  return py::make_tuple(u, du, ddu);
+}
 }  // namespace
 
 void bind_sim(py::module_& m) {
@@ -415,24 +422,12 @@ void bind_sim(py::module_& m) {
       m, "MinJerkThereAndBack", "Pinch: depth m along direction and back, minimum jerk (tasks.manipulate.there_and_back).")
       .def(py::init<const Eigen::Vector3d&, double, double, int, double>(), py::arg("direction"), py::arg("depth"),
            py::arg("period"), py::arg("cycles"), py::arg("dwell") = 0.0)
-      .def("profile",
-           [](const sim::MinJerkThereAndBack& tr, double s) {
-             double u, du, ddu;
-             tr.profile(s, u, du, ddu);
-             return py::make_tuple(u, du, ddu);
-           },
-           py::arg("s"));
+      .def("profile", &profile_tuple<sim::MinJerkThereAndBack>, py::arg("s"), "(u, du/ds, d2u/ds2) of the profile at s");
   py::class_<sim::TurnBackAndForth, sim::ObjectTrajectory, std::shared_ptr<sim::TurnBackAndForth>>(
       m, "TurnBackAndForth", "Twiddle: +amp, back, -amp, back about axis through pivot (tasks.twiddle.back_and_forth).")
       .def(py::init<const Eigen::Vector3d&, double, const Eigen::Vector3d&, double, int>(), py::arg("axis"),
            py::arg("amplitude"), py::arg("pivot"), py::arg("period"), py::arg("cycles"))
-      .def("profile",
-           [](const sim::TurnBackAndForth& tr, double s) {
-             double u, du, ddu;
-             tr.profile(s, u, du, ddu);
-             return py::make_tuple(u, du, ddu);
-           },
-           py::arg("s"));
+      .def("profile", &profile_tuple<sim::TurnBackAndForth>, py::arg("s"), "(u, du/ds, d2u/ds2) of the profile at s");
 
   py::class_<sim::GraspSequence>(m, "GraspSequence", R"pbdoc(
     CLOSE -> HOLD (-> MANIPULATE along a trajectory) on a GraspController: the C++ twin of
@@ -486,16 +481,7 @@ void bind_sim(py::module_& m) {
       .def("slip_events",
            [](const sim::LockStepLoop& loop) {
              py::list out;
-             for (const SlipEvent& e : loop.slip_events()) {
-               py::dict d;
-               d["finger"] = e.finger;
-               d["ratio"] = e.ratio;
-               d["threshold"] = e.threshold;
-               d["action"] = e.action == SlipEvent::kRaiseGrip ? "raise_grip" : "release";
-               d["grip"] = e.grip_before;
-               d["time"] = e.time;
-               out.append(d);
-             }
+             for (const SlipEvent& e : loop.slip_events()) out.append(slip_event_dict(e));
              return out;
            })
       .def("clear_slip_events", &sim::LockStepLoop::clear_slip_events)
