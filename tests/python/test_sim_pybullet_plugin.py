@@ -125,8 +125,9 @@ def test_a_plugin_of_another_api_version_is_refused_by_name():
             pp.open_physics(c, WRONG)
         # pybullet's gate: its loadPlugin refuses the plugin whose init returns another number
         assert p.loadPlugin(str(WRONG), pp.POSTFIX, physicsClientId=c) == -1
-        # while the right one is taken
-        assert p.loadPlugin(str(pp.default_plugin_path()), pp.POSTFIX, physicsClientId=c) >= 0
+        # while the right one is taken (where it is installed)
+        if pp.default_plugin_path().is_file():
+            assert p.loadPlugin(str(pp.default_plugin_path()), pp.POSTFIX, physicsClientId=c) >= 0
     finally:
         p.disconnect(physicsClientId=c)
 
