@@ -244,7 +244,8 @@ void bind_sim(py::module_& m) {
            py::keep_alive<1, 2>())  // the plant refers to the hand's model
       .def("set_wrist", &SimulatedHand::set_wrist, py::arg("position"), py::arg("quaternion_xyzw"),
            py::arg("rotation"))
-      .def("set_contact_groups", &SimulatedHand::set_contact_groups, py::arg("group_of_link"))
+      .def("set_contact_groups", &SimulatedHand::set_contact_groups, py::arg("group_of_link"),
+           "Contact group of each hand link (0-3 fingers, 4 palm); sizes the per-link contact truth")
       .def("set_noise", &SimulatedHand::set_noise, py::arg("joint"), py::arg("tension"), py::arg("mocap"),
            "Standard normal draws for the next ticks: (n, joint draws), (n, tension draws), "
            "(n, mocap draws).")
@@ -312,6 +313,14 @@ void bind_sim(py::module_& m) {
              d["contact_normal_force"] = numbers(t.contacts.normal_force);
              d["contact_count"] = numbers(t.contacts.count);
              d["contact_point"] = rows_of(t.contacts.point);
+             const sim::LinkContacts& lc = t.link_contacts;
+             py::array_t<double> lf({lc.rows(), 3});
+             for (int i = 0; i < lc.rows(); ++i) {
+               for (int k = 0; k < 3; ++k) lf.mutable_at(i, k) = lc.force[static_cast<std::size_t>(i)][k];
+             }
+             d["contact_link_force"] = lf;
+             d["contact_link_normal_force"] = numbers(lc.normal_force);
+             d["contact_link_count"] = numbers(lc.count);
              return d;
            },
            "The truth of the last sense(), palm frame, as numpy arrays.")

@@ -209,3 +209,30 @@ def test_rolling_friction_in_an_object_urdf_is_honoured(hand, tmp_path, rolling)
     expected = 5.0 * (0.5 * rolling) * 9.81 / (7.0 * R)
     assert a == pytest.approx(expected, rel=0.1, abs=0.01)
     assert -om[0] * R == pytest.approx(v_end[1], rel=0.02)  # still rolling, not sliding
+
+
+def test_the_contact_truth_per_link_sums_to_the_finger_groups():
+    # Expected: every hand-object point lands on one link row (the base on row 0); the
+    # rows of a finger's links sum to that finger's group (the same points, another
+    # grouping), and on a fingertip grasp only the three distal links carry contacts.
+    sim = Simulation("block", seed=0)
+    try:
+        from dexhand.sim import GripController
+
+        ctrl = GripController(sim.hand, sim.placement, grip=3.0, object_mass=sim.object_mass,
+                              gravity_palm=sim.gravity_palm)
+        rec = sim.run(ctrl, 0.2)
+        groups = np.asarray(sim.world.contact_group_of_link)
+        lf, ln, lc = rec.contact_link_force_true, rec.contact_link_normal_force_true, rec.contact_link_count
+        assert lf.shape == (200, len(groups) + 1, 3) and lc.dtype == np.int64
+        group_of_row = np.r_[4, groups]
+        for g in range(5):
+            rows = group_of_row == g
+            np.testing.assert_allclose(lf[:, rows].sum(axis=1), rec.contact_force_true[:, g], atol=1e-12)
+            np.testing.assert_allclose(ln[:, rows].sum(axis=1), rec.contact_normal_force_true[:, g], atol=1e-12)
+            np.testing.assert_array_equal(lc[:, rows].sum(axis=1), rec.contact_count[:, g])
+        touching = set(np.flatnonzero(lc[-1]) - 1)
+        assert touching == set(sim.world.tip_links[:3])  # thumb, index, middle distal links
+        assert sim.truth()["contact_link_force"].shape == (len(groups) + 1, 3)
+    finally:
+        sim.close()

@@ -82,6 +82,21 @@ void SimulatedHand::add_channels() {
   ch_.contact_point = r.add("contact_point_true", {kNumContactGroups, 3});
 }
 
+void SimulatedHand::set_contact_groups(std::vector<int> group_of_link) {
+  const int links = static_cast<int>(group_of_link.size());
+  if (ch_.link_force >= 0 && links + 1 != truth_.link_contacts.rows()) {
+    throw std::logic_error("SimulatedHand.set_contact_groups: the hand's link count cannot change");
+  }
+  group_of_link_ = std::move(group_of_link);
+  truth_.link_contacts.resize(links);
+  if (!options_.has_object || !options_.record_contacts || ch_.link_force >= 0) return;
+  Recorder& r = recorder_;
+  ch_.link_force = r.add("contact_link_force_true", {links + 1, 3});
+  ch_.link_normal_force = r.add("contact_link_normal_force_true", {links + 1});
+  ch_.link_count = r.add("contact_link_count", {links + 1});
+  for (int id : {ch_.link_force, ch_.link_normal_force, ch_.link_count}) r.pad(id, static_cast<std::size_t>(rows_));
+}
+
 void SimulatedHand::set_wrist(const Eigen::Vector3d& position, const Eigen::Vector4d& quaternion_xyzw,
                               const Eigen::Matrix3d& rotation) {
   wrist_position_ = position;
@@ -129,7 +144,10 @@ void SimulatedHand::sense(std::int64_t tick, double t, const JointVector& q, con
   tr.tension = actuators_.tension();
   if (options_.has_object) {
     tr.object_quaternion = palm_quaternion(wrist_xyzw_, object_quaternion_xyzw);
-    if (options_.record_contacts) tr.contacts = summarise_contacts(contacts, num_contacts, group_of_link_);
+    if (options_.record_contacts) {
+      tr.contacts = summarise_contacts(contacts, num_contacts, group_of_link_);
+      summarise_link_contacts(contacts, num_contacts, tr.link_contacts);
+    }
     const Eigen::Matrix3d Rt = wrist_rotation_.transpose();
     tr.object_position = Rt * (object_position - wrist_position_);
     tr.object_linear_velocity = Rt * object_linear_velocity;
@@ -139,6 +157,7 @@ void SimulatedHand::sense(std::int64_t tick, double t, const JointVector& q, con
         tr.contacts.force[g] = Rt * tr.contacts.force[g];
         tr.contacts.point[g] = Rt * (tr.contacts.point[g] - wrist_position_);
       }
+      for (auto& f : tr.link_contacts.force) f = (Rt * f).eval();
     }
   }
   hand_state_.time = t;
@@ -272,6 +291,18 @@ void SimulatedHand::record(const TendonVector& sent, int mode, const Eigen::Vect
         normal[g] = tr.contacts.normal_force[g];
         count[g] = tr.contacts.count[g];
         put(point + 3 * g, tr.contacts.point[g].data(), 3);
+      }
+      if (ch_.link_force >= 0) {
+        const LinkContacts& lc = tr.link_contacts;
+        double* lf = r.append(ch_.link_force);
+        double* ln = r.append(ch_.link_normal_force);
+        double* lk = r.append(ch_.link_count);
+        for (int i = 0; i < lc.rows(); ++i) {
+          const auto k = static_cast<std::size_t>(i);
+          put(lf + 3 * i, lc.force[k].data(), 3);
+          ln[i] = lc.normal_force[k];
+          lk[i] = lc.count[k];
+        }
       }
     }
   }

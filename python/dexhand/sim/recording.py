@@ -20,6 +20,8 @@ Fields (n ticks; palm frame unless the name says world; quaternions w, x, y, z):
 | contact_normal_force_true | (n, 5) | summed normal force magnitudes per group (N) |
 | contact_count | (n, 5) | contact points per group |
 | contact_point_true | (n, 5, 3) | normal-force-weighted mean contact point (m; NaN if none) |
+| contact_link_force_true | (n, L + 1, 3) | contact force on the object from each hand link, row 0 the base (palm), row i + 1 pybullet link i (N) |
+| contact_link_normal_force_true, contact_link_count | (n, L + 1) | per hand link: summed normal force (N), points |
 | disturbance_force, disturbance_torque | (n, 3) | external wrench on the object, palm frame |
 | mode | (n,) | the command's mode (int, -1 if none) |
 | command_rejected | (n,) | cumulative count of bad command entries (clamped or rejected) |
@@ -97,7 +99,7 @@ class Recording:
 
 
 STREAM_MAGIC = b"DEXHAND-RECORDING-STREAM 2\n"
-INT_FIELDS = ("mode", "command_rejected", "contact_count")
+INT_FIELDS = ("mode", "command_rejected", "contact_count", "contact_link_count")
 
 
 def read_stream(path: str | Path) -> Recording:

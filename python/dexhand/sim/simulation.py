@@ -512,7 +512,7 @@ class Simulation:
     def recording(self) -> Recording:
         """Everything recorded so far as a Recording (arrays over ticks)."""
         arrays = self.plant.recording()
-        for k in ("mode", "command_rejected", "contact_count"):
+        for k in ("mode", "command_rejected", "contact_count", "contact_link_count"):
             if k in arrays:
                 arrays[k] = arrays[k].astype(np.int64)
         n = len(arrays["t"])

@@ -44,4 +44,19 @@ struct ContactSummary {
 ContactSummary summarise_contacts(const ContactPoint* points, int num_points,
                                   const std::vector<int>& group_of_link);
 
+/// Per hand link (row 0 the base, row i + 1 link i): the force ON THE BODY (world, N), the
+/// summed normal-force magnitudes (N) and the point count: contacts on any link, not only
+/// summed per finger (inner-link contacts for enveloping grasps). Sized once (resize()).
+struct LinkContacts {
+  std::vector<Eigen::Vector3d> force;
+  std::vector<double> normal_force;
+  std::vector<double> count;
+  void resize(int num_links);
+  int rows() const { return static_cast<int>(count.size()); }
+};
+
+/// Fill \p out (sized for the hand's links; points on links outside it count on the base row).
+/// @note Real-time safe: no allocation once \p out is sized.
+void summarise_link_contacts(const ContactPoint* points, int num_points, LinkContacts& out);
+
 }  // namespace dexhand::sim

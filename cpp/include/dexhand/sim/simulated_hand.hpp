@@ -55,6 +55,7 @@ struct PlantTruth {
   Eigen::Vector3d object_linear_velocity = Eigen::Vector3d::Zero();
   Eigen::Vector3d object_angular_velocity = Eigen::Vector3d::Zero();
   ContactSummary contacts;  ///< palm frame
+  LinkContacts link_contacts;  ///< palm frame, per hand link (sized by set_contact_groups)
 };
 
 class SimulatedHand {
@@ -66,8 +67,10 @@ class SimulatedHand {
   /// rotation matrix (the host's, so both sides transform with the same numbers).
   void set_wrist(const Eigen::Vector3d& position, const Eigen::Vector4d& quaternion_xyzw,
                  const Eigen::Matrix3d& rotation);
-  /// Contact group (0-3 fingers, 4 palm) of each hand link index of the physics engine.
-  void set_contact_groups(std::vector<int> group_of_link) { group_of_link_ = std::move(group_of_link); }
+  /// Contact group (0-3 fingers, 4 palm) of each hand link index of the physics engine;
+  /// also sizes the per-link contact truth (channels contact_link_*, one row per link and
+  /// the base first). \throws std::logic_error when called again with another link count
+  void set_contact_groups(std::vector<int> group_of_link);
 
   /// Standard normal draws for the next ticks, one row per tick per sensor (row-major,
   /// SensorParams::*_draws() columns each); the host refills when noise_ticks_left() is 0.
@@ -176,6 +179,7 @@ class SimulatedHand {
         object_linear_velocity_true, object_angular_velocity_true, disturbance_force,
         disturbance_torque;
     int contact_force, contact_normal_force, contact_count, contact_point;
+    int link_force = -1, link_normal_force = -1, link_count = -1;
   } ch_{};
   std::vector<int> status_channels_;
 };
