@@ -5,7 +5,8 @@ Default (--loop cpp): each task (hold, pinch, twiddle: the block, the C++ GraspC
 and the task's reference, the tasks' default parameters) runs in the C++ lock-step loop
 (dexhand.LockStepLoop through Simulation.run_sequence), and the bench prints, in one run,
 each task's tick time against the bare physics step of the same run (torque commands +
-stepSimulation, timed inside the loop) and their ratio (issue 15's goal: >= 0.85), and what
+stepSimulation, timed inside the loop on the thread's CPU clock, so that preemption on a
+shared machine is not charged to a part) and their ratio (issue 15's goal: >= 0.85), and what
 fills the rest of the tick (the controller's step, the physics queries and sensor models,
 the actuators and the recording).
 
@@ -212,6 +213,7 @@ def bench_tasks(args) -> int:
                 best = t
         sim.close()
         rows.append((name, best))
+    print("  (us of the loop thread's CPU time per tick; best of --repeat)")
     print(f"  {'task':8s} {'tick us':>8s} {'physics us':>11s} {'ratio':>6s}   the rest of the tick, us: "
           f"controller  sense  actuate+record+reference")
     worst = 1.0

@@ -1,13 +1,24 @@
 #include "dexhand/sim/lock_step_loop.hpp"
 
+#include <time.h>
+
 #include <algorithm>
 #include <stdexcept>
 
 namespace dexhand::sim {
 
 namespace {
-using Clock = std::chrono::steady_clock;
-double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+// The thread's CPU time: on a shared machine, what the loop's parts cost without the time
+// the thread spent preempted (which a wall clock charges to whichever part it hit).
+struct Clock {
+  using time_point = double;
+  static double now() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+};
+double seconds(double a, double b) { return b - a; }
 constexpr int kMaxContacts = 256;  // far more than the hand's links can make (4 per link pair)
 }  // namespace
 
@@ -48,7 +59,7 @@ void LockStepLoop::disturbance(double t, Eigen::Vector3d& force, Eigen::Vector3d
 int LockStepLoop::run(std::int64_t& tick, int n) {
   const int object = physics_.object();
   int done = 0;
-  Clock::time_point t0{}, t1{}, t2{}, t3{}, t4{};
+  double t0 = 0.0, t1 = 0.0, t2 = 0.0, t3 = 0.0, t4 = 0.0;
   for (; done < n && plant_.noise_ticks_left() > 0; ++done, ++tick) {
     const double t = static_cast<double>(tick) * dt_;
     if (timed_) t0 = Clock::now();

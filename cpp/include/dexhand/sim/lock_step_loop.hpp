@@ -13,7 +13,6 @@
 /// The same inputs and seed give the same numbers as the Python loop (tested bit for bit),
 /// however the run is cut into calls.
 
-#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -27,7 +26,7 @@
 
 namespace dexhand::sim {
 
-/// Where one call's wall time went (for the benchmark only: nothing in the loop reads it).
+/// Where the loop's thread CPU time went (for the benchmark only: nothing in the loop reads it).
 struct LoopTiming {
   std::int64_t ticks = 0;
   double total_s = 0.0;       ///< the whole ticks
@@ -48,7 +47,7 @@ class LockStepLoop {
   void set_disturbances(std::vector<WrenchProfile> disturbances);
   /// The palm frame's rotation in the world (for palm-frame disturbances).
   void set_wrist_rotation(const Eigen::Matrix3d& rotation) { wrist_rotation_ = rotation; }
-  /// Measure where the time goes (steady clock; off by default).
+  /// Measure where the time goes (the thread's CPU clock; off by default).
   void set_timed(bool on) { timed_ = on; }
 
   /// Run up to \p n ticks starting at tick number \p tick (advanced); returns the ticks run,
