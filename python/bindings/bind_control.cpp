@@ -13,6 +13,7 @@
 #include "dexhand/control/hand_io.hpp"
 #include "dexhand/control/slip_reflex.hpp"
 #include "dexhand/control/tendon_allocator.hpp"
+#include "python_controller.hpp"
 #include "python_hand_model.hpp"
 
 namespace py = pybind11;
@@ -256,10 +257,6 @@ void bind_control(py::module_& m) {
       });
 
   // The Python controller keeps its hand alive (shared_ptr) for its lifetime.
-  struct PyController {
-    std::shared_ptr<const HandModel> hand;
-    std::unique_ptr<GraspController> ctrl;
-  };
   py::class_<PyController>(m, "GraspController", R"pbdoc(
     The 1 kHz grasp controller. step(state, object_state, t) -> HandCommand; status()
     tells what the tick did. Modes change only by set_mode / estop / reset.
@@ -315,15 +312,7 @@ void bind_control(py::module_& m) {
         py::list out;
         const SlipReflex& r = p.ctrl->slip_reflex();
         for (int i = 0; i < r.num_events(); ++i) {
-          const SlipEvent& e = r.event(i);
-          py::dict d;
-          d["finger"] = e.finger;
-          d["ratio"] = e.ratio;
-          d["threshold"] = e.threshold;
-          d["action"] = e.action == SlipEvent::kRaiseGrip ? "raise_grip" : "release";
-          d["grip"] = e.grip_before;
-          d["time"] = e.time;
-          out.append(d);
+          out.append(slip_event_dict(r.event(i)));
         }
         return out;
       }, "Slip reflex events since the last clear_slip_events().")

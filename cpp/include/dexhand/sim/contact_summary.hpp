@@ -15,8 +15,14 @@ constexpr int kNumContactGroups = 5;  ///< the four fingers (model order), then 
 /// One contact point as the physics engine reports it (pybullet getContactPoints, with the
 /// hand as body A and the object as body B).
 struct ContactPoint {
-  int link = -1;                  ///< the hand's link (-1: the base, the palm)
+  int flags = 0;                  ///< pybullet's contactFlag
+  int body_a = -1;                ///< pybullet body A (the hand in the loop's query)
+  int body_b = -1;                ///< pybullet body B
+  int link = -1;                  ///< A's link (-1: the base; on the hand, the palm)
+  int link_b = -1;                ///< B's link (-1: the base)
+  Eigen::Vector3d position_on_a;  ///< world (m)
   Eigen::Vector3d position_on_b;  ///< world (m)
+  double distance = 0.0;          ///< m, negative: penetration
   Eigen::Vector3d normal_on_b;    ///< world, unit, on B pointing toward A
   double normal_force = 0.0;      ///< N
   double friction1 = 0.0;         ///< N along dir1, on A
@@ -37,5 +43,20 @@ struct ContactSummary {
 /// \param[in] group_of_link contact group of each hand link index (>= 0); link -1 is the palm.
 ContactSummary summarise_contacts(const ContactPoint* points, int num_points,
                                   const std::vector<int>& group_of_link);
+
+/// Per hand link (row 0 the base, row i + 1 link i): the force ON THE BODY (world, N), the
+/// summed normal-force magnitudes (N) and the point count: contacts on any link, not only
+/// summed per finger (inner-link contacts for enveloping grasps). Sized once (resize()).
+struct LinkContacts {
+  std::vector<Eigen::Vector3d> force;
+  std::vector<double> normal_force;
+  std::vector<double> count;
+  void resize(int num_links);
+  int rows() const { return static_cast<int>(count.size()); }
+};
+
+/// Fill \p out (sized for the hand's links; points on links outside it count on the base row).
+/// @note Real-time safe: no allocation once \p out is sized.
+void summarise_link_contacts(const ContactPoint* points, int num_points, LinkContacts& out);
 
 }  // namespace dexhand::sim
