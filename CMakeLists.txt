@@ -58,16 +58,18 @@ target_include_directories(dexhand_cddgmp SYSTEM INTERFACE "${CDDLIB_INCLUDE_DIR
 target_link_libraries(dexhand_cddgmp INTERFACE "${CDDLIB_GMP_LIBRARY}" "${GMPXX_LIBRARY}" "${GMP_LIBRARY}")
 find_package(lcm REQUIRED)
 # pybullet's C API and plugin headers, of exactly the pinned pybullet (scripts/requirements.txt),
-# from its PyPI sdist (scripts/bootstrap): the simulator's plugin and physics backend
+# from its PyPI sdist (cmake/pybullet_headers_from_sdist.cmake): the simulator's plugin and physics backend
 # (cpp/src/sim) are compiled against them.
 file(STRINGS "${PROJECT_SOURCE_DIR}/scripts/requirements.txt" DEXHAND_PYBULLET_PIN REGEX "^pybullet==")
 string(REGEX REPLACE "^pybullet==([^ ]+).*" "\\1" DEXHAND_PYBULLET_VERSION "${DEXHAND_PYBULLET_PIN}")
 set(DEXHAND_PYBULLET_INCLUDE "${PROJECT_SOURCE_DIR}/build/deps/pybullet-${DEXHAND_PYBULLET_VERSION}/include"
     CACHE PATH "pybullet's C API headers (examples/SharedMemory of its sdist, scripts/bootstrap)")
 if(NOT EXISTS "${DEXHAND_PYBULLET_INCLUDE}/SharedMemory/plugins/b3PluginContext.h")
-  message(FATAL_ERROR "pybullet ${DEXHAND_PYBULLET_VERSION}'s C API headers are not in "
-                      "${DEXHAND_PYBULLET_INCLUDE}: run scripts/bootstrap (it takes them from the "
-                      "pybullet==${DEXHAND_PYBULLET_VERSION} sdist on PyPI)")
+  # Where scripts/bootstrap never ran (a plain `pip install .`): fetch them the same way.
+  set(PYTHON "${Python_EXECUTABLE}")
+  set(VERSION "${DEXHAND_PYBULLET_VERSION}")
+  set(INCLUDE "${DEXHAND_PYBULLET_INCLUDE}")
+  include(cmake/pybullet_headers_from_sdist.cmake)
 endif()
 # Checked at build time against the installed module: the headers' magic number is the API
 # version pybullet reports (a mismatch is refused again at run time, by name).
