@@ -47,6 +47,8 @@ controller:
   ki_position: 0.0              # 1/s^3: pose integral, off (< kv * kp)
   ki_rotation: 0.0              # 1/s^3
   qp_time_limit_us: 200.0       # us per force-distribution solve
+  tendon_rows: 1                # the distribution keeps the tendons within their limits
+  tendon_margin: 1.0            # N kept free below T_max
   # Stiffness of the grasp (seed 004 F = K dx) and of the object's orientation
   grasp_stiffness: 300.0        # N/m per finger
   grasp_damping: 2.0            # N s/m per finger

@@ -201,6 +201,11 @@ void bind_control(py::module_& m) {
       .def_readonly("qp_margin", &ControllerStatus::qp_margin)
       .def_readonly("used_fallback_forces", &ControllerStatus::used_fallback_forces)
       .def_readonly("allocation_saturated", &ControllerStatus::allocation_saturated)
+      .def_readonly("tendon_slack", &ControllerStatus::tendon_slack,
+                    "N: least tension the distributed forces leave below the tendon limits (inf without the rows)")
+      .def_readonly("tendon_rows_dropped", &ControllerStatus::tendon_rows_dropped,
+                    "the tendon rows made the QP infeasible: distributed without them")
+      .def_readonly("tendon_rows_dropped_ticks", &ControllerStatus::tendon_rows_dropped_ticks)
       .def_readonly("ticks", &ControllerStatus::ticks)
       .def_readonly("rejected_inputs", &ControllerStatus::rejected_inputs)
       .def_readonly("safe_ticks", &ControllerStatus::safe_ticks)

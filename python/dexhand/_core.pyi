@@ -551,6 +551,16 @@ class ControllerConfig(metaclass=_pybind11_type):
     @qp_time_limit_us.setter
     def qp_time_limit_us(self, value: float) -> None: ...
     @property
+    def tendon_rows(self) -> int:
+        """1: the force distribution keeps every grasp finger's tendons within their limits (rows of the QP) (an integer in [0, 1])"""
+    @tendon_rows.setter
+    def tendon_rows(self, value: int) -> None: ...
+    @property
+    def tendon_margin(self) -> float:
+        """tension kept free below T_max by the tendon-aware distribution ([0, 20] N)"""
+    @tendon_margin.setter
+    def tendon_margin(self, value: float) -> None: ...
+    @property
     def posture_kp(self) -> float:
         """null-space posture stiffness toward the posture captured at the mode change ([0, 100] N m/rad)"""
     @posture_kp.setter
@@ -703,6 +713,14 @@ class ControllerStatus(metaclass=_pybind11_type):
     def used_fallback_forces(self) -> bool: ...
     @property
     def allocation_saturated(self) -> bool: ...
+    @property
+    def tendon_slack(self) -> float:
+        """N: least tension the distributed forces leave below the tendon limits (inf without the rows)"""
+    @property
+    def tendon_rows_dropped(self) -> bool:
+        """the tendon rows made the QP infeasible: distributed without them"""
+    @property
+    def tendon_rows_dropped_ticks(self) -> int: ...
     @property
     def ticks(self) -> int: ...
     @property

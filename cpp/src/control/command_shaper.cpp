@@ -4,19 +4,25 @@
 
 namespace dexhand {
 
-std::uint32_t shape_command(const HandModel& hand, const ControllerConfig& config,
-                            const TendonAllocator& allocator, const JointVector& q,
-                            const JointVector& tau_in, CommandShaperState& state,
-                            HandCommand& command, bool& saturated) noexcept {
-  if (!tau_in.allFinite()) return kFaultNonFiniteCommand;
-  JointVector tau = tau_in;
-  // Joint limits: push back inside a 0.05 rad band at each end.
+JointVector joint_limit_torque(const HandModel& hand, const ControllerConfig& config,
+                               const JointVector& q) noexcept {
+  // Push back inside a 0.05 rad band at each end.
   const double band = 0.05;
+  JointVector tau = JointVector::Zero();
   for (int j = 0; j < kNumJoints; ++j) {
     const double lo = hand.lower_limits()[j] + band, hi = hand.upper_limits()[j] - band;
     if (q[j] < lo) tau[j] += config.joint_limit_stiffness * (lo - q[j]);
     if (q[j] > hi) tau[j] -= config.joint_limit_stiffness * (q[j] - hi);
   }
+  return tau;
+}
+
+std::uint32_t shape_command(const HandModel& hand, const ControllerConfig& config,
+                            const TendonAllocator& allocator, const JointVector& q,
+                            const JointVector& tau_in, CommandShaperState& state,
+                            HandCommand& command, bool& saturated) noexcept {
+  if (!tau_in.allFinite()) return kFaultNonFiniteCommand;
+  const JointVector tau = tau_in + joint_limit_torque(hand, config, q);
   TendonVector T;
   saturated = !allocator.allocate(tau, T);
   // Rate limit, then the tendon limits.

@@ -45,10 +45,10 @@ void free_finger_law(const TickContext& ctx, const ControllerConfig& config, int
   out.tau_model.segment<kJointsPerFinger>(o) = g.segment<kJointsPerFinger>(o) + c.segment<kJointsPerFinger>(o);
 }
 
-void grasp_finger_law(const TickContext& ctx, const ControllerConfig& config, int f,
-                      const ObjectReference& ref, const ObjectLawOutput& object,
-                      const FingerForces& correction, const JointVector& posture,
-                      GraspFingerState& state, LawOutput& out) noexcept {
+void grasp_finger_bias(const TickContext& ctx, const ControllerConfig& config, int f,
+                       const ObjectReference& ref, const ObjectLawOutput& object,
+                       const JointVector& posture, GraspFingerState& state,
+                       GraspFingerBias& bias) noexcept {
   const int o = f * kJointsPerFinger;
   const Eigen::Vector3d& c = ctx.contact[f].point;
   if (!(state.captured_mask & (1u << f))) {
@@ -60,10 +60,8 @@ void grasp_finger_law(const TickContext& ctx, const ControllerConfig& config, in
   const Eigen::Vector3d target = ref.pose * state.contact_on_object[f];
   const Eigen::Vector3d v_target =
       ref.twist.head<3>() + ref.twist.tail<3>().cross(target - ref.pose.translation());
-  const Eigen::Vector3d f_stiff = config.grasp_stiffness * (target - c) -
-                                  config.grasp_damping * (ctx.Jc[f] * qd_f - v_target);
-  const Eigen::Vector3d fc = out.force_command[f] - correction.segment<3>(3 * f) + f_stiff;
-  out.force_command[f] = fc;
+  bias.stiffness_force = config.grasp_stiffness * (target - c) -
+                         config.grasp_damping * (ctx.Jc[f] * qd_f - v_target);
   const Eigen::Vector3d r = c - ctx.object_pose.translation();
   const Eigen::Vector3d w = ctx.object_twist.tail<3>();
   const Eigen::Vector3d& a_lin = object.linear_acceleration;
@@ -76,11 +74,22 @@ void grasp_finger_law(const TickContext& ctx, const ControllerConfig& config, in
   const FingerMatrix M = ctx.finger_mass(f);
   const Mat43 Jp = finger_pinv(ctx, config, f);
   const FingerVector qdd = Jp * (a_c - Jdot_qd);
-  const FingerVector model = M * qdd + ctx.model.coriolis.segment<kJointsPerFinger>(o) +
-                             ctx.model.gravity.segment<kJointsPerFinger>(o);
-  out.tau.segment<kJointsPerFinger>(o) =
-      model + ctx.Jc[f].transpose() * fc + null_space_posture(ctx, config, f, Jp, posture);
-  out.tau_model.segment<kJointsPerFinger>(o) = model;
+  bias.model = M * qdd + ctx.model.coriolis.segment<kJointsPerFinger>(o) +
+               ctx.model.gravity.segment<kJointsPerFinger>(o);
+  bias.posture = null_space_posture(ctx, config, f, Jp, posture);
+}
+
+void grasp_finger_law(const TickContext& ctx, const ControllerConfig& config, int f,
+                      const ObjectReference& ref, const ObjectLawOutput& object,
+                      const FingerForces& correction, const JointVector& posture,
+                      GraspFingerState& state, LawOutput& out) noexcept {
+  GraspFingerBias bias;
+  grasp_finger_bias(ctx, config, f, ref, object, posture, state, bias);
+  const int o = f * kJointsPerFinger;
+  const Eigen::Vector3d fc = out.force_command[f] - correction.segment<3>(3 * f) + bias.stiffness_force;
+  out.force_command[f] = fc;
+  out.tau.segment<kJointsPerFinger>(o) = bias.model + ctx.Jc[f].transpose() * fc + bias.posture;
+  out.tau_model.segment<kJointsPerFinger>(o) = bias.model;
 }
 
 }  // namespace dexhand

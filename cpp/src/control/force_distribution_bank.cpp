@@ -1,7 +1,9 @@
 #include "dexhand/control/force_distribution_bank.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace dexhand {
 
@@ -33,6 +35,8 @@ struct ForceDistributionBank::Workspace {
   Grasp grasp;
   std::unique_ptr<ForceDistribution> qp;
   Eigen::VectorXd desired;  // lambda_d: [grip, 0, 0] per contact
+  Eigen::MatrixXd D;        // finger rows on lambda (contact-frame components)
+  Eigen::VectorXd lo, hi, free_lo, free_hi;
 
   Workspace(unsigned m, const ForceDistributionBankSettings& cfg)
       : grasp(placeholder_contacts(popcount(m), cfg.mu)) {
@@ -42,8 +46,15 @@ struct ForceDistributionBank::Workspace {
     ForceDistributionSettings s;
     s.cone_sides = cfg.cone_sides;
     s.time_limit_us = cfg.time_limit_us;
+    const int e = cfg.finger_rows ? kJointsPerFinger * n : 0;
+    s.num_linear_rows = e;
     qp = std::make_unique<ForceDistribution>(grasp, s);
     desired = Eigen::VectorXd::Zero(grasp.num_forces());
+    D = Eigen::MatrixXd::Zero(e, grasp.num_forces());
+    lo = Eigen::VectorXd::Zero(e);
+    hi = Eigen::VectorXd::Zero(e);
+    free_lo = Eigen::VectorXd::Constant(e, -std::numeric_limits<double>::infinity());
+    free_hi = Eigen::VectorXd::Constant(e, std::numeric_limits<double>::infinity());
   }
 };
 
@@ -66,7 +77,8 @@ BankSolve ForceDistributionBank::distribute(unsigned mask,
                                             const std::array<FingertipContact, kNumFingers>& contact,
                                             const Eigen::Isometry3d& object_pose, double grip,
                                             const Eigen::Matrix<double, 6, 1>& wrench,
-                                            std::array<Eigen::Vector3d, kNumFingers>& force) noexcept {
+                                            std::array<Eigen::Vector3d, kNumFingers>& force,
+                                            const std::array<FingerForceRows, kNumFingers>* rows) noexcept {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   BankSolve out;
@@ -84,9 +96,42 @@ BankSolve ForceDistributionBank::distribute(unsigned mask,
     const Eigen::Vector3d a = (contact[set.finger[1]].point - contact[set.finger[0]].point).normalized();
     w.tail<3>() -= a * a.dot(w.tail<3>());
   }
+  const bool use_rows = settings_.finger_rows && rows != nullptr;
+  if (use_rows) {
+    // map F with F = frame lambda_i: the rows on the contact-frame components.
+    constexpr int J = kJointsPerFinger;
+    for (int i = 0; i < set.n; ++i) {
+      const FingerForceRows& fr = (*rows)[set.finger[i]];
+      set.D.block<J, 3>(J * i, set.grasp.offset(i)).noalias() = fr.map * set.grasp.contact(i).frame();
+      set.lo.segment<J>(J * i) = fr.lo;
+      set.hi.segment<J>(J * i) = fr.hi;
+    }
+    if (!set.qp->set_linear_rows(set.D, set.lo, set.hi)) {
+      set.qp->set_linear_rows(set.D, set.free_lo, set.free_hi);
+    }
+  } else if (settings_.finger_rows) {
+    set.qp->set_linear_rows(set.D, set.free_lo, set.free_hi);
+  }
   // The hand must apply G lambda = w, i.e. balance the external wrench -w.
-  const ForceDistributionResult& r = set.qp->solve(set.grasp, Eigen::Matrix<double, 6, 1>(-w),
-                                                   settings_.f_min, settings_.f_max, set.desired);
+  const Eigen::Matrix<double, 6, 1> w_ext = -w;
+  const ForceDistributionResult* rp =
+      &set.qp->solve(set.grasp, w_ext, settings_.f_min, settings_.f_max, set.desired);
+  if (use_rows && !rp->feasible) {
+    // The rows (the tendons) cannot all be met: the forces without them, saturating.
+    out.rows_dropped = true;
+    set.qp->set_linear_rows(set.D, set.free_lo, set.free_hi);
+    rp = &set.qp->solve(set.grasp, w_ext, settings_.f_min, settings_.f_max, set.desired);
+  }
+  const ForceDistributionResult& r = *rp;
+  if (use_rows && r.feasible) {
+    // The slack against the real bounds (rows_dropped: negative where they are broken).
+    double slack = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < set.D.rows(); ++k) {
+      const double v = set.D.row(k).dot(r.forces);
+      slack = std::min(slack, std::min(set.hi[k] - v, v - set.lo[k]));
+    }
+    out.row_slack = slack;
+  }
   out.solved = true;
   out.feasible = r.feasible;
   out.osqp_status = r.osqp_status;

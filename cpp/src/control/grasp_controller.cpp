@@ -1,8 +1,11 @@
 #include "dexhand/control/grasp_controller.hpp"
 
+#include "dexhand/control/command_shaper.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace dexhand {
@@ -30,6 +33,7 @@ ForceDistributionBankSettings bank_settings(const ControllerConfig& c) {
   s.time_limit_us = c.qp_time_limit_us;
   s.f_min = c.f_min;
   s.f_max = c.f_max;
+  s.finger_rows = c.tendon_rows != 0;
   return s;
 }
 
@@ -224,10 +228,16 @@ std::uint32_t GraspController::grasp_law(bool manipulate, double& qp_us) noexcep
   status_.position_error = -object.position_error;
   status_.rotation_error = -object.rotation_error;
 
-  // --- The forces that produce the object's wrench.
+  // --- The forces that produce the object's wrench, within the tendons' limits.
+  const bool rows = config_.tendon_rows != 0;
+  if (rows) fill_tendon_rows(active, object);
   const BankSolve r = bank_.distribute(active, ctx.contact, ctx.object_pose, ctx.grip,
-                                       object.wrench, out.force_command);
+                                       object.wrench, out.force_command,
+                                       rows ? &data_.tendon_rows : nullptr);
   qp_us = r.call_time_us;
+  status_.tendon_slack = r.row_slack;
+  status_.tendon_rows_dropped = r.rows_dropped;
+  if (r.rows_dropped) ++status_.tendon_rows_dropped_ticks;
   if (r.solved) {
     status_.qp_solved = true;
     status_.qp_feasible = r.feasible;
@@ -277,6 +287,37 @@ std::uint32_t GraspController::grasp_law(bool manipulate, double& qp_us) noexcep
   return 0;
 }
 
+void GraspController::fill_tendon_rows(unsigned active, const ObjectLawOutput& object) noexcept {
+  // Per joint j of finger f: d_j = T_flexor - T_extensor = (A_f^-1 tau_f)_j with
+  // tau_f = b_f + Jc^T F (finger_law.hpp: F the distributed force; b_f the model torque,
+  // the posture, the joint-limit push and Jc^T of the stiffness force less last tick's
+  // internal-force correction). The allocator puts the smaller tension of the pair at the
+  // pretension, so -(T_max,e - p - margin) <= d_j <= T_max,f - p - margin keeps both.
+  constexpr int J = kJointsPerFinger;
+  const TickContext& ctx = data_.tick;
+  const JointVector push = joint_limit_torque(hand_, config_, ctx.q);
+  const auto& Ainv = allocator_.difference_map();
+  const double margin = config_.tendon_margin;
+  for (int f = 0; f < kNumFingers; ++f) {
+    if (!(active & (1u << f))) continue;
+    GraspFingerBias b;
+    grasp_finger_bias(ctx, config_, f, data_.reference, object, data_.posture, data_.grasp_fingers, b);
+    const int o = f * J;
+    const Eigen::Matrix<double, J, J> Af = Ainv.block<J, J>(o, o);
+    const Eigen::Vector3d corr = config_.ks_internal * data_.internal_force.integral.segment<3>(3 * f);
+    const FingerVector tau_b = b.model + b.posture + push.segment<J>(o) +
+                               ctx.Jc[f].transpose() * (b.stiffness_force - corr);
+    FingerForceRows& rows = data_.tendon_rows[f];
+    rows.map.noalias() = Af * ctx.Jc[f].transpose();
+    const FingerVector d0 = Af * tau_b;
+    for (int j = 0; j < J; ++j) {
+      const int joint = o + j;
+      rows.hi[j] = std::max(0.0, allocator_.headroom(2 * joint) - margin) - d0[j];
+      rows.lo[j] = -std::max(0.0, allocator_.headroom(2 * joint + 1) - margin) - d0[j];
+    }
+  }
+}
+
 // ---------------------------------------------------------------- the tick
 
 void GraspController::report() noexcept {
@@ -300,6 +341,8 @@ const HandCommand& GraspController::step(const HandState& state, const ObjectSta
   status_.faults = 0;
   status_.qp_solved = false;
   status_.used_fallback_forces = false;
+  status_.tendon_rows_dropped = false;
+  status_.tendon_slack = std::numeric_limits<double>::infinity();
   status_.stage_us.fill(0.0);
   ++status_.ticks;
   command_.time = time;

@@ -69,6 +69,7 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
   }
   if (s.max_polish_solves < 0) bad("max_polish_solves must be >= 0");
   if (!(s.check_tolerance >= 0.0) || !(s.balance_tolerance >= 0.0)) bad("tolerances must be >= 0");
+  if (s.num_linear_rows < 0) bad("num_linear_rows must be >= 0, got " + std::to_string(s.num_linear_rows));
 
   nc_ = grasp.num_contacts();
   m_ = grasp.num_forces();
@@ -79,6 +80,13 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
     row_offset_.push_back(rows_);
     rows_ += pyr_rows_.back() + 1;  // pyramid faces (+ torsion) and the normal-force row
   }
+  erow_ = rows_;
+  ne_ = s.num_linear_rows;
+  rows_ += ne_;
+  D_.setZero(ne_, m_);
+  dlo_ = Eigen::VectorXd::Constant(ne_, -std::numeric_limits<double>::infinity());
+  dhi_ = Eigen::VectorXd::Constant(ne_, std::numeric_limits<double>::infinity());
+  dnorm_.setOnes(ne_);
   Wdiag_ = Eigen::VectorXd::Ones(m_);
   if (!s.weights.empty()) {
     if (static_cast<int>(s.weights.size()) != m_) {
@@ -279,6 +287,39 @@ void ForceDistribution::fill_cone_rows(const Grasp& grasp) noexcept {
     }
     C_(ro + pyr_rows_[static_cast<size_t>(i)], o) = 1.0;
   }
+  // The linear rows in internal units (D diag(sigma)), scaled to unit norm like the cones.
+  for (int e = 0; e < ne_; ++e) {
+    auto row = C_.row(erow_ + e);
+    row = D_.row(e).cwiseProduct(sigma_.transpose());
+    const double n = row.norm();
+    dnorm_[e] = n > 0.0 ? n : 1.0;
+    row /= dnorm_[e];
+  }
+}
+
+bool ForceDistribution::set_linear_rows(const Eigen::Ref<const Eigen::MatrixXd>& D,
+                                        const Eigen::Ref<const Eigen::VectorXd>& lo,
+                                        const Eigen::Ref<const Eigen::VectorXd>& hi) noexcept {
+  if (D.rows() != ne_ || D.cols() != m_ || lo.size() != ne_ || hi.size() != ne_ || !D.allFinite()) return false;
+  for (int e = 0; e < ne_; ++e) {
+    if (std::isnan(lo[e]) || std::isnan(hi[e]) || lo[e] > hi[e]) return false;
+  }
+  D_ = D;
+  dlo_ = lo;
+  dhi_ = hi;
+  return true;
+}
+
+double ForceDistribution::linear_row_slack(const Eigen::VectorXd& lam, double tol, bool& ok) const noexcept {
+  // In D's units; a row is violated when it leaves its bounds by more than tol per unit
+  // norm (the same slack as the cones: the rows are unit-norm in the QP).
+  double slack = std::numeric_limits<double>::infinity();
+  for (int e = 0; e < ne_; ++e) {
+    const double v = D_.row(e).dot(lam);
+    slack = std::min(slack, std::min(dhi_[e] - v, v - dlo_[e]));
+    if (v - dhi_[e] > tol * dnorm_[e] || dlo_[e] - v > tol * dnorm_[e]) ok = false;
+  }
+  return slack;
 }
 
 bool ForceDistribution::decompose(const Grasp& grasp, const Wrench& w) noexcept {
@@ -312,6 +353,7 @@ void ForceDistribution::finish(ForceStatus status, std::chrono::steady_clock::ti
   if (!result_.feasible && !iterate_kept) {
     result_.forces.setConstant(kNaN);
     result_.margin = kNaN;
+    result_.row_slack = kNaN;
     last_failed_ = true;
   }
   result_.solve_time_us =
@@ -375,6 +417,7 @@ const ForceDistributionResult& ForceDistribution::solve(
       const int sz = num_components(models_[static_cast<size_t>(i)]);
       A_.middleRows(ro, nr).noalias() = C_.block(ro, o, nr, sz).lazyProduct(N.middleRows(o, sz));
     }
+    if (ne_ > 0) A_.middleRows(erow_, ne_).noalias() = C_.middleRows(erow_, ne_).lazyProduct(N);
     // Bounds: C (lambda_p + N z) <= -margin on the faces, f_min <= f_n <= f_max.
     for (int i = 0; i < nc_; ++i) {
       const int ro = row_offset_[static_cast<size_t>(i)];
@@ -388,6 +431,11 @@ const ForceDistributionResult& ForceDistribution::solve(
       }
       l_[ro + np] = f_min - lam_p_[o];
       u_[ro + np] = clamp_inf(f_max - lam_p_[o]);
+    }
+    for (int e = 0; e < ne_; ++e) {
+      const double cp = C_.row(erow_ + e).dot(lam_p_);
+      l_[erow_ + e] = clamp_inf(dlo_[e] / dnorm_[e] - cp);
+      u_[erow_ + e] = clamp_inf(dhi_[e] / dnorm_[e] - cp);
     }
     // Cost: 1/2 z^T (N^T W N) z - (N^T W lambda_d)^T z.
     tmp_m_ = Wdiag_.cwiseProduct(lam_d_);
@@ -539,6 +587,7 @@ const ForceDistributionResult& ForceDistribution::solve(
     if (li[0] < f_min - tol || li[0] > f_max + tol) ok = false;
   }
   if (margin < -tol || !lam_out_.allFinite()) ok = false;
+  result_.row_slack = linear_row_slack(lam_out_, tol, ok);
   if (!ok) {
     // Without internal forces (k = 0) the balancing forces are unique: if they leave a
     // cone or a bound, no forces can do better, and that is infeasibility, not a check
@@ -782,6 +831,8 @@ void ForceDistribution::report_iterate(const Grasp& grasp, const Wrench& w) noex
   }
   result_.forces = lam_out_;
   result_.margin = margin;
+  bool ok = true;
+  result_.row_slack = linear_row_slack(lam_out_, 0.0, ok);
 }
 
 bool ForceDistribution::iterate_passes(const Grasp& grasp, const Wrench& w, double f_min, double f_max) noexcept {
@@ -797,7 +848,9 @@ bool ForceDistribution::iterate_passes(const Grasp& grasp, const Wrench& w, doub
     const auto li = tmp_m_.segment(offset_[static_cast<size_t>(i)], c.size());
     if (cone_margin(c, li) < -tol || li[0] < f_min - tol || li[0] > f_max + tol) return false;
   }
-  return tmp_m_.allFinite();
+  bool ok = tmp_m_.allFinite();
+  linear_row_slack(tmp_m_, tol, ok);
+  return ok;
 }
 
 void ForceDistribution::account_unit(std::chrono::steady_clock::time_point start) noexcept {

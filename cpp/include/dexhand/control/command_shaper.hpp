@@ -19,6 +19,12 @@ struct CommandShaperState {
   TendonVector tension_prev = TendonVector::Zero();
 };
 
+/// \brief The push back near the joint limits that shape_command() adds (dim 16, N m):
+/// k_l (lo_j - q_j) below lo_j = q_min,j + 0.05 rad, -k_l (q_j - hi_j) above hi_j.
+/// @note Real-time safe: no allocation, no locks, no I/O.
+JointVector joint_limit_torque(const HandModel& hand, const ControllerConfig& config,
+                               const JointVector& q) noexcept;
+
 /// \brief Shape \p tau (dim 16, N m) at joint positions \p q into \p command.tension
 /// (dim 32, N) and command.joint_torque = R T:
 ///   tau_j += k_l (lo_j - q_j) below lo_j = q_min,j + 0.05 rad (and symmetrically above),

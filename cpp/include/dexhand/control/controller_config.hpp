@@ -62,6 +62,16 @@ struct ControllerConfig {
   double max_internal_correction = 4.0;  ///< N: bound on |K_s integral e_h| (2-norm)
   double max_object_acceleration = 20.0;  ///< m/s^2 (and rad/s^2): bound on the commanded acceleration
   double qp_time_limit_us = 200.0;  ///< bound on one force-distribution solve (us)
+  /// Tendon-aware distribution (issue 14): 1 = the distribution's forces keep each tendon
+  /// of the grasp fingers within [pretension, T_max - tendon_margin] once the finger's other
+  /// torques (model, fingertip stiffness, internal-force correction, posture, joint-limit
+  /// push) are paid: the tendon limits are linear in the contact forces (d = A^-1 (b +
+  /// Jc^T F)), so they are rows of the QP. Infeasible with them: solved without, and the
+  /// tendons saturate as before (ControllerStatus::tendon_rows_dropped). 0 = cones only.
+  int tendon_rows = 1;
+  /// N below T_max kept free for what changes within the tick (the internal-force
+  /// integral's step, the rate limit).
+  double tendon_margin = 1.0;
 
   // --- Redundancy: 4 joints per finger, 3 hard-finger constraints -> a null-space posture task
   double posture_kp = 0.05;   ///< N m/rad toward the posture captured at the mode change

@@ -9,6 +9,7 @@
 
 #include "dexhand/control/command_shaper.hpp"
 #include "dexhand/control/finger_law.hpp"
+#include "dexhand/control/force_distribution_bank.hpp"
 #include "dexhand/control/grasp_reflex.hpp"
 #include "dexhand/control/hand_io.hpp"
 #include "dexhand/control/hybrid_law.hpp"
@@ -56,6 +57,8 @@ struct ControllerData {
   unsigned fallback_mask = 0;
   bool grasp_established = false;  ///< a feasible distribution since the mode was entered
   unsigned active_mask_prev = 0;
+  /// This tick's tendon rows of the distribution (config.tendon_rows), per grasp finger.
+  std::array<FingerForceRows, kNumFingers> tendon_rows{};
 
   CommandShaperState shaper;
 };

@@ -54,6 +54,21 @@ struct GraspFingerState {
   void reset() noexcept { captured_mask = 0; }
 };
 
+/// What a grasp finger's law adds to its distributed force, known before the distribution.
+struct GraspFingerBias {
+  Eigen::Vector3d stiffness_force = Eigen::Vector3d::Zero();  ///< K_g (c* - c) - D_g (Jc qd - v*), palm, N
+  FingerVector model = FingerVector::Zero();    ///< M qdd + C qd + g (N m)
+  FingerVector posture = FingerVector::Zero();  ///< N^T posture (N m)
+};
+
+/// \brief The terms of grasp_finger_law() that do not depend on the distributed force
+/// (captures the contact's place on the object when the finger joins the grasp).
+/// @note Real-time safe: no allocation, no locks, no I/O.
+void grasp_finger_bias(const TickContext& ctx, const ControllerConfig& config, int f,
+                       const ObjectReference& reference, const ObjectLawOutput& object,
+                       const JointVector& posture, GraspFingerState& state,
+                       GraspFingerBias& bias) noexcept;
+
 /// \brief A grasp finger in contact (seed 003 computed torque, seed 004 sec. 6 stiffness):
 ///   f_c   = f_dist - K_s integral(e_h)_f + K_g (c* - c) - D_g (Jc qd - v*)
 ///   qdd   = J^+ (a_c - Jc' qd),  a_c = a + alpha x r + w x (w x r),  r = c - p

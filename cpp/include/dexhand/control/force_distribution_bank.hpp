@@ -6,6 +6,7 @@
 /// (seed 003, last section: a force distribution at every instant).
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -25,6 +26,21 @@ struct ForceDistributionBankSettings {
   double time_limit_us = 200.0;  ///< OSQP's wall-clock bound per solve (0 = none)
   double f_min = 0.3;            ///< N, per contact
   double f_max = 12.0;           ///< N, per contact
+  /// Each workspace gets kJointsPerFinger linear rows per finger (limits linear in the
+  /// finger's contact force, FingerForceRows: the tendons'); false = cones and bounds only.
+  bool finger_rows = false;
+};
+
+/// Limits on one finger's contact force F (palm frame, N) that are linear in it:
+/// lo <= map F <= hi, one row per joint of the finger (for the tendons: the flexor -
+/// extensor tension difference of each joint, map = A_f^-1 J_c^T, the bounds what the
+/// tendons can still pull once the finger's other torques are paid; tendon_allocator.hpp).
+struct FingerForceRows {
+  Eigen::Matrix<double, kJointsPerFinger, 3> map = Eigen::Matrix<double, kJointsPerFinger, 3>::Zero();
+  Eigen::Matrix<double, kJointsPerFinger, 1> lo =
+      Eigen::Matrix<double, kJointsPerFinger, 1>::Constant(-std::numeric_limits<double>::infinity());
+  Eigen::Matrix<double, kJointsPerFinger, 1> hi =
+      Eigen::Matrix<double, kJointsPerFinger, 1>::Constant(std::numeric_limits<double>::infinity());
 };
 
 /// One distribution's outcome for the controller's status.
@@ -36,6 +52,12 @@ struct BankSolve {
   double solve_time_us = 0.0;  ///< the QP's own wall time (us)
   double margin = 0.0;         ///< N, 0 unless feasible
   double call_time_us = 0.0;   ///< wall time of the whole distribute() call (us)
+  /// The finger rows could not all be met: the forces are the distribution without them
+  /// (cones and bounds only), and some finger row (a tendon) is over its bound.
+  bool rows_dropped = false;
+  /// min over the finger rows of the distance to the nearer bound, of the returned forces
+  /// (units of the rows: N of tendon tension); negative when rows_dropped; +inf without rows.
+  double row_slack = std::numeric_limits<double>::infinity();
 };
 
 class ForceDistributionBank {
@@ -57,13 +79,18 @@ class ForceDistributionBank {
   /// \param[in] contact    each finger's contact point and inward normal (palm frame)
   /// \param[in] object_pose the object's pose (palm frame)
   /// \param[in] grip        desired normal force per contact (N)
+  /// \param[in] rows        with settings().finger_rows, each finger's linear limits
+  ///                        (entries of fingers outside \p mask are not read); nullptr or
+  ///                        !finger_rows: none. If the rows make the QP infeasible, it is
+  ///                        solved again without them (BankSolve::rows_dropped).
   /// \param[out] force      on success, the contact force of each finger of \p mask
   ///                        (palm frame, N); the other entries are left alone
   /// @note Real-time safe: no allocation, no locks, no I/O, never throws.
   BankSolve distribute(unsigned mask, const std::array<FingertipContact, kNumFingers>& contact,
                        const Eigen::Isometry3d& object_pose, double grip,
                        const Eigen::Matrix<double, 6, 1>& wrench,
-                       std::array<Eigen::Vector3d, kNumFingers>& force) noexcept;
+                       std::array<Eigen::Vector3d, kNumFingers>& force,
+                       const std::array<FingerForceRows, kNumFingers>* rows = nullptr) noexcept;
 
  private:
   struct Workspace;  // one Grasp + ForceDistribution per subset

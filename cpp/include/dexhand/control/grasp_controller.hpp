@@ -67,12 +67,19 @@ struct ControllerStatus {
   double qp_margin = 0.0;
   bool used_fallback_forces = false;  ///< the QP failed; the last feasible forces were kept
   bool allocation_saturated = false;  ///< some tension was clipped at T_max
+  /// Tendon-aware distribution (config.tendon_rows): the least tension left below
+  /// T_max - tendon_margin (or above the pretension on the antagonist) by the distributed
+  /// forces, over the grasp fingers' tendons (N; +inf when no QP ran with the rows).
+  double tendon_slack = 0.0;
+  /// The tendon rows made the QP infeasible: the forces were distributed without them.
+  bool tendon_rows_dropped = false;
   // Counters since construction.
   std::int64_t ticks = 0;
   std::int64_t rejected_inputs = 0;   ///< ticks whose input was rejected
   std::int64_t safe_ticks = 0;        ///< ticks that sent the safe command
   std::int64_t qp_failures = 0;
   std::int64_t slip_firings = 0;
+  std::int64_t tendon_rows_dropped_ticks = 0;  ///< ticks with tendon_rows_dropped
   // Stage times of this tick (us): model + contacts + tendon force estimate, slip reflex,
   // force distribution (QP), control law (without the QP), tendons + limits.
   std::array<double, 5> stage_us{};
@@ -141,6 +148,8 @@ class GraspController {
   /// \return fault bits (kFaultNoFeasibleForces when the grasp is lost to the QP).
   /// \param[out] qp_us wall time of the distribution (us), for stage_us
   std::uint32_t grasp_law(bool manipulate, double& qp_us) noexcept;
+  /// The tendon rows of the distribution for the fingers of \p active (data_.tendon_rows).
+  void fill_tendon_rows(unsigned active, const ObjectLawOutput& object) noexcept;
   void report() noexcept;
 
   const HandModel& hand_;

@@ -31,6 +31,11 @@ class TendonAllocator {
   TendonVector pretension_command() const noexcept { return TendonVector::Constant(pretension_); }
 
   double pretension() const { return pretension_; }
+  /// A^-1 (16 x 16, 1/m): d = A^-1 tau is each joint's flexor - extensor tension
+  /// difference (N); block diagonal by finger (a finger's tendons cross only its joints).
+  const Eigen::Matrix<double, kNumJoints, kNumJoints>& difference_map() const { return A_inv_; }
+  /// Tension above the pretension that tendon k can still pull: T_max,k - pretension (N).
+  double headroom(int k) const { return t_max_[k] - pretension_; }
 
  private:
   Eigen::Matrix<double, kNumJoints, kNumJoints> A_inv_;

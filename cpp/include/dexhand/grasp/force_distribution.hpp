@@ -12,6 +12,7 @@
 ///     G lambda + w_ext = 0                       (balance; sign convention of grasp.hpp)
 ///     lambda_i in the L-sided pyramid of contact i (inscribed by default; + torsion rows)
 ///     f_min <= f_n,i <= f_max
+///     lo <= D lambda <= hi                       (optional linear rows, set_linear_rows)
 ///
 /// minimising 1/2 (lambda_h - lambda_d)^T W (lambda_h - lambda_d), where lambda_h is the
 /// internal (null-space) part of lambda and W = diag(weights) (default I). A soft
@@ -136,6 +137,10 @@ struct ForceDistributionSettings {
   double check_tolerance = 1e-5;
   double balance_tolerance = 1e-6;  ///< N, N m: allowed |G lambda + w_ext|_inf (x (1 + |w|))
   double rank_tolerance = 1e-9;     ///< relative pivot threshold of the QR of G^T
+  /// Number of extra linear rows lo <= D lambda <= hi on the forces (set_linear_rows), 0 =
+  /// none. Their count is fixed here, so OSQP's pattern is fixed; their values change per
+  /// call (e.g. the tendon limits of the fingers, which are linear in the contact forces).
+  int num_linear_rows = 0;
   /// W diagonal (dim m, > 0); empty = all ones. A soft finger's m_n enters the
   /// objective (and the particular solution) in units of force, as m_n / mu_torsion.
   std::vector<double> weights;
@@ -160,6 +165,9 @@ struct ForceDistributionResult {
   int active_constraints = 0;     ///< rows active at the optimum (if polished)
   int polish_solves = 0;          ///< exact active-set solves of this call (<= max_polish_solves)
   double solve_time_us = 0.0;     ///< wall time of the whole call (us)
+  /// min over the linear rows of the distance of D lambda to its nearer bound, in D's
+  /// units (e.g. N of tendon tension); +inf without rows, NaN when forces are NaN.
+  double row_slack = 0.0;
 };
 
 class ForceDistribution {
@@ -189,6 +197,18 @@ class ForceDistribution {
   const ForceDistributionResult& solve(const Grasp& grasp, const Wrench& external_wrench,
                                        double f_min, double f_max) noexcept;
 
+  /// \brief The extra linear rows lo <= D lambda <= hi (settings().num_linear_rows of
+  /// them) for this and later calls, on the physical contact-frame components lambda (dim
+  /// m; a soft finger's m_n in N m). A bound may be +-inf (the row is then free).
+  /// \param[in] D  num_linear_rows x m
+  /// \param[in] lo, hi  dim num_linear_rows, lo <= hi
+  /// \return false (nothing changed) on wrong sizes, non-finite D or lo > hi.
+  /// @note Real-time safe: no allocation, no locks, no I/O.
+  bool set_linear_rows(const Eigen::Ref<const Eigen::MatrixXd>& D,
+                       const Eigen::Ref<const Eigen::VectorXd>& lo,
+                       const Eigen::Ref<const Eigen::VectorXd>& hi) noexcept;
+  int num_linear_rows() const { return ne_; }
+
   /// Forget the warm start (the next call starts from zero).
   /// @note Real-time safe: no allocation, no locks, no I/O.
   void reset_warm_start() noexcept;
@@ -216,12 +236,17 @@ class ForceDistribution {
   bool polish_degenerate() noexcept;
   bool polish_budget_left() noexcept;
   void account_unit(std::chrono::steady_clock::time_point start) noexcept;
+  /// min slack of the linear rows at \p lam (physical); clears \p ok if one is violated.
+  double linear_row_slack(const Eigen::VectorXd& lam, double tol, bool& ok) const noexcept;
 
   ForceDistributionSettings settings_;
   std::vector<ContactModel> models_;
   std::vector<int> offset_, row_offset_, pyr_rows_;
   std::vector<double> cos_, sin_;  // face azimuths theta_k (friction_cone.hpp)
   int nc_ = 0, m_ = 0, r_ = 0, k_ = 0, rows_ = 0;
+  int ne_ = 0, erow_ = 0;  // linear rows: count and first row (after the cones)
+  Eigen::MatrixXd D_;       // ne x m, physical units, as given
+  Eigen::VectorXd dlo_, dhi_, dnorm_;  // bounds as given; norm of each row of D diag(sigma)
   bool uniform_weights_ = true;
 
   // Linear algebra workspaces (sized once).
