@@ -11,12 +11,14 @@ face (the pinch direction; with the palm up, with gravity), not along the thumb'
 as `dexhand run hold` pulls. Pulled out of the hand (palm +z, "out") gravity takes part
 of the pull: 3 N there moves the block 4.2 mm with or without the reflex (seed 0).
 
-Measured at seed 0 (ramp from 0.5 s over 1 s, 2.5 s simulated; `dexhand run slip`):
-2.5 N: held, 3.5 mm, peak ratio 0.36, back to 0.27, grip raised to 6.3 N; without the
-reflex it slides 24.8 mm (ratio 0.75). 3 N: not held even with the reflex (10.4 mm):
-the grip reaches its 10 N cap (slip.max_grip) and the thumb MCP flexor sits at its
-50 N limit for 900 ticks, the thumb's estimated normal force stops at 7.5 N and its
-ratio at 0.62; without the reflex 27.5 mm. So the default pull is 2.5 N.
+Measured at seed 0 (ramp from 0.5 s over 1 s, 2.5 s simulated; `dexhand run slip`),
+with the tendon-aware force distribution (ControllerConfig.tendon_rows, issue 14): 3 N
+(the default): held, 4.1 mm (seeds 1, 2: 4.1, 4.1; cassette 4.3), peak ratio 0.36, back to
+0.32, grip at its 10 N cap, no tendon saturated; without the reflex it slides 27.5 mm
+(ratio 0.80). Held up to a 6 N ramp (8.4 mm; 8 N: 18.4 mm). Before (tendon_rows = 0) 3 N
+was not held (10.4 mm): the thumb MCP flexor sat at its 50 N limit for 900 ticks, which
+bent the thumb's force out of its cone (estimated normal force stuck at 7.5 N, ratio
+0.62). A 3.5 N step still moves the block 11.2 mm (the step's transient).
 
 Without the reflex (``reflex=False``: ControllerConfig.slip.raise_rate = 0, so the
 reflex still judges the ratio and counts firings but never raises the grip; the grip
@@ -151,7 +153,7 @@ def check_slip_arguments(force: float, pull_start: float, ramp: float, duration:
                          f"which ends at {end} s")
 
 
-def run_slip(object: str = "block", force: float = 2.5, direction="tangential",
+def run_slip(object: str = "block", force: float = 3.0, direction="tangential",
              profile: str = "ramp", pull_start: float = 0.5, ramp: float = 1.0,
              duration: float = 2.5, reflex: bool = True, seed: int = 0,
              config: dexhand.ControllerConfig | None = None, plot: str | Path | None = None,
@@ -253,7 +255,7 @@ def slip_summary(result: SlipResult, direction: str = "tangential", mass: float 
     return d
 
 
-def run_slip_summary(object: str = "block", force: float = 2.5, direction: str = "tangential",
+def run_slip_summary(object: str = "block", force: float = 3.0, direction: str = "tangential",
                      profile: str = "ramp", pull_start: float = 0.5, ramp: float = 1.0,
                      duration: float = 2.5, reflex: bool = True, seed: int = 0,
                      mass: float | None = None, tension_noise: float | None = None) -> dict:
@@ -268,7 +270,7 @@ def run_slip_summary(object: str = "block", force: float = 2.5, direction: str =
 
 register_task(TaskSpec("slip", run_slip_summary, (
     TaskParam("object", "block", str, "--object"),
-    TaskParam("force", 2.5, float, "--force", "N pull"),
+    TaskParam("force", 3.0, float, "--force", "N pull"),
     TaskParam("direction", "tangential", str, "--direction", "tangential, out, normal or X,Y,Z"),
     TaskParam("profile", "ramp", str, "--profile", "ramp or step"),
     TaskParam("pull_start", 0.5, float, "--pull-start", "s"),

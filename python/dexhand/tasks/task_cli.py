@@ -95,7 +95,7 @@ def _finish(result, outputs: dict, summary: dict) -> int:
 # ------------------------------------------------------------------ slip
 def add_slip_arguments(p: argparse.ArgumentParser) -> None:
     _common(p, "slip")
-    p.add_argument("--force", type=float, default=2.5, help="pull, N (default 2.5)")
+    p.add_argument("--force", type=float, default=3.0, help="pull, N (default 3)")
     p.add_argument("--direction", default="tangential",
                    help="pull direction: tangential (palm -z, tangent to the thumb's contact, "
                         "the default), out (palm +z), normal (palm -x, the thumb's normal, as "

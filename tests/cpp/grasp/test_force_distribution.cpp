@@ -451,3 +451,109 @@ TEST(ForceDistribution, Issue11UniqueForcesOutsideTheConesAreInfeasible) {
 
 }  // namespace
 }  // namespace dexhand
+
+// ---- issue 14: linear rows lo <= D lambda <= hi (the tendon limits of the controller) ----
+
+namespace dexhand {
+namespace {
+
+TEST(ForceDistribution, Issue14ALinearRowCapsTheSqueezeAtItsBound) {
+  // Two fingers at +-x, no wrench: the only internal force is the squeeze (k = 1), both
+  // normals equal by balance. Desired 5 N; the row f_n,0 <= 3 N makes the closed-form
+  // optimum 3 N on both (the nearest squeeze to 5 that meets the row).
+  const Grasp g(equator_contacts(2, 0.5));
+  ForceDistributionSettings s = det();
+  s.num_linear_rows = 1;
+  ForceDistribution fd(g, s);
+  EXPECT_EQ(fd.num_linear_rows(), 1);
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(6);
+  d[0] = d[3] = 5.0;
+  // Without bounds set the row is free: the desired squeeze is met.
+  const ForceDistributionResult& r0 = fd.solve(g, Wrench::Zero(), 0.1, 20.0, d);
+  expect_valid(g, r0, Wrench::Zero(), 0.1, 20.0);
+  EXPECT_NEAR(r0.forces[0], 5.0, 1e-6);
+  EXPECT_TRUE(std::isinf(r0.row_slack));
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(1, 6);
+  D(0, 0) = 2.0;  // 2 f_n,0 <= 6: the row's scale must not matter
+  ASSERT_TRUE(fd.set_linear_rows(D, Eigen::VectorXd::Constant(1, -1e300), Eigen::VectorXd::Constant(1, 6.0)));
+  const ForceDistributionResult& r = fd.solve(g, Wrench::Zero(), 0.1, 20.0, d);
+  expect_valid(g, r, Wrench::Zero(), 0.1, 20.0);
+  EXPECT_NEAR(r.forces[0], 3.0, 1e-7);
+  EXPECT_NEAR(r.forces[3], 3.0, 1e-7);
+  EXPECT_NEAR(r.row_slack, 0.0, 1e-6);
+  // A row that no force within the bounds meets (f_n,0 <= 0.05 with f_min 0.1): infeasible.
+  ASSERT_TRUE(fd.set_linear_rows(D, Eigen::VectorXd::Constant(1, -1.0), Eigen::VectorXd::Constant(1, 0.1)));
+  const ForceDistributionResult& ri = fd.solve(g, Wrench::Zero(), 0.1, 20.0, d);
+  EXPECT_FALSE(ri.feasible);
+  EXPECT_TRUE(ri.forces.array().isNaN().all());
+}
+
+TEST(ForceDistribution, Issue14SetLinearRowsRefusesBadRows) {
+  const Grasp g(equator_contacts(3, 0.5));
+  ForceDistributionSettings s = det();
+  s.num_linear_rows = 2;
+  ForceDistribution fd(g, s);
+  const Eigen::VectorXd lo = Eigen::VectorXd::Zero(2), hi = Eigen::VectorXd::Ones(2);
+  EXPECT_FALSE(fd.set_linear_rows(Eigen::MatrixXd::Zero(3, 9), Eigen::VectorXd::Zero(3), Eigen::VectorXd::Ones(3)));
+  EXPECT_FALSE(fd.set_linear_rows(Eigen::MatrixXd::Zero(2, 8), lo, hi));
+  EXPECT_FALSE(fd.set_linear_rows(Eigen::MatrixXd::Zero(2, 9), hi, lo));  // lo > hi
+  Eigen::MatrixXd nan = Eigen::MatrixXd::Zero(2, 9);
+  nan(1, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(fd.set_linear_rows(nan, lo, hi));
+  EXPECT_TRUE(fd.set_linear_rows(Eigen::MatrixXd::Ones(2, 9), lo, hi));
+  ForceDistributionSettings bad = det();
+  bad.num_linear_rows = -1;
+  EXPECT_THROW(ForceDistribution(g, bad), std::invalid_argument);
+}
+
+TEST(ForceDistribution, Issue14PolishedAnswerWithRowsEqualsOsqpRunToATightTolerance) {
+  // Random rows, many of them active, on a moving four-finger grasp: the verified
+  // active-set answer against OSQP alone (no polishing, no reuse) run to eps 1e-10 -- the
+  // same optimum -- and every row met.
+  std::mt19937 rng(14);
+  std::normal_distribution<double> n;
+  const Grasp g0(testing::four_finger_contacts(0.6));
+  Grasp g = g0;
+  ForceDistributionSettings s = det();
+  s.num_linear_rows = 8;
+  ForceDistribution fast(g0, s);
+  ForceDistributionSettings tight = s;
+  tight.polish_interval = 0;
+  tight.reuse_active_set = false;
+  tight.eps_abs = tight.eps_rel = 1e-10;
+  tight.max_iter = 200000;
+  ForceDistribution slow(g0, tight);
+  Eigen::MatrixXd D(8, 12);
+  for (int i = 0; i < D.size(); ++i) D.data()[i] = n(rng);
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(12);
+  for (int i = 0; i < 4; ++i) d[3 * i] = 4.0;
+  // The unconstrained optimum's row values, then bounds that cut into them.
+  ASSERT_TRUE(fast.solve(g0, gravity(0.1), 0.2, 20.0, d).feasible);
+  const Eigen::VectorXd v = D * fast.result().forces;
+  const Eigen::VectorXd lo = v.array() - 1.0, hi = v.array() - 0.3;  // every upper bound cuts
+  ASSERT_TRUE(fast.set_linear_rows(D, lo, hi));
+  ASSERT_TRUE(slow.set_linear_rows(D, lo, hi));
+  int compared = 0, active = 0;
+  for (int k = 0; k < 60; ++k) {
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector3d p = g0.contact(i).point() + Eigen::Vector3d(0.001 * n(rng), 0.001 * n(rng), 0.001 * n(rng));
+      g.update_contact(i, p, -p);
+    }
+    const Wrench w = make_wrench(Eigen::Vector3d(0.2 * n(rng), 0.2 * n(rng), -1.0), Eigen::Vector3d::Zero());
+    const ForceDistributionResult a = fast.solve(g, w, 0.2, 20.0, d);
+    const ForceDistributionResult& b = slow.solve(g, w, 0.2, 20.0, d);
+    ASSERT_EQ(a.feasible, b.feasible) << k;
+    if (!a.feasible) continue;
+    ++compared;
+    expect_valid(g, a, w, 0.2, 20.0);
+    const Eigen::VectorXd va = D * a.forces;
+    EXPECT_TRUE(((va - hi).array() <= 1e-6).all() && ((lo - va).array() <= 1e-6).all()) << k;
+    if (a.row_slack < 1e-6) ++active;
+    EXPECT_LT((a.forces - b.forces).cwiseAbs().maxCoeff(), 1e-6) << k;
+  }
+  EXPECT_GE(compared, 40);  // both solvers agree on the rest: infeasible (50 of 60 at seed 14)
+  EXPECT_GT(active, compared / 2);  // the rows did shape most answers
+}
+
+}  // namespace
+}  // namespace dexhand
