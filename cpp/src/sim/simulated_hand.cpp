@@ -171,7 +171,9 @@ void SimulatedHand::record_status(const ControllerStatus& s) {
         {"status_contact_point", {kNumFingers, 3}}, {"status_contact_normal", {kNumFingers, 3}},
         {"status_force", {kNumFingers, 3}}, {"status_force_command", {kNumFingers, 3}},
         {"status_slip_ratio", {kNumFingers}}, {"status_gap", {kNumFingers}},
-        {"status_near_singular", {kNumFingers}}};
+        {"status_near_singular", {kNumFingers}},
+        // issue 14: the tendon-aware distribution's slack and fallback
+        {"status_tendon_slack", {}}, {"status_tendon_rows_dropped", {}}};
     for (const auto& [name, shape] : fields) status_channels_.push_back(r.add(name, shape));
   }
   // Rows of ticks without a status are NaN; a second status in one tick replaces the first.
@@ -229,6 +231,8 @@ void SimulatedHand::record_status(const ControllerStatus& s) {
     gap[f] = cs.gap;
     singular[f] = cs.near_singular ? 1.0 : 0.0;
   }
+  scalar(s.tendon_slack);
+  scalar(s.tendon_rows_dropped ? 1.0 : 0.0);
 }
 
 void SimulatedHand::record(const TendonVector& sent, int mode, const Eigen::Vector3d& force_world,
