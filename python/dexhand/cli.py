@@ -47,87 +47,15 @@ def cmd_info(args: argparse.Namespace) -> int:
 
 def cmd_run(args: argparse.Namespace) -> int:
     """Run a task in-process against the simulated hand and print what it measured."""
-    from dexhand.tasks import run_hold, run_pinch, run_twiddle  # pybullet loads only when a task runs
+    from dexhand.tasks import task_cli
 
-    if args.plot is None:
-        args.plot = f"out/{args.task}.png"
-    if args.task == "hold":
-        print(f"dexhand run hold: {args.object}, {args.duration:.1f} s simulated, "
-              f"{args.pull:.1f} N pull from {args.pull_start:.1f} s for {args.pull_duration:.1f} s",
-              flush=True)
-        result = run_hold(object=args.object, duration=args.duration, pull_force=args.pull,
-                          pull_start=args.pull_start, pull_duration=args.pull_duration,
-                          seed=args.seed, friction=args.friction, plot=args.plot or None,
-                          progress=True, mass=args.mass, tension_noise=args.tension_noise)
-    elif args.task == "pinch":
-        args.period = args.period or 2.0
-        print(f"dexhand run pinch: {args.object}, {1e3 * args.depth:.1f} mm toward the palm and "
-              f"back in {args.period:.1f} s, {args.cycles} cycle(s)", flush=True)
-        result = run_pinch(object=args.object, depth=args.depth, period=args.period,
-                           cycles=args.cycles, seed=args.seed, plot=args.plot or None,
-                           progress=True)
-    else:
-        args.period = args.period or 4.0
-        print(f"dexhand run twiddle: {args.object}, +-{args.angle:.0f} deg, {args.period:.1f} s "
-              f"per cycle, {args.cycles} cycle(s)", flush=True)
-        result = run_twiddle(object=args.object, angle=args.angle, period=args.period,
-                             cycles=args.cycles, seed=args.seed, plot=args.plot or None,
-                             progress=True)
-    print("\n".join(result.lines()))
-    if args.plot:
-        print(f"  plot: {args.plot}")
-    if args.save:
-        result.recording.save(args.save)
-        print(f"  recording: {args.save}")
-    if args.json:
-        _write_json(args, result)
-    return 0 if result.held else 1
+    return task_cli.main(args.task, args.rest)
 
 
-def _write_json(args: argparse.Namespace, result) -> None:
-    """--json FILE: the run's summary dict (dexhand.tasks.registry; what dexhand sweep
-    records per trial)."""
-    import json
-    from pathlib import Path
-
-    from dexhand.tasks import hold_summary, pinch_summary, twiddle_summary
-
-    summary = {"hold": hold_summary, "pinch": pinch_summary, "twiddle": twiddle_summary}[args.task]
-    path = Path(args.json)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(summary(result, args.seed), indent=1) + "\n")
-    print(f"  summary: {path}")
-
-
-def _add_run_arguments(p: argparse.ArgumentParser, task: bool) -> None:
-    if task:
-        p.add_argument("task", choices=("hold", "pinch", "twiddle"), help="the task to run")
-    p.add_argument("--object", default="block",
-                   help="bundled object (block, cassette, card, sphere, pen) or URDF path")
-    p.add_argument("--duration", type=float, default=3.0, help="simulated seconds (default 3)")
-    p.add_argument("--pull", type=float, default=2.0,
-                   help="pull on the object along palm -x, N (default 2; 0 = none)")
-    p.add_argument("--pull-start", type=float, default=1.0, help="s (default 1)")
-    p.add_argument("--pull-duration", type=float, default=1.0, help="s (default 1)")
-    p.add_argument("--seed", type=int, default=0, help="simulator seed (default 0)")
-    p.add_argument("--friction", type=float, default=None,
-                   help="hold: the object's lateral friction, the effective fingertip mu "
-                        "(default: the object URDF's)")
-    p.add_argument("--mass", type=float, default=None,
-                   help="hold: the object's simulated mass, kg (default: the URDF's)")
-    p.add_argument("--tension-noise", type=float, default=None,
-                   help="hold: tension sensors' noise std, N (default 0.03)")
-    p.add_argument("--depth", type=float, default=0.01, help="pinch: travel toward the palm, m (default 0.01)")
-    p.add_argument("--angle", type=float, default=10.0, help="twiddle: amplitude, deg (default 10)")
-    p.add_argument("--period", type=float, default=None,
-                   help="pinch, twiddle: s per cycle (default 2 for pinch, 4 for twiddle)")
-    p.add_argument("--cycles", type=int, default=1, help="pinch, twiddle: cycles (default 1)")
-    p.add_argument("--plot", default=None, help="PNG to write (default out/<task>.png; '' for none)")
-    p.add_argument("--save", default="", help="also save the recording (.npz)")
-    p.add_argument("--json", default="", metavar="FILE",
-                   help="also write the run's summary as JSON (task, object, seed, held, "
-                        "completed, outcome, max_force_ratio, qp_failures, "
-                        "tendon_saturated_ticks, tick_compute_us_p99 and the task's numbers)")
+def _add_run_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("task", choices=RUN_OWN_OPTIONS,
+                   help="the task to run; each has its own options (dexhand run TASK --help)")
+    p.add_argument("rest", nargs=argparse.REMAINDER, help="the task's options")
 
 
 def _add_sim(sub) -> None:
@@ -153,7 +81,7 @@ def _add_sweep(sub) -> None:
 
 
 #: `dexhand run <task>` tasks with their own parsers (dexhand/tasks/task_cli.py).
-RUN_OWN_OPTIONS = ("slip", "torque-sense")
+RUN_OWN_OPTIONS = ("hold", "pinch", "twiddle", "slip", "torque-sense")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -168,8 +96,8 @@ def main(argv: list[str] | None = None) -> int:
                    help="posture for the fingertip poses: all joints zero, or mid-range")
     p.set_defaults(func=cmd_info)
     p = sub.add_parser("run", help=cmd_run.__doc__.splitlines()[0], description=cmd_run.__doc__,
-                       epilog="also: " + ", ".join(f"dexhand run {t} --help" for t in RUN_OWN_OPTIONS))
-    _add_run_arguments(p, task=True)
+                       epilog="options: " + ", ".join(f"dexhand run {t} --help" for t in RUN_OWN_OPTIONS))
+    _add_run_arguments(p)
     p.set_defaults(func=cmd_run)
     from dexhand.bus import demo as bus_demo  # the README demo: daemon + sim over LCM (issue 6)
 

@@ -1,4 +1,4 @@
-"""`dexhand run slip` and `dexhand run torque-sense` (issue 14): each task with its own
+"""`dexhand run hold|pinch|twiddle|slip|torque-sense` (issue 14): each task with its own
 options, every number and output path checked before anything starts (a message naming
 the option, exit 2), the summary printed, `--json FILE` written, and an honest exit code
 (1 when a target was missed, naming it).
@@ -49,7 +49,7 @@ def output_path(args: argparse.Namespace, name: str) -> Path | None:
     return p
 
 
-def _common(p: argparse.ArgumentParser, task: str) -> None:
+def _common(p: argparse.ArgumentParser, task: str, plant: bool = True) -> None:
     p.add_argument("--object", default="block",
                    help="bundled object (block, cassette, card, sphere, pen) or URDF path")
     p.add_argument("--seed", type=int, default=0, help="simulator and task seed (default 0)")
@@ -57,6 +57,8 @@ def _common(p: argparse.ArgumentParser, task: str) -> None:
                    help=f"PNG to write (default out/{task}.png; '' for none)")
     p.add_argument("--json", default="", metavar="FILE", help="write the summary as JSON")
     p.add_argument("--save", default="", metavar="FILE", help="also save the recording (.npz)")
+    if not plant:  # pinch and twiddle do not vary the plant (yet)
+        return
     p.add_argument("--mass", type=float, default=None,
                    help="the object's mass in the simulator, kg (default: the URDF's; the "
                         "controller is not told)")
@@ -67,15 +69,15 @@ def _common(p: argparse.ArgumentParser, task: str) -> None:
 def _check_common(args: argparse.Namespace) -> dict:
     if args.seed < 0:
         raise ArgumentError(f"--seed must be a non-negative integer, got {args.seed}")
-    if args.mass is not None:
+    if getattr(args, "mass", None) is not None:
         number(args, "--mass", positive=True)
-    if args.tension_noise is not None:
+    if getattr(args, "tension_noise", None) is not None:
         number(args, "--tension-noise")
     return {"plot": output_path(args, "--plot"), "json": output_path(args, "--json"),
             "save": output_path(args, "--save")}
 
 
-def _finish(result, outputs: dict, summary: dict) -> int:
+def _finish(result, outputs: dict, summary: dict, ok: bool | None = None) -> int:
     """Print, plot, save; --json writes ``summary`` (the sweep registry's dict, so a sweep
     row and the run that reproduces it carry the same keys)."""
     print("\n".join(result.lines()))
@@ -89,7 +91,7 @@ def _finish(result, outputs: dict, summary: dict) -> int:
         outputs["json"].parent.mkdir(parents=True, exist_ok=True)
         outputs["json"].write_text(json.dumps(summary, indent=2) + "\n")
         print(f"  summary: {outputs['json']}")
-    return 0 if result.ok else 1
+    return 0 if (result.ok if ok is None else ok) else 1
 
 
 # ------------------------------------------------------------------ slip
@@ -188,8 +190,138 @@ def cli_torque_sense(args: argparse.Namespace) -> int:
     return _finish(result, out, summary)
 
 
+# ------------------------------------------------------------------ hold, pinch, twiddle
+def _summary_missed(summary: dict) -> list[str]:
+    """The targets a hold/pinch/twiddle summary did not meet (registry: completed means held
+    and every target met), one line each."""
+    task = summary["task"]
+    if summary["completed"]:
+        return []
+    if not summary["held"]:
+        return ["held: the object was dropped"]
+    if task == "hold":
+        return ["completed: the pull outlasts the run (--pull-start + --pull-duration > --duration)"]
+    if task == "pinch":
+        from .pinch import PINCH_REACHED_SHARE
+
+        if not summary["trajectory_ran"]:
+            return ["completed: the trajectory did not run to its end"]
+        return [f"depth: reached {summary['reached_depth_mm']:.2f} mm of {summary['depth_mm']:.1f} mm "
+                f"(target {100 * PINCH_REACHED_SHARE:.0f} %)"]
+    from .twiddle import TWIDDLE_REACHED_SHARE
+
+    if not summary["trajectory_ran"]:
+        return ["completed: the trajectory did not run to its end"]
+    return [f"angle: reached {summary['achieved_pos_deg']:+.1f} / {summary['achieved_neg_deg']:+.1f} "
+            f"deg of +-{summary['amplitude_deg']:.1f} ({100 * summary['ratio']:.0f} %, target "
+            f"{100 * TWIDDLE_REACHED_SHARE:.0f} %)"]
+
+
+def _finish_summary(result, outputs: dict, summary: dict) -> int:
+    """_finish for the tasks whose verdict is the summary's completed: MISSED lines, exit 1."""
+    missed = _summary_missed(summary)
+    summary["missed"] = "; ".join(missed)
+    rc = _finish(result, outputs, summary, ok=not missed)
+    for m in missed:
+        print(f"  MISSED: {m}")
+    return 1 if missed else rc
+
+
+def _cycles(args: argparse.Namespace) -> int:
+    if not 1 <= args.cycles <= 1000:
+        raise ArgumentError(f"--cycles must be an integer in [1, 1000], got {args.cycles}")
+    return args.cycles
+
+
+def add_hold_arguments(p: argparse.ArgumentParser) -> None:
+    _common(p, "hold")
+    p.add_argument("--duration", type=float, default=3.0, help="simulated seconds (default 3)")
+    p.add_argument("--pull", type=float, default=2.0,
+                   help="pull on the object along palm -x, N (default 2; 0 = none)")
+    p.add_argument("--pull-start", type=float, default=1.0, help="s (default 1)")
+    p.add_argument("--pull-duration", type=float, default=1.0, help="s (default 1)")
+    p.add_argument("--friction", type=float, default=None,
+                   help="the object's lateral friction, the effective fingertip mu (default: "
+                        "the object URDF's)")
+
+
+def cli_hold(args: argparse.Namespace) -> int:
+    from .hold import hold_summary, run_hold
+
+    duration = number(args, "--duration", positive=True)
+    if duration > 3600:
+        raise ArgumentError(f"--duration {duration} s: at most 3600 s simulated")
+    pull = number(args, "--pull")
+    start = number(args, "--pull-start")
+    length = number(args, "--pull-duration")
+    if args.friction is not None:
+        number(args, "--friction", positive=True)
+    out = _check_common(args)
+    print(f"dexhand run hold: {args.object}, {duration:.1f} s simulated, {pull:.1f} N pull from "
+          f"{start:.1f} s for {length:.1f} s", flush=True)
+    result = run_hold(object=args.object, duration=duration, pull_force=pull, pull_start=start,
+                      pull_duration=length, seed=args.seed, friction=args.friction,
+                      plot=out["plot"], progress=duration >= 10, mass=args.mass,
+                      tension_noise=args.tension_noise)
+    return _finish_summary(result, out, hold_summary(result, args.seed))
+
+
+def add_pinch_arguments(p: argparse.ArgumentParser) -> None:
+    _common(p, "pinch", plant=False)
+    p.add_argument("--depth", type=float, default=0.01,
+                   help="travel toward the palm, m (default 0.01, at most 0.05)")
+    p.add_argument("--period", type=float, default=2.0, help="s per cycle (default 2)")
+    p.add_argument("--cycles", type=int, default=1, help="cycles (default 1)")
+
+
+def cli_pinch(args: argparse.Namespace) -> int:
+    from .pinch import pinch_summary, run_pinch
+
+    depth = number(args, "--depth", positive=True)
+    if depth > 0.05:
+        raise ArgumentError(f"--depth {depth} m: at most 0.05 m (the fingers' reach; the unit is m)")
+    period = number(args, "--period", positive=True)
+    cycles = _cycles(args)
+    out = _check_common(args)
+    print(f"dexhand run pinch: {args.object}, {1e3 * depth:.1f} mm toward the palm and back in "
+          f"{period:.1f} s, {cycles} cycle(s)", flush=True)
+    result = run_pinch(object=args.object, depth=depth, period=period, cycles=cycles,
+                       seed=args.seed, plot=out["plot"], progress=True)
+    return _finish_summary(result, out, pinch_summary(result, args.seed))
+
+
+def add_twiddle_arguments(p: argparse.ArgumentParser) -> None:
+    _common(p, "twiddle", plant=False)
+    p.add_argument("--angle", type=float, default=10.0,
+                   help="amplitude, deg (default 10, at most 90)")
+    p.add_argument("--period", type=float, default=4.0, help="s per cycle (default 4)")
+    p.add_argument("--cycles", type=int, default=1, help="cycles (default 1)")
+
+
+def cli_twiddle(args: argparse.Namespace) -> int:
+    from .twiddle import run_twiddle, twiddle_summary
+
+    angle = number(args, "--angle", positive=True)
+    if angle > 90:
+        raise ArgumentError(f"--angle {angle} deg: at most 90 deg (the unit is deg)")
+    period = number(args, "--period", positive=True)
+    cycles = _cycles(args)
+    out = _check_common(args)
+    print(f"dexhand run twiddle: {args.object}, +-{angle:.0f} deg, {period:.1f} s per cycle, "
+          f"{cycles} cycle(s)", flush=True)
+    result = run_twiddle(object=args.object, angle=angle, period=period, cycles=cycles,
+                         seed=args.seed, plot=out["plot"], progress=True)
+    return _finish_summary(result, out, twiddle_summary(result, args.seed))
+
+
 #: task name -> (help, add_arguments, cli_main)
 TASKS = {
+    "hold": ("grasp the block (grasp reflex), hold it through a pull along palm -x",
+             add_hold_arguments, cli_hold),
+    "pinch": ("grasp the object, move it toward the palm and back (seed 004 sec. 5)",
+              add_pinch_arguments, cli_pinch),
+    "twiddle": ("grasp the object, rotate it back and forth about the thumb's contact normal "
+                "(seed 004 sec. 5)", add_twiddle_arguments, cli_twiddle),
     "slip": ("hold the block and pull it tangentially, with or without the slip reflex "
              "(seed 004 fig. 5)", add_slip_arguments, cli_slip),
     "torque-sense": ("hold the block and tell an external torque's direction and trend from "
