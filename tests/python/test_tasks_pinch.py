@@ -99,3 +99,51 @@ def test_cli_runs_the_pinch(capsys):
     assert main(["run", "pinch", "--depth", "0.005", "--period", "1.0", "--plot", ""]) == 0
     out = capsys.readouterr().out
     assert "pinch block: HELD" in out and "RMS" in out
+
+
+def test_stepped_profile_goes_through_the_levels_with_exact_derivatives():
+    from dexhand.tasks.pinch import stepped
+
+    levels, move, dwell = (0.01, 0.02, 0.0), 1.0, 0.5
+    for k, lv in enumerate(levels):
+        assert stepped(k * 1.5 + 1.0, levels, move, dwell)[0] == pytest.approx(lv)  # end of move
+        assert stepped(k * 1.5 + 1.4, levels, move, dwell) == (pytest.approx(lv), 0.0, 0.0)
+    # Velocity and acceleration are the derivatives of the value (central differences).
+    h = 1e-6
+    for s in (0.3, 1.9, 3.7):
+        x0, v, a = stepped(s, levels, move, dwell)
+        xp, vp, _ = stepped(s + h, levels, move, dwell)
+        xm, vm, _ = stepped(s - h, levels, move, dwell)
+        assert v == pytest.approx((xp - xm) / (2 * h), abs=1e-7)
+        assert a == pytest.approx((vp - vm) / (2 * h), abs=1e-5)
+
+
+def test_stepped_pinch_reports_each_level_and_names_what_it_missed(capsys, tmp_path):
+    """Issue 14's stepped pinch (seed 004: "down approximately 1 cm at a time, and return"):
+    0-1-2-3-2-1-0 cm, each level within 1 mm and the tilt under 3 deg. Measured at seed 0
+    (block): 10.8, 21.6, 27.6, 20.4, 9.5, -1.6 mm, tilt 4.4 deg: the first level is reached,
+    the 30 mm one is not -- from ~20 mm the tendon rows cannot be met (the thumb MCP flexor,
+    tendon 2, would need more than its 50 N limit, urdf/README.md), the distribution drops
+    them and that tendon saturates. The target stays the seed's: the run exits 1 and names
+    the levels it missed; what is asserted here is that the report is the truth."""
+    out = tmp_path / "pinch.json"
+    rc = main(["run", "pinch", "--steps", "0.01,0.02,0.03,0.02,0.01,0", "--plot", "",
+               "--json", str(out)])
+    import json
+
+    d = json.loads(out.read_text())
+    stdout = capsys.readouterr().out
+    assert d["steps_m"] == [0.01, 0.02, 0.03, 0.02, 0.01, 0.0]
+    assert len(d["levels_m"]) == 6
+    assert abs(d["levels_m"][0] - 0.01) < 0.001  # the first centimetre is reached
+    missed_levels = [lv for lv, r in zip(d["steps_m"], d["levels_m"]) if abs(r - lv) > 0.001]
+    assert (rc == 1) == bool(missed_levels or d["max_tilt_deg"] >= 3.0 or not d["held"])
+    for lv in missed_levels:
+        assert f"MISSED: level {1e3 * lv:.0f} mm" in stdout
+    assert d["completed"] == (rc == 0)
+
+
+def test_cli_refuses_bad_steps(capsys):
+    for bad in ("0.01,abc", "0.01,-0.01", "0.01,0.2", "nan"):
+        assert main(["run", "pinch", "--steps", bad, "--plot", ""]) == 2
+        assert "--steps" in capsys.readouterr().err

@@ -8,6 +8,13 @@ pinch synergy translates the object "perpendicularly to the palm", i.e. along pa
 is tangential to all three contacts, so it is carried by friction, as in the seed's
 fig. 2. The reference is a minimum-jerk out-and-back profile; pose, twist and
 acceleration are its value and exact derivatives.
+
+Stepped (``steps``, `dexhand run pinch --steps 0.01,0.02,0.03,0.02,0.01,0`; issue 14):
+levels reached at seed 0, block: 10.8, 21.6, 27.6, 20.4, 9.5, -1.6 mm, tilt 4.4 deg (the
+targets, within 1 mm and under 3 deg, are met at 10 mm only); cassette 11.5, 22.7, 23.8 mm
+then dropped; card dropped at once. What bounds the block: from ~20 mm the tendon rows of
+the distribution cannot be met (the thumb MCP flexor, tendon 2, needs more than its 50 N),
+they are dropped on 6530 of the run's ticks and that tendon saturates on 6287.
 """
 
 from __future__ import annotations
@@ -24,10 +31,33 @@ from dexhand.sim import Simulation
 from .registry import TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
                      lock_step_config)
-from .manipulate import (ObjectTrajectoryTask, manipulation_config, quat_to_matrix, rotation_vector,
-                         there_and_back)
+from .manipulate import (ObjectTrajectoryTask, manipulation_config, min_jerk, quat_to_matrix,
+                         rotation_vector, there_and_back)
 
 PINCH_DIRECTION = np.array([0.0, 0.0, -1.0])  # palm -z: toward the palm face
+
+#: Stepped pinch (issue 14, seed 004 "approximately 1 cm at a time"): each level is reached
+#: when the true displacement at the end of its dwell is within this of the level (m), and
+#: the object's rotation stays under STEP_TILT_DEG.
+STEP_TOLERANCE_M = 0.001
+STEP_TILT_DEG = 3.0
+
+
+def stepped(s: float, levels, step_time: float, dwell: float) -> tuple[float, float, float]:
+    """Displacement (m) through ``levels`` (m, from 0): each move minimum jerk over
+    ``step_time`` s, then ``dwell`` s at the level; value and its two time derivatives."""
+    leg = step_time + dwell
+    prev = 0.0
+    for k, level in enumerate(levels):
+        r = s - k * leg
+        if r < 0.0:
+            break
+        if r < step_time:
+            u, du, ddu = min_jerk(r / step_time)
+            d = level - prev
+            return prev + d * u, d * du / step_time, d * ddu / step_time ** 2
+        prev = level
+    return prev, 0.0, 0.0
 
 
 @dataclasses.dataclass
@@ -52,9 +82,22 @@ class PinchResult(ControllerCounters):
     t_manipulate: float = 0.0
     recording: object = dataclasses.field(repr=False, default=None)
     reference: np.ndarray = dataclasses.field(repr=False, default=None)  # (n, 3) ref displacement
+    levels_m: tuple = ()          # stepped pinch: the commanded levels (m); () for out-and-back
+    reached_levels_m: tuple = ()  # the true displacement at the end of each level's dwell (m)
+
+    def steps_ok(self) -> bool:
+        """Stepped: every level within STEP_TOLERANCE_M and the tilt under STEP_TILT_DEG."""
+        return (all(abs(r - lv) <= STEP_TOLERANCE_M for lv, r in zip(self.levels_m, self.reached_levels_m))
+                and self.max_rotation_deg < STEP_TILT_DEG)
 
     def lines(self) -> list[str]:
         verdict = "HELD" if self.held else "DROPPED"
+        steps = []
+        if self.levels_m:
+            steps = ["  steps (mm, commanded -> reached): " + ", ".join(
+                f"{1e3 * lv:.0f} -> {1e3 * r:.2f}" for lv, r in zip(self.levels_m, self.reached_levels_m))
+                + f"; tilt max {self.max_rotation_deg:.2f} deg (targets: within "
+                  f"{1e3 * STEP_TOLERANCE_M:.0f} mm, under {STEP_TILT_DEG:.0f} deg)"]
         return [
             f"pinch {self.object}: {verdict}; {self.cycles} x {self.depth_mm:.1f} mm toward the palm "
             f"and back in {self.period_s:.1f} s ({self.duration:.1f} s simulated, "
@@ -66,6 +109,7 @@ class PinchResult(ControllerCounters):
             f"  reached {self.reached_depth_mm:.2f} mm of {self.depth_mm:.1f} mm; back to "
             f"{self.final_offset_mm:.2f} mm from the start; off-axis max {self.off_axis_max_mm:.2f} mm; "
             f"rotation max {self.max_rotation_deg:.2f} deg",
+            *steps,
             f"  slip reflex: {self.slip_firings} firing(s), peak grip {self.peak_grip_n:.2f} N",
             *self.counter_lines(),
         ]
@@ -87,10 +131,17 @@ def reference_at(task: ObjectTrajectoryTask, t: np.ndarray) -> np.ndarray:
 def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, cycles: int = 1,
               dwell: float = 0.0, direction=PINCH_DIRECTION, settle: float = 0.5, seed: int = 0,
               config: dexhand.ControllerConfig | None = None, plot: str | Path | None = None,
-              progress: bool = False) -> PinchResult:
+              progress: bool = False, steps=None, step_time: float = 1.0,
+              step_dwell: float = 0.5) -> PinchResult:
     """Grasp ``object`` (CLOSE -> HOLD for 0.5 s), then MANIPULATE it ``depth`` m along
     ``direction`` (palm frame; default -z, toward the palm) and back in ``period`` s,
-    ``cycles`` times, and hold ``settle`` s more."""
+    ``cycles`` times, and hold ``settle`` s more.
+
+    ``steps`` (m, e.g. (0.01, 0.02, 0.03, 0.02, 0.01, 0)): instead, a stepped pinch (seed 004
+    "down approximately 1 cm at a time, and return"): each level in ``step_time`` s
+    (minimum jerk), held ``step_dwell`` s; ``depth`` is then the deepest level and
+    ``period`` the whole motion. The reached level is the true displacement at the end of
+    each dwell."""
     direction = np.asarray(direction, dtype=float)
     direction = direction / np.linalg.norm(direction)
     sim = Simulation(object=object, seed=seed)
@@ -99,12 +150,23 @@ def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, c
     cfg.gravity = sim.gravity_palm
     ctrl = dexhand.GraspController(sim.hand, cfg)
 
+    levels = tuple(float(x) for x in steps) if steps is not None else ()
+    if levels:
+        if not all(np.isfinite(x) and 0.0 <= x <= 0.05 for x in levels):
+            sim.close()
+            raise ValueError(f"pinch: steps must be levels in [0, 0.05] m, got {levels}")
+        depth, period, cycles, dwell = max(levels), len(levels) * (step_time + step_dwell), 1, 0.0
+
     def trajectory(s, base):
-        u, du, ddu = there_and_back(s, period, cycles, dwell)
+        if levels:
+            x, dx, ddx = stepped(s, levels, step_time, step_dwell)
+        else:
+            u, du, ddu = there_and_back(s, period, cycles, dwell)
+            x, dx, ddx = depth * u, depth * du, depth * ddu
         pose = base.copy()
-        pose[:3, 3] = base[:3, 3] + depth * u * direction
-        twist = np.concatenate([depth * du * direction, np.zeros(3)])
-        accel = np.concatenate([depth * ddu * direction, np.zeros(3)])
+        pose[:3, 3] = base[:3, 3] + x * direction
+        twist = np.concatenate([dx * direction, np.zeros(3)])
+        accel = np.concatenate([ddx * direction, np.zeros(3)])
         return pose, twist, accel
 
     task = ObjectTrajectoryTask(ctrl, trajectory, dt=sim.dt)
@@ -132,8 +194,14 @@ def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, c
     rot = np.degrees(np.linalg.norm(rotation_vector(quat_to_matrix(a["object_quaternion_true"][i0::10]) @ R0.T),
                                     axis=-1))
     completed = t[-1] - task.t_manipulate >= motion
-    # Held: back within 5 mm of where it started, not fallen, still touched by >= 2 fingers.
-    held = bool(np.linalg.norm(true_disp[-1]) < 0.005 and p[-1][2] > p[0][2] - 0.02
+    reached_levels = ()
+    if levels:
+        ends = [task.t_manipulate + (k + 1) * (step_time + step_dwell) for k in range(len(levels))]
+        reached_levels = tuple(float(true_disp[min(int(np.searchsorted(t, te)) - 1, len(t) - 1)] @ direction)
+                               for te in ends)
+    # Held: within 5 mm of where the reference ends (the start, for out-and-back), not
+    # fallen, still touched by >= 2 fingers.
+    held = bool(np.linalg.norm(true_disp[-1] - ref_disp[-1]) < 0.005 and p[-1][2] > p[0][2] - 0.02
                 and a["status_num_contacts"][-1] >= 2)
     result = PinchResult(
         object=object, depth_mm=1e3 * depth, period_s=period, cycles=cycles, duration=duration,
@@ -143,7 +211,7 @@ def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, c
         off_axis_max_mm=float(across.max()), max_rotation_deg=float(max(rot)),
         closing_time_s=float(hold_from - t[0]), t_manipulate=float(task.t_manipulate),
         real_time_factor=float(duration / wall), recording=rec, reference=ref_disp,
-        **controller_counters(a, i0))
+        levels_m=levels, reached_levels_m=reached_levels, **controller_counters(a, i0))
     if plot is not None:
         plot_pinch(result, Path(plot), direction)
     sim.close()
@@ -163,6 +231,8 @@ def pinch_summary(result: PinchResult, seed: int) -> dict:
     a = result.recording.arrays
     i0 = min(int(np.searchsorted(a["t"], result.t_manipulate)), len(a["t"]) - 1)
     reached = result.reached_depth_mm >= PINCH_REACHED_SHARE * result.depth_mm
+    if result.levels_m:  # stepped: every level within 1 mm, the tilt under 3 deg
+        reached = result.steps_ok()
     completed = result.completed and result.held and reached
     outcome = "dropped" if not result.held else "held" if completed else "missed"
     d = common_summary("pinch", result.object, seed, result, a, i0, completed, outcome)
@@ -171,7 +241,8 @@ def pinch_summary(result: PinchResult, seed: int) -> dict:
              rms_error_mm=result.rms_error_mm, max_error_mm=result.max_error_mm,
              reached_depth_mm=result.reached_depth_mm, final_offset_mm=result.final_offset_mm,
              off_axis_max_mm=result.off_axis_max_mm, max_rotation_deg=result.max_rotation_deg,
-             closing_time_s=result.closing_time_s)
+             max_tilt_deg=result.max_rotation_deg, closing_time_s=result.closing_time_s,
+             steps_m=list(result.levels_m), levels_m=list(result.reached_levels_m))
     return d
 
 

@@ -206,6 +206,16 @@ def _summary_missed(summary: dict) -> list[str]:
 
         if not summary["trajectory_ran"]:
             return ["completed: the trajectory did not run to its end"]
+        if summary["steps_m"]:
+            from .pinch import STEP_TILT_DEG, STEP_TOLERANCE_M
+
+            out = [f"level {1e3 * lv:.0f} mm: reached {1e3 * r:.2f} mm (target within "
+                   f"{1e3 * STEP_TOLERANCE_M:.0f} mm)"
+                   for lv, r in zip(summary["steps_m"], summary["levels_m"])
+                   if abs(r - lv) > STEP_TOLERANCE_M]
+            if summary["max_tilt_deg"] >= STEP_TILT_DEG:
+                out.append(f"tilt: {summary['max_tilt_deg']:.2f} deg (target under {STEP_TILT_DEG:.0f} deg)")
+            return out
         return [f"depth: reached {summary['reached_depth_mm']:.2f} mm of {summary['depth_mm']:.1f} mm "
                 f"(target {100 * PINCH_REACHED_SHARE:.0f} %)"]
     from .twiddle import TWIDDLE_REACHED_SHARE
@@ -272,6 +282,24 @@ def add_pinch_arguments(p: argparse.ArgumentParser) -> None:
                    help="travel toward the palm, m (default 0.01, at most 0.05)")
     p.add_argument("--period", type=float, default=2.0, help="s per cycle (default 2)")
     p.add_argument("--cycles", type=int, default=1, help="cycles (default 1)")
+    p.add_argument("--steps", default="", metavar="L1,L2,...",
+                   help="stepped pinch instead: levels toward the palm, m (e.g. "
+                        "0.01,0.02,0.03,0.02,0.01,0; each in [0, 0.05]); --depth, --period, "
+                        "--cycles are then unused")
+    p.add_argument("--step-time", type=float, default=1.0, help="s per step's move (default 1)")
+    p.add_argument("--step-dwell", type=float, default=0.5, help="s held at each level (default 0.5)")
+
+
+def _steps(text: str):
+    if not text:
+        return None
+    try:
+        v = [float(x) for x in text.split(",")]
+    except ValueError:
+        raise ArgumentError(f"--steps {text!r}: expected levels in m separated by commas") from None
+    if not v or len(v) > 100 or not all(math.isfinite(x) and 0.0 <= x <= 0.05 for x in v):
+        raise ArgumentError(f"--steps {text!r}: 1 to 100 levels, each in [0, 0.05] m")
+    return v
 
 
 def cli_pinch(args: argparse.Namespace) -> int:
@@ -282,11 +310,19 @@ def cli_pinch(args: argparse.Namespace) -> int:
         raise ArgumentError(f"--depth {depth} m: at most 0.05 m (the fingers' reach; the unit is m)")
     period = number(args, "--period", positive=True)
     cycles = _cycles(args)
+    steps = _steps(args.steps)
+    step_time = number(args, "--step-time", positive=True)
+    step_dwell = number(args, "--step-dwell")
     out = _check_common(args)
-    print(f"dexhand run pinch: {args.object}, {1e3 * depth:.1f} mm toward the palm and back in "
-          f"{period:.1f} s, {cycles} cycle(s)", flush=True)
+    if steps:
+        print(f"dexhand run pinch: {args.object}, steps {', '.join(f'{1e3 * x:.0f}' for x in steps)} mm "
+              f"toward the palm, {step_time:.1f} s each + {step_dwell:.1f} s held", flush=True)
+    else:
+        print(f"dexhand run pinch: {args.object}, {1e3 * depth:.1f} mm toward the palm and back in "
+              f"{period:.1f} s, {cycles} cycle(s)", flush=True)
     result = run_pinch(object=args.object, depth=depth, period=period, cycles=cycles,
-                       seed=args.seed, plot=out["plot"], progress=True)
+                       seed=args.seed, plot=out["plot"], progress=True, steps=steps,
+                       step_time=step_time, step_dwell=step_dwell)
     return _finish_summary(result, out, pinch_summary(result, args.seed))
 
 
