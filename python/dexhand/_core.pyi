@@ -557,7 +557,7 @@ class ControllerConfig(metaclass=_pybind11_type):
     def tendon_rows(self, value: int) -> None: ...
     @property
     def tendon_margin(self) -> float:
-        """tension kept free below T_max by the tendon-aware distribution ([0, 20] N)"""
+        """tension kept free below T_max by the tendon-aware distribution ([0, 45] N)"""
     @tendon_margin.setter
     def tendon_margin(self, value: float) -> None: ...
     @property

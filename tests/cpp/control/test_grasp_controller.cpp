@@ -3,6 +3,7 @@
 // second order for the object pose (K_u, K_v) and first order for the internal force
 // (K_s); faults end in the safe command and are counted; step() allocates nothing.
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -375,6 +376,57 @@ TEST(GraspController, HybridStiffnessMovesAFreeFingertipToItsTarget) {
   forward_kinematics(hand(), d, plant.q());
   // Gravity is compensated, so the residual is what the posture task pulls (< 1 mm).
   EXPECT_LT((d.tip_pose[1].block<3, 1>(0, 3) - target).norm(), 1e-3);
+}
+
+}  // namespace
+}  // namespace dexhand
+
+namespace dexhand {
+namespace {
+
+TEST(GraspController, Issue14TendonRowsKeepTheCommandUnderTmaxLessTheMargin) {
+  // The rows' ceiling is T_max - tendon_margin (urdf/README.md: T_max 50 N). First the
+  // peak tensions this hold commands without the rows at a 2 N and a 4 N grip; then, at
+  // 4 N with the margin set so that the ceiling lies half-way between the two (a grip the
+  // tendons can carry in part), the rows must keep every commanded tension under the ceiling
+  // (to the one-tick lag of the internal-force correction they carry, < 0.5 N), with the
+  // QP feasible (rows never dropped), the status' slack >= 0, and the object still held.
+  auto run = [](int rows, double margin, double grip, double& t_peak, double& slack_min, std::int64_t& dropped,
+                double& pos_err) {
+    ControllerConfig cfg = test_config();
+    cfg.tendon_rows = rows;
+    cfg.tendon_margin = margin;
+    Loop loop(cfg);
+    loop.ctrl.set_mode(Mode::kHold);
+    loop.ctrl.set_grip(grip);
+    t_peak = 0.0;
+    slack_min = std::numeric_limits<double>::infinity();
+    pos_err = 0.0;
+    for (int k = 0; k < 600; ++k) {
+      loop.tick();
+      ASSERT_EQ(loop.ctrl.status().faults, 0u) << "tick " << k << " rows " << rows;
+      if (k < 50) continue;
+      ASSERT_EQ(loop.ctrl.status().num_contacts, 3);
+      t_peak = std::max(t_peak, loop.ctrl.command().tension.maxCoeff());
+      slack_min = std::min(slack_min, loop.ctrl.status().tendon_slack);
+      pos_err = std::max(pos_err, loop.ctrl.status().position_error.norm());
+    }
+    dropped = loop.ctrl.status().tendon_rows_dropped_ticks;
+  };
+  double off_peak = 0.0, on_peak = 0.0, off_slack = 0.0, on_slack = 0.0, off_err = 0.0, on_err = 0.0;
+  std::int64_t off_dropped = 0, on_dropped = 0;
+  double base_peak = 0.0, base_slack = 0.0, base_err = 0.0;
+  std::int64_t base_dropped = 0;
+  run(0, 1.0, 2.0, base_peak, base_slack, base_dropped, base_err);  // the default 2 N grip
+  run(0, 1.0, 4.0, off_peak, off_slack, off_dropped, off_err);      // a 4 N grip
+  ASSERT_GT(off_peak, base_peak + 2.0) << "the grip must load some tendon";
+  const double ceiling = 0.5 * (base_peak + off_peak);  // between what 2 N and 4 N need
+  run(1, 50.0 - ceiling, 4.0, on_peak, on_slack, on_dropped, on_err);
+  EXPECT_LT(on_peak, ceiling + 0.5) << "without the rows: " << off_peak << " N";
+  EXPECT_EQ(on_dropped, 0);
+  EXPECT_GE(on_slack, -1e-6);
+  EXPECT_TRUE(std::isinf(off_slack));  // no rows: +inf by definition
+  EXPECT_LT(on_err, 1e-3);             // the sphere is still held where it was (m)
 }
 
 }  // namespace
