@@ -133,10 +133,12 @@ def test_stepped_pinch_reports_each_level_and_names_what_it_missed(capsys, tmp_p
 
     d = json.loads(out.read_text())
     stdout = capsys.readouterr().out
-    assert d["steps_m"] == [0.01, 0.02, 0.03, 0.02, 0.01, 0.0]
-    assert len(d["levels_m"]) == 6
-    assert abs(d["levels_m"][0] - 0.01) < 0.001  # the first centimetre is reached
-    missed_levels = [lv for lv, r in zip(d["steps_m"], d["levels_m"]) if abs(r - lv) > 0.001]
+    steps = [float(x) for x in d["steps_m"].split(",")]  # flat, comma-separated (CSV rows)
+    levels = [float(x) for x in d["levels_m"].split(",")]
+    assert steps == [0.01, 0.02, 0.03, 0.02, 0.01, 0.0]
+    assert len(levels) == 6
+    assert abs(levels[0] - 0.01) < 0.001  # the first centimetre is reached
+    missed_levels = [lv for lv, r in zip(steps, levels) if abs(r - lv) > 0.001]
     assert (rc == 1) == bool(missed_levels or d["max_tilt_deg"] >= 3.0 or not d["held"])
     for lv in missed_levels:
         assert f"MISSED: level {1e3 * lv:.0f} mm" in stdout

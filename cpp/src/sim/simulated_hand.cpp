@@ -173,7 +173,8 @@ void SimulatedHand::record_status(const ControllerStatus& s) {
         {"status_slip_ratio", {kNumFingers}}, {"status_gap", {kNumFingers}},
         {"status_near_singular", {kNumFingers}},
         // issue 14: the tendon-aware distribution's slack and fallback
-        {"status_tendon_slack", {}}, {"status_tendon_rows_dropped", {}}};
+        {"status_tendon_slack", {}}, {"status_tendon_rows_dropped", {}},
+        {"status_tendon_rows_dropped_ticks", {}}};
     for (const auto& [name, shape] : fields) status_channels_.push_back(r.add(name, shape));
   }
   // Rows of ticks without a status are NaN; a second status in one tick replaces the first.
@@ -233,6 +234,7 @@ void SimulatedHand::record_status(const ControllerStatus& s) {
   }
   scalar(s.tendon_slack);
   scalar(s.tendon_rows_dropped ? 1.0 : 0.0);
+  scalar(static_cast<double>(s.tendon_rows_dropped_ticks));
 }
 
 void SimulatedHand::record(const TendonVector& sent, int mode, const Eigen::Vector3d& force_world,

@@ -124,6 +124,9 @@ def hold_summary(result: HoldResult, seed: int) -> dict:
              max_displacement_mm=result.max_displacement_mm,
              final_displacement_mm=result.final_displacement_mm,
              closing_time_s=result.closing_time_s, max_slip_ratio=result.max_slip_ratio)
+    from .task_cli import summary_missed
+
+    d["missed"] = "; ".join(summary_missed(d))  # the targets not met, as `dexhand run` prints them
     return d
 
 

@@ -242,7 +242,13 @@ def pinch_summary(result: PinchResult, seed: int) -> dict:
              reached_depth_mm=result.reached_depth_mm, final_offset_mm=result.final_offset_mm,
              off_axis_max_mm=result.off_axis_max_mm, max_rotation_deg=result.max_rotation_deg,
              max_tilt_deg=result.max_rotation_deg, closing_time_s=result.closing_time_s,
-             steps_m=list(result.levels_m), levels_m=list(result.reached_levels_m))
+             # Stepped: the commanded and the reached levels (m), comma-separated (flat
+             # columns: a sweep's CSV takes no lists); "" for an out-and-back pinch.
+             steps_m=",".join(f"{x:.6g}" for x in result.levels_m),
+             levels_m=",".join(f"{x:.6g}" for x in result.reached_levels_m))
+    from .task_cli import summary_missed
+
+    d["missed"] = "; ".join(summary_missed(d))  # the targets not met, as `dexhand run` prints them
     return d
 
 

@@ -191,7 +191,7 @@ def cli_torque_sense(args: argparse.Namespace) -> int:
 
 
 # ------------------------------------------------------------------ hold, pinch, twiddle
-def _summary_missed(summary: dict) -> list[str]:
+def summary_missed(summary: dict) -> list[str]:
     """The targets a hold/pinch/twiddle summary did not meet (registry: completed means held
     and every target met), one line each."""
     task = summary["task"]
@@ -209,9 +209,11 @@ def _summary_missed(summary: dict) -> list[str]:
         if summary["steps_m"]:
             from .pinch import STEP_TILT_DEG, STEP_TOLERANCE_M
 
+            steps = [float(x) for x in summary["steps_m"].split(",")]
+            levels = [float(x) for x in summary["levels_m"].split(",")]
             out = [f"level {1e3 * lv:.0f} mm: reached {1e3 * r:.2f} mm (target within "
                    f"{1e3 * STEP_TOLERANCE_M:.0f} mm)"
-                   for lv, r in zip(summary["steps_m"], summary["levels_m"])
+                   for lv, r in zip(steps, levels)
                    if abs(r - lv) > STEP_TOLERANCE_M]
             if summary["max_tilt_deg"] >= STEP_TILT_DEG:
                 out.append(f"tilt: {summary['max_tilt_deg']:.2f} deg (target under {STEP_TILT_DEG:.0f} deg)")
@@ -229,8 +231,8 @@ def _summary_missed(summary: dict) -> list[str]:
 
 def _finish_summary(result, outputs: dict, summary: dict) -> int:
     """_finish for the tasks whose verdict is the summary's completed: MISSED lines, exit 1."""
-    missed = _summary_missed(summary)
-    summary["missed"] = "; ".join(missed)
+    missed = summary_missed(summary)
+    summary["missed"] = "; ".join(missed)  # also set by the summary functions
     rc = _finish(result, outputs, summary, ok=not missed)
     for m in missed:
         print(f"  MISSED: {m}")

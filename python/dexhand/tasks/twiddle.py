@@ -209,6 +209,9 @@ def twiddle_summary(result: TwiddleResult, seed: int) -> dict:
              off_axis_rotation_max_deg=result.off_axis_rotation_max_deg,
              rms_position_error_mm=result.rms_position_error_mm,
              final_angle_deg=result.final_angle_deg, closing_time_s=result.closing_time_s)
+    from .task_cli import summary_missed
+
+    d["missed"] = "; ".join(summary_missed(d))  # the targets not met, as `dexhand run` prints them
     return d
 
 
