@@ -89,6 +89,10 @@ controller:
   max_object_acceleration: 20.0
   # wall-clock bound on one force-distribution solve (0 = none); [0, 10000] us
   qp_time_limit_us: 200.0
+  # 1: the force distribution keeps every grasp finger's tendons within their limits (rows of the QP); an integer in [0, 1]
+  tendon_rows: 1
+  # tension kept free below T_max by the tendon-aware distribution; [0, 45] N
+  tendon_margin: 1.0
   # --- Redundancy
   # null-space posture stiffness toward the posture captured at the mode change; [0, 100] N m/rad
   posture_kp: 0.05
