@@ -125,11 +125,15 @@ def rotation_vector(R: np.ndarray) -> np.ndarray:
     return scale[..., None] * v
 
 
+#: s held in HOLD before MANIPULATE begins (ObjectTrajectoryTask's and GraspSequence's default).
+HOLD_BEFORE_MANIPULATE = 0.5
+
+
 class ObjectTrajectoryTask(GraspTask):
     """CLOSE -> HOLD -> MANIPULATE along ``trajectory`` (see the module docstring)."""
 
     def __init__(self, controller: dexhand.GraspController, trajectory: Trajectory,
-                 hold_before_then: float = 0.5, dt: float = 1e-3, **kw):
+                 hold_before_then: float = HOLD_BEFORE_MANIPULATE, dt: float = 1e-3, **kw):
         super().__init__(controller, then=self._then, hold_before_then=hold_before_then, **kw)
         self.trajectory = trajectory
         self.dt = dt
@@ -160,3 +164,30 @@ class ObjectTrajectoryTask(GraspTask):
         pose, twist, accel = self.trajectory(s, self.base)
         self.controller.set_object_reference(pose, twist, accel)
         self.reference.append((t + self.dt, pose))
+
+
+def run_trajectory_task(sim, ctrl: dexhand.GraspController, trajectory: Trajectory,
+                        cpp_trajectory: dexhand.ObjectTrajectory | None, duration: float,
+                        progress: bool = False):
+    """Drive ``ctrl`` CLOSE -> HOLD -> MANIPULATE along ``trajectory`` for ``duration`` s:
+    in the C++ lock-step loop with ``cpp_trajectory`` (the same reference in C++:
+    dexhand.MinJerkThereAndBack, TurnBackAndForth) where report.use_lock_step(sim,
+    bit_identical=False) (report.TASK_LOOP = "cpp": the base pose is Eigen's), else
+    (or when ``cpp_trajectory`` is None: no C++ twin, e.g. the stepped pinch) through an
+    ObjectTrajectoryTask in the Python loop. Returns (recording, task); task is the
+    ObjectTrajectoryTask or a report.SequenceRun with its ``reference`` list rebuilt from
+    ``trajectory`` on the C++ loop's base and t_manipulate (the (t + dt, pose) the Python
+    task records each tick from t_manipulate on)."""
+    from .report import run_sequence_task, use_lock_step
+
+    if cpp_trajectory is None or not use_lock_step(sim, bit_identical=False):
+        task = ObjectTrajectoryTask(ctrl, trajectory, dt=sim.dt)
+        return sim.run(task, duration=duration, progress=progress), task
+    rec, run = run_sequence_task(sim, ctrl, duration, progress, trajectory=cpp_trajectory,
+                                 hold_before_then=HOLD_BEFORE_MANIPULATE)
+    run.reference = []
+    if run.t_manipulate is not None:
+        t = rec.arrays["t"]
+        run.reference = [(tk + sim.dt, trajectory(tk + sim.dt - run.t_manipulate, run.base)[0])
+                         for tk in t[t >= run.t_manipulate]]
+    return rec, run

@@ -31,8 +31,8 @@ from dexhand.sim import Simulation
 from .registry import TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
                      lock_step_config)
-from .manipulate import (ObjectTrajectoryTask, manipulation_config, min_jerk, quat_to_matrix,
-                         rotation_vector, there_and_back)
+from .manipulate import (HOLD_BEFORE_MANIPULATE, ObjectTrajectoryTask, manipulation_config, min_jerk,
+                         quat_to_matrix, rotation_vector, run_trajectory_task, there_and_back)
 
 PINCH_DIRECTION = np.array([0.0, 0.0, -1.0])  # palm -z: toward the palm face
 
@@ -169,11 +169,12 @@ def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, c
         accel = np.concatenate([ddx * direction, np.zeros(3)])
         return pose, twist, accel
 
-    task = ObjectTrajectoryTask(ctrl, trajectory, dt=sim.dt)
     motion = cycles * (period + dwell)
-    duration = 1.0 + task.hold_before_then + motion + settle  # closing takes < 0.5 s
+    duration = 1.0 + HOLD_BEFORE_MANIPULATE + motion + settle  # closing takes < 0.5 s
+    # The stepped pinch has no C++ twin: it stays on the Python loop.
+    cpp = None if levels else dexhand.MinJerkThereAndBack(direction, depth, period, cycles, dwell)
     wall = time.perf_counter()
-    rec = sim.run(task, duration=duration, progress=progress)
+    rec, task = run_trajectory_task(sim, ctrl, trajectory, cpp, duration, progress)
     wall = time.perf_counter() - wall
     a = rec.arrays
     t = a["t"]

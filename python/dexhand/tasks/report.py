@@ -44,12 +44,77 @@ def lock_step_config(cfg):
     return cfg
 
 
+#: Which loop the tasks run in. "auto": the C++ lock-step loop (Simulation.run_sequence)
+#: where Simulation.lock_step_available() says it can, for the tasks whose C++ run is the
+#: Python run bit for bit (hold, slip, torque-sense: run_grasp_hold), else the Python
+#: per-tick loop (Simulation.run). "cpp": pinch and twiddle in the C++ loop too; their C++
+#: reference starts from a base pose composed in Eigen, not numpy (equal to ~1e-16), which
+#: the contacts grow to microns over a run and, measured, can turn a printed count (an 8 mm
+#: pinch in 1.2 s: 0 QP failures in Python, 1 in C++), so it is not the default.
+#: "python": every task in the Python loop (the reference the C++ loop is tested against,
+#: tests/python/test_task_lock_step.py, and the baseline of scripts/bench_sim.py --tasks).
+TASK_LOOP = "auto"
+
+
+def use_lock_step(sim, bit_identical: bool = True) -> bool:
+    """Whether a task runs in the C++ loop here (TASK_LOOP, sim.lock_step_available());
+    bit_identical: whether the task's C++ run is its Python run bit for bit."""
+    if TASK_LOOP not in ("auto", "cpp", "python"):
+        raise ValueError(f"report.TASK_LOOP must be 'auto', 'cpp' or 'python', got {TASK_LOOP!r}")
+    wanted = TASK_LOOP == "cpp" or (TASK_LOOP == "auto" and bit_identical)
+    return wanted and sim.lock_step_available() is None
+
+
+@dataclasses.dataclass
+class SequenceRun:
+    """What a task reads from a GraspTask after a run in the C++ loop: when HOLD (and
+    MANIPULATE) began and the slip reflex's events, each with its tick time ``t`` as
+    GraspTask.events has it (the event's ``time`` is the t of the controller's step)."""
+
+    t_hold: float | None
+    t_manipulate: float | None
+    base: np.ndarray | None
+    events: list
+    reference: list = dataclasses.field(default_factory=list)  # (t, 4x4 pose), see manipulate
+
+
+def run_sequence_task(sim, ctrl, duration: float, progress: bool = False, **kw):
+    """``sim.run_sequence(ctrl, duration, **kw)`` in tenths when ``progress`` (printed to
+    stderr as Simulation.run does; any cut into calls is the same run). Returns (the
+    recording, a SequenceRun)."""
+    import sys
+    import time
+
+    n = int(round(duration / sim.dt))
+    events: list = []  # each call makes a new LockStepLoop: take its events after each
+    if not progress or n < 10:
+        rec = sim.run_sequence(ctrl, duration, **kw)
+        events += sim.lock_step.slip_events()
+    else:
+        wall0, done, seq = time.perf_counter(), 0, None
+        for k in range(1, 11):
+            upto = n * k // 10
+            rec = sim.run_sequence(ctrl, (upto - done) * sim.dt, sequence=seq, **kw)
+            events += sim.lock_step.slip_events()
+            done, seq = upto, sim.sequence
+            wall = time.perf_counter() - wall0
+            print(f"[sim] t = {sim.time:7.3f} s  ({done}/{n} ticks, "
+                  f"{done * sim.dt / max(wall, 1e-9):.1f}x real time, C++ loop)", file=sys.stderr)
+    seq = sim.sequence
+    events = [dict(e, t=e["time"]) for e in events]
+    return rec, SequenceRun(t_hold=seq.t_hold, t_manipulate=seq.t_manipulate,
+                            base=seq.base if seq.t_manipulate is not None else None, events=events)
+
+
 def run_grasp_hold(sim, cfg, object: str, disturbances, duration: float,
                    progress: bool = False):
     """The run the hold, slip and torque-sense tasks share: ``cfg`` set to the object and
-    the world's palm-frame gravity, a GraspController and its GraspTask (CLOSE, then HOLD),
-    the disturbances added, ``duration`` simulated seconds. Returns (recording, task, wall
-    seconds of the run). The caller closes ``sim``."""
+    the world's palm-frame gravity, a GraspController driven CLOSE, then HOLD, the
+    disturbances added, ``duration`` simulated seconds; in the C++ lock-step loop
+    (dexhand.GraspSequence) where use_lock_step(sim), else through a GraspTask in the Python
+    loop: the same recording bit for bit (tests/python/test_task_lock_step.py). Returns
+    (recording, task, wall seconds of the run); task: the GraspTask or a SequenceRun (both
+    have t_hold and events). The caller closes ``sim``."""
     import time
 
     import dexhand
@@ -58,11 +123,15 @@ def run_grasp_hold(sim, cfg, object: str, disturbances, duration: float,
 
     cfg.object = object
     cfg.gravity = sim.gravity_palm
-    task = GraspTask(dexhand.GraspController(sim.hand, cfg))
+    ctrl = dexhand.GraspController(sim.hand, cfg)
     for d in disturbances:
         sim.add_disturbance(d)
     wall = time.perf_counter()
-    rec = sim.run(task, duration=duration, progress=progress)
+    if use_lock_step(sim):
+        rec, task = run_sequence_task(sim, ctrl, duration, progress)
+    else:
+        task = GraspTask(ctrl)
+        rec = sim.run(task, duration=duration, progress=progress)
     return rec, task, time.perf_counter() - wall
 
 

@@ -28,8 +28,8 @@ import numpy as np
 import dexhand
 from dexhand.sim import Simulation
 
-from .manipulate import (AxisRotation, ObjectTrajectoryTask, cross, manipulation_config, min_jerk,
-                         quat_to_matrix, rotation_vector)
+from .manipulate import (HOLD_BEFORE_MANIPULATE, AxisRotation, cross, manipulation_config, min_jerk,
+                         quat_to_matrix, rotation_vector, run_trajectory_task)
 from .pinch import reference_at
 from .registry import TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
@@ -137,11 +137,11 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
         a_lin = cross(al, r) + cross(w, v)
         return pose, np.concatenate([v, w]), np.concatenate([a_lin, al])
 
-    task = ObjectTrajectoryTask(ctrl, trajectory, dt=sim.dt)
     motion = cycles * period
-    duration = 1.0 + task.hold_before_then + motion + settle
+    duration = 1.0 + HOLD_BEFORE_MANIPULATE + motion + settle
+    cpp = dexhand.TurnBackAndForth(axis, amp, pivot, period, cycles)
     wall = time.perf_counter()
-    rec = sim.run(task, duration=duration, progress=progress)
+    rec, task = run_trajectory_task(sim, ctrl, trajectory, cpp, duration, progress)
     wall = time.perf_counter() - wall
     a = rec.arrays
     t = a["t"]

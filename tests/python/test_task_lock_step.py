@@ -1,0 +1,160 @@
+"""The tasks in the C++ lock-step loop (report.TASK_LOOP = "auto", Simulation.run_sequence)
+against the same tasks in the Python per-tick loop (TASK_LOOP = "python", the path every
+task took before). The reference is the Python loop: hold, slip and torque-sense (one
+GraspSequence, disturbances as WrenchProfiles) must give the same recording bit for bit
+and the same summary; pinch and twiddle compose their reference (base pose, trajectory) in
+Eigen instead of numpy, equal to rounding, which the contacts grow to microns over a run,
+so they take the C++ loop only when asked (TASK_LOOP = "cpp")."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from dexhand.sim import Simulation
+from dexhand.tasks import report
+from dexhand.tasks.hold import hold_summary, run_hold
+from dexhand.tasks.pinch import run_pinch
+from dexhand.tasks.slip import run_slip
+from dexhand.tasks.torque_sense import run_torque_sense
+from dexhand.tasks.twiddle import run_twiddle
+
+# Wall-clock measures: the only things allowed to differ between the loops.
+TIMINGS = {"status_stage_us", "status_compute_us", "status_qp_solve_time_us"}
+TIMED_KEYS = {"real_time_factor", "compute_us_p50", "compute_us_p99", "tick_compute_us_p50",
+              "tick_compute_us_p99"}
+
+
+@pytest.fixture(autouse=True)
+def _loop_restored():
+    yield
+    report.TASK_LOOP = "auto"
+
+
+def _need_cpp_loop():
+    sim = Simulation("block", seed=0)
+    why = sim.lock_step_available()
+    sim.close()
+    if why is not None:
+        pytest.skip(f"the C++ loop is unavailable here: {why}")
+
+
+def _both(run, loop="auto"):
+    """run() in the Python loop, then in the C++ loop (TASK_LOOP = loop; checked to be taken)."""
+    _need_cpp_loop()
+    report.TASK_LOOP = "python"
+    ref = run()
+    report.TASK_LOOP = loop
+    calls = []
+    orig = Simulation.run_sequence
+
+    def counted(self, *a, **kw):
+        calls.append(1)
+        return orig(self, *a, **kw)
+
+    Simulation.run_sequence = counted
+    try:
+        cpp = run()
+    finally:
+        Simulation.run_sequence = orig
+    assert calls, "the task did not take the C++ loop"
+    return ref, cpp
+
+
+def _same_recording(a, b):
+    assert a.keys() == b.keys()
+    for k in a:
+        if k not in TIMINGS:
+            np.testing.assert_array_equal(a[k], b[k], err_msg=k)
+
+
+def _untimed_lines(result):
+    # Drop the wall-clock parts of the printed lines (real-time factor, compute times).
+    import re
+
+    return [re.sub(r"[0-9.]+x real time", "x real time", line) for line in result.lines()
+            if "controller step()" not in line]
+
+
+def _same_fields(ref, cpp):
+    import dataclasses
+
+    for f in dataclasses.fields(ref):
+        if f.name in TIMED_KEYS or f.name == "recording":
+            continue
+        a, b = getattr(ref, f.name), getattr(cpp, f.name)
+        if isinstance(a, np.ndarray):
+            np.testing.assert_array_equal(a, b, err_msg=f.name)
+        else:
+            assert a == b, f.name
+
+
+def test_hold_in_the_cpp_loop_is_the_python_loop_bit_for_bit(capsys):
+    # progress=True cuts the C++ run into tenths: still the same run.
+    ref, cpp = _both(lambda: run_hold(duration=1.6, pull_force=2.0, pull_start=0.7,
+                                      pull_duration=0.5, progress=True))
+    assert "C++ loop" in capsys.readouterr().err
+    _same_recording(ref.recording.arrays, cpp.recording.arrays)
+    _same_fields(ref, cpp)
+    assert ref.slip_events and ref.slip_events == cpp.slip_events  # the pull fired the reflex
+    s_ref, s_cpp = hold_summary(ref, 0), hold_summary(cpp, 0)
+    assert {k: v for k, v in s_ref.items() if k not in TIMED_KEYS} == \
+        {k: v for k, v in s_cpp.items() if k not in TIMED_KEYS}
+
+
+def test_slip_and_torque_sense_in_the_cpp_loop_are_the_python_loop_bit_for_bit():
+    for run in (lambda: run_slip(duration=1.5, ramp=0.6),
+                lambda: run_torque_sense(trials=2)):
+        ref, cpp = _both(run)
+        _same_recording(ref.recording.arrays, cpp.recording.arrays)
+        _same_fields(ref, cpp)
+        assert _untimed_lines(ref) == _untimed_lines(cpp)
+
+
+@pytest.mark.parametrize("task", ["pinch", "twiddle"])
+def test_pinch_and_twiddle_in_the_cpp_loop_follow_the_python_loop(task):
+    # TASK_LOOP = "cpp" (opt-in): the default parameters print the same summary (measured:
+    # positions within 4.6 um for the pinch, 9.8 um for the twiddle); shorter, faster runs
+    # here, compared to within what the divergence from Eigen's base reaches.
+    if task == "pinch":
+        run = lambda: run_pinch(depth=0.008, period=1.2, settle=0.3)  # noqa: E731
+    else:
+        run = lambda: run_twiddle(angle=8.0, period=2.0, settle=0.3)  # noqa: E731
+    ref, cpp = _both(run, "cpp")
+    a, b = ref.recording.arrays, cpp.recording.arrays
+    assert np.ptp(a["object_position_true"], axis=0).max() > 1e-3  # it moved
+    np.testing.assert_array_equal(a["mode"], b["mode"])
+    assert ref.t_manipulate == cpp.t_manipulate and ref.held == cpp.held and ref.completed == cpp.completed
+    i0 = int(np.searchsorted(a["t"], ref.t_manipulate))
+    # Bit for bit until MANIPULATE begins: only the base pose differs.
+    _same_recording({k: v[:i0] for k, v in a.items()}, {k: v[:i0] for k, v in b.items()})
+    np.testing.assert_allclose(a["object_position_true"], b["object_position_true"], rtol=0, atol=5e-5)
+
+
+def test_pinch_and_twiddle_stay_on_the_python_loop_by_default():
+    _need_cpp_loop()
+    orig = Simulation.run_sequence
+    Simulation.run_sequence = lambda *a, **kw: pytest.fail("took the C++ loop")
+    try:
+        run_pinch(depth=0.004, period=0.6, settle=0.1)
+    finally:
+        Simulation.run_sequence = orig
+
+
+def test_the_stepped_pinch_stays_on_the_python_loop():
+    # MinJerkThereAndBack has no stepped profile: the stepped pinch runs tick by tick.
+    _need_cpp_loop()
+    report.TASK_LOOP = "cpp"
+    orig = Simulation.run_sequence
+    Simulation.run_sequence = lambda *a, **kw: pytest.fail("the stepped pinch took the C++ loop")
+    try:
+        r = run_pinch(steps=(0.004, 0.0), step_time=0.3, step_dwell=0.1, settle=0.2)
+    finally:
+        Simulation.run_sequence = orig
+    assert len(r.reached_levels_m) == 2
+
+
+def test_a_bad_task_loop_is_refused_by_name():
+    report.TASK_LOOP = "cuda"
+    with pytest.raises(ValueError, match="TASK_LOOP must be 'auto', 'cpp' or 'python'"):
+        run_hold(duration=0.1)
