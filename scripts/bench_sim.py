@@ -23,7 +23,10 @@ Goal (issue 5): >= 5x real time. The controller is dexhand's C++ GraspController
 the grasp sequence (--controller cpp, the default), the Python GripController of
 dexhand.sim (python), or a replay of the latter's commands (the simulator's share alone).
 
-Usage: .venv/bin/python scripts/bench_sim.py [--loop cpp|python] [--duration S] [--repeat N]
+--loop tasks: the tasks' own run functions (hold, slip, torque-sense, pinch, twiddle at
+their defaults) in the Python per-tick loop and in the C++ loop, in the same run.
+
+Usage: .venv/bin/python scripts/bench_sim.py [--loop cpp|python|tasks] [--duration S] [--repeat N]
            [--controller cpp|python|replay] [--no-contacts] [--no-friction]
            [--solver-iterations N] [--rolling-friction R] [--python-api]
 """
@@ -237,12 +240,60 @@ def bench_tasks(args) -> int:
     return 0
 
 
+def bench_task_functions(args) -> int:
+    """Each task's run function at its defaults through report.TASK_LOOP "python" (the
+    per-tick Python loop, what the tasks ran before) and "auto" (the C++ loop where it is
+    the Python run bit for bit: hold, slip, torque-sense) or "cpp" (pinch and twiddle too),
+    interleaved, --repeat times; prints the median real-time factor of the run (the task's
+    own wall-clock measure, set-up excluded) and of the process CPU time of the whole call
+    (set-up and analysis included), and the ratios against the Python loop."""
+    import os
+
+    from dexhand.tasks import report
+    from dexhand.tasks.hold import run_hold
+    from dexhand.tasks.pinch import run_pinch
+    from dexhand.tasks.slip import run_slip
+    from dexhand.tasks.torque_sense import run_torque_sense
+    from dexhand.tasks.twiddle import run_twiddle
+
+    tasks = (("hold", run_hold, "auto"), ("slip", run_slip, "auto"),
+             ("torque-sense", run_torque_sense, "auto"), ("pinch", run_pinch, "cpp"),
+             ("twiddle", run_twiddle, "cpp"))
+    reps = max(1, args.repeat)
+    print(f"bench_sim --loop tasks: each task's run function at its defaults, {reps} interleaved "
+          f"run(s) per loop, medians; load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
+    print(f"  {'task':13s}{'loop':8s}{'sim s':>7s}{'rtf (run)':>11s}{'ratio':>7s}"
+          f"{'rtf (CPU of call)':>19s}{'ratio':>7s}")
+    try:
+        for name, run, fast in tasks:
+            rtf = {"python": [], fast: []}
+            cpu = {"python": [], fast: []}
+            for _ in range(reps):
+                for loop in ("python", fast):
+                    report.TASK_LOOP = loop
+                    c0 = time.process_time()
+                    r = run()
+                    c = time.process_time() - c0
+                    rtf[loop].append(r.real_time_factor)
+                    cpu[loop].append(r.duration / c)
+            base_rtf, base_cpu = np.median(rtf["python"]), np.median(cpu["python"])
+            for loop in ("python", fast):
+                m_rtf, m_cpu = np.median(rtf[loop]), np.median(cpu[loop])
+                print(f"  {name:13s}{loop:8s}{r.duration:7.1f}{m_rtf:10.2f}x{m_rtf / base_rtf:7.2f}"
+                      f"{m_cpu:18.2f}x{m_cpu / base_cpu:7.2f}")
+    finally:
+        report.TASK_LOOP = "auto"
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--loop", choices=("cpp", "python"), default="cpp",
+    ap.add_argument("--loop", choices=("cpp", "python", "tasks"), default="cpp",
                     help="cpp (default): every task in the C++ lock-step loop, against the bare physics "
-                         "step; python: Simulation.run with a Python-stepped controller")
+                         "step; python: Simulation.run with a Python-stepped controller; tasks: the "
+                         "tasks' own run functions (dexhand.tasks) at their defaults, Python loop "
+                         "against C++ loop (report.TASK_LOOP) in the same run")
     ap.add_argument("--duration", type=float, default=5.0, help="simulated seconds per run (default 5)")
     ap.add_argument("--controller", choices=("cpp", "python", "replay"), default="cpp",
                     help="cpp (default): dexhand.GraspController through CLOSE -> HOLD; python: "
@@ -266,6 +317,8 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     if args.loop == "cpp":
         return bench_tasks(args)
+    if args.loop == "tasks":
+        return bench_task_functions(args)
     print(f"bench_sim: block held by thumb, index, middle; {args.duration} s simulated, "
           f"controller {args.controller}, contacts {'off' if args.no_contacts else 'on'}, "
           f"tendon friction {'off' if args.no_friction else ('implicit' if args.implicit_friction else 'explicit')}, "
