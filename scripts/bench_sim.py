@@ -3,7 +3,7 @@
 
 Default (--loop cpp): each task (hold, pinch, twiddle: the block, the C++ GraspController
 and the task's reference, the tasks' default parameters) runs in the C++ lock-step loop
-(dexhand.LockStepLoop through Simulation.run_sequence), and the bench prints, in one run,
+(dexhand.sim.LockStepLoop through Simulation.run_sequence), and the bench prints, in one run,
 each task's tick time against the bare physics step of the same run (torque commands +
 stepSimulation, timed inside the loop on the thread's CPU clock, so that preemption on a
 shared machine is not charged to a part) and their ratio (issue 15's goal: >= 0.85), and what
@@ -16,9 +16,9 @@ simulator + a controller + the Python glue, every simulated millisecond.
 Prints the real-time factor (simulated time / wall time), one tick's wall time (p50,
 p99) as a fraction of the 1 ms tick, and how a tick splits between pybullet's
 stepSimulation (physics, with the torque command that precedes it), the controller's
-step() and the rest (the pybullet queries, the C++ plant models of dexhand.SimulatedHand,
+step() and the rest (the pybullet queries, the C++ plant models of dexhand.sim.SimulatedHand,
 the Python of Simulation.run). The loop's pybullet calls go through pybullet's C API on
-the client pybullet hands the simulator's plugin (dexhand.PybulletPhysics) unless --python-api.
+the client pybullet hands the simulator's plugin (dexhand.sim.PybulletPhysics) unless --python-api.
 Goal (issue 5): >= 5x real time. The controller is dexhand's C++ GraspController through
 the grasp sequence (--controller cpp, the default), the Python GripController of
 dexhand.sim (python), or a replay of the latter's commands (the simulator's share alone).
@@ -181,10 +181,10 @@ def task_runs(args):
     sim, ctrl = setup(False)
     yield "hold", sim, ctrl, {}
     sim, ctrl = setup(True)
-    yield "pinch", sim, ctrl, {"trajectory": dexhand.MinJerkThereAndBack(PINCH_DIRECTION, 0.01, motion, 1)}
+    yield "pinch", sim, ctrl, {"trajectory": dexhand.sim.MinJerkThereAndBack(PINCH_DIRECTION, 0.01, motion, 1)}
     sim, ctrl = setup(True)
     pivot = np.asarray(sim.placement.contact_points[0], dtype=float)  # the thumb's contact
-    yield "twiddle", sim, ctrl, {"trajectory": dexhand.TurnBackAndForth((1.0, 0.0, 0.0), np.radians(10.0),
+    yield "twiddle", sim, ctrl, {"trajectory": dexhand.sim.TurnBackAndForth((1.0, 0.0, 0.0), np.radians(10.0),
                                                                          pivot, motion, 1)}
 
 

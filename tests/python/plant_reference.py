@@ -1,5 +1,5 @@
 """The numpy plant models of the simulated hand: the readable reference for the C++ plant
-(dexhand.SimulatedHand, cpp/include/dexhand/sim), test code only, not dexhand's API.
+(dexhand.sim.SimulatedHand, cpp/include/dexhand/sim), test code only, not dexhand's API.
 tests/python/test_sim_plant.py drives both with the same truth and the same seeded
 generators and holds them equal tick by tick; test_sim_actuators.py and test_sim_sensors.py
 check these against closed forms. The models and their numbers are documented in

@@ -1,4 +1,4 @@
-"""The C++ lock-step loop (dexhand.LockStepLoop via Simulation.run_sequence): physics, plant,
+"""The C++ lock-step loop (dexhand.sim.LockStepLoop via Simulation.run_sequence): physics, plant,
 controller, the task's reference and disturbances with no Python per tick. The reference is
 the Python loop (Simulation.run with dexhand.tasks.GraspTask / ObjectTrajectoryTask, the path
 the tasks take): the same seed and inputs must give the same recording bit for bit, however
@@ -96,8 +96,8 @@ def test_a_run_goes_on_across_calls_and_noise_blocks():
 
 
 def test_the_cpp_trajectories_are_the_tasks_numpy_ones():
-    pinch = dexhand.MinJerkThereAndBack((0.0, 0.0, -1.0), 0.01, 2.0, 2, 0.3)
-    twiddle = dexhand.TurnBackAndForth((1.0, 0.0, 0.0), np.radians(10.0), (0.08, 0.0, 0.07), 4.0, 2)
+    pinch = dexhand.sim.MinJerkThereAndBack((0.0, 0.0, -1.0), 0.01, 2.0, 2, 0.3)
+    twiddle = dexhand.sim.TurnBackAndForth((1.0, 0.0, 0.0), np.radians(10.0), (0.08, 0.0, 0.07), 4.0, 2)
     for s in np.linspace(-0.1, 10.0, 2003):
         assert pinch.profile(s) == there_and_back(s, 2.0, 2, 0.3)
         np.testing.assert_allclose(twiddle.profile(s), back_and_forth(s, 4.0, 2), rtol=0, atol=1e-15)
@@ -125,7 +125,7 @@ def test_pinch_in_cpp_follows_the_python_task():
         sim = _sim()
         ctrl = _controller(sim)
         if cpp:
-            traj = dexhand.MinJerkThereAndBack((0.0, 0.0, -1.0), depth, period, 1)
+            traj = dexhand.sim.MinJerkThereAndBack((0.0, 0.0, -1.0), depth, period, 1)
             rec = sim.run_sequence(ctrl, 1.3, trajectory=traj, hold_before_then=0.3)
             seqs.append((sim.sequence.t_hold, sim.sequence.t_manipulate, sim.sequence.base))
         else:
@@ -161,11 +161,11 @@ def test_without_the_fast_path_the_sequence_runs_in_python_with_a_warning():
 
 def test_bad_wrench_profiles_are_refused_by_name():
     with pytest.raises(ValueError, match="kind must be step, ramp, pulse or piecewise"):
-        dexhand.WrenchProfile("sine", np.zeros(3), np.zeros(3))
+        dexhand.sim.WrenchProfile("sine", np.zeros(3), np.zeros(3))
     with pytest.raises(ValueError, match="a ramp or a pulse needs duration > 0"):
-        dexhand.WrenchProfile("ramp", np.ones(3), np.zeros(3), 0.0, 0.0)
+        dexhand.sim.WrenchProfile("ramp", np.ones(3), np.zeros(3), 0.0, 0.0)
     with pytest.raises(ValueError, match="piecewise times must increase"):
-        dexhand.WrenchProfile("piecewise", np.ones(3), np.zeros(3), times=[0.0, 0.0], values=[1.0, 2.0])
+        dexhand.sim.WrenchProfile("piecewise", np.ones(3), np.zeros(3), times=[0.0, 0.0], values=[1.0, 2.0])
     for d in (Step(force=(1, 0, 0), start=0.2), Ramp(force=(0, 1, 0), start=0.1, duration=0.3),
               Pulse(torque=(0, 0, 1), start=0.1, duration=0.05),
               Piecewise(force=(1, 0, 0), times=(0.1, 0.2, 0.4), values=(0.0, 1.0, -2.0))):

@@ -1,4 +1,4 @@
-"""The C++ plant (dexhand.SimulatedHand, what Simulation runs every tick) against the numpy
+"""The C++ plant (dexhand.sim.SimulatedHand, what Simulation runs every tick) against the numpy
 models of tests/python/plant_reference.py, their readable reference: driven by
 the same true states and the same seeded generators, tick by tick, they must agree.
 
@@ -176,16 +176,16 @@ def test_plant_parameters_are_checked_by_name(hand):
     sensors = dict(vars(SensorParams()))
     kw = dict(dt=1e-3, has_object=True, record_contacts=True, explicit_friction=True,
               joint_bias=np.zeros(16), tension_bias=np.zeros(32))
-    dexhand.SimulatedHand(hand, actuators=good, sensors=sensors, **kw)
+    dexhand.sim.SimulatedHand(hand, actuators=good, sensors=sensors, **kw)
     with pytest.raises(KeyError, match="unknown parameter actuators.time_konstant"):
-        dexhand.SimulatedHand(hand, actuators=dict(good, time_konstant=1.0), sensors=sensors, **kw)
+        dexhand.sim.SimulatedHand(hand, actuators=dict(good, time_konstant=1.0), sensors=sensors, **kw)
     with pytest.raises(KeyError, match="sensors: missing 'joint_quantum'"):
-        dexhand.SimulatedHand(hand, actuators=good, sensors={k: v for k, v in sensors.items()
+        dexhand.sim.SimulatedHand(hand, actuators=good, sensors={k: v for k, v in sensors.items()
                                                              if k != "joint_quantum"}, **kw)
     with pytest.raises(ValueError, match="ActuatorParams.joint_damping must be >= 0"):
-        dexhand.SimulatedHand(hand, actuators=dict(good, joint_damping=-1.0), sensors=sensors, **kw)
+        dexhand.sim.SimulatedHand(hand, actuators=dict(good, joint_damping=-1.0), sensors=sensors, **kw)
     with pytest.raises(ValueError, match="SensorParams.tension_noise_std"):
-        dexhand.SimulatedHand(hand, actuators=good, sensors=dict(sensors, tension_noise_std=np.inf), **kw)
+        dexhand.sim.SimulatedHand(hand, actuators=good, sensors=dict(sensors, tension_noise_std=np.inf), **kw)
 
 
 def test_python_status_rows_line_up_with_the_ticks():

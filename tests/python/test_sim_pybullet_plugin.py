@@ -1,4 +1,4 @@
-"""The simulator's fast path (dexhand.sim.pybullet_plugin, dexhand.PybulletPhysics): pybullet
+"""The simulator's fast path (dexhand.sim.pybullet_plugin, dexhand.sim.PybulletPhysics): pybullet
 hands our plugin a physics client (loadPlugin), and the loop's calls through it give exactly
 what pybullet's Python API gives (the reference: pybullet's own Python functions on the same
 server); a run through either is the same run; the version gate refuses a plugin of another
@@ -116,7 +116,7 @@ def test_the_start_up_check_compares_contacts_and_finds_a_difference():
 
 def test_a_plugin_of_another_api_version_is_refused_by_name():
     assert WRONG.is_file(), "the test build installs the wrong-version plugin (DEXHAND_BUILD_TESTS)"
-    assert dexhand.PybulletPhysics.plugin_api_version(str(WRONG)) == WRONG_MAGIC
+    assert dexhand.sim.PybulletPhysics.plugin_api_version(str(WRONG)) == WRONG_MAGIC
     c = p.connect(p.DIRECT)
     try:
         # dexhand's own gate, before pybullet loads it: both numbers named
@@ -158,6 +158,6 @@ def test_a_disconnected_client_is_refused_by_name():
 
 def test_a_library_that_is_not_the_plugin_is_refused_by_name():
     with pytest.raises(RuntimeError, match="not the simulator's plugin"):
-        dexhand.PybulletPhysics.plugin_api_version(p.__file__)
+        dexhand.sim.PybulletPhysics.plugin_api_version(p.__file__)
     with pytest.raises(RuntimeError, match="cannot be loaded"):
-        dexhand.PybulletPhysics.plugin_api_version("/nonexistent/plugin.so")
+        dexhand.sim.PybulletPhysics.plugin_api_version("/nonexistent/plugin.so")

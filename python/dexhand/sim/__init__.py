@@ -3,11 +3,21 @@
 One concept per file: world.py (pybullet world), pybullet_plugin.py (the fast path through
 pybullet's plugin interface), actuators.py (the parameters of the pneumatic tendon
 actuators and tendon friction), sensors.py (of the Hall-effect angles, tension sensors,
-mocap; the models themselves run in C++, dexhand.SimulatedHand),
+mocap; the models themselves run in C++, dexhand.sim.SimulatedHand),
 disturbances.py (force/torque on the object), initial_grasp.py (a three-finger grasp
 placement), grip_controller.py (a small Python controller for tests), recording.py and
 simulation.py (the lock-step host).
+
+The simulator's C++ parts (dexhand._core) are re-exported here, not from the top-level
+``dexhand`` namespace, which is the controller's user API (issue 13): the plant
+(SimulatedHand, its TendonCommandCounters), the pybullet plugin client (PybulletPhysics),
+the C++ lock-step loop (LockStepLoop, GraspSequence) with its object trajectories
+(ObjectTrajectory, MinJerkThereAndBack, TurnBackAndForth) and disturbances (WrenchProfile).
 """
+
+from dexhand._core import (GraspSequence, LockStepLoop, MinJerkThereAndBack, ObjectTrajectory,
+                           PybulletPhysics, SimulatedHand, TendonCommandCounters,
+                           TurnBackAndForth, WrenchProfile)
 
 from .actuators import ActuatorParams
 from .disturbances import Disturbance, Piecewise, Pulse, Ramp, Step
@@ -19,6 +29,8 @@ from .simulation import Simulation
 from .world import BUNDLED_OBJECTS, CONTACT_GROUPS, World
 
 __all__ = [
+    "GraspSequence", "LockStepLoop", "MinJerkThereAndBack", "ObjectTrajectory", "PybulletPhysics",
+    "SimulatedHand", "TendonCommandCounters", "TurnBackAndForth", "WrenchProfile",
     "ActuatorParams", "BUNDLED_OBJECTS", "CONTACT_GROUPS", "Disturbance", "GraspPlacement",
     "GripController", "Piecewise", "Pulse", "Ramp", "Recording", "SensorParams", "Simulation",
     "Step", "World", "three_finger_grasp",

@@ -32,7 +32,7 @@ chain modelled here, per 1 ms tick:
 All numbers are assumed (urdf/README.md: no Utah-MIT actuator figure was found); they
 are set in ActuatorParams and documented there.
 
-The simulation loop runs these models in C++ (dexhand.SimulatedHand, cpp/include/dexhand/sim/
+The simulation loop runs these models in C++ (dexhand.sim.SimulatedHand, cpp/include/dexhand/sim/
 tendon_actuators.hpp); their numpy reference, for the tests only, is
 tests/python/plant_reference.py (test_sim_plant.py holds the two equal tick by tick).
 """

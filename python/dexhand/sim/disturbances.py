@@ -63,14 +63,14 @@ class Disturbance:
         return s * self.force, s * self.torque
 
     def wrench_profile(self):
-        """The same profile as a dexhand.WrenchProfile, for the C++ lock-step loop."""
-        import dexhand
+        """The same profile as a dexhand.sim.WrenchProfile, for the C++ lock-step loop."""
+        from dexhand._core import WrenchProfile
 
         times = list(getattr(self, "times", ()))
         values = list(getattr(self, "values", ()))
-        return dexhand.WrenchProfile(self.kind, self.force, self.torque, float(self.start),
-                                     float(self.duration), self.frame, [float(x) for x in times],
-                                     [float(x) for x in values])
+        return WrenchProfile(self.kind, self.force, self.torque, float(self.start),
+                             float(self.duration), self.frame, [float(x) for x in times],
+                             [float(x) for x in values])
 
 
 def Step(force=(0.0, 0.0, 0.0), torque=(0.0, 0.0, 0.0), start: float = 0.0, frame: str = "world") -> Disturbance:

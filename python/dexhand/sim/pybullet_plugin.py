@@ -5,7 +5,7 @@ pybullet's supported way to reach its physics server from compiled code is a plu
 ``b3PluginContext`` whose ``m_physClient`` is a physics client on the same command
 processor as the Python module's. The simulator's plugin
 (``cpp/src/sim/pybullet_plugin/``, installed as ``dexhand/dexhand_pybullet_plugin.so``)
-keeps that client, and ``dexhand.PybulletPhysics`` sends the loop's per-tick commands
+keeps that client, and ``dexhand.sim.PybulletPhysics`` sends the loop's per-tick commands
 through it with pybullet's C API (the exported functions of ``PhysicsClientC_API.h``).
 
 Version gate: the plugin's init returns the ``SHARED_MEMORY_MAGIC_NUMBER`` of the headers
@@ -32,6 +32,7 @@ import numpy as np
 import pybullet as p
 
 import dexhand
+from dexhand._core import PybulletPhysics
 
 #: pybullet's loadPlugin postfix of the plugin's entry points (initPlugin_dexhand, ...).
 POSTFIX = "_dexhand"
@@ -51,8 +52,8 @@ def default_plugin_path() -> Path:
 
 
 def _pinned() -> str:
-    return (f"pybullet=={dexhand.PybulletPhysics.header_pybullet_version()} (API version "
-            f"{dexhand.PybulletPhysics.header_api_version()})")
+    return (f"pybullet=={PybulletPhysics.header_pybullet_version()} (API version "
+            f"{PybulletPhysics.header_api_version()})")
 
 
 def _installed() -> str:
@@ -64,7 +65,7 @@ def _installed() -> str:
     return f"pybullet {v} (API version {p.getAPIVersion()})"
 
 
-def open_physics(client: int, plugin_path: str | Path | None = None) -> dexhand.PybulletPhysics:
+def open_physics(client: int, plugin_path: str | Path | None = None) -> PybulletPhysics:
     """Load the simulator's plugin into pybullet client ``client`` and return the backend on
     the physics client pybullet handed it. Raises FastPathUnavailable naming the reason."""
     path = Path(plugin_path) if plugin_path is not None else default_plugin_path()
@@ -73,7 +74,7 @@ def open_physics(client: int, plugin_path: str | Path | None = None) -> dexhand.
             f"the simulator's pybullet plugin {path} is not there: reinstall dexhand "
             f"(scripts/build, or pip install .), which builds it")
     try:
-        built = dexhand.PybulletPhysics.plugin_api_version(str(path))
+        built = PybulletPhysics.plugin_api_version(str(path))
     except RuntimeError as e:
         raise FastPathUnavailable(str(e)) from None
     if built != p.getAPIVersion():
@@ -88,13 +89,13 @@ def open_physics(client: int, plugin_path: str | Path | None = None) -> dexhand.
         raise FastPathUnavailable(
             f"pybullet refused the simulator's plugin {path} (loadPlugin returned {uid}; "
             f"{_installed()}, dexhand built for {_pinned()}; pybullet's own warning above says why)")
-    token = dexhand.PybulletPhysics.next_token()
+    token = PybulletPhysics.next_token()
     slot = p.executePluginCommand(uid, "", [token], physicsClientId=client)
     if slot < 0:
         raise FastPathUnavailable(f"the simulator's pybullet plugin {path} has no free slot "
                                   f"for client {client}")
     try:
-        return dexhand.PybulletPhysics(p.__file__, str(path), slot, token)
+        return PybulletPhysics(p.__file__, str(path), slot, token)
     except RuntimeError as e:
         raise FastPathUnavailable(str(e)) from None
 

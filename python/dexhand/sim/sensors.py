@@ -26,7 +26,7 @@ Hall-sensor reading over ~2 rad gives ~0.5 mrad steps; strain-gauge tendon senso
 few hundredths of a newton of noise and tenths of bias and hysteresis; motion capture
 ~0.1 mm and ~1 mrad.
 
-The simulation loop runs these models in C++ (dexhand.SimulatedHand, cpp/include/dexhand/sim/
+The simulation loop runs these models in C++ (dexhand.sim.SimulatedHand, cpp/include/dexhand/sim/
 sensor_models.hpp, on numpy noise streams); their numpy reference, for the tests only, is
 tests/python/plant_reference.py (test_sim_plant.py holds the two equal tick by tick, the
 same operations in the same order on the same streams).

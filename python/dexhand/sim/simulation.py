@@ -37,6 +37,8 @@ import numpy as np
 import pybullet as p
 
 import dexhand
+from dexhand._core import (GraspSequence, LockStepLoop, ObjectTrajectory,
+                           SimulatedHand, TendonCommandCounters)
 
 from .actuators import ActuatorParams
 from .disturbances import Disturbance
@@ -196,7 +198,7 @@ class Simulation:
         # The per-tick models (actuators, tendon friction, sensors, the recording) run in C++:
         # dexhand._core.SimulatedHand (cpp/include/dexhand/sim), the same equations as the
         # numpy reference tests/python/plant_reference.py (test_sim_plant.py holds them equal).
-        self.plant = dexhand.SimulatedHand(
+        self.plant = SimulatedHand(
             self.hand, dt=self.dt, has_object=self.object_id is not None,
             record_contacts=bool(record_contacts),
             actuators={k: getattr(prm, k) for k in ("time_constant", "max_rate", "friction_offset",
@@ -280,7 +282,7 @@ class Simulation:
 
     # ---------------------------------------------------------------- truth and sensing
     @property
-    def command_counters(self) -> dexhand.TendonCommandCounters:
+    def command_counters(self) -> TendonCommandCounters:
         """How many tendon-command entries were clamped or rejected so far."""
         return self.plant.counters
 
@@ -448,12 +450,12 @@ class Simulation:
         return None
 
     def run_sequence(self, controller: dexhand.GraspController, duration: float, *,
-                     trajectory: dexhand.ObjectTrajectory | None = None, close_timeout: float = 1.0,
+                     trajectory: ObjectTrajectory | None = None, close_timeout: float = 1.0,
                      hold_before_then: float = 0.5, ticks_per_call: int | None = None,
-                     timed: bool = False, sequence: dexhand.GraspSequence | None = None) -> Recording:
+                     timed: bool = False, sequence: GraspSequence | None = None) -> Recording:
         """Drive the C++ `controller` CLOSE -> HOLD (-> MANIPULATE along `trajectory`, a
-        dexhand.MinJerkThereAndBack or TurnBackAndForth) for `duration` s in the C++ lock-step
-        loop (dexhand.LockStepLoop): physics, plant, controller, reference and disturbances
+        MinJerkThereAndBack or TurnBackAndForth) for `duration` s in the C++ lock-step
+        loop (LockStepLoop): physics, plant, controller, reference and disturbances
         with no Python per tick. The same run as ``run(GraspTask(...))`` or
         ``run(ObjectTrajectoryTask(...))`` (tests/python/test_sim_lock_step.py). Where the C++
         loop cannot run (lock_step_available()), the same sequence runs tick by tick in
@@ -466,9 +468,9 @@ class Simulation:
             raise ValueError(f"run_sequence: duration must be a finite number of seconds >= 0, got {duration!r}")
         n = int(round(duration / self.dt))
         if sequence is None:
-            sequence = dexhand.GraspSequence(controller, close_timeout=close_timeout,
-                                             hold_before_then=hold_before_then, dt=self.dt,
-                                             trajectory=trajectory)
+            sequence = GraspSequence(controller, close_timeout=close_timeout,
+                                     hold_before_then=hold_before_then, dt=self.dt,
+                                     trajectory=trajectory)
         self.sequence = sequence
         why = self.lock_step_available()
         if why is not None:
@@ -487,8 +489,8 @@ class Simulation:
                 sequence.after_step(self.time, os_)
                 self.step(cmd)
             return self.recording()
-        loop = dexhand.LockStepLoop(self.world.capi, self.plant, controller, sequence, self.dt,
-                                    self.world.substeps, bool(self.record_contacts))
+        loop = LockStepLoop(self.world.capi, self.plant, controller, sequence, self.dt,
+                            self.world.substeps, bool(self.record_contacts))
         loop.set_wrist_rotation(self.world.wrist_rotation)
         loop.set_disturbances([d.wrench_profile() for d in self.disturbances])
         loop.set_timed(timed)
@@ -506,8 +508,8 @@ class Simulation:
             left -= done
         return self.recording()
 
-    sequence: dexhand.GraspSequence | None = None
-    lock_step: dexhand.LockStepLoop | None = None
+    sequence: GraspSequence | None = None
+    lock_step: LockStepLoop | None = None
 
     def recording(self) -> Recording:
         """Everything recorded so far as a Recording (arrays over ticks)."""

@@ -110,7 +110,7 @@ class World:
     solver_iterations : Bullet's constraint-solver iterations (pybullet's default 50).
     pybullet_capi : make the per-tick queries and torque commands of the loop through
         pybullet's C API on the client pybullet hands the simulator's plugin
-        (dexhand.PybulletPhysics, pybullet_plugin.py: the same commands to the same server,
+        (dexhand.sim.PybulletPhysics, pybullet_plugin.py: the same commands to the same server,
         without the Python API's tuples; ~30 us a tick less). It is checked against the
         Python API (contacts included) and left off, with a FastPathWarning saying why, if
         this pybullet does not allow it; off in GUI mode. False: the Python API only.
@@ -139,7 +139,7 @@ class World:
             raise RuntimeError("pybullet: could not connect a physics client")
         try:
             self._setup(hand, gravity, wrist_position, wrist_orientation, solver_iterations)
-            #: dexhand.PybulletPhysics on this client's server, or None (the Python API).
+            #: dexhand.sim.PybulletPhysics on this client's server, or None (the Python API).
             self.capi = self._open_capi() if pybullet_capi else None
         except Exception:
             self.close()
