@@ -19,6 +19,7 @@
 #include "dexhand/sim/lock_step_loop.hpp"
 #include "dexhand/sim/object_trajectory.hpp"
 #include "dexhand/sim/pybullet_physics.hpp"
+#include "dexhand/sim/sim_parameters.hpp"
 #include "dexhand/sim/simulated_hand.hpp"
 #include "dexhand/sim/wrench_profile.hpp"
 #include "python_controller.hpp"
@@ -92,39 +93,42 @@ py::array_t<double> numbers(const Array& a) {
   return out;
 }
 
-// The parameter fields a Python dict must carry, by name.
-const std::pair<const char*, double sim::ActuatorParams::*> kActuatorFields[] = {
-    {"time_constant", &sim::ActuatorParams::time_constant},
-    {"max_rate", &sim::ActuatorParams::max_rate},
-    {"friction_offset", &sim::ActuatorParams::friction_offset},
-    {"friction_coefficient", &sim::ActuatorParams::friction_coefficient},
-    {"joint_damping", &sim::ActuatorParams::joint_damping}};
-const std::pair<const char*, double sim::SensorParams::*> kSensorFields[] = {
-    {"joint_noise_std", &sim::SensorParams::joint_noise_std},
-    {"joint_bias_std", &sim::SensorParams::joint_bias_std},
-    {"joint_quantum", &sim::SensorParams::joint_quantum},
-    {"velocity_cutoff_hz", &sim::SensorParams::velocity_cutoff_hz},
-    {"tension_noise_std", &sim::SensorParams::tension_noise_std},
-    {"tension_bias_std", &sim::SensorParams::tension_bias_std},
-    {"tension_hysteresis", &sim::SensorParams::tension_hysteresis},
-    {"object_position_noise_std", &sim::SensorParams::object_position_noise_std},
-    {"object_orientation_noise_std", &sim::SensorParams::object_orientation_noise_std},
-    {"object_velocity_noise_std", &sim::SensorParams::object_velocity_noise_std}};
-
-// Every field from the dict; a missing key or one that is not a field (a typo) is an error.
-template <typename Params, std::size_t N>
-void read_fields(const py::dict& d, const char* what,
-                 const std::pair<const char*, double Params::*> (&fields)[N], Params& out) {
-  for (const auto& [key, member] : fields) {
-    if (!d.contains(key)) throw py::key_error(std::string(what) + ": missing '" + key + "'");
-    out.*member = d[key].template cast<double>();
+// Every field from the dict, named and range-checked by the struct's parameter table
+// (cpp/include/dexhand/sim/sim_parameters.hpp); a missing key or one that is not a field
+// (a typo) is an error.
+template <typename Params>
+void read_fields(const py::dict& d, const char* what, const char* struct_name,
+                 const std::vector<sim::SimParameter<Params>>& rows, Params& out) {
+  for (const auto& row : rows) {
+    if (!d.contains(row.member)) throw py::key_error(std::string(what) + ": missing '" + row.member + "'");
+    const double v = d[row.member].template cast<double>();
+    row.check(v, struct_name);
+    out.*row.field = v;
   }
   for (const auto& item : d) {
     const std::string key = py::str(item.first).cast<std::string>();
-    if (std::none_of(std::begin(fields), std::end(fields), [&](const auto& f) { return key == f.first; })) {
+    if (std::none_of(rows.begin(), rows.end(), [&](const auto& r) { return key == r.member; })) {
       throw py::key_error("SimulatedHand: unknown parameter " + std::string(what) + "." + key);
     }
   }
+}
+
+// One dict per row (member, lo, hi, hi_closed, unit, doc, range).
+template <typename Params>
+py::list parameter_dicts(const std::vector<sim::SimParameter<Params>>& rows) {
+  py::list out;
+  for (const auto& row : rows) {
+    py::dict d;
+    d["name"] = row.member;
+    d["lo"] = row.lo;
+    d["hi"] = row.hi;
+    d["hi_closed"] = row.hi_closed;
+    d["unit"] = row.unit;
+    d["doc"] = row.doc;
+    d["range"] = row.range_text();
+    out.append(d);
+  }
+  return out;
 }
 
 py::array_t<double> rows_of(const std::array<Eigen::Vector3d, sim::kNumContactGroups>& a) {
@@ -219,6 +223,13 @@ void bind_sim(py::module_& m) {
       .def_property_readonly("per_tendon", [](const sim::CommandCounters& c) { return c.per_tendon; })
       .def_property_readonly("total", &sim::CommandCounters::total);
 
+  m.def("actuator_parameters", [] { return parameter_dicts(sim::actuator_parameters()); },
+        "The parameter table of the simulator's ActuatorParams: one dict per field (name, lo, hi, "
+        "hi_closed, unit, doc, range), the ranges SimulatedHand and ActuatorParams.check() apply.");
+  m.def("sensor_parameters", [] { return parameter_dicts(sim::sensor_parameters()); },
+        "The parameter table of the simulator's SensorParams: one dict per field (name, lo, hi, "
+        "hi_closed, unit, doc, range), the ranges SimulatedHand and SensorParams.check() apply.");
+
   py::class_<SimulatedHand>(m, "SimulatedHand", R"pbdoc(
     The simulated hand's per-tick plant models (actuators, tendon friction, sensors, the
     recording) for dexhand.sim.Simulation, which owns the pybullet world. See
@@ -234,8 +245,8 @@ void bind_sim(py::module_& m) {
              o.explicit_friction = explicit_friction;
              o.joint_bias = joint_bias;
              o.tension_bias = tension_bias;
-             read_fields(actuators, "actuators", kActuatorFields, o.actuators);
-             read_fields(sensors, "sensors", kSensorFields, o.sensors);
+             read_fields(actuators, "actuators", "ActuatorParams", sim::actuator_parameters(), o.actuators);
+             read_fields(sensors, "sensors", "SensorParams", sim::sensor_parameters(), o.sensors);
              return SimulatedHand(*hand.model, o);
            }),
            py::arg("hand"), py::arg("dt"), py::arg("has_object"), py::arg("record_contacts"),

@@ -2,7 +2,7 @@
 live under ``dexhand.sim`` (issue 13).
 
 Expected values: the simulator's binding file itself (python/bindings/bind_sim.cpp): every
-class it registers on the module is a simulator internal, so it must be reachable as
+class and function it registers on the module is a simulator internal, so it must be reachable as
 dexhand.sim.<name> (the same object as dexhand._core.<name>, which the stub describes) and
 must not be an attribute of ``dexhand`` nor in its ``__all__``. A source scan keeps code that
 still writes ``dexhand.<name>`` from coming back (it would fail only when that path runs).
@@ -23,8 +23,10 @@ BIND_SIM = ROOT / "python" / "bindings" / "bind_sim.cpp"
 
 
 def _sim_bound_names() -> set[str]:
-    # py::class_<...>(m, "Name", ...) and the trajectory classes' `m, "Name"` on the next line.
-    return set(re.findall(r'\(\s*m,\s*"(\w+)"', BIND_SIM.read_text()))
+    # py::class_<...>(m, "Name", ...), the trajectory classes' `m, "Name"` on the next line,
+    # and the functions m.def("name", ...) (the plant's parameter tables).
+    text = BIND_SIM.read_text()
+    return set(re.findall(r'\(\s*m,\s*"(\w+)"', text)) | set(re.findall(r'\bm\.def\(\s*"(\w+)"', text))
 
 
 SIM_NAMES = sorted(_sim_bound_names())
@@ -34,7 +36,7 @@ def test_the_binding_file_registers_the_simulator_classes():
     # Guards the parse: the nine classes of the plant, the plugin client and the lock-step loop.
     assert {"PybulletPhysics", "SimulatedHand", "TendonCommandCounters", "WrenchProfile",
             "ObjectTrajectory", "MinJerkThereAndBack", "TurnBackAndForth", "GraspSequence",
-            "LockStepLoop"} <= set(SIM_NAMES)
+            "LockStepLoop", "actuator_parameters", "sensor_parameters"} <= set(SIM_NAMES)
 
 
 @pytest.mark.parametrize("name", SIM_NAMES)

@@ -182,7 +182,7 @@ def test_plant_parameters_are_checked_by_name(hand):
     with pytest.raises(KeyError, match="sensors: missing 'joint_quantum'"):
         dexhand.sim.SimulatedHand(hand, actuators=good, sensors={k: v for k, v in sensors.items()
                                                              if k != "joint_quantum"}, **kw)
-    with pytest.raises(ValueError, match="ActuatorParams.joint_damping must be >= 0"):
+    with pytest.raises(ValueError, match=r"ActuatorParams.joint_damping must be in \[0, inf\]"):
         dexhand.sim.SimulatedHand(hand, actuators=dict(good, joint_damping=-1.0), sensors=sensors, **kw)
     with pytest.raises(ValueError, match="SensorParams.tension_noise_std"):
         dexhand.sim.SimulatedHand(hand, actuators=good, sensors=dict(sensors, tension_noise_std=np.inf), **kw)

@@ -1,5 +1,7 @@
 #include "dexhand/sim/sensor_models.hpp"
 
+#include "dexhand/sim/sim_parameters.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -7,23 +9,7 @@
 namespace dexhand::sim {
 
 void SensorParams::check() const {
-  const std::pair<const char*, double> fields[] = {
-      {"joint_noise_std", joint_noise_std},
-      {"joint_bias_std", joint_bias_std},
-      {"joint_quantum", joint_quantum},
-      {"velocity_cutoff_hz", velocity_cutoff_hz},
-      {"tension_noise_std", tension_noise_std},
-      {"tension_bias_std", tension_bias_std},
-      {"tension_hysteresis", tension_hysteresis},
-      {"object_position_noise_std", object_position_noise_std},
-      {"object_orientation_noise_std", object_orientation_noise_std},
-      {"object_velocity_noise_std", object_velocity_noise_std}};
-  for (const auto& [name, v] : fields) {
-    if (!(v >= 0.0) || !std::isfinite(v)) {
-      throw std::invalid_argument(std::string("SensorParams.") + name +
-                                  " must be finite and >= 0, got " + std::to_string(v));
-    }
-  }
+  for (const auto& row : sensor_parameters()) row.check(this->*row.field, "SensorParams");
 }
 
 JointSensors::JointSensors(const SensorParams& params, const JointVector& bias, double dt)

@@ -1,5 +1,7 @@
 #include "dexhand/sim/tendon_actuators.hpp"
 
+#include "dexhand/sim/sim_parameters.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -7,16 +9,7 @@
 namespace dexhand::sim {
 
 void ActuatorParams::check() const {
-  const std::pair<const char*, double> fields[] = {
-      {"time_constant", time_constant},   {"max_rate", max_rate},
-      {"friction_offset", friction_offset}, {"friction_coefficient", friction_coefficient},
-      {"joint_damping", joint_damping}};
-  for (const auto& [name, v] : fields) {
-    if (!(v >= 0.0)) {
-      throw std::invalid_argument(std::string("ActuatorParams.") + name + " must be >= 0, got " +
-                                  std::to_string(v));
-    }
-  }
+  for (const auto& row : actuator_parameters()) row.check(this->*row.field, "ActuatorParams");
 }
 
 TendonActuators::TendonActuators(const TendonMatrix& R, const TendonVector& t_min,

@@ -41,7 +41,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
+from dexhand._core import actuator_parameters
+
+from .sensors import check_against_table
 
 
 @dataclass
@@ -67,11 +69,9 @@ class ActuatorParams:
     friction_model: str = "explicit"
 
     def check(self) -> None:
-        for name in ("time_constant", "max_rate", "friction_offset", "friction_coefficient",
-                     "joint_damping"):
-            v = getattr(self, name)
-            if not (v >= 0) or np.isnan(v):
-                raise ValueError(f"ActuatorParams.{name} must be >= 0, got {v!r}")
+        # The ranges are the C++ table's (cpp/include/dexhand/sim/sim_parameters.hpp), the
+        # ones SimulatedHand applies to the same numbers.
+        check_against_table(self, "ActuatorParams", actuator_parameters())
         if self.friction_model not in ("explicit", "implicit"):
             raise ValueError(f"ActuatorParams.friction_model must be 'explicit' or 'implicit', "
                              f"got {self.friction_model!r}")

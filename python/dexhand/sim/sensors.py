@@ -36,7 +36,18 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
+from dexhand._core import sensor_parameters
+
+
+def check_against_table(params: object, struct_name: str, rows: list[dict]) -> None:
+    """Raise ValueError naming the first field of `params` outside its row's range (rows:
+    dexhand.sim.actuator_parameters() or sensor_parameters(), the C++ table)."""
+    for row in rows:
+        name = row["name"]
+        v = float(getattr(params, name))
+        hi_ok = v <= row["hi"] if row["hi_closed"] else v < row["hi"]
+        if not (v >= row["lo"] and hi_ok):
+            raise ValueError(f"{struct_name}.{name} must be in {row['range']}, got {v!r}")
 
 
 @dataclass
@@ -55,9 +66,8 @@ class SensorParams:
     object_velocity_noise_std: float = 0.0        # m/s and rad/s
 
     def check(self) -> None:
-        for name, v in vars(self).items():
-            if not (v >= 0) or not np.isfinite(v):
-                raise ValueError(f"SensorParams.{name} must be finite and >= 0, got {v!r}")
+        # The ranges are the C++ table's (cpp/include/dexhand/sim/sim_parameters.hpp).
+        check_against_table(self, "SensorParams", sensor_parameters())
 
     @classmethod
     def ideal(cls) -> SensorParams:
