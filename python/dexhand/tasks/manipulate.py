@@ -167,11 +167,11 @@ class ObjectTrajectoryTask(GraspTask):
 
 
 def run_trajectory_task(sim, ctrl: dexhand.GraspController, trajectory: Trajectory,
-                        cpp_trajectory: dexhand.ObjectTrajectory | None, duration: float,
+                        cpp_trajectory: dexhand.sim.ObjectTrajectory | None, duration: float,
                         progress: bool = False):
     """Drive ``ctrl`` CLOSE -> HOLD -> MANIPULATE along ``trajectory`` for ``duration`` s:
     in the C++ lock-step loop with ``cpp_trajectory`` (the same reference in C++:
-    dexhand.MinJerkThereAndBack, TurnBackAndForth) where report.use_lock_step(sim,
+    dexhand.sim.MinJerkThereAndBack, TurnBackAndForth) where report.use_lock_step(sim,
     bit_identical=False) (report.TASK_LOOP = "cpp": the base pose is Eigen's), else
     (or when ``cpp_trajectory`` is None: no C++ twin, e.g. the stepped pinch) through an
     ObjectTrajectoryTask in the Python loop. Returns (recording, task); task is the

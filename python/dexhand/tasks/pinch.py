@@ -172,7 +172,7 @@ def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, c
     motion = cycles * (period + dwell)
     duration = 1.0 + HOLD_BEFORE_MANIPULATE + motion + settle  # closing takes < 0.5 s
     # The stepped pinch has no C++ twin: it stays on the Python loop.
-    cpp = None if levels else dexhand.MinJerkThereAndBack(direction, depth, period, cycles, dwell)
+    cpp = None if levels else dexhand.sim.MinJerkThereAndBack(direction, depth, period, cycles, dwell)
     wall = time.perf_counter()
     rec, task = run_trajectory_task(sim, ctrl, trajectory, cpp, duration, progress)
     wall = time.perf_counter() - wall

@@ -111,7 +111,7 @@ def run_grasp_hold(sim, cfg, object: str, disturbances, duration: float,
     """The run the hold, slip and torque-sense tasks share: ``cfg`` set to the object and
     the world's palm-frame gravity, a GraspController driven CLOSE, then HOLD, the
     disturbances added, ``duration`` simulated seconds; in the C++ lock-step loop
-    (dexhand.GraspSequence) where use_lock_step(sim), else through a GraspTask in the Python
+    (dexhand.sim.GraspSequence) where use_lock_step(sim), else through a GraspTask in the Python
     loop: the same recording bit for bit (tests/python/test_task_lock_step.py). Returns
     (recording, task, wall seconds of the run); task: the GraspTask or a SequenceRun (both
     have t_hold and events). The caller closes ``sim``."""

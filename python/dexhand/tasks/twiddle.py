@@ -139,7 +139,7 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
 
     motion = cycles * period
     duration = 1.0 + HOLD_BEFORE_MANIPULATE + motion + settle
-    cpp = dexhand.TurnBackAndForth(axis, amp, pivot, period, cycles)
+    cpp = dexhand.sim.TurnBackAndForth(axis, amp, pivot, period, cycles)
     wall = time.perf_counter()
     rec, task = run_trajectory_task(sim, ctrl, trajectory, cpp, duration, progress)
     wall = time.perf_counter() - wall
