@@ -250,21 +250,10 @@ bool separates(const Grasp& g, const RationalVector& w) {
   return true;
 }
 
-// cone_margin() over the bounds of nonzero width only (a zero-width bound holds its
-// component at exactly 0 and is not a cone to be inside of).
+// The smallest cone_margin() (which leaves zero-width bounds out) over the contacts.
 double nonzero_width_margin(const Grasp& g, const Eigen::VectorXd& lam) {
   double margin = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < g.num_contacts(); ++i) {
-    const Contact& c = g.contact(i);
-    const Widths w = widths(c);
-    const auto li = lam.segment(g.offset(i), c.size());
-    margin = std::min(margin, li[0]);
-    if (w.friction) margin = std::min(margin, (c.mu() * li[0] - std::hypot(li[1], li[2])) / std::sqrt(1.0 + c.mu() * c.mu()));
-    if (w.torsion) {
-      const double mt = c.mu_torsion();
-      margin = std::min(margin, (mt * li[0] - std::abs(li[3])) / std::sqrt(1.0 + mt * mt));
-    }
-  }
+  for (int i = 0; i < g.num_contacts(); ++i) margin = std::min(margin, cone_margin(g.contact(i), lam.segment(g.offset(i), g.contact(i).size())));
   return margin;
 }
 

@@ -536,7 +536,7 @@ const ForceDistributionResult& ForceDistribution::solve(
     const Contact& c = grasp.contact(i);
     const auto li = lam_out_.segment(offset_[static_cast<size_t>(i)], c.size());
     margin = std::min(margin, cone_margin(c, li));
-    if (li[0] < f_min - tol || li[0] > f_max + tol) ok = false;
+    if (zero_width_deviation(c, li) > tol || li[0] < f_min - tol || li[0] > f_max + tol) ok = false;
   }
   if (margin < -tol || !lam_out_.allFinite()) ok = false;
   if (!ok) {
@@ -795,7 +795,7 @@ bool ForceDistribution::iterate_passes(const Grasp& grasp, const Wrench& w, doub
   for (int i = 0; i < nc_; ++i) {
     const Contact& c = grasp.contact(i);
     const auto li = tmp_m_.segment(offset_[static_cast<size_t>(i)], c.size());
-    if (cone_margin(c, li) < -tol || li[0] < f_min - tol || li[0] > f_max + tol) return false;
+    if (!in_friction_cone(c, li, tol) || li[0] < f_min - tol || li[0] > f_max + tol) return false;
   }
   return tmp_m_.allFinite();
 }

@@ -13,17 +13,28 @@ double cone_margin(const Contact& c, const Eigen::Ref<const Eigen::VectorXd>& l)
   const double fn = l[0];
   if (c.model() == ContactModel::kFrictionless) return fn;
   const double mu = c.mu();
-  // Distance from a point to the surface of a circular cone of half-angle atan(mu).
-  double d = (mu * fn - std::hypot(l[1], l[2])) / std::sqrt(1.0 + mu * mu);
-  if (c.model() == ContactModel::kSoftFinger) {
+  // A zero-width bound (mu = 0, mu_torsion = 0) pins its component to 0 and is not a
+  // wall: a soft finger with mu_torsion = 0 is a hard finger, a hard finger with mu = 0
+  // frictionless (as force_closure treats them). Their deviation: zero_width_deviation().
+  // Otherwise the distance from a point to the surface of a circular cone of half-angle atan(mu).
+  double d = mu > 0.0 ? (mu * fn - std::hypot(l[1], l[2])) / std::sqrt(1.0 + mu * mu) : fn;
+  if (c.model() == ContactModel::kSoftFinger && c.mu_torsion() > 0.0) {
     const double mt = c.mu_torsion();
     d = std::min(d, (mt * fn - std::abs(l[3])) / std::sqrt(1.0 + mt * mt));
   }
   return d;
 }
 
+double zero_width_deviation(const Contact& c, const Eigen::Ref<const Eigen::VectorXd>& l) {
+  double dev = 0.0;
+  if (c.model() == ContactModel::kFrictionless) return dev;
+  if (!(c.mu() > 0.0)) dev = std::max(std::abs(l[1]), std::abs(l[2]));
+  if (c.model() == ContactModel::kSoftFinger && !(c.mu_torsion() > 0.0)) dev = std::max(dev, std::abs(l[3]));
+  return dev;
+}
+
 bool in_friction_cone(const Contact& c, const Eigen::Ref<const Eigen::VectorXd>& l, double tol) {
-  return cone_margin(c, l) >= -tol;
+  return cone_margin(c, l) >= -tol && zero_width_deviation(c, l) <= tol;
 }
 
 int num_pyramid_rows(ContactModel model, int sides) {

@@ -23,10 +23,21 @@ enum class PyramidKind { kInscribed, kCircumscribed };
 /// wall of the exact friction cone: (mu f_n - |f_t, f_o|) / sqrt(1 + mu^2); positive
 /// inside, negative outside. Frictionless: f_n. Soft fingers: the smaller of that and
 /// (mu_torsion f_n - |m_n|) / sqrt(1 + mu_torsion^2).
+/// A bound of zero width (mu = 0, or mu_torsion = 0 on a soft finger) is not a wall: it
+/// pins its components to 0 and is left out, so a soft finger with mu_torsion = 0 has the
+/// margin of a hard finger, a hard finger with mu = 0 that of a frictionless contact
+/// (f_n). How far the pinned components are from 0 is zero_width_deviation().
 /// @note Real-time safe: no allocation, no locks, no I/O.
 double cone_margin(const Contact& contact, const Eigen::Ref<const Eigen::VectorXd>& lambda_i);
 
-/// \brief Whether \p lambda_i is in the exact cone up to \p tol (N): cone_margin >= -tol.
+/// \brief The largest |component| (N, or N m for m_n) of \p lambda_i that a zero-width
+/// bound pins to 0 (f_t, f_o when mu = 0; m_n of a soft finger with mu_torsion = 0); 0 if
+/// none is pinned.
+/// @note Real-time safe: no allocation, no locks, no I/O.
+double zero_width_deviation(const Contact& contact, const Eigen::Ref<const Eigen::VectorXd>& lambda_i);
+
+/// \brief Whether \p lambda_i is in the exact cone up to \p tol (N): cone_margin >= -tol
+/// and zero_width_deviation <= tol.
 /// @note Real-time safe: no allocation, no locks, no I/O.
 bool in_friction_cone(const Contact& contact, const Eigen::Ref<const Eigen::VectorXd>& lambda_i,
                       double tol = 0.0);
