@@ -15,6 +15,7 @@
 
 #include "dexhand/grasp/contact.hpp"
 #include "dexhand/grasp/ferrari_canny.hpp"
+#include "dexhand/grasp/distribution_feasibility.hpp"
 #include "dexhand/grasp/force_closure.hpp"
 #include "dexhand/grasp/force_distribution.hpp"
 #include "dexhand/grasp/friction_cone.hpp"
@@ -228,6 +229,11 @@ void bind_grasp(py::module_& m) {
         if (l.size() != c.size()) throw std::invalid_argument("lambda_i must have contact.size entries");
         return cone_margin(c, l);
       }, py::arg("contact"), py::arg("lambda_i"), "Distance (N) to the exact friction cone wall; < 0 outside.");
+  m.def("zero_width_deviation", [](const Contact& c, const Eigen::VectorXd& l) {
+        if (l.size() != c.size()) throw std::invalid_argument("lambda_i must have contact.size entries");
+        return zero_width_deviation(c, l);
+      }, py::arg("contact"), py::arg("lambda_i"),
+      "Largest |component| that a zero-width bound (mu = 0, mu_torsion = 0) pins to 0.");
   m.def("pyramid_rows", [](const Contact& c, int sides, Kind kind) {
         if (sides < 3) throw std::invalid_argument("cone_sides must be >= 3");
         Eigen::MatrixXd A(num_pyramid_rows(c.model(), sides), c.size());
@@ -313,6 +319,34 @@ void bind_grasp(py::module_& m) {
     cones, f_min <= f_n <= f_max, closest to desired_internal (default 0: the gentlest
     grip). One-shot: sets up a ForceDistribution (use that class in a loop).
   )pbdoc");
+
+  py::class_<DistributionFeasibility>(m, "DistributionFeasibility", R"pbdoc(
+    The distribution's problem decided exactly (grasp/distribution_feasibility.hpp):
+    feasible with forces, or infeasible with a Farkas vector (dual_balance u, dual_rows
+    v >= 0: G^T u + A^T v = 0, -w . u + b . v = -1), both checked in exact rationals.
+  )pbdoc")
+      .def_readonly("feasible", &DistributionFeasibility::feasible)
+      .def_readonly("cone_sides", &DistributionFeasibility::cone_sides)
+      .def_property_readonly("kind", [](const DistributionFeasibility& r) { return r.kind; })
+      .def_readonly("forces", &DistributionFeasibility::forces)
+      .def_readonly("dual_balance", &DistributionFeasibility::dual_balance)
+      .def_readonly("dual_rows", &DistributionFeasibility::dual_rows)
+      .def_readonly("rank", &DistributionFeasibility::rank)
+      .def_readonly("unbalanceable", &DistributionFeasibility::unbalanceable)
+      .def_readonly("pivots", &DistributionFeasibility::pivots)
+      .def("__bool__", [](const DistributionFeasibility& r) { return r.feasible; });
+
+  m.def(
+      "distribution_feasibility",
+      [](const Grasp& g, const Eigen::VectorXd& w, double f_min, double f_max, int cone_sides, Kind kind) {
+        if (w.size() != 6) throw std::invalid_argument("external_wrench must have 6 entries, got " + std::to_string(w.size()));
+        return distribution_feasibility(g, Wrench(w), f_min, f_max, cone_sides, kind);
+      },
+      py::arg("grasp"), py::arg("external_wrench"), py::arg("f_min") = 0.1, py::arg("f_max") = inf,
+      py::arg("cone_sides") = 8, py::arg("kind") = Kind(PyramidKind::kInscribed),
+      "Offline, exact (rational LP): can forces in the pyramids with f_min <= f_n <= f_max balance "
+      "external_wrench? With the certificate (forces or a Farkas vector). Rows of dual_rows: per "
+      "contact its pyramid_rows, then -f_n <= -f_min, then f_n <= f_max if finite.");
 }
 
 }  // namespace dexhand::python

@@ -12,6 +12,7 @@ from pathlib import Path
 
 from ._core import (
     cone_margin,
+    zero_width_deviation,
     Contact,
     ContactConfig,
     ContactModel,
@@ -20,6 +21,8 @@ from ._core import (
     ControllerStatus,
     default_urdf_path,
     distribute_forces,
+    distribution_feasibility,
+    DistributionFeasibility,
     wrench_hull_epsilon,
     EstimatorConfig,
     FingerRole,
@@ -74,6 +77,7 @@ from ._core import (
 
 __all__ = [
     "cone_margin",
+    "zero_width_deviation",
     "Contact",
     "ContactConfig",
     "ContactModel",
@@ -83,6 +87,8 @@ __all__ = [
     "data_path",
     "default_urdf_path",
     "distribute_forces",
+    "distribution_feasibility",
+    "DistributionFeasibility",
     "wrench_hull_epsilon",
     "EstimatorConfig",
     "FingerRole",

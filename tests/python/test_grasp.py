@@ -515,3 +515,126 @@ def test_force_closure_and_ferrari_canny_repeat_exactly() -> None:
             assert np.array_equal(r.internal_force, first.internal_force)
             assert np.array_equal(r.separating_wrench, first.separating_wrench)
             assert g.ferrari_canny() == fc
+
+
+# --- the distribution's feasibility, decided exactly (distribution_feasibility.hpp) --
+
+
+def _farkas_residuals(g: dexhand.Grasp, r, w: np.ndarray, f_min: float, f_max: float) -> tuple[float, float]:
+    """|G^T u + A^T v|_inf and -w . u + b . v of the certificate, rows rebuilt here in the
+    documented order (per contact: pyramid_rows, -f_n <= -f_min, f_n <= f_max)."""
+    s = grasp_matrix_first_principles(g).T @ r.dual_balance
+    gap = -w @ r.dual_balance
+    row = 0
+    for i, c in enumerate(g.contacts):
+        o = g.offset(i)
+        P = dexhand.pyramid_rows(c, r.cone_sides, r.kind)
+        for k in range(P.shape[0]):
+            assert r.dual_rows[row] >= 0.0
+            s[o : o + c.size] += r.dual_rows[row] * P[k]
+            row += 1
+        s[o] -= r.dual_rows[row]
+        gap -= f_min * r.dual_rows[row]
+        row += 1
+        if math.isfinite(f_max):
+            s[o] += r.dual_rows[row]
+            gap += f_max * r.dual_rows[row]
+            row += 1
+    assert row == len(r.dual_rows)
+    return float(np.abs(s).max()), float(gap)
+
+
+def _feasibility_margin_zero_width_aware(g, w, f_min, f_max, L=8) -> float:
+    """feasibility_margin (HiGHS), but a zero-width row (|m_n| <= 0 f_n: soft, mu_t = 0)
+    carries no margin s: it pins m_n = 0, and with s on it the margin could never be > 0."""
+    G, C, E = reference_problem(g, w, f_min, f_max, L)
+    m = G.shape[1]
+    has_s = (np.abs(C[:, [g.offset(i) for i in range(g.num_contacts)]]).sum(axis=1) > 0).astype(float)
+    cost = np.r_[np.zeros(m), -1.0]
+    A_ub = np.vstack([np.c_[C, has_s], np.c_[-E, np.ones(E.shape[0])], np.c_[E, np.ones(E.shape[0])]])
+    b_ub = np.r_[np.zeros(C.shape[0]), -f_min * np.ones(E.shape[0]), f_max * np.ones(E.shape[0])]
+    res = scipy.optimize.linprog(
+        cost, A_ub=A_ub, b_ub=b_ub, A_eq=np.c_[G, np.zeros(6)], b_eq=-w, bounds=[(None, None)] * m + [(None, 1.0)], method="highs"
+    )
+    if res.status == 2:  # infeasible for every s: the pinned rows and the balance alone exclude it
+        return -math.inf
+    assert res.status == 0
+    return -res.fun
+
+
+def test_osqp_infeasible_is_exactly_infeasible_and_exact_feasible_solves_are_in_the_cones() -> None:
+    """150 seeded problems (3-4 contacts: hard, soft with and without torsion,
+    frictionless). The loop's ForceDistribution (400 iterations, no time limit: a test
+    has no wall-clock) against the exact LP: every OSQP `infeasible` must be exactly
+    infeasible; every exact-feasible problem OSQP solves must have forces in the round
+    cones and the pyramids. Both certificates re-checked here; the exact answer agrees
+    with a scipy HiGHS margin LP built in the test (reference_problem) wherever HiGHS's
+    margin is clear of the boundary."""
+    rng = np.random.default_rng(1111)
+    kind = dexhand.PyramidKind.INSCRIBED
+    counts = {"exact_feasible": 0, "exact_infeasible": 0, "osqp_infeasible": 0, "osqp_solved_feasible": 0,
+              "osqp_solved_exact_infeasible": 0, "osqp_not_converged_feasible": 0, "osqp_not_converged_infeasible": 0,
+              "highs_checked": 0}
+    for _ in range(150):
+        n = int(rng.integers(3, 5))
+        mu = float(rng.uniform(0.3, 1.0))
+        while True:
+            cs = []
+            for _ in range(n):
+                model = str(rng.choice(["hard", "soft", "soft", "frictionless"]))
+                mu_t = float(rng.choice([0.0, 0.005]))
+                cs.append(sphere_contact(rng.uniform(0, 2 * math.pi), rng.uniform(-0.8, 0.8), mu, model=model, mu_t=mu_t))
+            g = dexhand.Grasp(cs)
+            if g.rank() == 6 and g.min_singular_value() > 1e-3:
+                break
+        w = np.r_[rng.normal(scale=2.0, size=3), rng.normal(scale=0.03, size=3)]
+        f_min = float(rng.uniform(0.0, 1.0))
+        f_max = float(rng.uniform(2.0, 15.0))
+
+        exact = dexhand.distribution_feasibility(g, w, f_min=f_min, f_max=f_max, cone_sides=8, kind=kind)
+        fd = dexhand.ForceDistribution(g, cone_sides=8, kind=kind, time_limit_us=0.0, max_iter=400)
+        ours = fd.solve(g, w, f_min=f_min, f_max=f_max)
+        G = grasp_matrix_first_principles(g)
+        if exact.feasible:
+            counts["exact_feasible"] += 1
+            x = exact.forces
+            np.testing.assert_allclose(G @ x, -w, atol=1e-9)
+            for i, c in enumerate(g.contacts):
+                li = x[g.offset(i) : g.offset(i) + c.size]
+                assert (dexhand.pyramid_rows(c, 8, kind) @ li <= 1e-12).all()
+                assert f_min - 1e-12 <= li[0] <= f_max + 1e-12
+        else:
+            counts["exact_infeasible"] += 1
+            assert not exact.unbalanceable  # rank 6 here
+            res, gap = _farkas_residuals(g, exact, w, f_min, f_max)
+            assert res <= 1e-9 * (1.0 + np.abs(exact.dual_rows).max() + np.abs(exact.dual_balance).max()), res
+            assert abs(gap + 1.0) <= 1e-9, gap
+
+        if ours.status == dexhand.ForceStatus.INFEASIBLE:
+            counts["osqp_infeasible"] += 1
+            assert not exact.feasible
+        elif ours.status == dexhand.ForceStatus.SOLVED:
+            # Within OSQP's tolerance a solved problem may lie just outside the exact
+            # pyramids (none of these 150 does); its forces are still checked.
+            counts["osqp_solved_feasible" if exact.feasible else "osqp_solved_exact_infeasible"] += 1
+            tol = 1e-5 * max(1.0, np.abs(ours.forces).max())
+            for i, c in enumerate(g.contacts):
+                li = ours.forces[g.offset(i) : g.offset(i) + c.size]
+                assert dexhand.cone_margin(c, li) >= -tol
+                assert dexhand.zero_width_deviation(c, li) <= tol
+                assert (dexhand.pyramid_rows(c, 8, kind) @ li <= tol).all()
+                assert f_min - tol <= li[0] <= f_max + tol
+        elif ours.status == dexhand.ForceStatus.MAX_ITERATIONS:
+            counts["osqp_not_converged_feasible" if exact.feasible else "osqp_not_converged_infeasible"] += 1
+        else:
+            counts.setdefault(str(ours.status), 0)
+            counts[str(ours.status)] += 1
+
+        s = _feasibility_margin_zero_width_aware(g, w, f_min, f_max)
+        if abs(s) > 1e-7:
+            counts["highs_checked"] += 1
+            assert exact.feasible == (s > 0), (s, exact.feasible)
+    print(counts)
+    assert counts["exact_feasible"] >= 30 and counts["exact_infeasible"] >= 30, counts
+    assert counts["osqp_infeasible"] >= 10 and counts["osqp_solved_feasible"] >= 20, counts
+    assert counts["highs_checked"] >= 140, counts
