@@ -22,6 +22,7 @@
 #include "dexhand/sim/sim_parameters.hpp"
 #include "dexhand/sim/simulated_hand.hpp"
 #include "dexhand/sim/wrench_profile.hpp"
+#include "named_enum.hpp"
 #include "python_controller.hpp"
 #include "python_hand_model.hpp"
 
@@ -396,19 +397,22 @@ void bind_sim(py::module_& m) {
            },
            "Every channel so far as numpy arrays (ticks first); status rows without a status are NaN.");
 
+  using WrenchKind = sim::WrenchProfile::Kind;
+  bind_named_enum<WrenchKind>(m, "WrenchKind", "wrench profile kind",
+                              "A disturbance's profile in time; also named 'step', 'ramp', 'pulse', 'piecewise'.",
+                              {{"STEP", WrenchKind::kStep, {"step"}},
+                               {"RAMP", WrenchKind::kRamp, {"ramp"}},
+                               {"PULSE", WrenchKind::kPulse, {"pulse"}},
+                               {"PIECEWISE", WrenchKind::kPiecewise, {"piecewise"}}});
   py::class_<sim::WrenchProfile>(m, "WrenchProfile", R"pbdoc(
     A force (at the object's COM) and torque scaled by a profile in time, for the C++
     lock-step loop: the twin of dexhand.sim.Disturbance (step, ramp, pulse, piecewise).
   )pbdoc")
-      .def(py::init([](const std::string& kind, const Eigen::Vector3d& force, const Eigen::Vector3d& torque,
+      .def(py::init([](NamedEnum<WrenchKind> kind, const Eigen::Vector3d& force, const Eigen::Vector3d& torque,
                        double start, double duration, const std::string& frame, std::vector<double> times,
                        std::vector<double> values) {
              sim::WrenchProfile w;
-             if (kind == "step") w.kind = sim::WrenchProfile::Kind::kStep;
-             else if (kind == "ramp") w.kind = sim::WrenchProfile::Kind::kRamp;
-             else if (kind == "pulse") w.kind = sim::WrenchProfile::Kind::kPulse;
-             else if (kind == "piecewise") w.kind = sim::WrenchProfile::Kind::kPiecewise;
-             else throw py::value_error("WrenchProfile: kind must be step, ramp, pulse or piecewise, got " + kind);
+             w.kind = kind;
              if (frame != "world" && frame != "palm") {
                throw py::value_error("WrenchProfile: frame must be world or palm, got " + frame);
              }
@@ -425,7 +429,8 @@ void bind_sim(py::module_& m) {
            py::arg("kind"), py::arg("force"), py::arg("torque"), py::arg("start") = 0.0,
            py::arg("duration") = 0.0, py::arg("frame") = "world", py::arg("times") = std::vector<double>{},
            py::arg("values") = std::vector<double>{})
-      .def("scale", &sim::WrenchProfile::scale, py::arg("t"), "The profile at time t (s)");
+      .def("scale", &sim::WrenchProfile::scale, py::arg("t"), "The profile at time t (s)")
+      .def_property_readonly("kind", [](const sim::WrenchProfile& w) { return w.kind; });
 
   py::class_<sim::ObjectTrajectory, std::shared_ptr<sim::ObjectTrajectory>>(
       m, "ObjectTrajectory", "A MANIPULATE reference relative to the pose the manipulation starts from.")

@@ -838,12 +838,21 @@ class PybulletPhysics(metaclass=_pybind11_type):
     def contact_points(self, a: int = -2, b: int = -2) -> list[tuple]: ...
     def torques_and_step(self, tau: _Vec, substeps: int) -> None: ...
 
+class WrenchKind(_PybindEnum):
+    """A disturbance's profile in time; also named 'step', 'ramp', 'pulse', 'piecewise'."""
+    STEP: WrenchKind
+    RAMP: WrenchKind
+    PULSE: WrenchKind
+    PIECEWISE: WrenchKind
+
 class WrenchProfile(metaclass=_pybind11_type):
     """A force and torque on the object scaled by a profile in time (C++ lock-step loop)."""
-    def __init__(self, kind: str, force: _Vec, torque: _Vec, start: float = 0.0,
+    def __init__(self, kind: WrenchKind | str, force: _Vec, torque: _Vec, start: float = 0.0,
                  duration: float = 0.0, frame: str = "world", times: list[float] = ...,
                  values: list[float] = ...) -> None: ...
     def scale(self, t: float) -> float: ...
+    @property
+    def kind(self) -> WrenchKind: ...
 
 class ObjectTrajectory(metaclass=_pybind11_type):
     """A MANIPULATE reference relative to the pose the manipulation starts from."""

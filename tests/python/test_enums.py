@@ -91,3 +91,20 @@ def test_statuses_are_enums():
     unb = envelop.exact_lp_maximize(np.array([1.0]), np.zeros((0, 1)), np.zeros(0),
                                     np.array([[-1.0]]), np.array([0.0]))
     assert unb.status == envelop.LpStatus.UNBOUNDED
+
+
+def test_wrench_kind_is_an_enum_on_both_sides():
+    # The C++ WrenchProfile::Kind is bound as WrenchKind; the binding and the Python
+    # Disturbance take the enum or the string that names it, and an unknown name is refused.
+    from dexhand.sim import Disturbance, WrenchKind, WrenchProfile
+
+    for kind, name in [(WrenchKind.STEP, "step"), (WrenchKind.RAMP, "ramp"),
+                       (WrenchKind.PULSE, "pulse")]:
+        a = WrenchProfile(kind, [1.0, 0, 0], [0, 0, 0], 0.1, 0.2)
+        b = WrenchProfile(name, [1.0, 0, 0], [0, 0, 0], 0.1, 0.2)
+        assert a.kind == kind and b.kind == kind
+        assert [a.scale(t) for t in (0.0, 0.15, 0.25, 0.4)] == [b.scale(t) for t in (0.0, 0.15, 0.25, 0.4)]
+        d = Disturbance((1.0, 0, 0), (0, 0, 0), 0.1, 0.2, kind)
+        assert d.kind == name and d.wrench_profile().kind == kind
+    with pytest.raises(ValueError, match="wrench profile kind 'jerk'"):
+        WrenchProfile("jerk", [1.0, 0, 0], [0, 0, 0])

@@ -18,12 +18,21 @@ from dataclasses import dataclass
 import numpy as np
 
 
+def _kind_name(kind) -> str:
+    """A WrenchKind as the string this module compares (STEP -> "step"); a string as is."""
+    from dexhand._core import WrenchKind
+
+    return kind.name.lower() if isinstance(kind, WrenchKind) else kind
+
+
 @dataclass
 class Disturbance:
     """A wrench profile: ``wrench(t)`` -> (force (3,), torque (3,)) at time t (s).
 
     kind: "step" (0 before start, full after), "ramp" (0 before start, rising linearly to
-    full over `duration`, then held), "pulse" (full for start <= t < start + duration).
+    full over `duration`, then held), "pulse" (full for start <= t < start + duration), or
+    the dexhand.sim.WrenchKind that names it (kept as its string: the C++ twin,
+    WrenchProfile, takes either).
     """
 
     force: tuple = (0.0, 0.0, 0.0)
@@ -34,6 +43,7 @@ class Disturbance:
     frame: str = "world"
 
     def __post_init__(self):
+        self.kind = _kind_name(self.kind)
         self.force = np.asarray(self.force, dtype=float).reshape(3)
         self.torque = np.asarray(self.torque, dtype=float).reshape(3)
         if self.kind not in ("step", "ramp", "pulse"):
