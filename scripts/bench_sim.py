@@ -242,9 +242,8 @@ def bench_tasks(args) -> int:
 
 def bench_task_functions(args) -> int:
     """Each task's run function at its defaults through report.TASK_LOOP "python" (the
-    per-tick Python loop, what the tasks ran before) and "auto" (the C++ loop where it is
-    the Python run bit for bit: hold, slip, torque-sense) or "cpp" (pinch and twiddle too),
-    interleaved, --repeat times; prints the median real-time factor of the run (the task's
+    per-tick Python loop, what the tasks ran before) and "auto" (the C++ loop: every task
+    here is its Python run bit for bit, tests/python/test_task_lock_step.py), interleaved, --repeat times; prints the median real-time factor of the run (the task's
     own wall-clock measure, set-up excluded) and of the process CPU time of the whole call
     (set-up and analysis included), and the ratios against the Python loop."""
     import os
@@ -257,8 +256,8 @@ def bench_task_functions(args) -> int:
     from dexhand.tasks.twiddle import run_twiddle
 
     tasks = (("hold", run_hold, "auto"), ("slip", run_slip, "auto"),
-             ("torque-sense", run_torque_sense, "auto"), ("pinch", run_pinch, "cpp"),
-             ("twiddle", run_twiddle, "cpp"))
+             ("torque-sense", run_torque_sense, "auto"), ("pinch", run_pinch, "auto"),
+             ("twiddle", run_twiddle, "auto"))
     reps = max(1, args.repeat)
     print(f"bench_sim --loop tasks: each task's run function at its defaults, {reps} interleaved "
           f"run(s) per loop, medians; load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")

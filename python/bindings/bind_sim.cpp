@@ -449,6 +449,15 @@ void bind_sim(py::module_& m) {
            py::arg("amplitude"), py::arg("pivot"), py::arg("period"), py::arg("cycles"))
       .def("profile", &profile_tuple<sim::TurnBackAndForth>, py::arg("s"), "(u, du/ds, d2u/ds2) of the profile at s");
 
+  m.def(
+      "manipulation_base",
+      [](const ControllerStatus& status, const ObjectState& object) {
+        return Eigen::Matrix4d(sim::manipulation_base(status, object).matrix());
+      },
+      py::arg("status"), py::arg("object_state"),
+      "The 4x4 pose HOLD was regulating to (measured pose corrected by the status's errors): "
+      "where MANIPULATE's trajectory starts, in GraspSequence and ObjectTrajectoryTask alike");
+
   py::class_<sim::GraspSequence>(m, "GraspSequence", R"pbdoc(
     CLOSE -> HOLD (-> MANIPULATE along a trajectory) on a GraspController: the C++ twin of
     dexhand.tasks.GraspTask / ObjectTrajectoryTask for the C++ lock-step loop.

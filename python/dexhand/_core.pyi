@@ -861,6 +861,9 @@ class TurnBackAndForth(ObjectTrajectory):
                  cycles: int) -> None: ...
     def profile(self, s: float) -> tuple[float, float, float]: ...
 
+def manipulation_base(status: ControllerStatus, object_state: ObjectState) -> _F:
+    """The 4x4 pose HOLD was regulating to: where MANIPULATE's trajectory starts."""
+
 class GraspSequence(metaclass=_pybind11_type):
     """CLOSE -> HOLD (-> MANIPULATE along a trajectory) on a GraspController."""
     def __init__(self, controller: GraspController, close_timeout: float = 1.0,

@@ -136,12 +136,12 @@ def test_pinch_in_cpp_follows_the_python_task():
         sim.close()
     (h0, m0, b0), (h1, m1, b1) = seqs
     assert h0 == h1 and m0 == m1 is not None
-    # The base is composed by numpy in one and Eigen in the other: equal to rounding.
-    np.testing.assert_allclose(b0, b1, rtol=0, atol=1e-15)
+    # Both start from dexhand.sim.manipulation_base; the numpy trajectory here is the C++
+    # one's operations in their order (test above), so the runs are the same bits.
+    np.testing.assert_array_equal(b0, b1)
     a, b = recs
     assert np.ptp(a["object_position_true"][:, 2]) > 2e-3  # it moved
-    np.testing.assert_allclose(a["object_position_true"], b["object_position_true"], rtol=0, atol=1e-9)
-    np.testing.assert_array_equal(a["mode"], b["mode"])
+    _assert_same(a, b)
 
 
 def test_without_the_fast_path_the_sequence_runs_in_python_with_a_warning():

@@ -1,10 +1,9 @@
 """The tasks in the C++ lock-step loop (report.TASK_LOOP = "auto", Simulation.run_sequence)
 against the same tasks in the Python per-tick loop (TASK_LOOP = "python", the path every
 task took before). The reference is the Python loop: hold, slip and torque-sense (one
-GraspSequence, disturbances as WrenchProfiles) must give the same recording bit for bit
-and the same summary; pinch and twiddle compose their reference (base pose, trajectory) in
-Eigen instead of numpy, equal to rounding, which the contacts grow to microns over a run,
-so they take the C++ loop only when asked (TASK_LOOP = "cpp")."""
+GraspSequence, disturbances as WrenchProfiles), pinch and twiddle (the Python task samples
+the C++ trajectory from dexhand.sim.manipulation_base's pose) must give the same recording
+bit for bit and the same summary."""
 
 from __future__ import annotations
 
@@ -14,10 +13,10 @@ import pytest
 from dexhand.sim import Simulation
 from dexhand.tasks import report
 from dexhand.tasks.hold import hold_summary, run_hold
-from dexhand.tasks.pinch import run_pinch
+from dexhand.tasks.pinch import pinch_summary, run_pinch
 from dexhand.tasks.slip import run_slip
 from dexhand.tasks.torque_sense import run_torque_sense
-from dexhand.tasks.twiddle import run_twiddle
+from dexhand.tasks.twiddle import run_twiddle, twiddle_summary
 
 # Wall-clock measures: the only things allowed to differ between the loops.
 TIMINGS = {"status_stage_us", "status_compute_us", "status_qp_solve_time_us"}
@@ -112,33 +111,45 @@ def test_slip_and_torque_sense_in_the_cpp_loop_are_the_python_loop_bit_for_bit()
 
 
 @pytest.mark.parametrize("task", ["pinch", "twiddle"])
-def test_pinch_and_twiddle_in_the_cpp_loop_follow_the_python_loop(task):
-    # TASK_LOOP = "cpp" (opt-in): the default parameters print the same summary (measured:
-    # positions within 4.6 um for the pinch, 9.8 um for the twiddle); shorter, faster runs
-    # here, compared to within what the divergence from Eigen's base reaches.
+def test_pinch_and_twiddle_in_the_cpp_loop_are_the_python_loop_bit_for_bit(task):
+    # The default loop ("auto") takes them: both loops start from manipulation_base's pose
+    # and sample the one C++ trajectory. Before that (a numpy base and trajectory in the
+    # Python task) a default run differed by 4.6 um (pinch) and 9.8 um (twiddle), and an
+    # 8 mm pinch in 1.2 s printed 1 QP failure against 0: that run is the pinch case here.
     if task == "pinch":
         run = lambda: run_pinch(depth=0.008, period=1.2, settle=0.3)  # noqa: E731
+        summary = pinch_summary
     else:
         run = lambda: run_twiddle(angle=8.0, period=2.0, settle=0.3)  # noqa: E731
-    ref, cpp = _both(run, "cpp")
+        summary = twiddle_summary
+    ref, cpp = _both(run)
     a, b = ref.recording.arrays, cpp.recording.arrays
     assert np.ptp(a["object_position_true"], axis=0).max() > 1e-3  # it moved
-    np.testing.assert_array_equal(a["mode"], b["mode"])
-    assert ref.t_manipulate == cpp.t_manipulate and ref.held == cpp.held and ref.completed == cpp.completed
-    i0 = int(np.searchsorted(a["t"], ref.t_manipulate))
-    # Bit for bit until MANIPULATE begins: only the base pose differs.
-    _same_recording({k: v[:i0] for k, v in a.items()}, {k: v[:i0] for k, v in b.items()})
-    np.testing.assert_allclose(a["object_position_true"], b["object_position_true"], rtol=0, atol=5e-5)
+    assert ref.t_manipulate is not None and ref.t_manipulate < a["t"][-1] - 1.0  # MANIPULATE ran
+    _same_recording(a, b)
+    _same_fields(ref, cpp)
+    assert _untimed_lines(ref) == _untimed_lines(cpp)
+    s_ref, s_cpp = summary(ref, 0), summary(cpp, 0)
+    assert {k: v for k, v in s_ref.items() if k not in TIMED_KEYS} == \
+        {k: v for k, v in s_cpp.items() if k not in TIMED_KEYS}
 
 
-def test_pinch_and_twiddle_stay_on_the_python_loop_by_default():
+def test_pinch_and_twiddle_take_the_cpp_loop_by_default():
     _need_cpp_loop()
+    calls = []
     orig = Simulation.run_sequence
-    Simulation.run_sequence = lambda *a, **kw: pytest.fail("took the C++ loop")
+
+    def counted(self, *a, **kw):
+        calls.append(kw.get("trajectory"))
+        return orig(self, *a, **kw)
+
+    Simulation.run_sequence = counted
     try:
         run_pinch(depth=0.004, period=0.6, settle=0.1)
+        run_twiddle(angle=4.0, period=0.8, settle=0.1)
     finally:
         Simulation.run_sequence = orig
+    assert [type(c).__name__ for c in calls] == ["MinJerkThereAndBack", "TurnBackAndForth"]
 
 
 def test_the_stepped_pinch_stays_on_the_python_loop():

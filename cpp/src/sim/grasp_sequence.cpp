@@ -27,6 +27,15 @@ Eigen::Matrix3d rotation_about(const Eigen::Vector3d& axis, double angle) {
 }
 }  // namespace
 
+Eigen::Isometry3d manipulation_base(const ControllerStatus& status, const ObjectState& object) {
+  const Eigen::Matrix3d R_meas = quat_to_matrix(object.quaternion);
+  const double angle = status.rotation_error.norm();
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.linear() = angle > 1e-12 ? Eigen::Matrix3d(rotation_about(status.rotation_error, angle) * R_meas) : R_meas;
+  base.translation() = object.position + status.position_error;
+  return base;
+}
+
 GraspSequence::GraspSequence(GraspController& controller, const GraspSequenceOptions& options,
                              std::shared_ptr<const ObjectTrajectory> trajectory)
     : controller_(controller), options_(options), trajectory_(std::move(trajectory)) {
@@ -48,11 +57,7 @@ void GraspSequence::after_step(double t, const ObjectState& object) noexcept {
   }
   if (phase_ != Phase::kManipulating) return;
   if (!t_manipulate_) {
-    const Eigen::Matrix3d R_meas = quat_to_matrix(object.quaternion);
-    const double angle = st.rotation_error.norm();
-    base_.setIdentity();
-    base_.linear() = angle > 1e-12 ? Eigen::Matrix3d(rotation_about(st.rotation_error, angle) * R_meas) : R_meas;
-    base_.translation() = object.position + st.position_error;
+    base_ = manipulation_base(st, object);
     t_manipulate_ = t;
     controller_.set_mode(Mode::kManipulate);
   }

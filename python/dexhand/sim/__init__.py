@@ -12,14 +12,16 @@ The simulator's C++ parts (dexhand._core) are re-exported here, not from the top
 ``dexhand`` namespace, which is the controller's user API (issue 13): the plant
 (SimulatedHand, its TendonCommandCounters), the pybullet plugin client (PybulletPhysics),
 the C++ lock-step loop (LockStepLoop, GraspSequence) with its object trajectories
-(ObjectTrajectory, MinJerkThereAndBack, TurnBackAndForth) and disturbances (WrenchProfile),
+(ObjectTrajectory, MinJerkThereAndBack, TurnBackAndForth; manipulation_base, the pose they
+start from) and disturbances (WrenchProfile),
 and the parameter tables of the plant (actuator_parameters, sensor_parameters: the ranges
 ActuatorParams.check, SensorParams.check and SimulatedHand all apply).
 """
 
 from dexhand._core import (GraspSequence, LockStepLoop, MinJerkThereAndBack, ObjectTrajectory,
                            PybulletPhysics, SimulatedHand, TendonCommandCounters,
-                           TurnBackAndForth, WrenchProfile, actuator_parameters, sensor_parameters)
+                           TurnBackAndForth, WrenchProfile, actuator_parameters, manipulation_base,
+                           sensor_parameters)
 
 from .actuators import ActuatorParams
 from .disturbances import Disturbance, Piecewise, Pulse, Ramp, Step
@@ -33,7 +35,7 @@ from .world import BUNDLED_OBJECTS, CONTACT_GROUPS, World
 __all__ = [
     "GraspSequence", "LockStepLoop", "MinJerkThereAndBack", "ObjectTrajectory", "PybulletPhysics",
     "SimulatedHand", "TendonCommandCounters", "TurnBackAndForth", "WrenchProfile",
-    "actuator_parameters", "sensor_parameters",
+    "actuator_parameters", "manipulation_base", "sensor_parameters",
     "ActuatorParams", "BUNDLED_OBJECTS", "CONTACT_GROUPS", "Disturbance", "GraspPlacement",
     "GripController", "Piecewise", "Pulse", "Ramp", "Recording", "SensorParams", "Simulation",
     "Step", "World", "three_finger_grasp",

@@ -150,14 +150,9 @@ class ObjectTrajectoryTask(GraspTask):
         if self.t_manipulate is None:
             # Start from the pose HOLD was regulating to (status errors are desired -
             # measured), so the reference does not jump when MANIPULATE begins.
-            st = self.controller.status()
-            o = self._last_object
-            R_meas = quat_to_matrix(o.quaternion)
-            base = np.eye(4)
-            base[:3, :3] = rotation_about(st.rotation_error, np.linalg.norm(st.rotation_error)) \
-                @ R_meas if np.linalg.norm(st.rotation_error) > 1e-12 else R_meas
-            base[:3, 3] = np.asarray(o.position) + np.asarray(st.position_error)
-            self.base = base
+            # Composed in C++ (dexhand.sim.manipulation_base), the one GraspSequence uses:
+            # the C++ loop starts from the same bits.
+            self.base = dexhand.sim.manipulation_base(self.controller.status(), self._last_object)
             self.t_manipulate = t
             self.controller.set_mode(dexhand.Mode.MANIPULATE)
         s = t + self.dt - self.t_manipulate
@@ -170,17 +165,18 @@ def run_trajectory_task(sim, ctrl: dexhand.GraspController, trajectory: Trajecto
                         cpp_trajectory: dexhand.sim.ObjectTrajectory | None, duration: float,
                         progress: bool = False):
     """Drive ``ctrl`` CLOSE -> HOLD -> MANIPULATE along ``trajectory`` for ``duration`` s:
-    in the C++ lock-step loop with ``cpp_trajectory`` (the same reference in C++:
-    dexhand.sim.MinJerkThereAndBack, TurnBackAndForth) where report.use_lock_step(sim,
-    bit_identical=False) (report.TASK_LOOP = "cpp": the base pose is Eigen's), else
-    (or when ``cpp_trajectory`` is None: no C++ twin, e.g. the stepped pinch) through an
-    ObjectTrajectoryTask in the Python loop. Returns (recording, task); task is the
+    in the C++ lock-step loop with ``cpp_trajectory`` (dexhand.sim.MinJerkThereAndBack,
+    TurnBackAndForth) where report.use_lock_step(sim), else (or when ``cpp_trajectory`` is
+    None: no C++ twin, e.g. the stepped pinch) through an ObjectTrajectoryTask in the
+    Python loop. The two runs are the same bits when ``trajectory`` is
+    ``cpp_trajectory.sample`` (pinch, twiddle): both start from manipulation_base's pose
+    and sample one trajectory (tests/python/test_task_lock_step.py). Returns (recording, task); task is the
     ObjectTrajectoryTask or a report.SequenceRun with its ``reference`` list rebuilt from
     ``trajectory`` on the C++ loop's base and t_manipulate (the (t + dt, pose) the Python
     task records each tick from t_manipulate on)."""
     from .report import run_sequence_task, use_lock_step
 
-    if cpp_trajectory is None or not use_lock_step(sim, bit_identical=False):
+    if cpp_trajectory is None or not use_lock_step(sim):
         task = ObjectTrajectoryTask(ctrl, trajectory, dt=sim.dt)
         return sim.run(task, duration=duration, progress=progress), task
     rec, run = run_sequence_task(sim, ctrl, duration, progress, trajectory=cpp_trajectory,

@@ -32,7 +32,7 @@ from .registry import TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
                      lock_step_config)
 from .manipulate import (HOLD_BEFORE_MANIPULATE, ObjectTrajectoryTask, manipulation_config, min_jerk,
-                         quat_to_matrix, rotation_vector, run_trajectory_task, there_and_back)
+                         quat_to_matrix, rotation_vector, run_trajectory_task)
 
 PINCH_DIRECTION = np.array([0.0, 0.0, -1.0])  # palm -z: toward the palm face
 
@@ -157,12 +157,15 @@ def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, c
             raise ValueError(f"pinch: steps must be levels in [0, 0.05] m, got {levels}")
         depth, period, cycles, dwell = max(levels), len(levels) * (step_time + step_dwell), 1, 0.0
 
+    # The out-and-back pinch: one implementation for both loops, the C++ trajectory the C++
+    # loop runs (the Python task samples it). The stepped pinch has no C++ twin: numpy, on
+    # the Python loop.
+    cpp = None if levels else dexhand.sim.MinJerkThereAndBack(direction, depth, period, cycles, dwell)
+
     def trajectory(s, base):
-        if levels:
-            x, dx, ddx = stepped(s, levels, step_time, step_dwell)
-        else:
-            u, du, ddu = there_and_back(s, period, cycles, dwell)
-            x, dx, ddx = depth * u, depth * du, depth * ddu
+        if cpp is not None:
+            return cpp.sample(s, base)
+        x, dx, ddx = stepped(s, levels, step_time, step_dwell)
         pose = base.copy()
         pose[:3, 3] = base[:3, 3] + x * direction
         twist = np.concatenate([dx * direction, np.zeros(3)])
@@ -171,8 +174,6 @@ def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, c
 
     motion = cycles * (period + dwell)
     duration = 1.0 + HOLD_BEFORE_MANIPULATE + motion + settle  # closing takes < 0.5 s
-    # The stepped pinch has no C++ twin: it stays on the Python loop.
-    cpp = None if levels else dexhand.sim.MinJerkThereAndBack(direction, depth, period, cycles, dwell)
     wall = time.perf_counter()
     rec, task = run_trajectory_task(sim, ctrl, trajectory, cpp, duration, progress)
     wall = time.perf_counter() - wall

@@ -46,13 +46,13 @@ def lock_step_config(cfg):
 
 #: Which loop the tasks run in. "auto": the C++ lock-step loop (Simulation.run_sequence)
 #: where Simulation.lock_step_available() says it can, for the tasks whose C++ run is the
-#: Python run bit for bit (hold, slip, torque-sense: run_grasp_hold), else the Python
-#: per-tick loop (Simulation.run). "cpp": pinch and twiddle in the C++ loop too; their C++
-#: reference starts from a base pose composed in Eigen, not numpy (equal to ~1e-16), which
-#: the contacts grow to microns over a run and, measured, can turn a printed count (an 8 mm
-#: pinch in 1.2 s: 0 QP failures in Python, 1 in C++), so it is not the default.
-#: "python": every task in the Python loop (the reference the C++ loop is tested against,
-#: tests/python/test_task_lock_step.py, and the baseline of scripts/bench_sim.py --tasks).
+#: Python run bit for bit: hold, slip, torque-sense (run_grasp_hold), pinch and twiddle
+#: (manipulate.run_trajectory_task: both loops start from dexhand.sim.manipulation_base and
+#: sample the one C++ trajectory); else the Python per-tick loop (Simulation.run). "cpp":
+#: the C++ loop for a task that says it is not bit-identical (use_lock_step(sim,
+#: bit_identical=False); none does now). "python": every task in the Python loop (the
+#: reference the C++ loop is tested against, tests/python/test_task_lock_step.py, and the
+#: baseline of scripts/bench_sim.py --tasks).
 TASK_LOOP = "auto"
 
 

@@ -28,8 +28,8 @@ import numpy as np
 import dexhand
 from dexhand.sim import Simulation
 
-from .manipulate import (HOLD_BEFORE_MANIPULATE, AxisRotation, cross, manipulation_config, min_jerk,
-                         quat_to_matrix, rotation_vector, run_trajectory_task)
+from .manipulate import (HOLD_BEFORE_MANIPULATE, manipulation_config, min_jerk, quat_to_matrix,
+                         rotation_vector, run_trajectory_task)
 from .pinch import reference_at
 from .registry import TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
@@ -122,24 +122,13 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
     cfg.gravity = sim.gravity_palm
     ctrl = dexhand.GraspController(sim.hand, cfg)
 
-    turn = AxisRotation(axis)
-
-    def trajectory(s, base):
-        u, du, ddu = back_and_forth(s, period, cycles)
-        th, w, al = amp * u, amp * du * axis, amp * ddu * axis
-        R = turn(th)
-        r0 = base[:3, 3] - pivot
-        r = R @ r0
-        pose = base.copy()
-        pose[:3, :3] = R @ base[:3, :3]
-        pose[:3, 3] = pivot + r
-        v = cross(w, r)
-        a_lin = cross(al, r) + cross(w, v)
-        return pose, np.concatenate([v, w]), np.concatenate([a_lin, al])
-
     motion = cycles * period
     duration = 1.0 + HOLD_BEFORE_MANIPULATE + motion + settle
+    # One implementation of the turn for both loops: the Python task samples the C++
+    # trajectory the C++ loop runs, so the two runs are the same bits (a numpy Rodrigues
+    # and R @ base rounded differently and grew to 9.8 um over a default run).
     cpp = dexhand.sim.TurnBackAndForth(axis, amp, pivot, period, cycles)
+    trajectory = cpp.sample
     wall = time.perf_counter()
     rec, task = run_trajectory_task(sim, ctrl, trajectory, cpp, duration, progress)
     wall = time.perf_counter() - wall

@@ -28,6 +28,13 @@ struct GraspSequenceOptions {
   double dt = 1e-3;               ///< s, the control period
 };
 
+/// The pose HOLD was regulating to, palm frame: the measured object pose corrected by the
+/// status's errors (desired - measured), R = Rodrigues(rotation_error) R_meas and
+/// p = p_meas + position_error. MANIPULATE's trajectories start from it, in GraspSequence and
+/// in the Python task (tasks/manipulate.py ObjectTrajectoryTask calls this through
+/// dexhand.sim.manipulation_base): one composition, so both loops start from the same bits.
+Eigen::Isometry3d manipulation_base(const ControllerStatus& status, const ObjectState& object);
+
 class GraspSequence {
  public:
   enum class Phase { kClosing = 0, kHolding = 1, kManipulating = 2 };
