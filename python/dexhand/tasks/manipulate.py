@@ -83,11 +83,6 @@ def there_and_back(s: float, period: float, cycles: int, dwell: float = 0.0
     return 1.0 - u, -du / half, -ddu / half ** 2
 
 
-def cross(a, b) -> np.ndarray:
-    """a x b of two 3-vectors (np.cross costs ~10 us a call: too much once per tick)."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
-
-
 class AxisRotation:
     """Rodrigues about a fixed unit axis: R(angle) = 1 + sin(angle) K + (1 - cos(angle)) K^2,
     K = [axis]x computed once (a per-tick trajectory calls it every millisecond)."""
