@@ -101,7 +101,10 @@ class Simulation:
     wrist_position, wrist_quaternion : pose of the palm in the world (default: identity,
         palm facing up, gravity -z).
     actuators, sensors : ActuatorParams, SensorParams (defaults documented there).
-    table : world z of a table top (None: no table); wall : world x of a wall face.
+    table : world z of a table top (None: no table), or "below": a table
+        TABLE_BELOW_OBJECT_M under the object's start (and at least TABLE_HAND_CLEARANCE_M
+        under the hand's lowest link at t = 0), for a dropped object to land on instead of
+        falling forever (the tasks' default, report.TASK_TABLE); wall : world x of a wall face.
     record_contacts : record the ground-truth contact forces (getContactPoints) per tick.
     gui : pybullet GUI if a display exists.
     preload : the actuators start at the first command's tensions, as if the grasp had
@@ -117,7 +120,7 @@ class Simulation:
                  object_position=None, object_quaternion=(1.0, 0.0, 0.0, 0.0), q0=None,
                  dt: float = 1e-3, substeps: int = 1, wrist_position=(0.0, 0.0, 0.0),
                  wrist_quaternion=(1.0, 0.0, 0.0, 0.0), actuators: ActuatorParams | None = None,
-                 sensors: SensorParams | None = None, table: float | None = None,
+                 sensors: SensorParams | None = None, table: float | str | None = None,
                  wall: float | None = None, record_contacts: bool = True, gui: bool = False,
                  hand: dexhand.HandModel | None = None, grasp_center=(0.085, -0.0135, 0.075),
                  preload: bool = True, solver_iterations: int = 50, pybullet_capi: bool = True):
@@ -171,8 +174,19 @@ class Simulation:
                 self.object_id = w.add_object(object_path, object_position,
                                               wxyz_to_xyzw(object_quaternion))
             w.set_loop_object(self.object_id)
+            #: world z of the table top, or None (no table).
+            self.table_top = None
+            self.table_id = None
+            if isinstance(table, str):
+                if table != "below":
+                    raise ValueError(f"Simulation: table must be a world z (m), None or "
+                                     f"'below', got {table!r}")
+                table = self._table_below()
             if table is not None:
-                w.add_table(float(table))
+                if not np.isfinite(table):
+                    raise ValueError(f"Simulation: table must be a finite world z, got {table!r}")
+                self.table_top = float(table)
+                self.table_id = w.add_table(self.table_top)
             if wall is not None:
                 w.add_wall(float(wall))
         except Exception:
@@ -257,6 +271,23 @@ class Simulation:
             self.plant.preload()
 
     _pinned = None
+
+    #: Table="below": its top this far under the object's start (m): a drop ends there.
+    TABLE_BELOW_OBJECT_M = 0.12
+    #: ... and at least this far under the hand's lowest link at t = 0 (m), so that a hold
+    #: never touches it (palm up, the lowest link is the palm's base at z = -17 mm).
+    TABLE_HAND_CLEARANCE_M = 0.01
+
+    def _table_below(self) -> float | None:
+        """The world z of the table="below" top (None without an object)."""
+        w = self.world
+        if self.object_id is None:
+            return None
+        c = w.client
+        n = p.getNumJoints(w.hand_id, physicsClientId=c)
+        hand_min = min(p.getAABB(w.hand_id, link, physicsClientId=c)[0][2] for link in range(-1, n))
+        obj_z = float(w.body_pose(self.object_id)[0][2])
+        return min(obj_z - self.TABLE_BELOW_OBJECT_M, hand_min - self.TABLE_HAND_CLEARANCE_M)
 
     def set_wrist_pose(self, position, quaternion_wxyz) -> None:
         """Move the wrist (palm frame pose in the world); gravity_palm follows.

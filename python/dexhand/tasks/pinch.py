@@ -29,6 +29,7 @@ import dexhand
 from dexhand.sim import Simulation
 
 from .registry import TaskParam, TaskSpec, common_summary, register_task
+from . import report
 from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
                      lock_step_config)
 from .manipulate import (HOLD_BEFORE_MANIPULATE, ObjectTrajectoryTask, manipulation_config, min_jerk,
@@ -144,7 +145,7 @@ def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, c
     each dwell."""
     direction = np.asarray(direction, dtype=float)
     direction = direction / np.linalg.norm(direction)
-    sim = Simulation(object=object, seed=seed)
+    sim = Simulation(object=object, seed=seed, table=report.TASK_TABLE)
     cfg = config or lock_step_config(manipulation_config())
     cfg.object = object
     cfg.gravity = sim.gravity_palm

@@ -135,12 +135,19 @@ def run_grasp_hold(sim, cfg, object: str, disturbances, duration: float,
     return rec, task, time.perf_counter() - wall
 
 
+#: The table of the tasks' Simulation (its ``table``): "below" puts one 12 cm under the
+#: object's start, clear of the hand, so that a dropped object lands on it and the verdict
+#: says dropped (not a fall of metres); None: no table (the object falls forever).
+TASK_TABLE: str | float | None = "below"
+
+
 def task_simulation(object: str, seed: int, mass: float | None = None,
                     tension_noise: float | None = None):
     """The Simulation a task runs in, with the two plant parameters a sweep varies:
     ``mass`` (kg; the object's mass in pybullet, World.set_object_mass; None: the URDF's)
     and ``tension_noise`` (N; SensorParams.tension_noise_std, the tension sensors' white
-    noise; None: its default). The controller keeps the URDF's mass either way."""
+    noise; None: its default). The controller keeps the URDF's mass either way. A table
+    under the object (TASK_TABLE) catches a drop."""
     from dexhand.sim import SensorParams, Simulation
 
     for name, v in (("mass", mass), ("tension_noise", tension_noise)):
@@ -150,7 +157,7 @@ def task_simulation(object: str, seed: int, mass: float | None = None,
     sensors = None
     if tension_noise is not None:
         sensors = SensorParams(tension_noise_std=float(tension_noise))
-    sim = Simulation(object=object, seed=seed, sensors=sensors)
+    sim = Simulation(object=object, seed=seed, sensors=sensors, table=TASK_TABLE)
     if mass is not None:
         try:
             sim.world.set_object_mass(sim.object_id, float(mass))

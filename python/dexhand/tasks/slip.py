@@ -97,6 +97,9 @@ class SlipResult(ControllerCounters):
     missed: list = dataclasses.field(default_factory=list)  # targets not reached (words)
     recording: object = dataclasses.field(repr=False, default=None)
     t_hold: float = 0.0
+    #: the object left the grasp (not all three grasp fingers in contact over the last
+    #: 0.2 s): it fell (onto the task's table, report.TASK_TABLE), not slid
+    dropped: bool = False
 
     @property
     def ok(self) -> bool:
@@ -105,7 +108,7 @@ class SlipResult(ControllerCounters):
     def as_dict(self) -> dict:
         """The JSON summary (README: dexhand run slip --json)."""
         keys = ("object", "seed", "reflex", "force_n", "profile", "pull_start_s", "ramp_s",
-                "duration", "held", "completed", "slip_distance_m", "final_displacement_m",
+                "duration", "held", "dropped", "completed", "slip_distance_m", "final_displacement_m",
                 "peak_ratio", "final_ratio", "max_force_ratio", "threshold",
                 "peak_normal_force_n", "tendon_saturated_ticks", "closing_time_s",
                 "slip_firings", "peak_grip_n", "safe_ticks", "rejected_inputs", "qp_failures",
@@ -117,7 +120,7 @@ class SlipResult(ControllerCounters):
         return d
 
     def lines(self) -> list[str]:
-        verdict = "HELD" if self.held else "SLID"
+        verdict = "HELD" if self.held else "DROPPED" if self.dropped else "SLID"
         d = ", ".join(f"{x:+.2f}" for x in self.direction)
         return [
             f"slip {self.object}: {verdict}, {self.force_n:.1f} N {self.profile} pull along palm "
@@ -218,7 +221,8 @@ def run_slip(object: str = "block", force: float = 3.0, direction="tangential",
         peak_normal_force_n=float(fn[i0:].max()),
         tendon_saturated_ticks=int(np.count_nonzero(a["status_allocation_saturated"])),
         closing_time_s=float(t_hold - t[0]), real_time_factor=float(duration / wall),
-        **controller_counters(a, i0), missed=missed, recording=rec, t_hold=float(t_hold))
+        **controller_counters(a, i0), missed=missed, recording=rec, t_hold=float(t_hold),
+        dropped=not in_grasp)
     if plot is not None:
         plot_slip(result, Path(plot))
     return result
@@ -237,8 +241,7 @@ def slip_summary(result: SlipResult, direction: str = "tangential", mass: float 
     a = result.recording.arrays
     t = a["t"]
     i0 = min(int(np.searchsorted(t, result.t_hold)), len(t) - 1)
-    in_grasp = bool(np.all(a["status_num_contacts"][t >= t[-1] - 0.2] == 3))
-    outcome = "dropped" if not in_grasp else "held" if result.held else "slid"
+    outcome = "dropped" if result.dropped else "held" if result.held else "slid"
     d = common_summary("slip", result.object, result.seed, result, a, i0,
                        result.completed and result.held, outcome)
     ux, uy, uz = result.direction
@@ -318,7 +321,8 @@ def plot_slip(result: SlipResult, path: Path) -> Path:
     pull.plot(t, a["disturbance_force"] @ u, "k--", lw=1)
     pull.set_ylabel("pull (N, dashed)")
     ax[2].set_xlabel("time (s)")
-    title = (f"slip {result.object}: {'held' if result.held else 'slid'}, {result.force_n:.1f} N "
+    verdict = 'held' if result.held else 'dropped' if result.dropped else 'slid'
+    title = (f"slip {result.object}: {verdict}, {result.force_n:.1f} N "
              f"{result.profile}, reflex {'on' if result.reflex else 'off'}, "
              f"{result.slip_firings} firing(s)")
     return finish_figure(fig, ax, result.t_hold, title, path)

@@ -32,6 +32,7 @@ from .manipulate import (HOLD_BEFORE_MANIPULATE, AxisRotation, cross, manipulati
                          quat_to_matrix, rotation_vector, run_trajectory_task)
 from .pinch import reference_at
 from .registry import TaskParam, TaskSpec, common_summary, register_task
+from . import report
 from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
                      lock_step_config)
 
@@ -115,7 +116,7 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
     axis = np.asarray(axis, dtype=float)
     axis = axis / np.linalg.norm(axis)
     amp = np.radians(angle)
-    sim = Simulation(object=object, seed=seed)
+    sim = Simulation(object=object, seed=seed, table=report.TASK_TABLE)
     pivot = np.asarray(sim.placement.contact_points[0], dtype=float)  # thumb contact
     cfg = config or lock_step_config(manipulation_config())
     cfg.object = object
