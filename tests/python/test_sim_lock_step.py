@@ -160,7 +160,7 @@ def test_without_the_fast_path_the_sequence_runs_in_python_with_a_warning():
 
 
 def test_bad_wrench_profiles_are_refused_by_name():
-    with pytest.raises(ValueError, match="kind must be step, ramp, pulse or piecewise"):
+    with pytest.raises(ValueError, match=r"unknown wrench profile kind 'sine' \(allowed: 'step', 'ramp', 'pulse', 'piecewise'"):
         dexhand.sim.WrenchProfile("sine", np.zeros(3), np.zeros(3))
     with pytest.raises(ValueError, match="a ramp or a pulse needs duration > 0"):
         dexhand.sim.WrenchProfile("ramp", np.ones(3), np.zeros(3), 0.0, 0.0)
