@@ -211,6 +211,10 @@ def test_cli_sweep_help_and_bad_vary():
 #: over 0.5 s in 1.2 s simulated; two torque trials after 0.3 s of holding.
 SLIP_FIXED = dict(duration=1.2, pull_start=0.3, ramp=0.5, force=2.0)
 TORQUE_FIXED = dict(trials=2, settle=0.3)
+#: Short pinch and twiddle runs (2.6 and 3.0 s simulated): the plant's mass and tension
+#: noise reach them through report.task_simulation, as for hold, slip and torque-sense.
+PINCH_FIXED = dict(period=0.6)
+TWIDDLE_FIXED = dict(period=1.0, angle=8.0)
 
 
 @pytest.mark.parametrize("name, fixed", [("slip", SLIP_FIXED), ("torque-sense", TORQUE_FIXED)])
@@ -232,6 +236,8 @@ def test_slip_and_torque_sense_summaries_are_deterministic(name, fixed):
 @pytest.mark.parametrize("name, fixed, space", [
     ("slip", SLIP_FIXED, ["mass=0.05:0.3", "noise.tension=0:0.2", "reflex=True,False"]),
     ("torque-sense", TORQUE_FIXED, ["mass=0.05:0.3", "noise.tension=0:0.2"]),
+    ("pinch", PINCH_FIXED, ["mass=0.05:0.3", "noise.tension=0:0.2"]),
+    ("twiddle", TWIDDLE_FIXED, ["mass=0.05:0.3", "noise.tension=0:0.2"]),
 ])
 def test_sweep_row_of_slip_and_torque_sense_reruns_from_its_command(name, fixed, space,
                                                                      ray_two_workers, tmp_path):
@@ -256,13 +262,14 @@ def test_sweep_row_of_slip_and_torque_sense_reruns_from_its_command(name, fixed,
 
 
 @pytest.mark.parametrize("name, fixed", [("slip", SLIP_FIXED), ("torque-sense", TORQUE_FIXED),
-                                         ("hold", dict(HOLD_FIXED, pull_force=3.0))])
-def test_mass_and_tension_noise_change_the_run(name, fixed):
+                                         ("hold", dict(HOLD_FIXED, pull_force=3.0)),
+                                         ("pinch", PINCH_FIXED), ("twiddle", TWIDDLE_FIXED)])
+def test_mass_tension_noise_and_size_change_the_run(name, fixed):
     spec = get_task(name)
     base = dict(spec.defaults(), **fixed, seed=4)
     ref = without_timing(spec.summary(**base))
-    # the block's URDF mass is 0.1404 kg, the noise default 0.03 N: each changed alone
-    for change in (dict(mass=0.25), dict(tension_noise=0.15)):
+    # the block's URDF mass is 0.1404 kg, the noise default 0.03 N, its size 1: each changed alone
+    for change in (dict(mass=0.25), dict(tension_noise=0.15), dict(size=1.15)):
         d = without_timing(spec.summary(**dict(base, **change)))
         moved = {k for k in d if d[k] != ref[k]} - set(change)
         assert moved, change  # the physics or the sensing differ, not only the echo
@@ -303,3 +310,62 @@ def test_slip_command_writes_switches_and_negative_directions():
     add_slip_arguments(p)
     args = p.parse_args(words[3:])
     assert (args.no_reflex, args.direction, args.mass) == (True, "-1,0,0", 0.2)
+
+
+def test_scaled_object_aabb_mass_and_inertia_from_pybullet():
+    """size scales the block's geometry: pybullet's AABB of the loaded body is the URDF's
+    0.13 x 0.06 x 0.03 m box times the scale (sorted: the grasp turns it thin along palm
+    x); the mass is kept (mass is its own parameter) and the inertia scales with s^2 (a
+    box of fixed mass: m (b^2 + c^2) / 12). The initial grasp places the fingers on the
+    scaled block: a 0.6 s hold with a 3 N pull keeps it (held or slid, not dropped)."""
+    import numpy as np
+    import pybullet as p
+
+    from dexhand.tasks.report import task_simulation
+
+    def measure(size):
+        sim = task_simulation("block", 0, size=size)
+        try:
+            lo, hi = p.getAABB(sim.object_id, -1, physicsClientId=sim.world.client)
+            info = p.getDynamicsInfo(sim.object_id, -1, physicsClientId=sim.world.client)
+            m, inertia = info[0], info[2]
+            return np.sort(np.subtract(hi, lo)), m, np.asarray(inertia)
+        finally:
+            sim.close()
+
+    box = np.sort([0.13, 0.06, 0.03])  # urdf/objects/block.urdf
+    ext0, m0, i0 = measure(None)
+    assert ext0 == pytest.approx(box, abs=1e-6)
+    for s in (0.8, 1.2):
+        ext, m, inertia = measure(s)
+        assert ext == pytest.approx(s * box, abs=1e-6)
+        assert m == pytest.approx(m0) and inertia == pytest.approx(s * s * i0)
+    spec = get_task("hold")
+    base = dict(spec.defaults(), **HOLD_FIXED, pull_force=3.0, seed=4)
+    ref = without_timing(spec.summary(**base))
+    for s in (0.8, 1.2):
+        d = without_timing(spec.summary(**dict(base, size=s)))
+        assert d["size"] == s and d["outcome"] != "dropped", (s, d["outcome"], d["missed"])
+        assert {k for k in d if d[k] != ref[k]} - {"size"}, s  # the run changed, not only the echo
+    with pytest.raises(ValueError, match="size scale"):
+        task_simulation("block", 0, size=0.0)
+
+
+def test_sweep_over_size_reruns_bit_for_bit(ray_two_workers, tmp_path):
+    space = ["size=0.8:1.2", "friction=0.3:1.0"]
+    fixed = dict(HOLD_FIXED, pull_force=2.0)
+    table = sweep.run("hold", space, trials=4, seed=3, fixed=fixed, workers=2,
+                      out=tmp_path / "size.csv")
+    assert set(table.column("status").to_pylist()) == {"ok"}, table.column("error").to_pylist()
+    rows = table.to_pylist()
+    assert all(0.8 <= r["param_size"] < 1.2 and r["size"] == r["param_size"] for r in rows)
+    again = sweep.run("hold", space, trials=4, seed=3, fixed=fixed, workers=2)
+    assert comparable(again) == comparable(table)
+    row = rows[2]
+    words = shlex.split(row["command"])
+    assert "--size" in words
+    js = tmp_path / "alone.json"
+    subprocess.run([DEXHAND, *words[1:], "--json", str(js)], check=False, capture_output=True,
+                   timeout=600)
+    alone = without_timing(json.loads(js.read_text()))
+    assert alone == {k: row[k] for k in alone}

@@ -10,8 +10,9 @@ values and its simulator seed from (--seed, i); the summary prints each worst tr
 `dexhand run` command, which reproduces its row alone, bit for bit (but for the wall-clock
 keys tick_compute_us_*, real_time_factor, wall_s). Parameter names are the task's
 keywords (python names: pull_force for --pull; noise.tension for tension_noise, as the
-issue writes it); --set name=value holds one fixed. hold, slip and torque-sense take mass (kg)
-and tension_noise (N), the plant's object mass and tension-sensor noise.
+issue writes it); --set name=value holds one fixed. hold, slip, torque-sense, pinch and
+twiddle take mass (kg), tension_noise (N) and size (a scale of the object's dimensions), the
+plant's object mass, tension-sensor noise and object size; the controller is told none.
 """
 
 from __future__ import annotations

@@ -15,7 +15,7 @@ import numpy as np
 import dexhand
 from dexhand.sim import Pulse
 
-from .registry import TaskParam, TaskSpec, common_summary, register_task
+from .registry import PLANT_PARAMS, TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, lock_step_config,
                      run_grasp_hold, task_simulation)
 
@@ -37,6 +37,7 @@ class HoldResult(ControllerCounters):
     friction: float | None = None    # the object's lateral friction if set (None: the URDF's)
     mass: float | None = None        # the object's simulated mass if set, kg (None: the URDF's)
     tension_noise: float | None = None  # tension sensor noise std if set, N (None: 0.03)
+    size: float | None = None        # the object's dimensions scaled by this if set (None: 1)
     pull_start: float = 1.0
     pull_duration: float = 1.0
     recording: object = dataclasses.field(repr=False, default=None)
@@ -61,7 +62,7 @@ def run_hold(object: str = "block", duration: float = 3.0, pull_force: float = 1
              pull_start: float = 1.0, pull_duration: float = 1.0, seed: int = 0,
              friction: float | None = None, config: dexhand.ControllerConfig | None = None, plot: str | Path | None = None,
              progress: bool = False, mass: float | None = None,
-             tension_noise: float | None = None) -> HoldResult:
+             tension_noise: float | None = None, size: float | None = None) -> HoldResult:
     """Run the hold task in-process against the simulated hand and summarise it.
 
     The pull is a force along the palm's -x (away from the fingers), on from
@@ -69,9 +70,10 @@ def run_hold(object: str = "block", duration: float = 3.0, pull_force: float = 1
     friction coefficient in pybullet (the hand's links have 1.0 and Bullet multiplies the
     two, so it is the effective fingertip-object mu; None keeps the URDF's value).
     ``mass``, ``tension_noise``: the plant's object mass (kg) and tension-sensor noise (N)
-    instead of the defaults (report.task_simulation).
+    instead of the defaults (report.task_simulation); ``size``: the object's dimensions
+    scaled by this (None: 1; the controller is not told).
     """
-    sim = task_simulation(object, seed, mass, tension_noise)
+    sim = task_simulation(object, seed, mass, tension_noise, size)
     if friction is not None:
         if not (np.isfinite(friction) and friction >= 0):
             sim.close()
@@ -97,7 +99,7 @@ def run_hold(object: str = "block", duration: float = 3.0, pull_force: float = 1
         **controller_counters(a, i0 if i0 < len(t) else 0),
         real_time_factor=float(duration / wall), t_hold=float(hold_from), friction=friction,
         pull_start=pull_start, pull_duration=pull_duration, recording=rec, mass=mass,
-        tension_noise=tension_noise,
+        tension_noise=tension_noise, size=size,
         slip_events=list(task.events))
     if plot is not None:
         plot_hold(result, cfg, Path(plot), hold_from)
@@ -121,6 +123,7 @@ def hold_summary(result: HoldResult, seed: int) -> dict:
     d.update(duration=result.duration, pull_force=result.pull_force,
              pull_start=result.pull_start, pull_duration=result.pull_duration,
              friction=result.friction, mass=result.mass, tension_noise=result.tension_noise,
+             size=result.size,
              max_displacement_mm=result.max_displacement_mm,
              final_displacement_mm=result.final_displacement_mm,
              closing_time_s=result.closing_time_s, max_slip_ratio=result.max_slip_ratio)
@@ -133,11 +136,12 @@ def hold_summary(result: HoldResult, seed: int) -> dict:
 def run_hold_summary(object: str = "block", duration: float = 3.0, pull_force: float = 1.0,
                      pull_start: float = 1.0, pull_duration: float = 1.0, seed: int = 0,
                      friction: float | None = None, mass: float | None = None,
-                     tension_noise: float | None = None) -> dict:
+                     tension_noise: float | None = None, size: float | None = None) -> dict:
     """run_hold with these parameters (no plot), as hold_summary's dict."""
     return hold_summary(run_hold(object=object, duration=duration, pull_force=pull_force,
                                  pull_start=pull_start, pull_duration=pull_duration, seed=seed,
-                                 friction=friction, mass=mass, tension_noise=tension_noise), seed)
+                                 friction=friction, mass=mass, tension_noise=tension_noise,
+                                 size=size), seed)
 
 
 register_task(TaskSpec("hold", run_hold_summary, (
@@ -148,9 +152,7 @@ register_task(TaskSpec("hold", run_hold_summary, (
     TaskParam("pull_duration", 1.0, float, "--pull-duration", "s"),
     TaskParam("seed", 0, int, "--seed"),
     TaskParam("friction", None, float, "--friction", "object lateral friction (effective mu)"),
-    TaskParam("mass", None, float, "--mass", "object mass, kg (None: the URDF's)"),
-    TaskParam("tension_noise", None, float, "--tension-noise",
-              "tension sensor noise std, N (None: 0.03)", aliases=("noise.tension",)),
+    *PLANT_PARAMS,
 ), doc="grasp, hold, ride out a pull"))
 
 

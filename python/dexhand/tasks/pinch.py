@@ -26,11 +26,10 @@ from pathlib import Path
 import numpy as np
 
 import dexhand
-from dexhand.sim import Simulation
 
-from .registry import TaskParam, TaskSpec, common_summary, register_task
+from .registry import PLANT_PARAMS, TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
-                     lock_step_config)
+                     lock_step_config, task_simulation)
 from .manipulate import (HOLD_BEFORE_MANIPULATE, ObjectTrajectoryTask, manipulation_config, min_jerk,
                          quat_to_matrix, rotation_vector, run_trajectory_task, there_and_back)
 
@@ -132,7 +131,8 @@ def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, c
               dwell: float = 0.0, direction=PINCH_DIRECTION, settle: float = 0.5, seed: int = 0,
               config: dexhand.ControllerConfig | None = None, plot: str | Path | None = None,
               progress: bool = False, steps=None, step_time: float = 1.0,
-              step_dwell: float = 0.5) -> PinchResult:
+              step_dwell: float = 0.5, mass: float | None = None,
+              tension_noise: float | None = None, size: float | None = None) -> PinchResult:
     """Grasp ``object`` (CLOSE -> HOLD for 0.5 s), then MANIPULATE it ``depth`` m along
     ``direction`` (palm frame; default -z, toward the palm) and back in ``period`` s,
     ``cycles`` times, and hold ``settle`` s more.
@@ -141,10 +141,12 @@ def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, c
     "down approximately 1 cm at a time, and return"): each level in ``step_time`` s
     (minimum jerk), held ``step_dwell`` s; ``depth`` is then the deepest level and
     ``period`` the whole motion. The reached level is the true displacement at the end of
-    each dwell."""
+    each dwell. ``mass``, ``tension_noise``: the plant's object mass (kg) and tension-sensor
+    noise (N) instead of the defaults (report.task_simulation; the controller is not told);
+    ``size``: the object's dimensions scaled by this (None: 1; sim/object_scale.py)."""
     direction = np.asarray(direction, dtype=float)
     direction = direction / np.linalg.norm(direction)
-    sim = Simulation(object=object, seed=seed)
+    sim = task_simulation(object, seed, mass, tension_noise, size)
     cfg = config or lock_step_config(manipulation_config())
     cfg.object = object
     cfg.gravity = sim.gravity_palm
@@ -223,7 +225,8 @@ def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, c
 PINCH_REACHED_SHARE = 0.8
 
 
-def pinch_summary(result: PinchResult, seed: int) -> dict:
+def pinch_summary(result: PinchResult, seed: int, mass: float | None = None,
+                  tension_noise: float | None = None, size: float | None = None) -> dict:
     """The pinch run as a JSON-able dict (registry.COMMON_KEYS plus the pinch's numbers).
 
     completed: the trajectory ran to its end, the object is held and back within 5 mm,
@@ -247,6 +250,7 @@ def pinch_summary(result: PinchResult, seed: int) -> dict:
              # columns: a sweep's CSV takes no lists); "" for an out-and-back pinch.
              steps_m=",".join(f"{x:.6g}" for x in result.levels_m),
              levels_m=",".join(f"{x:.6g}" for x in result.reached_levels_m))
+    d.update(mass=mass, tension_noise=tension_noise, size=size)  # the plant's, as given
     from .task_cli import summary_missed
 
     d["missed"] = "; ".join(summary_missed(d))  # the targets not met, as `dexhand run` prints them
@@ -254,10 +258,12 @@ def pinch_summary(result: PinchResult, seed: int) -> dict:
 
 
 def run_pinch_summary(object: str = "block", depth: float = 0.01, period: float = 2.0,
-                      cycles: int = 1, seed: int = 0) -> dict:
+                      cycles: int = 1, seed: int = 0, mass: float | None = None,
+                      tension_noise: float | None = None, size: float | None = None) -> dict:
     """run_pinch with these parameters (no plot), as pinch_summary's dict."""
     return pinch_summary(run_pinch(object=object, depth=depth, period=period, cycles=cycles,
-                                   seed=seed), seed)
+                                   seed=seed, mass=mass, tension_noise=tension_noise, size=size),
+                         seed, mass, tension_noise, size)
 
 
 register_task(TaskSpec("pinch", run_pinch_summary, (
@@ -266,6 +272,7 @@ register_task(TaskSpec("pinch", run_pinch_summary, (
     TaskParam("period", 2.0, float, "--period", "s"),
     TaskParam("cycles", 1, int, "--cycles"),
     TaskParam("seed", 0, int, "--seed"),
+    *PLANT_PARAMS,
 ), doc="move the grasped object toward the palm and back"))
 
 

@@ -85,6 +85,16 @@ class TaskSpec:
         return shlex.join(words)
 
 
+#: The plant parameters a task run through report.task_simulation takes (hold, slip,
+#: torque-sense, pinch, twiddle): the object's simulated mass and size and the tension
+#: sensors' noise; the controller is told none of them (an unknown payload and size).
+PLANT_PARAMS = (
+    TaskParam("mass", None, float, "--mass", "object mass, kg (None: the URDF's)"),
+    TaskParam("tension_noise", None, float, "--tension-noise",
+              "tension sensor noise std, N (None: 0.03)", aliases=("noise.tension",)),
+    TaskParam("size", None, float, "--size", "object dimensions scaled by this (None: 1)"),
+)
+
 TASKS: dict[str, TaskSpec] = {}
 
 

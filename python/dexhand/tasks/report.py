@@ -136,11 +136,15 @@ def run_grasp_hold(sim, cfg, object: str, disturbances, duration: float,
 
 
 def task_simulation(object: str, seed: int, mass: float | None = None,
-                    tension_noise: float | None = None):
-    """The Simulation a task runs in, with the two plant parameters a sweep varies:
+                    tension_noise: float | None = None, size: float | None = None):
+    """The Simulation a task runs in, with the three plant parameters a sweep varies:
     ``mass`` (kg; the object's mass in pybullet, World.set_object_mass; None: the URDF's)
     and ``tension_noise`` (N; SensorParams.tension_noise_std, the tension sensors' white
-    noise; None: its default). The controller keeps the URDF's mass either way."""
+    noise; None: its default). The controller keeps the URDF's mass either way.
+    ``size``: the object's dimensions scaled by this (sim/object_scale.py; None: 1), the
+    grasp placed on the scaled object, the controller keeps the URDF's size."""
+    import tempfile
+
     from dexhand.sim import SensorParams, Simulation
 
     for name, v in (("mass", mass), ("tension_noise", tension_noise)):
@@ -150,7 +154,17 @@ def task_simulation(object: str, seed: int, mass: float | None = None,
     sensors = None
     if tension_noise is not None:
         sensors = SensorParams(tension_noise_std=float(tension_noise))
-    sim = Simulation(object=object, seed=seed, sensors=sensors)
+    if size is not None and size != 1.0:
+        from dexhand.sim.object_scale import scaled_object_urdf
+
+        # the scaled file is read once, by the Simulation's constructor (its object model
+        # and pybullet's body), and removed after it
+        with tempfile.TemporaryDirectory(prefix="dexhand-size-") as d:
+            sim = Simulation(object=scaled_object_urdf(object, float(size), d), seed=seed,
+                             sensors=sensors)
+        sim.object_name = f"{object} x{float(size)!r}"  # the recording's metadata
+    else:
+        sim = Simulation(object=object, seed=seed, sensors=sensors)
     if mass is not None:
         try:
             sim.world.set_object_mass(sim.object_id, float(mass))

@@ -39,7 +39,7 @@ import numpy as np
 import dexhand
 from dexhand.sim import Ramp, Step
 
-from .registry import TaskParam, TaskSpec, common_summary, register_task
+from .registry import PLANT_PARAMS, TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, lock_step_config,
                      run_grasp_hold, task_simulation)
 
@@ -158,7 +158,7 @@ def run_slip(object: str = "block", force: float = 3.0, direction="tangential",
              duration: float = 2.5, reflex: bool = True, seed: int = 0,
              config: dexhand.ControllerConfig | None = None, plot: str | Path | None = None,
              progress: bool = False, mass: float | None = None,
-             tension_noise: float | None = None) -> SlipResult:
+             tension_noise: float | None = None, size: float | None = None) -> SlipResult:
     """Hold ``object``, pull it with ``force`` N along ``direction`` (palm frame; a name in
     DIRECTIONS or a vector), as a ramp from ``pull_start`` over ``ramp`` s then held, or a
     step at ``pull_start``, and summarise the slip reflex's answer.
@@ -167,11 +167,12 @@ def run_slip(object: str = "block", force: float = 3.0, direction="tangential",
     held (slip distance under HELD_DISPLACEMENT_M, the grasp never left) and the run
     completed. Without the reflex there is no target: sliding is the expected observation.
     ``mass``, ``tension_noise``: the plant's object mass (kg) and tension-sensor noise (N)
-    instead of the defaults (report.task_simulation).
+    instead of the defaults (report.task_simulation); ``size``: the object's dimensions
+    scaled by this (None: 1; the controller is not told).
     """
     check_slip_arguments(force, pull_start, ramp, duration, profile)
     u = pull_direction(direction)
-    sim = task_simulation(object, seed, mass, tension_noise)
+    sim = task_simulation(object, seed, mass, tension_noise, size)
     try:
         cfg = config if config is not None else lock_step_config(dexhand.ControllerConfig())
         if not reflex:
@@ -225,7 +226,7 @@ def run_slip(object: str = "block", force: float = 3.0, direction="tangential",
 
 
 def slip_summary(result: SlipResult, direction: str = "tangential", mass: float | None = None,
-                 tension_noise: float | None = None) -> dict:
+                 tension_noise: float | None = None, size: float | None = None) -> dict:
     """The slip run as a JSON-able dict (registry.COMMON_KEYS plus the slip's numbers).
 
     completed: the run completed (grasp made, the whole pull applied) and the object was
@@ -245,7 +246,7 @@ def slip_summary(result: SlipResult, direction: str = "tangential", mass: float 
     d.update(force_n=result.force_n, direction=direction, direction_x=ux, direction_y=uy,
              direction_z=uz, profile=result.profile,
              pull_start_s=result.pull_start_s, ramp_s=result.ramp_s, duration=result.duration,
-             reflex=result.reflex, mass=mass, tension_noise=tension_noise,
+             reflex=result.reflex, mass=mass, tension_noise=tension_noise, size=size,
              slip_distance_m=result.slip_distance_m,
              final_displacement_m=result.final_displacement_m, peak_ratio=result.peak_ratio,
              final_ratio=result.final_ratio, threshold=result.threshold,
@@ -258,14 +259,15 @@ def slip_summary(result: SlipResult, direction: str = "tangential", mass: float 
 def run_slip_summary(object: str = "block", force: float = 3.0, direction: str = "tangential",
                      profile: str = "ramp", pull_start: float = 0.5, ramp: float = 1.0,
                      duration: float = 2.5, reflex: bool = True, seed: int = 0,
-                     mass: float | None = None, tension_noise: float | None = None) -> dict:
+                     mass: float | None = None, tension_noise: float | None = None,
+                     size: float | None = None) -> dict:
     """run_slip with these parameters (no plot), as slip_summary's dict; ``direction`` a
     name in DIRECTIONS or "X,Y,Z" (palm frame), as `dexhand run slip --direction`."""
     u = [float(x) for x in direction.split(",")] if "," in direction else direction
     return slip_summary(run_slip(object=object, force=force, direction=u, profile=profile,
                                  pull_start=pull_start, ramp=ramp, duration=duration, reflex=reflex,
-                                 seed=seed, mass=mass, tension_noise=tension_noise),
-                        direction, mass, tension_noise)
+                                 seed=seed, mass=mass, tension_noise=tension_noise, size=size),
+                        direction, mass, tension_noise, size)
 
 
 register_task(TaskSpec("slip", run_slip_summary, (
@@ -278,9 +280,7 @@ register_task(TaskSpec("slip", run_slip_summary, (
     TaskParam("duration", 2.5, float, "--duration", "simulated s"),
     TaskParam("reflex", True, bool, "--no-reflex", "the slip reflex raises the grip"),
     TaskParam("seed", 0, int, "--seed"),
-    TaskParam("mass", None, float, "--mass", "object mass, kg (None: the URDF's)"),
-    TaskParam("tension_noise", None, float, "--tension-noise",
-              "tension sensor noise std, N (None: 0.03)", aliases=("noise.tension",)),
+    *PLANT_PARAMS,
 ), doc="hold, pull tangentially, the slip reflex answers (seed 004 fig. 5)"))
 
 

@@ -49,7 +49,7 @@ def output_path(args: argparse.Namespace, name: str) -> Path | None:
     return p
 
 
-def _common(p: argparse.ArgumentParser, task: str, plant: bool = True) -> None:
+def _common(p: argparse.ArgumentParser, task: str) -> None:
     p.add_argument("--object", default="block",
                    help="bundled object (block, cassette, card, sphere, pen) or URDF path")
     p.add_argument("--seed", type=int, default=0, help="simulator and task seed (default 0)")
@@ -57,13 +57,14 @@ def _common(p: argparse.ArgumentParser, task: str, plant: bool = True) -> None:
                    help=f"PNG to write (default out/{task}.png; '' for none)")
     p.add_argument("--json", default="", metavar="FILE", help="write the summary as JSON")
     p.add_argument("--save", default="", metavar="FILE", help="also save the recording (.npz)")
-    if not plant:  # pinch and twiddle do not vary the plant (yet)
-        return
     p.add_argument("--mass", type=float, default=None,
                    help="the object's mass in the simulator, kg (default: the URDF's; the "
                         "controller is not told)")
     p.add_argument("--tension-noise", type=float, default=None,
                    help="tension sensors' noise std, N (default 0.03)")
+    p.add_argument("--size", type=float, default=None,
+                   help="the object's dimensions scaled by this in the simulator (default 1; "
+                        "the controller is not told)")
 
 
 def _check_common(args: argparse.Namespace) -> dict:
@@ -73,6 +74,8 @@ def _check_common(args: argparse.Namespace) -> dict:
         number(args, "--mass", positive=True)
     if getattr(args, "tension_noise", None) is not None:
         number(args, "--tension-noise")
+    if getattr(args, "size", None) is not None:
+        number(args, "--size", positive=True)
     return {"plot": output_path(args, "--plot"), "json": output_path(args, "--json"),
             "save": output_path(args, "--save")}
 
@@ -144,10 +147,11 @@ def cli_slip(args: argparse.Namespace) -> int:
     result = run_slip(object=args.object, force=force, direction=direction, profile=args.profile,
                       pull_start=start, ramp=ramp, duration=duration, reflex=not args.no_reflex,
                       seed=args.seed, plot=out["plot"], progress=duration >= 10,
-                      mass=args.mass, tension_noise=args.tension_noise)
+                      mass=args.mass, tension_noise=args.tension_noise, size=args.size)
     from .slip import slip_summary
 
-    return _finish(result, out, slip_summary(result, args.direction, args.mass, args.tension_noise))
+    return _finish(result, out, slip_summary(result, args.direction, args.mass, args.tension_noise,
+                                             args.size))
 
 
 # ------------------------------------------------------------------ torque-sense
@@ -182,10 +186,10 @@ def cli_torque_sense(args: argparse.Namespace) -> int:
     result = run_torque_sense(object=args.object, trials=args.trials, torque_min=1e-3 * lo,
                               torque_max=1e-3 * hi, settle=settle, seed=args.seed,
                               plot=out["plot"], progress=duration >= 10, mass=args.mass,
-                              tension_noise=args.tension_noise)
+                              tension_noise=args.tension_noise, size=args.size)
     from .torque_sense import torque_sense_summary
 
-    summary = torque_sense_summary(result, settle, args.mass, args.tension_noise)
+    summary = torque_sense_summary(result, settle, args.mass, args.tension_noise, args.size)
     summary["trials"] = result.as_dict()["trials"]  # each trial's truth and answers
     return _finish(result, out, summary)
 
@@ -274,12 +278,12 @@ def cli_hold(args: argparse.Namespace) -> int:
     result = run_hold(object=args.object, duration=duration, pull_force=pull, pull_start=start,
                       pull_duration=length, seed=args.seed, friction=args.friction,
                       plot=out["plot"], progress=duration >= 10, mass=args.mass,
-                      tension_noise=args.tension_noise)
+                      tension_noise=args.tension_noise, size=args.size)
     return _finish_summary(result, out, hold_summary(result, args.seed))
 
 
 def add_pinch_arguments(p: argparse.ArgumentParser) -> None:
-    _common(p, "pinch", plant=False)
+    _common(p, "pinch")
     p.add_argument("--depth", type=float, default=0.01,
                    help="travel toward the palm, m (default 0.01, at most 0.05)")
     p.add_argument("--period", type=float, default=2.0, help="s per cycle (default 2)")
@@ -324,12 +328,14 @@ def cli_pinch(args: argparse.Namespace) -> int:
               f"{period:.1f} s, {cycles} cycle(s)", flush=True)
     result = run_pinch(object=args.object, depth=depth, period=period, cycles=cycles,
                        seed=args.seed, plot=out["plot"], progress=True, steps=steps,
-                       step_time=step_time, step_dwell=step_dwell)
-    return _finish_summary(result, out, pinch_summary(result, args.seed))
+                       step_time=step_time, step_dwell=step_dwell, mass=args.mass,
+                       tension_noise=args.tension_noise, size=args.size)
+    return _finish_summary(result, out, pinch_summary(result, args.seed, args.mass,
+                                                      args.tension_noise, args.size))
 
 
 def add_twiddle_arguments(p: argparse.ArgumentParser) -> None:
-    _common(p, "twiddle", plant=False)
+    _common(p, "twiddle")
     p.add_argument("--angle", type=float, default=10.0,
                    help="amplitude, deg (default 10, at most 90)")
     p.add_argument("--period", type=float, default=4.0, help="s per cycle (default 4)")
@@ -348,8 +354,10 @@ def cli_twiddle(args: argparse.Namespace) -> int:
     print(f"dexhand run twiddle: {args.object}, +-{angle:.0f} deg, {period:.1f} s per cycle, "
           f"{cycles} cycle(s)", flush=True)
     result = run_twiddle(object=args.object, angle=angle, period=period, cycles=cycles,
-                         seed=args.seed, plot=out["plot"], progress=True)
-    return _finish_summary(result, out, twiddle_summary(result, args.seed))
+                         seed=args.seed, plot=out["plot"], progress=True, mass=args.mass,
+                         tension_noise=args.tension_noise, size=args.size)
+    return _finish_summary(result, out, twiddle_summary(result, args.seed, args.mass,
+                                                        args.tension_noise, args.size))
 
 
 #: task name -> (help, add_arguments, cli_main)

@@ -37,7 +37,7 @@ import numpy as np
 import dexhand
 from dexhand.sim import Piecewise
 
-from .registry import TaskParam, TaskSpec, common_summary, register_task
+from .registry import PLANT_PARAMS, TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, lock_step_config,
                      run_grasp_hold, task_simulation)
 
@@ -208,7 +208,8 @@ def run_torque_sense(object: str = "block", trials: int = 10, torque_min: float 
                      config: dexhand.ControllerConfig | None = None,
                      plot: str | Path | None = None, progress: bool = False,
                      mass: float | None = None,
-                     tension_noise: float | None = None) -> TorqueSenseResult:
+                     tension_noise: float | None = None,
+                     size: float | None = None) -> TorqueSenseResult:
     """Hold ``object`` and apply ``trials`` external torques about palm x (peak drawn in
     [torque_min, torque_max] N m, random sign and profile), telling each one's direction
     and trend from the estimated finger forces; score them against the applied torque.
@@ -216,12 +217,13 @@ def run_torque_sense(object: str = "block", trials: int = 10, torque_min: float 
     Targets (``result.missed`` names what was not reached): held through all trials,
     sign_accuracy >= TARGET_SIGN_ACCURACY, trend_accuracy >= TARGET_TREND_ACCURACY.
     ``mass``, ``tension_noise``: the plant's object mass (kg) and tension-sensor noise (N)
-    instead of the defaults (report.task_simulation).
+    instead of the defaults (report.task_simulation); ``size``: the object's dimensions
+    scaled by this (None: 1; the controller is not told).
     """
     check_torque_sense_arguments(trials, torque_min, torque_max, settle)
     schedule = draw_trials(int(trials), torque_min, torque_max, settle, seed)
     duration = settle + int(trials) * TRIAL
-    sim = task_simulation(object, seed, mass, tension_noise)
+    sim = task_simulation(object, seed, mass, tension_noise, size)
     try:
         cfg = config if config is not None else lock_step_config(dexhand.ControllerConfig())
         rec, task, wall = run_grasp_hold(sim, cfg, object, [tr.disturbance() for tr in schedule],
@@ -278,7 +280,7 @@ def run_torque_sense(object: str = "block", trials: int = 10, torque_min: float 
 
 
 def torque_sense_summary(result: TorqueSenseResult, settle: float, mass: float | None = None,
-                         tension_noise: float | None = None) -> dict:
+                         tension_noise: float | None = None, size: float | None = None) -> dict:
     """The torque-sensing run as a JSON-able dict (registry.COMMON_KEYS plus its numbers).
 
     completed: every target met (held, completed, both accuracies); outcome: dropped (not
@@ -293,6 +295,7 @@ def torque_sense_summary(result: TorqueSenseResult, settle: float, mass: float |
     lo, hi = result.torque_range_nm
     d.update(num_trials=len(result.trials), torque_min_mnm=1e3 * lo, torque_max_mnm=1e3 * hi,
              settle=settle, duration=result.duration, mass=mass, tension_noise=tension_noise,
+             size=size,
              run_completed=result.completed, sign_accuracy=result.sign_accuracy,
              trend_accuracy=result.trend_accuracy,
              magnitude_ratio_median=result.magnitude_ratio_median,
@@ -303,13 +306,13 @@ def torque_sense_summary(result: TorqueSenseResult, settle: float, mass: float |
 def run_torque_sense_summary(object: str = "block", trials: int = 10, torque_min: float = 5.0,
                              torque_max: float = 20.0, settle: float = 0.5, seed: int = 0,
                              mass: float | None = None,
-                             tension_noise: float | None = None) -> dict:
+                             tension_noise: float | None = None, size: float | None = None) -> dict:
     """run_torque_sense with these parameters (no plot; torques in mN m, as the
     `dexhand run torque-sense` flags), as torque_sense_summary's dict."""
     return torque_sense_summary(
         run_torque_sense(object=object, trials=trials, torque_min=1e-3 * torque_min,
                          torque_max=1e-3 * torque_max, settle=settle, seed=seed, mass=mass,
-                         tension_noise=tension_noise), settle, mass, tension_noise)
+                         tension_noise=tension_noise, size=size), settle, mass, tension_noise, size)
 
 
 register_task(TaskSpec("torque-sense", run_torque_sense_summary, (
@@ -319,9 +322,7 @@ register_task(TaskSpec("torque-sense", run_torque_sense_summary, (
     TaskParam("torque_max", 20.0, float, "--torque-max", "mN m, largest peak torque"),
     TaskParam("settle", 0.5, float, "--settle", "s of holding before the first trial"),
     TaskParam("seed", 0, int, "--seed"),
-    TaskParam("mass", None, float, "--mass", "object mass, kg (None: the URDF's)"),
-    TaskParam("tension_noise", None, float, "--tension-noise",
-              "tension sensor noise std, N (None: 0.03)", aliases=("noise.tension",)),
+    *PLANT_PARAMS,
 ), doc="tell an external torque's direction and trend from the finger forces (seed 004 6.2)"))
 
 

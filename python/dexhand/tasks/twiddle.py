@@ -26,14 +26,13 @@ from pathlib import Path
 import numpy as np
 
 import dexhand
-from dexhand.sim import Simulation
 
 from .manipulate import (HOLD_BEFORE_MANIPULATE, AxisRotation, cross, manipulation_config, min_jerk,
                          quat_to_matrix, rotation_vector, run_trajectory_task)
 from .pinch import reference_at
-from .registry import TaskParam, TaskSpec, common_summary, register_task
+from .registry import PLANT_PARAMS, TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
-                     lock_step_config)
+                     lock_step_config, task_simulation)
 
 FINGERS = ("thumb", "index", "middle")
 
@@ -107,15 +106,18 @@ class TwiddleResult(ControllerCounters):
 def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0, cycles: int = 1,
                 axis=(1.0, 0.0, 0.0), settle: float = 0.5, seed: int = 0,
                 config: dexhand.ControllerConfig | None = None, plot: str | Path | None = None,
-                progress: bool = False) -> TwiddleResult:
+                progress: bool = False, mass: float | None = None,
+                tension_noise: float | None = None, size: float | None = None) -> TwiddleResult:
     """Grasp ``object``, then rotate it by +``angle`` degrees and back, then -``angle`` and
     back (``period`` s per cycle, ``cycles`` times) about ``axis`` (palm frame; default
     palm x, the thumb's contact normal) through the thumb's contact point, and hold
-    ``settle`` s more."""
+    ``settle`` s more. ``mass``, ``tension_noise``: the plant's object mass (kg) and
+    tension-sensor noise (N) instead of the defaults (report.task_simulation; the controller
+    is not told); ``size``: the object's dimensions scaled by this (None: 1)."""
     axis = np.asarray(axis, dtype=float)
     axis = axis / np.linalg.norm(axis)
     amp = np.radians(angle)
-    sim = Simulation(object=object, seed=seed)
+    sim = task_simulation(object, seed, mass, tension_noise, size)
     pivot = np.asarray(sim.placement.contact_points[0], dtype=float)  # thumb contact
     cfg = config or lock_step_config(manipulation_config())
     cfg.object = object
@@ -189,7 +191,8 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
 TWIDDLE_REACHED_SHARE = 0.8
 
 
-def twiddle_summary(result: TwiddleResult, seed: int) -> dict:
+def twiddle_summary(result: TwiddleResult, seed: int, mass: float | None = None,
+                    tension_noise: float | None = None, size: float | None = None) -> dict:
     """The twiddle run as a JSON-able dict (registry.COMMON_KEYS plus the twiddle's numbers).
 
     completed: the trajectory ran to its end, the object is held, and both extremes
@@ -209,6 +212,7 @@ def twiddle_summary(result: TwiddleResult, seed: int) -> dict:
              off_axis_rotation_max_deg=result.off_axis_rotation_max_deg,
              rms_position_error_mm=result.rms_position_error_mm,
              final_angle_deg=result.final_angle_deg, closing_time_s=result.closing_time_s)
+    d.update(mass=mass, tension_noise=tension_noise, size=size)  # the plant's, as given
     from .task_cli import summary_missed
 
     d["missed"] = "; ".join(summary_missed(d))  # the targets not met, as `dexhand run` prints them
@@ -216,10 +220,13 @@ def twiddle_summary(result: TwiddleResult, seed: int) -> dict:
 
 
 def run_twiddle_summary(object: str = "block", angle: float = 10.0, period: float = 4.0,
-                        cycles: int = 1, seed: int = 0) -> dict:
+                        cycles: int = 1, seed: int = 0, mass: float | None = None,
+                        tension_noise: float | None = None, size: float | None = None) -> dict:
     """run_twiddle with these parameters (no plot), as twiddle_summary's dict."""
     return twiddle_summary(run_twiddle(object=object, angle=angle, period=period, cycles=cycles,
-                                       seed=seed), seed)
+                                       seed=seed, mass=mass, tension_noise=tension_noise,
+                                       size=size),
+                           seed, mass, tension_noise, size)
 
 
 register_task(TaskSpec("twiddle", run_twiddle_summary, (
@@ -228,6 +235,7 @@ register_task(TaskSpec("twiddle", run_twiddle_summary, (
     TaskParam("period", 4.0, float, "--period", "s per cycle"),
     TaskParam("cycles", 1, int, "--cycles"),
     TaskParam("seed", 0, int, "--seed"),
+    *PLANT_PARAMS,
 ), doc="rotate the grasped object back and forth"))
 
 
