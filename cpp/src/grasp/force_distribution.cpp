@@ -427,7 +427,9 @@ const ForceDistributionResult& ForceDistribution::solve(
       for (int k = 0; k < np; ++k) {
         const double cp = C_.row(ro + k).segment(o, sz).dot(lam_p_.segment(o, sz));
         l_[ro + k] = -OSQP_INFTY;
-        u_[ro + k] = -cp - settings_.cone_margin;
+        // A row without f_n is a zero-width bound (mu = 0 or mu_torsion = 0): no force is a
+        // margin inside it, so the margin applies to the rows with width only (issue 11).
+        u_[ro + k] = -cp - (C_(ro + k, o) != 0.0 ? settings_.cone_margin : 0.0);
       }
       l_[ro + np] = f_min - lam_p_[o];
       u_[ro + np] = clamp_inf(f_max - lam_p_[o]);

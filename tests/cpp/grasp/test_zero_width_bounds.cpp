@@ -63,5 +63,23 @@ TEST(ZeroWidthBounds, DistributionMarginOfSoftFingersWithoutTorsionIsTheHardFing
   EXPECT_NEAR(r.margin, (2.5 - 9.81 * 0.5 / 3.0) / std::sqrt(1.25), 1e-5);
 }
 
+TEST(ZeroWidthBounds, ACentringMarginAppliesOnlyToBoundsWithWidth) {
+  // cone_margin keeps the forces that far inside each friction face; a zero-width bound
+  // (the torsion rows |m_n| <= 0 of a soft finger with mu_torsion = 0) has no inside, so
+  // the margin must not apply to it: the same tripod as hard fingers is solved, and so
+  // must it be as soft fingers without torsion. Before, +-m_n <= -margin was infeasible.
+  ForceDistributionSettings st;
+  st.time_limit_us = 0.0;
+  st.cone_margin = 0.01;
+  const Wrench w = make_wrench(Eigen::Vector3d(0, 0, -9.81 * 0.5), Eigen::Vector3d::Zero());
+  for (const ContactModel model : {ContactModel::kHardFinger, ContactModel::kSoftFinger}) {
+    const Grasp g(testing::equator_contacts(3, 0.5, model, 0.03, 0.0));
+    ForceDistribution fd(g, st);
+    const ForceDistributionResult& r = fd.solve(g, w, 5.0, 50.0);
+    ASSERT_EQ(r.status, ForceStatus::kSolved) << to_string(r.status) << " " << to_string(model);
+    EXPECT_GE(r.margin, 0.01 - 1e-6);  // the faces with width keep the asked margin
+  }
+}
+
 }  // namespace
 }  // namespace dexhand
