@@ -127,10 +127,9 @@ def hold_summary(result: HoldResult, seed: int) -> dict:
              max_displacement_mm=result.max_displacement_mm,
              final_displacement_mm=result.final_displacement_mm,
              closing_time_s=result.closing_time_s, max_slip_ratio=result.max_slip_ratio)
-    from .task_cli import summary_missed
+    from .task_cli import with_missed
 
-    d["missed"] = "; ".join(summary_missed(d))  # the targets not met, as `dexhand run` prints them
-    return d
+    return with_missed(d)
 
 
 def run_hold_summary(object: str = "block", duration: float = 3.0, pull_force: float = 1.0,

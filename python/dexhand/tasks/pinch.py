@@ -252,10 +252,9 @@ def pinch_summary(result: PinchResult, seed: int, mass: float | None = None,
              steps_m=",".join(f"{x:.6g}" for x in result.levels_m),
              levels_m=",".join(f"{x:.6g}" for x in result.reached_levels_m))
     d.update(mass=mass, tension_noise=tension_noise, size=size)  # the plant's, as given
-    from .task_cli import summary_missed
+    from .task_cli import with_missed
 
-    d["missed"] = "; ".join(summary_missed(d))  # the targets not met, as `dexhand run` prints them
-    return d
+    return with_missed(d)
 
 
 def run_pinch_summary(object: str = "block", depth: float = 0.01, period: float = 2.0,

@@ -195,6 +195,12 @@ def cli_torque_sense(args: argparse.Namespace) -> int:
 
 
 # ------------------------------------------------------------------ hold, pinch, twiddle
+def with_missed(summary: dict) -> dict:
+    """``summary`` with its "missed" key: the targets not met, as `dexhand run` prints them."""
+    summary["missed"] = "; ".join(summary_missed(summary))
+    return summary
+
+
 def summary_missed(summary: dict) -> list[str]:
     """The targets a hold/pinch/twiddle summary did not meet (registry: completed means held
     and every target met), one line each."""

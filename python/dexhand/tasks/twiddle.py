@@ -202,10 +202,9 @@ def twiddle_summary(result: TwiddleResult, seed: int, mass: float | None = None,
              rms_position_error_mm=result.rms_position_error_mm,
              final_angle_deg=result.final_angle_deg, closing_time_s=result.closing_time_s)
     d.update(mass=mass, tension_noise=tension_noise, size=size)  # the plant's, as given
-    from .task_cli import summary_missed
+    from .task_cli import with_missed
 
-    d["missed"] = "; ".join(summary_missed(d))  # the targets not met, as `dexhand run` prints them
-    return d
+    return with_missed(d)
 
 
 def run_twiddle_summary(object: str = "block", angle: float = 10.0, period: float = 4.0,
