@@ -108,6 +108,28 @@ def test_wilson_interval_against_scipy():
         assert lo == pytest.approx(ci.low, abs=1e-9) and hi == pytest.approx(ci.high, abs=1e-9)
 
 
+def test_worst_trials_rank_by_outcome_not_by_a_dropped_objects_force_ratio():
+    # A dropped object's |f_t|/f_n blows up as f_n -> 0 (1.7e4 in a real hold sweep): the
+    # old ranking put a drop first by its ratio alone, and a completed trial with a large
+    # ratio above a slid one. Expected order (analysis.WORST_FIRST): error, dropped, slid,
+    # missed, then the completed ones nearest to slipping (highest ratio) first.
+    def row(trial, status="ok", outcome="held", ratio=0.2, completed=True, missed=""):
+        return dict(trial=trial, status=status, error="boom" if status == "error" else "",
+                    outcome=outcome, completed=completed, max_force_ratio=ratio,
+                    missed=missed, command=f"dexhand run hold --seed {trial}", param_x=trial)
+    rows = [row(0, ratio=0.31), row(1, outcome="dropped", ratio=1.7e4, completed=False,
+                                    missed="held: the object was dropped"),
+            row(2, outcome="slid", ratio=0.9, completed=False), row(3, ratio=0.34),
+            row(4, status="error", outcome=None, ratio=None, completed=None),
+            row(5, outcome="missed", ratio=0.25, completed=False, missed="level 2: 27.6 mm"),
+            row(6, ratio=float("nan"))]
+    s = sweep.summarize(rows, task="hold", worst=7)
+    assert [w["trial"] for w in s["worst"]] == [4, 1, 2, 5, 6, 3, 0]
+    lines = sweep.summary_lines(s)
+    assert any("#1 dropped (held: the object was dropped)" in ln for ln in lines)
+    assert any("#3 held (max |f_t|/f_n 0.34)" in ln for ln in lines)
+
+
 def test_unknown_parameter_is_named_before_ray_starts():
     with pytest.raises(ValueError, match="no parameter 'mu'"):
         sweep.run("hold", ["mu=0:1"], trials=2)

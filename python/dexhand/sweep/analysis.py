@@ -15,6 +15,11 @@ OUTCOME_COLORS = {"held": "tab:green", "slid": "tab:orange", "missed": "tab:oliv
                   "dropped": "tab:red", "error": "black", "timeout": "tab:gray"}
 
 
+#: Failed outcomes, worst first, for the summary's "worst trials" (any other failed
+#: outcome comes after these; completed trials after all failures).
+WORST_FIRST = {"error": 0, "timeout": 1, "dropped": 2, "slid": 3, "missed": 4}
+
+
 def wilson_interval(k: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
     """Wilson score interval for k successes in n trials (95 % by default; Wilson 1927,
     as in Brown, Cai and DasGupta 2001, eq. 4). (0, 1) for n = 0."""
@@ -28,6 +33,9 @@ def wilson_interval(k: int, n: int, z: float = 1.959963984540054) -> tuple[float
 
 
 def _rows(table) -> list[dict]:
+    """A pyarrow Table, a pandas DataFrame or a list of row dicts, as row dicts."""
+    if isinstance(table, list):
+        return table
     return table.to_pylist() if hasattr(table, "to_pylist") else table.to_dict("records")
 
 
@@ -65,8 +73,11 @@ def boundary(rows: list[dict], name: str) -> dict | None:
 
 def summarize(table, task: str | None = None, worst: int = 5) -> dict:
     """Counts, the success rate with its 95 % Wilson interval, the boundary per varied
-    parameter, and the ``worst`` trials (errors and timeouts first, then not completed,
-    then by max_force_ratio, highest first)."""
+    parameter, and the ``worst`` trials: by outcome (WORST_FIRST: errors, timeouts,
+    dropped, slid, missed, then completed), and among completed trials by
+    max_force_ratio, highest first (the one nearest to slipping). Failed trials keep
+    trial order within their outcome: a dropped object's max_force_ratio (|f_t|/f_n
+    with f_n near 0, 1e4 and more) says nothing about how bad the drop was."""
     rows = _rows(table)
     n = len(rows)
     k = sum(_success(r) for r in rows)
@@ -78,9 +89,12 @@ def summarize(table, task: str | None = None, worst: int = 5) -> dict:
     varied = [p for p in params if len({repr(r[f"param_{p}"]) for r in rows}) > 1 and p != "seed"]
 
     def badness(r):
+        outcome = _outcome(r)
+        if not _success(r):
+            return (WORST_FIRST.get(outcome, len(WORST_FIRST)), 0.0, r["trial"])
         ratio = r.get("max_force_ratio")
         ratio = ratio if isinstance(ratio, (int, float)) and math.isfinite(ratio) else math.inf
-        return (r["status"] == "ok", _success(r), -ratio)
+        return (len(WORST_FIRST) + 1, -ratio, r["trial"])
 
     worst_rows = sorted(rows, key=badness)[:worst]
     return {"task": task or (rows[0].get("task") if rows else None), "trials": n,
@@ -89,6 +103,7 @@ def summarize(table, task: str | None = None, worst: int = 5) -> dict:
             "timeouts": sum(r["status"] == "timeout" for r in rows),
             "boundaries": [b for b in (boundary(rows, p) for p in varied) if b is not None],
             "worst": [{"trial": r["trial"], "outcome": _outcome(r), "error": r.get("error", ""),
+                       "missed": r.get("missed") or "",
                        "max_force_ratio": r.get("max_force_ratio"), "command": r["command"]}
                       for r in worst_rows],
             "varied": varied}
@@ -107,7 +122,9 @@ def summary_lines(s: dict) -> list[str]:
                    f"{b['n']} trials on their side)")
     out.append("  worst trials:")
     for w in s["worst"]:
-        why = w["error"] or f"max |f_t|/f_n {w['max_force_ratio']}"
+        why = w["error"] or w.get("missed") or (
+            f"max |f_t|/f_n {w['max_force_ratio']:.3g}" if w["outcome"] == "held"
+            and isinstance(w["max_force_ratio"], (int, float)) else w["outcome"])
         out.append(f"    #{w['trial']} {w['outcome']} ({why[:120]}): {w['command']}")
     return out
 
