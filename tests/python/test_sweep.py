@@ -200,6 +200,78 @@ def test_kill_and_resume_loses_nothing(reference, ray_two_workers, tmp_path):
         sweep.run("hold", HOLD_SPACE, trials=21, seed=5, fixed=HOLD_FIXED, out=out, resume=True)
 
 
+def _free_tcp_port() -> int:
+    import socket
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture
+def ray_cluster_two_nodes():
+    """A real two-node Ray cluster on loopback (`ray start --head`, then a second node
+    joining it by address), one CPU each, in a temp dir of its own; yields the head's
+    address. Torn down by its own processes only (never `ray stop`, which would stop
+    every Ray on the machine, other suites' too)."""
+    import tempfile
+    ray_bin = str(Path(sys.executable).with_name("ray"))
+    tmp = tempfile.mkdtemp(prefix="dxr", dir="/tmp")   # short: Ray's socket paths
+    port = _free_tcp_port()
+    address = f"127.0.0.1:{port}"
+    common = ["--num-cpus=1", "--disable-usage-stats", "--node-ip-address=127.0.0.1",
+              "--object-store-memory=80000000", f"--temp-dir={tmp}"]
+    procs = []
+    try:
+        for extra in (["--head", f"--port={port}", "--include-dashboard=false"],
+                      [f"--address={address}"]):
+            procs.append(subprocess.Popen([ray_bin, "start", *extra, *common, "--block"],
+                                          stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT,
+                                          start_new_session=True))
+            probe = ("import ray,sys; ray.init(address=sys.argv[1], log_to_driver=False); "
+                     "print(sum(n['Alive'] for n in ray.nodes()))")
+            want = len(procs)
+            for _ in range(120):   # a bound, not a deadline: up to 2 min on a loaded machine
+                r = subprocess.run([sys.executable, "-c", probe, address], capture_output=True,
+                                   text=True, timeout=120)
+                if r.returncode == 0 and r.stdout.strip().splitlines()[-1:] == [str(want)]:
+                    break
+                time.sleep(1.0)
+            else:
+                pytest.fail(f"the Ray cluster at {address} did not reach {want} nodes")
+        yield address
+    finally:
+        for pr in procs:
+            pr.terminate()
+        subprocess.run(["pkill", "-TERM", "-f", tmp])
+        time.sleep(2.0)
+        subprocess.run(["pkill", "-KILL", "-f", tmp])
+        for pr in procs:
+            try:
+                pr.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                pr.kill()
+                pr.wait()
+
+
+def test_sweep_on_a_ray_cluster_by_address_gives_the_local_rows(ray_cluster_two_nodes, reference,
+                                                              tmp_path):
+    # --address: the same sweep on a separate two-node cluster (processes of their own,
+    # joined over loopback) gives the rows of the local run, trial for trial (trial i's
+    # draws and seed come from (seed, i), so the first 6 of the reference's 20).
+    out = tmp_path / "cluster.parquet"
+    fixed = [a for k, v in HOLD_FIXED.items() for a in ("--set", f"{k}={v}")]
+    vary = [a for v in HOLD_SPACE for a in ("--vary", v)]
+    r = subprocess.run([sys.executable, "-m", "dexhand", "sweep", "hold", *vary, *fixed,
+                        "--trials", "6", "--seed", "5", "--address", ray_cluster_two_nodes,
+                        "--out", str(out), "--plot", ""],
+                       capture_output=True, text=True, timeout=900)
+    assert r.returncode in (0, 1), r.stdout + r.stderr
+    got = comparable(sweep.read_table(out))
+    table, _ = reference
+    want = [row for row in comparable(table) if row["trial"] < 6]
+    assert got == want
+
+
 def test_failing_and_hanging_trials_are_recorded(ray_two_workers, tmp_path):
     # A 60 s limit: the short trials take about a second; the 1000 s one would take minutes.
     table = sweep.run("hold", ["friction=-1.0,0.6", "duration=0.4,1000.0"], grid=1,

@@ -35,7 +35,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--workers", type=int, default=None,
                    help="local Ray CPUs, one trial each (default: the machine's cores)")
     p.add_argument("--address", default=None,
-                   help="a Ray cluster to run on ('auto', 'ray://host:10001'); default local")
+                   help="a Ray cluster to run on: HOST:PORT of its head (`ray start --head`), "
+                        "'auto', or 'ray://host:10001'; default a local Ray of our own")
     p.add_argument("--timeout", type=float, default=None, metavar="S",
                    help="time limit per trial, s (over it: killed, recorded as 'timeout')")
     p.add_argument("--out", default="out/sweep.parquet",
