@@ -80,3 +80,15 @@ def test_import_dexhand_needs_no_extra():
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd="/", timeout=120)
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip() == "16"
+
+
+def test_dexhand_sim_without_pybullet_says_how_to_install_it():
+    # With pybullet blocked (as on an install without the [sim] extra), the error names
+    # the extra to install, not only the missing module.
+    code = ("import sys\nsys.modules['pybullet'] = None\n"
+            "try:\n    import dexhand.sim\nexcept ModuleNotFoundError as e:\n"
+            "    print(e.name, '|', e)\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd="/", timeout=120)
+    assert r.returncode == 0, r.stderr
+    name, msg = r.stdout.strip().split(" | ")
+    assert name == "pybullet" and "pip install 'dexhand[sim]'" in msg

@@ -18,6 +18,13 @@ and the parameter tables of the plant (actuator_parameters, sensor_parameters: t
 ActuatorParams.check, SensorParams.check and SimulatedHand all apply).
 """
 
+try:
+    import pybullet  # noqa: F401
+except ImportError as e:  # a bare "No module named 'pybullet'" says nothing of the fix
+    raise ModuleNotFoundError(
+        "dexhand.sim needs pybullet, an optional extra: pip install 'dexhand[sim]' "
+        "(scripts/bootstrap installs it)", name="pybullet") from e
+
 from dexhand._core import (GraspSequence, LockStepLoop, MinJerkThereAndBack, ObjectTrajectory,
                            PybulletPhysics, SimulatedHand, TendonCommandCounters,
                            TurnBackAndForth, WrenchKind, WrenchProfile, actuator_parameters,
