@@ -57,6 +57,27 @@ pybind11::enum_<E> bind_named_enum(pybind11::handle scope, const char* name, con
     e.value(v.attribute, v.value);
     for (const std::string& s : v.strings) n.names.emplace_back(s, v.value);
   }
+  // The API takes these strings as the enum, so `kind == "inscribed"` reads as if it
+  // worked; pybind11's enum would say False. Comparing with a string is refused instead.
+  auto refuse_str = [](const E& self, const pybind11::object& other, bool equal) -> pybind11::object {
+    if (pybind11::isinstance<pybind11::str>(other)) {
+      const EnumNames<E>& names = enum_names<E>();
+      throw pybind11::type_error("comparing a " + names.python_name + " with the string '" +
+                                 other.template cast<std::string>() + "' is never true: compare with " +
+                                 names.python_name + "." + "<NAME> (" +
+                                 pybind11::repr(pybind11::cast(self)).template cast<std::string>() +
+                                 " is one), or with str(x).");
+    }
+    if (!pybind11::isinstance<E>(other)) return pybind11::reinterpret_borrow<pybind11::object>(Py_NotImplemented);
+    return pybind11::bool_((self == other.cast<E>()) == equal);
+  };
+  // Replaced, not overloaded: def() would chain them after pybind11's own, which matches first.
+  e.attr("__eq__") = pybind11::cpp_function(
+      [refuse_str](const E& self, const pybind11::object& o) { return refuse_str(self, o, true); },
+      pybind11::name("__eq__"), pybind11::is_method(e), pybind11::is_operator());
+  e.attr("__ne__") = pybind11::cpp_function(
+      [refuse_str](const E& self, const pybind11::object& o) { return refuse_str(self, o, false); },
+      pybind11::name("__ne__"), pybind11::is_method(e), pybind11::is_operator());
   return e;
 }
 

@@ -108,3 +108,18 @@ def test_wrench_kind_is_an_enum_on_both_sides():
         assert d.kind == name and d.wrench_profile().kind == kind
     with pytest.raises(ValueError, match="wrench profile kind 'jerk'"):
         WrenchProfile("jerk", [1.0, 0, 0], [0, 0, 0])
+
+
+def test_comparing_an_enum_with_a_string_is_refused_not_silently_false():
+    # The API accepts "soft" for ContactModel.SOFT, so `c.model == "soft"` looks
+    # right and was always False; it now raises, naming the enum and how to compare.
+    with pytest.raises(TypeError, match="ContactModel with the string 'soft' is never true"):
+        _ = ContactModel.SOFT == "soft"
+    with pytest.raises(TypeError, match="PyramidKind"):
+        _ = PyramidKind.INSCRIBED != "inscribed"
+    # Enum against enum (and against other types) keeps its meaning, and hashing too.
+    assert ContactModel.SOFT == ContactModel.SOFT
+    assert ContactModel.SOFT != ContactModel.HARD
+    assert (ContactModel.SOFT == None) is False  # noqa: E711
+    assert {ContactModel.SOFT: 1}[ContactModel.SOFT] == 1
+    assert ContactModel.SOFT in (ContactModel.HARD, ContactModel.SOFT)
