@@ -63,9 +63,74 @@ SLIDE_DRIFT_M = 0.002
 #: in the creep just above the boundary (a held run at 1.41 N moves 1-2 mm at up to 20 mm/s).
 ONSET_SPEED_M_S = 0.01
 #: Desired states by name, as the thesis's contact type numbers (thumb, fingers).
-DESIRED = {"slide": (3, 3), "hold": (2, 2)}
-#: Palm frame -> the analysis's frame (X = palm x, Y = palm z, Z = -palm y).
+DESIRED = {"slide": (3, 3), "slide-y": (3, 3), "hold": (2, 2)}
+#: Palm frame -> the analysis's frame for the block (X = palm x, Y = palm z, Z = -palm y).
 PALM_TO_REF = np.array([[1.0, 0, 0], [0, 0, 1.0], [0, -1.0, 0]])
+
+
+@dataclasses.dataclass(frozen=True)
+class SlideObject:
+    """A slide the task is modelled for: the grasp plane of the planar analysis (it holds
+    the contact line, palm x, and the slide) and the desired slide (palm frame)."""
+
+    name: str
+    #: palm frame -> the analysis frame: X = palm x (the contact line), Y = minus the
+    #: desired slide, Z = X x Y (out of the grasp plane).
+    palm_to_ref: np.ndarray
+    #: unit direction of the desired slide of the object in the hand (palm frame).
+    slide_palm: np.ndarray
+    #: the contacts are on a cylinder's side (normals radial), else on a box's faces.
+    cylinder: bool
+
+
+#: The block's slides between its faces (sec. 7.2), by the desired name: 'slide' (and
+#: 'hold') along palm -z, across its 60 mm width, with the palm up (eq. 3.7 for -z: theta
+#: = phi = 0); 'slide-y' along palm -y, its 130 mm length, which eq. 3.7 serves by turning
+#: the hand 90 deg about palm x (theta = 90 deg: palm y down), the grasp plane palm x-y.
+#: In both planes the index and middle merge into one contact at their force-weighted mean
+#: point (palm y -13.5 mm, the thumb's): the two contacts lie on one line through the
+#: centre of mass, normal to the load.
+SLIDE_OBJECTS = {
+    "slide": SlideObject("slide", PALM_TO_REF, np.array([0.0, 0.0, -1.0]), False),
+    "slide-y": SlideObject("slide-y", np.eye(3), np.array([0.0, -1.0, 0.0]), False),
+}
+SLIDE_OBJECTS["hold"] = SLIDE_OBJECTS["slide"]
+
+
+def gravity_strategy_wrist(slide_palm) -> tuple[float, float, np.ndarray]:
+    """Seed 000 eq. 3.5-3.7 for the desired slide (a translation along ``slide_palm``, at
+    the centroid, object frame = palm frame as the hand holds it): the hand angles theta,
+    phi (rad) at which gravity does the most work along it, and the wrist quaternion
+    (w, x, y, z, palm in the world) that realises them (R = Rx(theta) Ry(-phi),
+    slip.gravity_hand_rotation): gravity in the palm frame is then along the slide."""
+    from dexhand import slip
+
+    tw = np.concatenate([np.asarray(slide_palm, dtype=float), np.zeros(3)])
+    ga = slip.gravity_strategy_angles(tw)
+    # theta = +-90 deg leaves phi free (cos theta = 0 in eq. 3.5; atan2(-0.0, -0.0) gives
+    # -180 deg): take phi = 0, the smaller turn.
+    phi = 0.0 if abs(math.cos(ga.theta)) < 1e-12 else ga.phi
+    return ga.theta, phi, _matrix_quat(np.asarray(slip.gravity_hand_rotation(ga.theta, phi)))
+
+
+def _matrix_quat(R) -> np.ndarray:
+    """Rotation matrix -> unit quaternion (w, x, y, z), w >= 0 (Shepperd's method)."""
+    R = np.asarray(R, dtype=float)
+    t = np.trace(R)
+    if t > 0:
+        s = 2.0 * math.sqrt(1.0 + t)
+        q = [0.25 * s, (R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s]
+    else:
+        i = int(np.argmax(np.diag(R)))
+        j, k = (i + 1) % 3, (i + 2) % 3
+        s = 2.0 * math.sqrt(max(1.0 + R[i, i] - R[j, j] - R[k, k], 1e-300))
+        q = [0.0] * 4
+        q[0] = (R[k, j] - R[j, k]) / s
+        q[1 + i] = 0.25 * s
+        q[1 + j] = (R[j, i] + R[i, j]) / s
+        q[1 + k] = (R[k, i] + R[i, k]) / s
+    q = np.array(q)
+    return q * (1.0 if q[0] >= 0 else -1.0) / np.linalg.norm(q)
 #: Fingertip stiffness of the prediction (eq. 5.1; contact frame x, y tangent, z normal):
 #: tangential, normal (N/m), and about the normal (N m/rad). The states do not depend on
 #: them here (moment balance sets the shares, module doc); they only make K invertible.
@@ -100,6 +165,7 @@ class MeasuredGrasp:
     grip: float               # the controller's grip at that tick, N
     mu: float
     weight: np.ndarray        # 3, N: gravity on the object, palm frame
+    palm_to_ref: np.ndarray = dataclasses.field(default_factory=lambda: PALM_TO_REF.copy())
 
     def scaled(self, grip: float) -> np.ndarray:
         """The normal forces at another grip: measured proportional (grip 2 N: thumb 3.02,
@@ -107,8 +173,11 @@ class MeasuredGrasp:
         return self.normal_forces * (grip / self.grip)
 
 
-def measure_grasp(a: dict, i: int, mu: float, mass: float, gravity_palm) -> MeasuredGrasp:
-    """The planar grasp at tick ``i`` of a recording's arrays ``a`` (true values)."""
+def measure_grasp(a: dict, i: int, mu: float, mass: float, gravity_palm,
+                  obj: SlideObject | None = None) -> MeasuredGrasp:
+    """The planar grasp at tick ``i`` of a recording's arrays ``a`` (true values), in the
+    analysis frame of ``obj`` (default: the block)."""
+    obj = obj or SLIDE_OBJECTS["slide"]
     p = a["object_position_true"][i]
     R = _quat_matrix(a["object_quaternion_true"][i])
     cp = a["contact_point_true"][i, :3]
@@ -118,18 +187,25 @@ def measure_grasp(a: dict, i: int, mu: float, mass: float, gravity_palm) -> Meas
                            f"{a['t'][i]:.3f} s (contact counts {a['contact_count'][i, :3]})")
     fingers = (fn[1] * cp[1] + fn[2] * cp[2]) / (fn[1] + fn[2])
     pts = np.array([cp[0] - p, fingers - p])
-    # The face normal: the object axis closest to palm x, outward on each contact's side.
-    k = int(np.argmax(np.abs(R[0, :])))
-    ax = R[:, k]
-    normals = np.array([ax * np.sign(ax @ pts[j]) for j in range(2)])
-    return MeasuredGrasp(points=pts @ PALM_TO_REF.T, normals=normals @ PALM_TO_REF.T,
+    if obj.cylinder:
+        # The side's outward normal at each contact: radial from the axis (object z).
+        axis = R[:, 2]
+        rad = [pts[j] - (pts[j] @ axis) * axis for j in range(2)]
+        normals = np.array([r / np.linalg.norm(r) for r in rad])
+    else:
+        # The face normal: the object axis closest to palm x, outward on each contact's side.
+        k = int(np.argmax(np.abs(R[0, :])))
+        ax = R[:, k]
+        normals = np.array([ax * np.sign(ax @ pts[j]) for j in range(2)])
+    T = obj.palm_to_ref
+    return MeasuredGrasp(points=pts @ T.T, normals=normals @ T.T,
                          normal_forces=np.array([fn[0], fn[1] + fn[2]]),
                          grip=float(a["status_grip"][i]), mu=mu,
-                         weight=mass * np.asarray(gravity_palm, dtype=float))
+                         weight=mass * np.asarray(gravity_palm, dtype=float), palm_to_ref=T.copy())
 
 
 def measure_grasp_truth(truth: dict, grip: float, mu: float, mass: float,
-                        gravity_palm) -> MeasuredGrasp:
+                        gravity_palm, obj: SlideObject | None = None) -> MeasuredGrasp:
     """measure_grasp on one tick's Simulation.truth() (palm frame)."""
     a = {"object_position_true": truth["object_position"][None],
          "object_quaternion_true": truth["object_quaternion"][None],
@@ -137,7 +213,7 @@ def measure_grasp_truth(truth: dict, grip: float, mu: float, mass: float,
          "contact_normal_force_true": truth["contact_normal_force"][None],
          "contact_count": truth["contact_count"][None], "status_grip": np.array([grip]),
          "t": np.array([math.nan])}
-    return measure_grasp(a, 0, mu, mass, gravity_palm)
+    return measure_grasp(a, 0, mu, mass, gravity_palm, obj)
 
 
 def slip_grasp(m: MeasuredGrasp) -> "dexhand.slip.SlipGrasp":
@@ -152,7 +228,7 @@ def slip_grasp(m: MeasuredGrasp) -> "dexhand.slip.SlipGrasp":
 
 def load_wrench(m: MeasuredGrasp, pull_palm) -> np.ndarray:
     """Gravity plus the pull (palm frame, at the centre of mass) in the reference frame."""
-    f = PALM_TO_REF @ (m.weight + np.asarray(pull_palm, dtype=float))
+    f = m.palm_to_ref @ (m.weight + np.asarray(pull_palm, dtype=float))
     return np.concatenate([f, np.zeros(3)])
 
 
@@ -249,13 +325,17 @@ class ControlledSlipResult(ControllerCounters):
     drift_mm: list                    # thumb, index, middle
     obtained_twist: list              # object motion [v (m); angle-axis (rad)], palm frame
     twist_axis_error_deg: float       # between predicted and obtained translation (nan: n/a)
-    #: Eq. 3.7 for the predicted twist (palm frame = the hand frame, z up with the palm up):
-    #: the hand angles theta, phi (deg) at which gravity does the most work along it, and
-    #: the share of that work gravity does in the palm-up hand of the task (nan: no twist).
-    #: The task does not turn the wrist.
+    #: The gravity strategy (eq. 3.5-3.7) as applied: the hand angles theta, phi (deg) the
+    #: wrist was set to for the desired slide (the block: 0, 0, palm up; the pen: 90, 0,
+    #: palm y down), the share of the most work gravity could do on the predicted twist that
+    #: it does in that hand (1: gravity along it; nan: no twist), and the angle (deg)
+    #: between the obtained motion and gravity in the palm frame (nan: no motion).
     gravity_theta_deg: float
     gravity_phi_deg: float
     gravity_work_share: float
+    gravity_axis_error_deg: float
+    gravity_palm: list                # m/s^2, palm frame, as the wrist was set
+    slide_palm: list                  # the desired slide direction, palm frame
     target_distance_m: float
     slid_distance_m: float            # the object's motion in the hand, from lowering on
     final_distance_m: float
@@ -278,7 +358,9 @@ class ControlledSlipResult(ControllerCounters):
               "[" + ", ".join(f"{x:+.2f}" for x in self.predicted_twist) + "]")
         return [
             f"controlled-slip {self.object}: desired {self.desired} {list(self.desired_state)}, "
-            f"pull {self.pull_n:.2f} N + gravity along palm -z",
+            f"pull {self.pull_n:.2f} N along palm {_dir(self.slide_palm)}, gravity "
+            f"({_dir(self.gravity_palm)}) too: the wrist set by eq. 3.7, theta "
+            f"{self.gravity_theta_deg:.1f} deg, phi {self.gravity_phi_deg:.1f} deg",
             f"  predicted grip band {band} N; grip {'chosen' if self.grip_chosen else 'given'} "
             f"{self.slip_grip_n:.2f} N (held at {self.hold_grip_n:.2f} N)",
             f"  predicted onset {self.predicted_onset_n:.2f} N, simulated onset {self.onset_n:.2f} N",
@@ -289,13 +371,21 @@ class ControlledSlipResult(ControllerCounters):
             f"{1e3 * self.slid_distance_m:.1f} mm, final {1e3 * self.final_distance_m:.1f} mm"
             + (f" (target {1e3 * self.target_distance_m:.1f} mm)" if self.target_distance_m else "")
             + f"; unwanted slip: {'yes' if self.unwanted_slip else 'no'}",
-            *([] if math.isnan(self.gravity_work_share) else [
-                f"  gravity strategy (eq. 3.7): theta {self.gravity_theta_deg:.1f} deg, phi "
-                f"{self.gravity_phi_deg:.1f} deg; the palm-up hand gets "
-                f"{100 * self.gravity_work_share:.2f} % of that work (the wrist is not turned)"]),
+            f"  gravity strategy: {100 * self.gravity_work_share:.2f} % of the most work gravity "
+            f"can do on the predicted twist; obtained motion {self.gravity_axis_error_deg:.1f} deg "
+            f"from gravity",
             *self.counter_lines(),
             *(f"  MISSED: {m}" for m in self.missed),
         ]
+
+
+def _dir(v) -> str:
+    """A palm-frame direction as text: '-z', or the vector when not along an axis."""
+    v = np.asarray(v, dtype=float)
+    k = int(np.argmax(np.abs(v)))
+    if abs(v[k]) > 0.999 * np.linalg.norm(v):
+        return ("-" if v[k] < 0 else "+") + "xyz"[k]
+    return "[" + ", ".join(f"{x:+.2f}" for x in v / np.linalg.norm(v)) + "]"
 
 
 def _check(**kw) -> None:
@@ -343,7 +433,9 @@ class StatePublisher:
     on the grasp as it is at that tick (measured contacts and normal forces, the grip now)
     and the state observed since the reference tick (``reset`` moves it)."""
 
-    def __init__(self, lc, mu: float, mass: float, gravity_palm, pull_palm, desired, band):
+    def __init__(self, lc, mu: float, mass: float, gravity_palm, pull_palm, desired, band,
+                 obj: SlideObject | None = None):
+        self.obj = obj or SLIDE_OBJECTS["slide"]
         self.lc, self.mu, self.mass, self.g = lc, mu, mass, np.asarray(gravity_palm, dtype=float)
         self.pull = np.asarray(pull_palm, dtype=float)
         self.desired, self.band = desired, band
@@ -378,15 +470,14 @@ class StatePublisher:
         msg.observed = list(observed)
         msg.observed_code = code(observed)
         try:
-            m = measure_grasp_truth(truth, grip, self.mu, self.mass, self.g)
+            m = measure_grasp_truth(truth, grip, self.mu, self.mass, self.g, self.obj)
             pr = predict(m, grip, self.pull)
             msg.predicted = list(pr.state)
             msg.predicted_code = code(pr.state)
             msg.outcome = {"held": 0, "unique": 1, "multiple": 2}[pr.outcome]
             msg.narrowed = bool(pr.narrowed)
             if pr.twist is not None:
-                msg.twist = [float(x) for x in np.concatenate([PALM_TO_REF.T @ pr.twist[:3],
-                                                               PALM_TO_REF.T @ pr.twist[3:]])]
+                msg.twist = [float(x) for x in to_palm(m, pr.twist)]
         except RuntimeError:  # a finger off the object: nothing to analyse
             msg.predicted = [4, 4]
             msg.predicted_code = 44
@@ -398,10 +489,19 @@ class StatePublisher:
         self.count += 1
 
 
-def _task_sim(object: str, seed: int):
+def to_palm(m: MeasuredGrasp, twist) -> np.ndarray:
+    """A twist [v; w] of the analysis frame in the palm frame."""
+    T = m.palm_to_ref.T
+    return np.concatenate([T @ np.asarray(twist)[:3], T @ np.asarray(twist)[3:]])
+
+
+def _task_sim(object: str, seed: int, desired: str = "slide"):
+    """The task's simulation, the wrist turned by the gravity strategy for the desired
+    slide (gravity_strategy_wrist; 'slide' and 'hold': palm up, the identity)."""
     from dexhand.sim import Simulation
 
-    return Simulation(object=object, seed=seed)
+    _, _, q = gravity_strategy_wrist(SLIDE_OBJECTS[desired].slide_palm)
+    return Simulation(object=object, seed=seed, wrist_quaternion=tuple(q))
 
 
 def _controller_config(hold_grip: float):
@@ -435,19 +535,21 @@ def _start(sim, object, hold_grip, pull_palm, pull_start, ramp):
 
 def measure_under_load(object: str = "block", pull: float = 1.0, hold_grip: float = 4.0,
                        seed: int = 0, pull_start: float = 0.1, ramp: float = 0.3,
-                       lower_start: float = 0.6) -> MeasuredGrasp:
+                       lower_start: float = 0.6, desired: str = "slide") -> MeasuredGrasp:
     """The grasp of the task's first ``lower_start`` s (closed, held at ``hold_grip``, the
     pull ramped on), measured at its last tick; mu is the simulator's (the object's lateral
-    friction times the hand links' 1.0)."""
+    friction times the hand links' 1.0). ``desired`` picks the wrist and the pull's
+    direction (SLIDE_OBJECTS)."""
     import pybullet as pb
 
-    sim = _task_sim(object, seed)
+    sim = _task_sim(object, seed, desired)
     try:
         mu = float(pb.getDynamicsInfo(sim.object_id, -1, physicsClientId=sim.world.client)[1])
-        rec = sim.run(_start(sim, object, hold_grip, np.array([0.0, 0.0, -pull]), pull_start,
+        obj = SLIDE_OBJECTS[desired]
+        rec = sim.run(_start(sim, object, hold_grip, pull * obj.slide_palm, pull_start,
                              ramp), duration=lower_start)
         return measure_grasp(rec.arrays, len(rec.arrays["t"]) - 1, mu, sim.object_mass,
-                             sim.gravity_palm)
+                             sim.gravity_palm, obj)
     finally:
         sim.close()
 
@@ -474,7 +576,8 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
 
     if object != "block":
         raise ValueError(f"controlled-slip: only the block is modelled (two flat faces, seed "
-                         f"000 sec. 7.2); got object {object!r} (the can and the pen: not done)")
+                         f"000 sec. 7.2); got object {object!r} (the can and the pen: not done, "
+                         f"see dexhand.tasks.controlled_pinch)")
     if desired not in DESIRED:
         raise ValueError(f"controlled-slip: desired must be one of {', '.join(DESIRED)}, "
                          f"got {desired!r}")
@@ -490,7 +593,8 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
             and lower_s > 0):
         raise ValueError("controlled-slip: need pull_start + ramp < lower_start and "
                          "lower_start + lower_s < duration, ramp and lower_s > 0")
-    pull_palm = np.array([0.0, 0.0, -pull])
+    obj = SLIDE_OBJECTS[desired]
+    pull_palm = pull * obj.slide_palm
     want = DESIRED[desired]
     if lcm is None and lcm_url is not None:
         import lcm as lcm_module
@@ -500,7 +604,8 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
         lcm = lcm_module.LCM(check_url(lcm_url))  # a URL without ttl=0: before anything runs
 
     # 1. The grasp as it is under the load, before lowering: a short run of the same seed.
-    m = measure_under_load(object, pull, hold_grip, seed, pull_start, ramp, lower_start)
+    m = measure_under_load(object, pull, hold_grip, seed, pull_start, ramp, lower_start, desired)
+    g_theta, g_phi, _ = gravity_strategy_wrist(obj.slide_palm)
     lo = 0.3
     band = grip_band(m, pull_palm, want, lo, hold_grip)
     held_band = grip_band(m, pull_palm, DESIRED["hold"], lo, hold_grip)
@@ -521,13 +626,14 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
     pred = predict(m, slip_grip, pull_palm)
 
     # 2. The run.
-    sim = _task_sim(object, seed)
+    sim = _task_sim(object, seed, desired)
     try:
         ctl = _LowerThenRaise(sim, hold_grip, slip_grip, lower_s,
-                              target_distance if desired == "slide" else 0.0)
+                              target_distance if desired != "hold" else 0.0)
         task = _start(sim, object, hold_grip, pull_palm, pull_start, ramp)
         publisher = (StatePublisher(lcm, m.mu, sim.object_mass, sim.gravity_palm, pull_palm,
-                                    want, band) if lcm is not None else None)
+                                    want, band, obj) if lcm is not None else None)
+        gravity_palm = np.asarray(sim.gravity_palm, dtype=float)
 
         def then(task_, t):
             if t >= lower_start:
@@ -561,19 +667,25 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
     rot = axis / np.linalg.norm(axis) * ang if np.linalg.norm(axis) > 1e-12 else np.zeros(3)
     err = math.nan
     if pred.twist is not None and np.linalg.norm(dp) > 1e-4:
-        v = PALM_TO_REF.T @ pred.twist[:3]  # back to the palm frame
+        v = to_palm(m, pred.twist)[:3]  # back to the palm frame
         if np.linalg.norm(v) > 1e-9:
             c = float(v @ dp / (np.linalg.norm(v) * np.linalg.norm(dp)))
             err = math.degrees(math.acos(max(-1.0, min(1.0, c))))
-    g_theta = g_phi = g_share = math.nan
+    # The gravity strategy as applied: the wrist was set by eq. 3.7 for the desired slide;
+    # the share of the most work gravity could do on the predicted twist that it does in
+    # that hand (1: gravity along the twist), and the angle between the obtained motion
+    # and gravity in the palm frame.
+    g_share = gravity_err = math.nan
     if pred.twist is not None:
         from dexhand import slip
 
-        tw = np.concatenate([PALM_TO_REF.T @ pred.twist[:3], PALM_TO_REF.T @ pred.twist[3:]])
+        tw = to_palm(m, pred.twist)
         ga = slip.gravity_strategy_angles(tw)
-        g_theta, g_phi = math.degrees(ga.theta), math.degrees(ga.phi)
         if ga.max_work_per_weight > 0:
-            g_share = float(slip.gravity_work(0.0, 0.0, 1.0, tw, 1.0) / ga.max_work_per_weight)
+            g_share = float(slip.gravity_work(g_theta, g_phi, 1.0, tw, 1.0) / ga.max_work_per_weight)
+    if np.linalg.norm(dp) > 1e-4:
+        c = float(gravity_palm @ dp / (np.linalg.norm(gravity_palm) * np.linalg.norm(dp)))
+        gravity_err = math.degrees(math.acos(max(-1.0, min(1.0, c))))
     slid = float(np.linalg.norm(p[i_l:] - p[i_l], axis=1).max())
     final = float(np.linalg.norm(p[-1] - p[i_l]))
     tail = t >= t[-1] - 0.2
@@ -586,7 +698,7 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
         missed.append(f"state: simulated {list(sim_state)}, predicted {list(pred.state)}")
     if unwanted:
         missed.append(f"desired slip: simulated {list(sim_state)}, desired {list(want)}")
-    if desired == "slide":
+    if desired != "hold":
         if not (err <= 20.0):
             missed.append(f"twist axis: {err:.1f} deg from the predicted (target <= 20)")
         if target_distance and not abs(final - target_distance) <= 0.005:
@@ -603,13 +715,13 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
         predicted_band_n=[(float(x), float(y)) for x, y in band],
         predicted_onset_n=float(predicted_onset), onset_n=onset, predicted_state=pred.state,
         predicted_outcome=pred.outcome + (" (narrowed by finite motion)" if pred.narrowed else ""),
-        predicted_twist=None if pred.twist is None else [float(x) for x in
-                                                         np.concatenate([PALM_TO_REF.T @ pred.twist[:3],
-                                                                         PALM_TO_REF.T @ pred.twist[3:]])],
+        predicted_twist=None if pred.twist is None else [float(x) for x in to_palm(m, pred.twist)],
         simulated_state=sim_state, drift_mm=[float(1e3 * d) for d in drift],
         obtained_twist=[float(x) for x in np.concatenate([dp, rot])], twist_axis_error_deg=err,
-        gravity_theta_deg=g_theta, gravity_phi_deg=g_phi, gravity_work_share=g_share,
-        target_distance_m=float(target_distance if desired == "slide" else 0.0),
+        gravity_theta_deg=math.degrees(g_theta), gravity_phi_deg=math.degrees(g_phi),
+        gravity_work_share=g_share, gravity_axis_error_deg=gravity_err,
+        gravity_palm=[float(x) for x in gravity_palm], slide_palm=[float(x) for x in obj.slide_palm],
+        target_distance_m=float(target_distance if desired != "hold" else 0.0),
         slid_distance_m=slid, final_distance_m=final, unwanted_slip=bool(unwanted),
         held=bool(held_end), real_time_factor=float(duration / wall),
         **controller_counters(a, i0), missed=missed, recording=rec,
@@ -653,6 +765,8 @@ def controlled_slip_summary(r: ControlledSlipResult) -> dict:
              twist_axis_error_deg=r.twist_axis_error_deg,
              gravity_theta_deg=r.gravity_theta_deg, gravity_phi_deg=r.gravity_phi_deg,
              gravity_work_share=r.gravity_work_share,
+             gravity_axis_error_deg=r.gravity_axis_error_deg,
+             **{f"gravity_palm_{k}": float(x) for k, x in zip("xyz", r.gravity_palm)},
              target_distance_m=r.target_distance_m, slid_distance_m=r.slid_distance_m,
              final_distance_m=r.final_distance_m, unwanted_slip=r.unwanted_slip,
              missed="; ".join(r.missed))
@@ -670,7 +784,7 @@ def run_controlled_slip_summary(object: str = "block", desired: str = "slide", p
 
 register_task(TaskSpec("controlled-slip", run_controlled_slip_summary, (
     TaskParam("object", "block", str, "--object"),
-    TaskParam("desired", "slide", str, "--desired", "slide or hold"),
+    TaskParam("desired", "slide", str, "--desired", "slide (palm -z, palm up), slide-y (palm -y, the wrist turned by eq. 3.7) or hold"),
     TaskParam("pull", 1.0, float, "--pull", "N along palm -z, with gravity"),
     TaskParam("hold_grip", 4.0, float, "--hold-grip", "N"),
     TaskParam("slip_grip", None, float, "--slip-grip", "N (None: the analysis chooses)"),
@@ -704,7 +818,8 @@ def plot_controlled_slip(r: ControlledSlipResult, path: Path) -> Path:
     ax[1].set_ylabel("contact drift, object frame (mm)")
     ax[1].legend(loc="upper left", fontsize=8)
     p = a["object_position_true"]
-    ax[2].plot(t, 1e3 * (p[:, 2] - p[i_l, 2]), label="object z from lowering (palm)")
+    ax[2].plot(t, 1e3 * ((p - p[i_l]) @ np.asarray(r.slide_palm)),
+               label=f"object along the desired slide ({_dir(r.slide_palm)}) from lowering")
     ax[2].set_ylabel("mm")
     ax[2].set_xlabel("time (s)")
     ax[2].legend(loc="lower left", fontsize=8)
@@ -716,10 +831,14 @@ def plot_controlled_slip(r: ControlledSlipResult, path: Path) -> Path:
 # ------------------------------------------------------------------ CLI
 def add_arguments(p) -> None:
     p.add_argument("--object", default="block",
-                   help="the block (the only object modelled: two flat faces)")
+                   help="block (slides along palm -z between two faces), pen (slides along its "
+                        "axis, the wrist turned by eq. 3.7 so that gravity is along it)")
     p.add_argument("--desired", choices=tuple(DESIRED), default="slide",
-                   help="slide: [3, 3], the block slides along the load; hold: [2, 2]")
-    p.add_argument("--pull", type=float, default=1.0, help="pull along palm -z, N (default 1)")
+                   help="slide: [3, 3], the block slides along palm -z (palm up); slide-y: "
+                        "[3, 3] along palm -y, its length, the wrist turned 90 deg by the "
+                        "gravity strategy (eq. 3.7) so that gravity lies along it; hold: [2, 2]")
+    p.add_argument("--pull", type=float, default=1.0,
+                   help="pull along the desired slide (palm -z; slide-y: -y), N (default 1)")
     p.add_argument("--hold-grip", type=float, default=4.0, help="grip before and after, N")
     p.add_argument("--slip-grip", type=float, default=None,
                    help="grip to lower to, N (default: chosen by the analysis)")

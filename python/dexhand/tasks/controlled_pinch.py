@@ -1,0 +1,766 @@
+"""Controlled slip in a two-finger pinch (seed 000 ch. 3, 6 and 8; issue 16): the soda can
+spinning between two fingers, the pen sliding along its axis.
+
+The grasp: the thumb and the middle fingertip press the object's side from palm -x and +x
+at one palm y (the pinch line, along palm x), the cylinder's axis along palm y
+(initial_grasp.py's placement, two fingers). The index and ring are FREE (straight, clear
+of the object). The controller runs HYBRID (seed 004 eq. 1): both pinch fingers are MOVERs,
+force along the contact normal (the grip, commanded directly) and stiffness along the
+tangents. (The grasp controller's HOLD is not used: its force distribution has hard-finger
+contacts, for which two contacts on one line cannot balance a moment about the line, so
+its QP is infeasible for the can's offset weight and it falls back to 1.4 N; and in HOLD
+the three-finger pen squeezes out of the grasp within 0.1 s at any grip, measured.)
+
+What slips (the analysis, all from the grasp as measured in the simulator at the end of
+the hold, in the palm axes with the origin at the centre of mass):
+- The can, ``desired='spin'``: its centre of mass is OFFSET_M off the pinch line along its
+  axis, so gravity has a moment m g d about the pinch line. Two contacts on one line can
+  resist a moment about that line only by torsion at the contacts (the soft finger,
+  seed 000 fig. 2.2, type 1): the can spins about the pinch line (the axis through the two
+  fingers, a diameter of the can; not the can's own cylinder axis: that axis holds the
+  centre of mass, so gravity does no work on a spin about it, eq. 3.6) when the two
+  contacts' twisting limits are overcome, state [2, 2] (point contacts with friction), and
+  slides when the tangential load passes mu F, [3, 3]. The band of [2, 2] is the grip the
+  task lowers to; it raises the grip again at the target angle.
+- The pen, ``desired='slide'``: pulled (and, the wrist turned by eq. 3.7, pulled by
+  gravity) along its axis: [3, 3] is the slide along the load.
+
+The simulator's twisting limit (what the prediction uses, as the issue allows): Bullet's
+spinning friction is a torque limit c F_n per contact, c = s_a mu_b + s_b mu_a (m;
+btManifoldResult::calculateCombinedSpinningFriction: each body's spinning friction times
+the other's lateral friction). The hand's fingertip rubber has s = 0.3 mm (urdf_merge.py),
+mu 1.0; the can s = 0.1 mm, mu 0.5: c = 0.25 mm (measured here with a sphere on a box:
+the limit is between 2.4e-3 and 2.5e-3 N m at 9.81 N, c F = 2.45e-3). Seed 000's Hertz
+limit (eq. 6.17-6.19) is beta F^(4/3); the analysis (contact_type_from_wrench) takes beta,
+so each contact is given beta_i = c / F_i^(1/3), the beta at which Hertz and Bullet agree
+at that contact's force; the grip band is found by a scan over the grip with the contacts
+rebuilt at each grip (grasp_force_range holds beta fixed). The summary also gives what the
+Salisbury fingertip's Hertz law (eq. 6.19) would allow at the predicted onset.
+
+The wrist: the gravity strategy (eq. 3.5-3.7) for the desired twist sets the hand's base
+pose before the grasp is made (Simulation(wrist_quaternion=...)): for the can's spin the
+centroid moves along palm -z, so the palm stays up (theta = phi = 0); for the pen's slide
+along palm -y the hand is turned 90 deg about palm x (theta = 90 deg) so that gravity
+lies along the pen's axis.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+
+import dexhand
+
+from .controlled_slip import _dir, _matrix_quat, _quat_matrix, code
+from .registry import common_summary
+from .report import ControllerCounters, controller_counters, finish_figure
+
+#: The pinch fingers and the free ones (palm y of the pinch line: the middle finger's).
+PINCH_FINGERS = ("thumb", "middle")
+FREE_FINGERS = ("index", "ring")
+PINCH_Y = 0.0
+#: The object's centre (palm x, z; m): initial_grasp.py's grasp centre.
+CENTER_XZ = (0.085, 0.075)
+#: Tangential stiffness of the MOVER fingers (N/m; HYBRID hybrid_stiffness). The
+#: default 300 N/m lets each fingertip sag 6 mm under half the can's weight (1.87 N); at
+#: 2000 N/m it is 0.9 mm.
+HYBRID_STIFFNESS = 2000.0
+#: The object is pinned (held in place by the simulator) for this long while the
+#: fingers' forces build up (the actuators lag; a released can falls 26 mm onto the
+#: palm in the first 0.3 s otherwise, measured).
+PIN_S = 0.3
+#: Fingertip stiffness of the prediction (eq. 5.1; contact frame x, y tangent, z normal):
+#: tangential, normal (N/m) and about the normal (N m/rad). Two contacts on one line share
+#: the moment about it in proportion to K_TWIST (equal here: halves) and the tangential
+#: load by moment balance (halves, whatever the springs).
+K_T = 1000.0
+K_N = 2000.0
+K_TWIST = 0.05
+#: The analysis's grip scan step (N) before each state change is bisected to BISECT_N.
+SCAN_N = 0.05
+BISECT_N = 1e-4
+#: Contact drift in the object frame (m) beyond which a contact slid (controlled_slip.py).
+SLIDE_DRIFT_M = 0.002
+#: Rotation of the object about the pinch line (deg) beyond which its contacts twisted.
+SPIN_DEG = 2.0
+#: Onset of the slip while the grip is lowered: the object's angular speed about the
+#: pinch line (rad/s; the can) or its speed (m/s; the pen) first above these.
+ONSET_RATE_RAD_S = 0.2
+ONSET_SPEED_M_S = 0.01
+#: The grip is raised this many seconds of the current rate before the target.
+RAISE_LEAD_S = 0.03
+
+
+@dataclasses.dataclass(frozen=True)
+class PinchObject:
+    name: str
+    desired: str                # 'spin' or 'slide'
+    offset_m: float             # centre of mass off the pinch line along palm +y (m)
+    default_pull_n: float       # pull along the desired slide (N; 0: gravity alone)
+    default_target: float       # deg (spin) or m (slide)
+
+    def desired_twist(self) -> np.ndarray:
+        """The desired unit twist [v; w] at the centroid, palm frame (as placed, before the
+        wrist is turned). The spin: about the pinch line (palm x) in the sense gravity (palm
+        -z with the palm up) drives, v = w x (c - p) = w x (d y) along -z; the slide:
+        along palm -y."""
+        if self.desired == "spin":
+            w = np.array([-math.copysign(1.0, self.offset_m), 0.0, 0.0])
+            return np.concatenate([np.cross(w, [0.0, self.offset_m, 0.0]), w])
+        return np.array([0.0, -1.0, 0.0, 0.0, 0.0, 0.0])
+
+
+#: The can: 0.38 kg, r 33 mm; its centre 1.0 mm off the pinch line. The offset sets the
+#: spin's onset m g d / (2 c) = 7.5 N against the slide's W / (2 mu) = 3.7 N (the [2, 2]
+#: band between); the fingers' actuators hold 11 N. The pen: 10 g, r 4.5 mm.
+PINCH_OBJECTS = {
+    "soda_can": PinchObject("soda_can", "spin", 0.001, 0.0, 15.0),
+    "pen": PinchObject("pen", "slide", 0.0, 1.0, 0.01),
+}
+#: Desired states, seed 000's contact type numbers (thumb, middle).
+STATES = {"spin": (2, 2), "slide": (3, 3), "hold": (1, 1)}
+
+
+def pinch_placement(hand: dexhand.HandModel, obj: dexhand.ObjectModel, offset: float,
+                    seed: int = 0):
+    """(q, object position, object quaternion wxyz): the cylinder's axis along palm -y,
+    its centre at CENTER_XZ and palm y = PINCH_Y + offset, the thumb and middle tip
+    spheres touching its side at palm y = PINCH_Y (initial_grasp.finger_ik)."""
+    from dexhand.sim.initial_grasp import finger_ik
+
+    if obj.shape != dexhand.ObjectModel.Shape.CYLINDER:
+        raise ValueError(f"controlled-slip pinch: {obj.name} is not a cylinder")
+    r = float(obj.half_extents[0])
+    rt = hand.fingertip_radius("middle")
+    x, z = CENTER_XZ
+    rng = np.random.default_rng(seed)
+    q = np.zeros(hand.num_joints)
+    for f, side in zip(PINCH_FINGERS, (-1.0, 1.0)):
+        q, err = finger_ik(hand, f, np.array([x + side * (r + rt), PINCH_Y, z]), q, rng)
+        if err > 1e-4:
+            raise RuntimeError(f"controlled-slip pinch: the {f} cannot reach {obj.name}'s side "
+                               f"(tip error {1e3 * err:.2f} mm)")
+    quat = np.array([math.cos(math.pi / 4), math.sin(math.pi / 4), 0.0, 0.0])  # z -> palm -y
+    return q, np.array([x, PINCH_Y + offset, z]), quat
+
+
+def simulator_friction(sim) -> tuple[float, float]:
+    """(mu, c): Bullet's combined lateral friction (the product) and twisting coefficient
+    c = s_o mu_f + s_f mu_o (m) between the object and the pinch fingertips, read from
+    pybullet (getDynamicsInfo). Raises if the two fingertips differ."""
+    import pybullet as pb
+
+    w = sim.world
+    cl = w.client
+    info = pb.getDynamicsInfo(sim.object_id, -1, physicsClientId=cl)
+    mu_o, s_o = float(info[1]), float(info[7])
+    vals = set()
+    for f in PINCH_FINGERS:
+        g = sim.hand.finger_index(f)
+        links = [ln for ln, grp in enumerate(w.contact_group_of_link) if grp == g]
+        # The fingertip: the group's link with the most spinning friction (its rubber).
+        tip = max(links, key=lambda ln: pb.getDynamicsInfo(w.hand_id, ln, physicsClientId=cl)[7])
+        di = pb.getDynamicsInfo(w.hand_id, tip, physicsClientId=cl)
+        vals.add((float(di[1]), float(di[7])))
+    if len(vals) != 1:
+        raise RuntimeError(f"controlled-slip pinch: the pinch fingertips differ in friction {vals}")
+    mu_f, s_f = vals.pop()
+    return mu_o * mu_f, s_o * mu_f + s_f * mu_o
+
+
+@dataclasses.dataclass
+class PinchGrasp:
+    """The pinch as measured at one tick (palm axes, origin at the centre of mass)."""
+
+    points: np.ndarray         # 2 x 3 m: thumb, middle contact points
+    normals: np.ndarray        # 2 x 3 outward unit normals (radial, the cylinder's side)
+    normal_forces: np.ndarray  # 2 N
+    grip: float                # the commanded normal force at that tick, N
+    mu: float
+    twist_coefficient: float   # c (m): twisting limit c F per contact
+    load: np.ndarray           # 6: gravity + pull at the centre of mass [f; 0], palm frame
+
+    def forces(self, grip: float) -> np.ndarray:
+        """The normal forces at another grip: proportional to the command."""
+        return self.normal_forces * (grip / self.grip)
+
+
+def measure_pinch(truth: dict, grip: float, mu: float, c: float, mass: float, gravity_palm,
+                  pull_palm) -> PinchGrasp:
+    """The PinchGrasp of one tick's Simulation.truth()."""
+    p = np.asarray(truth["object_position"])
+    R = _quat_matrix(truth["object_quaternion"])
+    idx = [0, 2]  # thumb, middle
+    if not np.all(np.asarray(truth["contact_count"])[idx] > 0):
+        raise RuntimeError(f"controlled-slip pinch: a pinch finger is not touching "
+                           f"(contact counts {np.asarray(truth['contact_count'])[:4]})")
+    pts = np.asarray(truth["contact_point"])[idx] - p
+    axis = R[:, 2]
+    rad = [x - (x @ axis) * axis for x in pts]
+    normals = np.array([r / np.linalg.norm(r) for r in rad])
+    f = mass * np.asarray(gravity_palm, dtype=float) + np.asarray(pull_palm, dtype=float)
+    return PinchGrasp(pts, normals, np.asarray(truth["contact_normal_force"])[idx].copy(),
+                      float(grip), mu, c, np.concatenate([f, np.zeros(3)]))
+
+
+def slip_grasp_at(m: PinchGrasp, grip: float):
+    """The dexhand.slip SlipGrasp (3D) at ``grip``: each contact's Hertz beta set to
+    c / F_i^(1/3), so that beta F_i^(4/3) is Bullet's c F_i; and its grasp wrenches."""
+    from dexhand import slip
+
+    F = m.forces(grip)
+    k = np.array([K_T, K_T, K_N, 0, 0, K_TWIST])
+    contacts = [slip.make_slip_contact(m.points[j], m.normals[j], k, m.mu,
+                                       m.twist_coefficient / max(F[j], 1e-9) ** (1.0 / 3.0),
+                                       slip.LocalSurface.plane()) for j in range(2)]
+    return slip.SlipGrasp(contacts, planar=False), [np.array([0, 0, -Fj, 0, 0, 0]) for Fj in F]
+
+
+@dataclasses.dataclass
+class PinchPrediction:
+    state: tuple
+    outcome: str             # held, unique, multiple
+    twist: np.ndarray | None  # unit twist [v; w], palm axes at the centroid
+
+
+def predict_pinch(m: PinchGrasp, grip: float) -> PinchPrediction:
+    """The constraint state (eq. 5.9 + 6.17) at ``grip`` and its motion (eq. 3.2)."""
+    from dexhand import slip
+
+    g, gw = slip_grasp_at(m, grip)
+    state = slip.constraint_state(g, gw, m.load)
+    types = [slip.contact_type(c) for c in state]
+    mo = slip.state_motion(g, types, m.load)
+    out = {0: "held", 1: "unique", 2: "multiple"}[int(mo.outcome.value)]
+    twist = None
+    if out == "unique":
+        twist = np.asarray(mo.twist) / np.linalg.norm(mo.twist)
+    elif out == "multiple":
+        twist = slip.narrow_by_finite_motion(g, types, slip.slip_motion(
+            slip.grasp_permissible_twists(g, types), m.load), 1e-12)
+        if twist is not None:
+            twist = np.asarray(twist) / np.linalg.norm(twist)
+    return PinchPrediction(tuple(int(c) for c in state), out, twist)
+
+
+def state_intervals(m: PinchGrasp, lo: float, hi: float) -> list[tuple[float, float, tuple]]:
+    """The predicted state over grips [lo, hi]: (from, to, state) intervals, each change
+    bisected to BISECT_N."""
+    def st(g):
+        return predict_pinch(m, g).state
+
+    grid = np.arange(lo, hi + 0.5 * SCAN_N, SCAN_N)
+    grid[-1] = hi
+    out = []
+    a, sa = grid[0], st(grid[0])
+    prev, sp = a, sa
+    for g in grid[1:]:
+        sg = st(g)
+        if sg != sp:
+            x0, x1 = prev, g
+            while x1 - x0 > BISECT_N:
+                xm = 0.5 * (x0 + x1)
+                if st(xm) == sp:
+                    x0 = xm
+                else:
+                    x1 = xm
+            out.append((a, x0, sp))
+            a = x1
+        prev, sp = g, sg
+    out.append((a, hi, sp))
+    return out
+
+
+def band_of(intervals, state) -> list[tuple[float, float]]:
+    return [(a, b) for a, b, s in intervals if s == state]
+
+
+def hertz_salisbury_limit(force: float) -> float:
+    """Seed 000 eq. 6.19's twisting limit of the Salisbury fingertip (E 40,000 psi, Poisson
+    0.45, R 0.5 in, mu 1) at ``force`` (N), in N m: 1.15e-2 F^(4/3) in-lb."""
+    from dexhand import slip
+
+    psi = 6894.757
+    return float(slip.hertz_max_twisting_moment(force, 1.0, 0.0127, 40000 * psi, 0.45))
+
+
+class _PinchDriver:
+    """The HYBRID pinch, the grip schedule and the analysis at the end of the hold.
+
+    0 .. PIN_S: pinned, the grip builds to hold_grip; then released (the pull ramps on
+    from pull_start); at lower_start the grasp is measured and the grip to lower to is
+    chosen from the predicted band (unless given); the grip ramps down over lower_s; once
+    the target angle (spin) or distance (slide) is reached, less RAISE_LEAD_S of the
+    current rate, it goes back to hold_grip."""
+
+    def __init__(self, sim, obj: PinchObject, ctrl, tips, hold_grip, slip_grip, desired,
+                 target, lower_start, lower_s, pull_palm, mu, c):
+        self.sim, self.obj, self.controller, self.tips = sim, obj, ctrl, tips
+        self.hold, self.slip, self.desired, self.target = hold_grip, slip_grip, desired, target
+        self.lower_start, self.lower_s, self.pull = lower_start, lower_s, pull_palm
+        self.mu, self.c = mu, c
+        self.grip = hold_grip
+        self.released = False
+        self.measured: PinchGrasp | None = None
+        self.intervals = None
+        self.t_raise = None
+        self.p0 = self.R0 = None
+        self.spin_axis = np.array([1.0, 0.0, 0.0])
+        self.error: str | None = None
+        self.grips: list[float] = []   # the commanded normal force of every tick (N)
+
+    def status(self):
+        return self.controller.status()
+
+    def progress(self, tr) -> tuple[float, float]:
+        """(how far toward the target, its rate): deg and deg/s about the pinch line, or
+        m and m/s along the slide."""
+        if self.desired == "spin":
+            ang = rotation_about(self.R0, _quat_matrix(tr["object_quaternion"]), self.spin_axis)
+            rate = abs(float(np.asarray(tr["object_angular_velocity"]) @ self.spin_axis))
+            return abs(math.degrees(ang)), math.degrees(rate)
+        d = np.linalg.norm(np.asarray(tr["object_position"]) - self.p0)
+        return float(d), float(np.linalg.norm(tr["object_linear_velocity"]))
+
+    def step(self, hs, ob, t):
+        role = dexhand.FingerRole
+        sim = self.sim
+        if not self.released and t >= PIN_S:
+            sim.release_object(preload=False)
+            self.released = True
+        if t >= self.lower_start:
+            tr = sim.truth()
+            if self.measured is None:
+                self._measure(tr)
+            s = min(1.0, (t - self.lower_start) / self.lower_s)
+            if self.t_raise is None and self.target:
+                done, rate = self.progress(tr)
+                if done + RAISE_LEAD_S * rate >= self.target:
+                    self.t_raise = t
+            self.grip = (self.hold if self.t_raise is not None or self.slip is None
+                         else self.hold + s * (self.slip - self.hold))
+        self.grips.append(self.grip)
+        import os
+        mode = os.environ.get("PINCH_MODE", "mover")
+        for f in PINCH_FINGERS:
+            if mode == "mover" or (mode == "thumb" and f == "thumb"):
+                self.controller.set_finger_task(f, role.MOVER, position=self.tips[f],
+                                                force=(self.grip, 0.0, 0.0))
+            else:
+                n = np.array([1.0, 0, 0]) if f == "thumb" else np.array([-1.0, 0, 0])
+                self.controller.set_finger_task(f, role.FULCRUM, position=self.tips[f] + n * self.grip / HYBRID_STIFFNESS,
+                                                force=(0.0, 0.0, 0.0))
+        return self.controller.step(hs, ob, t)
+
+    def _measure(self, tr):
+        self.p0 = np.asarray(tr["object_position"]).copy()
+        self.R0 = _quat_matrix(tr["object_quaternion"])
+        try:
+            m = measure_pinch(tr, self.grip, self.mu, self.c, self.sim.object_mass,
+                              self.sim.gravity_palm, self.pull)
+        except RuntimeError as e:
+            self.error = str(e)
+            self.slip = self.hold
+            return
+        self.measured = m
+        self.spin_axis = (m.points[1] - m.points[0]) / np.linalg.norm(m.points[1] - m.points[0])
+        self.intervals = state_intervals(m, 0.3, self.hold)
+        if self.slip is None:
+            band = band_of(self.intervals, STATES[self.desired])
+            if not band:
+                self.error = (f"no grip in [0.3, {self.hold}] N with the state "
+                              f"{list(STATES[self.desired])}: {self.intervals}")
+                self.slip = self.hold
+                return
+            a, b = max(band, key=lambda ab: ab[1] - ab[0])
+            # The spin and the slide a quarter of the band under its top (a slow slip;
+            # the onset is at the top), the hold in its middle.
+            self.slip = b - 0.25 * (b - a) if self.desired != "hold" else 0.5 * (a + b)
+            self.chosen = True
+
+
+def rotation_about(R0, R1, axis) -> float:
+    """The rotation (rad) of R1 relative to R0 (palm frame) about ``axis``: the component
+    of its rotation vector."""
+    Rr = R1 @ R0.T
+    ang = math.acos(max(-1.0, min(1.0, (np.trace(Rr) - 1) / 2)))
+    v = np.array([Rr[2, 1] - Rr[1, 2], Rr[0, 2] - Rr[2, 0], Rr[1, 0] - Rr[0, 1]])
+    n = np.linalg.norm(v)
+    return 0.0 if n < 1e-12 else float(ang * (v / n) @ np.asarray(axis))
+
+
+def rotation_vector(R0, R1) -> np.ndarray:
+    Rr = R1 @ R0.T
+    ang = math.acos(max(-1.0, min(1.0, (np.trace(Rr) - 1) / 2)))
+    v = np.array([Rr[2, 1] - Rr[1, 2], Rr[0, 2] - Rr[2, 0], Rr[1, 0] - Rr[0, 1]])
+    n = np.linalg.norm(v)
+    return np.zeros(3) if n < 1e-12 else ang * v / n
+
+
+@dataclasses.dataclass
+class PinchResult(ControllerCounters):
+    object: str
+    seed: int
+    desired: str
+    desired_state: tuple
+    pull_n: float
+    hold_grip_n: float
+    slip_grip_n: float
+    grip_chosen: bool
+    mu: float
+    twist_coefficient_m: float        # Bullet's c: the twisting limit is c F per contact
+    predicted_intervals: list         # (from, to, state code) over [0.3, hold] N
+    predicted_band_n: list
+    predicted_onset_n: float
+    onset_n: float
+    predicted_state: tuple
+    predicted_outcome: str
+    predicted_twist: list | None      # palm frame, at the centroid
+    desired_twist: list
+    simulated_state: tuple
+    drift_mm: list                    # thumb, middle (object frame)
+    spin_deg: float                   # rotation about the pinch line over the slip window
+    obtained_twist: list              # [translation (m); rotation vector (rad)] over the window
+    twist_axis_error_deg: float       # predicted vs obtained: the rotation axis (spin) or
+                                      # the translation (slide)
+    gravity_theta_deg: float
+    gravity_phi_deg: float
+    gravity_work_share: float         # of the most work gravity could do on the predicted twist
+    gravity_palm: list
+    offset_mm: float                  # centre of mass off the pinch line (measured, along the axis)
+    sim_twist_limit_nm: float         # 2 c F at the predicted onset (both contacts)
+    hertz_twist_limit_nm: float       # eq. 6.19 Salisbury fingertip, 2 M(F) at the same F
+    gravity_moment_nm: float          # |load moment about the pinch line| at lowering
+    target: float                     # deg (spin) or m (slide); 0: never raised
+    final: float                      # deg or m at the end
+    slid_distance_m: float
+    unwanted_slip: bool
+    held: bool
+    real_time_factor: float
+    missed: list = dataclasses.field(default_factory=list)
+    recording: object = dataclasses.field(repr=False, default=None)
+    t_lower: float = 0.0
+    t_raise: float | None = None
+    grips: object = dataclasses.field(repr=False, default=None)
+
+    @property
+    def ok(self) -> bool:
+        return not self.missed
+
+    @property
+    def unit(self) -> str:
+        return "deg" if self.desired == "spin" else "m"
+
+    def lines(self) -> list[str]:
+        band = ", ".join(f"{a:.2f}-{b:.2f}" for a, b in self.predicted_band_n) or "none"
+        tw = ("none" if self.predicted_twist is None else
+              "[" + ", ".join(f"{x:+.3f}" for x in self.predicted_twist) + "]")
+        fin = (f"final angle {self.final:.1f} deg (target {self.target:.1f})"
+               if self.desired == "spin" else
+               f"final distance {1e3 * self.final:.1f} mm (target {1e3 * self.target:.1f})")
+        return [
+            f"controlled-slip {self.object} (pinch thumb-middle): desired {self.desired} "
+            f"{list(self.desired_state)}, pull {self.pull_n:.2f} N; wrist by eq. 3.7: theta "
+            f"{self.gravity_theta_deg:.1f} deg, phi {self.gravity_phi_deg:.1f} deg, gravity "
+            f"{_dir(self.gravity_palm)} (palm)",
+            f"  simulator: mu {self.mu:.2f}, twisting limit c F with c = "
+            f"{1e3 * self.twist_coefficient_m:.3f} mm; centre of mass {self.offset_mm:.2f} mm "
+            f"off the pinch line, load moment about it {1e3 * self.gravity_moment_nm:.2f} mN m",
+            "  predicted: " + ", ".join(f"{a:.2f}-{b:.2f} N {list(str(s))}"
+                                        for a, b, s in self.predicted_intervals),
+            f"  predicted band {band} N; grip {'chosen' if self.grip_chosen else 'given'} "
+            f"{self.slip_grip_n:.2f} N (held at {self.hold_grip_n:.2f} N)",
+            f"  predicted onset {self.predicted_onset_n:.2f} N, simulated onset {self.onset_n:.2f} N"
+            f" (torsion there: Bullet 2cF {1e3 * self.sim_twist_limit_nm:.2f} mN m, "
+            f"Salisbury Hertz eq. 6.19 {1e3 * self.hertz_twist_limit_nm:.2f} mN m)",
+            f"  predicted state {list(self.predicted_state)} ({self.predicted_outcome}), twist {tw};"
+            f" simulated {list(self.simulated_state)}, drift "
+            + ", ".join(f"{d:.1f}" for d in self.drift_mm) + f" mm, spin {self.spin_deg:.1f} deg",
+            f"  twist axis error {self.twist_axis_error_deg:.1f} deg; {fin}; gravity does "
+            f"{100 * self.gravity_work_share:.1f} % of its most work on the predicted twist; "
+            f"unwanted slip: {'yes' if self.unwanted_slip else 'no'}",
+            *self.counter_lines(),
+            *(f"  MISSED: {m}" for m in self.missed),
+        ]
+
+
+def simulated_pinch_state(a: dict, i0: int, i1: int, axis) -> tuple[tuple, np.ndarray, float]:
+    """(thumb, middle) types over ticks i0..i1: 4 lost, 3 slid (object-frame drift over
+    SLIDE_DRIFT_M), 2 twisted (the object turned over SPIN_DEG about the pinch line;
+    both contacts, a rigid object on one line), else 1; the drifts (m) and the spin (deg)."""
+    def obj(i, k):
+        return _quat_matrix(a["object_quaternion_true"][i]).T @ (
+            a["contact_point_true"][i, k] - a["object_position_true"][i])
+
+    spin = math.degrees(rotation_about(_quat_matrix(a["object_quaternion_true"][i0]),
+                                       _quat_matrix(a["object_quaternion_true"][i1]), axis))
+    out, drift = [], []
+    for k in (0, 2):
+        if a["contact_count"][i1, k] == 0:
+            out.append(4)
+            drift.append(math.nan)
+            continue
+        d = float(np.linalg.norm(obj(i1, k) - obj(i0, k)))
+        drift.append(d)
+        out.append(3 if d > SLIDE_DRIFT_M else 2 if abs(spin) > SPIN_DEG else 1)
+    return tuple(out), np.array(drift), spin
+
+
+def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
+                         pull: float | None = None, hold_grip: float = 11.0,
+                         slip_grip: float | None = None, target: float | None = None,
+                         pull_start: float = 0.4, ramp: float = 0.3, lower_start: float = 0.9,
+                         lower_s: float = 1.0, duration: float = 2.6, seed: int = 0,
+                         plot: str | Path | None = None, progress: bool = False) -> PinchResult:
+    """The pinch task (module doc). ``desired``: 'spin' (the can), 'slide' (the pen) or
+    'hold'; ``target``: deg (spin) or m (slide), 0: never raise; ``pull`` N along the
+    desired slide (palm frame as placed). Targets (``missed``): the simulated state is the
+    predicted one and the desired one; the twist axis within 20 deg; the final angle
+    within 5 deg / distance within 5 mm of the target, held again at the end."""
+    import time
+
+    from dexhand.sim import Ramp, Simulation
+
+    from .controlled_slip import _check
+
+    if object not in PINCH_OBJECTS:
+        raise ValueError(f"controlled-slip pinch: object must be one of "
+                         f"{', '.join(PINCH_OBJECTS)}, got {object!r}")
+    po = PINCH_OBJECTS[object]
+    desired = desired or po.desired
+    if desired not in (po.desired, "hold"):
+        raise ValueError(f"controlled-slip: the {object} is modelled for desired "
+                         f"{po.desired!r} or 'hold', got {desired!r}")
+    pull = po.default_pull_n if pull is None else pull
+    target = po.default_target if target is None else target
+    _check(pull=pull, hold_grip=hold_grip, slip_grip=slip_grip, target=target,
+           pull_start=pull_start, ramp=ramp, lower_start=lower_start, lower_s=lower_s,
+           duration=duration)
+    if not (0.3 <= hold_grip <= 15.0):
+        raise ValueError(f"controlled-slip: hold_grip must be in [0.3, 15] N, got {hold_grip}")
+    if slip_grip is not None and not (0.3 <= slip_grip <= hold_grip):
+        raise ValueError(f"controlled-slip: slip_grip must be in [0.3, hold_grip] N, got {slip_grip}")
+    if not (PIN_S <= pull_start and pull_start + ramp < lower_start
+            and lower_start + lower_s < duration and ramp > 0 and lower_s > 0):
+        raise ValueError("controlled-slip: need PIN_S <= pull_start, pull_start + ramp < "
+                         "lower_start and lower_start + lower_s < duration, ramp, lower_s > 0")
+    want = STATES[desired]
+    td = po.desired_twist()
+    from dexhand import slip
+
+    ga = slip.gravity_strategy_angles(td)
+    wrist = _matrix_quat(np.asarray(slip.gravity_hand_rotation(ga.theta, ga.phi)))
+    hand = dexhand.utah_mit_hand()
+    om = dexhand.ObjectModel.bundled(object)
+    q, pos, quat = pinch_placement(hand, om, po.offset_m, seed)
+    sim = Simulation(object=object, seed=seed, object_position=pos, object_quaternion=quat,
+                     q0=q, wrist_quaternion=tuple(wrist), table="below", hand=hand)
+    try:
+        mu, c = simulator_friction(sim)
+        cfg = dexhand.ControllerConfig()
+        cfg.object = object
+        cfg.gravity = sim.gravity_palm
+        cfg.hybrid_stiffness = HYBRID_STIFFNESS
+        ctrl = dexhand.GraspController(sim.hand, cfg)
+        ctrl.set_mode(dexhand.Mode.HYBRID)
+        for f in FREE_FINGERS:
+            ctrl.set_finger_task(f, dexhand.FingerRole.FREE)
+        tips = {f: hand.fingertip_pose(f, q)[:3, 3].copy() for f in PINCH_FINGERS}
+        pull_palm = pull * td[:3] / max(np.linalg.norm(td[:3]), 1e-12) if pull else np.zeros(3)
+        if pull:
+            sim.add_disturbance(Ramp(force=tuple(pull_palm), start=pull_start, duration=ramp,
+                                     frame="palm"))
+        sim.pin_object()
+        drv = _PinchDriver(sim, po, ctrl, tips, hold_grip, slip_grip, desired,
+                           target if desired != "hold" else 0.0, lower_start, lower_s,
+                           pull_palm, mu, c)
+        drv.chosen = False
+        wall = time.perf_counter()
+        rec = sim.run(drv, duration=duration, progress=progress)
+        wall = time.perf_counter() - wall
+        gravity_palm = np.asarray(sim.gravity_palm, dtype=float)
+    finally:
+        sim.close()
+    if drv.measured is None:
+        raise RuntimeError(f"controlled-slip pinch: {drv.error or 'the grasp was not measured'}")
+    m = drv.measured
+    if drv.error:
+        raise RuntimeError(f"controlled-slip pinch: {drv.error}")
+    a = dict(rec.arrays)
+    t = a["t"]
+    # The grip this task commands (HYBRID forces); status_grip is the controller's nominal.
+    a["grip"] = np.asarray(drv.grips[:len(t)], dtype=float)
+    i_l = int(np.searchsorted(t, lower_start))
+    i_r = int(np.searchsorted(t, drv.t_raise)) if drv.t_raise is not None else len(t) - 1
+    axis = drv.spin_axis
+    sim_state, drift, spin = simulated_pinch_state(a, i_l, i_r, axis)
+    ints = drv.intervals
+    held_state = STATES["hold"]
+    band = band_of(ints, want)
+    top = [x for x in ints if x[1] >= hold_grip - 1e-9]
+    predicted_onset = top[0][0] if top and top[0][2] == held_state else math.nan
+    pred = predict_pinch(m, drv.slip)
+    # Onset: the grip when the object first moves at the onset rate after lowering began.
+    if desired == "spin" or (desired == "hold" and po.desired == "spin"):
+        rate = np.abs(a["object_angular_velocity_true"][i_l:i_r + 1] @ axis)
+        fast = np.nonzero(rate > ONSET_RATE_RAD_S)[0]
+    else:
+        speed = np.linalg.norm(a["object_linear_velocity_true"][i_l:i_r + 1], axis=1)
+        fast = np.nonzero(speed > ONSET_SPEED_M_S)[0]
+    onset = float(a["grip"][i_l + fast[0]]) if fast.size else math.nan
+    P = a["object_position_true"]
+    dp = P[i_r] - P[i_l]
+    rv = rotation_vector(_quat_matrix(a["object_quaternion_true"][i_l]),
+                         _quat_matrix(a["object_quaternion_true"][i_r]))
+    err = math.nan
+    if pred.twist is not None:
+        if desired == "spin":
+            w = pred.twist[3:]
+            if np.linalg.norm(w) > 1e-9 and np.linalg.norm(rv) > 1e-3:
+                cc = float(w @ rv / (np.linalg.norm(w) * np.linalg.norm(rv)))
+                err = math.degrees(math.acos(max(-1.0, min(1.0, cc))))
+        else:
+            v = pred.twist[:3]
+            if np.linalg.norm(v) > 1e-9 and np.linalg.norm(dp) > 1e-4:
+                cc = float(v @ dp / (np.linalg.norm(v) * np.linalg.norm(dp)))
+                err = math.degrees(math.acos(max(-1.0, min(1.0, cc))))
+    share = math.nan
+    if pred.twist is not None and np.linalg.norm(pred.twist[:3]) > 1e-9:
+        gp = slip.gravity_strategy_angles(pred.twist)
+        share = float(slip.gravity_work(ga.theta, ga.phi, 1.0, pred.twist, 1.0)
+                      / gp.max_work_per_weight)
+    final_ang = abs(math.degrees(rotation_about(_quat_matrix(a["object_quaternion_true"][i_l]),
+                                                _quat_matrix(a["object_quaternion_true"][-1]), axis)))
+    final_dist = float(np.linalg.norm(P[-1] - P[i_l]))
+    final = final_ang if desired == "spin" else final_dist
+    tail = t >= t[-1] - 0.2
+    in_grasp = bool(np.all(a["contact_count"][tail][:, [0, 2]] > 0))
+    v_tail = np.linalg.norm(a["object_linear_velocity_true"][tail], axis=1).max()
+    w_tail = np.linalg.norm(a["object_angular_velocity_true"][tail], axis=1).max()
+    held_end = in_grasp and v_tail < 0.005 and w_tail < 0.05
+    unwanted = sim_state != want
+    missed = []
+    if sim_state != pred.state:
+        missed.append(f"state: simulated {list(sim_state)}, predicted {list(pred.state)}")
+    if unwanted:
+        missed.append(f"desired slip: simulated {list(sim_state)}, desired {list(want)}")
+    if desired != "hold":
+        if not (err <= 20.0):
+            missed.append(f"twist axis: {err:.1f} deg from the predicted (target <= 20)")
+        tol = 5.0 if desired == "spin" else 0.005
+        if target and not abs(final - target) <= tol:
+            missed.append(f"target: final {final:.4g}, target {target:.4g} +- {tol:g}")
+    if not held_end:
+        missed.append("held: the object is moving or left the grasp at the end")
+    onset_force = predicted_onset if np.isfinite(predicted_onset) else drv.slip
+    Fon = m.forces(onset_force)
+    # The load's moment about the pinch line through the contacts (N m).
+    p_mid = 0.5 * (m.points[0] + m.points[1])
+    moment = float(np.cross(-p_mid, m.load[:3]) @ axis)
+    r = PinchResult(
+        object=object, seed=seed, desired=desired, desired_state=want, pull_n=float(pull),
+        hold_grip_n=float(hold_grip), slip_grip_n=float(drv.slip), grip_chosen=bool(drv.chosen),
+        mu=mu, twist_coefficient_m=c,
+        predicted_intervals=[(float(x), float(y), code(s)) for x, y, s in ints],
+        predicted_band_n=[(float(x), float(y)) for x, y in band],
+        predicted_onset_n=float(predicted_onset), onset_n=onset, predicted_state=pred.state,
+        predicted_outcome=pred.outcome,
+        predicted_twist=None if pred.twist is None else [float(x) for x in pred.twist],
+        desired_twist=[float(x) for x in td], simulated_state=sim_state,
+        drift_mm=[float(1e3 * d) for d in drift], spin_deg=float(spin),
+        obtained_twist=[float(x) for x in np.concatenate([dp, rv])], twist_axis_error_deg=err,
+        gravity_theta_deg=math.degrees(ga.theta), gravity_phi_deg=math.degrees(ga.phi),
+        gravity_work_share=share, gravity_palm=[float(x) for x in gravity_palm],
+        offset_mm=float(1e3 * (-p_mid @ np.array([0.0, 1.0, 0.0]))),
+        sim_twist_limit_nm=float(c * Fon.sum()),
+        hertz_twist_limit_nm=float(sum(hertz_salisbury_limit(F) for F in Fon)),
+        gravity_moment_nm=abs(moment), target=float(target if desired != "hold" else 0.0),
+        final=float(final), slid_distance_m=float(np.linalg.norm(P[i_l:] - P[i_l], axis=1).max()),
+        unwanted_slip=bool(unwanted), held=bool(held_end), real_time_factor=float(duration / wall),
+        **controller_counters(a, 0), missed=missed, recording=rec, t_lower=float(lower_start),
+        t_raise=drv.t_raise, grips=a["grip"])
+    if plot is not None:
+        plot_pinch(r, Path(plot))
+    return r
+
+
+def pinch_summary(r: PinchResult) -> dict:
+    """The JSON summary (registry COMMON_KEYS plus the task's numbers, flat values)."""
+    from .controlled_slip import TWIST_KEYS
+
+    a = r.recording.arrays
+    outcome = ("held" if r.simulated_state == STATES["hold"] else "dropped"
+               if 4 in r.simulated_state else "slid")
+    d = common_summary("controlled-slip", r.object, r.seed, r, a, 0, r.ok, outcome)
+    pt = r.predicted_twist if r.predicted_twist is not None else [math.nan] * 6
+    d.update(desired=r.desired, desired_state=code(r.desired_state), pull_n=r.pull_n,
+             hold_grip_n=r.hold_grip_n, slip_grip_n=r.slip_grip_n, grip_chosen=r.grip_chosen,
+             mu=r.mu, twist_coefficient_m=r.twist_coefficient_m,
+             predicted_band_n=" ".join(f"{x:.4f}-{y:.4f}" for x, y in r.predicted_band_n),
+             predicted_states=" ".join(f"{x:.4f}-{y:.4f}:{s}" for x, y, s in r.predicted_intervals),
+             predicted_onset_N=r.predicted_onset_n, onset_N=r.onset_n,
+             predicted_state=code(r.predicted_state), predicted_outcome=r.predicted_outcome,
+             simulated_state=code(r.simulated_state),
+             state_agrees=r.simulated_state == r.predicted_state,
+             **{f"predicted_twist_{k}": float(x) for k, x in zip(TWIST_KEYS, pt)},
+             **{f"desired_twist_{k}": float(x) for k, x in zip(TWIST_KEYS, r.desired_twist)},
+             **{f"obtained_twist_{k}": float(x) for k, x in zip(TWIST_KEYS, r.obtained_twist)},
+             drift_thumb_mm=r.drift_mm[0], drift_middle_mm=r.drift_mm[1], spin_deg=r.spin_deg,
+             twist_axis_error_deg=r.twist_axis_error_deg,
+             gravity_theta_deg=r.gravity_theta_deg, gravity_phi_deg=r.gravity_phi_deg,
+             gravity_work_share=r.gravity_work_share,
+             **{f"gravity_palm_{k}": float(x) for k, x in zip("xyz", r.gravity_palm)},
+             offset_mm=r.offset_mm, gravity_moment_Nm=r.gravity_moment_nm,
+             sim_twist_limit_Nm=r.sim_twist_limit_nm, hertz_twist_limit_Nm=r.hertz_twist_limit_nm,
+             **({"target_angle_deg": r.target, "final_angle_deg": r.final}
+                if r.desired == "spin" or PINCH_OBJECTS[r.object].desired == "spin" else
+                {"target_distance_m": r.target, "final_distance_m": r.final}),
+             slid_distance_m=r.slid_distance_m, unwanted_slip=r.unwanted_slip,
+             missed="; ".join(r.missed))
+    return d
+
+
+def plot_pinch(r: PinchResult, path: Path) -> Path:
+    """The grip and the predicted states; the spin angle or the slide; the contacts' drift."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    a = r.recording.arrays
+    t = a["t"]
+    fig, ax = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
+    ax[0].plot(t, r.grips, "C3", label="grip (commanded normal force)")
+    fn = a["contact_normal_force_true"][:, [0, 2]]
+    ax[0].plot(t, fn[:, 0], "C0", lw=0.8, label="thumb normal force")
+    ax[0].plot(t, fn[:, 1], "C1", lw=0.8, label="middle normal force")
+    for lo, hi in r.predicted_band_n:
+        ax[0].axhspan(lo, hi, color="C2", alpha=0.2, label=f"predicted {list(r.desired_state)} band")
+    ax[0].set_ylabel("N")
+    ax[0].legend(loc="upper right", fontsize=7)
+    i_l = int(np.searchsorted(t, r.t_lower))
+    Q = a["object_quaternion_true"]
+    R0 = _quat_matrix(Q[i_l])
+    ax_spin = np.array([1.0, 0, 0])
+    idx = np.arange(i_l, len(t), 5)
+    ang = [math.degrees(rotation_about(R0, _quat_matrix(Q[i]), ax_spin)) for i in idx]
+    P = a["object_position_true"]
+    ax[1].plot(t[idx], np.abs(ang), label="rotation about the pinch line (deg)")
+    ax[1].plot(t[idx], 1e3 * np.linalg.norm(P[idx] - P[i_l], axis=1), label="displacement (mm)")
+    if r.target:
+        ax[1].axhline(r.target if r.desired == "spin" else 1e3 * r.target, color="k", ls="--",
+                      lw=1, label="target")
+    ax[1].legend(loc="upper left", fontsize=7)
+    d = np.array([simulated_pinch_state(a, i_l, i, ax_spin)[1] for i in idx])
+    for k, n in enumerate(PINCH_FINGERS):
+        ax[2].plot(t[idx], 1e3 * d[:, k], label=n)
+    ax[2].axhline(1e3 * SLIDE_DRIFT_M, color="k", ls="--", lw=1, label="slid above")
+    ax[2].set_ylabel("contact drift, object frame (mm)")
+    ax[2].set_xlabel("time (s)")
+    ax[2].legend(loc="upper left", fontsize=7)
+    title = (f"controlled-slip {r.object}: desired {r.desired}, predicted "
+             f"{list(r.predicted_state)}, simulated {list(r.simulated_state)}")
+    return finish_figure(fig, ax, r.t_lower, title, path)
