@@ -119,10 +119,14 @@ def test_the_block_slides_the_chosen_way_and_is_held_again():
     assert r.slip_grip_n < r.predicted_band_n[0][1]
     assert r.predicted_state == r.simulated_state == (3, 3)
     assert r.twist_axis_error_deg < 20.0
-    # Eq. 3.7 on the slide (palm -z, the faces tilted about 1.5 deg): gravity along it,
-    # theta 0 and |phi| the tilt; the palm-up hand gets cos(phi) of the best work.
-    assert r.gravity_theta_deg == pytest.approx(0.0, abs=1e-6) and abs(r.gravity_phi_deg) < 5
-    assert r.gravity_work_share == pytest.approx(math.cos(math.radians(r.gravity_phi_deg)), rel=1e-9)
+    # Eq. 3.7 on the desired slide (palm -z): the palm up, theta = phi = 0; the predicted
+    # slide is along the faces, tilted about 1.5 deg in the hand, so gravity does cos(tilt)
+    # of its most work on it (eq. 3.6: -m g v_z against m g |v|).
+    assert r.gravity_theta_deg == pytest.approx(0.0, abs=1e-9)
+    assert r.gravity_phi_deg == pytest.approx(0.0, abs=1e-9)
+    v = np.asarray(r.predicted_twist[:3])
+    assert r.gravity_work_share == pytest.approx(-v[2] / np.linalg.norm(v), rel=1e-9)
+    assert r.gravity_work_share > math.cos(math.radians(5.0))
     assert abs(r.final_distance_m - 0.01) < 0.005 and r.held
     # The onset of the slide while the grip is lowered (the object past 10 mm/s): within
     # 3 % of the prediction, the band in which the fixed-grip runs found the simulated

@@ -1,6 +1,27 @@
 """Controlled slip in a two-finger pinch (seed 000 ch. 3, 6 and 8; issue 16): the soda can
 spinning between two fingers, the pen sliding along its axis.
 
+STATUS: the analysis (PinchGrasp .. state_intervals, simulator_friction,
+hertz_salisbury_limit) is done and tested (tests/python/test_controlled_pinch.py: the
+band's two boundaries in closed form, Bullet's twisting law measured). The run on the hand,
+run_controlled_pinch, is UNFINISHED and not in the CLI: neither object is held still
+enough for the slip to be the predicted one. What bounds it, measured at seed 0:
+- HOLD (the grasp controller's force distribution) with grasp_fingers = thumb + middle:
+  the QP is infeasible on every tick (status qp_feasible 0) and the fallback forces are
+  1.4-1.7 N at any grip (2-10 N): two hard-finger contacts on one line cannot balance a
+  moment about it, and the distribution has no soft-finger contact. It stays infeasible
+  with the rotation gains at their minimum and a 1 g object model (no moment asked).
+- HYBRID (this file): within 50 ms of closing, with the can pinned (the simulator holds it),
+  the middle fingertip moves +10.9 mm along palm y (the index, used instead, moves +10.9
+  mm too; the thumb stays within 0.5 mm), MOVER or FULCRUM, grip 6 or 11 N, stiffness 300
+  or 2000 N/m. The pinch line is then 9 deg off palm x and off the centre of mass by 3.5 mm
+  instead of 1 mm: the can's weight moment (12.9 mN m) exceeds the torsion limit at any
+  grip the fingers hold (2 c F = 5.5 mN m at 11 N), it spins 24 deg on release and rests on
+  the palm. The cause is in the HYBRID law or the fingers' abduction (not this file's).
+- The pen (r 4.5 mm) squeezes out of the pinch 0.15 s after release (HYBRID, 4 N, wrist
+  turned by eq. 3.7), and out of the three-finger HOLD grasp within 0.1 s at 1 or 4 N,
+  palm up: between two fingertip spheres (r 11 mm) a thin cylinder is unstable.
+
 The grasp: the thumb and the middle fingertip press the object's side from palm -x and +x
 at one palm y (the pinch line, along palm x), the cylinder's axis along palm y
 (initial_grasp.py's placement, two fingers). The index and ring are FREE (straight, clear
@@ -193,7 +214,7 @@ def measure_pinch(truth: dict, grip: float, mu: float, c: float, mass: float, gr
     """The PinchGrasp of one tick's Simulation.truth()."""
     p = np.asarray(truth["object_position"])
     R = _quat_matrix(truth["object_quaternion"])
-    idx = [0, 2]  # thumb, middle
+    idx = [0, dexhand.utah_mit_hand().finger_index(PINCH_FINGERS[1])]
     if not np.all(np.asarray(truth["contact_count"])[idx] > 0):
         raise RuntimeError(f"controlled-slip pinch: a pinch finger is not touching "
                            f"(contact counts {np.asarray(truth['contact_count'])[:4]})")
@@ -343,16 +364,9 @@ class _PinchDriver:
             self.grip = (self.hold if self.t_raise is not None or self.slip is None
                          else self.hold + s * (self.slip - self.hold))
         self.grips.append(self.grip)
-        import os
-        mode = os.environ.get("PINCH_MODE", "mover")
         for f in PINCH_FINGERS:
-            if mode == "mover" or (mode == "thumb" and f == "thumb"):
-                self.controller.set_finger_task(f, role.MOVER, position=self.tips[f],
-                                                force=(self.grip, 0.0, 0.0))
-            else:
-                n = np.array([1.0, 0, 0]) if f == "thumb" else np.array([-1.0, 0, 0])
-                self.controller.set_finger_task(f, role.FULCRUM, position=self.tips[f] + n * self.grip / HYBRID_STIFFNESS,
-                                                force=(0.0, 0.0, 0.0))
+            self.controller.set_finger_task(f, role.MOVER, position=self.tips[f],
+                                            force=(self.grip, 0.0, 0.0))
         return self.controller.step(hs, ob, t)
 
     def _measure(self, tr):
