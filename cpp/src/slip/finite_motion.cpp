@@ -36,10 +36,20 @@ Eigen::Vector3d contact_trajectory(const SpatialTransform& frame, const Twist& t
   }
   const Eigen::Vector3d v = t.head<3>(), w = t.tail<3>();
   const double wn = w.norm();
-  Eigen::Matrix3d Tt = Eigen::Matrix3d::Identity();  // eq. 2.34
-  if (wn > 0.0) Tt = Eigen::AngleAxisd(-m * wn, w / wn).toRotationMatrix();
-  const Eigen::Vector3d xt = Tt * frame.translation() - m * v;  // eq. 2.33, 2.35
-  return frame.rotation().transpose() * (xt - frame.translation());  // eq. 2.36-2.37
+  const Eigen::Vector3d x = frame.translation();
+  Eigen::Vector3d xt = x - m * v;  // a translation: eq. 2.35, exact
+  if (wn > 0.0) {
+    // Eq. 2.33-2.35 rotate about w through the reference origin, then translate by -m v:
+    // the screw's displacement to first order only, and eq. 2.42 decides at second order
+    // (a rotation about a line through the contact but not along its normal read as
+    // 1.7e-8 m of penetration at m = 1 mrad, 34 mm from the origin). So the inverse screw
+    // displacement itself: about the axis through q = w x v / |w|^2 by -m |w| (eq. 2.34),
+    // and back along it by the pitch's share, m (w.v) w / |w|^2.
+    const Eigen::Matrix3d Tt = Eigen::AngleAxisd(-m * wn, w / wn).toRotationMatrix();
+    const Eigen::Vector3d q = w.cross(v) / (wn * wn);
+    xt = Tt * (x - q) + q - m * (w.dot(v) / (wn * wn)) * w;
+  }
+  return frame.rotation().transpose() * (xt - x);  // eq. 2.36-2.37
 }
 
 double finite_clearance(const LocalSurface& surface, const SpatialTransform& frame,

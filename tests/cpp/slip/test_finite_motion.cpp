@@ -4,6 +4,8 @@
 // rectangle only slides, the circle slides and turns.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "dexhand/slip/contact_type.hpp"
 #include "dexhand/slip/finite_motion.hpp"
 
@@ -40,6 +42,29 @@ TEST(FiniteMotion, Figure27ConcaveRectangleAndCircle) {
   const Twist away = make_twist(-Y, Eigen::Vector3d::Zero());
   EXPECT_GT(finite_clearance(LocalSurface::plane(), frames[0], away, m), 0.0);
   EXPECT_LT(finite_clearance(LocalSurface::plane(), frames[1], away, m), 0.0);
+}
+
+TEST(FiniteMotion, ARotationAboutALineThroughTheContactLeavesItInPlace) {
+  // A contact 34 mm from the origin, normal along X; the object turns about a line
+  // through the contact point tilted 9 deg from the normal (the pinch line of two
+  // fingers off the contacts' normals): the contact point is on the screw's axis, so it
+  // does not move at any m (a plane's clearance 0). The seed's composition (rotation about
+  // the origin, then -m v) put it 1.7e-8 m into the plane at m = 1 mrad.
+  const Eigen::Vector3d c(0.034, -0.001, 0.0), n = Eigen::Vector3d::UnitX();
+  const SpatialTransform f = contact_frame(c, n);
+  const double a = 9.0 * M_PI / 180.0;
+  const Eigen::Vector3d w(std::cos(a), std::sin(a), 0.0);
+  const Twist t = make_twist(-w.cross(c), w);  // v at the origin: w x (0 - c)
+  for (double m : {1e-3, 0.1, 1.0}) {
+    EXPECT_LT(contact_trajectory(f, t, m).norm(), 1e-15) << m;
+    EXPECT_NEAR(finite_clearance(LocalSurface::plane(), f, t, m), 0.0, 1e-15) << m;
+  }
+  EXPECT_TRUE(finite_motion_permitted(LocalSurface::plane(), f, t, 1e-3, 8, 1e-12));
+  // A screw (pitch 2 mm/rad) about the same line: the contact point moves along the line
+  // by -m * pitch (the inverse motion), exactly.
+  const Twist s = make_twist(-w.cross(c) + 0.002 * w, w);
+  const Eigen::Vector3d p = f.rotation() * contact_trajectory(f, s, 0.5);
+  EXPECT_TRUE(p.isApprox(-0.5 * 0.002 * w, 1e-12));
 }
 
 TEST(FiniteMotion, TrajectoryIsTheOppositeMotionInTheContactFrame) {

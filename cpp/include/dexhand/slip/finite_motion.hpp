@@ -41,8 +41,11 @@ double surface_height(const LocalSurface& surface, double x, double y);
 
 /// \brief Seed 000 eq. 2.33-2.37: the contact point after the object moves by the finite
 /// motion m t, written in the contact frame (m). The point moves by -m t relative to
-/// the object: rotation by -m |w| about w through the reference origin (eq. 2.34,
-/// Rodrigues), then translation by -m v (eq. 2.35).
+/// the object: the inverse of the screw displacement of t by m, i.e. rotation by -m |w|
+/// (eq. 2.34, Rodrigues) about the screw's axis through q = w x v / |w|^2, then -m
+/// (w.v) w / |w|^2 along it; a pure translation (w = 0) moves by -m v (eq. 2.35). (The
+/// seed rotates about the reference origin and then translates by -m v, which agrees
+/// to first order only; eq. 2.42 needs the second.)
 /// \param[in] frame   the contact frame in the reference frame
 /// \param[in] twist   [v; w] in the reference frame
 /// \param[in] m       the finite magnitude (eq. 2.32)
