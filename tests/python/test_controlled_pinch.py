@@ -44,6 +44,22 @@ def test_the_spin_band_is_the_closed_form(d, mu, c):
     assert cp.predict_pinch(can_pinch(d, mu, c), 1.05 * spin).outcome == "held"
 
 
+def test_a_pinch_line_off_the_normals_spins_about_itself():
+    # The middle 11 mm further along the can's axis than the thumb: the pinch line is 9 deg
+    # off the contact normals and 4.5 mm from the centre of mass. The one motion of [2, 2]
+    # is the rotation about the line through both contacts (the finite-motion check uses
+    # the exact screw displacement; the seed's first-order one read it as blocked).
+    m = can_pinch()
+    m.points[1, 1] += 0.011
+    pr = cp.predict_pinch(m, 8.0)
+    assert pr.state == (2, 2) and pr.outcome == "unique"
+    line = (m.points[1] - m.points[0]) / np.linalg.norm(m.points[1] - m.points[0])
+    w = pr.twist[3:] / np.linalg.norm(pr.twist[3:])
+    assert abs(w @ line) == pytest.approx(1.0, abs=1e-9)
+    for pt in m.points:  # both contact points are on the axis: no velocity there
+        assert np.linalg.norm(pr.twist[:3] + np.cross(pr.twist[3:], pt)) < 1e-9
+
+
 def test_the_pinch_line_through_the_centre_of_mass_never_spins():
     ints = cp.state_intervals(can_pinch(d=0.0), 0.3, 15.0)
     assert [s for _, _, s in ints] == [(3, 3), (1, 1)]

@@ -17,7 +17,10 @@ enough for the slip to be the predicted one. What bounds it, measured at seed 0:
   or 2000 N/m. The pinch line is then 9 deg off palm x and off the centre of mass by 3.5 mm
   instead of 1 mm: the can's weight moment (12.9 mN m) exceeds the torsion limit at any
   grip the fingers hold (2 c F = 5.5 mN m at 11 N), it spins 24 deg on release and rests on
-  the palm. The cause is in the HYBRID law or the fingers' abduction (not this file's).
+  the palm. With the can placed 1 mm off that walked line instead (centre at palm y 6.5
+  mm), the pair of force-controlled fingers translates 7 mm along palm x within 0.1 s of
+  the release (their common mode is free), the can turns 30 deg and is dropped at 0.75 s.
+  The cause is in the HYBRID law or the fingers' abduction (not this file's).
 - The pen (r 4.5 mm) squeezes out of the pinch 0.15 s after release (HYBRID, 4 N, wrist
   turned by eq. 3.7), and out of the three-finger HOLD grasp within 0.1 s at 1 or 4 N,
   palm up: between two fingertip spheres (r 11 mm) a thin cylinder is unstable.
