@@ -3,7 +3,10 @@ find_package(Threads REQUIRED)
 add_executable(dexhand_daemon dexhand_daemon.cpp)
 set_target_properties(dexhand_daemon PROPERTIES OUTPUT_NAME dexhand-daemon)
 target_compile_options(dexhand_daemon PRIVATE ${DEXHAND_WARNINGS})
-target_link_libraries(dexhand_daemon PRIVATE dexhand_io Threads::Threads)
+# dexhand_sim for MANIPULATE's trajectories (sim/object_trajectory, pure Eigen) and
+# manipulation_base (sim/grasp_sequence): the daemon samples the one implementation the
+# in-process tasks run (a static library: only those objects are linked, not the physics).
+target_link_libraries(dexhand_daemon PRIVATE dexhand_io dexhand_sim Threads::Threads)
 # Installed with the Python package (dexhand/bin/dexhand-daemon; `dexhand daemon` runs it),
 # with an RPATH to the lcm wheel's liblcm next to it in site-packages.
 set_target_properties(dexhand_daemon PROPERTIES INSTALL_RPATH "$ORIGIN/../../lib")

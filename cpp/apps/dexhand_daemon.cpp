@@ -46,6 +46,8 @@
 #include "dexhand/rt/spsc_ring.hpp"
 #include "dexhand/rt/wakeup_signal.hpp"
 #include "dexhand/rt/watchdog.hpp"
+#include "dexhand/sim/grasp_sequence.hpp"
+#include "dexhand/sim/object_trajectory.hpp"
 
 // --- Allocation guard of the loop (STYLE.md: prove the real-time path allocates nothing):
 // the loop thread counts its allocations while inside a tick (a ThreadAllocationScope), and
@@ -133,6 +135,58 @@ struct StatusSample {
   ControllerStatus status;
   Mode mode = Mode::kIdle;
   std::int64_t utime = 0;
+  GraspStatusExtras extras;
+};
+
+/// MANIPULATE's trajectory from TASK_COMMAND, held by value (built in the tick: no
+/// allocation; the decoder checked the parameters, so no constructor throws). It starts at
+/// the first step after the task, from the pose HOLD was regulating to
+/// (sim::manipulation_base, as the in-process tasks start), and is sampled on the hand
+/// states' clock (their utime): a stall of the hand's host delays the reference with the
+/// plant instead of running it ahead.
+struct TaskTrajectory {
+  TaskRequest::Trajectory kind = TaskRequest::kNoTrajectory;
+  bool pending = false;  ///< set; starts at the next step
+  std::optional<sim::MinJerkThereAndBack> there_and_back;
+  std::optional<sim::TurnBackAndForth> turn;
+  std::optional<sim::SteppedLevels> steps;
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  std::int64_t start_utime = 0, start_seq = -1;
+
+  const sim::ObjectTrajectory* get() const noexcept {
+    switch (kind) {
+      case TaskRequest::kThereAndBack: return &*there_and_back;
+      case TaskRequest::kTurnBackAndForth: return &*turn;
+      case TaskRequest::kSteps: return &*steps;
+      default: return nullptr;
+    }
+  }
+  /// \pre the decoder accepted \p t (decode_task_command's trajectory checks).
+  void set(const TaskRequest& t) noexcept {
+    kind = t.trajectory;
+    pending = kind != TaskRequest::kNoTrajectory;
+    start_seq = -1;
+    switch (kind) {
+      case TaskRequest::kThereAndBack:
+        there_and_back.emplace(t.trajectory_vector, t.trajectory_amplitude, t.trajectory_period,
+                               t.trajectory_cycles, t.trajectory_dwell);
+        break;
+      case TaskRequest::kTurnBackAndForth:
+        turn.emplace(t.trajectory_vector, t.trajectory_amplitude, t.trajectory_point,
+                     t.trajectory_period, t.trajectory_cycles);
+        break;
+      case TaskRequest::kSteps:
+        steps.emplace(t.trajectory_vector, t.levels.data(), t.num_levels, t.trajectory_period,
+                      t.trajectory_dwell);
+        break;
+      default: break;
+    }
+  }
+  void clear() noexcept {
+    kind = TaskRequest::kNoTrajectory;
+    pending = false;
+    start_seq = -1;
+  }
 };
 struct SlipSample {
   SlipEvent event;
@@ -321,16 +375,21 @@ class Daemon {
     loop_done_.store(true);
   }
 
+  // The decoder checked every number; the trajectory's constructors cannot throw here.
   void apply_task(const TaskRequest& task) noexcept {
+    last_task_id_ = task.task_id;
+    last_task_result_ = 0;  // grasp_status_t.TASK_APPLIED
     switch (task.request) {
       case TaskRequest::kEstop:
         controller_.estop();
         watchdog_.estop();
+        trajectory_.clear();
         ++estops_;
         return;
       case TaskRequest::kReset:
         controller_.reset();
         watchdog_.reset();
+        trajectory_.clear();
         return;
       case TaskRequest::kMode:
         break;
@@ -341,18 +400,76 @@ class Daemon {
     if (task.mode == Mode::kSafe) {
       controller_.estop();
       watchdog_.estop();
+      trajectory_.clear();
       ++estops_;
       return;
     }
+    // HYBRID: the roles, selections and targets of every finger (seed 004 eq. 1), set
+    // before the mode so that its first step runs them.
+    if (task.mode == Mode::kHybrid && task.num_fingers == kNumFingers) {
+      for (int f = 0; f < kNumFingers; ++f) {
+        if (!controller_.set_finger_task(f, static_cast<FingerRole>(task.finger_role[f]),
+                                         task.selection[f], task.finger_position[f],
+                                         task.finger_force[f])) {
+          last_task_result_ = 1;  // TASK_REFUSED
+        }
+      }
+      if (last_task_result_ != 0) return;
+    }
+    trajectory_.clear();
     controller_.set_mode(task.mode);
-    if (task.mode == Mode::kManipulate && task.object_quaternion.norm() > 0.5) {
+    if (task.mode == Mode::kManipulate && task.trajectory != TaskRequest::kNoTrajectory) {
+      trajectory_.set(task);
+    } else if (task.mode == Mode::kManipulate && task.object_quaternion.norm() > 0.5) {
       Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
       const Eigen::Quaterniond q(task.object_quaternion[0], task.object_quaternion[1],
                                  task.object_quaternion[2], task.object_quaternion[3]);
       pose.linear() = q.normalized().toRotationMatrix();
       pose.translation() = task.object_position;
-      controller_.set_object_reference(pose, task.object_twist, Eigen::Matrix<double, 6, 1>::Zero());
+      if (!controller_.set_object_reference(pose, task.object_twist,
+                                            Eigen::Matrix<double, 6, 1>::Zero())) {
+        last_task_result_ = 1;
+      }
     }
+  }
+
+  /// MANIPULATE along the task's trajectory: the reference of this step (before it).
+  /// The first step after the task fixes the base; a step at state time u samples
+  /// s = (u - u_start) + dt, as the in-process loop sets the reference of its next step
+  /// (GraspSequence: s = t + dt - t_manipulate).
+  void trajectory_reference(const HandStateMessage& state, const ObjectState& object) noexcept {
+    if (trajectory_.kind == TaskRequest::kNoTrajectory || controller_.mode() != Mode::kManipulate) {
+      if (controller_.mode() != Mode::kManipulate) trajectory_.clear();
+      return;
+    }
+    if (trajectory_.pending) {
+      trajectory_.base = sim::manipulation_base(controller_.status(), object);
+      trajectory_.start_utime = state.utime;
+      trajectory_.start_seq = state.state.seq;
+      trajectory_.pending = false;
+    }
+    const double s = static_cast<double>(state.utime - trajectory_.start_utime) * 1e-6 +
+                     config_.controller.dt;
+    Eigen::Isometry3d pose;
+    sim::Vector6d twist, accel;
+    trajectory_.get()->sample(s, trajectory_.base, pose, twist, accel);
+    controller_.set_object_reference(pose, twist, accel);
+  }
+
+  GraspStatusExtras status_extras() const noexcept {
+    GraspStatusExtras x;
+    x.state_seq = last_state_seq_;
+    x.task_id = last_task_id_;
+    x.task_result = last_task_result_;
+    x.saturated_ticks = saturated_ticks_;
+    if (trajectory_.kind != TaskRequest::kNoTrajectory && !trajectory_.pending) {
+      x.trajectory = static_cast<std::int8_t>(trajectory_.kind);
+      x.trajectory_start_seq = trajectory_.start_seq;
+      x.trajectory_base_position = trajectory_.base.translation();
+      const Eigen::Quaterniond q(trajectory_.base.linear());
+      x.trajectory_base_quaternion = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+    }
+    return x;
   }
 
   /// One tick: tasks, then every HAND_STATE that arrives until the state window of the
@@ -406,6 +523,7 @@ class Daemon {
       status_sample_.status = controller_.status();
       status_sample_.mode = watchdog_.stale() ? Mode::kSafe : controller_.mode();
       status_sample_.utime = wall_utime();
+      status_sample_.extras = status_extras();
       status_box_.write_from_producer(status_sample_);
       outputs = true;
     }
@@ -511,7 +629,9 @@ class Daemon {
                                    ? start + realtime_offset_ns_ - state_.kernel_realtime_ns
                                    : start - state_.received_ns;
       state_age_.add(static_cast<double>(age) * 1e-3);
+      trajectory_reference(state_.message, o);
       cmd = controller_.step(s, o, now);
+      if (controller_.status().allocation_saturated) ++saturated_ticks_;
       cmd.state_seq = s.seq;
       last_state_seq_ = s.seq;
       if (config_.daemon.hold_after_close && controller_.mode() == Mode::kClose &&
@@ -612,7 +732,7 @@ class Daemon {
         any = true;
       }
       if (status_box_.try_read_from_consumer(status)) {
-        const auto& b = encoder_.grasp_status(status.status, status.mode, status.utime);
+        const auto& b = encoder_.grasp_status(status.status, status.mode, status.utime, status.extras);
         transport_->publish(ch.grasp_status, b.data(), b.size());
       }
       while (slips_.pop(slip)) {
@@ -762,6 +882,9 @@ class Daemon {
   std::int64_t steps_ = 0, repeats_ = 0, auto_holds_ = 0, limit_violations_ = 0, estops_ = 0;
   std::int64_t tick_compute_ns_ = 0, compute_overruns_ = 0;
   Mode interrupted_mode_ = Mode::kIdle;
+  TaskTrajectory trajectory_;
+  std::int64_t last_task_id_ = 0, saturated_ticks_ = 0;
+  std::int8_t last_task_result_ = 0;
   LatencyHistogram compute_;
   LatencyHistogram state_age_;  // receive -> step start (us)
   LatencyHistogram publish_delay_;  // command ready -> published (us), publisher thread

@@ -157,12 +157,19 @@ DecodeStatus decode_object_state(const void* data, std::size_t size, ObjectState
 
 DecodeStatus decode_task_command(const void* data, std::size_t size, TaskRequest& out) {
   constexpr std::size_t kFingersAt = 8 + 8 + 1 + 1 + 8 * (3 + 4 + 6 + 1);
+  // After the finger arrays: thresholds, task_id, trajectory kind, vector, point,
+  // amplitude, period, cycles, dwell, num_levels.
+  constexpr std::size_t kTail = 16 + 8 + 1 + 8 * (3 + 3 + 2) + 4 + 8 + 4;
   if (size < kFingersAt + 4) return DecodeStatus::kMalformed;
   const std::int32_t nf = read_i32(data, kFingersAt);
   if (nf != 0 && nf != kNumFingers) return DecodeStatus::kBadSize;
-  if (size != kFingersAt + 4 + static_cast<std::size_t>(nf) * 25 + 16) return DecodeStatus::kMalformed;
+  const std::size_t levels_at = kFingersAt + 4 + static_cast<std::size_t>(nf) * (1 + 3 * 24) + kTail;
+  if (size < levels_at) return DecodeStatus::kMalformed;
+  const std::int32_t nl = read_i32(data, levels_at - 4);
+  if (nl < 0 || nl > kMaxTrajectoryLevels) return DecodeStatus::kBadSize;
+  if (size != levels_at + static_cast<std::size_t>(nl) * 8) return DecodeStatus::kMalformed;
   // In place, in task_command_t's field order (the generated decode allocates its
-  // finger_role and selection vectors, and this runs in the daemon's tick).
+  // vectors, and this runs in the daemon's tick).
   BigEndianReader r(data, size);
   if (r.i64() != dexhand_lcm::task_command_t::getHash()) return DecodeStatus::kMalformed;
   const std::int64_t utime = r.i64();
@@ -175,21 +182,39 @@ DecodeStatus decode_task_command(const void* data, std::size_t size, TaskRequest
   const double grip_force = r.f64();
   r.i32();  // num_fingers, checked above
   std::int8_t role[kNumFingers] = {0, 0, 0, 0};
-  double selection[kNumFingers][3] = {};
+  double selection[kNumFingers][3] = {}, tip[kNumFingers][3] = {}, force[kNumFingers][3] = {};
   for (int f = 0; f < nf; ++f) role[f] = r.i8();
-  for (int f = 0; f < nf; ++f) {
-    for (double& v : selection[f]) v = r.f64();
+  for (auto* block : {selection, tip, force}) {
+    for (int f = 0; f < nf; ++f) {
+      for (double& v : block[f]) v = r.f64();
+    }
   }
   const double slip_threshold = r.f64();
   const double grasp_force_threshold = r.f64();
+  const std::int64_t task_id = r.i64();
+  const std::int8_t trajectory = r.i8();
+  double vec[3], point[3];
+  for (double& v : vec) v = r.f64();
+  for (double& v : point) v = r.f64();
+  const double amplitude = r.f64();
+  const double period = r.f64();
+  const std::int32_t cycles = r.i32();
+  const double dwell = r.f64();
+  r.i32();  // num_levels, checked above
+  double levels[kMaxTrajectoryLevels];
+  for (int k = 0; k < nl; ++k) levels[k] = r.f64();
   if (!r.done()) return DecodeStatus::kMalformed;
   if (!finite(position, 3) || !finite(quaternion, 4) || !finite(twist, 6) ||
       !std::isfinite(grip_force) || !std::isfinite(slip_threshold) ||
-      !std::isfinite(grasp_force_threshold)) {
+      !std::isfinite(grasp_force_threshold) || !finite(vec, 3) || !finite(point, 3) ||
+      !std::isfinite(amplitude) || !std::isfinite(period) || !std::isfinite(dwell) ||
+      !finite(levels, static_cast<std::size_t>(nl))) {
     return DecodeStatus::kNonFinite;
   }
   for (int f = 0; f < nf; ++f) {
-    if (!finite(selection[f], 3)) return DecodeStatus::kNonFinite;
+    if (!finite(selection[f], 3) || !finite(tip[f], 3) || !finite(force[f], 3)) {
+      return DecodeStatus::kNonFinite;
+    }
   }
   if (request < 0 || request > 2 || mode < 0 || mode > 5 || grip_force < 0.0 ||
       slip_threshold < 0.0 || grasp_force_threshold < 0.0) {
@@ -199,6 +224,31 @@ DecodeStatus decode_task_command(const void* data, std::size_t size, TaskRequest
     if (role[f] < 0 || role[f] > 5) return DecodeStatus::kOutOfRange;
     for (double s : selection[f]) {
       if (s < 0.0 || s > 1.0) return DecodeStatus::kOutOfRange;
+    }
+    for (double v : tip[f]) {
+      if (std::fabs(v) > 1.0) return DecodeStatus::kOutOfRange;  // m from the palm
+    }
+    for (double v : force[f]) {
+      if (std::fabs(v) > 200.0) return DecodeStatus::kOutOfRange;  // N, the f_max bound
+    }
+  }
+  // The trajectory's parameters, as object_trajectory.hpp's constructors require them
+  // (so that building one in the tick cannot throw), and within what the hand can reach.
+  if (trajectory < 0 || trajectory > 3) return DecodeStatus::kOutOfRange;
+  if (trajectory != TaskRequest::kNoTrajectory) {
+    const double n = std::sqrt(vec[0] * vec[0] + vec[1] * vec[1] + vec[2] * vec[2]);
+    const bool steps = trajectory == TaskRequest::kSteps;
+    if (mode != static_cast<std::int8_t>(Mode::kManipulate) || !(n > 1e-9) ||
+        !(period > 0.0 && period <= 3600.0) || dwell < 0.0 || dwell > 3600.0 ||
+        std::fabs(amplitude) > (trajectory == TaskRequest::kTurnBackAndForth ? 3.2 : 0.1) ||
+        (!steps && (cycles < 0 || cycles > 100000)) || (steps && nl == 0)) {
+      return DecodeStatus::kOutOfRange;
+    }
+    for (double v : point) {
+      if (std::fabs(v) > 1.0) return DecodeStatus::kOutOfRange;
+    }
+    for (int k = 0; k < nl; ++k) {
+      if (std::fabs(levels[k]) > 0.1) return DecodeStatus::kOutOfRange;
     }
   }
   out.utime = utime;
@@ -212,9 +262,21 @@ DecodeStatus decode_task_command(const void* data, std::size_t size, TaskRequest
   for (int f = 0; f < nf; ++f) {
     out.finger_role[f] = role[f];
     out.selection[f] = Eigen::Vector3d(selection[f][0], selection[f][1], selection[f][2]);
+    out.finger_position[f] = Eigen::Vector3d(tip[f][0], tip[f][1], tip[f][2]);
+    out.finger_force[f] = Eigen::Vector3d(force[f][0], force[f][1], force[f][2]);
   }
   out.slip_threshold = slip_threshold;
   out.grasp_force_threshold = grasp_force_threshold;
+  out.task_id = task_id;
+  out.trajectory = static_cast<TaskRequest::Trajectory>(trajectory);
+  out.trajectory_vector = Eigen::Vector3d(vec[0], vec[1], vec[2]);
+  out.trajectory_point = Eigen::Vector3d(point[0], point[1], point[2]);
+  out.trajectory_amplitude = amplitude;
+  out.trajectory_period = period;
+  out.trajectory_cycles = cycles;
+  out.trajectory_dwell = dwell;
+  out.num_levels = nl;
+  for (int k = 0; k < nl; ++k) out.levels[static_cast<std::size_t>(k)] = levels[k];
   return DecodeStatus::kOk;
 }
 
@@ -260,7 +322,8 @@ const std::vector<std::uint8_t>& MessageEncoder::hand_command(const HandCommand&
 }
 
 const std::vector<std::uint8_t>& MessageEncoder::grasp_status(const ControllerStatus& s, Mode mode,
-                                                              std::int64_t utime) {
+                                                              std::int64_t utime,
+                                                              const GraspStatusExtras& x) {
   auto& m = impl_->status;
   m.utime = utime;
   m.mode = static_cast<std::int8_t>(mode);
@@ -280,6 +343,19 @@ const std::vector<std::uint8_t>& MessageEncoder::grasp_status(const ControllerSt
   m.qp_status = s.qp_status;
   m.qp_feasible = s.qp_feasible;
   m.qp_iterations = s.qp_iterations;
+  m.state_seq = x.state_seq;
+  m.num_grasp_contacts = s.num_contacts;
+  m.task_id = x.task_id;
+  m.task_result = x.task_result;
+  m.trajectory = x.trajectory;
+  m.trajectory_start_seq = x.trajectory_start_seq;
+  copy3(x.trajectory_base_position, m.trajectory_base_position);
+  for (int i = 0; i < 4; ++i) m.trajectory_base_quaternion[i] = x.trajectory_base_quaternion[i];
+  m.slip_firings = s.slip_firings;
+  m.qp_failures = s.qp_failures;
+  m.safe_ticks = s.safe_ticks;
+  m.rejected_inputs = s.rejected_inputs;
+  m.saturated_ticks = x.saturated_ticks;
   encode_into(m, impl_->buf);
   return impl_->buf;
 }
@@ -372,8 +448,26 @@ const std::vector<std::uint8_t>& MessageEncoder::task_command(const TaskRequest&
   for (int f = 0; f < t.num_fingers; ++f) {
     m.selection.push_back({t.selection[f][0], t.selection[f][1], t.selection[f][2]});
   }
+  m.finger_position.clear();
+  m.finger_force.clear();
+  for (int f = 0; f < t.num_fingers; ++f) {
+    const auto& p = t.finger_position[f];
+    const auto& fo = t.finger_force[f];
+    m.finger_position.push_back({p[0], p[1], p[2]});
+    m.finger_force.push_back({fo[0], fo[1], fo[2]});
+  }
   m.slip_threshold = t.slip_threshold;
   m.grasp_force_threshold = t.grasp_force_threshold;
+  m.task_id = t.task_id;
+  m.trajectory = static_cast<std::int8_t>(t.trajectory);
+  copy3(t.trajectory_vector, m.trajectory_vector);
+  copy3(t.trajectory_point, m.trajectory_point);
+  m.trajectory_amplitude = t.trajectory_amplitude;
+  m.trajectory_period = t.trajectory_period;
+  m.trajectory_cycles = t.trajectory_cycles;
+  m.trajectory_dwell = t.trajectory_dwell;
+  m.num_levels = t.num_levels;
+  m.levels.assign(t.levels.begin(), t.levels.begin() + t.num_levels);
   encode_into(m, impl_->buf);
   return impl_->buf;
 }

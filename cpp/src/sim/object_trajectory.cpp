@@ -138,4 +138,50 @@ void TurnBackAndForth::sample(double s, const Eigen::Isometry3d& base, Eigen::Is
   acceleration << al.cross(r) + w.cross(v), al;
 }
 
+SteppedLevels::SteppedLevels(const Eigen::Vector3d& direction, const double* levels, int num_levels,
+                             double step_time, double dwell)
+    : direction_(unit(direction, "SteppedLevels: direction")), num_levels_(num_levels), step_time_(step_time),
+      dwell_(dwell) {
+  if (!(step_time > 0.0) || !std::isfinite(step_time) || !(dwell >= 0.0) || !std::isfinite(dwell) ||
+      num_levels < 1 || num_levels > kMaxLevels) {
+    throw std::invalid_argument("SteppedLevels: need step_time > 0, dwell >= 0 and 1 to 100 levels");
+  }
+  for (int k = 0; k < num_levels; ++k) {
+    if (!std::isfinite(levels[k])) throw std::invalid_argument("SteppedLevels: a level is not finite");
+    levels_[static_cast<std::size_t>(k)] = levels[k];
+  }
+}
+
+void SteppedLevels::profile(double s, double& x, double& dx, double& ddx) const {
+  const double leg = step_time_ + dwell_;
+  double prev = 0.0;
+  for (int k = 0; k < num_levels_; ++k) {
+    const double r = s - k * leg;
+    if (r < 0.0) break;
+    const double level = levels_[static_cast<std::size_t>(k)];
+    if (r < step_time_) {
+      double u, du, ddu;
+      min_jerk(r / step_time_, u, du, ddu);
+      const double d = level - prev;
+      x = prev + d * u;
+      dx = d * du / step_time_;
+      ddx = d * ddu / std::pow(step_time_, 2);
+      return;
+    }
+    prev = level;
+  }
+  x = prev;
+  dx = ddx = 0.0;
+}
+
+void SteppedLevels::sample(double s, const Eigen::Isometry3d& base, Eigen::Isometry3d& pose, Vector6d& twist,
+                           Vector6d& acceleration) const {
+  double x, dx, ddx;
+  profile(s, x, dx, ddx);
+  pose = base;
+  pose.translation() = base.translation() + x * direction_;
+  twist << dx * direction_, Eigen::Vector3d::Zero();
+  acceleration << ddx * direction_, Eigen::Vector3d::Zero();
+}
+
 }  // namespace dexhand::sim

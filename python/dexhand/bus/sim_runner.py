@@ -1,19 +1,70 @@
 """Run `dexhand sim --lcm` (dexhand.bus.sim_lcm) as a process, optionally with a pull on
-the object: the demo's and the tests' stand-in for the hand.
+the object, or with a task's plant and disturbances: the demo's and the tests' stand-in
+for the hand.
 
     python -m dexhand.bus.sim_runner --url URL [sim options] [--pull FX,FY,FZ --pull-at S --pull-for S]
+    python -m dexhand.bus.sim_runner --url URL [sim options] --task-plant [--mass KG]
+        [--tension-noise N] [--size X] [--disturbances FILE.json]
 
 The pull is a ramp (dexhand.sim.disturbances.Ramp) in the world frame over --pull-ramp
 seconds starting at --pull-at (simulated s), held for --pull-for, then removed.
+
+--task-plant builds the Simulation the in-process tasks build (tasks/report.py
+task_simulation: the table under the object, --mass, --tension-noise, --size), so a task
+run over LCM (dexhand.bus.lcm_host) has the plant its in-process run has;
+--disturbances adds the task's wrenches (a JSON list written by disturbances_to_json).
+These options are the Python host's; a C++ host of `dexhand sim --lcm` (issue 12) needs
+them too for the tasks over LCM.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import math
 import signal
 import sys
 
 from dexhand.bus import sim_lcm
+
+
+def disturbances_to_json(disturbances) -> str:
+    """dexhand.sim Disturbance / Piecewise objects as JSON (disturbances_from_json reads it)."""
+    out = []
+    for d in disturbances:
+        row = {"force": [float(x) for x in d.force], "torque": [float(x) for x in d.torque],
+               "frame": d.frame}
+        if d.kind == "piecewise":
+            row.update(kind="piecewise", times=[float(x) for x in d.times],
+                       values=[float(x) for x in d.values])
+        else:
+            row.update(kind=d.kind, start=float(d.start), duration=float(d.duration))
+        out.append(row)
+    return json.dumps(out)
+
+
+def disturbances_from_json(text: str, where: str = "--disturbances") -> list:
+    """The Disturbance objects of disturbances_to_json's text; ValueError naming ``where``."""
+    from dexhand.sim.disturbances import Disturbance, Piecewise
+
+    try:
+        rows = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{where}: not JSON ({e})") from None
+    if not isinstance(rows, list):
+        raise ValueError(f"{where}: expected a JSON list of disturbances")
+    out = []
+    for i, r in enumerate(rows):
+        try:
+            if r.get("kind") == "piecewise":
+                out.append(Piecewise(force=r["force"], torque=r["torque"], frame=r["frame"],
+                                     times=r["times"], values=r["values"]))
+            else:
+                out.append(Disturbance(force=r["force"], torque=r["torque"], start=r["start"],
+                                       duration=r["duration"], kind=r["kind"], frame=r["frame"]))
+        except (KeyError, TypeError, ValueError, AttributeError) as e:
+            raise ValueError(f"{where}: disturbance {i}: {e}") from None
+    return out
 
 
 def main(argv=None) -> int:
@@ -24,41 +75,77 @@ def main(argv=None) -> int:
     p.add_argument("--pull-at", type=float, default=2.0, help="start of the pull (simulated s)")
     p.add_argument("--pull-ramp", type=float, default=0.5, help="ramp time of the pull (s)")
     p.add_argument("--pull-for", type=float, default=1.5, help="how long the pull lasts (s)")
+    p.add_argument("--task-plant", action="store_true",
+                   help="the tasks' Simulation (tasks/report.py task_simulation: a table under "
+                        "the object, --mass, --tension-noise, --size)")
+    p.add_argument("--mass", type=float, default=None, help="--task-plant: object mass (kg)")
+    p.add_argument("--tension-noise", type=float, default=None,
+                   help="--task-plant: tension sensors' noise std (N)")
+    p.add_argument("--size", type=float, default=None,
+                   help="--task-plant: the object's dimensions scaled by this")
+    p.add_argument("--disturbances", default=None, metavar="FILE",
+                   help="JSON list of wrenches on the object (sim_runner.disturbances_to_json)")
     args = p.parse_args(argv)
     args.lcm = True
-    if args.pull is None:
+    if args.pull is None and not args.task_plant and args.disturbances is None:
         return sim_lcm.cli_main(args)
     from dexhand.sim import Simulation
     from dexhand.sim.disturbances import Disturbance
 
-    force = tuple(float(x) for x in args.pull.split(","))
-    if len(force) != 3:
-        raise SystemExit(f"--pull expects FX,FY,FZ, got {args.pull!r}")
     sim_lcm.check_url(args.url)
+    if args.duration is not None and not args.duration > 0:
+        raise SystemExit(f"--duration must be > 0 seconds, got {args.duration}")
+    extra = []
+    if args.disturbances:
+        try:
+            with open(args.disturbances) as f:
+                extra = disturbances_from_json(f.read())
+        except (OSError, ValueError) as e:
+            raise SystemExit(f"--disturbances {args.disturbances}: {e}") from None
     obj = None if args.object.lower() == "none" else args.object
-    sim = Simulation(obj, seed=args.seed, grasp=not args.no_grasp, gui=args.gui)
-    n = 20  # the ramp up and down as small steps (pulses would not ramp)
-    for i in range(n):
-        sim.add_disturbance(Disturbance(force=tuple(f / n for f in force),
-                                        start=args.pull_at + args.pull_ramp * i / n,
-                                        duration=args.pull_ramp * (1 - i / n) + args.pull_for,
-                                        kind="pulse"))
+    if args.task_plant:
+        for flag, v in (("--mass", args.mass), ("--tension-noise", args.tension_noise),
+                        ("--size", args.size)):
+            if v is not None and not (math.isfinite(v) and v >= 0):
+                raise SystemExit(f"{flag} must be a finite number >= 0, got {v}")
+        from dexhand.tasks.report import task_simulation
+
+        sim = task_simulation(obj, args.seed, args.mass, args.tension_noise, args.size)
+    else:
+        sim = Simulation(obj, seed=args.seed, grasp=not args.no_grasp, gui=args.gui)
+    what = f"{obj}"
+    if args.pull is not None:
+        force = tuple(float(x) for x in args.pull.split(","))
+        if len(force) != 3:
+            raise SystemExit(f"--pull expects FX,FY,FZ, got {args.pull!r}")
+        n = 20  # the ramp up and down as small steps (pulses would not ramp)
+        for i in range(n):
+            sim.add_disturbance(Disturbance(force=tuple(f / n for f in force),
+                                            start=args.pull_at + args.pull_ramp * i / n,
+                                            duration=args.pull_ramp * (1 - i / n) + args.pull_for,
+                                            kind="pulse"))
+        what += f" with a pull of {force} N at t = {args.pull_at} s for {args.pull_for} s"
+    for d in extra:
+        sim.add_disturbance(d)
+    if extra:
+        what += f" with {len(extra)} disturbance(s)"
     try:
         if args.record:
             sim.stream_recording(args.record)
         server = sim_lcm.SimLcmServer(sim, args.url, lockstep=args.lockstep,
+                                      pin=not args.no_pin,
                                       record="stream" if args.record else None,
                                       command_timeout=args.command_timeout,
                                       fallback_tension=args.fallback_tension)
         signal.signal(signal.SIGINT, server.request_stop)
         signal.signal(signal.SIGTERM, server.request_stop)
-        print(f"[dexhand sim] serving {obj} on {args.url} with a pull of {force} N at "
-              f"t = {args.pull_at} s for {args.pull_for} s", file=sys.stderr, flush=True)
+        print(f"[dexhand sim] serving {what} on {args.url}", file=sys.stderr, flush=True)
         return server.run(args.duration)
     finally:
         if args.record:
             sim.close_recording_stream()
         sim.close()
+
 
 if __name__ == "__main__":
     sys.exit(main())

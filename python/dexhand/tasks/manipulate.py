@@ -158,7 +158,7 @@ class ObjectTrajectoryTask(GraspTask):
 
 def run_trajectory_task(sim, ctrl: dexhand.GraspController, trajectory: Trajectory,
                         cpp_trajectory: dexhand.sim.ObjectTrajectory | None, duration: float,
-                        progress: bool = False):
+                        progress: bool = False, spec=None):
     """Drive ``ctrl`` CLOSE -> HOLD -> MANIPULATE along ``trajectory`` for ``duration`` s:
     in the C++ lock-step loop with ``cpp_trajectory`` (dexhand.sim.MinJerkThereAndBack,
     TurnBackAndForth) where report.use_lock_step(sim), else (or when ``cpp_trajectory`` is
@@ -169,8 +169,14 @@ def run_trajectory_task(sim, ctrl: dexhand.GraspController, trajectory: Trajecto
     ObjectTrajectoryTask or a report.SequenceRun with its ``reference`` list rebuilt from
     ``trajectory`` on the C++ loop's base and t_manipulate (the (t + dt, pose) the Python
     task records each tick from t_manipulate on)."""
+    from .host import InProcessHost, current_host
     from .report import run_sequence_task, use_lock_step
 
+    # ``spec`` (tasks/host.py TaskTrajectory, the trajectory as parameters): a host in
+    # other processes (`--lcm URL`) runs it there; in-process it is what follows.
+    host = current_host()
+    if spec is not None and not isinstance(host, InProcessHost):
+        return host.run_trajectory(sim, ctrl, spec, duration, progress)
     if cpp_trajectory is None or not use_lock_step(sim):
         task = ObjectTrajectoryTask(ctrl, trajectory, dt=sim.dt)
         return sim.run(task, duration=duration, progress=progress), task

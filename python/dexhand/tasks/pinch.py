@@ -27,6 +27,7 @@ import numpy as np
 
 import dexhand
 
+from .host import TaskTrajectory
 from .registry import PLANT_PARAMS, TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
                      lock_step_config, task_simulation)
@@ -177,7 +178,10 @@ def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, c
     motion = cycles * (period + dwell)
     duration = 1.0 + HOLD_BEFORE_MANIPULATE + motion + settle  # closing takes < 0.5 s
     wall = time.perf_counter()
-    rec, task = run_trajectory_task(sim, ctrl, trajectory, cpp, duration, progress)
+    # The same trajectory as parameters, for a host in other processes (tasks/host.py).
+    spec = (TaskTrajectory.steps(direction, levels, step_time, step_dwell) if levels else
+            TaskTrajectory.there_and_back(direction, depth, period, cycles, dwell))
+    rec, task = run_trajectory_task(sim, ctrl, trajectory, cpp, duration, progress, spec=spec)
     wall = time.perf_counter() - wall
     a = rec.arrays
     t = a["t"]

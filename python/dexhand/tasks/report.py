@@ -119,7 +119,7 @@ def run_grasp_hold(sim, cfg, object: str, disturbances, duration: float,
 
     import dexhand
 
-    from .grasp_task import GraspTask
+    from .host import current_host
 
     cfg.object = object
     cfg.gravity = sim.gravity_palm
@@ -127,11 +127,9 @@ def run_grasp_hold(sim, cfg, object: str, disturbances, duration: float,
     for d in disturbances:
         sim.add_disturbance(d)
     wall = time.perf_counter()
-    if use_lock_step(sim):
-        rec, task = run_sequence_task(sim, ctrl, duration, progress)
-    else:
-        task = GraspTask(ctrl)
-        rec = sim.run(task, duration=duration, progress=progress)
+    # The host (tasks/host.py): in-process lock-step by default, or the daemon and the
+    # simulator over LCM (`--lcm URL`): the same plan, the same analysis after.
+    rec, task = current_host().run_hold(sim, ctrl, duration, progress)
     return rec, task, time.perf_counter() - wall
 
 
@@ -179,6 +177,9 @@ def task_simulation(object: str, seed: int, mass: float | None = None,
             sim.close()
             raise
         sim.object_mass = float(mass)
+    # What a host in another process needs to build the same plant (bus/lcm_host.py).
+    sim.task_plant = {"object": object, "seed": seed, "mass": mass,
+                      "tension_noise": tension_noise, "size": size, "table": TASK_TABLE}
     return sim
 
 
@@ -186,13 +187,17 @@ def controller_counters(a: dict, i0: int) -> dict:
     """Slip, fault and timing counters of a recording's controller status; the compute
     percentiles over the ticks from ``i0`` on."""
     compute = a["status_compute_us"][i0:]
+    if "host_compute_us_p50" in a:  # an LCM run: the daemon's own step() percentiles
+        compute = np.array([a["host_compute_us_p50"], a["host_compute_us_p99"]])
+        p50, p99 = float(compute[0]), float(compute[1])
+    else:
+        p50, p99 = float(np.percentile(compute, 50)), float(np.percentile(compute, 99))
     return dict(
         slip_firings=int(a["status_slip_firings"][-1]), peak_grip_n=float(a["status_grip"].max()),
         safe_ticks=int(a["status_safe_ticks"][-1]),
         rejected_inputs=int(a["status_rejected_inputs"][-1]),
         qp_failures=int(a["status_qp_failures"][-1]),
-        compute_us_p50=float(np.percentile(compute, 50)),
-        compute_us_p99=float(np.percentile(compute, 99)))
+        compute_us_p50=p50, compute_us_p99=p99)
 
 
 def grip_panel(ax, a: dict) -> None:

@@ -65,6 +65,11 @@ def _common(p: argparse.ArgumentParser, task: str) -> None:
     p.add_argument("--size", type=float, default=None,
                    help="the object's dimensions scaled by this in the simulator (default 1; "
                         "the controller is not told)")
+    p.add_argument("--lcm", default="", metavar="URL",
+                   help="run the task against dexhand-daemon and `dexhand sim --lcm` as separate "
+                        "processes over LCM on URL (ttl=0, e.g. udpm://239.255.76.67:7681?ttl=0), "
+                        "in real time, instead of in-process lock-step (the same task; "
+                        "dexhand/bus/lcm_host.py)")
 
 
 def _check_common(args: argparse.Namespace) -> dict:
@@ -76,6 +81,13 @@ def _check_common(args: argparse.Namespace) -> dict:
         number(args, "--tension-noise")
     if getattr(args, "size", None) is not None:
         number(args, "--size", positive=True)
+    if getattr(args, "lcm", ""):
+        from dexhand.bus.udpm import check_url
+
+        try:
+            check_url(args.lcm)
+        except ValueError as e:
+            raise ArgumentError(f"--lcm {args.lcm!r}: {e}") from None
     return {"plot": output_path(args, "--plot"), "json": output_path(args, "--json"),
             "save": output_path(args, "--save")}
 
@@ -366,6 +378,9 @@ def cli_twiddle(args: argparse.Namespace) -> int:
                                                         args.tension_noise, args.size))
 
 
+#: The tasks `--lcm URL` runs on the daemon (their plan goes through tasks/host.py).
+LCM_TASKS = ("hold", "pinch", "twiddle", "slip", "torque-sense")
+
 #: task name -> (help, add_arguments, cli_main)
 TASKS = {
     "hold": ("grasp the block (grasp reflex), hold it through a pull along palm -x",
@@ -400,6 +415,21 @@ def main(task: str, argv: list[str]) -> int:
     add(p)
     args = p.parse_args(argv)
     try:
+        if getattr(args, "lcm", "") and task in LCM_TASKS:
+            # The same task on the daemon and the simulator over LCM (tasks/host.py).
+            from dexhand.bus.lcm_host import LcmHost
+            from dexhand.bus.udpm import check_url
+
+            from .host import using_host
+
+            try:
+                check_url(args.lcm)
+            except ValueError as e:
+                raise ArgumentError(f"--lcm {args.lcm!r}: {e}") from None
+            print(f"dexhand run {task}: on dexhand-daemon and `dexhand sim --lcm` over {args.lcm} "
+                  f"(real time)", flush=True)
+            with using_host(LcmHost(args.lcm)):
+                return run(args)
         return run(args)
     except (ArgumentError, RuntimeError, ValueError, FileNotFoundError) as e:
         print(f"dexhand run {task}: error: {e}", file=sys.stderr)

@@ -30,6 +30,7 @@ import dexhand
 from .manipulate import (HOLD_BEFORE_MANIPULATE, manipulation_config, min_jerk, quat_to_matrix,
                          rotation_vector, run_trajectory_task)
 from .pinch import reference_at
+from .host import TaskTrajectory
 from .registry import PLANT_PARAMS, TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
                      lock_step_config, task_simulation)
@@ -132,7 +133,9 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
     cpp = dexhand.sim.TurnBackAndForth(axis, amp, pivot, period, cycles)
     trajectory = cpp.sample
     wall = time.perf_counter()
-    rec, task = run_trajectory_task(sim, ctrl, trajectory, cpp, duration, progress)
+    # The same turn as parameters, for a host in other processes (tasks/host.py).
+    spec = TaskTrajectory.turn_back_and_forth(axis, amp, pivot, period, cycles)
+    rec, task = run_trajectory_task(sim, ctrl, trajectory, cpp, duration, progress, spec=spec)
     wall = time.perf_counter() - wall
     a = rec.arrays
     t = a["t"]

@@ -88,9 +88,24 @@ TaskRequest sample_task(int num_fingers) {
   for (int f = 0; f < num_fingers; ++f) {
     t.finger_role[f] = static_cast<std::int8_t>(f + 1);
     t.selection[f] = Eigen::Vector3d(f % 2, 1.0, 0.5);
+    t.finger_position[f] = Eigen::Vector3d(0.01 * f, -0.02, 0.08);
+    t.finger_force[f] = Eigen::Vector3d(1.5, -0.25 * f, 0.0);
   }
   t.slip_threshold = 0.4;
   t.grasp_force_threshold = 1.2;
+  t.task_id = 987654321012LL;
+  // A stepped pinch: three levels along palm -z.
+  t.trajectory = TaskRequest::kSteps;
+  t.trajectory_vector = Eigen::Vector3d(0.0, 0.0, -1.0);
+  t.trajectory_point = Eigen::Vector3d(0.01, -0.0135, 0.07);
+  t.trajectory_amplitude = 0.0;
+  t.trajectory_period = 1.0;
+  t.trajectory_cycles = 1;
+  t.trajectory_dwell = 0.5;
+  t.num_levels = 3;
+  t.levels[0] = 0.01;
+  t.levels[1] = 0.02;
+  t.levels[2] = 0.0;
   return t;
 }
 
@@ -119,7 +134,69 @@ TEST(LcmCodec, TaskCommandDecodesInPlaceWithAndWithoutRoles) {
     }
     EXPECT_EQ(out.slip_threshold, t.slip_threshold);
     EXPECT_EQ(out.grasp_force_threshold, t.grasp_force_threshold);
+    for (int f = 0; f < nf; ++f) {
+      EXPECT_EQ(out.finger_position[f], t.finger_position[f]);
+      EXPECT_EQ(out.finger_force[f], t.finger_force[f]);
+    }
+    EXPECT_EQ(out.task_id, t.task_id);
+    EXPECT_EQ(out.trajectory, t.trajectory);
+    EXPECT_EQ(out.trajectory_vector, t.trajectory_vector);
+    EXPECT_EQ(out.trajectory_point, t.trajectory_point);
+    EXPECT_EQ(out.trajectory_period, t.trajectory_period);
+    EXPECT_EQ(out.trajectory_cycles, t.trajectory_cycles);
+    EXPECT_EQ(out.trajectory_dwell, t.trajectory_dwell);
+    ASSERT_EQ(out.num_levels, 3);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(out.levels[k], t.levels[k]);
   }
+}
+
+TEST(LcmCodec, TaskCommandRefusesATrajectoryTheDaemonCouldNotBuild) {
+  // Each of these would make a trajectory constructor throw in the tick (or reach beyond
+  // the hand): the decoder refuses it first, naming it out of range or non-finite.
+  MessageEncoder enc;
+  TaskRequest out;
+  auto refused = [&](auto change, DecodeStatus expected) {
+    TaskRequest t = sample_task(0);
+    change(t);
+    const std::vector<std::uint8_t> b = enc.task_command(t);
+    return decode_task_command(b.data(), b.size(), out) == expected;
+  };
+  EXPECT_TRUE(refused([](TaskRequest& t) { t.mode = Mode::kHold; }, DecodeStatus::kOutOfRange));
+  EXPECT_TRUE(refused([](TaskRequest& t) { t.trajectory_vector.setZero(); }, DecodeStatus::kOutOfRange));
+  EXPECT_TRUE(refused([](TaskRequest& t) { t.trajectory_period = 0.0; }, DecodeStatus::kOutOfRange));
+  EXPECT_TRUE(refused([](TaskRequest& t) { t.trajectory_dwell = -0.1; }, DecodeStatus::kOutOfRange));
+  EXPECT_TRUE(refused([](TaskRequest& t) { t.num_levels = 0; }, DecodeStatus::kOutOfRange));
+  EXPECT_TRUE(refused([](TaskRequest& t) { t.levels[1] = 0.5; }, DecodeStatus::kOutOfRange));
+  EXPECT_TRUE(refused([](TaskRequest& t) { t.trajectory = static_cast<TaskRequest::Trajectory>(7); },
+                      DecodeStatus::kOutOfRange));
+  EXPECT_TRUE(refused([](TaskRequest& t) { t.levels[2] = std::numeric_limits<double>::quiet_NaN(); },
+                      DecodeStatus::kNonFinite));
+  EXPECT_TRUE(refused(
+      [](TaskRequest& t) {
+        t.trajectory = TaskRequest::kTurnBackAndForth;
+        t.trajectory_amplitude = 4.0;  // rad: more than a half turn each way
+      },
+      DecodeStatus::kOutOfRange));
+  EXPECT_TRUE(refused(
+      [](TaskRequest& t) {
+        t.trajectory = TaskRequest::kThereAndBack;
+        t.trajectory_cycles = -1;
+      },
+      DecodeStatus::kOutOfRange));
+  // More levels than the type's MAX_LEVELS: a size the decoder refuses before reading.
+  TaskRequest t = sample_task(0);
+  std::vector<std::uint8_t> b = enc.task_command(t);
+  const std::size_t nl_at = b.size() - 3 * 8 - 4;
+  b[nl_at + 3] = 101;
+  b.resize(b.size() + 98 * 8);
+  EXPECT_EQ(decode_task_command(b.data(), b.size(), out), DecodeStatus::kBadSize);
+  // And a HYBRID fingertip target a metre away from the palm.
+  t = sample_task(kNumFingers);
+  t.trajectory = TaskRequest::kNoTrajectory;
+  t.mode = Mode::kHybrid;
+  t.finger_position[1][0] = 1.5;
+  b = enc.task_command(t);
+  EXPECT_EQ(decode_task_command(b.data(), b.size(), out), DecodeStatus::kOutOfRange);
 }
 
 TEST(LcmCodec, TaskCommandRefusesOutOfRangeRolesNaNAndAnotherFingerprint) {

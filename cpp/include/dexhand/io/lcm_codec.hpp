@@ -47,9 +47,13 @@ struct ObjectStateMessage {
   ObjectState object;
 };
 
-/// TASK_COMMAND as decoded (numbers as in task_command_t).
+/// TASK_COMMAND as decoded (numbers as in task_command_t). Fixed size: the tick decodes it
+/// in place (levels at most kMaxTrajectoryLevels, task_command_t.MAX_LEVELS).
+constexpr int kMaxTrajectoryLevels = 100;
 struct TaskRequest {
   enum Request : std::int8_t { kMode = 0, kEstop = 1, kReset = 2 };
+  /// task_command_t.TRAJECTORY_*.
+  enum Trajectory : std::int8_t { kNoTrajectory = 0, kThereAndBack = 1, kTurnBackAndForth = 2, kSteps = 3 };
   std::int64_t utime = 0;
   Request request = kMode;
   Mode mode = Mode::kIdle;
@@ -60,8 +64,33 @@ struct TaskRequest {
   int num_fingers = 0;                 ///< 0 (no roles) or 4
   std::array<std::int8_t, kNumFingers> finger_role{};
   std::array<Eigen::Vector3d, kNumFingers> selection{};
+  std::array<Eigen::Vector3d, kNumFingers> finger_position{};  ///< HYBRID, palm frame (m)
+  std::array<Eigen::Vector3d, kNumFingers> finger_force{};     ///< HYBRID, task frame (N)
   double slip_threshold = 0.0;         ///< 0 = keep
   double grasp_force_threshold = 0.0;  ///< N; 0 = keep
+  std::int64_t task_id = 0;            ///< echoed in GRASP_STATUS once applied
+  // MANIPULATE's trajectory (checked by the decoder: the constructors cannot throw).
+  Trajectory trajectory = kNoTrajectory;
+  Eigen::Vector3d trajectory_vector = Eigen::Vector3d::Zero();  ///< direction or axis (unit)
+  Eigen::Vector3d trajectory_point = Eigen::Vector3d::Zero();   ///< pivot, palm frame (m)
+  double trajectory_amplitude = 0.0;   ///< m or rad
+  double trajectory_period = 0.0;      ///< s (STEPS: per step)
+  int trajectory_cycles = 0;
+  double trajectory_dwell = 0.0;       ///< s
+  int num_levels = 0;
+  std::array<double, kMaxTrajectoryLevels> levels{};  ///< STEPS (m)
+};
+
+/// What GRASP_STATUS carries beyond the controller's status (the daemon's bookkeeping).
+struct GraspStatusExtras {
+  std::int64_t state_seq = -1;      ///< HAND_STATE seq the last step answered
+  std::int64_t task_id = 0;         ///< last task applied
+  std::int8_t task_result = 0;      ///< grasp_status_t.TASK_*
+  std::int8_t trajectory = 0;       ///< TaskRequest::Trajectory running
+  std::int64_t trajectory_start_seq = -1;
+  Eigen::Vector3d trajectory_base_position = Eigen::Vector3d::Zero();
+  Eigen::Vector4d trajectory_base_quaternion = Eigen::Vector4d(1.0, 0.0, 0.0, 0.0);  ///< w, x, y, z
+  std::int64_t saturated_ticks = 0;  ///< ticks with status.allocation_saturated
 };
 
 /// The numbers of CONTROLLER_STATS.
@@ -97,7 +126,8 @@ class MessageEncoder {
 
   const std::vector<std::uint8_t>& hand_command(const HandCommand& command, std::int64_t utime);
   const std::vector<std::uint8_t>& grasp_status(const ControllerStatus& status, Mode mode,
-                                                std::int64_t utime);
+                                                std::int64_t utime,
+                                                const GraspStatusExtras& extras = {});
   const std::vector<std::uint8_t>& slip_event(const SlipEvent& event, std::int64_t utime);
   const std::vector<std::uint8_t>& controller_stats(const ControllerStatsSample& stats);
 

@@ -6,6 +6,7 @@
 /// controller's reference with no Python per tick. Each gives the pose (palm frame), twist
 /// [v; w] and its derivative at time s since the manipulation began.
 
+#include <array>
 #include <memory>
 
 #include <Eigen/Core>
@@ -61,6 +62,30 @@ class TurnBackAndForth final : public ObjectTrajectory {
   Eigen::Matrix3d K_, K2_;
   double amplitude_, period_;
   int cycles_;
+};
+
+/// Stepped pinch: through ``levels`` (m, from 0) along the unit ``direction``, each move
+/// minimum jerk over ``step_time`` s, then ``dwell`` s at the level; at the last level after
+/// (pinch.py stepped). At most kMaxLevels levels, held by value (no allocation: the daemon
+/// builds one in its tick from TASK_COMMAND).
+class SteppedLevels final : public ObjectTrajectory {
+ public:
+  static constexpr int kMaxLevels = 100;
+  SteppedLevels() = default;
+  /// 	hrows std::invalid_argument on a zero direction, step_time <= 0, dwell < 0, no
+  ///         levels or more than kMaxLevels, a non-finite level
+  SteppedLevels(const Eigen::Vector3d& direction, const double* levels, int num_levels, double step_time,
+                double dwell);
+  void sample(double s, const Eigen::Isometry3d& base, Eigen::Isometry3d& pose, Vector6d& twist,
+              Vector6d& acceleration) const override;
+  /// The displacement (m) and its two time derivatives.
+  void profile(double s, double& x, double& dx, double& ddx) const;
+
+ private:
+  Eigen::Vector3d direction_ = Eigen::Vector3d::UnitX();
+  std::array<double, kMaxLevels> levels_{};
+  int num_levels_ = 0;
+  double step_time_ = 1.0, dwell_ = 0.0;
 };
 
 }  // namespace dexhand::sim

@@ -1,0 +1,354 @@
+"""The tasks' LCM host (issue 14, tasks/host.py): a task's plan run against dexhand-daemon
+and `dexhand sim --lcm` as separate processes over LCM (loopback, ttl=0), on the wall
+clock, scored by the task's own analysis.
+
+    from dexhand.bus.lcm_host import LcmHost
+    from dexhand.tasks.host import using_host
+    from dexhand.tasks.twiddle import run_twiddle
+    with using_host(LcmHost("udpm://239.255.76.67:7681?ttl=0")):
+        r = run_twiddle(angle=10.0)
+
+`dexhand run <task> --lcm URL` is the command-line form.
+
+What it does, for the plan the task gave (its Simulation's plant and disturbances, its
+controller config, its trajectory):
+1. writes a daemon config: the shipped daemon section, the task's controller section
+   (every key of controller_parameters(), so the daemon runs the task's gains), except the
+   QP's wall-clock budget, which is the daemon's (DESIGN.md, Determinism);
+2. starts dexhand-daemon, waits for it (CONTROLLER_STATS), sends CLOSE and waits for the
+   acknowledgment (GRASP_STATUS.task_id);
+3. starts `dexhand sim --lcm` (sim_runner --task-plant: the task's Simulation, its
+   disturbances, --record PATH: the plant's truth, streamed);
+4. waits for the daemon's CLOSE -> HOLD; with a trajectory, after hold_before_then s of the
+   simulator's time (HAND_STATE seq, as GRASP_STATUS.state_seq echoes it) sends MANIPULATE
+   with the trajectory's parameters and waits for the acknowledgment;
+5. when the simulator has run the task's duration, stops both and merges: the plant's
+   recording, with the controller's status_* columns from GRASP_STATUS (100 Hz, each
+   sample held over the ticks to the next, on the tick of the state it answered), the
+   counters from its counters (exact), the tendon-saturated ticks spread to keep their
+   count, the step() timing from CONTROLLER_STATS.
+
+What differs from the lock-step run, and bounds the agreement of the numbers: the
+controller runs on the wall clock (a stall of either process delays commands: the
+simulator goes on with the last one, the daemon's watchdog may go SAFE for a few ticks);
+the status is seen at 100 Hz (peaks between samples, t_hold to 10 ms); the QP has its
+200 us wall-clock budget. tests/python/test_task_lcm.py states the tolerances.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+#: s: bounds on waits (generous: they bound a broken run, they are not deadlines)
+START_TIMEOUT = 60.0
+MODE_TIMEOUT = 60.0
+
+
+def _yaml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        return repr(float(v))
+    if isinstance(v, str):
+        return json.dumps(v)
+    a = np.asarray(v, dtype=float).reshape(-1)
+    return "[" + ", ".join(repr(float(x)) for x in a) + "]"
+
+
+def controller_yaml(cfg, qp_time_limit_us: float | None = None) -> str:
+    """The ``controller:`` section of a daemon config for ``cfg`` (every key of
+    dexhand.controller_parameters() that the file takes), nested as the file nests them.
+    qp_time_limit_us: the daemon's QP budget instead of cfg's (None: the shipped default;
+    a lock-step config has 0 = no wall-clock limit, which is not for a wall-clock loop)."""
+    import dexhand
+
+    default = dexhand.ControllerConfig()
+    lines = ["controller:"]
+    groups: dict[str, list[str]] = {}
+    for p in dexhand.controller_parameters():
+        if not p.get("in_file", True):
+            continue
+        name = p["name"]
+        if name == "qp_time_limit_us":
+            v = default.qp_time_limit_us if qp_time_limit_us is None else qp_time_limit_us
+        else:
+            obj = cfg
+            for part in name.split("."):
+                obj = getattr(obj, part)
+            v = obj
+            if hasattr(v, "value") and isinstance(getattr(v, "value"), int):
+                v = v.value
+        if "." in name:
+            g, k = name.split(".", 1)
+            groups.setdefault(g, []).append(f"    {k}: {_yaml_value(v)}")
+        else:
+            lines.append(f"  {name}: {_yaml_value(v)}")
+    for g, rows in groups.items():
+        lines.append(f"  {g}:")
+        lines += rows
+    return "\n".join(lines) + "\n"
+
+
+def daemon_yaml(cfg, qp_time_limit_us: float | None = None) -> str:
+    """A daemon config: the shipped file's daemon section, ``cfg``'s controller section."""
+    from dexhand.bus.procs import default_config
+
+    text = default_config().read_text()
+    i = text.index("\ncontroller:")
+    return text[:i + 1] + controller_yaml(cfg, qp_time_limit_us)
+
+
+class LcmRun:
+    """What the LCM host saw of the run (the fields the tasks read of a report.SequenceRun)."""
+
+    def __init__(self):
+        self.t_hold = None
+        self.t_manipulate = None
+        self.base = None
+        self.events: list = []
+        self.reference: list = []
+        self.acks: list = []          # (what, task_id, wall s waited)
+        self.stats = None             # the daemon's last CONTROLLER_STATS
+        self.daemon_log = ""
+        self.sim_log = ""
+
+
+class LcmHost:
+    """Runs the tasks' plans on dexhand-daemon + `dexhand sim --lcm` (see the module doc).
+
+    url: an LCM URL with ttl=0 (each run uses it; tests give each host its own port).
+    work_dir: where the config, the recording and the logs go (default: a new temp dir).
+    out: progress lines ("[lcm host] ...") go here (None: quiet).
+    """
+
+    name = "lcm"
+
+    def __init__(self, url: str, *, work_dir: str | Path | None = None, out=sys.stderr,
+                 ack_timeout: float | None = None, qp_time_limit_us: float | None = None):
+        from dexhand.bus.task_client import ACK_TIMEOUT
+        from dexhand.bus.udpm import check_url
+
+        self.url = check_url(url)
+        self.work_dir = Path(work_dir) if work_dir else None
+        self.out = out
+        self.ack_timeout = ACK_TIMEOUT if ack_timeout is None else ack_timeout
+        self.qp_time_limit_us = qp_time_limit_us
+        self.last_run: LcmRun | None = None
+
+    def _say(self, *a) -> None:
+        if self.out is not None:
+            print("[lcm host]", *a, file=self.out, flush=True)
+
+    # ------------------------------------------------------------------ the two plans
+    def run_hold(self, sim, ctrl, duration: float, progress: bool = False):
+        """CLOSE -> HOLD for ``duration`` s of the simulator's time (report.run_grasp_hold)."""
+        return self._run(sim, ctrl, duration, None)
+
+    def run_trajectory(self, sim, ctrl, trajectory, duration: float, progress: bool = False):
+        """CLOSE -> HOLD -> MANIPULATE along ``trajectory`` (tasks/host.py TaskTrajectory)."""
+        return self._run(sim, ctrl, duration, trajectory)
+
+    # ------------------------------------------------------------------ the run
+    def _run(self, sim, ctrl, duration: float, trajectory, hold_before_then: float | None = None):
+        from dexhand.bus import procs, sim_runner
+        from dexhand.bus.task_client import MODES, TaskClient, make_task
+        from dexhand.tasks.manipulate import HOLD_BEFORE_MANIPULATE
+
+        hold_before = HOLD_BEFORE_MANIPULATE if hold_before_then is None else hold_before_then
+        plant = getattr(sim, "task_plant", None)
+        if plant is None:
+            raise RuntimeError("LcmHost: the task's Simulation was not made by "
+                               "report.task_simulation (its plant is unknown)")
+        dt = float(sim.dt)
+        work = self.work_dir or Path(tempfile.mkdtemp(prefix="dexhand_lcm_task_"))
+        work.mkdir(parents=True, exist_ok=True)
+        cfg_path = work / "daemon.yaml"
+        cfg_path.write_text(daemon_yaml(ctrl.config, self.qp_time_limit_us))
+        rec_path = work / "sim.rec"
+        dist_path = work / "disturbances.json"
+        dist_path.write_text(sim_runner.disturbances_to_json(sim.disturbances))
+        daemon_log, sim_log = work / "daemon.log", work / "sim.log"
+        run = LcmRun()
+        daemon = simp = tc = None
+        try:
+            daemon = procs.start_daemon(self.url, config=cfg_path, log=daemon_log)
+            tc = TaskClient(procs.with_recv_buf(self.url), keep=True)
+            if not tc.wait_stats(lambda s: True, START_TIMEOUT):
+                raise RuntimeError(f"dexhand-daemon did not start within {START_TIMEOUT:g} s:\n"
+                                   + _tail(daemon_log))
+            wall = time.monotonic()
+            st = tc.send(make_task(0, MODES["CLOSE"]), wait=self.ack_timeout)
+            run.acks.append(("CLOSE", st.task_id, time.monotonic() - wall))
+            self._say(f"dexhand-daemon up on {self.url}; CLOSE acknowledged "
+                      f"(task {st.task_id}); starting `dexhand sim --lcm` ({plant['object']}, "
+                      f"seed {plant['seed']}, {duration:.2f} s, {len(sim.disturbances)} "
+                      f"disturbance(s))")
+            extra = ["--task-plant", "--object", str(plant["object"]), "--seed", str(plant["seed"]),
+                     "--record", str(rec_path), "--disturbances", str(dist_path)]
+            for k, flag in (("mass", "--mass"), ("tension_noise", "--tension-noise"),
+                            ("size", "--size")):
+                if plant.get(k) is not None:
+                    extra += [flag, repr(float(plant[k]))]
+            simp = procs.start_sim(self.url, duration=duration, log=sim_log, extra=extra)
+            if not tc.wait_status(lambda s: s.mode == MODES["HOLD"] and s.state_seq >= 0,
+                                  MODE_TIMEOUT):
+                raise RuntimeError("the daemon did not reach HOLD (the grasp reflex did not end):\n"
+                                   + _tail(daemon_log) + _tail(sim_log))
+            hold_seq = tc.status.state_seq
+            self._say(f"closed: HOLD from the simulator's t = {hold_seq * dt:.3f} s")
+            if trajectory is not None:
+                # hold_before_then s of the plant's time in HOLD, as the in-process sequence
+                target = hold_seq + int(round(hold_before / dt))
+                if not tc.wait_status(lambda s: s.state_seq >= target or s.mode != MODES["HOLD"],
+                                      MODE_TIMEOUT + hold_before * 100):
+                    raise RuntimeError("the simulator stopped before MANIPULATE:\n" + _tail(sim_log))
+                task = make_task(0, MODES["MANIPULATE"], trajectory=trajectory.lcm_fields())
+                wall = time.monotonic()
+                st = tc.send(task, wait=self.ack_timeout)
+                run.acks.append(("MANIPULATE", st.task_id, time.monotonic() - wall))
+                if st.task_result != 0:
+                    raise RuntimeError(f"the daemon refused the MANIPULATE task ({trajectory})")
+                self._say(f"MANIPULATE ({trajectory.kind}) acknowledged (task {st.task_id})")
+            # The simulator stops itself after `duration` simulated seconds; the bound is
+            # for a broken run (the sim runs near real time; stalls add to it).
+            simp.wait(timeout=duration * 20 + START_TIMEOUT)
+            time.sleep(0.1)  # the last GRASP_STATUS
+        finally:
+            codes = procs.stop_session(simp, daemon)
+            if tc is not None:
+                tc.close()
+        run.daemon_log, run.sim_log = _read(daemon_log), _read(sim_log)
+        if codes and codes[0] not in (0, None):
+            raise RuntimeError(f"`dexhand sim --lcm` exited with status {codes[0]}:\n" + _tail(sim_log))
+        from dexhand.sim.recording import Recording
+
+        rec = Recording.load(rec_path)
+        rec = merge_status(rec, tc.statuses, tc.stats, dt)
+        a = rec.arrays
+        t = a["t"]
+        seqs = np.array([m.state_seq for _, m in tc.statuses])
+        modes = np.array([m.mode for _, m in tc.statuses])
+        hold = seqs[(modes == MODES["HOLD"]) & (seqs >= 0)]
+        t0 = float(t[0])
+        run.t_hold = float(hold.min() * dt) if len(hold) else None
+        traj = [m for _, m in tc.statuses if m.trajectory != 0 and m.trajectory_start_seq >= 0]
+        if traj and trajectory is not None:
+            m = traj[0]
+            # The daemon's first MANIPULATE step sampled s = dt: the in-process sequence's
+            # t_manipulate is the tick before it (GraspSequence: s = t + dt - t_manipulate).
+            run.t_manipulate = float((m.trajectory_start_seq - 1) * dt)
+            from dexhand.tasks.manipulate import quat_to_matrix
+
+            base = np.eye(4)
+            base[:3, :3] = quat_to_matrix(np.array(m.trajectory_base_quaternion))
+            base[:3, 3] = m.trajectory_base_position
+            run.base = base
+            sample = trajectory.sampler()
+            run.reference = [(tk + dt, sample(tk + dt - run.t_manipulate, base)[0])
+                             for tk in t[t >= run.t_manipulate]]
+        run.events = slip_events(tc.slip_events, tc.statuses, dt)
+        run.stats = tc.stats
+        self.last_run = run
+        self._say(f"done: {len(t)} ticks recorded from t = {t0:.3f} s, {len(tc.statuses)} "
+                  f"GRASP_STATUS, {len(run.events)} slip events")
+        return rec, run
+
+
+def _read(p: Path) -> str:
+    try:
+        return p.read_text()
+    except OSError:
+        return ""
+
+
+def _tail(p: Path, n: int = 20) -> str:
+    return "\n".join(_read(p).splitlines()[-n:]) + "\n"
+
+
+def merge_status(rec, statuses, stats, dt: float):
+    """The plant's recording with the controller's status_* columns from GRASP_STATUS
+    samples (wall time, grasp_status_t): each held from the tick of the state it answered
+    (state_seq) to the next sample; the cumulative counters as reported; the ticks with a
+    saturated allocation spread over the ticks between two samples (their count kept); the
+    step() percentiles from the last CONTROLLER_STATS (host_compute_us_*)."""
+    from dexhand.sim.recording import Recording
+
+    a = dict(rec.arrays)
+    t = a["t"]
+    n = len(t)
+    tick0 = int(round(t[0] / dt)) if n else 0
+    samples = sorted(((m.state_seq, m) for _, m in statuses if m.state_seq >= 0),
+                     key=lambda x: x[0])
+    idx = np.array([s - tick0 for s, _ in samples], dtype=np.int64)
+    # For each tick, the last sample at or before it (before the first: the first).
+    which = np.searchsorted(idx, np.arange(n), side="right") - 1 if len(idx) else np.zeros(n, int)
+    which = np.clip(which, 0, max(len(samples) - 1, 0))
+
+    def col(get, shape=(), dtype=float):
+        if not samples:
+            return np.zeros((n,) + shape, dtype)
+        vals = np.array([get(m) for _, m in samples], dtype=dtype)
+        return vals[which]
+
+    a["status_slip_ratio"] = col(lambda m: [c.slip_ratio for c in m.contacts], (4,))
+    a["status_force"] = col(lambda m: [c.force for c in m.contacts], (4, 3))
+    a["status_contact_normal"] = col(lambda m: [c.normal for c in m.contacts], (4, 3))
+    a["status_contact_point"] = col(lambda m: [c.point for c in m.contacts], (4, 3))
+    a["status_in_contact"] = col(lambda m: [c.in_contact for c in m.contacts], (4,))
+    a["status_num_contacts"] = col(lambda m: m.num_grasp_contacts)
+    a["status_grip"] = col(lambda m: m.grip_force)
+    a["status_mode"] = col(lambda m: m.mode)
+    a["status_position_error"] = col(lambda m: m.object_position_error, (3,))
+    a["status_rotation_error"] = col(lambda m: m.object_orientation_error, (3,))
+    a["status_qp_feasible"] = col(lambda m: m.qp_feasible)
+    for k in ("slip_firings", "qp_failures", "safe_ticks", "rejected_inputs"):
+        a[f"status_{k}"] = col(lambda m, k=k: getattr(m, k))
+    sat = np.zeros(n, bool)
+    prev_i, prev_count = 0, 0
+    for (s, m) in samples:
+        i = int(np.clip(s - tick0, 0, n))
+        k = int(m.saturated_ticks) - prev_count
+        if k > 0:
+            lo = max(min(prev_i, n - 1), 0)
+            hi = max(i, lo + 1)
+            span = np.arange(lo, min(hi, n))
+            sat[span[:k]] = True  # k <= the ticks between samples, unless ticks were lost
+        prev_i, prev_count = i, int(m.saturated_ticks)
+    a["status_allocation_saturated"] = sat
+    a["status_compute_us"] = np.full(n, np.nan)
+    if stats is not None:
+        a["host_compute_us_p50"] = np.float64(stats.compute_p50_us)
+        a["host_compute_us_p99"] = np.float64(stats.compute_p99_us)
+    else:
+        a["host_compute_us_p50"] = a["host_compute_us_p99"] = np.float64(math.nan)
+    meta = dict(rec.meta)
+    meta["host"] = "lcm"
+    meta["grasp_status_samples"] = len(samples)
+    return Recording(a, meta)
+
+
+def slip_events(events, statuses, dt: float) -> list:
+    """SLIP_EVENTs as the tasks' event dicts (finger, ratio, threshold, action, grip_before,
+    grip_after, t): t is the simulator's time of the GRASP_STATUS nearest in arrival (the
+    event's own utime is the daemon's wall clock)."""
+    if not events or not statuses:
+        return []
+    walls = np.array([w for w, _ in statuses])
+    seqs = np.array([m.state_seq for _, m in statuses])
+    out = []
+    for w, e in events:
+        i = int(np.clip(np.searchsorted(walls, w), 0, len(walls) - 1))
+        t = float(max(seqs[i], 0) * dt)
+        out.append({"finger": int(e.finger), "ratio": float(e.ratio), "threshold": float(e.threshold),
+                    "action": int(e.action), "grip_before": float(e.grip_before),
+                    "grip_after": float(e.grip_after), "time": t, "t": t})
+    return out
