@@ -326,13 +326,18 @@ def test_lcm_spy_jar_has_every_type_and_spy_starts_under_xvfb(tmp_path):
         xvfb.wait(5)
 
 
-def test_demo_holds_the_block_through_a_pull(tmp_path):
+def test_demo_runs_its_tasks_on_the_daemon_and_writes_their_plots(tmp_path):
+    # The README demo (dexhand.bus.demo) over LCM; the slip alone here (the twiddle over
+    # LCM is test_task_lcm.py's): held through the 3 N pull, its summary and plot out.
+    import io
+
     from dexhand.bus.demo import run_demo
 
-    out = run_demo(duration=5.0, url=new_url(), plot=tmp_path / "demo.png",
-                   log_path=tmp_path / "demo.lcmlog")
-    assert out["held"], out
-    assert (tmp_path / "demo.png").stat().st_size > 10_000
+    text = io.StringIO()
+    out = run_demo(url=new_url(), out_dir=tmp_path, only=["slip"], out=text)
+    assert out["slip"].held, text.getvalue()
+    assert "slip block: HELD" in text.getvalue() and "acknowledged: CLOSE in" in text.getvalue()
+    assert (tmp_path / "slip.png").stat().st_size > 10_000
 
 
 def test_sigterm_sends_a_last_safe_command_and_final_stats(tmp_path):

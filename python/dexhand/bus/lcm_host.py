@@ -49,6 +49,8 @@ import numpy as np
 #: s: bounds on waits (generous: they bound a broken run, they are not deadlines)
 START_TIMEOUT = 60.0
 MODE_TIMEOUT = 60.0
+#: s of the plant's time after which a CLOSE that did not end goes to HOLD (GraspTask's)
+CLOSE_TIMEOUT = 1.0
 
 
 def _yaml_value(v) -> str:
@@ -199,10 +201,19 @@ class LcmHost:
                 if plant.get(k) is not None:
                     extra += [flag, repr(float(plant[k]))]
             simp = procs.start_sim(self.url, duration=duration, log=sim_log, extra=extra)
-            if not tc.wait_status(lambda s: s.mode == MODES["HOLD"] and s.state_seq >= 0,
+            # The daemon switches CLOSE -> HOLD when the grasp reflex ends (hold_after_close);
+            # after close_timeout s of the plant's time without that, HOLD is sent, as the
+            # in-process GraspTask / GraspSequence do.
+            close_ticks = int(round(CLOSE_TIMEOUT / dt))
+            if not tc.wait_status(lambda s: s.state_seq >= 0 and (s.mode == MODES["HOLD"]
+                                                                  or s.state_seq >= close_ticks),
                                   MODE_TIMEOUT):
-                raise RuntimeError("the daemon did not reach HOLD (the grasp reflex did not end):\n"
+                raise RuntimeError("the simulator's states did not reach the daemon:\n"
                                    + _tail(daemon_log) + _tail(sim_log))
+            if tc.status.mode != MODES["HOLD"]:
+                st = tc.send(make_task(0, MODES["HOLD"]), wait=self.ack_timeout)
+                run.acks.append(("HOLD", st.task_id, 0.0))
+                self._say(f"the grasp reflex did not end in {CLOSE_TIMEOUT:g} s: HOLD sent")
             hold_seq = tc.status.state_seq
             self._say(f"closed: HOLD from the simulator's t = {hold_seq * dt:.3f} s")
             if trajectory is not None:

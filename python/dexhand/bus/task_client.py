@@ -275,6 +275,10 @@ def cli_main(args: argparse.Namespace) -> int:
             print(f"[dexhand task] sent {t} on {args.url}: NOT acknowledged: {e}")
             return 1
     result = "applied" if st.task_result == 0 else "REFUSED"
+    why = ""
+    if st.mode == MODES["SAFE"] and t not in ("SAFE", "ESTOP"):
+        why = (" (no fresh HAND_STATE: the watchdog holds the safe command until a hand "
+               "answers; or e-stopped: `dexhand task reset`)")
     print(f"[dexhand task] {t} acknowledged by the daemon on {args.url}: {result}; mode now "
-          f"{MODE_NAMES.get(st.mode, st.mode)}")
+          f"{MODE_NAMES.get(st.mode, st.mode)}{why}")
     return 0 if st.task_result == 0 else 1
