@@ -39,6 +39,10 @@ def test_each_task_lists_only_its_own_options(task, own, foreign, capsys):
     (["twiddle", "--angle", "400"], "--angle"),
     (["twiddle", "--period", "-4"], "--period"),
     (["twiddle", "--seed", "-1"], "--seed"),
+    # an LCM URL without ttl=0 (DESIGN.md: no packet leaves the machine): refused before
+    # the daemon or the simulator starts
+    (["twiddle", "--lcm", "udpm://239.255.76.67:7667"], "--lcm"),
+    (["slip", "--lcm", "tcp://localhost"], "--lcm"),
 ])
 def test_bad_numbers_are_refused_before_the_run(argv, option, capsys, tmp_path):
     plot = tmp_path / "never.png"

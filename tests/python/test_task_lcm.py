@@ -41,26 +41,29 @@ def _built() -> bool:
 pytestmark = [pytest.mark.skipif(not _built(), reason="dexhand-daemon not built"),
               pytest.mark.slow]
 
-# Twiddle +-10 deg (seed 0, one 4 s cycle): the extremes the block reaches (deg), the
-# angle's tracking RMS (deg) and the off-axis wobble (deg). The reached extremes measured
-# in-process 9.7 / -9.9 deg; over LCM on this machine within 0.5 deg of those over 6 runs.
-# The bound, 1.5 deg, is 15 % of the amplitude: a run that lost the reference for the
-# length of a 140 ms stall at the turn's fastest (26 deg/s at +-10 deg in 1 s legs) would
-# be 3.7 deg off, so a host that streamed the reference would fail it; one that samples it
-# on the plant's clock does not.
+# Twiddle +-10 deg (seed 0, one 4 s cycle). Measured in-process: +10.3 / -10.3 deg
+# reached, angle RMS 0.28 deg, off-axis 2.88 deg. Over LCM (4 runs on this machine, load
+# ~20, the simulator at 0.2x real time): +10.1..+10.4 / -10.0..-10.3 deg, RMS 0.21-0.25 deg,
+# off-axis 1.5-2.2 deg. The extremes' bound, 1.5 deg (15 % of the amplitude), is 5x the
+# spread seen; a host that streamed the reference and lost it for a 140 ms stall at the
+# turn's fastest (+-10 deg legs of 1 s: 19 deg/s peak) would be 2.6 deg off. The off-axis
+# wobble is the least repeatable number (the turnarounds' transient, which the QP's budget
+# and the command lag shape): bound 2.5 deg, against 1.4 seen.
 TWIDDLE_ANGLE_TOL_DEG = 1.5
-TWIDDLE_RMS_TOL_DEG = 1.0
-TWIDDLE_OFF_AXIS_TOL_DEG = 2.0
+TWIDDLE_RMS_TOL_DEG = 0.5
+TWIDDLE_OFF_AXIS_TOL_DEG = 2.5
 
-# Slip (3 N tangential ramp over 1 s, seed 0): the slip distance (m) and the peak
-# |f_t|/f_n. In-process: held, 4.1 mm, peak 0.36. The distance is set by the friction the
-# grip leaves until the reflex raises it: a few ticks' lag (1-2 ms at 1 kHz) against a
-# slide of a few mm/s change it by tens of um; a stall during the slide holds the old
-# grip, by up to 140 ms * (the ramp's 3 N/s) = 0.4 N of pull unanswered, ~1 mm more.
-# Bound 2 mm (half of the 4.1 mm, a fifth of the 10 mm "held" bound). The peak ratio
-# within 0.1 (the reflex holds it near its 0.35 threshold either way; seen at 100 Hz).
-SLIP_DISTANCE_TOL_M = 0.002
-SLIP_PEAK_RATIO_TOL = 0.1
+# Slip (3 N tangential ramp over 1 s, seed 0). In-process: held, 4.09 mm, peak |f_t|/f_n
+# 0.36, 5 firings. Over LCM (4 runs): held, 4.4-5.6 mm, peak 0.40-0.47, 6-9 firings. The
+# LCM runs slide more: each command reaches the plant a tick or more late, and on a stall
+# of either process (10-140 ms here; the daemon's watchdog then sends the pretension for a
+# few ticks, 1-16 safe ticks per run) the grip the reflex raised is not applied while the
+# ramp goes on (3 N/s: 0.4 N unanswered over 140 ms), so friction lets the block go
+# further and the ratio peaks higher before the reflex catches it. Bounds: 3 mm on the
+# distance (2x the worst 1.5 mm seen; the verdict's own bound, held under 10 mm, is
+# asserted on both), 0.2 on the peak ratio (2x the worst 0.11 seen).
+SLIP_DISTANCE_TOL_M = 0.003
+SLIP_PEAK_RATIO_TOL = 0.2
 
 
 def _lcm_host(tmp_path):
