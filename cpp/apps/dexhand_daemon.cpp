@@ -377,6 +377,10 @@ class Daemon {
 
   // The decoder checked every number; the trajectory's constructors cannot throw here.
   void apply_task(const TaskRequest& task) noexcept {
+    // A task sent again (the sender re-sends until it sees the acknowledgment: a datagram
+    // may be lost, a stall may delay GRASP_STATUS) is applied once: a MANIPULATE resent
+    // would restart its trajectory from where the object is.
+    if (task.task_id != 0 && task.task_id == last_task_id_) return;
     last_task_id_ = task.task_id;
     last_task_result_ = 0;  // grasp_status_t.TASK_APPLIED
     switch (task.request) {

@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import json
 import math
+import subprocess
 import sys
 import tempfile
 import time
@@ -231,7 +232,12 @@ class LcmHost:
                 self._say(f"MANIPULATE ({trajectory.kind}) acknowledged (task {st.task_id})")
             # The simulator stops itself after `duration` simulated seconds; the bound is
             # for a broken run (the sim runs near real time; stalls add to it).
-            simp.wait(timeout=duration * 20 + START_TIMEOUT)
+            try:
+                simp.wait(timeout=duration * 20 + START_TIMEOUT)
+            except subprocess.TimeoutExpired:
+                raise RuntimeError(f"`dexhand sim --lcm` did not finish {duration:g} s of "
+                                   f"simulated time within {duration * 20 + START_TIMEOUT:g} s "
+                                   f"of wall time:\n" + _tail(sim_log)) from None
             time.sleep(0.1)  # the last GRASP_STATUS
         finally:
             codes = procs.stop_session(simp, daemon)
