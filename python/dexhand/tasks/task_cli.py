@@ -232,11 +232,26 @@ def summary_missed(summary: dict) -> list[str]:
                 f"(target {100 * PINCH_REACHED_SHARE:.0f} %)"]
     from .twiddle import TWIDDLE_REACHED_SHARE
 
+    from .twiddle import TWIDDLE_ESTIMATE_DEG, TWIDDLE_OFF_AXIS_DEG, TWIDDLE_RMS_DEG
+
     if not summary["trajectory_ran"]:
         return ["completed: the trajectory did not run to its end"]
-    return [f"angle: reached {summary['achieved_pos_deg']:+.1f} / {summary['achieved_neg_deg']:+.1f} "
-            f"deg of +-{summary['amplitude_deg']:.1f} ({100 * summary['ratio']:.0f} %, target "
-            f"{100 * TWIDDLE_REACHED_SHARE:.0f} %)"]
+    out = []
+    if summary["ratio"] < TWIDDLE_REACHED_SHARE:
+        out.append(f"angle: reached {summary['achieved_pos_deg']:+.1f} / "
+                   f"{summary['achieved_neg_deg']:+.1f} deg of +-{summary['amplitude_deg']:.1f} "
+                   f"({100 * summary['ratio']:.0f} %, target {100 * TWIDDLE_REACHED_SHARE:.0f} %)")
+    if summary["off_axis_deg"] >= TWIDDLE_OFF_AXIS_DEG:
+        out.append(f"off-axis: {summary['off_axis_deg']:.2f} deg (target under "
+                   f"{TWIDDLE_OFF_AXIS_DEG:.0f} deg)")
+    if summary["rms_angle_error_deg"] >= TWIDDLE_RMS_DEG:
+        out.append(f"angle error RMS: {summary['rms_angle_error_deg']:.2f} deg (target under "
+                   f"{TWIDDLE_RMS_DEG:.0f} deg)")
+    if not summary["estimate_error_deg"] < TWIDDLE_ESTIMATE_DEG:
+        out.append(f"contact estimate: off the true angle by up to "
+                   f"{summary['estimate_error_deg']:.2f} deg (target within "
+                   f"{TWIDDLE_ESTIMATE_DEG:.0f} deg)")
+    return out
 
 
 def _finish_summary(result, outputs: dict, summary: dict) -> int:
@@ -346,6 +361,10 @@ def add_twiddle_arguments(p: argparse.ArgumentParser) -> None:
                    help="amplitude, deg (default 10, at most 90)")
     p.add_argument("--period", type=float, default=4.0, help="s per cycle (default 4)")
     p.add_argument("--cycles", type=int, default=1, help="cycles (default 1)")
+    p.add_argument("--roles", action="store_true",
+                   help="explicit finger roles (seed 004 sec. 5): thumb fulcrum, index mover, "
+                        "middle follower on the HYBRID law (Python loop); default: the "
+                        "object-level MANIPULATE (C++ lock-step loop)")
 
 
 def cli_twiddle(args: argparse.Namespace) -> int:
@@ -358,10 +377,11 @@ def cli_twiddle(args: argparse.Namespace) -> int:
     cycles = _cycles(args)
     out = _check_common(args)
     print(f"dexhand run twiddle: {args.object}, +-{angle:.0f} deg, {period:.1f} s per cycle, "
-          f"{cycles} cycle(s)", flush=True)
+          f"{cycles} cycle(s), {'explicit roles (HYBRID)' if args.roles else 'object level'}",
+          flush=True)
     result = run_twiddle(object=args.object, angle=angle, period=period, cycles=cycles,
                          seed=args.seed, plot=out["plot"], progress=True, mass=args.mass,
-                         tension_noise=args.tension_noise, size=args.size)
+                         tension_noise=args.tension_noise, size=args.size, roles=args.roles)
     return _finish_summary(result, out, twiddle_summary(result, args.seed, args.mass,
                                                         args.tension_noise, args.size))
 

@@ -11,10 +11,22 @@ this as MANIPULATE with a rotational reference (pose, twist and acceleration of 
 minimum-jerk angle profile about that axis): the computed-torque law on the object
 distributes the wrench over the three contacts, so the roles are implicit.
 
+With ``roles=True`` (`dexhand run twiddle --roles`) the roles are explicit instead, as
+seed 004 sec. 5 partitions the task: the thumb a stiff FULCRUM, the index the MOVER, the
+middle the FOLLOWER, on the controller's HYBRID law (tasks/twiddle_roles.py). That run
+is the Python per-tick loop only: the role planner has no C++ twin for the lock-step loop
+yet (the object-level mode keeps its C++ run, bit for bit the Python one).
+
 The angle is measured two ways: from the simulator's true orientation, and as seed
-004 6.2 reads it off the contacts, "the change in the angle formed by lines between
-contact points", here the line from the index to the middle contact (estimated contact
-points, palm y-z plane).
+004 sec. 5 reads it off the contacts, "the change in the angle formed by lines between
+contact points": the line from the index's (mover's) to the middle's (follower's)
+estimated contact point in the plane normal to the axis (twiddle_roles.contact_line_angle;
+why not the fulcrum's line: see run_twiddle).
+
+The issue-14 goal (seed 004 sec. 6.2, "repeatedly rotated 60 degrees back and forth"):
++-30 deg for 3 cycles, held, off-axis rotation under 3 deg, angle error RMS under 1 deg,
+the contact estimate within 2 deg of the true angle (TWIDDLE_* below; the summary's
+``missed`` names each one a run misses).
 """
 
 from __future__ import annotations
@@ -33,6 +45,7 @@ from .pinch import reference_at
 from .registry import PLANT_PARAMS, TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
                      lock_step_config, task_simulation)
+from .twiddle_roles import RolePlan, contact_line_angle
 
 FINGERS = ("thumb", "index", "middle")
 
@@ -76,6 +89,10 @@ class TwiddleResult(ControllerCounters):
     closing_time_s: float
     real_time_factor: float
     t_manipulate: float = 0.0
+    roles: bool = False                 # explicit HYBRID roles (twiddle_roles) or object level
+    angles_deg: list = dataclasses.field(default_factory=list)  # true angle at each leg's end
+    leg_targets_deg: list = dataclasses.field(default_factory=list)
+    estimate_error_deg: float = float("nan")  # max |mover-follower contact line - true|
     axis: np.ndarray = dataclasses.field(repr=False, default=None)
     recording: object = dataclasses.field(repr=False, default=None)
     angle: np.ndarray = dataclasses.field(repr=False, default=None)        # true (deg)
@@ -93,8 +110,12 @@ class TwiddleResult(ControllerCounters):
             f"{self.t_manipulate:.2f} s",
             f"  achieved (true): {self.achieved_pos_deg:+.1f} / {self.achieved_neg_deg:+.1f} deg of "
             f"+-{self.amplitude_deg:.1f} ({100 * self.ratio:.0f}%); final {self.final_angle_deg:+.2f} deg",
+            f"  roles: {'explicit (HYBRID: thumb fulcrum, index mover, middle follower)' if self.roles else 'implicit (MANIPULATE, object-level computed torque)'}",
+            f"  per leg (true, at each leg's end): "
+            + ", ".join(f"{x:+.1f}" for x in self.angles_deg) + " deg",
             f"  from the index-middle contact line (estimated contacts): "
-            f"{self.contact_angle_pos_deg:+.1f} / {self.contact_angle_neg_deg:+.1f} deg",
+            f"{self.contact_angle_pos_deg:+.1f} / {self.contact_angle_neg_deg:+.1f} deg, "
+            f"max error {self.estimate_error_deg:.2f} deg",
             f"  tracking: angle RMS {self.rms_angle_error_deg:.2f} deg, max "
             f"{self.max_angle_error_deg:.2f} deg; off-axis rotation max "
             f"{self.off_axis_rotation_max_deg:.2f} deg; centre RMS {self.rms_position_error_mm:.2f} mm",
@@ -104,22 +125,36 @@ class TwiddleResult(ControllerCounters):
 
 
 def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0, cycles: int = 1,
-                axis=(1.0, 0.0, 0.0), settle: float = 0.5, seed: int = 0,
+                axis=None, settle: float = 0.5, seed: int = 0,
                 config: dexhand.ControllerConfig | None = None, plot: str | Path | None = None,
                 progress: bool = False, mass: float | None = None,
-                tension_noise: float | None = None, size: float | None = None) -> TwiddleResult:
+                tension_noise: float | None = None, size: float | None = None,
+                roles: bool = False, plan: RolePlan | None = None) -> TwiddleResult:
     """Grasp ``object``, then rotate it by +``angle`` degrees and back, then -``angle`` and
     back (``period`` s per cycle, ``cycles`` times) about ``axis`` (palm frame; default
     palm x, the thumb's contact normal) through the thumb's contact point, and hold
     ``settle`` s more. ``mass``, ``tension_noise``: the plant's object mass (kg) and
     tension-sensor noise (N) instead of the defaults (report.task_simulation; the controller
-    is not told); ``size``: the object's dimensions scaled by this (None: 1)."""
+    is not told); ``size``: the object's dimensions scaled by this (None: 1).
+    ``roles``: the explicit HYBRID roles of ``plan`` (twiddle_roles; the Python loop)
+    instead of the object-level MANIPULATE."""
+    if axis is None:
+        axis = (1.0, 0.0, 0.0)
     axis = np.asarray(axis, dtype=float)
     axis = axis / np.linalg.norm(axis)
     amp = np.radians(angle)
     sim = task_simulation(object, seed, mass, tension_noise, size)
     pivot = np.asarray(sim.placement.contact_points[0], dtype=float)  # thumb contact
-    cfg = config or lock_step_config(manipulation_config())
+    plan = plan or RolePlan()
+    if config is not None:
+        cfg = config
+    elif roles:
+        # HOLD before the roles on the controller's default gains (the object-level
+        # manipulation gains are for MANIPULATE); the roles' stiffness and damping
+        cfg = lock_step_config(dexhand.ControllerConfig())
+        cfg.hybrid_stiffness, cfg.hybrid_damping = plan.stiffness, plan.damping
+    else:
+        cfg = lock_step_config(manipulation_config())
     cfg.object = object
     cfg.gravity = sim.gravity_palm
     ctrl = dexhand.GraspController(sim.hand, cfg)
@@ -129,10 +164,13 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
     # One implementation of the turn for both loops: the Python task samples the C++
     # trajectory the C++ loop runs, so the two runs are the same bits (a numpy Rodrigues
     # and R @ base rounded differently and grew to 9.8 um over a default run).
-    cpp = dexhand.sim.TurnBackAndForth(axis, amp, pivot, period, cycles)
-    trajectory = cpp.sample
     wall = time.perf_counter()
-    rec, task = run_trajectory_task(sim, ctrl, trajectory, cpp, duration, progress)
+    if roles:
+        rec, task = run_roles_task(sim, ctrl, plan, axis, amp, period, cycles,
+                                   duration, progress)
+    else:
+        cpp = dexhand.sim.TurnBackAndForth(axis, amp, pivot, period, cycles)
+        rec, task = run_trajectory_task(sim, ctrl, cpp.sample, cpp, duration, progress)
     wall = time.perf_counter() - wall
     a = rec.arrays
     t = a["t"]
@@ -144,17 +182,33 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
     rv = rotation_vector(quat_to_matrix(a["object_quaternion_true"]) @ R0.T)
     ang = np.degrees(rv @ axis)
     off = np.degrees(np.linalg.norm(rv - np.outer(rv @ axis, axis), axis=1))
-    ref = reference_at(task, t)
-    ref_rv = rotation_vector(ref[:, :3, :3] @ task.base[:3, :3].T)
-    ang_ref = np.degrees(ref_rv @ axis)
     p = a["object_position_true"]
-    pos_err = 1e3 * np.linalg.norm((p - p[i0]) - (ref[:, :3, 3] - task.base[:3, 3]), axis=1)[i0:]
-    # Seed 6.2: the angle of the line between the index and middle contacts (palm y-z).
+    if roles:
+        ang_ref = np.degrees(task.angle_at(t))
+        pos_err = np.full(len(t) - i0, np.nan)  # the roles set no object position reference
+    else:
+        ref = reference_at(task, t)
+        ref_rv = rotation_vector(ref[:, :3, :3] @ task.base[:3, :3].T)
+        ang_ref = np.degrees(ref_rv @ axis)
+        pos_err = 1e3 * np.linalg.norm((p - p[i0]) - (ref[:, :3, 3] - task.base[:3, 3]), axis=1)[i0:]
+    # Seed 004 sec. 5: the angle "found by noting the change in the angle formed by lines
+    # between contact points", here the mover's (index) and the follower's (middle)
+    # estimated contacts, in the plane normal to the axis. Not the fulcrum-mover line: the
+    # index and middle slide along the face together (4.2 mm over a +-10 deg roles cycle),
+    # which that line reads as a turn (17.8 deg max error against 2.6 for this one, block
+    # seed 0, grip 2 N). Taking the fingertips' rolling out (the material points moved by
+    # the tip frames, no slip assumed) read worse (5.7 deg against 2.0 at grip 3 N): the
+    # tips slide, 4 mm along z over that cycle.
     cp = a["status_contact_point"]
-    d = cp[:, 2] - cp[:, 1]
-    line = np.unwrap(np.arctan2(d[:, 2], d[:, 1]))
+    line = contact_line_angle(cp, 1, 2, axis)
     ang_c = np.degrees(line - line[i0])
     e = ang[i0:] - ang_ref[i0:]
+    # the true angle at the end of each leg (0 -> +amp -> 0 -> -amp -> 0 per cycle)
+    legs = 4 * cycles
+    ends = [task.t_manipulate + (k + 1) * 0.25 * period for k in range(legs)]
+    idx = [min(int(np.searchsorted(t, te)), len(t) - 1) for te in ends]
+    angles = [float(ang[j]) for j in idx]
+    targets = [float(angle) * v for _ in range(cycles) for v in (1.0, 0.0, -1.0, 0.0)]
     completed = t[-1] - task.t_manipulate >= motion
     pos, neg = float(ang[i0:].max()), float(ang[i0:].min())
     held = bool(np.linalg.norm(p[-1] - p[i0]) < 0.005 and a["status_num_contacts"][-1] >= 2)
@@ -165,6 +219,8 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
         rms_angle_error_deg=float(np.sqrt(np.mean(e ** 2))), max_angle_error_deg=float(np.abs(e).max()),
         off_axis_rotation_max_deg=float(off[i0:].max()),
         rms_position_error_mm=float(np.sqrt(np.mean(pos_err ** 2))),
+        roles=bool(roles), angles_deg=angles, leg_targets_deg=targets,
+        estimate_error_deg=float(np.abs(ang_c[i0:] - ang[i0:]).max()),
         final_angle_deg=float(ang[-1]),
         contact_angle_pos_deg=float(ang_c[i0:].max()), contact_angle_neg_deg=float(ang_c[i0:].min()),
         closing_time_s=float(hold_from - t[0]), t_manipulate=float(task.t_manipulate),
@@ -176,20 +232,45 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
     return result
 
 
+def run_roles_task(sim, ctrl, plan: RolePlan, axis, amp: float, period: float, cycles: int,
+                   duration: float, progress: bool = False):
+    """The roles twiddle (twiddle_roles.RolesTwiddleTask) in the Python per-tick loop.
+    Returns (recording, task)."""
+    from .twiddle_roles import RolesTwiddleTask
+
+    task = RolesTwiddleTask(ctrl, sim.hand, plan, axis, amp,
+                            lambda s: back_and_forth(s, period, cycles), dt=sim.dt)
+    return sim.run(task, duration=duration, progress=progress), task
+
+
 #: A twiddle meets its target when both signed extremes reach this share of the amplitude.
 TWIDDLE_REACHED_SHARE = 0.8
+#: Issue 14's goal for the twiddle (seed 004 sec. 6.2, 60 deg back and forth): the true
+#: rotation about the other two axes under this (deg) ...
+TWIDDLE_OFF_AXIS_DEG = 3.0
+#: ... the RMS of the true angle about the axis less the reference under this (deg) ...
+TWIDDLE_RMS_DEG = 1.0
+#: ... and the contact-based estimate within this of the true angle, at every tick (deg).
+TWIDDLE_ESTIMATE_DEG = 2.0
 
 
 def twiddle_summary(result: TwiddleResult, seed: int, mass: float | None = None,
                     tension_noise: float | None = None, size: float | None = None) -> dict:
     """The twiddle run as a JSON-able dict (registry.COMMON_KEYS plus the twiddle's numbers).
 
-    completed: the trajectory ran to its end, the object is held, and both extremes
-    reached TWIDDLE_REACHED_SHARE of the amplitude (ratio; else outcome "missed", e.g. a
-    jam); outcome dropped when not held."""
+    completed: the trajectory ran to its end, the object is held, both extremes reached
+    TWIDDLE_REACHED_SHARE of the amplitude (ratio), and the goal's off-axis, RMS and
+    estimate tolerances (TWIDDLE_OFF_AXIS_DEG, TWIDDLE_RMS_DEG, TWIDDLE_ESTIMATE_DEG) are
+    met (else outcome "missed", e.g. a jam); outcome dropped when not held.
+    angles_deg: the true angle at the end of each leg (0 -> +a -> 0 -> -a -> 0 per cycle),
+    comma-joined, leg_targets_deg the reference there; estimate_error_deg: the largest |contact-line
+    estimate - true angle| over MANIPULATE; off_axis_deg: off_axis_rotation_max_deg."""
     a = result.recording.arrays
     i0 = min(int(np.searchsorted(a["t"], result.t_manipulate)), len(a["t"]) - 1)
-    completed = result.completed and result.held and result.ratio >= TWIDDLE_REACHED_SHARE
+    completed = (result.completed and result.held and result.ratio >= TWIDDLE_REACHED_SHARE
+                 and result.off_axis_rotation_max_deg < TWIDDLE_OFF_AXIS_DEG
+                 and result.rms_angle_error_deg < TWIDDLE_RMS_DEG
+                 and result.estimate_error_deg < TWIDDLE_ESTIMATE_DEG)
     outcome = "dropped" if not result.held else "held" if completed else "missed"
     d = common_summary("twiddle", result.object, seed, result, a, i0, completed, outcome)
     d.update(amplitude_deg=result.amplitude_deg, period_s=result.period_s,
@@ -200,7 +281,12 @@ def twiddle_summary(result: TwiddleResult, seed: int, mass: float | None = None,
              max_angle_error_deg=result.max_angle_error_deg,
              off_axis_rotation_max_deg=result.off_axis_rotation_max_deg,
              rms_position_error_mm=result.rms_position_error_mm,
-             final_angle_deg=result.final_angle_deg, closing_time_s=result.closing_time_s)
+             final_angle_deg=result.final_angle_deg, closing_time_s=result.closing_time_s,
+             # flat values for a sweep row: comma-joined, as pinch's levels_m
+             roles=bool(result.roles), angles_deg=",".join(f"{x:.3f}" for x in result.angles_deg),
+             leg_targets_deg=",".join(f"{x:.1f}" for x in result.leg_targets_deg),
+             estimate_error_deg=float(result.estimate_error_deg),
+             off_axis_deg=float(result.off_axis_rotation_max_deg))
     d.update(mass=mass, tension_noise=tension_noise, size=size)  # the plant's, as given
     from .task_cli import with_missed
 
@@ -209,11 +295,12 @@ def twiddle_summary(result: TwiddleResult, seed: int, mass: float | None = None,
 
 def run_twiddle_summary(object: str = "block", angle: float = 10.0, period: float = 4.0,
                         cycles: int = 1, seed: int = 0, mass: float | None = None,
-                        tension_noise: float | None = None, size: float | None = None) -> dict:
+                        tension_noise: float | None = None, size: float | None = None,
+                        roles: bool = False) -> dict:
     """run_twiddle with these parameters (no plot), as twiddle_summary's dict."""
     return twiddle_summary(run_twiddle(object=object, angle=angle, period=period, cycles=cycles,
                                        seed=seed, mass=mass, tension_noise=tension_noise,
-                                       size=size),
+                                       size=size, roles=roles),
                            seed, mass, tension_noise, size)
 
 

@@ -1,0 +1,186 @@
+"""The twiddle's finger roles as seed 004 sec. 5 partitions the task: one finger a
+FULCRUM ("stationary throughout the task: it remains stiff"), one a MOVER ("the motion is
+imparted by f_1"), one a compliant FOLLOWER ("stabilize the grasp and follow the motion
+of the object"), run on the controller's HYBRID law (control/hybrid_law.hpp, seed 004
+eq. 1) through GraspController.set_finger_task every tick.
+
+Geometry (sim/initial_grasp.py): the thumb on the object's -x face, index and middle on
+the +x face on either side of the thumb along palm y. The twiddle axis is the thumb's
+contact normal through the thumb's contact point: the thumb only spins about its normal,
+so it is the fulcrum; the index (mover) and middle (follower) contacts move along palm z
+in opposite directions. Each fingertip's target is where its contact point would be if
+the object had turned by the reference angle about the axis (a flat face turned about
+its own normal stays in its plane, so the fingertip translates with the contact), plus:
+- along the normal: the mover and follower push with the grip (force control), the
+  fulcrum is position controlled ``fulcrum_press`` times the grip over the stiffness
+  into the object, so that it takes the other two's normal forces;
+- along the tangents: an integral of the measured error of each contact's point on the
+  object (the object pose the controller is given), which takes the weight and the slip
+  (without it the block sinks 2.4 mm and tips 6 deg about the contact line in one
+  +-10 deg cycle, measured at seed 0).
+
+The angle is estimated as seed 004 sec. 5 reads it off the contacts: "the change in the
+angle formed by lines between contact points at f_1 and f_2", here the estimated contact
+points (ControllerStatus.contact_point) of the mover and the fulcrum, projected on the
+plane normal to the axis (contact_line_angle).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+import dexhand
+
+from .grasp_task import GraspTask
+from .manipulate import HOLD_BEFORE_MANIPULATE, AxisRotation, quat_to_matrix
+
+
+@dataclasses.dataclass
+class RolePlan:
+    """Which finger plays which role and how stiff (seed 004 sec. 5). Defaults measured on
+    the block (tests/python/test_tasks_twiddle.py)."""
+
+    fulcrum: str = "thumb"
+    mover: str = "index"
+    follower: str = "middle"
+    stiffness: float = 2000.0        # N/m, HYBRID stiffness along the position axes
+    damping: float = 12.65           # N s/m, 2 sqrt(K m) for m = 20 g at the fingertip
+    #: the follower's selection along its two tangents: 0 is seed 004's purely compliant
+    #: follower (measured: the block then turns about the mover, -9.5 deg in 0.2 s, and the
+    #: fulcrum slides), 1 tracks like the mover (+-10 deg: RMS 0.86 deg against 1.30 at 0.3)
+    follower_selection: float = 1.0
+    grip: float = 3.0                # N, the mover's and the follower's normal force (2 N: +-30 deg drops)
+    fulcrum_press: float = 2.0       # the fulcrum's press, in grips (it takes both)
+    integral_gain: float = 5.0       # 1/s on the contact-point error (tangential)
+    #: the mover and the follower free (zero force) along palm y, the direction their
+    #: abduction moves the tip: it moves there 0.19 mm/deg (block placement), so tracking
+    #: the 1.8 mm the contacts converge at +-30 deg drove the middle abduction into its
+    #: limit (+20.1 deg) and then the thumb MCP flexor to 50 N (measured, seed 0)
+    lateral_free: bool = True
+
+    def check(self) -> None:
+        names = (self.fulcrum, self.mover, self.follower)
+        if len(set(names)) != 3 or not set(names) <= set(dexhand.utah_mit_hand().fingers):
+            raise ValueError(f"RolePlan: fulcrum, mover and follower must be three different "
+                             f"fingers, got {names}")
+        for k in ("stiffness", "damping", "grip", "fulcrum_press"):
+            v = getattr(self, k)
+            if not (np.isfinite(v) and v > 0):
+                raise ValueError(f"RolePlan.{k} must be a finite number > 0, got {v!r}")
+        if not 0.0 <= self.follower_selection <= 1.0:
+            raise ValueError(f"RolePlan.follower_selection must be in [0, 1], got "
+                             f"{self.follower_selection!r}")
+        if not (np.isfinite(self.integral_gain) and self.integral_gain >= 0):
+            raise ValueError(f"RolePlan.integral_gain must be a finite number >= 0, got "
+                             f"{self.integral_gain!r}")
+
+
+def contact_line_angle(points: np.ndarray, a: int, b: int, axis: np.ndarray) -> np.ndarray:
+    """Seed 004 sec. 5: the angle (rad, unwrapped, per row) of the line from contact ``a``
+    to contact ``b`` in the plane normal to the unit ``axis``; ``points`` (n, fingers, 3)."""
+    axis = np.asarray(axis, dtype=float)
+    axis = axis / np.linalg.norm(axis)
+    e1 = np.cross(axis, [0.0, 0.0, 1.0] if abs(axis[2]) < 0.9 else [1.0, 0.0, 0.0])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(axis, e1)
+    d = points[:, b] - points[:, a]
+    return np.unwrap(np.arctan2(d @ e2, d @ e1))
+
+
+class TwiddleRoles:
+    """Sets the three roles on ``controller`` every tick (see the module docstring).
+    ``start`` in HOLD switches to HYBRID and captures the fingertips, contacts and object
+    pose; ``update(angle, object_state, hand_state)`` sends the finger tasks for the
+    reference angle (rad) about ``axis`` through the fulcrum's contact."""
+
+    def __init__(self, controller: dexhand.GraspController, hand: dexhand.HandModel, plan: RolePlan,
+                 axis=(1.0, 0.0, 0.0), dt: float = 1e-3):
+        plan.check()
+        self.controller, self.hand, self.plan, self.dt = controller, hand, plan, dt
+        self.axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+        self.turn = AxisRotation(self.axis)
+        self.fingers = list(hand.fingers)
+        self.ids = [self.fingers.index(n) for n in (plan.fulcrum, plan.mover, plan.follower)]
+        self.started = False
+
+    def start(self, hand_state, object_state) -> None:
+        st = self.controller.status()
+        cp, n = np.asarray(st.contact_point), np.asarray(st.contact_normal)
+        q = np.asarray(hand_state.q)
+        self.contact0 = np.array([cp[i] for i in self.ids])
+        self.normal = np.array([n[i] / np.linalg.norm(n[i]) for i in self.ids])
+        self.tip0 = np.array([self.hand.fingertip_pose(self.fingers[i], q)[:3, 3] for i in self.ids])
+        self.pivot = self.contact0[0].copy()
+        self.R0 = quat_to_matrix(np.asarray(object_state.quaternion))
+        self.p0 = np.asarray(object_state.position, dtype=float).copy()
+        self.correction = np.zeros((3, 3))
+        self.controller.set_mode(dexhand.Mode.HYBRID)
+        self.started = True
+
+    def update(self, angle: float, object_state, hand_state) -> None:
+        p, R = self.plan, self.turn(angle)
+        Rm = quat_to_matrix(np.asarray(object_state.quaternion)) @ self.R0.T
+        pm = np.asarray(object_state.position, dtype=float)
+        q = np.asarray(hand_state.q)
+        targets = []
+        for k in range(3):
+            c = self.contact0[k]
+            desired = self.pivot + R @ (c - self.pivot)
+            err = desired - (pm + Rm @ (c - self.p0))
+            err -= (err @ self.normal[k]) * self.normal[k]      # tangential only
+            self.correction[k] += p.integral_gain * self.dt * err
+            x = self.tip0[k] + desired - c + self.correction[k]
+            if k > 0 and p.lateral_free:
+                # zero stiffness force along palm y: the target's y is the tip's own
+                x[1] = self.hand.fingertip_pose(self.fingers[self.ids[k]], q)[1, 3]
+                self.correction[k][1] = 0.0
+            targets.append(x)
+        role = dexhand.FingerRole
+        press = p.fulcrum_press * p.grip / p.stiffness
+        c, s = self.controller, p.follower_selection
+        c.set_finger_task(p.fulcrum, role.FULCRUM, position=targets[0] + self.normal[0] * press)
+        c.set_finger_task(p.mover, role.MOVER, position=targets[1], force=(p.grip, 0.0, 0.0))
+        c.set_finger_task(p.follower, role.FOLLOWER, selection=(0.0, s, s), position=targets[2],
+                          force=(p.grip, 0.0, 0.0))
+
+
+class RolesTwiddleTask(GraspTask):
+    """CLOSE -> HOLD -> HYBRID with the roles along ``profile(s)`` (the angle in units of
+    ``amplitude``, s since the roles began), the Python per-tick loop. As
+    ObjectTrajectoryTask, the angle sent at tick t is the profile's at t + dt (the
+    controller uses it at its next step)."""
+
+    def __init__(self, controller, hand, plan: RolePlan, axis, amplitude: float, profile,
+                 hold_before_then: float = HOLD_BEFORE_MANIPULATE, dt: float = 1e-3):
+        super().__init__(controller, then=self._then, hold_before_then=hold_before_then)
+        self.roles = TwiddleRoles(controller, hand, plan, axis, dt)
+        self.amplitude, self.profile, self.dt = amplitude, profile, dt
+        self.t_manipulate: float | None = None
+        self.reference: list[tuple[float, float]] = []   # (time used, angle rad)
+        self._last = None
+
+    def step(self, hand_state, object_state, t: float):
+        self._last = (hand_state, object_state)
+        return super().step(hand_state, object_state, t)
+
+    def _then(self, task, t: float) -> None:
+        hs, os_ = self._last
+        if self.t_manipulate is None:
+            self.roles.start(hs, os_)
+            self.t_manipulate = t
+        angle = self.amplitude * self.profile(t + self.dt - self.t_manipulate)[0]
+        self.roles.update(angle, os_, hs)
+        self.reference.append((t + self.dt, angle))
+
+    def angle_at(self, t: np.ndarray) -> np.ndarray:
+        """The reference angle (rad) the controller used at each time of ``t`` (0 before)."""
+        out = np.zeros(len(t))
+        if self.reference:
+            times = np.array([r[0] for r in self.reference])
+            vals = np.array([r[1] for r in self.reference])
+            idx = np.searchsorted(times, np.asarray(t) + 1e-9, side="right") - 1
+            out[idx >= 0] = vals[idx[idx >= 0]]
+        return out
+
