@@ -44,7 +44,8 @@ def random_postures(hand: dexhand.HandModel, rng: np.random.Generator, n: int) -
 # as hardware), tasks that simulate seconds, and the URDF check. `pytest -m "not slow"`
 # runs the fast set (README). Marked here, in one place, by module or test name.
 SLOW_MODULES = {"test_daemon.py", "test_sim_lcm.py", "test_tasks_hold.py", "test_tasks_pinch.py",
-                "test_tasks_twiddle.py", "test_tasks_manipulate.py", "test_controller_hybrid.py"}
+                "test_tasks_twiddle.py", "test_tasks_twiddle_roles.py", "test_tasks_manipulate.py",
+                "test_controller_hybrid.py"}
 SLOW_TESTS = {"test_check_urdf_passes", "test_plot_writes_a_png_and_analyse_counts"}
 
 

@@ -6,9 +6,11 @@ The goal is issue 14's, from seed 004 sec. 6.2 ("objects ranging in thickness fr
 credit card) to over 2.5 cm (a wood block) were successfully and repeatedly rotated 60
 degrees back and forth"): +-30 deg for 3 cycles on block, cassette and card, held, off-axis
 rotation under 3 deg, angle error RMS under 1 deg, the contact-line estimate within 2 deg
-of the true angle (twiddle.TWIDDLE_*). It is not reached on any object, with the roles or
-at the object level: those tests are strict xfails with the measured reason (seed 0,
-period 8 s). The other tests check the roles themselves, at +-10 deg."""
+of the true angle (twiddle.TWIDDLE_*). It is not reached on any object: those tests are
+strict xfails with the measured reason (seed 0, period 8 s). The object-level mode does
+worse there (measured, same runs without roles: block and cassette dropped, SAFE after the
+QP fails, the thumb MCP flexor and abduction extensor at 50 N), so it has no goal test
+here. The other tests check the roles themselves, at +-10 deg."""
 
 from __future__ import annotations
 
@@ -42,9 +44,10 @@ def test_the_roles_run_on_the_hybrid_law(roles10):
 
 def test_the_fulcrum_stays_and_the_mover_and_follower_move_opposite(roles10):
     # Seed 004 sec. 5: "f_2 is stationary throughout the task" (the thumb, measured within
-    # 0.4 mm at seed 0; 1 mm allowed), while the index and middle contacts move along palm
+    # 0.68 mm at seed 0; 1 mm allowed), while the index and middle contacts move along palm
     # z in opposite directions, by about 13.5 mm sin(10 deg) = 2.3 mm each (closed form,
-    # the contacts 13.5 mm either side of the axis; half of that required, they slide too).
+    # the contacts 13.5 mm either side of the axis; half of that required, they slide too:
+    # measured -1.52 and +3.17 mm).
     a = roles10.recording.arrays
     t = a["t"]
     i0 = int(np.searchsorted(t, roles10.t_manipulate))
@@ -60,7 +63,8 @@ def test_the_fulcrum_stays_and_the_mover_and_follower_move_opposite(roles10):
 
 def test_the_mover_and_follower_push_with_the_grip(roles10):
     # force control along their normals (HYBRID, S_n = 0): the true normal forces (Bullet's)
-    # near the plan's grip; the fulcrum takes both (plan.fulcrum_press = 2 grips)
+    # near the plan's grip; the fulcrum takes both (plan.fulcrum_press = 2 grips). Measured
+    # medians 3.36, 3.36 and 6.81 N for a 3 N grip.
     a = roles10.recording.arrays
     i0 = int(np.searchsorted(a["t"], roles10.t_manipulate))
     fn = a["contact_normal_force_true"][i0 + 500:, :3]
@@ -71,11 +75,15 @@ def test_the_mover_and_follower_push_with_the_grip(roles10):
 
 
 def test_the_roles_track_ten_degrees(roles10):
-    # measured at seed 0: legs +9.0, -0.3, -9.6, +0.6 deg, RMS 0.63 deg, off-axis 1.57 deg;
-    # the goal's tolerances (issue 14) hold at this amplitude
+    # measured at seed 0: legs +9.27, -0.51, -9.43, +0.64 deg, RMS 0.92 deg, off-axis
+    # 1.03 deg, contact estimate within 1.74 deg: the goal's tolerances (issue 14) hold at
+    # this amplitude, so the summary's targets are all met
     assert roles10.achieved_pos_deg > 8.0 and roles10.achieved_neg_deg < -8.0
     assert roles10.rms_angle_error_deg < TWIDDLE_RMS_DEG
     assert roles10.off_axis_rotation_max_deg < TWIDDLE_OFF_AXIS_DEG
+    assert roles10.estimate_error_deg < TWIDDLE_ESTIMATE_DEG
+    d = twiddle_summary(roles10, 0)
+    assert d["completed"] and d["missed"] == ""
 
 
 def test_the_summary_has_the_twiddle_keys(roles10):
@@ -91,13 +99,25 @@ def test_the_summary_has_the_twiddle_keys(roles10):
     assert d["roles"] is True and d["off_axis_deg"] == roles10.off_axis_rotation_max_deg
 
 
+def test_run_twiddle_roles_from_the_cli(tmp_path, capsys):
+    # the same run as the fixture's, through `dexhand run twiddle --roles`: targets met, exit 0
+    from dexhand.cli import main
+
+    out = tmp_path / "twiddle.json"
+    assert main(["run", "twiddle", "--roles", "--plot", "", "--json", str(out)]) == 0
+    d = json.loads(out.read_text())
+    assert d["roles"] is True and d["completed"] and d["missed"] == ""
+    assert "explicit (HYBRID" in capsys.readouterr().out
+
+
 def test_contact_line_angle_closed_form():
-    # a line turned by known angles about palm x reads those angles
-    th = np.radians([0.0, 10.0, -25.0, 170.0, -170.0])
+    # a line turned by known angles about palm x reads those turns (from the first row;
+    # unwrapped through +-180 deg)
+    th = np.radians([0.0, 10.0, -25.0, 100.0, 170.0, 190.0])
     a = np.zeros((len(th), 2, 3))
     a[:, 1, 1], a[:, 1, 2] = 0.027 * np.cos(th), 0.027 * np.sin(th)
     got = contact_line_angle(a, 0, 1, np.array([1.0, 0.0, 0.0]))
-    assert np.allclose(np.angle(np.exp(1j * (got - th))), 0.0, atol=1e-12)
+    assert np.allclose(got - got[0], th - th[0], atol=1e-12)
 
 
 @pytest.mark.parametrize("bad", [dict(mover="thumb"), dict(follower="pinky"), dict(grip=0.0),
@@ -108,29 +128,28 @@ def test_a_bad_role_plan_is_refused(bad):
         RolePlan(**bad).check()
 
 
-# --- The goal (issue 14, seed 004 sec. 6.2), measured at seed 0, period 8 s: not reached.
+# --- The goal (issue 14, seed 004 sec. 6.2), measured at seed 0, 8 s a cycle: not reached.
 GOAL_XFAIL = {
-    ("block", True): "MEASURED_BLOCK_ROLES",
-    ("cassette", True): "MEASURED_CASSETTE_ROLES",
-    ("card", True): "MEASURED_CARD_ROLES",
-    ("block", False): "MEASURED_BLOCK_OBJECT",
-    ("cassette", False): "MEASURED_CASSETTE_OBJECT",
-    ("card", False): "MEASURED_CARD_OBJECT",
+    "block": ("held, no tendon at its limit, but legs reach 18.6-23.4 of 30 deg (RMS 7.0, "
+              "off-axis 4.5, estimate 37 deg off): index and middle at the block's friction "
+              "limit (|f_t|/f_n 0.67, mu 0.6) slide along the face; a larger grip is bounded "
+              "by the thumb MCP flexor (38.6 N of 50 at 3 N)"),
+    "cassette": ("held, no tendon at its limit, legs 26.0-27.2 of 30 deg, off-axis 1.33 deg "
+                 "(met), but RMS 2.90 deg and the contact estimate 11.7 deg off (the contacts "
+                 "slide on the face)"),
+    "card": "CARD_REASON",
 }
 
 
-@pytest.mark.parametrize("roles", [True, False], ids=["roles", "object_level"])
 @pytest.mark.parametrize("object", ["block", "cassette", "card"])
-def test_sixty_degrees_three_cycles_meets_the_goal(object, roles, request):
-    reason = GOAL_XFAIL.get((object, roles))
-    if reason:
-        request.applymarker(pytest.mark.xfail(strict=True, reason=reason))
+def test_sixty_degrees_three_cycles_with_the_roles_meets_the_goal(object, request):
+    request.applymarker(pytest.mark.xfail(strict=True, reason=GOAL_XFAIL[object]))
     r = run_twiddle(object=object, angle=GOAL_DEG, period=GOAL_PERIOD, cycles=GOAL_CYCLES,
-                    roles=roles)
+                    roles=True)
     assert r.held and r.completed
     legs = np.asarray(r.angles_deg)
     targets = np.asarray(r.leg_targets_deg)
-    assert np.all(np.abs(legs[targets != 0] - targets[targets != 0]) < 0.2 * GOAL_DEG)
+    assert np.all(np.abs(legs - targets) < 0.2 * GOAL_DEG)   # TWIDDLE_REACHED_SHARE
     assert r.off_axis_rotation_max_deg < TWIDDLE_OFF_AXIS_DEG
     assert r.rms_angle_error_deg < TWIDDLE_RMS_DEG
     assert r.estimate_error_deg < TWIDDLE_ESTIMATE_DEG

@@ -17,7 +17,18 @@ its own normal stays in its plane, so the fingertip translates with the contact)
 - along the tangents: an integral of the measured error of each contact's point on the
   object (the object pose the controller is given), which takes the weight and the slip
   (without it the block sinks 2.4 mm and tips 6 deg about the contact line in one
-  +-10 deg cycle, measured at seed 0).
+  +-10 deg cycle, measured at seed 0);
+- along palm y the mover and the follower are free (RolePlan.lateral_free).
+
+Measured (seed 0, `run_twiddle(..., roles=True)`): +-10 deg on the block meets every goal
+tolerance (RMS 0.92 deg, off-axis 1.03, estimate within 1.74). At +-30 deg for 3 cycles
+(8 s each) the block is held with no tendon at its limit but reaches only 18.6 to 23.4 deg
+a leg (RMS 7.0 deg, off-axis 4.5): the index and middle are at the block's friction limit
+(|f_t|/f_n up to 0.67 against mu = 0.6) and slide along the face (-12.6 / +19.0 mm at
+the +30 deg turnaround where a rigid grip moves 4.3 mm), so the contact-line estimate is
+37 deg off. A larger grip is bounded by the tendons: at 3 N the thumb MCP flexor peaks at
+38.6 N and the index/middle abduction extensors at 42.3 / 40.9 N of 50. What resists the
+turn that hard (the inertia asks for under 1 mN m) is not traced yet.
 
 The angle is estimated as seed 004 sec. 5 reads it off the contacts: "the change in the
 angle formed by lines between contact points at f_1 and f_2", here the estimated contact
@@ -45,15 +56,21 @@ class RolePlan:
     fulcrum: str = "thumb"
     mover: str = "index"
     follower: str = "middle"
-    stiffness: float = 2000.0        # N/m, HYBRID stiffness along the position axes
-    damping: float = 12.65           # N s/m, 2 sqrt(K m) for m = 20 g at the fingertip
+    #: N/m, HYBRID stiffness along the position axes. 2000 N/m: the cassette's roles go
+    #: unstable 0.26 s in (the middle DIP at 60 rad/s, max_joint_velocity: SAFE, dropped);
+    #: 1000: held, +27.2 / -26.0 deg of +-30 (measured, seed 0, one 8 s cycle)
+    stiffness: float = 1000.0
+    damping: float = 8.9             # N s/m, 2 sqrt(K m) for m = 20 g at the fingertip
     #: the follower's selection along its two tangents: 0 is seed 004's purely compliant
     #: follower (measured: the block then turns about the mover, -9.5 deg in 0.2 s, and the
     #: fulcrum slides), 1 tracks like the mover (+-10 deg: RMS 0.86 deg against 1.30 at 0.3)
     follower_selection: float = 1.0
     grip: float = 3.0                # N, the mover's and the follower's normal force (2 N: +-30 deg drops)
     fulcrum_press: float = 2.0       # the fulcrum's press, in grips (it takes both)
-    integral_gain: float = 5.0       # 1/s on the contact-point error (tangential)
+    #: 1/s on the contact-point error (tangential). +-30 deg, one cycle: block 5 -> off-axis
+    #: 2.3 deg, 10 -> 17.8 deg and tendons at 50 N; cassette 5 -> RMS 2.8 deg, 20 -> 1.5 deg
+    #: with the thumb abduction extensor at 50 N for 245 ticks
+    integral_gain: float = 5.0
     #: the mover and the follower free (zero force) along palm y, the direction their
     #: abduction moves the tip: it moves there 0.19 mm/deg (block placement), so tracking
     #: the 1.8 mm the contacts converge at +-30 deg drove the middle abduction into its
