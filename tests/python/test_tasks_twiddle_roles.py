@@ -137,7 +137,9 @@ GOAL_XFAIL = {
     "cassette": ("held, no tendon at its limit, legs 26.0-27.2 of 30 deg, off-axis 1.33 deg "
                  "(met), but RMS 2.90 deg and the contact estimate 11.7 deg off (the contacts "
                  "slide on the face)"),
-    "card": "CARD_REASON",
+    "card": ("dropped in HOLD before the roles begin: at 0.19 s the distribution has no "
+             "feasible forces (kFaultNoFeasibleForces, SAFE); the card's hold (contacts on one "
+             "line, closing.md issue 14) is not this task's to fix"),
 }
 
 
