@@ -81,7 +81,7 @@ def _add_sweep(sub) -> None:
 
 
 #: `dexhand run <task>` tasks with their own parsers (dexhand/tasks/task_cli.py).
-RUN_OWN_OPTIONS = ("hold", "pinch", "twiddle", "slip", "torque-sense", "envelop", "two-objects")
+RUN_OWN_OPTIONS = ("hold", "grasp", "pinch", "twiddle", "slip", "torque-sense", "envelop", "two-objects")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -149,3 +149,58 @@ def three_finger_grasp(hand: dexhand.HandModel, obj: dexhand.ObjectModel, *,
                            f"(tip errors {np.round(errors * 1e3, 2)} mm for {GRASP_FINGERS})")
     return GraspPlacement(q, center.copy(), quat, GRASP_FINGERS, np.array(targets),
                           np.array(points), np.array(normals), errors)
+
+
+#: Seed 004 sec. 6.1: "the three fingers are spread wide enough to accommodate objects
+#: less than about 5 cm in width". The open start's defaults: the thumb's tip 20 mm from
+#: the object, index and middle 2 mm (the object placed against the spread fingers, the
+#: thumb closing on it). The thumb cannot back off much further at the grasp's centre:
+#: 30 mm is the most it reaches for the block (tip error 8.9 mm at 30 mm, 0 at 20 mm;
+#: cassette and card reach 30 mm).
+OPEN_THUMB_M = 0.02
+OPEN_FINGER_M = 0.002
+
+
+def open_hand_grasp(hand: dexhand.HandModel, obj: dexhand.ObjectModel, *,
+                    center=(0.085, -0.0135, 0.075), seed: int = 0,
+                    thumb_opening: float = OPEN_THUMB_M,
+                    finger_opening: float = OPEN_FINGER_M) -> GraspPlacement:
+    """An open hand around `obj` (seed 004 sec. 6.1's start of the grasp reflex): the
+    object where three_finger_grasp puts it, each grasp finger's tip backed off from its
+    contact along that contact's normal, the thumb by `thumb_opening` and index and middle
+    by `finger_opening` (m, tip surface to object surface).
+
+    Why along the normal: the grasp reflex (control/grasp_reflex.hpp) moves each tip's
+    set-point toward the object's centre; the thumb's contact lies on the line from the
+    centre along its normal (palm -x at the centre's y and z), so from here its set-point
+    closes on the fingers' contact line, not 10 mm off it (the thumb opened by its joints
+    instead, issue 14). Index and middle close toward the centre too and land a few mm
+    nearer it along y, on the same line.
+
+    Returns a GraspPlacement whose q is the open posture and tip_targets the open tip
+    centres; contact_points and normals are the planned contacts (the closed grasp's).
+    The IK starts from the closed grasp's posture, so the open one is on its branch.
+    Raises ValueError for a negative or non-finite opening, RuntimeError if a tip cannot
+    reach its open target to within 1 mm.
+    """
+    for name, v in (("thumb_opening", thumb_opening), ("finger_opening", finger_opening)):
+        if not (np.isfinite(v) and 0.0 <= v <= 0.1):
+            raise ValueError(f"open_hand_grasp: {name} must be in [0, 0.1] m, got {v!r}")
+    closed = three_finger_grasp(hand, obj, center=center, seed=seed)
+    rng = np.random.default_rng(seed)
+    q = closed.q.copy()
+    targets, errors = [], []
+    for f, tgt, n in zip(closed.fingers, closed.tip_targets, closed.normals):
+        back = thumb_opening if f == "thumb" else finger_opening
+        target = tgt - n * back
+        q, err = finger_ik(hand, f, target, q, rng)
+        targets.append(target)
+        errors.append(err)
+    errors = np.array(errors)
+    if errors.max() > 1e-3:
+        raise RuntimeError(f"open_hand_grasp: {obj.name}: the tips cannot open that far "
+                           f"(thumb {1e3 * thumb_opening:.1f} mm, fingers "
+                           f"{1e3 * finger_opening:.1f} mm): tip errors "
+                           f"{np.round(errors * 1e3, 2)} mm for {closed.fingers}")
+    return GraspPlacement(q, closed.object_position, closed.object_quaternion, closed.fingers,
+                          np.array(targets), closed.contact_points, closed.normals, errors)

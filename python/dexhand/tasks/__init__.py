@@ -7,6 +7,7 @@ modes; ``run_*`` functions run one against the simulated hand and summarise it.
 
 from .controlled_slip import ControlledSlipResult, run_controlled_slip
 from .grasp_task import GraspTask, Phase
+from .grasp_reflex import GraspResult, grasp_summary, run_grasp, run_grasp_summary
 from .hold import HoldResult, hold_summary, run_hold, run_hold_summary
 from .manipulate import ObjectTrajectoryTask
 from .pinch import PinchResult, pinch_summary, run_pinch, run_pinch_summary
@@ -17,7 +18,7 @@ from .envelop import EnvelopResult, envelop_summary, run_envelop, run_envelop_su
 from .two_objects import TwoObjectsResult, run_two_objects, run_two_objects_summary, two_objects_summary
 from .twiddle import TwiddleResult, run_twiddle, run_twiddle_summary, twiddle_summary
 
-__all__ = ["COMMON_KEYS", "ControlledSlipResult", "EnvelopResult", "GraspTask", "HoldResult",
+__all__ = ["COMMON_KEYS", "ControlledSlipResult", "EnvelopResult", "GraspResult", "GraspTask", "HoldResult", "grasp_summary", "run_grasp", "run_grasp_summary",
            "ObjectTrajectoryTask", "Phase",
            "PinchResult", "SlipResult", "TASKS", "TIMING_KEYS", "TaskParam", "TaskSpec",
            "TorqueSenseResult", "TwiddleResult", "TwoObjectsResult", "run_two_objects",

@@ -392,6 +392,13 @@ TASKS["two-objects"] = ("two cylinders rolling on each other in one hand, moved 
                         "controller (eq. 22-23), Conditions 1-3 beside the outcome",
                         add_two_objects_arguments, cli_two_objects)
 
+# issue 14: the grasp reflex from an open hand (seed 004 sec. 6.1)
+from .grasp_reflex import add_grasp_arguments, cli_grasp  # noqa: E402
+
+TASKS["grasp"] = ("open hand around the object, close with the grasp reflex until the thumb's "
+                  "normal force passes the threshold, then hold (seed 004 sec. 6.1)",
+                  add_grasp_arguments, cli_grasp)
+
 
 def main(task: str, argv: list[str]) -> int:
     """``dexhand run <task> argv...``: parse, check, run; 2 on a bad option."""
