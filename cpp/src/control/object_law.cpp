@@ -1,6 +1,35 @@
 #include "dexhand/control/object_law.hpp"
 
+#include <Eigen/Eigenvalues>
+
 namespace dexhand {
+
+Eigen::Matrix3d contact_lever_weight(const TickContext& ctx, unsigned fingers) noexcept {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (int f = 0; f < kNumFingers; ++f) {
+    if ((fingers & (1u << f)) && ctx.in_contact[f]) {
+      centroid += ctx.contact[f].point;
+      ++n;
+    }
+  }
+  if (n < 2) return Eigen::Matrix3d::Identity();
+  centroid /= n;
+  // S = sum_i [d_i]x^T [d_i]x: the moment block of G G^T (G of point contacts, seed 003
+  // eq. 1) with the forces' part taken out (its Schur complement), about the centroid.
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+  for (int f = 0; f < kNumFingers; ++f) {
+    if ((fingers & (1u << f)) && ctx.in_contact[f]) {
+      const Eigen::Vector3d d = ctx.contact[f].point - centroid;
+      S += d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose();
+    }
+  }
+  const double top = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(S, Eigen::EigenvaluesOnly)
+                         .eigenvalues()
+                         .maxCoeff();
+  if (!(top > 0.0)) return Eigen::Matrix3d::Identity();
+  return S / top;
+}
 
 Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R) noexcept {
   const Eigen::AngleAxisd aa(R);
@@ -44,8 +73,11 @@ void object_law(const TickContext& ctx, const ControllerConfig& config, const Ob
   const Eigen::Matrix3d I_world = Rb * object.inertia * Rb.transpose();
   // M_obj nu_dot + N_obj = G f + w_gravity  ->  G f = M_obj a + w x I w - m g.
   out.wrench.head<3>() = object.mass * (a_lin - ctx.model.gravity_vector);
+  // The stiffness's torque shaped by the contacts' lever arms (contact_lever_weight): none
+  // about a line the contacts lie on (the card's, seed 004), which they cannot resist.
+  const Eigen::Matrix3d W = contact_lever_weight(ctx, config.grasp_fingers);
   out.wrench.tail<3>() = I_world * a_ang + w.cross(I_world * w) -
-                         config.object_rotation_stiffness * e_r - config.object_rotation_damping * e_w;
+                         W * (config.object_rotation_stiffness * e_r + config.object_rotation_damping * e_w);
 }
 
 }  // namespace dexhand
