@@ -8,9 +8,9 @@ grasping force."
 
 The run: the hand open (sim/initial_grasp.open_hand_grasp: the thumb's tip OPEN_THUMB_M
 from the object, index and middle OPEN_FINGER_M, each backed off along its contact's
-normal), the object placed between the fingers and held there by the placer
-(Simulation.pin_object: as an experimenter's hand or a fixture would, so that it does not
-fall while the tips travel), the controller in CLOSE (its grasp reflex,
+normal), the object placed between the fingers and held there by the placer (Placer: a
+constraint with a force bound of PLACER_WEIGHTS weights, as an experimenter's hand would,
+so that it does not fall while the tips travel), the controller in CLOSE (its grasp reflex,
 control/grasp_reflex.hpp) until the thumb's normal force passes the threshold; then HOLD,
 and the placer lets go at that tick. The object is then the grasp's alone.
 
@@ -51,13 +51,44 @@ MAX_QP_FAILURE_SHARE = 0.01
 GRASP_FINGERS = ("thumb", "index", "middle")
 
 
-class OpenHandGrasp(GraspTask):
-    """GraspTask (CLOSE -> HOLD) that also lets the placer go: the Simulation's pinned
-    object is released on the tick HOLD begins (closing done or timed out)."""
+#: The placer's force bound, in the object's weights: it holds the object up against
+#: gravity but gives way to the closing fingers (they push it into the thumb's path, as a
+#: hand placing an object between spread fingers would), so that letting go does not
+#: release a squeeze the fingers built against an immovable object.
+PLACER_WEIGHTS = 2.0
 
-    def __init__(self, controller: dexhand.GraspController, sim, close_timeout: float):
+
+class Placer:
+    """What holds the object between the open fingers until the grasp takes it: a pybullet
+    fixed constraint of the object to the world at its start pose, its force bounded by
+    PLACER_WEIGHTS times the object's weight (N; the bound applies to each of the
+    constraint's rows). ``release()`` removes it."""
+
+    def __init__(self, sim):
+        import pybullet as p
+
+        w = sim.world
+        self._p, self._client = p, w.client
+        pos, orn = w.body_pose(sim.object_id)
+        self.id = p.createConstraint(sim.object_id, -1, -1, -1, p.JOINT_FIXED, [0, 0, 0],
+                                     [0, 0, 0], pos.tolist(), childFrameOrientation=orn.tolist(),
+                                     physicsClientId=w.client)
+        self.max_force = PLACER_WEIGHTS * sim.object_mass * float(np.linalg.norm(sim.gravity_palm))
+        p.changeConstraint(self.id, maxForce=self.max_force, physicsClientId=w.client)
+
+    def release(self) -> None:
+        if self.id is not None:
+            self._p.removeConstraint(self.id, physicsClientId=self._client)
+            self.id = None
+
+
+class OpenHandGrasp(GraspTask):
+    """GraspTask (CLOSE -> HOLD) that also lets the placer go on the tick HOLD begins
+    (closing done or timed out)."""
+
+    def __init__(self, controller: dexhand.GraspController, placer: Placer, close_timeout: float):
         super().__init__(controller, close_timeout=close_timeout)
-        self.sim = sim
+        self.placer = placer
         self.t_release: float | None = None
         self.closed_by_threshold = False
 
@@ -65,7 +96,7 @@ class OpenHandGrasp(GraspTask):
         cmd = super().step(hand_state, object_state, t)
         if self.t_release is None and self.phase is not Phase.CLOSING:
             self.closed_by_threshold = bool(self.status().closing_done)
-            self.sim.release_object(preload=False)  # the actuators are live already
+            self.placer.release()
             self.t_release = t
         return cmd
 
@@ -167,7 +198,7 @@ def final_grasp(a: dict, k: int, mu: float) -> tuple[dexhand.Grasp | None, int]:
 
 def run_grasp(object: str = "block", thumb_opening: float | None = None,
               finger_opening: float | None = None, threshold: float | None = None,
-              duration: float = 2.0, close_timeout: float = 1.0, seed: int = 0,
+              duration: float = 2.0, close_timeout: float | None = None, seed: int = 0,
               config: dexhand.ControllerConfig | None = None, plot: str | Path | None = None,
               progress: bool = False, mass: float | None = None,
               tension_noise: float | None = None, size: float | None = None) -> GraspResult:
@@ -176,14 +207,16 @@ def run_grasp(object: str = "block", thumb_opening: float | None = None,
     thumb_opening, finger_opening: m from the object (None: initial_grasp.OPEN_THUMB_M,
     OPEN_FINGER_M); threshold: the thumb's normal force that ends closing, N (None: the
     config's close_threshold); duration: simulated s in all; close_timeout: s of CLOSE
-    after which HOLD begins anyway (then ``closed`` is False). ``mass``, ``tension_noise``,
+    after which HOLD begins anyway (then ``closed`` is False; None: 1 s, or half the
+    duration if that is shorter). ``mass``, ``tension_noise``,
     ``size``: the plant's (report.task_simulation; the controller is not told).
-    Runs in the Python loop: the placer (a pinned object) is put back through pybullet's
-    Python API (Simulation.lock_step_available)."""
+    Runs in the Python loop (the placer is let go from Python)."""
     from dexhand.sim.initial_grasp import OPEN_FINGER_M, OPEN_THUMB_M, open_hand_grasp
 
     thumb_opening = OPEN_THUMB_M if thumb_opening is None else float(thumb_opening)
     finger_opening = OPEN_FINGER_M if finger_opening is None else float(finger_opening)
+    if close_timeout is None:
+        close_timeout = min(1.0, 0.5 * duration)
     if not (np.isfinite(duration) and duration > 0 and np.isfinite(close_timeout)
             and 0 < close_timeout < duration):
         raise ValueError(f"run_grasp: need 0 < close_timeout < duration, got {close_timeout!r}, "
@@ -194,7 +227,7 @@ def run_grasp(object: str = "block", thumb_opening: float | None = None,
                                     seed=seed, thumb_opening=thumb_opening,
                                     finger_opening=finger_opening)
         sim.world.set_joint_positions(placement.q)
-        sim.pin_object()
+        placer = Placer(sim)
         cfg = config or lock_step_config(dexhand.ControllerConfig())
         if threshold is not None:
             if not (np.isfinite(threshold) and threshold > 0):
@@ -203,7 +236,7 @@ def run_grasp(object: str = "block", thumb_opening: float | None = None,
         cfg.object = object
         cfg.gravity = sim.gravity_palm
         ctrl = dexhand.GraspController(sim.hand, cfg)
-        task = OpenHandGrasp(ctrl, sim, close_timeout)
+        task = OpenHandGrasp(ctrl, placer, close_timeout)
         wall = time.perf_counter()
         rec = sim.run(task, duration=duration, progress=progress)
         wall = time.perf_counter() - wall
@@ -214,8 +247,8 @@ def run_grasp(object: str = "block", thumb_opening: float | None = None,
     t = a["t"]
     t_hold = task.t_hold if task.t_hold is not None else t[-1]
     i0 = min(int(np.searchsorted(t, t_hold)), len(t) - 1)
-    # The release happens on the tick HOLD begins, before that tick's physics: the pose
-    # recorded at i0 + 1 is the first the placer did not put back.
+    # The placer lets go on the tick HOLD begins, before that tick's physics: the pose
+    # recorded at i0 + 1 is the first after it.
     i1 = min(i0 + 1, len(t) - 1)
     p = a["object_position_true"]
     disp = 1e3 * np.linalg.norm(p[i1:] - p[i1], axis=1)
