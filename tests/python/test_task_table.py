@@ -79,21 +79,19 @@ def test_a_dropped_card_lands_on_the_table_and_is_called_dropped(card_slip):
     assert a["status_num_contacts"][-1] == 0 and a["contact_count"][-1].sum() == 0
 
 
-def test_the_card_hold_is_reported_dropped_and_stays_in_range():
-    # Issue 14 item 5(b), not fixed (slip.py / hold.py docs, the closing note): the three
-    # contacts of the card pinch lie on one line, and the rotation about it is resisted
-    # only by friction over the 0.76 mm thickness (mu f_n t = 0.3 x 2.6 N x 0.76 mm =
-    # 0.6 mN m at the first infeasible tick, 38 ms) against the object law's K_rs e_r
-    # (0.3 N m/rad: 0.6 mN m there, median 10 mN m over the closing); the QP goes
-    # infeasible, the fallback forces saturate the tendons and the card is squeezed out.
-    # What this test holds: the verdict says so, and the card, on the table, stays within
-    # the controller's object range (before the table: 2519 rejected inputs as it fell).
-    from dexhand.tasks.hold import hold_summary, run_hold
+def test_the_card_hold_is_held_and_stays_in_range():
+    # Issue 14 item 5(b). Until the object law's stiffness was shaped by the contacts' lever
+    # arms this card dropped: the three contacts lie on one line, the rotation about it is
+    # resisted only by friction over the 0.76 mm thickness (0.6 mN m at the first
+    # infeasible tick) and the law asked K_rs e_r about it (median 10 mN m over the
+    # closing). With W = S / lambda_max(S) (object_law.hpp, contact_lever_weight) the
+    # torque about that line is ~1e-3 of it and the card stays (0.31 mm at seed 0). It is
+    # still held on the fallback forces, not a distributed grasp: the goal is kept in
+    # test_tasks_grasp.py::test_the_card_is_held_by_a_distributed_grasp (strict xfail).
+    # A dropped card's verdict on the table: test_a_dropped_card_lands_on_the_table_... .
+    from dexhand.tasks.hold import run_hold
 
     r = run_hold(object="card", pull_force=0.0, plot=None)
-    a = r.recording.arrays
-    assert not r.held and "DROPPED" in r.lines()[0]
-    assert hold_summary(r, 0)["outcome"] == "dropped"
+    assert r.held and "HELD" in r.lines()[0], r.lines()
     assert r.rejected_inputs == 0
-    assert r.final_displacement_mm < 1000.0
-    assert a["object_position_true"][-1, 2] > a["object_position_true"][0, 2] - 0.121
+    assert r.max_displacement_mm < 10.0  # the hold task's bound (hold.py)
