@@ -5,12 +5,14 @@
 #include <pybind11/stl.h>
 
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include "dexhand/control/controller_config.hpp"
 #include "dexhand/control/controller_parameters.hpp"
 #include "dexhand/control/grasp_controller.hpp"
 #include "dexhand/control/hand_io.hpp"
+#include "dexhand/control/link_contact_force_estimator.hpp"
 #include "dexhand/control/slip_reflex.hpp"
 #include "dexhand/control/tendon_allocator.hpp"
 #include "python_controller.hpp"
@@ -19,6 +21,25 @@
 namespace py = pybind11;
 
 namespace dexhand::python {
+
+namespace {
+
+// The estimator keeps a pointer to its HandModel: the Python object keeps the model alive.
+struct PyLinkContactForceEstimator {
+  std::shared_ptr<const HandModel> model;
+  LinkContactForceEstimator estimator;
+  PyLinkContactForceEstimator(std::shared_ptr<const HandModel> m, const std::vector<LinkContactSpec>& c,
+                              const LinkContactForceEstimatorConfig& config)
+      : model(std::move(m)), estimator(*model, c, config) {}
+  Eigen::MatrixXd rows(const Eigen::Vector3d& (LinkContactForceEstimator::*get)(int) const) const {
+    Eigen::MatrixXd out(estimator.num_contacts(), 3);
+    for (int i = 0; i < estimator.num_contacts(); ++i) out.row(i) = (estimator.*get)(i).transpose();
+    return out;
+  }
+};
+
+}  // namespace
+
 
 
 namespace {
@@ -126,6 +147,75 @@ void bind_control(py::module_& m) {
            },
            py::arg("tau"), "(tensions (32), feasible) for joint torques tau (16, N m).")
       .def_property_readonly("pretension", &TendonAllocator::pretension);
+
+  py::class_<LinkContactSpec>(m, "LinkContactSpec",
+                              "A contact fixed on a finger link: link name, point and inward normal in its frame.")
+      .def(py::init([](std::string link, const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {
+             return LinkContactSpec{std::move(link), point, normal};
+           }),
+           py::arg("link"), py::arg("point_in_link"), py::arg("normal_in_link"))
+      .def_readonly("link", &LinkContactSpec::link)
+      .def_readonly("point_in_link", &LinkContactSpec::point_in_link)
+      .def_readonly("normal_in_link", &LinkContactSpec::normal_in_link);
+  py::class_<PyLinkContactForceEstimator>(m, "LinkContactForceEstimator", R"pbdoc(
+    Forces of contacts on any finger link from the measured tendon tensions (seed 001
+    eq. 2, tau = sum J_i^T f_i per finger): the least-friction member of the contact
+    force set, palm frame, the force of the link on the object.
+  )pbdoc")
+      .def(py::init([](const PyHandModel& h, const std::vector<LinkContactSpec>& contacts,
+                       double friction_weight, double normal_weight, double filter_hz, double dt) {
+             LinkContactForceEstimatorConfig c;
+             c.friction_weight = friction_weight;
+             c.normal_weight = normal_weight;
+             c.filter_hz = filter_hz;
+             c.dt = dt;
+             return std::make_unique<PyLinkContactForceEstimator>(h.model, contacts, c);
+           }),
+           py::arg("hand"), py::arg("contacts"), py::arg("friction_weight") = 1e-6,
+           py::arg("normal_weight") = 1e-14, py::arg("filter_hz") = 0.0, py::arg("dt") = 1e-3)
+      .def("update",
+           [](PyLinkContactForceEstimator& e, const Eigen::VectorXd& q, const Eigen::VectorXd& tension,
+              const Eigen::VectorXd& tau_model) {
+             check_joint_vector(q, "q");
+             check_joint_vector(tau_model, "tau_model");
+             if (tension.size() != kNumTendons || !tension.allFinite()) {
+               throw std::invalid_argument("LinkContactForceEstimator.update: tension must be 32 finite values");
+             }
+             e.estimator.update(q, tension, tau_model);
+           },
+           py::arg("q"), py::arg("tension"), py::arg("tau_model"),
+           "Estimate from joint positions (16), tensions (32, N), model torques (16, N m).")
+      .def("set_contact",
+           [](PyLinkContactForceEstimator& e, int i, const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
+             return e.estimator.set_contact(i, p, n);
+           },
+           py::arg("i"), py::arg("point_in_link"), py::arg("normal_in_link"),
+           "Move contact i on its link; False (unchanged) for a bad index, point or normal.")
+      .def("reset", [](PyLinkContactForceEstimator& e) { e.estimator.reset(); })
+      .def_property_readonly("num_contacts", [](const PyLinkContactForceEstimator& e) { return e.estimator.num_contacts(); })
+      .def_property_readonly("forces", [](const PyLinkContactForceEstimator& e) { return e.rows(&LinkContactForceEstimator::force); },
+                             "(k, 3) filtered forces on the object, palm frame, N")
+      .def_property_readonly("raw_forces", [](const PyLinkContactForceEstimator& e) { return e.rows(&LinkContactForceEstimator::raw_force); })
+      .def_property_readonly("points", [](const PyLinkContactForceEstimator& e) { return e.rows(&LinkContactForceEstimator::point); },
+                             "(k, 3) contact points, palm frame, m (last update)")
+      .def_property_readonly("normals", [](const PyLinkContactForceEstimator& e) { return e.rows(&LinkContactForceEstimator::normal); })
+      .def_property_readonly("fingers",
+                             [](const PyLinkContactForceEstimator& e) {
+                               std::vector<int> f;
+                               for (int i = 0; i < e.estimator.num_contacts(); ++i) f.push_back(e.estimator.finger(i));
+                               return f;
+                             })
+      .def_property_readonly("torque_residuals",
+                             [](const PyLinkContactForceEstimator& e) {
+                               Eigen::Vector4d r;
+                               for (int f = 0; f < kNumFingers; ++f) r[f] = e.estimator.torque_residual(f);
+                               return r;
+                             }, "(4,) |J^T f - tau| per finger, N m")
+      .def_property_readonly("observed_components", [](const PyLinkContactForceEstimator& e) {
+        std::vector<int> r;
+        for (int f = 0; f < kNumFingers; ++f) r.push_back(e.estimator.observed_components(f));
+        return r;
+      }, "(4,) rank of each finger's contact-force -> torque map");
 
   // The config structs: every field a property whose range, unit and doc come from the
   // parameter table (controller_parameters.hpp); a value out of range raises ValueError

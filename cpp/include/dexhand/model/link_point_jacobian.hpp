@@ -21,6 +21,26 @@ struct LinkPointJacobian {
       Eigen::Matrix<double, 3, kJointsPerFinger>::Zero();
 };
 
+/// A finger link found once by name (off the loop), for the allocation-free form below.
+struct LinkRef {
+  int finger = -1;   ///< finger whose chain carries the link
+  int segment = -1;  ///< the link's segment index on that chain
+};
+
+/// \brief The finger chain and segment of URDF link \p link_name.
+/// \throws std::invalid_argument naming the link if no finger chain has it.
+LinkRef find_link(const HandModel& model, const std::string& link_name);
+
+/// \brief The same Jacobian as link_point_jacobian() for a link found by find_link(),
+/// written into \p point (palm frame, m), \p jacobian (3 x 4, m/rad) and \p rotation (the
+/// link frame's orientation in the palm frame, for normals fixed to the link).
+/// Preconditions (not checked): \p link from find_link() on \p model, finite q and point.
+/// @note Real-time safe: no allocation, no exception.
+void link_point_jacobian_into(const HandModel& model, const JointVector& q, const LinkRef& link,
+                              const Eigen::Vector3d& point_in_link, Eigen::Vector3d& point,
+                              Eigen::Matrix<double, 3, kJointsPerFinger>& jacobian,
+                              Eigen::Matrix3d& rotation) noexcept;
+
 /// \brief Jacobian of a point on link \p link_name (a URDF link on one of the fingers'
 /// chains, e.g. "index_middle", "index_tip") at joint positions \p q.
 /// \param[in] point_in_link the point in the link's frame (m)
