@@ -181,12 +181,14 @@ void bind_envelop(py::module_& m) {
       "positive_manipulation",
       [](const std::vector<FingerContacts>& f, const std::vector<Eigen::VectorXd>& taus,
          const Eigen::Vector3d& c, const std::vector<ProjectionPlane>& planes, int sides,
-         Kind kind) {
-        return positive_manipulation(f, taus, c, planes, sides, kind);
+         Kind kind, const Eigen::Vector3d& g) {
+        return positive_manipulation(f, taus, c, planes, sides, kind, g);
       },
       py::arg("fingers"), py::arg("taus"), py::arg("center"), py::arg("planes"),
       py::arg("sides") = 4, py::arg("kind") = Kind(PyramidKind::kCircumscribed),
-      "Seed 001 Theorem 2 on every plane: positive manipulation along the P-finger.");
+      py::arg("gravity_force") = Eigen::Vector3d::Zero().eval(),
+      "Seed 001 Theorem 2 on every plane: positive manipulation along the P-finger; "
+      "gravity_force (N, palm frame): its part along the P-finger surface joins the T-total force.");
 
   py::class_<SphereEnvelopExample>(m, "SphereEnvelopExample",
                                    "Seed 001 sec. 4.2: the sphere, two T-fingers, one P-finger.")

@@ -139,6 +139,25 @@ py::array_t<double> rows_of(const std::array<Eigen::Vector3d, sim::kNumContactGr
   }
   return out;
 }
+py::array_t<double> rows_of(const std::vector<Eigen::Vector3d>& a) {
+  py::array_t<double> out({static_cast<py::ssize_t>(a.size()), py::ssize_t{3}});
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    for (int k = 0; k < 3; ++k) out.mutable_at(static_cast<py::ssize_t>(i), k) = a[i][k];
+  }
+  return out;
+}
+
+// A LinkContacts as a dict of arrays (one row per link of body A, the base first).
+py::dict link_contacts_dict(const sim::LinkContacts& lc, const char* prefix) {
+  const std::string p(prefix);
+  py::dict d;
+  d[py::str(p + "force")] = rows_of(lc.force);
+  d[py::str(p + "normal_force")] = numbers(lc.normal_force);
+  d[py::str(p + "count")] = numbers(lc.count);
+  d[py::str(p + "point")] = rows_of(lc.point);
+  d[py::str(p + "normal")] = rows_of(lc.normal);
+  return d;
+}
 // A trajectory's profile (u, du, ddu) at s.
 template <typename Trajectory>
 py::tuple profile_tuple(const Trajectory& tr, double s) {
@@ -224,6 +243,25 @@ void bind_sim(py::module_& m) {
       .def_property_readonly("per_tendon", [](const sim::CommandCounters& c) { return c.per_tendon; })
       .def_property_readonly("total", &sim::CommandCounters::total);
 
+  m.def(
+      "summarise_link_contacts",
+      [](const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& rows,
+         int num_links, int body_b) {
+        if (num_links < 0) throw py::value_error("summarise_link_contacts: num_links must be >= 0");
+        if (rows.rows() > kMaxContacts) {
+          throw py::value_error("summarise_link_contacts: at most " + std::to_string(kMaxContacts) + " points");
+        }
+        std::array<ContactPoint, kMaxContacts> cps;
+        const int n = read_contact_rows(rows, cps);
+        sim::LinkContacts lc;
+        lc.resize(num_links);
+        sim::summarise_link_contacts(cps.data(), n, lc, body_b);
+        return link_contacts_dict(lc, "");
+      },
+      py::arg("contacts"), py::arg("num_links"), py::arg("body_b") = -1,
+      "The simulator's contact summary per link of body A (rows: base, then link 0..n-1) of "
+      "getContactPoints rows (n, 24; contact_rows()) whose body B is body_b (-1: any), world "
+      "frame: force on B, normal_force, count, point (on A), normal (into B).");
   m.def("actuator_parameters", [] { return parameter_dicts(sim::actuator_parameters()); },
         "The parameter table of the simulator's ActuatorParams: one dict per field (name, lo, hi, "
         "hi_closed, unit, doc, range), the ranges SimulatedHand and ActuatorParams.check() apply.");
@@ -325,14 +363,7 @@ void bind_sim(py::module_& m) {
              d["contact_normal_force"] = numbers(t.contacts.normal_force);
              d["contact_count"] = numbers(t.contacts.count);
              d["contact_point"] = rows_of(t.contacts.point);
-             const sim::LinkContacts& lc = t.link_contacts;
-             py::array_t<double> lf({lc.rows(), 3});
-             for (int i = 0; i < lc.rows(); ++i) {
-               for (int k = 0; k < 3; ++k) lf.mutable_at(i, k) = lc.force[static_cast<std::size_t>(i)][k];
-             }
-             d["contact_link_force"] = lf;
-             d["contact_link_normal_force"] = numbers(lc.normal_force);
-             d["contact_link_count"] = numbers(lc.count);
+             for (const auto& item : link_contacts_dict(t.link_contacts, "contact_link_")) d[item.first] = item.second;
              return d;
            },
            "The truth of the last sense(), palm frame, as numpy arrays.")

@@ -71,6 +71,41 @@ def test_theorem2_holds_near_the_mid_plane_and_fails_in_the_paper_layout(ex):
     assert p.force_in_region and not p.holds and p.moment_edge1_max > 0
 
 
+def test_theorem2_with_gravity_adds_the_weight_along_the_p_finger(ex):
+    # Seed 001 sec. 4.1 after Theorem 2: the theorem holds if the T-total force plus the
+    # gravity force in the tangential direction of the P-finger's surface is inside F^(d).
+    # Expected: the force condition (i) is "min over the T-total set of a_h . f + a_h . g_t
+    # >= 0" on every hyperplane a_h of the region, with the minima from
+    # torque_set_membership (a second route: its own exact LPs) and g_t = g - (g . c_1) c_1.
+    near = envelop.sphere_envelop_example(math.pi / 36, 70 * math.pi / 180, 0.02)
+    taus = near.torques(0.8, 0.08)
+    region = envelop.desired_region(near.planes)
+    m = envelop.torque_set_membership(near.fingers, taus, near.center, region)
+    N = np.asarray(region.force_normals)
+    for scale in (0.0, 0.5, 2.0, 10.0, -10.0):
+        plane = near.planes[0]
+        g = scale * np.asarray(plane.up) + 3.0 * np.asarray(plane.push)  # the push part drops out
+        expected = True
+        for i, pl in enumerate(near.planes):
+            c1 = np.asarray(pl.push)
+            gt = g - (g @ c1) * c1
+            expected &= bool(np.all(np.asarray(m.margins)[2 * i:2 * i + 2]
+                                    + N[:, 2 * i:2 * i + 2].T @ gt >= 0))
+        got = envelop.positive_manipulation(near.fingers, taus, near.center, near.planes,
+                                            gravity_force=g)
+        assert got.force_in_region == expected, scale
+        without = envelop.positive_manipulation(near.fingers, taus, near.center, near.planes)
+        assert got.moment_edge1_max == without.moment_edge1_max  # (ii) is the T-total moment
+    # A weight pulling hard against the desired direction makes it fail (closed form: its
+    # t_1 part, -10 N, is far more than the T-total set's push along t_1).
+    down = envelop.positive_manipulation(near.fingers, taus, near.center, near.planes,
+                                         gravity_force=-10.0 * np.asarray(near.planes[0].up))
+    assert not down.force_in_region and not down.holds
+    with pytest.raises(ValueError, match="gravity_force"):
+        envelop.positive_manipulation(near.fingers, taus, near.center, near.planes,
+                                      gravity_force=np.array([np.nan, 0, 0]))
+
+
 def test_contact_force_set_vertices_and_empty_set(ex):
     f = ex.fingers[0]
     s = envelop.contact_force_set(f, np.array([0.7, 0.05]))

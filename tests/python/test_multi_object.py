@@ -68,8 +68,9 @@ def test_bad_input_is_named():
         mo.MultiObjectGrasp("curved", [o], [f])
     with pytest.raises(ValueError, match="table 1"):
         mo.table1_grasp("e")
-    with pytest.raises(ValueError, match="mu_torsion"):
-        mo.MultiObjectGrasp("spatial", [o], [f]).condition_3()
+    # Spatial Condition 3 without spin friction is decided (n_n = 0 in the cones), not
+    # refused: one finger cannot accelerate a sphere every way (closed form).
+    assert not mo.MultiObjectGrasp("spatial", [o], [f]).condition_3()
 
 
 def test_rolling_controller_statics():

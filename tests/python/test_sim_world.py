@@ -236,3 +236,49 @@ def test_the_contact_truth_per_link_sums_to_the_finger_groups():
         assert sim.truth()["contact_link_force"].shape == (len(groups) + 1, 3)
     finally:
         sim.close()
+
+
+def test_the_link_summary_of_any_two_bodies_is_pybullets_points_merged(tmp_path):
+    # Issue 17: the simulator's per-link summary (summarise_link_contacts, C++) for the hand
+    # against two balls at once and for the two balls against each other (an object-object
+    # contact), against the same merge done here in numpy on pybullet's raw points (the
+    # expected values: sums of its forces, its normal-force weighted points and normals).
+    import pybullet as p
+
+    from dexhand.tasks.link_contacts import body_contacts, link_names
+
+    ball = tmp_path / "ball.urdf"
+    ball.write_text("""<?xml version="1.0"?><robot name="b"><link name="b">
+      <inertial><mass value="0.05"/><inertia ixx="2e-5" ixy="0" ixz="0" iyy="2e-5" iyz="0"
+      izz="2e-5"/></inertial><collision><geometry><sphere radius="0.02"/></geometry>
+      </collision></link></robot>""")
+    hand = dexhand.utah_mit_hand()
+    with World(hand) as w:
+        # Two balls on the palm face (z = 15 mm), side by side, the second pushed into the first.
+        a = w.add_object(ball, (0.06, -0.01, 0.036))
+        b = w.add_object(ball, (0.06, 0.031, 0.036))
+        for _ in range(50):
+            p.applyExternalForce(b, -1, (0, -1.0, 0), (0, 0, 0), p.LINK_FRAME, physicsClientId=w.client)
+            w.step()
+        names = link_names(w)
+        for body_a, body_b in ((w.hand_id, a), (w.hand_id, b), (a, b)):
+            got = body_contacts(w, body_a, body_b, names if body_a == w.hand_id else None)
+            raw = [cp for cp in p.getContactPoints(body_a, body_b, physicsClientId=w.client)
+                   if cp[8] <= 1e-4]
+            links = sorted({cp[3] for cp in raw})
+            assert [c.link_index for c in got] == links and links, (body_a, body_b)
+            R = w.wrist_rotation.T
+            for c in got:
+                pts = [cp for cp in raw if cp[3] == c.link_index]
+                fn = np.array([cp[9] for cp in pts])
+                f = -sum(cp[9] * np.array(cp[7]) + cp[10] * np.array(cp[11]) + cp[12] * np.array(cp[13])
+                         for cp in pts)
+                wgt = fn / fn.sum() if fn.sum() > 0 else np.full(len(pts), 1 / len(pts))
+                n = -(wgt[:, None] * np.array([cp[7] for cp in pts])).sum(axis=0)
+                np.testing.assert_allclose(c.force, R @ f, atol=1e-12)
+                np.testing.assert_allclose(c.point, w.to_palm((wgt[:, None] * np.array([cp[5] for cp in pts])).sum(axis=0)), atol=1e-12)
+                np.testing.assert_allclose(c.normal, R @ (n / np.linalg.norm(n)), atol=1e-12)
+                assert c.num_points == len(pts) and c.normal_force == pytest.approx(fn.sum(), abs=1e-12)
+        ab = body_contacts(w, a, b)
+        assert [c.link for c in ab] == ["base"] and ab[0].normal_force > 0.5  # pushed with 1 N
+        assert ab[0].normal[1] > 0.99  # into b, along +y

@@ -22,7 +22,9 @@ from dexhand.tasks.registry import TIMING_KEYS, get_task, without_timing
 
 @pytest.fixture(scope="module")
 def picked():
-    return E.run_envelop()
+    # The torque plant (joint torques straight into pybullet): the numbers below were
+    # measured on it; the tendon plant has its own tests at the end.
+    return E.run_envelop(plant="torque")
 
 
 def test_the_picked_torque_is_in_the_set_and_moves_the_sphere_toward_the_wrist(picked):
@@ -61,7 +63,7 @@ def test_a_harder_torque_in_the_set_also_moves_and_holds_it():
     # (0.05, 0.03, 0.02) N m: in T_c, its contacts pressed; the fingers press harder, so
     # the contacts shift between analysis and verify: the prediction at the verify
     # phase's own contacts bounds pybullet's T-total force.
-    r = E.run_envelop(tau=[0.05, 0.03, 0.02])
+    r = E.run_envelop(tau=[0.05, 0.03, 0.02], plant="torque")
     assert r.in_torque_set and r.held and r.ok
     assert r.progress_m >= E.MIN_DISTANCE_M
     assert r.static_residual_nm < 5e-3  # measured 1.9e-3 N m
@@ -72,7 +74,7 @@ def test_in_the_set_it_moves_as_theorem_2_says_but_a_torque_without_dip_lets_it_
     # (0.05, 0.02, 0): in T_c, so the sphere moves toward the wrist (measured 78 mm), but
     # the distal contacts are not pressed (0 N at a vertex of the contact force set) and
     # the fingers lose it: T_c says where the motion goes, not that the grasp holds.
-    r = E.run_envelop(tau=[0.05, 0.02, 0.0])
+    r = E.run_envelop(tau=[0.05, 0.02, 0.0], plant="torque")
     assert r.in_torque_set
     assert r.progress_m > E.MIN_DISTANCE_M
     assert not r.held and not r.ok
@@ -81,7 +83,7 @@ def test_in_the_set_it_moves_as_theorem_2_says_but_a_torque_without_dip_lets_it_
 def test_a_torque_outside_the_set_moves_the_sphere_the_other_way():
     # (0.01, 0.03, 0.01): pip-heavy, outside T_c (the t_2 side of the region fails);
     # measured: the sphere goes 14 mm toward the fingers (+x), 180 degrees off.
-    r = E.run_envelop(tau=[0.01, 0.03, 0.01])
+    r = E.run_envelop(tau=[0.01, 0.03, 0.01], plant="torque")
     assert not r.in_torque_set and not r.theorem2_holds
     assert r.progress_m < -E.MIN_DISTANCE_M
     assert r.direction_error_deg > 90
@@ -91,7 +93,7 @@ def test_a_torque_outside_the_set_moves_the_sphere_the_other_way():
 def test_a_distal_only_torque_outside_the_set_fails():
     # (0, 0, 0.03): only the distal joints; not realizable as a T-total force in the
     # region; measured: the fingers leave the sphere, which does not move.
-    r = E.run_envelop(tau=[0.0, 0.0, 0.03], duration=0.2)
+    r = E.run_envelop(tau=[0.0, 0.0, 0.03], duration=0.2, plant="torque")
     assert not r.in_torque_set
     assert not r.held or r.distance_m < E.MIN_DISTANCE_M
     assert not r.ok
@@ -112,13 +114,13 @@ def test_same_seed_same_summary_and_the_registry_reproduces_it():
 
 def test_cli_json_plot_and_exit_codes(capsys, tmp_path):
     out, plot = tmp_path / "e.json", tmp_path / "e.png"
-    assert main(["run", "envelop", "--duration", "0.2", "--plot", str(plot),
+    assert main(["run", "envelop", "--plant", "torque", "--duration", "0.2", "--plot", str(plot),
                  "--json", str(out)]) == 0
     d = json.loads(out.read_text())
     assert d["held"] and d["completed"] and d["in_torque_set"] and d["contacts_inner_links"] == 2
     assert plot.stat().st_size > 10_000
-    assert main(["run", "envelop", "--tau", "0.01,0.03,0.01", "--plot", "", "--json",
-                 str(out)]) == 1
+    assert main(["run", "envelop", "--plant", "torque", "--tau", "0.01,0.03,0.01", "--plot", "",
+                 "--json", str(out)]) == 1
     assert "MISSED: direction_error_deg" in capsys.readouterr().out
     assert json.loads(out.read_text())["missed"].startswith("direction_error_deg")
 
@@ -130,6 +132,7 @@ def test_cli_json_plot_and_exit_codes(capsys, tmp_path):
     (["--mass", "-1"], "--mass"),
     (["--friction", "nan"], "--friction"),
     (["--seed", "-2"], "--seed"),
+    (["--plant", "rope"], "--plant"),
 ])
 def test_cli_rejects_bad_options_before_running(argv, option, capsys, tmp_path):
     plot = tmp_path / "p.png"
@@ -144,3 +147,47 @@ def test_bad_arguments_name_what_is_wrong():
         E.run_envelop(tau=[0.1, 0.2])
     with pytest.raises(ValueError, match="duration"):
         E.run_envelop(duration=-1.0)
+    with pytest.raises(ValueError, match="plant"):
+        E.run_envelop(plant="rope")
+
+
+# The tendon plant: the torques go to the tendons (TendonAllocator), through the simulated
+# actuators, tendon friction and the 32 noisy tension sensors (dexhand.sim.Simulation);
+# the link contact forces are estimated from the measured tensions every tick
+# (LinkContactForceEstimator) and compared with pybullet's own per-link contact forces
+# (the recording's contact_link_force_true).
+
+@pytest.fixture(scope="module")
+def tendon():
+    return E.run_envelop()
+
+
+def test_through_the_tendons_the_sphere_still_moves_toward_the_wrist(tendon):
+    r = tendon
+    assert r.plant == "tendon" and r.tendon_clipped_ticks == 0
+    assert r.picked and r.in_torque_set and r.theorem2_holds and r.theorem2_holds_with_gravity
+    assert {"index_middle", "ring_middle"} <= set(r.contact_links) and r.contacts_inner_links == 2
+    # Measured at seed 0: held, 4.2 mm toward the wrist, 0.2 degrees off.
+    assert r.held and r.ok
+    assert r.direction_error_deg <= E.MAX_DIRECTION_ERROR_DEG
+    assert r.distance_m >= E.MIN_DISTANCE_M
+    assert r.forces_in_cones
+
+
+def test_link_forces_from_the_tensions_against_pybullets(tendon):
+    r = tendon
+    # Expected: pybullet's contact forces per link (its constraint solver). Measured at seed 0
+    # (sphere fixed, second half of the verify phase): 0.62 N mean error per contact against
+    # 0.79 N of mean normal force. What bounds it: a finger with two link contacts has 6
+    # force components for 4 joint torques, and 0.50 N of pybullet's forces lie where no
+    # torque sees them (seed 001's contact force set is a plane there); the rest, 0.35 N, is
+    # the torque error (tendon friction, sensor bias and play, the contact points fixed at
+    # the analysis) through the smallest singular value of [J_1^T J_2^T], ~10 mm.
+    assert r.estimate_true_normal_n > 0.5
+    assert r.truth_unseen_n > 0.3                      # the indeterminacy is real
+    assert r.estimate_seen_error_n < 0.5
+    assert r.estimate_error_n < 1.0
+    assert r.estimate_normal_error_n <= r.estimate_error_n
+    for v in (r.estimate_error_true_tension_n, r.estimate_error_applied_torque_n,
+              r.estimate_error_manipulate_n):
+        assert np.isfinite(v) and v < 1.5

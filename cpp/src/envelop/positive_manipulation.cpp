@@ -54,8 +54,11 @@ ManipulationCheck positive_manipulation(const std::vector<FingerContacts>& finge
                                         const std::vector<Eigen::VectorXd>& taus,
                                         const Eigen::Vector3d& center,
                                         const ProjectionPlane& plane, int sides,
-                                        PyramidKind kind) {
+                                        PyramidKind kind, const Eigen::Vector3d& gravity_force) {
   check_projection_plane(plane);
+  if (!gravity_force.allFinite()) throw std::invalid_argument("positive_manipulation: non-finite gravity_force");
+  // Seed 001 after Theorem 2: the weight's part along the P-finger's surface joins the T-total force.
+  const Eigen::Vector3d g_surface = gravity_force - gravity_force.dot(plane.push) * plane.push;
   const auto sets = internal::exact_total_sets(fingers, taus, center, sides, kind,
                                                "positive_manipulation");
   for (size_t i = 0; i < sets.size(); ++i) {
@@ -71,7 +74,9 @@ ManipulationCheck positive_manipulation(const std::vector<FingerContacts>& finge
     Eigen::VectorXd a = Eigen::VectorXd::Zero(6);
     a.head<3>() = region.force_normals.col(h);
     const internal::ExactRange r = internal::exact_range(sets, a);
-    out.force_in_region = out.force_in_region && !r.unbounded_below && sgn(r.min) >= 0;
+    // The shift is a double, added exactly (a double is a rational).
+    const mpq_class shift(a.head<3>().dot(g_surface));
+    out.force_in_region = out.force_in_region && !r.unbounded_below && sgn(r.min + shift) >= 0;
   }
   // Moment about edge p (CCW about k): k^T (m_T + (c - p) x f_T) = [k x (c - p); k]^T w.
   const Eigen::Vector3d k = plane.push.cross(plane.up);
@@ -100,11 +105,11 @@ ManipulationCheck positive_manipulation(const std::vector<FingerContacts>& finge
                                         const std::vector<Eigen::VectorXd>& taus,
                                         const Eigen::Vector3d& center,
                                         const std::vector<ProjectionPlane>& planes, int sides,
-                                        PyramidKind kind) {
+                                        PyramidKind kind, const Eigen::Vector3d& gravity_force) {
   if (planes.empty()) throw std::invalid_argument("positive_manipulation: no projection plane");
   ManipulationCheck last;
   for (const auto& p : planes) {
-    last = positive_manipulation(fingers, taus, center, p, sides, kind);
+    last = positive_manipulation(fingers, taus, center, p, sides, kind, gravity_force);
     if (!last.holds) return last;
   }
   return last;

@@ -23,9 +23,15 @@ Eigen::MatrixXd cone_edges(GraspSpace space, const Eigen::Vector3d& normal, doub
     E.col(1) = std::cos(phi) * n - std::sin(phi) * t;
     return E;
   }
-  if (!(mu_torsion > 0.0)) {
-    throw std::invalid_argument("condition_3: spatial contacts need mu_torsion > 0 "
-                                "(rolling contacts transmit a moment about the normal)");
+  if (mu_torsion == 0.0) {
+    // Seed 002 eq. 16 puts the moment about the normal in the cone without saying how it
+    // is bounded; |n_n| <= mu_torsion f_n at mu_torsion = 0 is n_n = 0: the L edges of the
+    // force pyramid with a zero spin row (a smaller cone: Condition 3 stays sufficient).
+    const Contact h(Eigen::Vector3d::Zero(), normal, ContactModel::kHardFinger, mu);
+    const Eigen::MatrixXd G = pyramid_generators(h, sides, PyramidKind::kInscribed);  // 3 x L
+    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(4, G.cols());
+    E.topRows(3) = h.frame() * G;
+    return E;
   }
   const Contact c(Eigen::Vector3d::Zero(), normal, ContactModel::kSoftFinger, mu, mu_torsion);
   const Eigen::MatrixXd G = pyramid_generators(c, sides, PyramidKind::kInscribed);  // 4 x 2L

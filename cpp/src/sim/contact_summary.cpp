@@ -42,23 +42,49 @@ void LinkContacts::resize(int num_links) {
   force.assign(n, Eigen::Vector3d::Zero());
   normal_force.assign(n, 0.0);
   count.assign(n, 0.0);
+  point.assign(n, Eigen::Vector3d::Zero());
+  normal.assign(n, Eigen::Vector3d::Zero());
 }
 
-void summarise_link_contacts(const ContactPoint* points, int num_points, LinkContacts& out) {
+void summarise_link_contacts(const ContactPoint* points, int num_points, LinkContacts& out, int body_b) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   for (auto& f : out.force) f.setZero();
+  for (auto& p : out.point) p.setZero();
+  for (auto& n : out.normal) n.setZero();
   std::fill(out.normal_force.begin(), out.normal_force.end(), 0.0);
   std::fill(out.count.begin(), out.count.end(), 0.0);
   const int rows = out.rows();
+  const auto row_of = [rows](const ContactPoint& cp) {
+    return static_cast<std::size_t>(cp.link + 1 >= 0 && cp.link + 1 < rows ? cp.link + 1 : 0);
+  };
   for (int i = 0; i < num_points; ++i) {
     const ContactPoint& cp = points[i];
-    const int r = cp.link + 1 >= 0 && cp.link + 1 < rows ? cp.link + 1 : 0;
-    const auto k = static_cast<std::size_t>(r);
+    if (body_b >= 0 && cp.body_b != body_b) continue;
+    const std::size_t k = row_of(cp);
     // As summarise_contacts: the force on the body is -(normal + friction) of A's.
     for (int j = 0; j < 3; ++j) {
       out.force[k][j] -= cp.normal_force * cp.normal_on_b[j] + cp.friction1 * cp.dir1[j] + cp.friction2 * cp.dir2[j];
     }
     out.normal_force[k] += cp.normal_force;
     out.count[k] += 1.0;
+  }
+  // The merged point and normal: a second pass, weights known (equal where no force).
+  for (int i = 0; i < num_points; ++i) {
+    const ContactPoint& cp = points[i];
+    if (body_b >= 0 && cp.body_b != body_b) continue;
+    const std::size_t k = row_of(cp);
+    const double w = out.normal_force[k] > 0.0 ? cp.normal_force / out.normal_force[k] : 1.0 / out.count[k];
+    out.point[k] += w * cp.position_on_a;
+    out.normal[k] -= w * cp.normal_on_b;
+  }
+  for (std::size_t k = 0; k < out.count.size(); ++k) {
+    const double len = out.normal[k].norm();
+    if (out.count[k] > 0.0 && len > 0.0) {
+      out.normal[k] /= len;
+    } else {
+      out.point[k].setConstant(nan);
+      out.normal[k].setConstant(nan);
+    }
   }
 }
 

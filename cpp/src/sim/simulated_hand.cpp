@@ -158,6 +158,8 @@ void SimulatedHand::sense(std::int64_t tick, double t, const JointVector& q, con
         tr.contacts.point[g] = Rt * (tr.contacts.point[g] - wrist_position_);
       }
       for (auto& f : tr.link_contacts.force) f = (Rt * f).eval();
+      for (auto& x : tr.link_contacts.point) x = (Rt * (x - wrist_position_)).eval();
+      for (auto& n : tr.link_contacts.normal) n = (Rt * n).eval();
     }
   }
   hand_state_.time = t;

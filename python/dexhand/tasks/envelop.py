@@ -34,6 +34,16 @@ The run, lock-step on simulated time (1 ms ticks, no wall-clock anywhere in it):
 
 ``tau=...`` replaces the pick by given torques (mcp, pip, dip, N m), e.g. one outside
 T_c, to see the motion fail or go elsewhere.
+
+Two plants (``plant=``, ``--plant``):
+- "tendon" (default): the joint torques of every tick are computed from the measured q
+  and qd and go to the 32 tendons (TendonAllocator); dexhand.sim.Simulation makes the
+  joint torques from them (actuator lag, slew limit, tendon friction, joint damping) and
+  measures the tensions (noise, bias, play). From the analysis on, the T-finger contacts
+  (fixed on their links) get their forces estimated every tick from the measured tensions
+  (LinkContactForceEstimator, seed 001 eq. 2), compared with pybullet's per-link contact
+  forces (the estimate_* numbers; what bounds them is in EnvelopResult).
+- "torque": joint torques straight into pybullet, no sensors (the first version).
 """
 
 from __future__ import annotations
@@ -49,7 +59,8 @@ import numpy as np
 import dexhand
 from dexhand import envelop as env
 
-from .link_contacts import LinkContact, hand_contacts, link_names, point_in_link
+from .link_contacts import (LinkContact, hand_contacts, link_names, point_in_link,
+                            vector_in_link)
 from .registry import TaskParam, TaskSpec, controller_free_summary, register_task
 
 #: The sphere (m, kg) and its friction with the hand (pybullet multiplies the object's
@@ -64,6 +75,11 @@ T_FINGERS = ("index", "ring")
 T_JOINTS = ("mcp", "pip", "dip")
 #: The envelop phase's closing torques (mcp, pip, dip, N m).
 CLOSE_TORQUE = (0.03, 0.02, 0.01)
+#: ... on the "tendon" plant: the mcp's tendons stick in their sheaths (tendon friction,
+#: dexhand.sim.actuators) once the distal link touches, and at 0.03 N m the finger stops
+#: with the distal links alone on the sphere (measured: mcp 0.86 rad against 1.07 on the
+#: torque plant, no middle-link contact, no grid torque in T_c); 0.05 N m wraps it.
+CLOSE_TORQUE_TENDON = (0.05, 0.02, 0.01)
 #: Desired motion: along the palm toward the wrist (palm frame, unit).
 DESIRED = np.array([-1.0, 0.0, 0.0])
 PLANE_TILT = math.radians(5.0)
@@ -74,8 +90,18 @@ GRID_STEP = 0.01
 SIDES = 4
 #: PD gains of the position-held joints (N m/rad, N m s/rad).
 HOLD_KP, HOLD_KD = 2.0, 0.05
+#: ... on the "tendon" plant, on the measured q and qd, with their weight compensated:
+#: the torque plant's 2.0 / 0.05 put a ~100 Hz mode on the 4.8e-6 kg m^2 dip links, past
+#: the actuators' 5 ms lag (~32 Hz), and the held thumb oscillated into T_max (measured:
+#: 789 clipped ticks of 900, thumb dip torque 0.7 N m).
+HOLD_KP_TENDON, HOLD_KD_TENDON = 0.3, 0.001
 #: Viscous damping on the torque-controlled joints (N m s/rad), the tendons' own.
 T_DAMPING = 0.002
+
+#: The tendons' pretension (N) in the "tendon" plant: the controller's default
+#: (ControllerConfig.pretension).
+PRETENSION_N = 2.0
+PLANTS = ("tendon", "torque")
 
 #: Phase lengths (s).
 ENVELOP_S = 0.5
@@ -260,6 +286,35 @@ class _Hand:
         self.world.step()
 
 
+class _TendonHand(_Hand):
+    """The same joint torques through the simulated plant (dexhand.sim.Simulation): the
+    controller's side sees only the sensors (measured q, qd), allocates the torques to the
+    32 tendons (TendonAllocator, pretension PRETENSION_N) and sends tensions; the plant's
+    actuators (5 ms lag, slew limit), tendon friction and damping make the joint torques.
+    ``on_tick(hand_state)`` (if set) sees each tick's measurements before the command."""
+
+    def __init__(self, hand, sim, q_hold):
+        super().__init__(hand, sim.world, q_hold)
+        self.sim = sim
+        self.alloc = dexhand.TendonAllocator(hand, PRETENSION_N)
+        self.on_tick = None
+        self.clipped = 0  #: ticks whose torques the tendons could not make (T_max)
+
+    def tick(self) -> None:
+        hs, _ = self.sim.observe()
+        q, qd = np.asarray(hs.q), np.asarray(hs.qd)
+        g = np.asarray(self.hand.gravity(q))
+        tau = HOLD_KP_TENDON * (self.q_hold - q) - HOLD_KD_TENDON * qd + g
+        i = self.t_index
+        # The torque plant's damping, less what the plant's joints have of their own.
+        tau[i] = self.tau_t + g[i] - (T_DAMPING - self.sim.actuator_params.joint_damping) * qd[i]
+        T, ok = self.alloc.allocate(tau)
+        self.clipped += not ok
+        if self.on_tick is not None:
+            self.on_tick(hs)
+        self.sim.step(T)
+
+
 def _initial_posture(hand) -> np.ndarray:
     """All joints zero but the middle finger and the thumb, swung back out of the way."""
     names = list(hand.joint_names)
@@ -282,6 +337,9 @@ class EnvelopResult:
     simulated_margins_n: list   #: per hyperplane: c^T (simulated T-total force + weight), N
     verify_margins_n: list      #: predicted min again, at the verify phase's contacts, N
     theorem2_holds: bool        #: Theorem 2 (case 1 or 2) on both planes (without weight)
+    #: the same with the sphere's weight along the palm added to the T-total force (seed 001
+    #: sec. 4.1's remark after Theorem 2)
+    theorem2_holds_with_gravity: bool
     torque_set_grid: tuple      #: (grid torques in T_c, grid size)
     contact_links: list         #: links touching the sphere at the analysis
     contacts_inner_links: int   #: of those, on inner links (proximal, middle)
@@ -304,6 +362,27 @@ class EnvelopResult:
     inner_contacts: np.ndarray = dataclasses.field(repr=False, default=None)
     grid: list = dataclasses.field(repr=False, default_factory=list)
     real_time_factor: float = float("nan")
+    plant: str = "tendon"
+    tendon_clipped_ticks: int = 0   #: ticks whose torques hit T_max in the allocator
+    #: The link-force estimate from the measured tensions (LinkContactForceEstimator)
+    #: against the simulator's per-link truth, N (NaN on the "torque" plant). Verify
+    #: phase (the sphere fixed, its second half): the largest over the T-contacts of the
+    #: mean |f_est - f_true| and of the mean |n . (f_est - f_true)|; the same from the true
+    #: tensions and q (no sensor noise, bias, play) and from the applied joint torques
+    #: (no tendon friction either: what is left is the contact model, seed 001's set).
+    estimate_error_n: float = float("nan")
+    estimate_normal_error_n: float = float("nan")
+    estimate_error_true_tension_n: float = float("nan")
+    estimate_error_applied_torque_n: float = float("nan")
+    #: mean true normal force over the T-contacts in the same window, N (the scale)
+    estimate_true_normal_n: float = float("nan")
+    #: the manipulate phase, the contact points still those of the analysis (they roll)
+    estimate_error_manipulate_n: float = float("nan")
+    #: the estimate's error in what the torques see (per finger, its part in the row space
+    #: of [J_1^T .. J_k^T]; the largest finger's mean), N, and the part of pybullet's
+    #: forces outside it, which no estimate from torques can recover (the bound), N
+    estimate_seen_error_n: float = float("nan")
+    truth_unseen_n: float = float("nan")
 
     @property
     def missed(self) -> list[str]:
@@ -333,7 +412,8 @@ class EnvelopResult:
             f"{'picked;' if self.picked else 'given;'} "
             f"{'in' if self.in_torque_set else 'NOT in'} Theorem 1's T_c "
             f"({self.torque_set_grid[0]} of {self.torque_set_grid[1]} grid torques in it); "
-            f"Theorem 2 {'holds' if self.theorem2_holds else 'does not hold'}",
+            f"Theorem 2 {'holds' if self.theorem2_holds else 'does not hold'} "
+            f"({'holds' if self.theorem2_holds_with_gravity else 'does not hold'} with the weight)",
             f"  contacts at the analysis: {', '.join(self.contact_links)} "
             f"({self.contacts_inner_links} on inner links; inner-link contact on "
             f"{100 * self.inner_contact_ticks:.0f} % of the ticks)",
@@ -345,6 +425,15 @@ class EnvelopResult:
             f"simulated forces {'inside' if self.forces_in_cones else 'OUTSIDE'} the cones; "
             f"simulated T-total force {'within' if self.sim_within_prediction else 'OUTSIDE'} "
             f"the predicted set's bounds",
+            *([f"  link forces from the measured tensions ({self.plant} plant): error "
+               f"{self.estimate_error_n:.3f} N (normal {self.estimate_normal_error_n:.3f} N) "
+               f"against pybullet's {self.estimate_true_normal_n:.3f} N mean normal force; "
+               f"from the true tensions {self.estimate_error_true_tension_n:.3f} N, from the "
+               f"applied torques {self.estimate_error_applied_torque_n:.3f} N; while it "
+               f"rolls {self.estimate_error_manipulate_n:.3f} N; in what the torques see "
+               f"{self.estimate_seen_error_n:.3f} N, pybullet's forces outside it "
+               f"{self.truth_unseen_n:.3f} N"]
+              if self.plant == "tendon" else []),
             *(f"  MISSED: {m}" for m in self.missed),
         ]
 
@@ -357,11 +446,68 @@ def _in_cone(contact_force: np.ndarray, normal: np.ndarray, mu: float) -> bool:
     return fn >= 0 and ft <= mu * fn * math.sqrt(2) + 1e-9
 
 
+def _estimate_errors(hand, est, specs, log, rec, verify_from: int, manipulate_from: int) -> dict:
+    """EnvelopResult's estimate_* numbers from the in-loop estimates (``log``) and, for the
+    decomposition, the same estimator replayed on the recording's true signals."""
+    ticks = np.asarray(log["tick"])
+    E, T = np.asarray(log["est"]), np.asarray(log["true"])  # (n, k, 3)
+    normals = np.asarray(est.normals)
+    half = verify_from + (manipulate_from - verify_from) // 2
+    win = (ticks >= half) & (ticks < manipulate_from)
+
+    def worst(d):
+        return float(np.linalg.norm(d, axis=2).mean(axis=0).max())
+
+    def replay(kind):
+        out = []
+        for k in ticks[win]:
+            q = rec["q_true"][k]
+            if kind == "tension":
+                est.update(q, rec["tendon_tension_true"][k], hand.gravity(q))
+            else:  # R 0 - (g - tau_applied) = tau_applied - g
+                est.update(q, np.zeros(hand.num_tendons), hand.gravity(q) - rec["joint_torque_true"][k])
+            out.append(np.array(est.raw_forces))
+        return np.asarray(out)
+
+    d = E[win] - T[win]
+    man = ticks >= manipulate_from
+    # What the tendons can see: per finger, the part of the forces in the row space of
+    # A = [J_1^T .. J_k^T] (P = A^+ A); the rest, (I - P) f, no torque measurement can
+    # tell (seed 001's contact force set is an affine set along it).
+    fingers = np.asarray(est.fingers)
+    seen_err, unseen_true = [], []
+    for f in sorted(set(fingers)):
+        idx = np.flatnonzero(fingers == f)
+        k_last = ticks[win][-1]
+        q = rec["q_true"][k_last]
+        A = np.hstack([np.asarray(env.link_point_jacobian(hand, q, specs[i].link,
+                                                          specs[i].point_in_link)[2]).T
+                       for i in idx])
+        P = np.linalg.pinv(A) @ A
+        df = d[:, idx].reshape(len(d), -1)
+        tf = T[win][:, idx].reshape(len(d), -1)
+        seen_err.append(np.linalg.norm(df @ P.T, axis=1).mean())
+        unseen_true.append(np.linalg.norm(tf - tf @ P.T, axis=1).mean())
+    return dict(
+        estimate_error_n=worst(d),
+        estimate_normal_error_n=float(np.abs(np.einsum("nkj,kj->nk", d, normals)).mean(axis=0).max()),
+        estimate_error_true_tension_n=worst(replay("tension") - T[win]),
+        estimate_error_applied_torque_n=worst(replay("torque") - T[win]),
+        estimate_true_normal_n=float(np.einsum("nkj,kj->nk", T[win], normals).mean()),
+        estimate_error_manipulate_n=worst(E[man] - T[man]) if man.any() else float("nan"),
+        estimate_seen_error_n=float(max(seen_err)), truth_unseen_n=float(max(unseen_true)))
+
+
 def run_envelop(tau=None, duration: float = 0.3, seed: int = 0, friction: float = FRICTION,
-                mass: float = MASS, plot: str | Path | None = None) -> EnvelopResult:
+                mass: float = MASS, plot: str | Path | None = None,
+                plant: str = "tendon") -> EnvelopResult:
     """Run the enveloping task (module docstring) and measure it. ``tau``: the T-fingers'
     (mcp, pip, dip) torques instead of the pick from T_c. ``seed`` > 0 shifts the sphere's
-    start by up to +-1 mm along x and +-0.5 mm along y (seed 0: the nominal place)."""
+    start by up to +-1 mm along x and +-0.5 mm along y (seed 0: the nominal place); it also
+    seeds the sensor noise. ``plant``: "tendon" (the torques go to the tendons through
+    dexhand.sim.Simulation, the controller's side sees the sensors, and the link contact
+    forces are estimated from the measured tensions) or "torque" (joint torques straight
+    into pybullet, no sensors: the issue-17 first version)."""
     import time
 
     import pybullet as p
@@ -374,6 +520,8 @@ def run_envelop(tau=None, duration: float = 0.3, seed: int = 0, friction: float 
             raise ValueError(f"run_envelop: {name} must be a finite number > {lo}, got {v!r}")
     if int(seed) != seed or seed < 0:
         raise ValueError(f"run_envelop: seed must be a non-negative integer, got {seed!r}")
+    if plant not in PLANTS:
+        raise ValueError(f"run_envelop: plant must be one of {PLANTS}, got {plant!r}")
     if tau is not None:
         tau = np.asarray(tau, dtype=float)
         if tau.shape != (3,) or not np.isfinite(tau).all():
@@ -384,25 +532,33 @@ def run_envelop(tau=None, duration: float = 0.3, seed: int = 0, friction: float 
         rng = np.random.default_rng(seed)
         start += np.array([rng.uniform(-1e-3, 1e-3), rng.uniform(-5e-4, 5e-4), 0.0])
     hand = dexhand.utah_mit_hand()
-    world = World(hand, pybullet_capi=False)
+    q0 = _initial_posture(hand)
+    sim = None
+    with tempfile.NamedTemporaryFile("w", suffix=".urdf", delete=False) as f:
+        f.write(_sphere_urdf(RADIUS, mass, friction))
+    try:
+        if plant == "tendon":
+            from dexhand.sim import Simulation
+
+            sim = Simulation(f.name, seed=int(seed), grasp=False, object_position=start, q0=q0,
+                             hand=hand)
+            world, body = sim.world, sim.object_id
+        else:
+            world = World(hand, pybullet_capi=False)
+            world.set_joint_positions(q0)
+            body = world.add_object(f.name, start)
+    finally:
+        os.unlink(f.name)
     try:
         wall = time.perf_counter()
         c = world.client
-        q0 = _initial_posture(hand)
-        world.set_joint_positions(q0)
-        with tempfile.NamedTemporaryFile("w", suffix=".urdf", delete=False) as f:
-            f.write(_sphere_urdf(RADIUS, mass, friction))
-        try:
-            body = world.add_object(f.name, start)
-        finally:
-            os.unlink(f.name)
         names = link_names(world)
         pos0, _ = world.body_pose(body)
         fix = p.createConstraint(body, -1, -1, -1, p.JOINT_FIXED, [0, 0, 0], [0, 0, 0],
                                  pos0.tolist(), physicsClientId=c)
-        ctl = _Hand(hand, world, q0)
+        ctl = _TendonHand(hand, sim, q0) if sim is not None else _Hand(hand, world, q0)
         # 1. envelop
-        ctl.set_torque(CLOSE_TORQUE)
+        ctl.set_torque(CLOSE_TORQUE_TENDON if sim is not None else CLOSE_TORQUE)
         for _ in range(int(round(ENVELOP_S / world.dt))):
             ctl.tick()
         # 2. analysis
@@ -417,13 +573,38 @@ def run_envelop(tau=None, duration: float = 0.3, seed: int = 0, friction: float 
         m, margins = a.membership(tau)
         th2 = env.positive_manipulation(a.fingers, [tau] * len(a.fingers), a.center, a.planes,
                                         SIDES, "circumscribed") if m.realizable else None
+        # Seed 001 after Theorem 2: the weight's part along the palm joins the T-total force.
+        th2g = env.positive_manipulation(a.fingers, [tau] * len(a.fingers), a.center, a.planes,
+                                         SIDES, "circumscribed",
+                                         gravity_force=a.gravity_force) if m.realizable else None
         analysed = hand_contacts(world, body, names)
         contact_links = [lc.link for lc in analysed]
         inner = [lk for lk in contact_links if lk.endswith(("_proximal", "_middle"))]
+        # The controller's side: the analysed T-finger contacts, fixed on their links, and
+        # their forces estimated from the measured tensions every tick from here on.
+        est_log = None
+        if sim is not None:
+            est_contacts = [lc for f in T_FINGERS for lc in a.contacts[f]]
+            specs = [dexhand.LinkContactSpec(lc.link, point_in_link(world, lc.link_index, lc.point),
+                                             vector_in_link(world, lc.link_index, lc.normal))
+                     for lc in est_contacts]
+            est = dexhand.LinkContactForceEstimator(hand, specs)
+            rows = [lc.link_index + 1 for lc in est_contacts]
+            est_log = {"tick": [], "est": [], "true": []}
+
+            def estimate(hs):
+                est.update(hs.q, hs.tension, hand.gravity(np.asarray(hs.q)))
+                est_log["tick"].append(sim.tick)
+                est_log["est"].append(np.array(est.raw_forces))
+                est_log["true"].append(np.asarray(sim.truth()["contact_link_force"])[rows])
+
+            ctl.on_tick = estimate
         # 3. verify: the sphere still fixed, the T-fingers at tau
         ctl.set_torque(tau)
+        verify_from = sim.tick if sim is not None else 0
         for _ in range(int(round(VERIFY_S / world.dt))):
             ctl.tick()
+        manipulate_from = sim.tick if sim is not None else 0
         q, _ = world.joint_states()
         now = hand_contacts(world, body, names)
         residual, in_cones, f_total, now_fingers = 0.0, True, np.zeros(3), []
@@ -472,8 +653,11 @@ def run_envelop(tau=None, duration: float = 0.3, seed: int = 0, friction: float 
             ctl.tick()
             touching = sample(k)
         wall = time.perf_counter() - wall
+        errors = (_estimate_errors(hand, est, specs, est_log, sim.recording(), verify_from,
+                                   manipulate_from)
+                  if sim is not None else {})
     finally:
-        world.close()
+        (sim if sim is not None else world).close()
     d = pos[-1] - pos[0]
     d_plane = d - (d @ np.array([0.0, 0.0, 1.0])) * np.array([0.0, 0.0, 1.0])
     dist = float(np.linalg.norm(d_plane))
@@ -487,6 +671,7 @@ def run_envelop(tau=None, duration: float = 0.3, seed: int = 0, friction: float 
         simulated_margins_n=[float(v) for v in sim_margins],
         verify_margins_n=[float(v) for v in verify_margins],
         theorem2_holds=bool(th2 is not None and th2.holds),
+        theorem2_holds_with_gravity=bool(th2g is not None and th2g.holds),
         torque_set_grid=(int(a.in_set), len(a.grid)), contact_links=contact_links,
         contacts_inner_links=len(inner), static_residual_nm=residual,
         forces_in_cones=bool(in_cones), held=held,
@@ -496,7 +681,8 @@ def run_envelop(tau=None, duration: float = 0.3, seed: int = 0, friction: float 
         progress_m=float(d @ DESIRED), inner_contact_ticks=float(np.mean(inner_links[1:] > 0)),
         duration=float(duration), t=np.arange(n + 1) * 1e-3, position=pos, t_contacts=t_links,
         inner_contacts=inner_links, grid=a.grid,
-        real_time_factor=float((ENVELOP_S + VERIFY_S + duration) / wall))
+        real_time_factor=float((ENVELOP_S + VERIFY_S + duration) / wall),
+        plant=plant, tendon_clipped_ticks=int(getattr(ctl, "clipped", 0)), **errors)
     if plot is not None:
         plot_envelop(result, Path(plot))
     return result
@@ -569,6 +755,7 @@ def envelop_summary(result: EnvelopResult) -> dict:
              tau_mcp=result.tau[0], tau_pip=result.tau[1], tau_dip=result.tau[2],
              tau_picked=result.picked, in_torque_set=result.in_torque_set,
              theorem2_holds=result.theorem2_holds,
+             theorem2_holds_with_gravity=result.theorem2_holds_with_gravity,
              torque_set_grid_in=result.torque_set_grid[0],
              torque_set_grid_size=result.torque_set_grid[1],
              predicted_margin_min_n=min(result.predicted_margins_n),
@@ -577,6 +764,15 @@ def envelop_summary(result: EnvelopResult) -> dict:
              sim_within_prediction=result.sim_within_prediction,
              static_residual_nm=result.static_residual_nm,
              forces_in_cones=result.forces_in_cones, duration=result.duration,
+             plant=result.plant, tendon_clipped_ticks=result.tendon_clipped_ticks,
+             estimate_error_n=result.estimate_error_n,
+             estimate_normal_error_n=result.estimate_normal_error_n,
+             estimate_error_true_tension_n=result.estimate_error_true_tension_n,
+             estimate_error_applied_torque_n=result.estimate_error_applied_torque_n,
+             estimate_true_normal_n=result.estimate_true_normal_n,
+             estimate_error_manipulate_n=result.estimate_error_manipulate_n,
+             estimate_seen_error_n=result.estimate_seen_error_n,
+             truth_unseen_n=result.truth_unseen_n,
              missed="; ".join(result.missed))
     return d
 
@@ -594,11 +790,12 @@ def _tau_text(text: str | None):
 
 
 def run_envelop_summary(tau: str | None = None, duration: float = 0.3, seed: int = 0,
-                        friction: float = FRICTION, mass: float = MASS) -> dict:
+                        friction: float = FRICTION, mass: float = MASS,
+                        plant: str = "tendon") -> dict:
     """run_envelop with these parameters (no plot), as envelop_summary's dict; ``tau`` as
     the flag's text "mcp,pip,dip" (None: picked from T_c)."""
     return envelop_summary(run_envelop(tau=_tau_text(tau), duration=duration, seed=seed,
-                                       friction=friction, mass=mass))
+                                       friction=friction, mass=mass, plant=plant))
 
 
 register_task(TaskSpec("envelop", run_envelop_summary, (
@@ -607,6 +804,7 @@ register_task(TaskSpec("envelop", run_envelop_summary, (
     TaskParam("seed", 0, int, "--seed", "sphere start offset (0: nominal)"),
     TaskParam("friction", FRICTION, float, "--friction", "sphere-hand mu"),
     TaskParam("mass", MASS, float, "--mass", "sphere mass, kg"),
+    TaskParam("plant", "tendon", str, "--plant", "tendon (sensors, tendons) or torque"),
 ), doc="enveloping grasp of a sphere, torques from Theorem 1's set (seed 001)"))
 
 
@@ -621,6 +819,9 @@ def add_envelop_arguments(p) -> None:
     p.add_argument("--friction", type=float, default=FRICTION,
                    help=f"sphere-hand friction coefficient (default {FRICTION})")
     p.add_argument("--mass", type=float, default=MASS, help=f"sphere mass, kg (default {MASS})")
+    p.add_argument("--plant", choices=PLANTS, default="tendon",
+                   help="tendon: torques through the tendons, sensors and the link-force "
+                        "estimator (default); torque: joint torques straight into pybullet")
     p.add_argument("--plot", default="out/envelop.png",
                    help="PNG to write (default out/envelop.png; '' for none)")
     p.add_argument("--json", default="", metavar="FILE", help="write the summary as JSON")
@@ -646,7 +847,7 @@ def cli_envelop(args) -> int:
           f"{'torques from T_c' if tau is None else f'given torques {tau}'}, "
           f"{duration:g} s", flush=True)
     result = run_envelop(tau=tau, duration=duration, seed=args.seed, friction=friction,
-                         mass=mass, plot=plot)
+                         mass=mass, plot=plot, plant=args.plant)
     print("\n".join(result.lines()))
     if plot:
         print(f"  plot: {plot}")

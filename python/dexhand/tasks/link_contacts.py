@@ -1,9 +1,10 @@
 """Ground-truth contacts of every hand link with an object, read from pybullet (issue 17).
 
-The simulator's contact summary (dexhand.sim, cpp/src/sim) reports fingertip contacts
-only; the enveloping and two-object tasks need the contacts on every link (the palm,
-proximal, middle and distal links), so they read pybullet's contact points here, through
-its Python API, and merge them per link. Palm frame, SI units.
+The enveloping and two-object tasks need the contacts on every link (the palm,
+proximal, middle and distal links) and between objects: they read pybullet's contact
+points of any pair of bodies through its Python API and merge them per link with the
+simulator's contact summary (summarise_link_contacts, cpp/src/sim/contact_summary.cpp,
+the code that gives the recording's contact_link_* truth). Palm frame, SI units.
 
 pybullet's getContactPoints(A = hand, B = object) gives, per point, contactNormalOnB
 (unit, from B toward A: out of the object), the normal force (>= 0) that pushes A away
@@ -50,35 +51,40 @@ def link_names(world) -> dict[int, str]:
     return names
 
 
+def body_contacts(world, body_a: int, body_b: int, names: dict[int, str] | None = None,
+                  max_distance: float = 1e-4) -> list[LinkContact]:
+    """The contacts of body A with body B now, one LinkContact per touching link of A (A's
+    base is link -1), merged by the simulator's contact summary
+    (dexhand.sim.summarise_link_contacts, cpp/src/sim/contact_summary.cpp: force on B,
+    normal-force weighted point on A and normal into B); points farther apart than
+    ``max_distance`` m are left out. ``names``: link index -> name (default "link<i>",
+    "base" for -1)."""
+    from dexhand._core import summarise_link_contacts
+    from dexhand.sim.simulation import contact_rows
+
+    c = world.client
+    rows = contact_rows(p.getContactPoints(body_a, body_b, physicsClientId=c))
+    rows = rows[rows[:, 14] <= max_distance]
+    n_links = p.getNumJoints(body_a, physicsClientId=c)
+    s = summarise_link_contacts(rows, n_links, body_b)
+    R = world.wrist_rotation.T  # world -> palm
+    out = []
+    for r in np.flatnonzero(s["count"] > 0):
+        link = int(r) - 1
+        name = (names or {}).get(link, "base" if link < 0 else f"link{link}")
+        out.append(LinkContact(link=name, link_index=link, point=world.to_palm(s["point"][r]),
+                               normal=R @ s["normal"][r], force=R @ s["force"][r],
+                               normal_force=float(s["normal_force"][r]),
+                               num_points=int(s["count"][r])))
+    return out
+
+
 def hand_contacts(world, body: int, names: dict[int, str] | None = None,
                   max_distance: float = 1e-4) -> list[LinkContact]:
     """The hand's contacts with ``body`` now, one LinkContact per touching link (points
     farther apart than ``max_distance`` m are left out), in pybullet's link order."""
-    c = world.client
-    names = names if names is not None else link_names(world)
-    R = world.wrist_rotation.T  # world -> palm
-    per_link: dict[int, list] = {}
-    for cp in p.getContactPoints(world.hand_id, body, physicsClientId=c):
-        if cp[8] > max_distance:
-            continue
-        per_link.setdefault(cp[3], []).append(cp)
-    out = []
-    for link in sorted(per_link):
-        pts = per_link[link]
-        fn = np.array([cp[9] for cp in pts])
-        nB = np.array([cp[7] for cp in pts])
-        f = -(fn[:, None] * nB
-              + np.array([cp[10] for cp in pts])[:, None] * np.array([cp[11] for cp in pts])
-              + np.array([cp[12] for cp in pts])[:, None] * np.array([cp[13] for cp in pts]))
-        w = fn / fn.sum() if fn.sum() > 0 else np.full(len(pts), 1.0 / len(pts))
-        point_w = (w[:, None] * np.array([cp[5] for cp in pts])).sum(axis=0)
-        normal_w = -(w[:, None] * nB).sum(axis=0)
-        normal_w /= np.linalg.norm(normal_w)
-        out.append(LinkContact(link=names[link], link_index=int(link),
-                               point=world.to_palm(point_w), normal=R @ normal_w,
-                               force=R @ f.sum(axis=0), normal_force=float(fn.sum()),
-                               num_points=len(pts)))
-    return out
+    return body_contacts(world, world.hand_id, body,
+                         names if names is not None else link_names(world), max_distance)
 
 
 def point_in_link(world, link_index: int, point_palm) -> np.ndarray:
@@ -92,3 +98,15 @@ def point_in_link(world, link_index: int, point_palm) -> np.ndarray:
 
     Rl = quat_to_matrix(ls[5])
     return Rl.T @ (world.to_world(point_palm) - np.asarray(ls[4]))
+
+
+def vector_in_link(world, link_index: int, vector_palm) -> np.ndarray:
+    """A palm-frame direction in the URDF frame of hand link ``link_index`` (rotation only)."""
+    c = world.client
+    if link_index < 0:
+        raise ValueError("vector_in_link: the palm (link -1) is the palm frame itself")
+    ls = p.getLinkState(world.hand_id, link_index, computeForwardKinematics=True,
+                        physicsClientId=c)
+    from dexhand.sim.world import quat_to_matrix
+
+    return quat_to_matrix(ls[5]).T @ (world.wrist_rotation @ np.asarray(vector_palm, dtype=float))

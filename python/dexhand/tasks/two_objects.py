@@ -47,7 +47,7 @@ import dexhand
 from dexhand import envelop as env
 from dexhand import multi_object as mo
 
-from .link_contacts import hand_contacts, link_names, point_in_link
+from .link_contacts import body_contacts, hand_contacts, link_names, point_in_link
 from .manipulate import there_and_back
 from .registry import TaskParam, TaskSpec, controller_free_summary, register_task
 
@@ -145,8 +145,6 @@ def build_grasp(world, hand, bodies, names, mu_hand: float, mu_objects: float):
     and the index's (abd, mcp, pip) columns, x and z rows) and M_F (the thumb's, and the
     index's plus the middle's, which mirrors it). Raises RuntimeError when a contact is
     missing."""
-    import pybullet as p
-
     q, _ = world.joint_states()
     A, B = bodies
     objs = []
@@ -173,12 +171,11 @@ def build_grasp(world, hand, bodies, names, mu_hand: float, mu_objects: float):
                                           point_in_link(world, lc.link_index, lc.point))
         blocks.append(np.asarray(J)[[0, 2], 0:3])
         rows.append(n[:2])
-    ab = [cp for cp in p.getContactPoints(A, B, physicsClientId=world.client) if cp[8] < 1e-4]
+    ab = body_contacts(world, A, B)  # the simulator's summary: A's base row, normal into B
     if not ab:
         raise RuntimeError("two-objects: the cylinders do not touch each other")
-    pt = world.to_palm(np.mean([cp[5] for cp in ab], axis=0))
-    nB = world.wrist_rotation.T @ np.mean([cp[7] for cp in ab], axis=0)  # from B toward A
-    n = _planar(nB)
+    pt = ab[0].point
+    n = _planar(-ab[0].normal)  # from B toward A
     oc = mo.ObjectObjectContact(0, 1, _planar(pt), n / np.linalg.norm(n), mu_objects)
     g = mo.MultiObjectGrasp("planar", objs, contacts, [oc])
     JF = np.zeros((4, 6))
@@ -404,8 +401,7 @@ def run_two_objects(layout: str = "cradle", lift: float = 0.005, period: float =
             f: any(lc.link.startswith(f + "_")
                    for lc in hand_contacts(world, bodies[0 if f == "thumb" else 1], names))
             for f in FINGERS}
-        touching = bool([cp for cp in p.getContactPoints(*bodies, physicsClientId=world.client)
-                         if cp[8] < 1e-4])
+        touching = bool(body_contacts(world, *bodies))
         for b in bodies:
             peak = max([peak] + [lc.normal_force for lc in hand_contacts(world, b, names)])
         wall = time.perf_counter() - wall

@@ -200,7 +200,50 @@ TEST(MultiObject, BadInputIsNamed) {
   EXPECT_THROW(MultiObjectGrasp(GraspSpace::kPlanar, {o}, {nofriction}, {}),
                std::invalid_argument);
   EXPECT_THROW(table1_grasp('e'), std::invalid_argument);
-  // Spatial Condition 3 without spin friction is refused, naming mu_torsion.
-  const MultiObjectGrasp sp(GraspSpace::kSpatial, {o}, {f}, {});
-  EXPECT_THROW(condition_3(sp), std::invalid_argument);
+}
+
+// A sphere (r = 30 mm) held by fingers on its equator, spatial, mu = 0.5.
+MultiObjectGrasp sphere_on_equator(const std::vector<double>& angles, double mu_torsion) {
+  GraspObject o;
+  o.inertia = Eigen::Matrix3d::Identity() * 0.4 * 0.03 * 0.03;
+  std::vector<FingerObjectContact> fingers;
+  for (double a : angles) {
+    FingerObjectContact c;
+    c.object = 0;
+    const Eigen::Vector3d dir(std::cos(a), std::sin(a), 0.0);
+    c.point = 0.03 * dir;
+    c.normal = -dir;
+    c.mu = 0.5;
+    c.mu_torsion = mu_torsion;
+    fingers.push_back(c);
+  }
+  return MultiObjectGrasp(GraspSpace::kSpatial, {o}, fingers, {});
+}
+
+TEST(MultiObject, SpatialCondition3WithoutSpinFriction) {
+  // mu_torsion = 0: the contacts' cones have no moment about the normal (n_n = 0). The
+  // expected values are closed forms for one object (Condition 3 is then "every +-e_k
+  // acceleration is made by forces in the cones", i.e. force closure):
+  // - two antipodal fingers: no force at the two contacts has a moment about their common
+  //   axis (every force there meets the axis), so it fails; with spin friction the two
+  //   normal moments make it, and it holds;
+  // - three fingers at 120 degrees: a hard-finger force-closure grasp (frictional forces
+  //   tangent to the equator turn the sphere about z, vertical ones about x and y), so it
+  //   holds without spin friction.
+  const Condition3Result two_hard = condition_3(sphere_on_equator({0.0, M_PI}, 0.0));
+  EXPECT_TRUE(two_hard.evaluated);
+  EXPECT_FALSE(two_hard.holds);
+  EXPECT_TRUE(condition_3(sphere_on_equator({0.0, M_PI}, 0.005)).holds);
+  const Condition3Result three_hard =
+      condition_3(sphere_on_equator({0.0, 2 * M_PI / 3, 4 * M_PI / 3}, 0.0));
+  EXPECT_TRUE(three_hard.evaluated);
+  EXPECT_TRUE(three_hard.holds) << three_hard.reason;
+  // The n_n = 0 cone lies inside every mu_torsion > 0 cone: the edges at 0 are the means
+  // of the +-mu_torsion edges (sides + sides columns against 2 sides).
+  const MultiObjectGrasp g0 = sphere_on_equator({0.0, M_PI}, 0.0);
+  const MultiObjectGrasp g1 = sphere_on_equator({0.0, M_PI}, 0.005);
+  const Eigen::MatrixXd V0 = contact_cone_edges(g0, 4), V1 = contact_cone_edges(g1, 4);
+  ASSERT_EQ(V0.cols() * 2, V1.cols());
+  EXPECT_TRUE(V0.row(3).isZero(0.0));
+  EXPECT_TRUE(V0.row(7).isZero(0.0));
 }

@@ -55,13 +55,20 @@ struct ManipulationCheck {
 };
 
 /// \brief Theorem 2 on one plane for the T-fingers at torques \p taus.
+/// \param[in] gravity_force a force on the object besides the T-total one (palm frame, N;
+/// its weight m g): seed 001 sec. 4.1, after Theorem 2, "the theorem holds if the sum of
+/// the T-total force and the gravity force in the tangential direction of the surface of
+/// the P-finger is produced inside of F^(d)": its component along the surface (all but
+/// its c_1 part, which the P-finger bears) is added to the T-total force in (i). The seed
+/// says nothing of its moment about the contact edges: (ii) is the T-total moment alone.
 /// \throws std::invalid_argument as total_force_set() and check_projection_plane();
 ///         std::invalid_argument if some finger cannot balance its torques (empty set).
 ManipulationCheck positive_manipulation(const std::vector<FingerContacts>& fingers,
                                         const std::vector<Eigen::VectorXd>& taus,
                                         const Eigen::Vector3d& center,
                                         const ProjectionPlane& plane, int sides,
-                                        PyramidKind kind);
+                                        PyramidKind kind,
+                                        const Eigen::Vector3d& gravity_force = Eigen::Vector3d::Zero());
 
 /// \brief Theorem 2 on several planes (fig. 7): holds when it holds on each; the ranges
 /// reported are those of the first plane on which it fails (or of the last plane).
@@ -69,6 +76,7 @@ ManipulationCheck positive_manipulation(const std::vector<FingerContacts>& finge
                                         const std::vector<Eigen::VectorXd>& taus,
                                         const Eigen::Vector3d& center,
                                         const std::vector<ProjectionPlane>& planes, int sides,
-                                        PyramidKind kind);
+                                        PyramidKind kind,
+                                        const Eigen::Vector3d& gravity_force = Eigen::Vector3d::Zero());
 
 }  // namespace dexhand

@@ -7,7 +7,9 @@
 /// Every contact force is in a polyhedral cone, f_C = V lambda (eq. 16): planar
 /// contacts have the two edges n cos(phi) +- t sin(phi) of their friction cone (phi =
 /// atan mu); spatial contacts the 2L edges [f; n_n] of an L-sided pyramid (inscribed, so
-/// that Condition 3 stays sufficient) with the spin limit |n_n| <= mu_torsion f_n.
+/// that Condition 3 stays sufficient) with the spin limit |n_n| <= mu_torsion f_n; with
+/// mu_torsion = 0 the L edges of the force pyramid with n_n = 0 (the limit of that bound;
+/// the seed does not say how n_n is bounded).
 /// V is split as [V_1 V_2] with A V_1 square and invertible (possible when Condition 2
 /// holds): V_1 takes object-object contact edges (chosen greedily, in order), so that
 /// lambda_1 are the multipliers eq. 18 determines from lambda_2 and may not be
@@ -52,8 +54,6 @@ Eigen::MatrixXd contact_cone_edges(const MultiObjectGrasp& g, int sides = 4);
 
 /// \brief Condition 3 (see the file comment).
 /// \param[in] sides pyramid sides of spatial contacts (>= 3; ignored if planar)
-/// \throws std::invalid_argument if a spatial contact has mu_torsion = 0 (the
-///         spin row of eq. 1 then admits no moment about the normal: use mu_torsion > 0).
 Condition3Result condition_3(const MultiObjectGrasp& g, int sides = 4,
                              double tol = kMultiObjectRankTolerance);
 

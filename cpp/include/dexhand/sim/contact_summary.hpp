@@ -44,19 +44,28 @@ struct ContactSummary {
 ContactSummary summarise_contacts(const ContactPoint* points, int num_points,
                                   const std::vector<int>& group_of_link);
 
-/// Per hand link (row 0 the base, row i + 1 link i): the force ON THE BODY (world, N), the
-/// summed normal-force magnitudes (N) and the point count: contacts on any link, not only
-/// summed per finger (inner-link contacts for enveloping grasps). Sized once (resize()).
+/// Per link of body A (row 0 its base, row i + 1 link i; A is the hand in the loop): the
+/// force ON BODY B (world, N), the summed normal-force magnitudes (N), the point count,
+/// and the merged contact: the mean point on A's surface and the mean normal into B
+/// (world; weighted by the normal forces, or equally when they are all 0; NaN without
+/// points): contacts on any link, not only summed per finger (inner-link contacts for
+/// enveloping grasps), and of any pair of bodies (object-object contacts: A's base row).
+/// Sized once (resize()).
 struct LinkContacts {
   std::vector<Eigen::Vector3d> force;
   std::vector<double> normal_force;
   std::vector<double> count;
+  std::vector<Eigen::Vector3d> point;
+  std::vector<Eigen::Vector3d> normal;
   void resize(int num_links);
   int rows() const { return static_cast<int>(count.size()); }
 };
 
-/// Fill \p out (sized for the hand's links; points on links outside it count on the base row).
+/// Fill \p out (sized for A's links; points on links outside it count on the base row)
+/// from the points whose body B is \p body_b (-1: every body; the hand queried against
+/// all bodies at once gives one summary per object this way).
 /// @note Real-time safe: no allocation once \p out is sized.
-void summarise_link_contacts(const ContactPoint* points, int num_points, LinkContacts& out);
+void summarise_link_contacts(const ContactPoint* points, int num_points, LinkContacts& out,
+                             int body_b = -1);
 
 }  // namespace dexhand::sim
