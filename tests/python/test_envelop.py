@@ -94,8 +94,12 @@ def test_theorem2_with_gravity_adds_the_weight_along_the_p_finger(ex):
         got = envelop.positive_manipulation(near.fingers, taus, near.center, near.planes,
                                             gravity_force=g)
         assert got.force_in_region == expected, scale
-        without = envelop.positive_manipulation(near.fingers, taus, near.center, near.planes)
-        assert got.moment_edge1_max == without.moment_edge1_max  # (ii) is the T-total moment
+        for pl in near.planes:  # (ii) is the T-total moment alone, plane by plane
+            one = envelop.positive_manipulation(near.fingers, taus, near.center, [pl],
+                                                gravity_force=g)
+            without = envelop.positive_manipulation(near.fingers, taus, near.center, [pl])
+            assert one.moment_edge1_max == without.moment_edge1_max
+            assert one.moment_edge2_min == without.moment_edge2_min
     # A weight pulling hard against the desired direction makes it fail (closed form: its
     # t_1 part, -10 N, is far more than the T-total set's push along t_1).
     down = envelop.positive_manipulation(near.fingers, taus, near.center, near.planes,

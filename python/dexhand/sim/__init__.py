@@ -21,7 +21,7 @@ ActuatorParams.check, SensorParams.check and SimulatedHand all apply).
 from dexhand._core import (GraspSequence, LockStepLoop, MinJerkThereAndBack, ObjectTrajectory,
                            PybulletPhysics, SimulatedHand, TendonCommandCounters,
                            TurnBackAndForth, WrenchKind, WrenchProfile, actuator_parameters,
-                           manipulation_base, sensor_parameters)
+                           manipulation_base, sensor_parameters, summarise_link_contacts)
 
 from .actuators import ActuatorParams
 from .disturbances import Disturbance, Piecewise, Pulse, Ramp, Step
@@ -35,7 +35,7 @@ from .world import BUNDLED_OBJECTS, CONTACT_GROUPS, World
 __all__ = [
     "GraspSequence", "LockStepLoop", "MinJerkThereAndBack", "ObjectTrajectory", "PybulletPhysics",
     "SimulatedHand", "TendonCommandCounters", "TurnBackAndForth", "WrenchKind", "WrenchProfile",
-    "actuator_parameters", "manipulation_base", "sensor_parameters",
+    "actuator_parameters", "manipulation_base", "sensor_parameters", "summarise_link_contacts",
     "ActuatorParams", "BUNDLED_OBJECTS", "CONTACT_GROUPS", "Disturbance", "GraspPlacement",
     "GripController", "Piecewise", "Pulse", "Ramp", "Recording", "SensorParams", "Simulation",
     "Step", "World", "three_finger_grasp",

@@ -819,7 +819,7 @@ def add_envelop_arguments(p) -> None:
     p.add_argument("--friction", type=float, default=FRICTION,
                    help=f"sphere-hand friction coefficient (default {FRICTION})")
     p.add_argument("--mass", type=float, default=MASS, help=f"sphere mass, kg (default {MASS})")
-    p.add_argument("--plant", choices=PLANTS, default="tendon",
+    p.add_argument("--plant", default="tendon", metavar="|".join(PLANTS),
                    help="tendon: torques through the tendons, sensors and the link-force "
                         "estimator (default); torque: joint torques straight into pybullet")
     p.add_argument("--plot", default="out/envelop.png",
@@ -835,6 +835,8 @@ def cli_envelop(args) -> int:
     mass = task_cli.number(args, "--mass", positive=True)
     if args.seed < 0:
         raise task_cli.ArgumentError(f"--seed must be a non-negative integer, got {args.seed}")
+    if args.plant not in PLANTS:
+        raise task_cli.ArgumentError(f"--plant must be one of {', '.join(PLANTS)}, got {args.plant!r}")
     try:
         tau = _tau_text(args.tau)
     except ValueError as e:

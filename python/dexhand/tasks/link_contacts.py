@@ -59,7 +59,7 @@ def body_contacts(world, body_a: int, body_b: int, names: dict[int, str] | None 
     normal-force weighted point on A and normal into B); points farther apart than
     ``max_distance`` m are left out. ``names``: link index -> name (default "link<i>",
     "base" for -1)."""
-    from dexhand._core import summarise_link_contacts
+    from dexhand.sim import summarise_link_contacts
     from dexhand.sim.simulation import contact_rows
 
     c = world.client
