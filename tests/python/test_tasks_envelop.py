@@ -188,6 +188,9 @@ def test_link_forces_from_the_tensions_against_pybullets(tendon):
     assert r.estimate_seen_error_n < 0.5
     assert r.estimate_error_n < 1.0
     assert r.estimate_normal_error_n <= r.estimate_error_n
-    for v in (r.estimate_error_true_tension_n, r.estimate_error_applied_torque_n,
-              r.estimate_error_manipulate_n):
+    for v in (r.estimate_error_true_tension_n, r.estimate_error_manipulate_n):
         assert np.isfinite(v) and v < 1.5
+    # Fed the torques pybullet's own forces cost at the estimator's points (sum J_i^T f_i, no
+    # torque error), the estimate still misses them: the difference lies wholly where the
+    # torques cannot see (seed 001's contact force set is not a point).
+    assert 0.1 < r.estimate_error_consistent_torque_n < 1.5

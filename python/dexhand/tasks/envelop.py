@@ -368,12 +368,14 @@ class EnvelopResult:
     #: against the simulator's per-link truth, N (NaN on the "torque" plant). Verify
     #: phase (the sphere fixed, its second half): the largest over the T-contacts of the
     #: mean |f_est - f_true| and of the mean |n . (f_est - f_true)|; the same from the true
-    #: tensions and q (no sensor noise, bias, play) and from the applied joint torques
-    #: (no tendon friction either: what is left is the contact model, seed 001's set).
+    #: tensions and q (no sensor noise, bias, play: R T_true, which the tendon friction
+    #: still takes from) and from the torques pybullet's forces cost at the estimator's
+    #: contact points, sum J_i^T f_i (no torque error at all: what is left is the force
+    #: set's indeterminacy, seed 001's contact force set, under the least-friction choice).
     estimate_error_n: float = float("nan")
     estimate_normal_error_n: float = float("nan")
     estimate_error_true_tension_n: float = float("nan")
-    estimate_error_applied_torque_n: float = float("nan")
+    estimate_error_consistent_torque_n: float = float("nan")
     #: mean true normal force over the T-contacts in the same window, N (the scale)
     estimate_true_normal_n: float = float("nan")
     #: the manipulate phase, the contact points still those of the analysis (they roll)
@@ -428,8 +430,8 @@ class EnvelopResult:
             *([f"  link forces from the measured tensions ({self.plant} plant): error "
                f"{self.estimate_error_n:.3f} N (normal {self.estimate_normal_error_n:.3f} N) "
                f"against pybullet's {self.estimate_true_normal_n:.3f} N mean normal force; "
-               f"from the true tensions {self.estimate_error_true_tension_n:.3f} N, from the "
-               f"applied torques {self.estimate_error_applied_torque_n:.3f} N; while it "
+               f"from the true tensions {self.estimate_error_true_tension_n:.3f} N, from "
+               f"pybullet's own J^T f {self.estimate_error_consistent_torque_n:.3f} N; while it "
                f"rolls {self.estimate_error_manipulate_n:.3f} N; in what the torques see "
                f"{self.estimate_seen_error_n:.3f} N, pybullet's forces outside it "
                f"{self.truth_unseen_n:.3f} N"]
@@ -464,8 +466,13 @@ def _estimate_errors(hand, est, specs, log, rec, verify_from: int, manipulate_fr
             q = rec["q_true"][k]
             if kind == "tension":
                 est.update(q, rec["tendon_tension_true"][k], hand.gravity(q))
-            else:  # R 0 - (g - tau_applied) = tau_applied - g
-                est.update(q, np.zeros(hand.num_tendons), hand.gravity(q) - rec["joint_torque_true"][k])
+            else:  # the torques pybullet's forces cost at the estimator's points: R 0 - (-tau_c)
+                tau_c = np.zeros(hand.num_joints)
+                f_true = T[ticks == k][0]
+                for i, sp in enumerate(specs):
+                    fi, _, J = env.link_point_jacobian(hand, q, sp.link, sp.point_in_link)
+                    tau_c[4 * fi:4 * fi + 4] += np.asarray(J).T @ f_true[i]
+                est.update(q, np.zeros(hand.num_tendons), -tau_c)
             out.append(np.array(est.raw_forces))
         return np.asarray(out)
 
@@ -492,7 +499,7 @@ def _estimate_errors(hand, est, specs, log, rec, verify_from: int, manipulate_fr
         estimate_error_n=worst(d),
         estimate_normal_error_n=float(np.abs(np.einsum("nkj,kj->nk", d, normals)).mean(axis=0).max()),
         estimate_error_true_tension_n=worst(replay("tension") - T[win]),
-        estimate_error_applied_torque_n=worst(replay("torque") - T[win]),
+        estimate_error_consistent_torque_n=worst(replay("consistent") - T[win]),
         estimate_true_normal_n=float(np.einsum("nkj,kj->nk", T[win], normals).mean()),
         estimate_error_manipulate_n=worst(E[man] - T[man]) if man.any() else float("nan"),
         estimate_seen_error_n=float(max(seen_err)), truth_unseen_n=float(max(unseen_true)))
@@ -768,7 +775,7 @@ def envelop_summary(result: EnvelopResult) -> dict:
              estimate_error_n=result.estimate_error_n,
              estimate_normal_error_n=result.estimate_normal_error_n,
              estimate_error_true_tension_n=result.estimate_error_true_tension_n,
-             estimate_error_applied_torque_n=result.estimate_error_applied_torque_n,
+             estimate_error_consistent_torque_n=result.estimate_error_consistent_torque_n,
              estimate_true_normal_n=result.estimate_true_normal_n,
              estimate_error_manipulate_n=result.estimate_error_manipulate_n,
              estimate_seen_error_n=result.estimate_seen_error_n,
