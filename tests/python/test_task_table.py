@@ -91,7 +91,15 @@ def test_the_card_hold_is_held_and_stays_in_range():
     # A dropped card's verdict on the table: test_a_dropped_card_lands_on_the_table_... .
     from dexhand.tasks.hold import run_hold
 
+    from dexhand.tasks.hold import hold_summary
+
     r = run_hold(object="card", pull_force=0.0, plot=None)
     assert r.held and "HELD" in r.lines()[0], r.lines()
     assert r.rejected_inputs == 0
     assert r.max_displacement_mm < 10.0  # the hold task's bound (hold.py)
+    # ... and its verdict says so: not completed, the forces target missed (hold.py:
+    # at most grasp_reflex.MAX_QP_FAILURE_SHARE of the HOLD ticks may fail).
+    s = hold_summary(r, 0)
+    assert not s["completed"] and s["outcome"] == "missed"
+    assert s["hold_qp_failures"] > 0.5 * s["hold_ticks"]
+    assert "held on the fallback forces" in s["missed"]

@@ -111,14 +111,23 @@ def hold_summary(result: HoldResult, seed: int) -> dict:
     """The hold run as a JSON-able dict (registry.COMMON_KEYS plus the hold's numbers).
 
     completed: held through the whole pull (a pull that outlasts the run is not ridden
-    out; without a pull, held); outcome: dropped (not held), slid (held, but the object moved >= 1 mm from the
-    hold pose by the end) or held."""
+    out; without a pull, held) by distributed forces: QP failures on at most
+    grasp_reflex.MAX_QP_FAILURE_SHARE of the HOLD ticks (a card "held" on the fallback
+    forces, 2907 failures in 2970 ticks, is not a hold of the controller's; a normal hold
+    has none); outcome: dropped (not held), slid (held, but the object moved >= 1 mm from
+    the hold pose by the end), missed (held, not by distributed forces) or held."""
+    from .grasp_reflex import MAX_QP_FAILURE_SHARE
+
     a = result.recording.arrays
     i0 = min(int(np.searchsorted(a["t"], result.t_hold)), len(a["t"]) - 1)
-    completed = result.held and (result.pull_force <= 0
-                                 or result.pull_start + result.pull_duration <= result.duration)
+    qpf = a["status_qp_failures"]
+    hold_qp_failures, hold_ticks = int(qpf[-1] - qpf[i0]), len(qpf) - i0
+    distributed = hold_qp_failures <= MAX_QP_FAILURE_SHARE * max(hold_ticks, 1)
+    completed = result.held and distributed and (
+        result.pull_force <= 0 or result.pull_start + result.pull_duration <= result.duration)
     outcome = ("dropped" if not result.held else
-               "slid" if result.final_displacement_mm >= 1.0 else "held")
+               "slid" if result.final_displacement_mm >= 1.0 else
+               "held" if distributed else "missed")
     d = common_summary("hold", result.object, seed, result, a, i0, completed, outcome)
     d.update(duration=result.duration, pull_force=result.pull_force,
              pull_start=result.pull_start, pull_duration=result.pull_duration,
@@ -126,7 +135,8 @@ def hold_summary(result: HoldResult, seed: int) -> dict:
              size=result.size,
              max_displacement_mm=result.max_displacement_mm,
              final_displacement_mm=result.final_displacement_mm,
-             closing_time_s=result.closing_time_s, max_slip_ratio=result.max_slip_ratio)
+             closing_time_s=result.closing_time_s, max_slip_ratio=result.max_slip_ratio,
+             hold_qp_failures=hold_qp_failures, hold_ticks=hold_ticks)
     from .task_cli import with_missed
 
     return with_missed(d)

@@ -222,7 +222,17 @@ def summary_missed(summary: dict) -> list[str]:
     if not summary["held"]:
         return ["held: the object was dropped"]
     if task == "hold":
-        return ["completed: the pull outlasts the run (--pull-start + --pull-duration > --duration)"]
+        from .grasp_reflex import MAX_QP_FAILURE_SHARE
+
+        out = []
+        if summary["hold_qp_failures"] > MAX_QP_FAILURE_SHARE * max(summary["hold_ticks"], 1):
+            out.append(f"forces: the distribution failed on {summary['hold_qp_failures']} of "
+                       f"{summary['hold_ticks']} HOLD ticks, held on the fallback forces (at "
+                       f"most {100 * MAX_QP_FAILURE_SHARE:.0f} %)")
+        if summary["pull_force"] > 0 and (summary["pull_start"] + summary["pull_duration"]
+                                          > summary["duration"]):
+            out.append("completed: the pull outlasts the run (--pull-start + --pull-duration > --duration)")
+        return out
     if task == "pinch":
         from .pinch import PINCH_REACHED_SHARE
 
