@@ -232,6 +232,18 @@ def bench_tasks(args) -> int:
               f" dropped {t['drop_mm']:.2f} mm)")
     print(f"ratio line: worst task at {worst:.3f} of the bare physics step's speed "
           f"(goal >= 0.85: {'met' if worst >= 0.85 else 'NOT met'})")
+    # What is left in the 15 %: the goal's tick budget (physics / 0.85) against what fills
+    # the tick beside the physics, per task.
+    for name, t in rows:
+        n = t["ticks"]
+        tick, phys = t["total_s"] / n * 1e6, t["physics_s"] / n * 1e6
+        ctrl_us, sense = t["controller_s"] / n * 1e6, t["sense_s"] / n * 1e6
+        budget = phys / 0.85 - phys
+        over = tick - phys / 0.85
+        print(f"  {name}: the 15 % allows {budget:.1f} us beside the physics; used: controller {ctrl_us:.1f}, "
+              f"sense {sense:.1f}, actuate+record+reference {tick - phys - ctrl_us - sense:.1f} us"
+              + (f" -> {over:.1f} us over (the controller alone {ctrl_us / budget:.1f}x the budget)" if over > 0
+                 else " -> within"))
     try:
         import os
         print(f"  machine load average: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")

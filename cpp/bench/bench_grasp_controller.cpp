@@ -1,7 +1,10 @@
 // GraspController::step() in MANIPULATE with 4 hard-finger contacts on the 16-joint hand,
 // closed around a rigid hand-object model (tests/cpp/control/rigid_grasp_plant.hpp) so the
 // grasp moves a little every tick, as in use. Reports per-call p50 / p99 / max as a
-// fraction of the 1 ms tick, and the p50 of each stage.
+// fraction of the 1 ms tick, and the p50 of each stage. The argument is
+// ControllerConfig::tendon_rows (1 soft tendon rows, the default; 2 hard rows with the
+// second solve when infeasible, the earlier behaviour; 0 none), so that one run gives the
+// ratios between them on the same machine state.
 // Run: build/cpp/bench/bench_grasp_controller
 #include <algorithm>
 #include <chrono>
@@ -34,6 +37,7 @@ void BM_StepManipulate4Contacts(benchmark::State& state) {
   const ObjectModel sphere = testing::sphere_through_fingertips(hand, q0, fingers, pose0);
   ControllerConfig cfg;
   cfg.grasp_fingers = 0xF;
+  cfg.tendon_rows = static_cast<int>(state.range(0));
   GraspController ctrl(hand, sphere, cfg);
   testing::RigidGraspPlant plant(hand, sphere, fingers, q0, pose0);
   TendonVector tension = testing::squeeze_tensions(hand, sphere, pose0, q0, fingers, 1.5);
@@ -87,8 +91,10 @@ void BM_StepManipulate4Contacts(benchmark::State& state) {
   state.counters["faulted_ticks"] = static_cast<double>(faults);
   state.counters["qp_infeasible_ticks"] = static_cast<double>(qp_fail);
   state.counters["ticks_without_4_contacts"] = static_cast<double>(contacts_lost);
+  state.counters["tendon_violation_ticks"] = static_cast<double>(ctrl.status().tendon_violation_ticks);
+  state.counters["tendon_rows_dropped_ticks"] = static_cast<double>(ctrl.status().tendon_rows_dropped_ticks);
 }
-BENCHMARK(BM_StepManipulate4Contacts)->Iterations(20000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepManipulate4Contacts)->ArgName("tendon_rows")->Arg(1)->Arg(2)->Arg(0)->Iterations(20000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

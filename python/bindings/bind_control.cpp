@@ -207,6 +207,9 @@ void bind_control(py::module_& m) {
       .def_readonly("tendon_rows_dropped", &ControllerStatus::tendon_rows_dropped,
                     "the tendon rows made the QP infeasible: distributed without them")
       .def_readonly("tendon_rows_dropped_ticks", &ControllerStatus::tendon_rows_dropped_ticks)
+      .def_readonly("tendon_violation", &ControllerStatus::tendon_violation,
+                    "N: largest exceedance of a tendon limit by the distributed forces (0 when all are met)")
+      .def_readonly("tendon_violation_ticks", &ControllerStatus::tendon_violation_ticks)
       .def_readonly("ticks", &ControllerStatus::ticks)
       .def_readonly("rejected_inputs", &ControllerStatus::rejected_inputs)
       .def_readonly("safe_ticks", &ControllerStatus::safe_ticks)

@@ -85,6 +85,11 @@ void grasp_finger_law(const TickContext& ctx, const ControllerConfig& config, in
                       GraspFingerState& state, LawOutput& out) noexcept {
   GraspFingerBias bias;
   grasp_finger_bias(ctx, config, f, ref, object, posture, state, bias);
+  grasp_finger_law(ctx, f, bias, correction, out);
+}
+
+void grasp_finger_law(const TickContext& ctx, int f, const GraspFingerBias& bias,
+                      const FingerForces& correction, LawOutput& out) noexcept {
   const int o = f * kJointsPerFinger;
   const Eigen::Vector3d fc = out.force_command[f] - correction.segment<3>(3 * f) + bias.stiffness_force;
   out.force_command[f] = fc;

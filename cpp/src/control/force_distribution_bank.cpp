@@ -29,6 +29,18 @@ std::vector<Contact> placeholder_contacts(int n, double mu) {
 
 }  // namespace
 
+void soft_row_solver_settings(ForceDistributionSettings& s) noexcept {
+  // The exact penalty's slack has a multiplier of order soft_row_cost: with a fixed rho
+  // ADMM approaches it slowly, and the least-exceedance optimum is often degenerate (the
+  // tendons that tie at the largest exceedance). Measured on the random four-finger test of
+  // test_force_distribution.cpp (60 calls, every one moving): with the loop's defaults 7
+  // not verified in 400 iterations; rho adapted every 5 iterations, 20 active-set steps and
+  // 2000 polish solves, none (95 ADMM iterations in all).
+  s.adaptive_rho_interval = 5;
+  s.max_active_set_steps = 20;
+  s.max_polish_solves = 2000;
+}
+
 struct ForceDistributionBank::Workspace {
   int n = 0;
   std::array<int, kNumFingers> finger{};
@@ -48,6 +60,9 @@ struct ForceDistributionBank::Workspace {
     s.time_limit_us = cfg.time_limit_us;
     const int e = cfg.finger_rows ? kJointsPerFinger * n : 0;
     s.num_linear_rows = e;
+    s.soft_linear_rows = cfg.soft_rows;
+    s.soft_row_cost = cfg.soft_row_cost;
+    if (cfg.soft_rows && e > 0) soft_row_solver_settings(s);
     qp = std::make_unique<ForceDistribution>(grasp, s);
     desired = Eigen::VectorXd::Zero(grasp.num_forces());
     D = Eigen::MatrixXd::Zero(e, grasp.num_forces());
@@ -116,7 +131,7 @@ BankSolve ForceDistributionBank::distribute(unsigned mask,
   const Eigen::Matrix<double, 6, 1> w_ext = -w;
   const ForceDistributionResult* rp =
       &set.qp->solve(set.grasp, w_ext, settings_.f_min, settings_.f_max, set.desired);
-  if (use_rows && !rp->feasible) {
+  if (use_rows && !rp->feasible && !set.qp->soft_rows()) {
     // The rows (the tendons) cannot all be met: the forces without them, saturating.
     out.rows_dropped = true;
     set.qp->set_linear_rows(set.D, set.free_lo, set.free_hi);
@@ -131,6 +146,7 @@ BankSolve ForceDistributionBank::distribute(unsigned mask,
       slack = std::min(slack, std::min(set.hi[k] - v, v - set.lo[k]));
     }
     out.row_slack = slack;
+    out.row_violation = std::max(0.0, r.row_violation);
   }
   out.solved = true;
   out.feasible = r.feasible;

@@ -34,6 +34,7 @@ ForceDistributionBankSettings bank_settings(const ControllerConfig& c) {
   s.f_min = c.f_min;
   s.f_max = c.f_max;
   s.finger_rows = c.tendon_rows != 0;
+  s.soft_rows = c.tendon_rows == 1;
   return s;
 }
 
@@ -230,6 +231,7 @@ std::uint32_t GraspController::grasp_law(bool manipulate, double& qp_us) noexcep
 
   // --- The forces that produce the object's wrench, within the tendons' limits.
   const bool rows = config_.tendon_rows != 0;
+  data_.bias_mask = 0;
   if (rows) fill_tendon_rows(active, object);
   const BankSolve r = bank_.distribute(active, ctx.contact, ctx.object_pose, ctx.grip,
                                        object.wrench, out.force_command,
@@ -238,6 +240,8 @@ std::uint32_t GraspController::grasp_law(bool manipulate, double& qp_us) noexcep
   status_.tendon_slack = r.row_slack;
   status_.tendon_rows_dropped = r.rows_dropped;
   if (r.rows_dropped) ++status_.tendon_rows_dropped_ticks;
+  status_.tendon_violation = r.row_violation;
+  if (r.row_violation > 0.0) ++status_.tendon_violation_ticks;
   if (r.solved) {
     status_.qp_solved = true;
     status_.qp_feasible = r.feasible;
@@ -276,8 +280,12 @@ std::uint32_t GraspController::grasp_law(bool manipulate, double& qp_us) noexcep
   // --- Hand: seed 003 computed torque, finger by finger (M is block diagonal).
   for (int f = 0; f < kNumFingers; ++f) {
     if (active & (1u << f)) {
-      grasp_finger_law(ctx, config_, f, data_.reference, object, internal.correction,
-                       data_.posture, data_.grasp_fingers, out);
+      if (data_.bias_mask & (1u << f)) {
+        grasp_finger_law(ctx, f, data_.finger_bias[f], internal.correction, out);
+      } else {
+        grasp_finger_law(ctx, config_, f, data_.reference, object, internal.correction,
+                         data_.posture, data_.grasp_fingers, out);
+      }
       continue;
     }
     // A grasp finger out of contact closes toward the object while the others hold.
@@ -300,8 +308,9 @@ void GraspController::fill_tendon_rows(unsigned active, const ObjectLawOutput& o
   const double margin = config_.tendon_margin;
   for (int f = 0; f < kNumFingers; ++f) {
     if (!(active & (1u << f))) continue;
-    GraspFingerBias b;
+    GraspFingerBias& b = data_.finger_bias[f];
     grasp_finger_bias(ctx, config_, f, data_.reference, object, data_.posture, data_.grasp_fingers, b);
+    data_.bias_mask |= 1u << f;
     const int o = f * J;
     const Eigen::Matrix<double, J, J> Af = Ainv.block<J, J>(o, o);
     const Eigen::Vector3d corr = config_.ks_internal * data_.internal_force.integral.segment<3>(3 * f);
@@ -342,6 +351,7 @@ const HandCommand& GraspController::step(const HandState& state, const ObjectSta
   status_.qp_solved = false;
   status_.used_fallback_forces = false;
   status_.tendon_rows_dropped = false;
+  status_.tendon_violation = 0.0;
   status_.tendon_slack = std::numeric_limits<double>::infinity();
   status_.stage_us.fill(0.0);
   ++status_.ticks;

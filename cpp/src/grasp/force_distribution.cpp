@@ -1,6 +1,7 @@
 #include "dexhand/grasp/force_distribution.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -23,8 +24,67 @@ constexpr double kPolishTolerance = 1e-9;
 // A unit of work (ADMM chunk, polish) is started only if twice the longest one so far
 // still fits in the time limit: units vary (a polish of a degenerate vertex costs more).
 constexpr double kUnitGuard = 2.0;
+// Soft rows: the slack's quadratic weight (N^2 per unit^2 of D), beside its linear cost.
+// It keeps P positive definite (the exact polish factorises it); the linear cost makes the
+// penalty exact.
+constexpr double kSoftQuadratic = 1.0;
 
 OSQPWorkspace* ws(void* p) { return static_cast<OSQPWorkspace*>(p); }
+
+// The degenerate vertex's Schur complement is factorised on its own n x n corner (n <=
+// kMaxSmallLdlt, stack pivots); larger sets take the padded LDLT of all rows.
+constexpr int kMaxSmallLdlt = 96;
+
+// Solve S y = b for the symmetric positive semi-definite n x n top-left corner of S (which
+// it overwrites) by an LDL^T with diagonal pivoting, in place and allocation-free. Pivots
+// below eps n max|diag| end the factorisation (the rest of S is then ~0, rank deficient) and
+// their components of y are 0: a solution when b is in the range, which the caller's KKT
+// check verifies. (Callgrind, the twiddle of bench_sim: the padded rows x rows LDLT of the
+// degenerate vertices took 45 % of the controller's instructions.) \return false if not finite.
+bool small_psd_solve(Eigen::MatrixXd& S, int n, const Eigen::VectorXd& b, Eigen::VectorXd& y) {
+  std::array<int, kMaxSmallLdlt> perm{};
+  double dmax = 0.0;
+  for (int i = 0; i < n; ++i) dmax = std::max(dmax, std::abs(S(i, i)));
+  const double cutoff = std::numeric_limits<double>::epsilon() * static_cast<double>(n) * dmax;
+  int rank = n;
+  for (int k = 0; k < n; ++k) {
+    int p = k;
+    for (int i = k + 1; i < n; ++i) {
+      if (S(i, i) > S(p, p)) p = i;
+    }
+    perm[static_cast<size_t>(k)] = p;
+    if (p != k) {
+      S.row(k).head(n).swap(S.row(p).head(n));
+      S.col(k).head(n).swap(S.col(p).head(n));
+    }
+    const double d = S(k, k);
+    if (!(d > cutoff)) {
+      rank = k;
+      for (int i = k + 1; i < n; ++i) perm[static_cast<size_t>(i)] = i;
+      break;
+    }
+    for (int i = k + 1; i < n; ++i) S(i, k) /= d;  // L(i, k)
+    for (int j = k + 1; j < n; ++j) {
+      const double skj = S(k, j);  // d L(j, k), still the unscaled row
+      for (int i = j; i < n; ++i) S(i, j) -= S(i, k) * skj;
+      for (int i = j + 1; i < n; ++i) S(j, i) = S(i, j);  // keep the full symmetric storage
+    }
+  }
+  for (int i = 0; i < n; ++i) y[i] = b[i];
+  for (int k = 0; k < n; ++k) std::swap(y[k], y[perm[static_cast<size_t>(k)]]);
+  for (int k = 0; k < rank; ++k) {
+    for (int i = k + 1; i < n; ++i) y[i] -= S(i, k) * y[k];
+  }
+  for (int k = 0; k < n; ++k) y[k] = k < rank ? y[k] / S(k, k) : 0.0;
+  for (int k = rank - 1; k >= 0; --k) {
+    for (int i = k + 1; i < n; ++i) y[k] -= S(i, k) * y[i];
+  }
+  for (int k = n - 1; k >= 0; --k) std::swap(y[k], y[perm[static_cast<size_t>(k)]]);
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(y[i])) return false;
+  }
+  return true;
+}
 
 double clamp_inf(double v) {
   if (v >= OSQP_INFTY) return OSQP_INFTY;
@@ -70,9 +130,12 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
   if (s.max_polish_solves < 0) bad("max_polish_solves must be >= 0");
   if (!(s.check_tolerance >= 0.0) || !(s.balance_tolerance >= 0.0)) bad("tolerances must be >= 0");
   if (s.num_linear_rows < 0) bad("num_linear_rows must be >= 0, got " + std::to_string(s.num_linear_rows));
+  if (!(s.soft_row_cost > 0.0) || !std::isfinite(s.soft_row_cost)) bad("soft_row_cost must be finite and > 0");
 
   nc_ = grasp.num_contacts();
   m_ = grasp.num_forces();
+  cone_mu_.assign(static_cast<size_t>(grasp.num_contacts()), kNaN);  // NaN: never filled
+  cone_mu_t_.assign(static_cast<size_t>(grasp.num_contacts()), kNaN);
   for (int i = 0; i < nc_; ++i) {
     models_.push_back(grasp.contact(i).model());
     offset_.push_back(grasp.offset(i));
@@ -82,7 +145,9 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
   }
   erow_ = rows_;
   ne_ = s.num_linear_rows;
-  rows_ += ne_;
+  ns_ = s.soft_linear_rows && ne_ > 0 ? 1 : 0;
+  rows_ += ns_ ? 2 * ne_ + 1 : ne_;
+  if (ns_) srow_ = erow_ + 2 * ne_;
   D_.setZero(ne_, m_);
   dlo_ = Eigen::VectorXd::Constant(ne_, -std::numeric_limits<double>::infinity());
   dhi_ = Eigen::VectorXd::Constant(ne_, std::numeric_limits<double>::infinity());
@@ -116,8 +181,6 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
   Gt_.setZero(m_, 6);
   qr_ = Eigen::ColPivHouseholderQR<Eigen::MatrixXd>(m_, 6);
   qr_.setThreshold(s.rank_tolerance);
-  Q_.setZero(m_, m_);
-  ws_.setZero(m_);
   lam_p_.setZero(m_);
   lam_.setZero(m_);
   lam_last_.setZero(m_);
@@ -135,27 +198,30 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
   qr_.compute(Gt_);
   r_ = static_cast<int>(qr_.rank());
   k_ = m_ - r_;
-  A_.setZero(rows_, k_);
+  Q_.setZero(m_, k_ + 1);
+  ws_.setZero(k_ + 1);
+  nv_ = k_ + ns_;
+  A_.setZero(rows_, nv_);
   WN_.setZero(m_, k_);
-  P_.setZero(k_, k_);
-  Pvals_.setZero(k_ * (k_ + 1) / 2);
-  q_.setZero(k_);
-  z0_.setZero(k_);
+  P_.setZero(nv_, nv_);
+  Pvals_.setZero(nv_ * (nv_ + 1) / 2);
+  q_.setZero(nv_);
+  z0_.setZero(nv_);
   // Factorise once (identity) rather than move-assign a sized but never-computed LLT or
   // LDLT: that copies an uninitialised ComputationInfo (UBSan, issue 12 item 9).
-  llt_.compute(Eigen::MatrixXd::Identity(k_, k_));
-  ldlt_.compute(Eigen::MatrixXd::Identity(k_, k_));
-  AS_.setZero(k_, k_);
-  PiAS_.setZero(k_, k_);
-  S_.setZero(k_, k_);
-  rhs_.setZero(k_);
-  ys_.setZero(k_);
-  zp_.setZero(k_);
-  Piq_.setZero(k_);
+  llt_.compute(Eigen::MatrixXd::Identity(nv_, nv_));
+  ldlt_.compute(Eigen::MatrixXd::Identity(nv_, nv_));
+  AS_.setZero(nv_, nv_);
+  PiAS_.setZero(nv_, nv_);
+  S_.setZero(nv_, nv_);
+  rhs_.setZero(nv_);
+  ys_.setZero(nv_);
+  zp_.setZero(nv_);
+  Piq_.setZero(nv_);
   Az_.setZero(rows_);
   y_full_.setZero(rows_);
   ldlt_big_.compute(Eigen::MatrixXd::Identity(rows_, rows_));
-  PiAS_big_.setZero(k_, rows_);
+  PiAS_big_.setZero(nv_, rows_);
   S_big_.setZero(rows_, rows_);
   rhs_big_.setZero(rows_);
   ys_big_.setZero(rows_);
@@ -169,8 +235,10 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
   decompose(grasp, Wrench::Zero());
   fill_cone_rows(grasp);
   const auto N = Q_.rightCols(k_);
-  A_ = C_ * N;
-  P_ = N.transpose() * Wdiag_.asDiagonal() * N;
+  A_.leftCols(k_) = C_ * N;
+  fill_soft_column();
+  P_.topLeftCorner(k_, k_) = N.transpose() * Wdiag_.asDiagonal() * N;
+  if (ns_) P_(k_, k_) = kSoftQuadratic;
   for (int i = 0; i < rows_; ++i) {
     l_[i] = -OSQP_INFTY;
     u_[i] = OSQP_INFTY;
@@ -178,7 +246,7 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
 
   // Dense patterns: P upper triangle (column-major), A full (column-major).
   Pp_.push_back(0);
-  for (int c = 0; c < k_; ++c) {
+  for (int c = 0; c < nv_; ++c) {
     for (int r = 0; r <= c; ++r) {
       Pi_.push_back(r);
       Px0_.push_back(P_(r, c));
@@ -186,7 +254,7 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
     Pp_.push_back(static_cast<long long>(Pi_.size()));
   }
   Ap_.push_back(0);
-  for (int c = 0; c < k_; ++c) {
+  for (int c = 0; c < nv_; ++c) {
     for (int r = 0; r < rows_; ++r) {
       Ai_.push_back(r);
       Ax0_.push_back(A_(r, c));
@@ -194,21 +262,21 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
     Ap_.push_back(static_cast<long long>(Ai_.size()));
   }
   csc Pm{}, Am{};
-  Pm.m = Pm.n = k_;
+  Pm.m = Pm.n = nv_;
   Pm.nzmax = static_cast<c_int>(Px0_.size());
   Pm.nz = -1;
   Pm.x = Px0_.data();
   Pm.i = Pi_.data();
   Pm.p = Pp_.data();
   Am.m = rows_;
-  Am.n = k_;
+  Am.n = nv_;
   Am.nzmax = static_cast<c_int>(Ax0_.size());
   Am.nz = -1;
   Am.x = Ax0_.data();
   Am.i = Ai_.data();
   Am.p = Ap_.data();
   OSQPData data{};
-  data.n = k_;
+  data.n = nv_;
   data.m = rows_;
   data.P = &Pm;
   data.A = &Am;
@@ -259,11 +327,16 @@ bool ForceDistribution::compatible(const Grasp& grasp) const noexcept {
 
 void ForceDistribution::fill_cone_rows(const Grasp& grasp) noexcept {
   // C: per contact, its unit-norm pyramid rows (A_i lambda_i <= 0, friction_cone.hpp)
-  // then e_n (the normal-force row). Only the mu's enter, but recomputing is cheap.
+  // then e_n (the normal-force row). Only the mu's enter: a contact whose mu and
+  // mu_torsion are those of the last fill keeps its rows.
   const int L = settings_.cone_sides;
   const double Ld = static_cast<double>(L);
   for (int i = 0; i < nc_; ++i) {
     const Contact& c = grasp.contact(i);
+    const size_t ui = static_cast<size_t>(i);
+    if (c.mu() == cone_mu_[ui] && c.mu_torsion() == cone_mu_t_[ui]) continue;
+    cone_mu_[ui] = c.mu();
+    cone_mu_t_[ui] = c.mu_torsion();
     const int ro = row_offset_[static_cast<size_t>(i)];
     const int o = offset_[static_cast<size_t>(i)];
     if (c.model() != ContactModel::kFrictionless) {
@@ -294,7 +367,22 @@ void ForceDistribution::fill_cone_rows(const Grasp& grasp) noexcept {
     const double n = row.norm();
     dnorm_[e] = n > 0.0 ? n : 1.0;
     row /= dnorm_[e];
+    if (ns_) C_.row(erow_ + ne_ + e) = row;  // the lower side of a soft row: the same row
   }
+}
+
+void ForceDistribution::fill_soft_column() noexcept {
+  // Column k_ of A (the slack s): -s on the upper side, +s on the lower side (rows scaled
+  // by 1/dnorm like D), and s >= 0.
+  if (!ns_) return;
+  for (int e = 0; e < ne_; ++e) {
+    A_(erow_ + e, k_) = -1.0 / dnorm_[e];
+    A_(erow_ + ne_ + e, k_) = 1.0 / dnorm_[e];
+  }
+  // s >= 0 as soft_row_cost s >= 0: its multiplier is then of order one (soft_row_cost less
+  // what the rows take of it, over soft_row_cost), like the other rows', which ADMM with
+  // one rho needs to converge.
+  A_(srow_, k_) = settings_.soft_row_cost;
 }
 
 bool ForceDistribution::set_linear_rows(const Eigen::Ref<const Eigen::MatrixXd>& D,
@@ -310,14 +398,20 @@ bool ForceDistribution::set_linear_rows(const Eigen::Ref<const Eigen::MatrixXd>&
   return true;
 }
 
-double ForceDistribution::linear_row_slack(const Eigen::VectorXd& lam, double tol, bool& ok) const noexcept {
+double ForceDistribution::linear_row_slack(const Eigen::VectorXd& lam, double tol, bool& ok,
+                                           double& violation) const noexcept {
   // In D's units; a row is violated when it leaves its bounds by more than tol per unit
   // norm (the same slack as the cones: the rows are unit-norm in the QP).
   double slack = std::numeric_limits<double>::infinity();
+  violation = 0.0;
   for (int e = 0; e < ne_; ++e) {
     const double v = D_.row(e).dot(lam);
-    slack = std::min(slack, std::min(dhi_[e] - v, v - dlo_[e]));
-    if (v - dhi_[e] > tol * dnorm_[e] || dlo_[e] - v > tol * dnorm_[e]) ok = false;
+    const double se = std::min(dhi_[e] - v, v - dlo_[e]);
+    slack = std::min(slack, se);
+    if (-se > tol * dnorm_[e]) {
+      violation = std::max(violation, -se);
+      if (!ns_) ok = false;
+    }
   }
   return slack;
 }
@@ -330,13 +424,18 @@ bool ForceDistribution::decompose(const Grasp& grasp, const Wrench& w) noexcept 
   Gt_.array().colwise() *= sigma_.array();  // G diag(sigma): scaled components
   qr_.compute(Gt_);
   if (static_cast<int>(qr_.rank()) != r_) return false;
-  qr_.householderQ().evalTo(Q_, ws_);
   const auto& perm = qr_.colsPermutation().indices();
   for (int j = 0; j < 6; ++j) pw_[j] = w[perm[j]];
   y_.setZero();
   y_.head(r_) = -pw_.head(r_);
   qr_.matrixQR().topLeftCorner(r_, r_).triangularView<Eigen::Upper>().transpose().solveInPlace(y_.head(r_));
-  lam_p_.noalias() = Q_.leftCols(r_).lazyProduct(y_.head(r_));
+  // Q [y 0; 0 I_k] in one pass of the reflectors: lambda_p = Q_1 y and N = Q_2, without
+  // forming the m x m Q (which cost as much as the QR itself, callgrind).
+  Q_.setZero();
+  Q_.col(0).head(r_) = y_.head(r_);
+  Q_.bottomRightCorner(k_, k_).setIdentity();
+  qr_.householderQ().applyThisOnTheLeft(Q_, ws_);  // ws_ has k + 1 entries: no resize
+  lam_p_ = Q_.col(0);
   return true;
 }
 
@@ -354,6 +453,7 @@ void ForceDistribution::finish(ForceStatus status, std::chrono::steady_clock::ti
     result_.forces.setConstant(kNaN);
     result_.margin = kNaN;
     result_.row_slack = kNaN;
+    result_.row_violation = kNaN;
     last_failed_ = true;
   }
   result_.solve_time_us =
@@ -405,6 +505,7 @@ const ForceDistributionResult& ForceDistribution::solve(
   }
   fill_cone_rows(grasp);
 
+  double s_val = 0.0;  // the slack of the soft rows at the answer
   if (k_ == 0) {
     lam_ = lam_p_;
   } else {
@@ -415,9 +516,13 @@ const ForceDistributionResult& ForceDistribution::solve(
       const int o = offset_[static_cast<size_t>(i)];
       const int nr = pyr_rows_[static_cast<size_t>(i)] + 1;
       const int sz = num_components(models_[static_cast<size_t>(i)]);
-      A_.middleRows(ro, nr).noalias() = C_.block(ro, o, nr, sz).lazyProduct(N.middleRows(o, sz));
+      A_.block(ro, 0, nr, k_).noalias() = C_.block(ro, o, nr, sz).lazyProduct(N.middleRows(o, sz));
     }
-    if (ne_ > 0) A_.middleRows(erow_, ne_).noalias() = C_.middleRows(erow_, ne_).lazyProduct(N);
+    if (ne_ > 0) A_.block(erow_, 0, ne_, k_).noalias() = C_.middleRows(erow_, ne_).lazyProduct(N);
+    if (ns_) {
+      A_.block(erow_ + ne_, 0, ne_, k_) = A_.block(erow_, 0, ne_, k_);
+      fill_soft_column();
+    }
     // Bounds: C (lambda_p + N z) <= -margin on the faces, f_min <= f_n <= f_max.
     for (int i = 0; i < nc_; ++i) {
       const int ro = row_offset_[static_cast<size_t>(i)];
@@ -436,15 +541,28 @@ const ForceDistributionResult& ForceDistribution::solve(
     }
     for (int e = 0; e < ne_; ++e) {
       const double cp = C_.row(erow_ + e).dot(lam_p_);
-      l_[erow_ + e] = clamp_inf(dlo_[e] / dnorm_[e] - cp);
-      u_[erow_ + e] = clamp_inf(dhi_[e] / dnorm_[e] - cp);
+      if (ns_) {
+        // Soft: D lambda - s <= hi and D lambda + s >= lo, each one-sided.
+        l_[erow_ + e] = -OSQP_INFTY;
+        u_[erow_ + e] = clamp_inf(dhi_[e] / dnorm_[e] - cp);
+        l_[erow_ + ne_ + e] = clamp_inf(dlo_[e] / dnorm_[e] - cp);
+        u_[erow_ + ne_ + e] = OSQP_INFTY;
+      } else {
+        l_[erow_ + e] = clamp_inf(dlo_[e] / dnorm_[e] - cp);
+        u_[erow_ + e] = clamp_inf(dhi_[e] / dnorm_[e] - cp);
+      }
     }
-    // Cost: 1/2 z^T (N^T W N) z - (N^T W lambda_d)^T z.
+    if (ns_) {
+      l_[srow_] = 0.0;
+      u_[srow_] = OSQP_INFTY;
+    }
+    // Cost: 1/2 z^T (N^T W N) z - (N^T W lambda_d)^T z (+ soft_row_cost s + 1/2 s^2).
     tmp_m_ = Wdiag_.cwiseProduct(lam_d_);
-    q_.noalias() = -(N.transpose().lazyProduct(tmp_m_));
+    q_.head(k_).noalias() = -(N.transpose().lazyProduct(tmp_m_));
+    if (ns_) q_[k_] = settings_.soft_row_cost;
     if (!uniform_weights_) {
       WN_.noalias() = Wdiag_.asDiagonal() * N;
-      P_.noalias() = N.transpose().lazyProduct(WN_);
+      P_.topLeftCorner(k_, k_).noalias() = N.transpose().lazyProduct(WN_);
     }
     llt_.compute(P_);
     Piq_ = q_;
@@ -452,7 +570,8 @@ const ForceDistributionResult& ForceDistribution::solve(
     // Warm start point: the last good forces in the new null space.
     if (has_last_) {
       tmp_m_ = lam_last_ - lam_p_;
-      z0_.noalias() = N.transpose().lazyProduct(tmp_m_);
+      z0_.head(k_).noalias() = N.transpose().lazyProduct(tmp_m_);
+      if (ns_) z0_[k_] = s_last_;
     } else {
       z0_.setZero();
     }
@@ -538,7 +657,8 @@ const ForceDistributionResult& ForceDistribution::solve(
     result_.osqp_status = static_cast<int>(st);
     if (done) {
       lam_ = lam_p_;
-      lam_.noalias() += N.lazyProduct(zp_);
+      lam_.noalias() += N.lazyProduct(zp_.head(k_));
+      if (ns_) s_val = zp_[k_];
       result_.polished = true;
       result_.active_constraints = n_act_;
     } else {
@@ -557,7 +677,7 @@ const ForceDistributionResult& ForceDistribution::solve(
         // with its margin (possibly < 0) so the caller sees how far it got.
         lam_ = lam_p_;
         if (ran) lam_.noalias() += N.lazyProduct(Eigen::Map<const Eigen::VectorXd>(ws(work_)->solution->x, k_));
-        else lam_.noalias() += N.lazyProduct(z0_);
+        else lam_.noalias() += N.lazyProduct(z0_.head(k_));
         report_iterate(grasp, w);
         finish(status, t0);
         return result_;
@@ -568,6 +688,7 @@ const ForceDistributionResult& ForceDistribution::solve(
       }
       lam_ = lam_p_;
       lam_.noalias() += N.lazyProduct(Eigen::Map<const Eigen::VectorXd>(ws(work_)->solution->x, k_));
+      if (ns_) s_val = ws(work_)->solution->x[k_];
       y_full_ = Eigen::Map<const Eigen::VectorXd>(ws(work_)->solution->y, rows_);
       n_act_ = 0;  // nothing verified to reuse
     }
@@ -589,7 +710,7 @@ const ForceDistributionResult& ForceDistribution::solve(
     if (zero_width_deviation(c, li) > tol || li[0] < f_min - tol || li[0] > f_max + tol) ok = false;
   }
   if (margin < -tol || !lam_out_.allFinite()) ok = false;
-  result_.row_slack = linear_row_slack(lam_out_, tol, ok);
+  result_.row_slack = linear_row_slack(lam_out_, tol, ok, result_.row_violation);
   if (!ok) {
     // Without internal forces (k = 0) the balancing forces are unique: if they leave a
     // cone or a bound, no forces can do better, and that is infeasibility, not a check
@@ -601,6 +722,7 @@ const ForceDistributionResult& ForceDistribution::solve(
   result_.forces = lam_out_;
   result_.margin = margin;
   lam_last_ = lam_;
+  s_last_ = std::max(0.0, s_val);
   has_last_ = true;
   last_failed_ = false;
   if (k_ > 0) {
@@ -621,7 +743,7 @@ void ForceDistribution::push_to_osqp() noexcept {
     err = osqp_update_A(ws(work_), A_.data(), OSQP_NULL, static_cast<c_int>(A_.size()));
   } else {
     int idx = 0;
-    for (int c = 0; c < k_; ++c)
+    for (int c = 0; c < nv_; ++c)
       for (int r = 0; r <= c; ++r) Pvals_[idx++] = P_(r, c);
     err = osqp_update_P_A(ws(work_), Pvals_.data(), OSQP_NULL, static_cast<c_int>(Pvals_.size()),
                           A_.data(), OSQP_NULL, static_cast<c_int>(A_.size()));
@@ -656,8 +778,8 @@ bool ForceDistribution::select_active_from_osqp() noexcept {
   // active rows than variables; keep the k with the largest multipliers, a basis of
   // the vertex by Caratheodory when OSQP's y is near optimal. The rows left out are
   // still checked for feasibility by polish().
-  if (n_act_ > k_) {
-    for (int a = 0; a < k_; ++a) {
+  if (n_act_ > nv_) {
+    for (int a = 0; a < nv_; ++a) {
       int best = a;
       for (int b = a + 1; b < n_act_; ++b) {
         if (std::abs(y[act_idx_[static_cast<size_t>(b)]]) > std::abs(y[act_idx_[static_cast<size_t>(best)]])) best = b;
@@ -665,7 +787,7 @@ bool ForceDistribution::select_active_from_osqp() noexcept {
       std::swap(act_idx_[static_cast<size_t>(a)], act_idx_[static_cast<size_t>(best)]);
       std::swap(act_sign_[static_cast<size_t>(a)], act_sign_[static_cast<size_t>(best)]);
     }
-    n_act_ = k_;
+    n_act_ = nv_;
   }
   return true;
 }
@@ -690,7 +812,7 @@ bool ForceDistribution::polish() noexcept {
 
 bool ForceDistribution::polish_once() noexcept {
   const int n = n_act_;
-  const bool big = n > k_;
+  const bool big = n > nv_;
   Eigen::MatrixXd& PiAS = big ? PiAS_big_ : PiAS_;
   Eigen::MatrixXd& S = big ? S_big_ : S_;
   Eigen::VectorXd& rhs = big ? rhs_big_ : rhs_;
@@ -701,15 +823,20 @@ bool ForceDistribution::polish_once() noexcept {
     col = A_.row(i).transpose();
     llt_.solveInPlace(col);
   }
-  S.setIdentity();
-  rhs.setZero();
+  const bool small = big && n <= kMaxSmallLdlt;  // reads only the n x n corner
+  if (!small) {
+    S.setIdentity();
+    rhs.setZero();
+  }
   for (int a = 0; a < n; ++a) {
     const int i = act_idx_[static_cast<size_t>(a)];
     for (int b = 0; b < n; ++b) S(a, b) = A_.row(i).dot(PiAS.col(b));
     const double target = act_sign_[static_cast<size_t>(a)] > 0 ? u_[i] : l_[i];
     rhs[a] = -A_.row(i).dot(Piq_) - target;
   }
-  if (big) {
+  if (small) {
+    if (!small_psd_solve(S, n, rhs, ys)) return false;
+  } else if (big) {
     ldlt_big_.compute(S);
     if (ldlt_big_.info() != Eigen::Success) return false;
     ys = ldlt_big_.solve(rhs);
@@ -780,7 +907,7 @@ bool ForceDistribution::polish_degenerate() noexcept {
       act_sign_[static_cast<size_t>(a)] = act_sign_[static_cast<size_t>(a + 1)];
     }
     n_act_ = n - 1;
-    if (polish() || (n_act_ > k_ && polish_degenerate())) return true;
+    if (polish() || (n_act_ > nv_ && polish_degenerate())) return true;
     // Restore the row at its place.
     for (int a = n - 1; a > skip; --a) {
       act_idx_[static_cast<size_t>(a)] = act_idx_[static_cast<size_t>(a - 1)];
@@ -802,7 +929,7 @@ bool ForceDistribution::polish_with_steps() noexcept {
   // often, never accept a wrong point.
   for (int step = 0;; ++step) {
     if (polish()) return true;
-    if (n_act_ > k_ && n_act_ <= k_ + 2 && polish_degenerate()) return true;
+    if (n_act_ > nv_ && n_act_ <= nv_ + 2 && polish_degenerate()) return true;
     if (step >= settings_.max_active_set_steps) return false;
     if (worst_dual_ >= 0) {
       for (int a = worst_dual_; a + 1 < n_act_; ++a) {
@@ -834,7 +961,7 @@ void ForceDistribution::report_iterate(const Grasp& grasp, const Wrench& w) noex
   result_.forces = lam_out_;
   result_.margin = margin;
   bool ok = true;
-  result_.row_slack = linear_row_slack(lam_out_, 0.0, ok);
+  result_.row_slack = linear_row_slack(lam_out_, 0.0, ok, result_.row_violation);
 }
 
 bool ForceDistribution::iterate_passes(const Grasp& grasp, const Wrench& w, double f_min, double f_max) noexcept {
@@ -851,7 +978,8 @@ bool ForceDistribution::iterate_passes(const Grasp& grasp, const Wrench& w, doub
     if (!in_friction_cone(c, li, tol) || li[0] < f_min - tol || li[0] > f_max + tol) return false;
   }
   bool ok = tmp_m_.allFinite();
-  linear_row_slack(tmp_m_, tol, ok);
+  double violation = 0.0;
+  linear_row_slack(tmp_m_, tol, ok, violation);
   return ok;
 }
 
@@ -875,6 +1003,7 @@ bool ForceDistribution::polish_budget_left() noexcept {
 
 void ForceDistribution::reset_warm_start() noexcept {
   has_last_ = false;
+  s_last_ = 0.0;
   last_failed_ = true;
   y_last_.setZero();
 }

@@ -193,7 +193,9 @@ void SimulatedHand::record_status(const ControllerStatus& s) {
         {"status_near_singular", {kNumFingers}},
         // issue 14: the tendon-aware distribution's slack and fallback
         {"status_tendon_slack", {}}, {"status_tendon_rows_dropped", {}},
-        {"status_tendon_rows_dropped_ticks", {}}};
+        {"status_tendon_rows_dropped_ticks", {}},
+        // issue 14 (soft rows): the largest exceedance of a tendon limit
+        {"status_tendon_violation", {}}, {"status_tendon_violation_ticks", {}}};
     for (const auto& [name, shape] : fields) status_channels_.push_back(r.add(name, shape));
   }
   // Rows of ticks without a status are NaN; a second status in one tick replaces the first.
@@ -254,6 +256,8 @@ void SimulatedHand::record_status(const ControllerStatus& s) {
   scalar(s.tendon_slack);
   scalar(s.tendon_rows_dropped ? 1.0 : 0.0);
   scalar(static_cast<double>(s.tendon_rows_dropped_ticks));
+  scalar(s.tendon_violation);
+  scalar(static_cast<double>(s.tendon_violation_ticks));
 }
 
 void SimulatedHand::record(const TendonVector& sent, int mode, const Eigen::Vector3d& force_world,

@@ -431,3 +431,51 @@ TEST(GraspController, Issue14TendonRowsKeepTheCommandUnderTmaxLessTheMargin) {
 
 }  // namespace
 }  // namespace dexhand
+
+namespace dexhand {
+namespace {
+
+TEST(GraspController, Issue14SoftTendonRowsExceedTheCeilingLeastInOneSolve) {
+  // A ceiling no distribution can keep (T_max - margin 0.5 N above the pretension, below
+  // what holding the sphere takes): hard rows (tendon_rows = 2) make the QP infeasible,
+  // and the forces are solved again without them, so the tendons get what the 4 N grip
+  // asks for. Soft rows (1): every tick one feasible solve, no rows dropped, the largest
+  // exceedance reported (tendon_violation, on every tick here), and the commanded peak
+  // tension lower than with the rows dropped and within what was reported (+ the one-tick
+  // lag of the internal-force correction, 0.5 N as in the test above).
+  auto run = [](int rows, double& t_peak, std::int64_t& dropped, std::int64_t& violated, std::int64_t& failures,
+                double& violation_max) {
+    ControllerConfig cfg = test_config();
+    cfg.tendon_rows = rows;
+    cfg.tendon_margin = 50.0 - cfg.pretension - 0.5;
+    Loop loop(cfg);
+    loop.ctrl.set_mode(Mode::kHold);
+    loop.ctrl.set_grip(4.0);
+    t_peak = violation_max = 0.0;
+    for (int k = 0; k < 400; ++k) {
+      loop.tick();
+      ASSERT_EQ(loop.ctrl.status().faults, 0u) << "tick " << k << " rows " << rows;
+      if (k < 50) continue;
+      t_peak = std::max(t_peak, loop.ctrl.command().tension.maxCoeff());
+      violation_max = std::max(violation_max, loop.ctrl.status().tendon_violation);
+    }
+    dropped = loop.ctrl.status().tendon_rows_dropped_ticks;
+    violated = loop.ctrl.status().tendon_violation_ticks;
+    failures = loop.ctrl.status().qp_failures;
+  };
+  double hard_peak = 0.0, soft_peak = 0.0, hard_v = 0.0, soft_v = 0.0;
+  std::int64_t hard_dropped = 0, soft_dropped = 0, hard_violated = 0, soft_violated = 0, hard_fail = 0, soft_fail = 0;
+  run(2, hard_peak, hard_dropped, hard_violated, hard_fail, hard_v);
+  run(1, soft_peak, soft_dropped, soft_violated, soft_fail, soft_v);
+  const double ceiling = ControllerConfig().pretension + 0.5;
+  EXPECT_GT(hard_dropped, 300) << "the ceiling must be out of reach";
+  EXPECT_EQ(soft_dropped, 0);
+  EXPECT_EQ(soft_fail, 0);
+  EXPECT_GT(soft_violated, 300);
+  EXPECT_GT(soft_v, 0.0);
+  EXPECT_LT(soft_peak, hard_peak - 1.0) << "soft " << soft_peak << " N, rows dropped " << hard_peak << " N";
+  EXPECT_LT(soft_peak, ceiling + soft_v + 0.5);
+}
+
+}  // namespace
+}  // namespace dexhand

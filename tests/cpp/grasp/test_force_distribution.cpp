@@ -557,3 +557,185 @@ TEST(ForceDistribution, Issue14PolishedAnswerWithRowsEqualsOsqpRunToATightTolera
 
 }  // namespace
 }  // namespace dexhand
+
+// ---- issue 14: soft linear rows (one slack s, the largest exceedance, exact penalty) ----
+
+#include "dexhand/control/force_distribution_bank.hpp"
+#include "dexhand/grasp/exact_lp.hpp"
+
+namespace dexhand {
+namespace {
+
+TEST(ForceDistribution, Issue14SoftRowHasTheClosedFormLeastExceedance) {
+  // The squeeze of Issue14ALinearRowCapsTheSqueezeAtItsBound. A reachable row (2 f_n,0 <=
+  // 6): soft = hard, 3 N on both and no exceedance. An unreachable one (2 f_n,0 <= 0.1
+  // with f_min 0.1): the hard QP is infeasible; the soft one gives the least exceedance,
+  // closed form f_n = f_min = 0.1, exceedance 2 * 0.1 - 0.1 = 0.1 (D's units).
+  const Grasp g(equator_contacts(2, 0.5));
+  ForceDistributionSettings s = det();
+  s.num_linear_rows = 1;
+  s.soft_linear_rows = true;
+  ForceDistribution fd(g, s);
+  EXPECT_TRUE(fd.soft_rows());
+  EXPECT_EQ(fd.num_variables(), 2);  // the squeeze and the slack
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(6);
+  d[0] = d[3] = 5.0;
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(1, 6);
+  D(0, 0) = 2.0;
+  ASSERT_TRUE(fd.set_linear_rows(D, Eigen::VectorXd::Constant(1, -1e300), Eigen::VectorXd::Constant(1, 6.0)));
+  const ForceDistributionResult& r = fd.solve(g, Wrench::Zero(), 0.1, 20.0, d);
+  expect_valid(g, r, Wrench::Zero(), 0.1, 20.0);
+  EXPECT_NEAR(r.forces[0], 3.0, 1e-7);
+  EXPECT_NEAR(r.forces[3], 3.0, 1e-7);
+  EXPECT_EQ(r.row_violation, 0.0);
+  ASSERT_TRUE(fd.set_linear_rows(D, Eigen::VectorXd::Constant(1, -1.0), Eigen::VectorXd::Constant(1, 0.1)));
+  const ForceDistributionResult& ri = fd.solve(g, Wrench::Zero(), 0.1, 20.0, d);
+  expect_valid(g, ri, Wrench::Zero(), 0.1, 20.0);
+  EXPECT_NEAR(ri.forces[0], 0.1, 1e-7);
+  EXPECT_NEAR(ri.forces[3], 0.1, 1e-7);
+  EXPECT_NEAR(ri.row_violation, 0.1, 1e-7);
+  EXPECT_NEAR(ri.row_slack, -0.1, 1e-7);
+  // The same from the lower side: 2 f_n,0 >= 50 with f_max 20: f_n = 20, exceedance 10.
+  ASSERT_TRUE(fd.set_linear_rows(D, Eigen::VectorXd::Constant(1, 50.0), Eigen::VectorXd::Constant(1, 1e300)));
+  const ForceDistributionResult& rl = fd.solve(g, Wrench::Zero(), 0.1, 20.0, d);
+  expect_valid(g, rl, Wrench::Zero(), 0.1, 20.0);
+  EXPECT_NEAR(rl.forces[0], 20.0, 1e-6);
+  EXPECT_NEAR(rl.row_violation, 10.0, 1e-6);
+  ForceDistributionSettings bad = s;
+  bad.soft_row_cost = 0.0;
+  EXPECT_THROW(ForceDistribution(g, bad), std::invalid_argument);
+}
+
+// The least largest exceedance of the rows over the forces that balance w within the
+// pyramids and bounds, by an exact rational LP (cddlib, exact_lp.hpp): variables [lambda; s],
+// maximise -s subject to G lambda = -w, the inscribed pyramid faces, f_min <= f_n <= f_max,
+// D lambda - s <= hi, lo - D lambda - s <= 0, s >= 0.
+double least_exceedance(const Grasp& g, const Wrench& w, double f_min, double f_max, int L,
+                        const Eigen::MatrixXd& D, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+  const int m = g.num_forces(), n = m + 1, nc = g.num_contacts(), ne = static_cast<int>(D.rows());
+  ExactLp lp;
+  lp.c = Eigen::VectorXd::Zero(n);
+  lp.c[m] = -1.0;
+  lp.A_eq = Eigen::MatrixXd::Zero(6, n);
+  lp.A_eq.leftCols(m) = g.grasp_matrix();
+  lp.b_eq = -w;
+  const int rows = nc * (L + 2) + 2 * ne + 1;
+  lp.A_in = Eigen::MatrixXd::Zero(rows, n);
+  lp.b_in = Eigen::VectorXd::Zero(rows);
+  int r = 0;
+  for (int i = 0; i < nc; ++i) {
+    const int o = g.offset(i);
+    const double slope = g.contact(i).mu() * std::cos(M_PI / L);
+    for (int k = 0; k < L; ++k) {
+      const double th = 2.0 * M_PI * (k + 0.5) / L;
+      lp.A_in(r, o) = -slope;
+      lp.A_in(r, o + 1) = std::cos(th);
+      lp.A_in(r, o + 2) = std::sin(th);
+      ++r;
+    }
+    lp.A_in(r, o) = -1.0;
+    lp.b_in[r++] = -f_min;
+    lp.A_in(r, o) = 1.0;
+    lp.b_in[r++] = f_max;
+  }
+  for (int e = 0; e < ne; ++e) {
+    lp.A_in.row(r).head(m) = D.row(e);
+    lp.A_in(r, m) = -1.0;
+    lp.b_in[r++] = hi[e];
+    lp.A_in.row(r).head(m) = -D.row(e);
+    lp.A_in(r, m) = -1.0;
+    lp.b_in[r++] = -lo[e];
+  }
+  lp.A_in(r, m) = -1.0;
+  const ExactLpSolution sol = solve_exact_lp(lp);
+  EXPECT_EQ(sol.status, ExactLpStatus::kOptimal);
+  return sol.status == ExactLpStatus::kOptimal ? sol.x_rounded[m] : std::numeric_limits<double>::quiet_NaN();
+}
+
+TEST(ForceDistribution, Issue14SoftRowsExceedAsLittleAsAnExactLpSaysAndEqualHardRowsWhereTheyAreMet) {
+  // The moving four-finger grasp of Issue14PolishedAnswerWithRowsEqualsOsqpRunToATightTolerance,
+  // its rows cutting into the unconstrained optimum (most ticks infeasible with hard rows).
+  // Soft rows: every tick is solved in one call; where the hard rows are feasible the
+  // forces are the hard-row optimum (exact penalty) and the exceedance 0; where not, the
+  // exceedance is the least one, from an exact rational LP (cddlib).
+  std::mt19937 rng(14);
+  std::normal_distribution<double> n;
+  const Grasp g0(testing::four_finger_contacts(0.6));
+  Grasp g = g0;
+  ForceDistributionSettings s = det();
+  s.num_linear_rows = 8;
+  ForceDistribution hard(g0, s);
+  ForceDistributionSettings ss = s;
+  ss.soft_linear_rows = true;
+  soft_row_solver_settings(ss);  // the bank's (force_distribution_bank.hpp)
+  ForceDistribution soft(g0, ss);
+  Eigen::MatrixXd D(8, 12);
+  for (int i = 0; i < D.size(); ++i) D.data()[i] = n(rng);
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(12);
+  for (int i = 0; i < 4; ++i) d[3 * i] = 4.0;
+  ASSERT_TRUE(hard.solve(g0, gravity(0.1), 0.2, 20.0, d).feasible);
+  const Eigen::VectorXd v = D * hard.result().forces;
+  const Eigen::VectorXd lo = v.array() - 1.0, hi = v.array() - 0.3;
+  ASSERT_TRUE(hard.set_linear_rows(D, lo, hi));
+  ASSERT_TRUE(soft.set_linear_rows(D, lo, hi));
+  int met = 0, exceeded = 0, verified = 0;
+  for (int k = 0; k < 60; ++k) {
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector3d p = g0.contact(i).point() + Eigen::Vector3d(0.001 * n(rng), 0.001 * n(rng), 0.001 * n(rng));
+      g.update_contact(i, p, -p);
+    }
+    const Wrench w = make_wrench(Eigen::Vector3d(0.2 * n(rng), 0.2 * n(rng), -1.0), Eigen::Vector3d::Zero());
+    const ForceDistributionResult h = hard.solve(g, w, 0.2, 20.0, d);
+    const ForceDistributionResult& r = soft.solve(g, w, 0.2, 20.0, d);
+    expect_valid(g, r, w, 0.2, 20.0);
+    verified += r.polished;
+    const Eigen::VectorXd vr = D * r.forces;
+    const double exceed = std::max(0.0, std::max((vr - hi).maxCoeff(), (lo - vr).maxCoeff()));
+    EXPECT_NEAR(r.row_violation, exceed > 1e-5 ? exceed : 0.0, 1e-9) << k;
+    if (h.feasible) {
+      ++met;
+      EXPECT_LT((r.forces - h.forces).cwiseAbs().maxCoeff(), 1e-7) << k;
+      EXPECT_EQ(r.row_violation, 0.0) << k;
+    } else {
+      ++exceeded;
+      const double ref = least_exceedance(g, w, 0.2, 20.0, s.cone_sides, D, lo, hi);
+      EXPECT_GT(ref, 1e-3) << k;  // the LP agrees that the rows cannot all be met
+      EXPECT_NEAR(r.row_violation, ref, 1e-6 * (1.0 + ref)) << k;
+    }
+  }
+  EXPECT_GE(met, 40);       // 50 of 60 at seed 14
+  EXPECT_GE(exceeded, 5);   // 10 of 60
+  EXPECT_GE(verified, 58);  // (nearly) every answer is the exact active-set optimum
+}
+
+TEST(ForceDistribution, Issue14SoftRowsAllocateNothing) {
+  const Grasp g0(testing::four_finger_contacts(0.6));
+  Grasp g = g0;
+  ForceDistributionSettings s = det();
+  s.num_linear_rows = 8;
+  s.soft_linear_rows = true;
+  soft_row_solver_settings(s);
+  ForceDistribution fd(g0, s);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n;
+  Eigen::MatrixXd D(8, 12);
+  for (int i = 0; i < D.size(); ++i) D.data()[i] = n(rng);
+  const Eigen::VectorXd lo = Eigen::VectorXd::Constant(8, -0.5), hi = Eigen::VectorXd::Constant(8, 0.5);
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(12);
+  for (int i = 0; i < 4; ++i) d[3 * i] = 4.0;
+  ASSERT_TRUE(fd.set_linear_rows(D, lo, hi));
+  ASSERT_TRUE(fd.solve(g0, gravity(0.1), 0.2, 20.0, d).feasible);
+  testing::AllocationCounter counter;
+  for (int k = 0; k < 200; ++k) {
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector3d p = g0.contact(i).point() + Eigen::Vector3d(0.001 * n(rng), 0.001 * n(rng), 0.0);
+      g.update_contact(i, p, -p);
+    }
+    fd.set_linear_rows(D, lo, hi);
+    fd.solve(g, gravity(0.1), 0.2, 20.0, d);
+  }
+  EXPECT_EQ(counter.count(), 0);
+}
+
+}  // namespace
+}  // namespace dexhand

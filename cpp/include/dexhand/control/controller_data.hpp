@@ -59,6 +59,10 @@ struct ControllerData {
   unsigned active_mask_prev = 0;
   /// This tick's tendon rows of the distribution (config.tendon_rows), per grasp finger.
   std::array<FingerForceRows, kNumFingers> tendon_rows{};
+  /// This tick's grasp_finger_bias per grasp finger in contact, computed once for the
+  /// tendon rows and reused by the finger law (valid where bias_mask has the finger).
+  std::array<GraspFingerBias, kNumFingers> finger_bias{};
+  unsigned bias_mask = 0;
 
   CommandShaperState shaper;
 };

@@ -84,4 +84,11 @@ void grasp_finger_law(const TickContext& ctx, const ControllerConfig& config, in
                       const FingerForces& correction, const JointVector& posture,
                       GraspFingerState& state, LawOutput& out) noexcept;
 
+/// grasp_finger_law() on terms grasp_finger_bias() computed earlier in this tick (with the
+/// same inputs), so that a caller that needed them first (the tendon rows of the
+/// distribution) does not compute them twice.
+/// @note Real-time safe: no allocation, no locks, no I/O.
+void grasp_finger_law(const TickContext& ctx, int f, const GraspFingerBias& bias,
+                      const FingerForces& correction, LawOutput& out) noexcept;
+
 }  // namespace dexhand

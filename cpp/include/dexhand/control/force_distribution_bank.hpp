@@ -29,6 +29,12 @@ struct ForceDistributionBankSettings {
   /// Each workspace gets kJointsPerFinger linear rows per finger (limits linear in the
   /// finger's contact force, FingerForceRows: the tendons'); false = cones and bounds only.
   bool finger_rows = false;
+  /// The finger rows are soft (ForceDistributionSettings::soft_linear_rows): one solve,
+  /// the least largest exceedance of a row when they cannot all be met
+  /// (BankSolve::row_violation). false: hard rows, and when they make the QP infeasible a
+  /// second solve without them (BankSolve::rows_dropped).
+  bool soft_rows = true;
+  double soft_row_cost = 100.0;  ///< N of objective per N of row exceedance (soft rows)
 };
 
 /// Limits on one finger's contact force F (palm frame, N) that are linear in it:
@@ -52,13 +58,22 @@ struct BankSolve {
   double solve_time_us = 0.0;  ///< the QP's own wall time (us)
   double margin = 0.0;         ///< N, 0 unless feasible
   double call_time_us = 0.0;   ///< wall time of the whole distribute() call (us)
-  /// The finger rows could not all be met: the forces are the distribution without them
-  /// (cones and bounds only), and some finger row (a tendon) is over its bound.
+  /// Hard rows (!soft_rows) that could not all be met: the forces are the distribution
+  /// without them (cones and bounds only), and some finger row (a tendon) is over its bound.
   bool rows_dropped = false;
+  /// The largest exceedance of a finger row's bounds by the returned forces (units of the
+  /// rows: N of tendon tension; >= 0, 0 when every row is met; 0 unless feasible). With
+  /// soft rows the least such exceedance the cones and bounds allow.
+  double row_violation = 0.0;
   /// min over the finger rows of the distance to the nearer bound, of the returned forces
   /// (units of the rows: N of tendon tension); negative when rows_dropped; +inf without rows.
   double row_slack = std::numeric_limits<double>::infinity();
 };
+
+/// The solver settings the bank gives a workspace with soft rows (adaptive rho on a count,
+/// more active-set steps and polish solves; see the .cpp for the measurements). Tests use
+/// them to check the bank's distributions outside it.
+void soft_row_solver_settings(ForceDistributionSettings& s) noexcept;
 
 class ForceDistributionBank {
  public:
@@ -81,8 +96,9 @@ class ForceDistributionBank {
   /// \param[in] grip        desired normal force per contact (N)
   /// \param[in] rows        with settings().finger_rows, each finger's linear limits
   ///                        (entries of fingers outside \p mask are not read); nullptr or
-  ///                        !finger_rows: none. If the rows make the QP infeasible, it is
-  ///                        solved again without them (BankSolve::rows_dropped).
+  ///                        !finger_rows: none. Soft rows: exceeded as little as possible
+  ///                        (BankSolve::row_violation); hard rows: if they make the QP
+  ///                        infeasible, it is solved again without them (rows_dropped).
   /// \param[out] force      on success, the contact force of each finger of \p mask
   ///                        (palm frame, N); the other entries are left alone
   /// @note Real-time safe: no allocation, no locks, no I/O, never throws.

@@ -71,8 +71,14 @@ struct ControllerStatus {
   /// T_max - tendon_margin (or above the pretension on the antagonist) by the distributed
   /// forces, over the grasp fingers' tendons (N; +inf when no QP ran with the rows).
   double tendon_slack = 0.0;
-  /// The tendon rows made the QP infeasible: the forces were distributed without them.
+  /// Hard tendon rows (tendon_rows = 2) made the QP infeasible: the forces were
+  /// distributed without them.
   bool tendon_rows_dropped = false;
+  /// The largest exceedance of a tendon's limit by the distributed forces (N of tension,
+  /// of T_max - tendon_margin or of the pretension; 0 when every limit is met or no QP ran
+  /// with the rows). Soft rows (tendon_rows = 1): the least exceedance the cones and
+  /// bounds allow.
+  double tendon_violation = 0.0;
   // Counters since construction.
   std::int64_t ticks = 0;
   std::int64_t rejected_inputs = 0;   ///< ticks whose input was rejected
@@ -80,6 +86,7 @@ struct ControllerStatus {
   std::int64_t qp_failures = 0;
   std::int64_t slip_firings = 0;
   std::int64_t tendon_rows_dropped_ticks = 0;  ///< ticks with tendon_rows_dropped
+  std::int64_t tendon_violation_ticks = 0;     ///< ticks with tendon_violation > 0
   // Stage times of this tick (us): model + contacts + tendon force estimate, slip reflex,
   // force distribution (QP), control law (without the QP), tendons + limits.
   std::array<double, 5> stage_us{};

@@ -50,6 +50,13 @@
 /// does not run at all on a tick whose previous active set verifies: iterations = 0; set
 /// reuse_active_set = false to run ADMM on every call.)
 ///
+/// Soft rows (soft_linear_rows). The linear rows become lo - s <= D lambda <= hi + s with one
+/// slack s >= 0 (the largest exceedance, D's units), a QP variable beside z priced at
+/// soft_row_cost s + 1/2 s^2: an exact penalty, so where the rows can all be met s = 0 and
+/// the answer is the hard-row optimum, and where they cannot the call is still feasible
+/// and s is the least largest exceedance (row_violation); one solve either way (issue 14:
+/// the tendon limits, which a computed-torque demand can put out of reach).
+///
 /// Rank. The workspace is sized for the rank of G of the set-up grasp (6 for three or
 /// more hard fingers in general position, 5 for a two-finger pinch); a call whose G has
 /// another rank returns kRankChanged, and a wrench with a component outside range(G)
@@ -141,6 +148,19 @@ struct ForceDistributionSettings {
   /// none. Their count is fixed here, so OSQP's pattern is fixed; their values change per
   /// call (e.g. the tendon limits of the fingers, which are linear in the contact forces).
   int num_linear_rows = 0;
+  /// Soft linear rows: lo - s <= D lambda <= hi + s with one slack s >= 0 (D's units, the
+  /// largest exceedance over the rows) priced at soft_row_cost s + 1/2 s^2 in the
+  /// objective. An exact penalty: while every row can be met and soft_row_cost exceeds the
+  /// sum of the rows' multipliers, s = 0 and the answer is the hard-row optimum; when they
+  /// cannot all be met, s is the least largest exceedance (while soft_row_cost exceeds the
+  /// objective's rate of gain in s there), and the forces the best distribution within it.
+  /// One solve is always feasible where the cones and bounds are. false = hard rows.
+  bool soft_linear_rows = false;
+  /// N of objective per unit of row exceedance (> 0; see soft_linear_rows). Larger is
+  /// exact over a wider range of multipliers but slows ADMM (measured on the random
+  /// four-finger test: 1e3 leaves 27 of 60 calls unconverged in 400 iterations, 100 none
+  /// with the settings of ForceDistributionBank's soft workspaces).
+  double soft_row_cost = 100.0;
   /// W diagonal (dim m, > 0); empty = all ones. A soft finger's m_n enters the
   /// objective (and the particular solution) in units of force, as m_n / mu_torsion.
   std::vector<double> weights;
@@ -168,6 +188,10 @@ struct ForceDistributionResult {
   /// min over the linear rows of the distance of D lambda to its nearer bound, in D's
   /// units (e.g. N of tendon tension); +inf without rows, NaN when forces are NaN.
   double row_slack = 0.0;
+  /// The largest exceedance of a linear row's bounds by the returned forces, in D's
+  /// units (>= 0; 0 within check_tolerance, or without rows): with soft_linear_rows the
+  /// slack the QP paid for; with hard rows 0 whenever feasible. NaN when forces are NaN.
+  double row_violation = 0.0;
 };
 
 class ForceDistribution {
@@ -208,6 +232,8 @@ class ForceDistribution {
                        const Eigen::Ref<const Eigen::VectorXd>& lo,
                        const Eigen::Ref<const Eigen::VectorXd>& hi) noexcept;
   int num_linear_rows() const { return ne_; }
+  /// Whether the linear rows are soft (settings().soft_linear_rows with rows).
+  bool soft_rows() const { return ns_ > 0; }
 
   /// Forget the warm start (the next call starts from zero).
   /// @note Real-time safe: no allocation, no locks, no I/O.
@@ -216,7 +242,8 @@ class ForceDistribution {
   const ForceDistributionResult& result() const { return result_; }
   const ForceDistributionSettings& settings() const { return settings_; }
   int num_forces() const { return m_; }
-  int num_variables() const { return k_; }
+  /// QP variables: the internal-force coordinates z (m - rank G) and, with soft rows, s.
+  int num_variables() const { return nv_; }
   int num_constraints() const { return rows_; }
   /// The rank of G the workspace was set up for.
   int grasp_rank() const { return r_; }
@@ -224,6 +251,7 @@ class ForceDistribution {
  private:
   bool compatible(const Grasp& grasp) const noexcept;
   void fill_cone_rows(const Grasp& grasp) noexcept;
+  void fill_soft_column() noexcept;
   bool decompose(const Grasp& grasp, const Wrench& w) noexcept;
   void finish(ForceStatus status, std::chrono::steady_clock::time_point t0) noexcept;
   void push_to_osqp() noexcept;
@@ -237,14 +265,21 @@ class ForceDistribution {
   bool polish_budget_left() noexcept;
   void account_unit(std::chrono::steady_clock::time_point start) noexcept;
   /// min slack of the linear rows at \p lam (physical); clears \p ok if one is violated.
-  double linear_row_slack(const Eigen::VectorXd& lam, double tol, bool& ok) const noexcept;
+  /// Soft rows: \p ok is not cleared (the rows may be exceeded); \p violation gets the
+  /// largest exceedance beyond tol (0 within it).
+  double linear_row_slack(const Eigen::VectorXd& lam, double tol, bool& ok, double& violation) const noexcept;
 
   ForceDistributionSettings settings_;
   std::vector<ContactModel> models_;
   std::vector<int> offset_, row_offset_, pyr_rows_;
   std::vector<double> cos_, sin_;  // face azimuths theta_k (friction_cone.hpp)
+  std::vector<double> cone_mu_, cone_mu_t_;  // the mu, mu_torsion the cone rows of C_ were made for
   int nc_ = 0, m_ = 0, r_ = 0, k_ = 0, rows_ = 0;
   int ne_ = 0, erow_ = 0;  // linear rows: count and first row (after the cones)
+  // Soft rows: ns_ = 1 slack (variable k_), rows erow_.. upper (D lambda - s <= hi), then
+  // erow_ + ne_.. lower (D lambda + s >= lo), then srow_: s >= 0. nv_ = k_ + ns_.
+  int ns_ = 0, srow_ = -1, nv_ = 0;
+  double s_last_ = 0.0;
   Eigen::MatrixXd D_;       // ne x m, physical units, as given
   Eigen::VectorXd dlo_, dhi_, dnorm_;  // bounds as given; norm of each row of D diag(sigma)
   bool uniform_weights_ = true;
@@ -252,8 +287,8 @@ class ForceDistribution {
   // Linear algebra workspaces (sized once).
   Eigen::MatrixXd Gt_;                         // G^T, m x 6
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_;
-  Eigen::MatrixXd Q_;                          // m x m; N = Q_.rightCols(k)
-  Eigen::VectorXd ws_;                         // m, Householder workspace
+  Eigen::MatrixXd Q_;                          // m x (k + 1): [lambda_p, N]; N = Q_.rightCols(k)
+  Eigen::RowVectorXd ws_;                      // k + 1, Householder workspace
   Eigen::Matrix<double, 6, 1> pw_, y_;
   // All in internal units (m_n / mu_torsion for soft fingers) except lam_out_.
   Eigen::VectorXd lam_p_, lam_, lam_last_, lam_d_, Wdiag_, tmp_m_, sigma_, lam_out_;
