@@ -34,7 +34,7 @@ ForceDistributionBankSettings bank_settings(const ControllerConfig& c) {
   s.f_min = c.f_min;
   s.f_max = c.f_max;
   s.finger_rows = c.tendon_rows != 0;
-  s.soft_rows = c.tendon_rows == 1;
+  s.soft_rows = c.tendon_rows == 2;
   return s;
 }
 

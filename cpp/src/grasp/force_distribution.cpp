@@ -1,7 +1,6 @@
 #include "dexhand/grasp/force_distribution.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -30,61 +29,6 @@ constexpr double kUnitGuard = 2.0;
 constexpr double kSoftQuadratic = 1.0;
 
 OSQPWorkspace* ws(void* p) { return static_cast<OSQPWorkspace*>(p); }
-
-// The degenerate vertex's Schur complement is factorised on its own n x n corner (n <=
-// kMaxSmallLdlt, stack pivots); larger sets take the padded LDLT of all rows.
-constexpr int kMaxSmallLdlt = 96;
-
-// Solve S y = b for the symmetric positive semi-definite n x n top-left corner of S (which
-// it overwrites) by an LDL^T with diagonal pivoting, in place and allocation-free. Pivots
-// below eps n max|diag| end the factorisation (the rest of S is then ~0, rank deficient) and
-// their components of y are 0: a solution when b is in the range, which the caller's KKT
-// check verifies. (Callgrind, the twiddle of bench_sim: the padded rows x rows LDLT of the
-// degenerate vertices took 45 % of the controller's instructions.) \return false if not finite.
-bool small_psd_solve(Eigen::MatrixXd& S, int n, const Eigen::VectorXd& b, Eigen::VectorXd& y) {
-  std::array<int, kMaxSmallLdlt> perm{};
-  double dmax = 0.0;
-  for (int i = 0; i < n; ++i) dmax = std::max(dmax, std::abs(S(i, i)));
-  const double cutoff = std::numeric_limits<double>::epsilon() * static_cast<double>(n) * dmax;
-  int rank = n;
-  for (int k = 0; k < n; ++k) {
-    int p = k;
-    for (int i = k + 1; i < n; ++i) {
-      if (S(i, i) > S(p, p)) p = i;
-    }
-    perm[static_cast<size_t>(k)] = p;
-    if (p != k) {
-      S.row(k).head(n).swap(S.row(p).head(n));
-      S.col(k).head(n).swap(S.col(p).head(n));
-    }
-    const double d = S(k, k);
-    if (!(d > cutoff)) {
-      rank = k;
-      for (int i = k + 1; i < n; ++i) perm[static_cast<size_t>(i)] = i;
-      break;
-    }
-    for (int i = k + 1; i < n; ++i) S(i, k) /= d;  // L(i, k)
-    for (int j = k + 1; j < n; ++j) {
-      const double skj = S(k, j);  // d L(j, k), still the unscaled row
-      for (int i = j; i < n; ++i) S(i, j) -= S(i, k) * skj;
-      for (int i = j + 1; i < n; ++i) S(j, i) = S(i, j);  // keep the full symmetric storage
-    }
-  }
-  for (int i = 0; i < n; ++i) y[i] = b[i];
-  for (int k = 0; k < n; ++k) std::swap(y[k], y[perm[static_cast<size_t>(k)]]);
-  for (int k = 0; k < rank; ++k) {
-    for (int i = k + 1; i < n; ++i) y[i] -= S(i, k) * y[k];
-  }
-  for (int k = 0; k < n; ++k) y[k] = k < rank ? y[k] / S(k, k) : 0.0;
-  for (int k = rank - 1; k >= 0; --k) {
-    for (int i = k + 1; i < n; ++i) y[k] -= S(i, k) * y[i];
-  }
-  for (int k = n - 1; k >= 0; --k) std::swap(y[k], y[perm[static_cast<size_t>(k)]]);
-  for (int i = 0; i < n; ++i) {
-    if (!std::isfinite(y[i])) return false;
-  }
-  return true;
-}
 
 double clamp_inf(double v) {
   if (v >= OSQP_INFTY) return OSQP_INFTY;
@@ -198,8 +142,8 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
   qr_.compute(Gt_);
   r_ = static_cast<int>(qr_.rank());
   k_ = m_ - r_;
-  Q_.setZero(m_, k_ + 1);
-  ws_.setZero(k_ + 1);
+  Q_.setZero(m_, m_);
+  ws_.setZero(m_);
   nv_ = k_ + ns_;
   A_.setZero(rows_, nv_);
   WN_.setZero(m_, k_);
@@ -424,18 +368,13 @@ bool ForceDistribution::decompose(const Grasp& grasp, const Wrench& w) noexcept 
   Gt_.array().colwise() *= sigma_.array();  // G diag(sigma): scaled components
   qr_.compute(Gt_);
   if (static_cast<int>(qr_.rank()) != r_) return false;
+  qr_.householderQ().evalTo(Q_, ws_);
   const auto& perm = qr_.colsPermutation().indices();
   for (int j = 0; j < 6; ++j) pw_[j] = w[perm[j]];
   y_.setZero();
   y_.head(r_) = -pw_.head(r_);
   qr_.matrixQR().topLeftCorner(r_, r_).triangularView<Eigen::Upper>().transpose().solveInPlace(y_.head(r_));
-  // Q [y 0; 0 I_k] in one pass of the reflectors: lambda_p = Q_1 y and N = Q_2, without
-  // forming the m x m Q (which cost as much as the QR itself, callgrind).
-  Q_.setZero();
-  Q_.col(0).head(r_) = y_.head(r_);
-  Q_.bottomRightCorner(k_, k_).setIdentity();
-  qr_.householderQ().applyThisOnTheLeft(Q_, ws_);  // ws_ has k + 1 entries: no resize
-  lam_p_ = Q_.col(0);
+  lam_p_.noalias() = Q_.leftCols(r_).lazyProduct(y_.head(r_));
   return true;
 }
 
@@ -823,20 +762,15 @@ bool ForceDistribution::polish_once() noexcept {
     col = A_.row(i).transpose();
     llt_.solveInPlace(col);
   }
-  const bool small = big && n <= kMaxSmallLdlt;  // reads only the n x n corner
-  if (!small) {
-    S.setIdentity();
-    rhs.setZero();
-  }
+  S.setIdentity();
+  rhs.setZero();
   for (int a = 0; a < n; ++a) {
     const int i = act_idx_[static_cast<size_t>(a)];
     for (int b = 0; b < n; ++b) S(a, b) = A_.row(i).dot(PiAS.col(b));
     const double target = act_sign_[static_cast<size_t>(a)] > 0 ? u_[i] : l_[i];
     rhs[a] = -A_.row(i).dot(Piq_) - target;
   }
-  if (small) {
-    if (!small_psd_solve(S, n, rhs, ys)) return false;
-  } else if (big) {
+  if (big) {
     ldlt_big_.compute(S);
     if (ldlt_big_.info() != Eigen::Success) return false;
     ys = ldlt_big_.solve(rhs);

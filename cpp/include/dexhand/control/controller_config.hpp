@@ -66,11 +66,13 @@ struct ControllerConfig {
   /// of the grasp fingers within [pretension, T_max - tendon_margin] once the finger's other
   /// torques (model, fingertip stiffness, internal-force correction, posture, joint-limit
   /// push) are paid: the tendon limits are linear in the contact forces (d = A^-1 (b +
-  /// Jc^T F)), so they are rows of the QP. 1: soft rows, one solve; where the cones and
-  /// bounds leave no forces within every tendon's limits, the forces that exceed them least
-  /// (the largest exceedance, ControllerStatus::tendon_violation). 2: hard rows; infeasible
-  /// with them, solved again without, and the tendons saturate as before
-  /// (ControllerStatus::tendon_rows_dropped). 0 = cones only.
+  /// Jc^T F)), so they are rows of the QP. 1: hard rows; infeasible with them, solved again
+  /// without, and the tendons saturate as before (ControllerStatus::tendon_rows_dropped).
+  /// 2 (unfinished, issue 14): soft rows, one solve; where the cones and bounds leave no
+  /// forces within every tendon's limits, the forces that exceed them least (the largest
+  /// exceedance, ControllerStatus::tendon_violation). Measured in
+  /// test_grasp_controller.cpp (DISABLED_Issue14Soft...): 30 of 400 ticks not verified and a
+  /// higher peak tension than 1, so it is not the default. 0 = cones only.
   int tendon_rows = 1;
   /// N below T_max kept free for what changes within the tick (the internal-force
   /// integral's step, the rate limit).

@@ -287,8 +287,8 @@ class ForceDistribution {
   // Linear algebra workspaces (sized once).
   Eigen::MatrixXd Gt_;                         // G^T, m x 6
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_;
-  Eigen::MatrixXd Q_;                          // m x (k + 1): [lambda_p, N]; N = Q_.rightCols(k)
-  Eigen::RowVectorXd ws_;                      // k + 1, Householder workspace
+  Eigen::MatrixXd Q_;                          // m x m; N = Q_.rightCols(k)
+  Eigen::RowVectorXd ws_;                      // m, Householder workspace
   Eigen::Matrix<double, 6, 1> pw_, y_;
   // All in internal units (m_n / mu_torsion for soft fingers) except lam_out_.
   Eigen::VectorXd lam_p_, lam_, lam_last_, lam_d_, Wdiag_, tmp_m_, sigma_, lam_out_;
