@@ -2,9 +2,9 @@
 // closed around a rigid hand-object model (tests/cpp/control/rigid_grasp_plant.hpp) so the
 // grasp moves a little every tick, as in use. Reports per-call p50 / p99 / max as a
 // fraction of the 1 ms tick, and the p50 of each stage. The argument is
-// ControllerConfig::tendon_rows (1 soft tendon rows, the default; 2 hard rows with the
-// second solve when infeasible, the earlier behaviour; 0 none), so that one run gives the
-// ratios between them on the same machine state.
+// ControllerConfig::tendon_rows (1 hard tendon rows with the second solve when infeasible,
+// the default; 2 soft rows, unfinished; 0 none), so that one run gives the ratios between
+// them on the same machine state.
 // Run: build/cpp/bench/bench_grasp_controller
 #include <algorithm>
 #include <chrono>
