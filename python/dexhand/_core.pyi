@@ -642,7 +642,7 @@ class ControllerConfig(metaclass=_pybind11_type):
     def qp_time_limit_us(self, value: float) -> None: ...
     @property
     def tendon_rows(self) -> int:
-        """1: the force distribution keeps every grasp finger's tendons within their limits (rows of the QP) (an integer in [0, 1])"""
+        """the force distribution keeps every grasp finger's tendons within their limits (rows of the QP): 1 hard (solved again without them when infeasible), 2 soft (one solve, exceeded least when they cannot all be met; unfinished), 0 off (an integer in [0, 2])"""
     @tendon_rows.setter
     def tendon_rows(self, value: int) -> None: ...
     @property
