@@ -10,7 +10,7 @@ simulator every 10 s. At the end it stops both by pid and reads their summaries 
 trips, the simulator's recording bookkeeping max, its command-watchdog fall-backs).
 
 Usage: .venv/bin/python scripts/soak.py --duration 3600 --load 1 [--hostile [--hostile-rate HZ]]
-       [--out soak.json]
+       [--sim-priority P] [--out soak.json]
 Everything goes to loopback multicast with ttl=0, on a port of its own; bounded in time.
 """
 
@@ -49,6 +49,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--hostile-count", type=int, default=100_000)
     p.add_argument("--hostile-kind", default="mixed", choices=("mixed", "claim", "unterminated"),
                    help="what scripts/hostile_udpm.py sends (default mixed)")
+    p.add_argument("--sim-priority", type=int, default=0, metavar="P",
+                   help="run the simulator under SCHED_FIFO priority P (chrt; 0: normal "
+                        "scheduling); refused if the machine does not allow it")
     p.add_argument("--out", default=None, help="write the result as JSON here")
     args = p.parse_args(argv)
     if not 0 < args.duration <= 7200:
@@ -77,6 +80,14 @@ def main(argv: list[str] | None = None) -> int:
             raise RuntimeError("the daemon did not start: " + (tmp / "daemon.log").read_text())
         tc.mode("CLOSE")
         sim = procs.start_sim(url, log=sim_log)
+        if args.sim_priority > 0:
+            # every thread of the simulator (-a); the sim started at normal priority for
+            # the import and setup, which is not paced
+            r = subprocess.run(["chrt", "-a", "-f", "-p", str(args.sim_priority), str(sim.pid)],
+                               capture_output=True, text=True)
+            if r.returncode != 0:
+                raise RuntimeError(f"--sim-priority {args.sim_priority}: chrt: {r.stderr.strip()}")
+            result["sim_priority"] = args.sim_priority
         if not tc.wait_status(lambda s: s.mode == 2, 120):
             raise RuntimeError("no HOLD: " + (tmp / "daemon.log").read_text())
         tc.mode("HOLD")
