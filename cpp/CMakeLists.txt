@@ -38,7 +38,8 @@ add_library(dexhand::sim ALIAS dexhand_sim)
 target_compile_options(dexhand_sim PRIVATE ${DEXHAND_WARNINGS})
 target_include_directories(dexhand_sim SYSTEM PRIVATE "${DEXHAND_PYBULLET_INCLUDE}")
 target_include_directories(dexhand_sim PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src/sim")
-target_link_libraries(dexhand_sim PUBLIC dexhand PRIVATE ${CMAKE_DL_LIBS})
+# dexhand_io for the hand's LCM host (sim/lcm_hand_host: the udpm receiver and sender, the codec).
+target_link_libraries(dexhand_sim PUBLIC dexhand PRIVATE dexhand_io ${CMAKE_DL_LIBS})
 target_compile_definitions(dexhand_sim PRIVATE DEXHAND_PYBULLET_VERSION="${DEXHAND_PYBULLET_VERSION}")
 
 # The simulator's pybullet plugin (loaded by pybullet's loadPlugin, see its source): a

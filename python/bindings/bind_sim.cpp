@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "dexhand/sim/grasp_sequence.hpp"
+#include "dexhand/sim/lcm_hand_host.hpp"
 #include "dexhand/sim/lock_step_loop.hpp"
 #include "dexhand/sim/object_trajectory.hpp"
 #include "dexhand/sim/pybullet_physics.hpp"
@@ -210,6 +211,9 @@ void bind_sim(py::module_& m) {
            py::arg("a") = -2, py::arg("b") = -2,
            "getContactPoints(a, b)'s tuples; a, b = -2: the loop's "
            "hand and object, -1: any body")
+      .def("reset_base", &PybulletPhysics::reset_base, py::arg("body"), py::arg("position"),
+           py::arg("orientation_xyzw"),
+           "Put a body's base at position, orientation (x, y, z, w), world, with zero velocity")
       .def("torques_and_step", &PybulletPhysics::torques_and_step, py::arg("tau"), py::arg("substeps"),
            "TORQUE_CONTROL torques on the hand's joints (model order), then stepSimulation; "
            "`substeps` times");
@@ -531,6 +535,108 @@ void bind_sim(py::module_& m) {
                                return d;
                              })
       .def("reset_timing", &sim::LockStepLoop::reset_timing);
+
+  py::class_<sim::LcmHandHost>(m, "LcmHandHost", R"pbdoc(
+    The simulated hand as a hardware stand-in on LCM udpm with no Python per tick
+    (cpp/include/dexhand/sim/lcm_hand_host.hpp): HAND_STATE and OBJECT_STATE out, HAND_COMMAND
+    in through the bounded UdpmReceiver, paced to the wall clock (absolute deadlines), with
+    the command watchdog. dexhand.bus.sim_lcm (dexhand sim --lcm) drives it. The sockets open
+    here (RuntimeError naming the group and port if not); ValueError names a bad option.
+  )pbdoc")
+      .def(py::init([](const PybulletPhysics& physics, SimulatedHand& plant, const std::string& group, int port,
+                       double dt, int substeps, bool contacts, double command_timeout,
+                       const TendonVector& fallback_tension, bool pin_object, std::int64_t utime0,
+                       std::uint64_t seed, std::vector<sim::WrenchProfile> disturbances,
+                       const Eigen::Matrix3d& wrist_rotation, int realtime_priority, bool lock_memory, int cpu,
+                       bool handle_signals, int max_datagrams_per_tick, int drain_every) {
+             sim::LcmHandHostOptions o;
+             o.group = group;
+             o.port = port;
+             o.dt = dt;
+             o.substeps = substeps;
+             o.contacts = contacts;
+             o.command_timeout_s = command_timeout;
+             o.fallback_tension = fallback_tension;
+             o.pin_object = pin_object;
+             o.utime0 = utime0;
+             o.seed = seed;
+             o.disturbances = std::move(disturbances);
+             o.wrist_rotation = wrist_rotation;
+             o.realtime_priority = realtime_priority;
+             o.lock_memory = lock_memory;
+             o.cpu = cpu;
+             o.handle_signals = handle_signals;
+             o.max_datagrams_per_tick = max_datagrams_per_tick;
+             o.drain_every = drain_every;
+             return std::make_unique<sim::LcmHandHost>(physics, plant, o);
+           }),
+           py::arg("physics"), py::arg("plant"), py::kw_only(), py::arg("group"), py::arg("port"),
+           py::arg("dt") = 1e-3, py::arg("substeps") = 1, py::arg("contacts") = true,
+           py::arg("command_timeout") = 0.1, py::arg("fallback_tension"), py::arg("pin_object") = true,
+           py::arg("utime0") = 0, py::arg("seed") = 0,
+           py::arg("disturbances") = std::vector<sim::WrenchProfile>{},
+           py::arg("wrist_rotation") = Eigen::Matrix3d::Identity(), py::arg("realtime_priority") = 0,
+           py::arg("lock_memory") = false, py::arg("cpu") = -2, py::arg("handle_signals") = true,
+           py::arg("max_datagrams_per_tick") = 128, py::arg("drain_every") = 100, py::keep_alive<1, 2>(),
+           py::keep_alive<1, 3>())
+      .def("run",
+           [](sim::LcmHandHost& host, std::int64_t tick, std::int64_t end_tick) {
+             std::int64_t done = 0;
+             {
+               py::gil_scoped_release release;
+               done = host.run(tick, end_tick);
+             }
+             return py::make_tuple(done, tick);
+           },
+           py::arg("tick"), py::arg("end_tick") = -1,
+           "Serve ticks from `tick` until end_tick (< 0: none), stop() or SIGINT / SIGTERM, "
+           "without the GIL: (ticks run, next tick).")
+      .def("stop", &sim::LcmHandHost::stop, "Ask run() to return after its current tick (any thread)")
+      .def("acquire_realtime", &sim::LcmHandHost::acquire_realtime,
+           "Ask for the real-time levers (SCHED_FIFO, mlockall, CPU pin as given) for this thread, "
+           "the one that calls run(): what could not be had, and why ('' if all)")
+      .def("release_realtime", &sim::LcmHandHost::release_realtime, "Undo acquire_realtime()")
+      .def_property_readonly("stopped_by_signal", &sim::LcmHandHost::stopped_by_signal,
+                             "The signal that ended the last run() (0: none)")
+      .def_property_readonly("realtime_missing", &sim::LcmHandHost::realtime_missing,
+                             "RealtimeMissing bits of what acquire_realtime() did not get")
+      .def_property_readonly("realtime_missing_text", &sim::LcmHandHost::realtime_missing_text,
+                             "What acquire_realtime() did not get, and why ('' if all)")
+      .def_property_readonly(
+          "counters",
+          [](const sim::LcmHandHost& h) {
+            const sim::LcmHandHostCounters& c = h.counters();
+            py::dict d;
+            d["tick"] = c.tick.load();
+            d["sent"] = c.sent.load();
+            d["send_errors"] = c.send_errors.load();
+            d["received"] = c.received.load();
+            d["malformed"] = c.malformed.load();
+            d["overruns"] = c.overruns.load();
+            d["late_ticks"] = c.late_ticks.load();
+            d["fallbacks"] = c.fallbacks.load();
+            d["in_fallback"] = c.in_fallback.load();
+            d["clamped"] = c.clamped.load();
+            d["bookkeeping_max_s"] = static_cast<double>(c.bookkeeping_max_ns.load()) * 1e-9;
+            d["datagrams"] = h.datagrams();
+            d["datagrams_refused"] = h.datagrams_refused();
+            return d;
+          },
+          "What run() did so far (readable while it runs, from another thread)")
+      .def_property_readonly(
+          "timing",
+          [](const sim::LcmHandHost& h) {
+            py::dict d;
+            for (const auto& [name, hist] : {std::pair<const char*, const LatencyHistogram*>{"wakeup", &h.wakeup_latency()},
+                                             {"compute", &h.tick_compute()}}) {
+              d[(std::string(name) + "_p50_us").c_str()] = hist->percentile(0.5);
+              d[(std::string(name) + "_p99_us").c_str()] = hist->percentile(0.99);
+              d[(std::string(name) + "_max_us").c_str()] = hist->max();
+            }
+            d["ticks"] = h.tick_compute().count();
+            return d;
+          },
+          "Wake-up lateness and each tick's work (us) of the runs so far (read after run())");
 }
 
 }  // namespace dexhand::python

@@ -1,7 +1,9 @@
 """`dexhand sim --lcm` as a real process on a real udpm bus (ttl=0, a port of its own):
 HAND_STATE and OBJECT_STATE arrive, a HAND_COMMAND changes the tensions, --lockstep
-steps once per answered state, SIGINT stops it cleanly. Every wait is bounded (seconds,
-to ride out host stalls); nothing asserts wall-clock speed."""
+steps once per answered state, SIGINT stops it cleanly; the wall-clock tests run both
+hosts (the C++ LcmHandHost, the default, and --python-host). Every wait is bounded
+(seconds, to ride out host stalls); nothing asserts wall-clock speed. The test's own
+receiver is dexhand.bus.udpm's (a plain lcm.LCM receiver crashes on two hostile datagrams)."""
 
 from __future__ import annotations
 
@@ -12,21 +14,24 @@ import subprocess
 import sys
 import time
 
-import lcm
 import numpy as np
 import pytest
 from dexhand_lcm import hand_command_t, hand_state_t, object_state_t
 
 from dexhand.bus.sim_lcm import check_url
+from dexhand.bus.udpm import Bus as UdpmBus
 
 from conftest import lcm_test_url
 
 TENDON = 10  # index_mcp_flexor (tendon order of urdf/utah_mit_hand.tendons.yaml)
 
 
+HOSTS = {"cpp": (), "python": ("--python-host",)}
+
+
 class Bus:
     def __init__(self, url):
-        self.lc = lcm.LCM(url)
+        self.lc = UdpmBus(url)
         self.states: list = []
         self.objects: list = []
         self.lc.subscribe("HAND_STATE", lambda c, d: self.states.append(hand_state_t.decode(d)))
@@ -69,10 +74,11 @@ def stop(proc) -> tuple[int, str]:
     return proc.returncode, err
 
 
-def test_hand_state_arrives_and_a_command_changes_the_tensions():
+@pytest.mark.parametrize("host", HOSTS)
+def test_hand_state_arrives_and_a_command_changes_the_tensions(host):
     url = lcm_test_url()
     bus = Bus(url)
-    proc = start(url)
+    proc = start(url, *HOSTS[host])
     try:
         assert bus.wait(lambda: len(bus.states) >= 20 and bus.objects, 60, proc), \
             f"no HAND_STATE from dexhand sim; stderr: {proc.stderr and stop(proc)[1]}"
@@ -101,6 +107,7 @@ def test_hand_state_arrives_and_a_command_changes_the_tensions():
         rc, err = stop(proc)
     assert rc == 0, err
     assert "stopped" in err and "commands received" in err
+    assert f"({'C++' if host == 'cpp' else 'Python'} host)" in err, err
 
 
 def test_lockstep_steps_once_per_answered_state():
@@ -148,13 +155,14 @@ def test_sim_without_lcm_is_a_clear_error():
     assert r.returncode == 2 and "pass --lcm" in r.stderr
 
 
-def test_command_watchdog_falls_back_to_the_pretension_when_commands_stop():
+@pytest.mark.parametrize("host", HOSTS)
+def test_command_watchdog_falls_back_to_the_pretension_when_commands_stop(host):
     """Issue 12 item 4: when the daemon died the simulated hand applied its last tensions
     forever; a hardware driver falls back to a safe command. After --command-timeout (0.1 s)
     without a HAND_COMMAND the tensions go to the pretension (2 N, ControllerConfig's)."""
     url = lcm_test_url()
     bus = Bus(url)
-    proc = start(url, "--object", "none")
+    proc = start(url, "--object", "none", *HOSTS[host])
     try:
         assert bus.wait(lambda: len(bus.states) >= 20, 60, proc), "no HAND_STATE"
         T = np.ones(32)
@@ -175,7 +183,8 @@ def test_command_watchdog_falls_back_to_the_pretension_when_commands_stop():
     assert m and int(m.group(1)) >= 1, err
 
 
-def test_sim_keeps_no_recording_without_record_and_streams_with_it(tmp_path):
+@pytest.mark.parametrize("host", HOSTS)
+def test_sim_keeps_no_recording_without_record_and_streams_with_it(tmp_path, host):
     """Issue 12 item 3: without --record nothing is kept (the recorder is drained every 100
     ticks); with it the run is streamed and reads back tick for tick."""
     from dexhand.sim.recording import Recording
@@ -183,7 +192,7 @@ def test_sim_keeps_no_recording_without_record_and_streams_with_it(tmp_path):
     url = lcm_test_url()
     bus = Bus(url)
     path = tmp_path / "run.dhrec"
-    proc = start(url, "--object", "none", "--record", str(path))
+    proc = start(url, "--object", "none", "--record", str(path), *HOSTS[host])
     try:
         assert bus.wait(lambda: len(bus.states) >= 450, 90, proc), "no HAND_STATE"
     finally:

@@ -130,6 +130,34 @@ DecodeStatus decode_hand_state(const void* data, std::size_t size, HandStateMess
   return DecodeStatus::kOk;
 }
 
+DecodeStatus decode_hand_command(const void* data, std::size_t size, HandCommandMessage& out) {
+  constexpr std::size_t kTendonsAt = 8 + 8 + 8 + 8, kJointsAt = kTendonsAt + 4 + 8 * kNumTendons;
+  if (size < kTendonsAt + 4) return DecodeStatus::kMalformed;
+  if (read_i32(data, kTendonsAt) != kNumTendons) return DecodeStatus::kBadSize;
+  if (size < kJointsAt + 4) return DecodeStatus::kMalformed;
+  if (read_i32(data, kJointsAt) != kNumJoints) return DecodeStatus::kBadSize;
+  if (size != kHandCommandBytes) return DecodeStatus::kMalformed;
+  BigEndianReader r(data, size);
+  if (r.i64() != dexhand_lcm::hand_command_t::getHash()) return DecodeStatus::kMalformed;
+  HandCommandMessage m;
+  m.utime = r.i64();
+  m.command.seq = r.i64();
+  m.command.state_seq = r.i64();
+  r.i32();  // num_tendons, checked above
+  for (int k = 0; k < kNumTendons; ++k) m.command.tension[k] = r.f64();
+  r.i32();  // num_joints, checked above
+  for (int j = 0; j < kNumJoints; ++j) m.command.joint_torque[j] = r.f64();
+  const std::int8_t mode = r.i8();
+  if (!r.done()) return DecodeStatus::kMalformed;
+  if (mode < static_cast<std::int8_t>(Mode::kIdle) || mode > static_cast<std::int8_t>(Mode::kSafe)) {
+    return DecodeStatus::kOutOfRange;
+  }
+  m.command.mode = static_cast<Mode>(mode);
+  out = m;
+  if (!m.command.tension.allFinite() || !m.command.joint_torque.allFinite()) return DecodeStatus::kNonFinite;
+  return DecodeStatus::kOk;
+}
+
 DecodeStatus decode_object_state(const void* data, std::size_t size, ObjectStateMessage& out) {
   if (size != kObjectStateBytes) return DecodeStatus::kMalformed;
   dexhand_lcm::object_state_t m;

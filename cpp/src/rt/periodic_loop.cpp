@@ -1,12 +1,10 @@
 #include "dexhand/rt/periodic_loop.hpp"
 
-#include <sched.h>
-#include <sys/mman.h>
-#include <sys/prctl.h>
 #include <time.h>
 
 #include <cerrno>
-#include <cstring>
+
+#include "dexhand/rt/realtime_host.hpp"
 
 namespace dexhand {
 
@@ -18,16 +16,8 @@ std::int64_t monotonic_ns() {
 
 std::string configure_realtime(int priority) {
   std::string missing;
-  sched_param sp{};
-  sp.sched_priority = priority;
-  if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
-    missing += std::string("SCHED_FIFO (") + std::strerror(errno) + ") ";
-  }
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-    missing += std::string("mlockall (") + std::strerror(errno) + ") ";
-  }
-  if (prctl(PR_SET_TIMERSLACK, 1000UL, 0, 0, 0) != 0) {
-    missing += std::string("timer slack (") + std::strerror(errno) + ") ";
+  for (const std::string& m : {request_fifo(priority), lock_memory(), request_timer_slack()}) {
+    if (!m.empty()) missing += m + " ";
   }
   return missing;
 }

@@ -3,6 +3,8 @@
 #include <fcntl.h>
 #include <pthread.h>
 #include <sched.h>
+#include <sys/mman.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -29,6 +31,25 @@ CpuLatencyRequest::CpuLatencyRequest(int max_latency_us) {
 
 CpuLatencyRequest::~CpuLatencyRequest() {
   if (fd_ >= 0) close(fd_);
+}
+
+std::string request_fifo(int priority) {
+  sched_param sp{};
+  sp.sched_priority = priority;
+  if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) return std::string("SCHED_FIFO (") + std::strerror(errno) + ")";
+  return "";
+}
+
+std::string lock_memory() {
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) return std::string("mlockall (") + std::strerror(errno) + ")";
+  return "";
+}
+
+std::string request_timer_slack() {
+  if (prctl(PR_SET_TIMERSLACK, 1000UL, 0, 0, 0) != 0) {
+    return std::string("timer slack (") + std::strerror(errno) + ")";
+  }
+  return "";
 }
 
 namespace {

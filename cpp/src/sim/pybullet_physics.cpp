@@ -53,6 +53,11 @@ struct PybulletPhysics::Api {
   DEXHAND_B3(b3ApplyExternalForceCommandInit);
   DEXHAND_B3(b3ApplyExternalForce);
   DEXHAND_B3(b3ApplyExternalTorque);
+  DEXHAND_B3(b3CreatePoseCommandInit);
+  DEXHAND_B3(b3CreatePoseCommandSetBasePosition);
+  DEXHAND_B3(b3CreatePoseCommandSetBaseOrientation);
+  DEXHAND_B3(b3CreatePoseCommandSetBaseLinearVelocity);
+  DEXHAND_B3(b3CreatePoseCommandSetBaseAngularVelocity);
 #undef DEXHAND_B3
   DexhandPluginClientFn plugin_client = nullptr;
 
@@ -88,6 +93,11 @@ const PybulletPhysics::Api& PybulletPhysics::Api::of(const std::string& pybullet
   DEXHAND_BIND(b3ApplyExternalForceCommandInit);
   DEXHAND_BIND(b3ApplyExternalForce);
   DEXHAND_BIND(b3ApplyExternalTorque);
+  DEXHAND_BIND(b3CreatePoseCommandInit);
+  DEXHAND_BIND(b3CreatePoseCommandSetBasePosition);
+  DEXHAND_BIND(b3CreatePoseCommandSetBaseOrientation);
+  DEXHAND_BIND(b3CreatePoseCommandSetBaseLinearVelocity);
+  DEXHAND_BIND(b3CreatePoseCommandSetBaseAngularVelocity);
 #undef DEXHAND_BIND
   DexhandPluginApiVersionFn plugin_version = nullptr;
   bind_symbol(plugin, plugin_version, DEXHAND_PLUGIN_API_VERSION_SYMBOL, "the plugin " + plugin_path);
@@ -279,6 +289,20 @@ void PybulletPhysics::torques_wrench_and_step(const JointVector& tau, int body, 
     }
     api_->b3SubmitClientCommandAndWaitStatus(c, api_->b3InitStepSimulationCommand(c));
   }
+}
+
+void PybulletPhysics::reset_base(int body, const Eigen::Vector3d& position,
+                                 const Eigen::Vector4d& orientation_xyzw) const {
+  // pybullet.c's resetBasePositionAndOrientation and resetBaseVelocity(0, 0) in one command.
+  auto* c = static_cast<b3PhysicsClientHandle>(client());
+  b3SharedMemoryCommandHandle cmd = api_->b3CreatePoseCommandInit(c, body);
+  api_->b3CreatePoseCommandSetBasePosition(cmd, position[0], position[1], position[2]);
+  api_->b3CreatePoseCommandSetBaseOrientation(cmd, orientation_xyzw[0], orientation_xyzw[1], orientation_xyzw[2],
+                                              orientation_xyzw[3]);
+  const double zero[3] = {0.0, 0.0, 0.0};
+  api_->b3CreatePoseCommandSetBaseLinearVelocity(cmd, zero);
+  api_->b3CreatePoseCommandSetBaseAngularVelocity(cmd, zero);
+  api_->b3SubmitClientCommandAndWaitStatus(c, cmd);  // pybullet.c does not read its status either
 }
 
 }  // namespace dexhand::sim

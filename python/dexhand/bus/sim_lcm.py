@@ -28,9 +28,21 @@ goes (C++ Recorder stream, 1 MiB buffered; Recording.load reads it) and only the
 tick is kept. Either way memory is bounded for runs of hours; the longest drop of the
 rows is reported (max, ms).
 
-The LCM URL must carry ttl=0 (DESIGN.md: no packet leaves the machine); commands are
-received through dexhand.bus.udpm (no packet can crash it). SIGINT or SIGTERM stop it
-cleanly (exit status 0) with a summary.
+The LCM URL must carry ttl=0 (DESIGN.md: no packet leaves the machine). SIGINT or SIGTERM
+stop it cleanly (exit status 0) with a summary.
+
+Two hosts, the same channels, options and summary:
+- the C++ host (default for wall-clock pacing on udpm: CppSimLcmServer, dexhand._core.
+  LcmHandHost, cpp/include/dexhand/sim/lcm_hand_host.hpp): one call from Python with the GIL
+  released; each tick senses, publishes, reads the queued HAND_COMMANDs through the C++
+  UdpmReceiver (bounded per tick), steps the plant and pybullet (its C API), paced with
+  absolute deadlines (clock_nanosleep). --rt-priority P (SCHED_FIFO), --mlock (mlockall)
+  and --cpu N (pin) are asked for at start; what could not be had is said. Its sensor
+  noise comes from a C++ generator seeded with --seed (not numpy's streams).
+- the Python host (SimLcmServer: stepping in Python each tick, receiving through
+  dexhand.bus.udpm): for --lockstep, memq://, --python-host, and wherever the C++ host
+  cannot run (pybullet's fast path off, the implicit tendon friction), then with a
+  FastPathWarning saying why. Neither can be crashed by a packet.
 """
 
 from __future__ import annotations
@@ -53,8 +65,30 @@ def check_url(url: str) -> str:
     return check(url)
 
 
+def fallback_tensions(sim, fallback_tension: float | None) -> np.ndarray:
+    """The command watchdog's tensions: fallback_tension (default the controller's
+    pretension) on every tendon, clamped to the tendon limits."""
+    import dexhand
+
+    pre = dexhand.ControllerConfig().pretension if fallback_tension is None else fallback_tension
+    lo, hi = (np.asarray(a, float) for a in sim.hand.tension_limits())
+    return np.clip(np.full(sim.hand.num_tendons, float(pre)), lo, hi)
+
+
+def report_line(server, what: str, extra: str = "", time_s: float | None = None) -> str:
+    """The summary line of either host (soak.py and the tests read its fields)."""
+    t = server.sim.time if time_s is None else time_s
+    return (f"[dexhand sim] {what}: t = {t:.3f} s, {server.sent} states sent, "
+            f"{server.received} commands received ({server.malformed} malformed, "
+            f"{server.clamped} bad tension entries clamped), {server.overruns} ticks overrun"
+            + (f", {server.resent} states re-sent" if server.lockstep else "")
+            + f"; command watchdog: {server.fallbacks} fall-backs to {server.fallback[0]:g} N"
+            + (" (now)" if server.in_fallback else "")
+            + f"; recording bookkeeping max {server.bookkeeping_max * 1e3:.2f} ms" + extra)
+
+
 class SimLcmServer:
-    """Runs a dexhand.sim.Simulation as LCM hardware (see the module doc)."""
+    """Runs a dexhand.sim.Simulation as LCM hardware, stepping in Python (the module doc)."""
 
     CHUNK_TICKS = 100  # rows drained (streamed or dropped) at a time
 
@@ -65,7 +99,6 @@ class SimLcmServer:
         """record: None (keep nothing: drop the rows every CHUNK_TICKS), "stream" (the
         Simulation streams to a file: see Simulation.stream_recording), or "memory" (keep
         everything in the Simulation, for short in-process runs)."""
-        import dexhand
         from dexhand.bus.udpm import Bus
 
         self.sim = sim
@@ -86,9 +119,7 @@ class SimLcmServer:
             raise ValueError(f"command_timeout must be > 0 s, got {command_timeout}")
         self.record = record
         self.command_timeout = command_timeout
-        pre = dexhand.ControllerConfig().pretension if fallback_tension is None else fallback_tension
-        lo, hi = (np.asarray(a, float) for a in sim.hand.tension_limits())
-        self.fallback = np.clip(np.full(sim.hand.num_tendons, float(pre)), lo, hi)
+        self.fallback = fallback_tensions(sim, fallback_tension)
         self.last_command_wall = None
         self.fallbacks = 0           # times the watchdog fell back to the pretension
         self.in_fallback = False
@@ -210,18 +241,160 @@ class SimLcmServer:
         self.sim.drop_recording()
         self.bookkeeping_max = max(self.bookkeeping_max, time.perf_counter() - t0)
 
+    @property
+    def clamped(self) -> int:
+        return self.sim.command_counters.total
+
+    def _report(self, what: str) -> None:
+        if self.log is not None:
+            print(report_line(self, what), file=self.log, flush=True)
+
+
+class CppSimLcmServer:
+    """Runs a dexhand.sim.Simulation as LCM hardware through the C++ host (LcmHandHost):
+    no Python per tick (the module doc). The same constructor options, run() and summary as
+    SimLcmServer, wall-clock pacing only, plus the real-time levers (rt_priority: SCHED_FIFO
+    priority, 0 none; mlock: mlockall; cpu: >= 0 that CPU, -1 the first allowed, -2 none).
+    Raises CppHostUnavailable (saying why) where it cannot run."""
+
+    lockstep = False
+    resent = 0
+
+    def __init__(self, sim, url: str = DEFAULT_URL, *, log=sys.stderr, progress_every: float = 5.0,
+                 pin: bool = True, record=None, command_timeout: float = 0.1,
+                 fallback_tension: float | None = None, rt_priority: int = 0, mlock: bool = False,
+                 cpu: int = -2):
+        from dexhand.bus.udpm import parse_url
+
+        why = cpp_host_unavailable(sim, url, record)
+        if why is not None:
+            raise CppHostUnavailable(why)
+        if not (command_timeout > 0):
+            raise ValueError(f"command_timeout must be > 0 s, got {command_timeout}")
+        from dexhand._core import LcmHandHost
+
+        u = parse_url(url)
+        self.sim = sim
+        self.url = url
+        self.log = log
+        self.progress_every = progress_every
+        self.record = record
+        self.fallback = fallback_tensions(sim, fallback_tension)
+        self.utime0 = int(time.time() * 1e6)
+        w = sim.world
+        self.host = LcmHandHost(
+            w.capi, sim.plant, group=u.group, port=u.port, dt=sim.dt, substeps=w.substeps,
+            contacts=bool(sim.record_contacts), command_timeout=float(command_timeout),
+            fallback_tension=self.fallback, pin_object=bool(pin and sim.object_id is not None),
+            utime0=self.utime0, seed=sim.seed,
+            disturbances=[d.wrench_profile() for d in sim.disturbances],
+            wrist_rotation=np.asarray(w.wrist_rotation, float), realtime_priority=int(rt_priority),
+            lock_memory=bool(mlock), cpu=int(cpu), handle_signals=True)
+        self._counters = self.host.counters
+
+    # the fields report_line reads, from the host's counters
+    def _c(self, key):
+        return self._counters[key]
+
+    sent = property(lambda self: self._c("sent"))
+    received = property(lambda self: self._c("received"))
+    malformed = property(lambda self: self._c("malformed"))
+    overruns = property(lambda self: self._c("overruns"))
+    fallbacks = property(lambda self: self._c("fallbacks"))
+    in_fallback = property(lambda self: self._c("in_fallback"))
+    clamped = property(lambda self: self._c("clamped"))
+    bookkeeping_max = property(lambda self: self._c("bookkeeping_max_s"))
+
+    def request_stop(self, *_args) -> None:
+        self.host.stop()
+
+    def run(self, duration: float | None = None) -> int:
+        """Serve until `duration` simulated seconds have passed (None: until stopped, SIGINT
+        or SIGTERM). One call into C++ without the GIL; a Python thread prints the progress."""
+        import threading
+
+        sim = self.sim
+        end = -1 if duration is None else int(round(duration / sim.dt))
+        missing = self.host.acquire_realtime()
+        if missing and self.log is not None:
+            print(f"[dexhand sim] warning: real-time levers not had: {missing}", file=self.log, flush=True)
+        done = threading.Event()
+        progress = threading.Thread(target=self._progress, args=(done,), daemon=True)
+        progress.start()
+        try:
+            _, sim.tick = self.host.run(sim.tick, end)
+        finally:
+            done.set()
+            progress.join()
+            self.host.release_realtime()
+            sim._obs = None
+            self._counters = self.host.counters
+        self._report("stopped")
+        return 0
+
+    def _progress(self, done) -> None:
+        next_progress = self.progress_every
+        while not done.wait(0.2):
+            self._counters = self.host.counters
+            if self.log is not None and self._counters["tick"] * self.sim.dt >= next_progress:
+                next_progress += self.progress_every
+                print(report_line(self, "running", time_s=self._counters["tick"] * self.sim.dt),
+                      file=self.log, flush=True)
+
     def _report(self, what: str) -> None:
         if self.log is None:
             return
-        c = self.sim.command_counters
-        print(f"[dexhand sim] {what}: t = {self.sim.time:.3f} s, {self.sent} states sent, "
-              f"{self.received} commands received ({self.malformed} malformed, "
-              f"{c.total} bad tension entries clamped), {self.overruns} ticks overrun"
-              + (f", {self.resent} states re-sent" if self.lockstep else "")
-              + f"; command watchdog: {self.fallbacks} fall-backs to {self.fallback[0]:g} N"
-              + (" (now)" if self.in_fallback else "")
-              + f"; recording bookkeeping max {self.bookkeeping_max * 1e3:.2f} ms",
+        t = self.host.timing
+        c = self._counters
+        print(report_line(self, what,
+                          f"; C++ host: tick p50 {t['compute_p50_us']:.0f} us, p99 {t['compute_p99_us']:.0f} us, "
+                          f"max {t['compute_max_us']:.0f} us; wake-up late p99 {t['wakeup_p99_us']:.0f} us, "
+                          f"max {t['wakeup_max_us']:.0f} us; {c['late_ticks']} late ticks; "
+                          f"{c['datagrams']} datagrams read ({c['datagrams_refused']} refused), "
+                          f"{c['send_errors']} send errors"),
               file=self.log, flush=True)
+
+
+class CppHostUnavailable(RuntimeError):
+    """The C++ host cannot run here (the message says why)."""
+
+
+def cpp_host_unavailable(sim, url: str, record=None) -> str | None:
+    """None when CppSimLcmServer can serve `sim` on `url`, else why not."""
+    from dexhand.bus.udpm import parse_url
+
+    try:
+        from dexhand._core import LcmHandHost  # noqa: F401
+    except ImportError:
+        return "this dexhand._core has no LcmHandHost"
+    if parse_url(url).provider != "udpm":
+        return f"{url} is not udpm:// (the C++ host reads udpm datagrams itself)"
+    if record == "memory":
+        return "it keeps no recording in memory (stream it, or use the Python host)"
+    if sim._pinned is not None:
+        return "the object was pinned from Python"
+    return sim.lock_step_available()
+
+
+def make_server(sim, url: str = DEFAULT_URL, *, lockstep: bool = False, python_host: bool = False,
+                rt_priority: int = 0, mlock: bool = False, cpu: int = -2, **kwargs):
+    """The host for `sim`: the C++ one where it can run, else the Python one (with a
+    FastPathWarning saying why, unless the Python host was asked for: lockstep or
+    python_host). kwargs: SimLcmServer's (pin, record, command_timeout, fallback_tension, log)."""
+    if not (lockstep or python_host):
+        why = cpp_host_unavailable(sim, url, kwargs.get("record"))
+        if why is None:
+            return CppSimLcmServer(sim, url, rt_priority=rt_priority, mlock=mlock, cpu=cpu, **kwargs)
+        import warnings
+
+        from dexhand.sim.pybullet_plugin import FastPathWarning
+
+        warnings.warn(f"dexhand sim --lcm: the C++ host cannot run ({why}); stepping in Python "
+                      f"each tick instead", FastPathWarning, stacklevel=2)
+    if rt_priority or mlock or cpu != -2:
+        print("[dexhand sim] warning: --rt-priority, --mlock and --cpu apply to the C++ host "
+              "only; the Python host ignores them", file=kwargs.get("log") or sys.stderr, flush=True)
+    return SimLcmServer(sim, url, lockstep=lockstep, **kwargs)
 
 
 # ------------------------------------------------------------------------ command line
@@ -253,6 +426,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--fallback-tension", type=float, default=None, metavar="N",
                         help="the fall-back tension (default ControllerConfig().pretension, 2 N)")
     parser.add_argument("--gui", action="store_true", help="pybullet GUI (if a display exists)")
+    parser.add_argument("--rt-priority", type=int, default=0, metavar="P",
+                        help="run the C++ host's loop under SCHED_FIFO priority P (1-99; default 0: "
+                             "normal scheduling); said at start if not allowed")
+    parser.add_argument("--mlock", action="store_true",
+                        help="lock the process's memory (mlockall) while the C++ host runs")
+    parser.add_argument("--cpu", type=int, default=-2, metavar="N",
+                        help="pin the C++ host's loop to CPU N (-1: the first allowed; default -2: "
+                             "no pin)")
+    parser.add_argument("--python-host", action="store_true",
+                        help="step in Python each tick (the fall-back host) even where the C++ "
+                             "host can run")
 
 
 def cli_main(args: argparse.Namespace) -> int:
@@ -265,6 +449,11 @@ def cli_main(args: argparse.Namespace) -> int:
     check_url(args.url)
     if not args.command_timeout > 0:
         raise ValueError(f"--command-timeout must be > 0 s, got {args.command_timeout}")
+    if not 0 <= args.rt_priority <= 99:
+        raise ValueError(f"--rt-priority must be in [0, 99], got {args.rt_priority}")
+    if args.cpu < -2:
+        raise ValueError(f"--cpu must be a CPU number, -1 (the first allowed) or -2 (no pin), "
+                         f"got {args.cpu}")
     if args.fallback_tension is not None and not (np.isfinite(args.fallback_tension)
                                                   and args.fallback_tension >= 0):
         raise ValueError(f"--fallback-tension must be a finite number >= 0 N, got "
@@ -285,14 +474,16 @@ def cli_main(args: argparse.Namespace) -> int:
                 sim.stream_recording(args.record)
             except OSError as e:
                 raise ValueError(f"--record {args.record}: {e}") from e
-        server = SimLcmServer(sim, args.url, lockstep=args.lockstep, pin=not args.no_pin,
-                              record="stream" if args.record else None,
-                              command_timeout=args.command_timeout,
-                              fallback_tension=args.fallback_tension)
+        server = make_server(sim, args.url, lockstep=args.lockstep, python_host=args.python_host,
+                             rt_priority=args.rt_priority, mlock=args.mlock, cpu=args.cpu,
+                             pin=not args.no_pin, record="stream" if args.record else None,
+                             command_timeout=args.command_timeout,
+                             fallback_tension=args.fallback_tension)
         old_int = signal.signal(signal.SIGINT, server.request_stop)
         old_term = signal.signal(signal.SIGTERM, server.request_stop)
         print(f"[dexhand sim] serving {obj or 'no object'} (seed {args.seed}) on {args.url}, "
-              f"{'lock-step on state_seq' if args.lockstep else 'paced to the wall clock'}; "
+              f"{'lock-step on state_seq' if args.lockstep else 'paced to the wall clock'} "
+              f"({'C++' if isinstance(server, CppSimLcmServer) else 'Python'} host); "
               f"HAND_STATE, OBJECT_STATE out, HAND_COMMAND in; Ctrl-C stops",
               file=sys.stderr, flush=True)
         try:

@@ -46,10 +46,12 @@ def main(argv=None) -> int:
     try:
         if args.record:
             sim.stream_recording(args.record)
-        server = sim_lcm.SimLcmServer(sim, args.url, lockstep=args.lockstep,
-                                      record="stream" if args.record else None,
-                                      command_timeout=args.command_timeout,
-                                      fallback_tension=args.fallback_tension)
+        server = sim_lcm.make_server(sim, args.url, lockstep=args.lockstep,
+                                     python_host=args.python_host, rt_priority=args.rt_priority,
+                                     mlock=args.mlock, cpu=args.cpu,
+                                     record="stream" if args.record else None,
+                                     command_timeout=args.command_timeout,
+                                     fallback_tension=args.fallback_tension)
         signal.signal(signal.SIGINT, server.request_stop)
         signal.signal(signal.SIGTERM, server.request_stop)
         print(f"[dexhand sim] serving {obj} on {args.url} with a pull of {force} N at "

@@ -75,6 +75,71 @@ TEST(LcmCodec, HandStateRefusesAnotherFingerprintTrailingBytesAndNaN) {
   EXPECT_EQ(decode_hand_state(b.data(), b.size(), out), DecodeStatus::kNonFinite);
 }
 
+HandCommand random_command(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  HandCommand c;
+  c.seq = static_cast<std::int64_t>(rng() % 100000);
+  c.state_seq = c.seq - 1;
+  for (int k = 0; k < kNumTendons; ++k) c.tension[k] = 5.0 + 4.0 * u(rng);
+  for (int j = 0; j < kNumJoints; ++j) c.joint_torque[j] = 0.1 * u(rng);
+  c.mode = Mode::kHold;
+  return c;
+}
+
+// HAND_COMMAND as the simulated hand's C++ host reads it (sim/lcm_hand_host).
+TEST(LcmCodec, HandCommandDecodesInPlaceAsLcmEncodedIt) {
+  std::mt19937 rng(12);
+  MessageEncoder enc;
+  for (int trial = 0; trial < 20; ++trial) {
+    const HandCommand c = random_command(rng);
+    const std::vector<std::uint8_t> bytes = enc.hand_command(c, 1'700'000'000'000'000LL + trial);
+    ASSERT_EQ(bytes.size(), kHandCommandBytes);
+    HandCommandMessage out;
+    testing::AllocationCounter counter;
+    const DecodeStatus st = decode_hand_command(bytes.data(), bytes.size(), out);
+    const long allocated = counter.count();
+    ASSERT_EQ(st, DecodeStatus::kOk);
+    EXPECT_EQ(allocated, 0);
+    EXPECT_EQ(out.utime, 1'700'000'000'000'000LL + trial);
+    EXPECT_EQ(out.command.seq, c.seq);
+    EXPECT_EQ(out.command.state_seq, c.state_seq);
+    EXPECT_EQ(out.command.tension, c.tension);  // bit for bit
+    EXPECT_EQ(out.command.joint_torque, c.joint_torque);
+    EXPECT_EQ(out.command.mode, Mode::kHold);
+  }
+}
+
+TEST(LcmCodec, HandCommandRefusesBadSizesFingerprintAndModeAndPassesNaNOn) {
+  std::mt19937 rng(3);
+  MessageEncoder enc;
+  const HandCommand c = random_command(rng);
+  const std::vector<std::uint8_t> bytes = enc.hand_command(c, 1);
+  HandCommandMessage out;
+  std::vector<std::uint8_t> b = bytes;
+  b[0] ^= 0x01;
+  EXPECT_EQ(decode_hand_command(b.data(), b.size(), out), DecodeStatus::kMalformed);
+  b = bytes;
+  b.pop_back();
+  EXPECT_EQ(decode_hand_command(b.data(), b.size(), out), DecodeStatus::kMalformed);
+  b = bytes;
+  b.push_back(0);
+  EXPECT_EQ(decode_hand_command(b.data(), b.size(), out), DecodeStatus::kMalformed);
+  EXPECT_EQ(decode_hand_command(b.data(), 20, out), DecodeStatus::kMalformed);  // truncated header
+  b = bytes;
+  b[32 + 3] = 31;  // num_tendons (big-endian, after hash, utime, seq, state_seq) = 31
+  EXPECT_EQ(decode_hand_command(b.data(), b.size(), out), DecodeStatus::kBadSize);
+  b = bytes;
+  b.back() = 9;  // mode 9: not a Mode
+  EXPECT_EQ(decode_hand_command(b.data(), b.size(), out), DecodeStatus::kOutOfRange);
+  HandCommand bad = c;
+  bad.tension[5] = std::numeric_limits<double>::quiet_NaN();
+  b = enc.hand_command(bad, 1);
+  out = HandCommandMessage{};
+  EXPECT_EQ(decode_hand_command(b.data(), b.size(), out), DecodeStatus::kNonFinite);
+  EXPECT_TRUE(std::isnan(out.command.tension[5]));  // filled: the driver's checks see it
+  EXPECT_EQ(out.command.tension[4], c.tension[4]);
+}
+
 TaskRequest sample_task(int num_fingers) {
   TaskRequest t;
   t.utime = 123456789;

@@ -47,6 +47,12 @@ struct ObjectStateMessage {
   ObjectState object;
 };
 
+/// HAND_COMMAND as decoded (what a hand driver receives: the simulated hand's C++ host).
+struct HandCommandMessage {
+  std::int64_t utime = 0;
+  HandCommand command;  ///< command.time is left 0
+};
+
 /// TASK_COMMAND as decoded (numbers as in task_command_t).
 struct TaskRequest {
   enum Request : std::int8_t { kMode = 0, kEstop = 1, kReset = 2 };
@@ -81,9 +87,14 @@ struct ControllerStatsSample {
 /// Byte sizes of the fixed-size inputs.
 constexpr std::size_t kHandStateBytes = 8 + 8 + 8 + 4 + 2 * 8 * kNumJoints + 4 + 8 * kNumTendons;
 constexpr std::size_t kObjectStateBytes = 8 + 8 + 8 + 1 + 8 * (3 + 4 + 3 + 3);
+constexpr std::size_t kHandCommandBytes = 8 + 8 + 8 + 8 + 4 + 8 * kNumTendons + 4 + 8 * kNumJoints + 1;
 
 DecodeStatus decode_hand_state(const void* data, std::size_t size, HandStateMessage& out);
 DecodeStatus decode_object_state(const void* data, std::size_t size, ObjectStateMessage& out);
+/// Reads in place (no allocation). kNonFinite still fills \p out: a hand driver hands
+/// the entries to its own per-entry checks (the simulated hand clamps and counts them);
+/// a mode outside the enumeration is kOutOfRange (out not filled).
+DecodeStatus decode_hand_command(const void* data, std::size_t size, HandCommandMessage& out);
 DecodeStatus decode_task_command(const void* data, std::size_t size, TaskRequest& out);
 
 /// Encoders keep their message and byte buffer between calls (no allocation after the

@@ -43,6 +43,17 @@ class CpuLatencyRequest {
   std::string error_;
 };
 
+/// The scheduler and memory levers one at a time (configure_realtime asks for all three).
+/// Each returns empty when granted, else what failed and why ("SCHED_FIFO (Operation not
+/// permitted)"), for the host to report at start.
+/// SCHED_FIFO at \p priority (1-99) for the calling thread.
+std::string request_fifo(int priority);
+/// mlockall(MCL_CURRENT | MCL_FUTURE): the whole process, now and from now on.
+std::string lock_memory();
+/// A 1 us timer slack for the calling thread (the 50 us default is most of the median
+/// wake-up latency here).
+std::string request_timer_slack();
+
 /// The CPUs this process may run on, lowest first ("0,1"); empty if unknown.
 std::string allowed_cpus();
 /// \p cpu if >= 0; for -1 the last allowed CPU (\p last = true) or the first one.

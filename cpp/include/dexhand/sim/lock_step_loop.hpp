@@ -61,8 +61,6 @@ class LockStepLoop {
   void reset_timing() { timing_ = LoopTiming{}; }
 
  private:
-  void disturbance(double t, Eigen::Vector3d& force, Eigen::Vector3d& torque) const;
-
   const PybulletPhysics& physics_;
   SimulatedHand& plant_;
   GraspController& controller_;

@@ -70,6 +70,10 @@ class PybulletPhysics {
   void torques_wrench_and_step(const JointVector& tau, int body, const Eigen::Vector3d& force,
                                const Eigen::Vector3d& torque, int substeps) const;
 
+  /// Put \p body's base at \p position with \p orientation_xyzw (world) and zero velocity,
+  /// as resetBasePositionAndOrientation + resetBaseVelocity (a pinned object, World.reset_body).
+  void reset_base(int body, const Eigen::Vector3d& position, const Eigen::Vector4d& orientation_xyzw) const;
+
   /// The plugin still holds the client (false after pybullet unloaded it or disconnected).
   bool connected() const;
   int hand() const { return hand_; }
