@@ -29,9 +29,21 @@ TENDON = 10  # index_mcp_flexor (tendon order of urdf/utah_mit_hand.tendons.yaml
 HOSTS = {"cpp": (), "python": ("--python-host",)}
 
 
+_buses: list = []
+
+
+@pytest.fixture(autouse=True)
+def _close_buses():
+    """Every test's receive sockets closed after it (the receiver keeps its own socket)."""
+    yield
+    while _buses:
+        _buses.pop().close()
+
+
 class Bus:
     def __init__(self, url):
         self.lc = UdpmBus(url)
+        _buses.append(self.lc)
         self.states: list = []
         self.objects: list = []
         self.lc.subscribe("HAND_STATE", lambda c, d: self.states.append(hand_state_t.decode(d)))

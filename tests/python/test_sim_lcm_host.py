@@ -31,9 +31,21 @@ HOSTILE = Path(__file__).resolve().parents[2] / "scripts" / "hostile_udpm.py"
 TENDON = 10  # index_mcp_flexor (urdf/utah_mit_hand.tendons.yaml's order)
 
 
+_buses: list = []
+
+
+@pytest.fixture(autouse=True)
+def _close_buses():
+    """Every test's receive sockets closed after it (the receiver keeps its own socket)."""
+    yield
+    while _buses:
+        _buses.pop().close()
+
+
 class Listener:
     def __init__(self, url):
         self.bus = Bus(url)
+        _buses.append(self.bus)
         self.states: list = []
         self.objects: list = []
         self.bus.subscribe("HAND_STATE", lambda c, d: self.states.append(hand_state_t.decode(d)))
@@ -163,15 +175,19 @@ def test_real_time_levers_not_had_are_said_at_start():
 
 def test_the_python_host_is_the_fall_back_where_the_cpp_host_cannot_run():
     url = lcm_test_url()
+
+    def kind(server):
+        server.close()
+        return type(server)
+
     with Simulation(None) as sim:
         with warnings.catch_warnings():
             warnings.simplefilter("error")
-            assert isinstance(make_server(sim, url, log=None), CppSimLcmServer)
-            assert isinstance(make_server(sim, url, lockstep=True, log=None), SimLcmServer)
-            assert isinstance(make_server(sim, url, python_host=True, log=None), SimLcmServer)
+            assert kind(make_server(sim, url, log=None)) is CppSimLcmServer
+            assert kind(make_server(sim, url, lockstep=True, log=None)) is SimLcmServer
+            assert kind(make_server(sim, url, python_host=True, log=None)) is SimLcmServer
         with pytest.warns(FastPathWarning, match="not udpm"):
-            assert isinstance(make_server(sim, "memq://", log=None), SimLcmServer)
+            assert kind(make_server(sim, "memq://", log=None)) is SimLcmServer
     with Simulation(None, pybullet_capi=False) as sim:  # pybullet's Python API only
         with pytest.warns(FastPathWarning, match="fast path is off"):
-            server = make_server(sim, url, log=None)
-        assert isinstance(server, SimLcmServer)
+            assert kind(make_server(sim, url, log=None)) is SimLcmServer

@@ -181,6 +181,10 @@ class SimLcmServer:
     def request_stop(self, *_args) -> None:
         self.stop_requested = True
 
+    def close(self) -> None:
+        """Close the receive socket."""
+        self.lc.close()
+
     def run(self, duration: float | None = None) -> int:
         """Serve until `duration` simulated seconds have passed (None: until stopped)."""
         sim = self.sim
@@ -307,6 +311,10 @@ class CppSimLcmServer:
 
     def request_stop(self, *_args) -> None:
         self.host.stop()
+
+    def close(self) -> None:
+        """Close the sockets (the host is gone after this)."""
+        self.host = None
 
     def run(self, duration: float | None = None) -> int:
         """Serve until `duration` simulated seconds have passed (None: until stopped, SIGINT
