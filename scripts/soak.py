@@ -105,6 +105,7 @@ def main(argv: list[str] | None = None) -> int:
         t0 = time.monotonic()
         rss0 = rss_mb(daemon.pid)
         samples, not_hold, stale = [], 0, 0
+        last_pos = None
         max_err = 0.0
         next_sample = t0
         while time.monotonic() - t0 < args.duration:
@@ -112,6 +113,7 @@ def main(argv: list[str] | None = None) -> int:
                 raise RuntimeError(f"a process ended: daemon {daemon.poll()}, sim {sim.poll()}")
             bus.handle_timeout(20)
             if pos:
+                last_pos = pos[-1]
                 max_err = max(max_err, float(np.linalg.norm(np.array(pos[-1]) - p0)))
                 pos.clear()
             if time.monotonic() >= next_sample:
@@ -119,14 +121,19 @@ def main(argv: list[str] | None = None) -> int:
                 st, stats = tc.status, tc.stats
                 not_hold += int(st is None or st.mode != 2)
                 stale += int(stats is None or stats.watchdog_state != 0)
-                samples.append((round(time.monotonic() - t0, 1), rss_mb(daemon.pid), rss_mb(sim.pid)))
+                # (s, daemon RSS MB, sim RSS MB, the block's error now (m), 1-min load average)
+                err_now = float(np.linalg.norm(np.array(last_pos) - p0)) if last_pos is not None else float("nan")
+                samples.append((round(time.monotonic() - t0, 1), rss_mb(daemon.pid), rss_mb(sim.pid),
+                                round(err_now, 5), os.getloadavg()[0]))
         result["daemon_rss_mb_before_hostile"] = rss0
         result["daemon_rss_mb_max"] = max(x[1] for x in samples) if samples else None
         st = tc.status
-        end_err = float(np.linalg.norm(np.array(pos[-1]) - p0)) if pos else max_err
+        last = pos[-1] if pos else last_pos
+        end_err = float(np.linalg.norm(np.array(last) - p0)) if last is not None else max_err
         result.update(
             held_at_end=bool(st is not None and st.mode == 2 and end_err < 0.005),
             object_error_max_m=max_err, object_error_end_m=end_err,
+            load_average_max=max(x[4] for x in samples) if samples else None,
             samples_not_hold=not_hold, samples_watchdog_not_ok=stale, rss_samples=samples)
         after = [s for s in samples if s[0] >= 60.0] or samples
         for i, who in ((1, "daemon"), (2, "sim")):
