@@ -157,13 +157,8 @@ TEST(RollingController, TorqueIntoMatchesTorqueWithoutAllocatingAndRejectsBadInp
   Eigen::VectorXd tau(8);
   ASSERT_TRUE(ctl.torque_into(e, ed, zdd, kp, kv, k, h, tau));
   EXPECT_LT((tau - ctl.torque(e, ed, zdd, kp, kv, k, h)).norm(), 1e-12 * tau.norm());
-  // Under ASan (scripts/test --sanitize) the count would come from __sanitizer_malloc_hook,
-  // which its runtime does not call in this build: there the counts are not asserted (the
-  // rest is); in the normal build the counter must be live, so a 0 below is a real 0.
-  const bool counting = dexhand::allocation_counting_active();
-#if !defined(DEXHAND_ALLOCATIONS_VIA_ASAN)
-  ASSERT_TRUE(counting);
-#endif
+  // The counter must be live (normal build and ASan's hook alike), so a 0 below is a real 0.
+  ASSERT_TRUE(dexhand::allocation_counting_active());
   double sum = 0.0;
   {
     dexhand::testing::AllocationCounter counter;
@@ -172,7 +167,7 @@ TEST(RollingController, TorqueIntoMatchesTorqueWithoutAllocatingAndRejectsBadInp
       ctl.torque_into(e, ed, zdd, kp, kv, k, h, tau);
       sum += tau(0);
     }
-    if (counting) EXPECT_EQ(counter.count(), 0) << "torque_into allocated";
+    EXPECT_EQ(counter.count(), 0) << "torque_into allocated";
   }
   EXPECT_TRUE(std::isfinite(sum));
   EXPECT_EQ(ctl.rejected_calls(), 0);
@@ -182,7 +177,7 @@ TEST(RollingController, TorqueIntoMatchesTorqueWithoutAllocatingAndRejectsBadInp
     dexhand::testing::AllocationCounter counter;
     EXPECT_FALSE(ctl.torque_into(bad, ed, zdd, kp, kv, k, h, tau));
     EXPECT_FALSE(ctl.torque_into(e.head(im - 1), ed, zdd, kp, kv, k, h, tau));
-    if (counting) EXPECT_EQ(counter.count(), 0);
+    EXPECT_EQ(counter.count(), 0);
   }
   EXPECT_EQ(tau, Eigen::VectorXd::Zero(8));
   EXPECT_EQ(ctl.rejected_calls(), 2);

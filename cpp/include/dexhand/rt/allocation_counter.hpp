@@ -13,8 +13,12 @@
 ///    libraries (OSQP, qhull, LCM) are counted too;
 ///  - under AddressSanitizer: ASan owns the allocator (replacing malloc under it aborts
 ///    ASan inside lcm_create and crashes gtest's test discovery), so nothing is replaced
-///    and the count comes from ASan's own allocation hook __sanitizer_malloc_hook, which it
-///    calls for every malloc, calloc, realloc, aligned allocation and operator new.
+///    and the count comes from a malloc hook installed in ASan's allocator before main
+///    (__sanitizer_install_malloc_and_free_hooks, sanitizer/allocator_interface.h), which it
+///    runs for every malloc, calloc, realloc, aligned allocation and operator new. Not
+///    ASan's weak __sanitizer_malloc_hook: the shared libasan looks that one up in the
+///    dynamic symbol table, where an executable's definition is not (no -rdynamic), so it
+///    was never called and every count under ASan was 0.
 /// allocation_counting_active() says whether either path is live (a probe allocation).
 
 #include <atomic>
@@ -36,7 +40,11 @@ namespace allocation_detail {
 inline std::atomic<long> g_count{0};
 inline std::atomic<int> g_process_counters{0};
 // initial-exec: read inside malloc, where a lazily allocated TLS block would recurse.
-static __thread bool t_counting __attribute__((tls_model("initial-exec"))) = false;
+// volatile: GCC knows that malloc does not read the program's memory, so with only a
+// malloc between ThreadAllocationScope's two stores it dropped the first one as dead (seen
+// under ASan at -O1: the scope counted 0 for a malloc, and allocation_counting_active()'s
+// probe said no).
+static __thread volatile bool t_counting __attribute__((tls_model("initial-exec"))) = false;
 inline void note() noexcept {
   if (t_counting || g_process_counters.load(std::memory_order_relaxed) > 0) {
     g_count.fetch_add(1, std::memory_order_relaxed);
@@ -88,9 +96,17 @@ inline bool allocation_counting_active() {
 }  // namespace dexhand
 
 #if defined(DEXHAND_ALLOCATIONS_VIA_ASAN)
-extern "C" void __sanitizer_malloc_hook(const volatile void* /*ptr*/, std::size_t /*size*/) {
-  dexhand::allocation_detail::note();
+// sanitizer/allocator_interface.h's declaration (the header is not installed with GCC 12).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+namespace dexhand::allocation_detail {
+static void asan_malloc_hook(const volatile void* /*ptr*/, std::size_t /*size*/) { note(); }
+static void asan_free_hook(const volatile void* /*ptr*/) {}
+// Before main: a constructor of the one TU that includes this header.
+__attribute__((constructor, used)) static void install_asan_hooks() {
+  __sanitizer_install_malloc_and_free_hooks(asan_malloc_hook, asan_free_hook);
 }
+}  // namespace dexhand::allocation_detail
 #else
 extern "C" {
 void* __libc_malloc(size_t);
