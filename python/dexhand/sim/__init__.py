@@ -14,12 +14,13 @@ The simulator's C++ parts (dexhand._core) are re-exported here, not from the top
 the C++ lock-step loop (LockStepLoop, GraspSequence) with its object trajectories
 (ObjectTrajectory, MinJerkThereAndBack, TurnBackAndForth; manipulation_base, the pose they
 start from) and disturbances (WrenchProfile, WrenchKind),
+the hand's C++ LCM host (LcmHandHost: what `dexhand sim --lcm` runs, dexhand.bus.sim_lcm),
 and the parameter tables of the plant (actuator_parameters, sensor_parameters: the ranges
 ActuatorParams.check, SensorParams.check and SimulatedHand all apply).
 """
 
-from dexhand._core import (GraspSequence, LockStepLoop, MinJerkThereAndBack, ObjectTrajectory,
-                           PybulletPhysics, SimulatedHand, TendonCommandCounters,
+from dexhand._core import (GraspSequence, LcmHandHost, LockStepLoop, MinJerkThereAndBack,
+                           ObjectTrajectory, PybulletPhysics, SimulatedHand, TendonCommandCounters,
                            TurnBackAndForth, WrenchKind, WrenchProfile, actuator_parameters,
                            manipulation_base, sensor_parameters)
 
@@ -33,7 +34,7 @@ from .simulation import Simulation
 from .world import BUNDLED_OBJECTS, CONTACT_GROUPS, World
 
 __all__ = [
-    "GraspSequence", "LockStepLoop", "MinJerkThereAndBack", "ObjectTrajectory", "PybulletPhysics",
+    "GraspSequence", "LcmHandHost", "LockStepLoop", "MinJerkThereAndBack", "ObjectTrajectory", "PybulletPhysics",
     "SimulatedHand", "TendonCommandCounters", "TurnBackAndForth", "WrenchKind", "WrenchProfile",
     "actuator_parameters", "manipulation_base", "sensor_parameters",
     "ActuatorParams", "BUNDLED_OBJECTS", "CONTACT_GROUPS", "Disturbance", "GraspPlacement",
