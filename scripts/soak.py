@@ -10,7 +10,7 @@ simulator every 10 s. At the end it stops both by pid and reads their summaries 
 trips, the simulator's recording bookkeeping max, its command-watchdog fall-backs).
 
 Usage: .venv/bin/python scripts/soak.py --duration 3600 --load 1 [--hostile [--hostile-rate HZ]]
-       [--out soak.json]
+       [--sim-priority P] [--out soak.json]
 Everything goes to loopback multicast with ttl=0, on a port of its own; bounded in time.
 """
 
@@ -49,6 +49,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--hostile-count", type=int, default=100_000)
     p.add_argument("--hostile-kind", default="mixed", choices=("mixed", "claim", "unterminated"),
                    help="what scripts/hostile_udpm.py sends (default mixed)")
+    p.add_argument("--sim-priority", type=int, default=0, metavar="P",
+                   help="run the simulator under SCHED_FIFO priority P (chrt; 0: normal "
+                        "scheduling); refused if the machine does not allow it")
     p.add_argument("--out", default=None, help="write the result as JSON here")
     args = p.parse_args(argv)
     if not 0 < args.duration <= 7200:
@@ -77,6 +80,14 @@ def main(argv: list[str] | None = None) -> int:
             raise RuntimeError("the daemon did not start: " + (tmp / "daemon.log").read_text())
         tc.mode("CLOSE")
         sim = procs.start_sim(url, log=sim_log)
+        if args.sim_priority > 0:
+            # every thread of the simulator (-a); the sim started at normal priority for
+            # the import and setup, which is not paced
+            r = subprocess.run(["chrt", "-a", "-f", "-p", str(args.sim_priority), str(sim.pid)],
+                               capture_output=True, text=True)
+            if r.returncode != 0:
+                raise RuntimeError(f"--sim-priority {args.sim_priority}: chrt: {r.stderr.strip()}")
+            result["sim_priority"] = args.sim_priority
         if not tc.wait_status(lambda s: s.mode == 2, 120):
             raise RuntimeError("no HOLD: " + (tmp / "daemon.log").read_text())
         tc.mode("HOLD")
@@ -94,6 +105,7 @@ def main(argv: list[str] | None = None) -> int:
         t0 = time.monotonic()
         rss0 = rss_mb(daemon.pid)
         samples, not_hold, stale = [], 0, 0
+        last_pos = None
         max_err = 0.0
         next_sample = t0
         while time.monotonic() - t0 < args.duration:
@@ -101,6 +113,7 @@ def main(argv: list[str] | None = None) -> int:
                 raise RuntimeError(f"a process ended: daemon {daemon.poll()}, sim {sim.poll()}")
             bus.handle_timeout(20)
             if pos:
+                last_pos = pos[-1]
                 max_err = max(max_err, float(np.linalg.norm(np.array(pos[-1]) - p0)))
                 pos.clear()
             if time.monotonic() >= next_sample:
@@ -108,14 +121,19 @@ def main(argv: list[str] | None = None) -> int:
                 st, stats = tc.status, tc.stats
                 not_hold += int(st is None or st.mode != 2)
                 stale += int(stats is None or stats.watchdog_state != 0)
-                samples.append((round(time.monotonic() - t0, 1), rss_mb(daemon.pid), rss_mb(sim.pid)))
+                # (s, daemon RSS MB, sim RSS MB, the block's error now (m), 1-min load average)
+                err_now = float(np.linalg.norm(np.array(last_pos) - p0)) if last_pos is not None else float("nan")
+                samples.append((round(time.monotonic() - t0, 1), rss_mb(daemon.pid), rss_mb(sim.pid),
+                                round(err_now, 5), os.getloadavg()[0]))
         result["daemon_rss_mb_before_hostile"] = rss0
         result["daemon_rss_mb_max"] = max(x[1] for x in samples) if samples else None
         st = tc.status
-        end_err = float(np.linalg.norm(np.array(pos[-1]) - p0)) if pos else max_err
+        last = pos[-1] if pos else last_pos
+        end_err = float(np.linalg.norm(np.array(last) - p0)) if last is not None else max_err
         result.update(
             held_at_end=bool(st is not None and st.mode == 2 and end_err < 0.005),
             object_error_max_m=max_err, object_error_end_m=end_err,
+            load_average_max=max(x[4] for x in samples) if samples else None,
             samples_not_hold=not_hold, samples_watchdog_not_ok=stale, rss_samples=samples)
         after = [s for s in samples if s[0] >= 60.0] or samples
         for i, who in ((1, "daemon"), (2, "sim")):

@@ -14,6 +14,7 @@ The simulator's C++ parts (dexhand._core) are re-exported here, not from the top
 the C++ lock-step loop (LockStepLoop, GraspSequence) with its object trajectories
 (ObjectTrajectory, MinJerkThereAndBack, TurnBackAndForth; manipulation_base, the pose they
 start from) and disturbances (WrenchProfile, WrenchKind),
+the hand's C++ LCM host (LcmHandHost: what `dexhand sim --lcm` runs, dexhand.bus.sim_lcm),
 and the parameter tables of the plant (actuator_parameters, sensor_parameters: the ranges
 ActuatorParams.check, SensorParams.check and SimulatedHand all apply).
 """
@@ -25,8 +26,8 @@ except ImportError as e:  # a bare "No module named 'pybullet'" says nothing of 
         "dexhand.sim needs pybullet, an optional extra: pip install 'dexhand[sim]' "
         "(scripts/bootstrap installs it)", name="pybullet") from e
 
-from dexhand._core import (GraspSequence, LockStepLoop, MinJerkThereAndBack, ObjectTrajectory,
-                           PybulletPhysics, SimulatedHand, TendonCommandCounters,
+from dexhand._core import (GraspSequence, LcmHandHost, LockStepLoop, MinJerkThereAndBack,
+                           ObjectTrajectory, PybulletPhysics, SimulatedHand, TendonCommandCounters,
                            TurnBackAndForth, WrenchKind, WrenchProfile, actuator_parameters,
                            manipulation_base, sensor_parameters, summarise_link_contacts)
 
@@ -40,7 +41,7 @@ from .simulation import Simulation
 from .world import BUNDLED_OBJECTS, CONTACT_GROUPS, World
 
 __all__ = [
-    "GraspSequence", "LockStepLoop", "MinJerkThereAndBack", "ObjectTrajectory", "PybulletPhysics",
+    "GraspSequence", "LcmHandHost", "LockStepLoop", "MinJerkThereAndBack", "ObjectTrajectory", "PybulletPhysics",
     "SimulatedHand", "TendonCommandCounters", "TurnBackAndForth", "WrenchKind", "WrenchProfile",
     "actuator_parameters", "manipulation_base", "sensor_parameters", "summarise_link_contacts",
     "ActuatorParams", "BUNDLED_OBJECTS", "CONTACT_GROUPS", "Disturbance", "GraspPlacement",
