@@ -406,7 +406,7 @@ const HandCommand& GraspController::step(const HandState& state, const ObjectSta
       break;
     case Mode::kHold: law_faults = grasp_law(false, qp_us); break;
     case Mode::kManipulate: law_faults = grasp_law(true, qp_us); break;
-    case Mode::kHybrid: hybrid_law(ctx, config_, data_.posture, data_.hybrid, out); break;
+    case Mode::kHybrid: hybrid_law(ctx, config_, data_.posture, data_.hybrid, out, &allocator_); break;
     case Mode::kSafe: break;
   }
   status_.stage_us[2] = qp_us;

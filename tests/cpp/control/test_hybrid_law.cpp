@@ -50,5 +50,58 @@ TEST(HybridLaw, MoverIsForceAlongTheNormalAndStiffnessAlongTheTangents) {
   EXPECT_LT((out.tau.segment<4>(0) - g0).norm(), 1e-15);  // at the posture, at rest
 }
 
+
+// The tendon bound of the force-controlled part (hybrid_force_scale): the allocator's own
+// "within limits" answer is the reference (tendon_allocator.cpp, closed form per pair).
+TEST(HybridLaw, ForceScaleIsTheLargestWithinTheTendonLimits) {
+  testing::TickFixture fx;
+  const TendonAllocator al(testing::utah_hand(), fx.config.pretension);
+  const int f = 1;
+  const FingerVector base = fx.data.gravity.segment<4>(4 * f);
+  const FingerVector push = fx.ctx.Jc[f].transpose() * (20.0 * fx.ctx.contact[f].normal);
+  auto within = [&](double s) {
+    JointVector tau = JointVector::Zero();
+    tau.segment<4>(4 * f) = base + s * push;
+    TendonVector T;
+    return al.allocate(tau, T);
+  };
+  ASSERT_FALSE(within(1.0));  // 20 N along the normal is beyond this finger's tendons
+  const double s = hybrid_force_scale(al, f, base, push);
+  EXPECT_GT(s, 0.0);
+  EXPECT_LT(s, 1.0);
+  EXPECT_TRUE(within(s * (1.0 - 1e-9)));
+  EXPECT_FALSE(within(s * (1.0 + 1e-6)));  // the bound is tight: one tendon at T_max
+  EXPECT_EQ(hybrid_force_scale(al, f, base, 1e-3 * push), 1.0);  // feasible: untouched
+}
+
+// With the allocator, a MOVER's force part is scaled and its position part kept whole;
+// the tensions for the law's torque are then within the limits (no clipping).
+TEST(HybridLaw, MoverForceIsScaledToTheTendonsAndPositionKept) {
+  testing::TickFixture fx;
+  const ControllerConfig& c = fx.config;
+  const TendonAllocator al(testing::utah_hand(), fx.config.pretension);
+  HybridTasks tasks;
+  const int f = 1;
+  for (int k = 0; k < kNumFingers; ++k) tasks.role[k] = FingerRole::kFree;
+  tasks.role[f] = FingerRole::kMover;
+  tasks.selection[f] = role_selection(FingerRole::kMover);
+  tasks.position[f] = fx.ctx.tip[f] + Eigen::Vector3d(0.0, 0.001, 0.0);
+  tasks.force[f] = Eigen::Vector3d(40.0, 0.0, 0.0);
+  LawOutput unbounded, bounded;
+  HybridTasks t2 = tasks;
+  hybrid_law(fx.ctx, c, fx.q0, tasks, unbounded);
+  hybrid_law(fx.ctx, c, fx.q0, t2, bounded, &al);
+  TendonVector T;
+  EXPECT_FALSE(al.allocate(unbounded.tau, T));
+  EXPECT_TRUE(al.allocate(bounded.tau * (1.0 - 1e-9), T));
+  const Eigen::Matrix3d R = t2.task_frame[f].frame();
+  const Eigen::Vector3d Fu = R.transpose() * unbounded.force_command[f];
+  const Eigen::Vector3d Fb = R.transpose() * bounded.force_command[f];
+  EXPECT_LT(Fb[0], Fu[0]);                   // the normal force is scaled down
+  EXPECT_GT(Fb[0], 0.0);
+  EXPECT_NEAR(Fb[1], Fu[1], 1e-12);          // the tangents' stiffness force is kept
+  EXPECT_NEAR(Fb[2], Fu[2], 1e-12);
+}
+
 }  // namespace
 }  // namespace dexhand

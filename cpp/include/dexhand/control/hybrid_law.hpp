@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "dexhand/control/controller_config.hpp"
+#include "dexhand/control/tendon_allocator.hpp"
 #include "dexhand/control/tick_context.hpp"
 #include "dexhand/grasp/contact.hpp"
 
@@ -45,8 +46,29 @@ struct HybridTasks {
 ///   tau_f = g + C qd + Jc^T R F + N^T posture,  tau_model_f = g + C qd,
 /// with R = [n t o] the task frame, dx = R^T (x_d - tip), v = R^T Jc qd; K, D and k_f are
 /// hybrid_stiffness, hybrid_damping and hybrid_force_gain.
+///
+/// With \p allocator, the force-controlled part (the (I - S) term) is scaled by the
+/// largest s in [0, 1] for which the finger's tendon tensions stay within their limits
+/// (hybrid_force_scale); out.force_command is the scaled force. Why: the allocator clips
+/// each tendon alone, and on the Utah-MIT routing every flexor also crosses the
+/// abduction joint (6 mm arm), so a clipped abduction extensor leaves the flexors'
+/// abduction torque unbalanced: a torque on the abduction that no axis asked for.
+/// Measured (tests/python/test_hybrid_tendon_limit.py): the soda-can pinch at 11 N walked
+/// the middle tip +10.9 mm along palm y into the +20 deg abduction limit in 30 ms.
 /// @note Real-time safe: no allocation, no locks, no I/O.
 void hybrid_law(const TickContext& ctx, const ControllerConfig& config, const JointVector& posture,
-                HybridTasks& tasks, LawOutput& out) noexcept;
+                HybridTasks& tasks, LawOutput& out,
+                const TendonAllocator* allocator = nullptr) noexcept;
+
+/// \brief The largest s in [0, 1] with finger \p f's tendon tensions for
+/// tau_f = base + s * force within the limits (T = pretension + max(+-d, 0) per joint pair,
+/// d = A_f^-1 tau_f; tendon_allocator.hpp): the exact bound of 2 x 4 linear inequalities
+/// -headroom_ext <= d0_j + s d1_j <= headroom_flex. 0 if even s = 0 is outside the limits
+/// at a joint that the force part cannot bring back (then the allocator clips as before).
+/// \param base, force  the finger's joint torques (dim 4, N m): the part kept whole and
+///        the part that is scaled.
+/// @note Real-time safe: no allocation, no locks, no I/O.
+double hybrid_force_scale(const TendonAllocator& allocator, int f, const FingerVector& base,
+                          const FingerVector& force) noexcept;
 
 }  // namespace dexhand
