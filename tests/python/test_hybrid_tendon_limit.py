@@ -27,7 +27,9 @@ from dexhand.sim import Simulation
 from dexhand.tasks.controlled_pinch import FREE_FINGERS, PINCH_FINGERS, pinch_placement
 
 
-def _pinch(grip: float, rate: float = 4000.0):
+def _pinch(grip: float, role: str = "MOVER"):
+    """role MOVER: the grip as a force along the normal; FULCRUM: the same grip as a
+    stiffness press (the target grip / K inside the object, as the twiddle's fulcrum)."""
     hand = dexhand.utah_mit_hand()
     om = dexhand.ObjectModel.bundled("soda_can")
     q, pos, quat = pinch_placement(hand, om, 0.001, 0)
@@ -39,7 +41,6 @@ def _pinch(grip: float, rate: float = 4000.0):
         cfg.object = "soda_can"
         cfg.gravity = sim.gravity_palm
         cfg.hybrid_stiffness = 2000.0
-        cfg.max_tension_rate = rate
         ctrl = dexhand.GraspController(sim.hand, cfg)
         ctrl.set_mode(dexhand.Mode.HYBRID)
         for f in FREE_FINGERS:
@@ -49,8 +50,10 @@ def _pinch(grip: float, rate: float = 4000.0):
         for _ in range(50):
             hs, ob = sim.observe()
             for f in PINCH_FINGERS:
-                ctrl.set_finger_task(f, dexhand.FingerRole.MOVER, position=tips[f],
-                                     force=(grip, 0.0, 0.0))
+                n = np.array([1.0, 0.0, 0.0]) if f == "thumb" else np.array([-1.0, 0.0, 0.0])
+                press = grip / cfg.hybrid_stiffness if role == "FULCRUM" else 0.0
+                ctrl.set_finger_task(f, getattr(dexhand.FingerRole, role),
+                                     position=tips[f] + press * n, force=(grip, 0.0, 0.0))
             cmd = ctrl.step(hs, ob, sim.time)
             out["fault"].append(ctrl.status().faults)
             sim.step(cmd)
@@ -84,9 +87,11 @@ def pinch11():
     return _pinch(11.0)
 
 
-def test_middle_tip_holds_palm_y_under_an_infeasible_grip(pinch11):
-    r, _, _ = pinch11
-    # Before the fix: +10.9 mm, abduction at its +20.1 deg limit (measured).
+@pytest.mark.parametrize("role", ["MOVER", "FULCRUM"])
+def test_middle_tip_holds_palm_y_under_an_infeasible_grip(role, pinch11):
+    r, _, _ = pinch11 if role == "MOVER" else _pinch(11.0, role)
+    # Before the fix: +10.85 mm (MOVER) and +10.96 mm (FULCRUM), the abduction at its
+    # +20.1 deg limit; after: 1.3 mm, 2.5 deg (measured).
     assert np.abs(r["dy"]).max() < 2e-3
     assert np.abs(r["abd"]).max() < 5.0
     assert not r["fault"].any()

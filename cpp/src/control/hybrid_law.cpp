@@ -53,21 +53,38 @@ void hybrid_law(const TickContext& ctx, const ControllerConfig& config, const Jo
     const Eigen::Vector3d dx = R.transpose() * (tasks.position[f] - ctx.tip[f]);
     const Eigen::Vector3d f_meas = R.transpose() * ctx.force[f];
     const Eigen::Vector3d f_des = tasks.force[f];
-    const Eigen::Vector3d F_position = S * (config.hybrid_stiffness * dx - config.hybrid_damping * v);
-    const Eigen::Vector3d F_force =
+    const Eigen::Vector3d F_task =
+        S * (config.hybrid_stiffness * dx - config.hybrid_damping * v) +
         (Eigen::Matrix3d::Identity() - S) *
-        (f_des + config.hybrid_force_gain * (f_des - f_meas) - config.hybrid_damping * 0.1 * v);
+            (f_des + config.hybrid_force_gain * (f_des - f_meas) - config.hybrid_damping * 0.1 * v);
     const FingerVector g = ctx.model.gravity.segment<kJointsPerFinger>(o) +
                            ctx.model.coriolis.segment<kJointsPerFinger>(o);
-    const FingerVector base =
-        g + ctx.Jc[f].transpose() * (R * F_position) +
-        null_space_posture(ctx, config, f, finger_pinv(ctx, config, f), posture);
-    const FingerVector tau_force = ctx.Jc[f].transpose() * (R * F_force);
-    // The force axes get what the tendons can still pull after the position axes, gravity
-    // and the posture (seed 004 eq. 1 within the tendon limits; see the header).
-    const double s = allocator ? hybrid_force_scale(*allocator, f, base, tau_force) : 1.0;
-    out.force_command[f] = R * (F_position + s * F_force);
-    out.tau.segment<kJointsPerFinger>(o) = base + s * tau_force;
+    if (!allocator) {
+      out.force_command[f] = R * F_task;
+      out.tau.segment<kJointsPerFinger>(o) =
+          g + ctx.Jc[f].transpose() * out.force_command[f] +
+          null_space_posture(ctx, config, f, finger_pinv(ctx, config, f), posture);
+      out.tau_model.segment<kJointsPerFinger>(o) = g;
+      continue;
+    }
+    // Seed 004 eq. 1 within the tendon limits (see the header): the push along the normal
+    // (force- or position-controlled) gets what the tendons can still pull after gravity,
+    // the posture and the tangents; if even those exceed the limits, all but gravity is
+    // scaled. Either way the joint torque keeps its direction, so the allocator never clips.
+    const Eigen::Vector3d F_normal(F_task[0], 0.0, 0.0);
+    const Eigen::Vector3d F_tangent = F_task - F_normal;
+    const FingerVector base = g + ctx.Jc[f].transpose() * (R * F_tangent) +
+                              null_space_posture(ctx, config, f, finger_pinv(ctx, config, f), posture);
+    const FingerVector push = ctx.Jc[f].transpose() * (R * F_normal);
+    const double s_base = hybrid_force_scale(*allocator, f, g, base - g);
+    if (s_base < 1.0) {
+      out.force_command[f] = R * (s_base * F_tangent);
+      out.tau.segment<kJointsPerFinger>(o) = g + s_base * (base - g);
+    } else {
+      const double s = hybrid_force_scale(*allocator, f, base, push);
+      out.force_command[f] = R * (F_tangent + s * F_normal);
+      out.tau.segment<kJointsPerFinger>(o) = base + s * push;
+    }
     out.tau_model.segment<kJointsPerFinger>(o) = g;
   }
 }

@@ -103,5 +103,40 @@ TEST(HybridLaw, MoverForceIsScaledToTheTendonsAndPositionKept) {
   EXPECT_NEAR(Fb[2], Fu[2], 1e-12);
 }
 
+
+// A FULCRUM pressing by stiffness (its target inside the object): the normal press is
+// scaled to the tendons like a MOVER's force, the tangents kept (the allocator's answer is
+// the reference).
+TEST(HybridLaw, FulcrumPressIsScaledToTheTendonsAndTangentsKept) {
+  testing::TickFixture fx;
+  const ControllerConfig& c = fx.config;
+  const TendonAllocator al(testing::utah_hand(), fx.config.pretension);
+  HybridTasks tasks;
+  const int f = 1;
+  for (int k = 0; k < kNumFingers; ++k) tasks.role[k] = FingerRole::kFree;
+  tasks.role[f] = FingerRole::kFulcrum;
+  tasks.selection[f] = role_selection(FingerRole::kFulcrum);
+  HybridTasks probe = tasks;
+  probe.position[f] = fx.ctx.tip[f];
+  LawOutput o0;
+  hybrid_law(fx.ctx, c, fx.q0, probe, o0);  // fixes the task frame
+  const Eigen::Matrix3d R0 = probe.task_frame[f].frame();
+  tasks.position[f] = fx.ctx.tip[f] + R0 * Eigen::Vector3d(40.0 / c.hybrid_stiffness, 0.0005, 0.0);
+  LawOutput unbounded, bounded;
+  HybridTasks t2 = tasks;
+  hybrid_law(fx.ctx, c, fx.q0, tasks, unbounded);
+  hybrid_law(fx.ctx, c, fx.q0, t2, bounded, &al);
+  TendonVector T;
+  EXPECT_FALSE(al.allocate(unbounded.tau, T));
+  EXPECT_TRUE(al.allocate(bounded.tau * (1.0 - 1e-9), T));
+  const Eigen::Matrix3d R = t2.task_frame[f].frame();
+  const Eigen::Vector3d Fu = R.transpose() * unbounded.force_command[f];
+  const Eigen::Vector3d Fb = R.transpose() * bounded.force_command[f];
+  EXPECT_GT(Fb[0], 0.0);
+  EXPECT_LT(Fb[0], Fu[0]);
+  EXPECT_NEAR(Fb[1], Fu[1], 1e-12);
+  EXPECT_NEAR(Fb[2], Fu[2], 1e-12);
+}
+
 }  // namespace
 }  // namespace dexhand

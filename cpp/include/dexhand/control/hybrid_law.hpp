@@ -47,9 +47,11 @@ struct HybridTasks {
 /// with R = [n t o] the task frame, dx = R^T (x_d - tip), v = R^T Jc qd; K, D and k_f are
 /// hybrid_stiffness, hybrid_damping and hybrid_force_gain.
 ///
-/// With \p allocator, the force-controlled part (the (I - S) term) is scaled by the
-/// largest s in [0, 1] for which the finger's tendon tensions stay within their limits
-/// (hybrid_force_scale); out.force_command is the scaled force. Why: the allocator clips
+/// With \p allocator, the push along the normal (F_n, force- or position-controlled) is
+/// scaled by the largest s in [0, 1] for which the finger's tendon tensions stay within
+/// their limits (hybrid_force_scale) with gravity, the posture and the tangential axes
+/// kept whole; if those alone exceed the limits, everything but gravity is scaled.
+/// out.force_command is the scaled force. Why: the allocator clips
 /// each tendon alone, and on the Utah-MIT routing every flexor also crosses the
 /// abduction joint (6 mm arm), so a clipped abduction extensor leaves the flexors'
 /// abduction torque unbalanced: a torque on the abduction that no axis asked for.
