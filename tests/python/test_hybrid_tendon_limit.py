@@ -9,8 +9,9 @@ allocator balances the flexors' abduction torque with the abduction extensor. Pr
 the middle along palm -x at 11 N (16.5 N with the force loop's first correction) needs
 that extensor at 2 + 9.37 N per N of normal force, above its 50 N limit past 5.1 N; the
 allocator clips that one tendon, and the flexors' unbalanced pull puts +0.35 N m on the
-abduction, which no axis asked for (the law asked -0.55 N m). The law now scales its
-force-controlled part to what the tendons can pull (hybrid_force_scale), so the finger
+abduction, which no axis asked for (the law asked -0.55 N m). A FULCRUM pressing by
+stiffness (its target 5.5 mm inside the can) walked the same way (+10.96 mm). The law now
+scales its push along the normal to what the tendons can pull (hybrid_force_scale), so the finger
 presses at most ~5.1 N here: a limit of the finger's tendons in this posture, not of the
 law. What is left (about 1 mm) is the command shaper's per-tendon rate limit during the
 first ~12 ms (all tendons rise 4 N/ms alike): with max_tension_rate 40000 N/s the walk is
