@@ -1,5 +1,7 @@
 #include "dexhand/control/hybrid_law.hpp"
 
+#include <algorithm>
+
 #include "dexhand/control/finger_law.hpp"
 
 namespace dexhand {
@@ -20,8 +22,23 @@ HybridTasks::HybridTasks()
     : task_frame{Contact({0, 0, 0}, {1, 0, 0}), Contact({0, 0, 0}, {1, 0, 0}),
                  Contact({0, 0, 0}, {1, 0, 0}), Contact({0, 0, 0}, {1, 0, 0})} {}
 
+double hybrid_force_scale(const TendonAllocator& allocator, int f, const FingerVector& base,
+                          const FingerVector& force) noexcept {
+  const int o = f * kJointsPerFinger;
+  // A^-1 is block diagonal by finger (tendon_allocator.hpp).
+  const auto Ainv = allocator.difference_map().block<kJointsPerFinger, kJointsPerFinger>(o, o);
+  const FingerVector d0 = Ainv * base, d1 = Ainv * force;
+  double s = 1.0;
+  for (int j = 0; j < kJointsPerFinger; ++j) {
+    const double hf = allocator.headroom(2 * (o + j)), he = allocator.headroom(2 * (o + j) + 1);
+    if (d1[j] > 0.0) s = std::min(s, (hf - d0[j]) / d1[j]);
+    if (d1[j] < 0.0) s = std::min(s, (-he - d0[j]) / d1[j]);
+  }
+  return std::max(s, 0.0);
+}
+
 void hybrid_law(const TickContext& ctx, const ControllerConfig& config, const JointVector& posture,
-                HybridTasks& tasks, LawOutput& out) noexcept {
+                HybridTasks& tasks, LawOutput& out, const TendonAllocator* allocator) noexcept {
   for (int f = 0; f < kNumFingers; ++f) {
     if (tasks.role[f] == FingerRole::kFree) {
       free_finger_law(ctx, config, f, posture, out);
@@ -40,12 +57,34 @@ void hybrid_law(const TickContext& ctx, const ControllerConfig& config, const Jo
         S * (config.hybrid_stiffness * dx - config.hybrid_damping * v) +
         (Eigen::Matrix3d::Identity() - S) *
             (f_des + config.hybrid_force_gain * (f_des - f_meas) - config.hybrid_damping * 0.1 * v);
-    out.force_command[f] = R * F_task;
     const FingerVector g = ctx.model.gravity.segment<kJointsPerFinger>(o) +
                            ctx.model.coriolis.segment<kJointsPerFinger>(o);
-    out.tau.segment<kJointsPerFinger>(o) =
-        g + ctx.Jc[f].transpose() * out.force_command[f] +
-        null_space_posture(ctx, config, f, finger_pinv(ctx, config, f), posture);
+    if (!allocator) {
+      out.force_command[f] = R * F_task;
+      out.tau.segment<kJointsPerFinger>(o) =
+          g + ctx.Jc[f].transpose() * out.force_command[f] +
+          null_space_posture(ctx, config, f, finger_pinv(ctx, config, f), posture);
+      out.tau_model.segment<kJointsPerFinger>(o) = g;
+      continue;
+    }
+    // Seed 004 eq. 1 within the tendon limits (see the header): the push along the normal
+    // (force- or position-controlled) gets what the tendons can still pull after gravity,
+    // the posture and the tangents; if even those exceed the limits, all but gravity is
+    // scaled. Either way the joint torque keeps its direction, so the allocator never clips.
+    const Eigen::Vector3d F_normal(F_task[0], 0.0, 0.0);
+    const Eigen::Vector3d F_tangent = F_task - F_normal;
+    const FingerVector base = g + ctx.Jc[f].transpose() * (R * F_tangent) +
+                              null_space_posture(ctx, config, f, finger_pinv(ctx, config, f), posture);
+    const FingerVector push = ctx.Jc[f].transpose() * (R * F_normal);
+    const double s_base = hybrid_force_scale(*allocator, f, g, base - g);
+    if (s_base < 1.0) {
+      out.force_command[f] = R * (s_base * F_tangent);
+      out.tau.segment<kJointsPerFinger>(o) = g + s_base * (base - g);
+    } else {
+      const double s = hybrid_force_scale(*allocator, f, base, push);
+      out.force_command[f] = R * (F_tangent + s * F_normal);
+      out.tau.segment<kJointsPerFinger>(o) = base + s * push;
+    }
     out.tau_model.segment<kJointsPerFinger>(o) = g;
   }
 }
