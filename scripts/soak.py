@@ -20,6 +20,7 @@ import argparse
 import json
 import os
 import re
+import signal
 import subprocess
 import sys
 import tempfile
@@ -65,6 +66,13 @@ def main(argv: list[str] | None = None) -> int:
     url = f"udpm://239.255.76.67:{port}?ttl=0"
     tmp = Path(tempfile.mkdtemp(prefix="dexhand_soak_"))
     say = lambda *a: print("[soak]", *a, file=sys.stderr, flush=True)  # noqa: E731
+    # SIGTERM, and SIGINT even when started in the background (where the shell ignores it),
+    # end the soak through the finally below: its daemon, simulator and busy loops stop
+    # with it instead of running on as orphans.
+    def stop(signum, _frame):
+        raise SystemExit(f"[soak] stopped by signal {signum}")
+    signal.signal(signal.SIGTERM, stop)
+    signal.signal(signal.SIGINT, stop)
     loads = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(args.load)]
     daemon = procs.start_daemon(url, log=tmp / "daemon.log")
     sim_log = tmp / "sim.log"
