@@ -7,21 +7,20 @@ receiver is dexhand.bus.udpm's (a plain lcm.LCM receiver crashes on two hostile 
 
 from __future__ import annotations
 
-import os
 import re
-import signal
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pytest
-from dexhand_lcm import hand_command_t, hand_state_t, object_state_t
 
 from dexhand.bus.sim_lcm import check_url
-from dexhand.bus.udpm import Bus as UdpmBus
 
 from conftest import lcm_test_url
+from sim_lcm_peer import HandListener as Bus
+from sim_lcm_peer import close_listeners
+from sim_lcm_peer import start_sim as start
+from sim_lcm_peer import stop_sim as stop
 
 TENDON = 10  # index_mcp_flexor (tendon order of urdf/utah_mit_hand.tendons.yaml)
 
@@ -29,61 +28,10 @@ TENDON = 10  # index_mcp_flexor (tendon order of urdf/utah_mit_hand.tendons.yaml
 HOSTS = {"cpp": (), "python": ("--python-host",)}
 
 
-_buses: list = []
-
-
 @pytest.fixture(autouse=True)
-def _close_buses():
-    """Every test's receive sockets closed after it (the receiver keeps its own socket)."""
+def _close_listeners():
     yield
-    while _buses:
-        _buses.pop().close()
-
-
-class Bus:
-    def __init__(self, url):
-        self.lc = UdpmBus(url)
-        _buses.append(self.lc)
-        self.states: list = []
-        self.objects: list = []
-        self.lc.subscribe("HAND_STATE", lambda c, d: self.states.append(hand_state_t.decode(d)))
-        self.lc.subscribe("OBJECT_STATE", lambda c, d: self.objects.append(object_state_t.decode(d)))
-
-    def wait(self, cond, timeout: float, proc=None) -> bool:
-        end = time.monotonic() + timeout
-        while time.monotonic() < end:
-            if cond():
-                return True
-            if proc is not None and proc.poll() is not None:
-                return cond()
-            self.lc.handle_timeout(50)
-        return cond()
-
-    def command(self, tension, state_seq: int, seq: int = 0) -> None:
-        m = hand_command_t()
-        m.seq, m.state_seq = seq, state_seq
-        m.num_tendons, m.tendon_tension = 32, list(map(float, tension))
-        m.num_joints, m.joint_torque = 16, [0.0] * 16
-        m.mode = hand_command_t.MODE_HOLD
-        self.lc.publish("HAND_COMMAND", m.encode())
-
-
-def start(url, *extra):
-    return subprocess.Popen([sys.executable, "-m", "dexhand", "sim", "--lcm", "--url", url,
-                             "--duration", "120", *extra],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-
-
-def stop(proc) -> tuple[int, str]:
-    if proc.poll() is None:
-        proc.send_signal(signal.SIGINT)
-    try:
-        _, err = proc.communicate(timeout=30)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        _, err = proc.communicate()
-        pytest.fail(f"dexhand sim did not stop on SIGINT; stderr: {err}")
-    return proc.returncode, err
+    close_listeners()
 
 
 @pytest.mark.parametrize("host", HOSTS)

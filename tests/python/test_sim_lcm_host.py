@@ -7,85 +7,34 @@ is bounded; nothing asserts wall-clock speed."""
 from __future__ import annotations
 
 import re
-import signal
 import subprocess
 import sys
-import time
 import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
-from dexhand_lcm import hand_command_t, hand_state_t, object_state_t
 
 from dexhand.bus import procs
 from dexhand.bus.sim_lcm import CppSimLcmServer, SimLcmServer, make_server
 from dexhand.bus.task_client import TaskClient
-from dexhand.bus.udpm import Bus
 from dexhand.sim import Simulation
 from dexhand.sim.pybullet_plugin import FastPathWarning
 
 from conftest import lcm_test_url
+from sim_lcm_peer import HandListener as Listener
+from sim_lcm_peer import close_listeners
+from sim_lcm_peer import start_sim as sim_proc
+from sim_lcm_peer import stop_sim as stop
 
 HOSTILE = Path(__file__).resolve().parents[2] / "scripts" / "hostile_udpm.py"
 TENDON = 10  # index_mcp_flexor (urdf/utah_mit_hand.tendons.yaml's order)
 
 
-_buses: list = []
-
-
 @pytest.fixture(autouse=True)
-def _close_buses():
-    """Every test's receive sockets closed after it (the receiver keeps its own socket)."""
+def _close_listeners():
     yield
-    while _buses:
-        _buses.pop().close()
-
-
-class Listener:
-    def __init__(self, url):
-        self.bus = Bus(url)
-        _buses.append(self.bus)
-        self.states: list = []
-        self.objects: list = []
-        self.bus.subscribe("HAND_STATE", lambda c, d: self.states.append(hand_state_t.decode(d)))
-        self.bus.subscribe("OBJECT_STATE", lambda c, d: self.objects.append(object_state_t.decode(d)))
-
-    def wait(self, cond, timeout: float, proc=None) -> bool:
-        end = time.monotonic() + timeout
-        while time.monotonic() < end:
-            if cond():
-                return True
-            if proc is not None and proc.poll() is not None:
-                return cond()
-            self.bus.handle_timeout(50)
-        return cond()
-
-    def command(self, tension, state_seq: int) -> None:
-        m = hand_command_t()
-        m.seq, m.state_seq = 0, state_seq
-        m.num_tendons, m.tendon_tension = 32, list(map(float, tension))
-        m.num_joints, m.joint_torque = 16, [0.0] * 16
-        m.mode = hand_command_t.MODE_HOLD
-        self.bus.publish("HAND_COMMAND", m.encode())
-
-
-def sim_proc(url, *extra, duration="120"):
-    return subprocess.Popen([sys.executable, "-m", "dexhand", "sim", "--lcm", "--url", url,
-                             "--duration", duration, *extra],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-
-
-def stop(proc) -> tuple[int, str]:
-    if proc.poll() is None:
-        proc.send_signal(signal.SIGINT)
-    try:
-        _, err = proc.communicate(timeout=30)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        _, err = proc.communicate()
-        pytest.fail(f"dexhand sim did not stop on SIGINT; stderr: {err}")
-    return proc.returncode, err
+    close_listeners()
 
 
 def test_cpp_host_holds_the_block_for_the_real_daemon(tmp_path):
