@@ -78,7 +78,7 @@ import numpy as np
 
 import dexhand
 
-from .controlled_slip import _dir, _matrix_quat, _quat_matrix, code
+from .controlled_slip import _dir, _matrix_quat, _quat_matrix, code, state_targets_missed
 from .registry import common_summary
 from .report import ControllerCounters, controller_counters, finish_figure
 
@@ -659,14 +659,8 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
     w_tail = np.linalg.norm(a["object_angular_velocity_true"][tail], axis=1).max()
     held_end = in_grasp and v_tail < 0.005 and w_tail < 0.05
     unwanted = sim_state != want
-    missed = []
-    if sim_state != pred.state:
-        missed.append(f"state: simulated {list(sim_state)}, predicted {list(pred.state)}")
-    if unwanted:
-        missed.append(f"desired slip: simulated {list(sim_state)}, desired {list(want)}")
+    missed = state_targets_missed(sim_state, pred.state, want, desired, err)
     if desired != "hold":
-        if not (err <= 20.0):
-            missed.append(f"twist axis: {err:.1f} deg from the predicted (target <= 20)")
         tol = 5.0 if desired == "spin" else 0.005
         if target and not abs(final - target) <= tol:
             missed.append(f"target: final {final:.4g}, target {target:.4g} +- {tol:g}")

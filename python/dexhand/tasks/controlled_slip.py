@@ -693,14 +693,8 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
     v_tail = np.linalg.norm(a["object_linear_velocity_true"][tail], axis=1).max()
     held_end = in_grasp and v_tail < 0.005
     unwanted = sim_state != want
-    missed = []
-    if sim_state != pred.state:
-        missed.append(f"state: simulated {list(sim_state)}, predicted {list(pred.state)}")
-    if unwanted:
-        missed.append(f"desired slip: simulated {list(sim_state)}, desired {list(want)}")
+    missed = state_targets_missed(sim_state, pred.state, want, desired, err)
     if desired != "hold":
-        if not (err <= 20.0):
-            missed.append(f"twist axis: {err:.1f} deg from the predicted (target <= 20)")
         if target_distance and not abs(final - target_distance) <= 0.005:
             missed.append(f"distance: final {1e3 * final:.1f} mm, target "
                           f"{1e3 * target_distance:.1f} +- 5 mm")
@@ -734,6 +728,25 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
 #: Components of a twist in the summary: translation (m, or m/s for a unit twist), then
 #: rotation (rad, angle-axis), palm frame.
 TWIST_KEYS = ("vx", "vy", "vz", "wx", "wy", "wz")
+
+#: The obtained twist's axis may lie this far from the predicted one (deg) for the slip to
+#: count as the predicted one.
+TWIST_AXIS_TOLERANCE_DEG = 20.0
+
+
+def state_targets_missed(sim_state, predicted, want, desired: str, twist_error_deg: float) -> list[str]:
+    """The constraint-state targets a controlled-slip run missed, one line each: the
+    simulated state against the predicted and the desired ones, and (for a slip) the
+    obtained twist's axis within TWIST_AXIS_TOLERANCE_DEG of the predicted."""
+    missed = []
+    if sim_state != predicted:
+        missed.append(f"state: simulated {list(sim_state)}, predicted {list(predicted)}")
+    if sim_state != want:
+        missed.append(f"desired slip: simulated {list(sim_state)}, desired {list(want)}")
+    if desired != "hold" and not (twist_error_deg <= TWIST_AXIS_TOLERANCE_DEG):
+        missed.append(f"twist axis: {twist_error_deg:.1f} deg from the predicted (target <= "
+                      f"{TWIST_AXIS_TOLERANCE_DEG:.0f})")
+    return missed
 
 
 def code(state) -> int:
