@@ -488,6 +488,14 @@ void bind_sim(py::module_& m) {
       .def(py::init<const Eigen::Vector3d&, double, const Eigen::Vector3d&, double, int>(), py::arg("axis"),
            py::arg("amplitude"), py::arg("pivot"), py::arg("period"), py::arg("cycles"))
       .def("profile", &profile_tuple<sim::TurnBackAndForth>, py::arg("s"), "(u, du/ds, d2u/ds2) of the profile at s");
+  py::class_<sim::SteppedLevels, sim::ObjectTrajectory, std::shared_ptr<sim::SteppedLevels>>(
+      m, "SteppedLevels", "Stepped pinch: through levels (m) along direction, minimum jerk, then dwell (tasks.pinch).")
+      .def(py::init([](const Eigen::Vector3d& direction, const std::vector<double>& levels, double step_time,
+                       double dwell) {
+             return sim::SteppedLevels(direction, levels.data(), static_cast<int>(levels.size()), step_time, dwell);
+           }),
+           py::arg("direction"), py::arg("levels"), py::arg("step_time"), py::arg("dwell"))
+      .def("profile", &profile_tuple<sim::SteppedLevels>, py::arg("s"), "(x m, dx/ds, d2x/ds2) of the profile at s");
 
   m.def(
       "manipulation_base",

@@ -33,9 +33,9 @@ SIM_NAMES = sorted(_sim_bound_names())
 
 
 def test_the_binding_file_registers_the_simulator_classes():
-    # Guards the parse: the nine classes of the plant, the plugin client and the lock-step loop.
+    # Guards the parse: the ten classes of the plant, the plugin client and the lock-step loop.
     assert {"PybulletPhysics", "SimulatedHand", "TendonCommandCounters", "WrenchProfile",
-            "ObjectTrajectory", "MinJerkThereAndBack", "TurnBackAndForth", "GraspSequence",
+            "ObjectTrajectory", "MinJerkThereAndBack", "TurnBackAndForth", "SteppedLevels", "GraspSequence",
             "LockStepLoop", "actuator_parameters", "sensor_parameters"} <= set(SIM_NAMES)
 
 

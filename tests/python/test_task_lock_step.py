@@ -1,8 +1,8 @@
 """The tasks in the C++ lock-step loop (report.TASK_LOOP = "auto", Simulation.run_sequence)
 against the same tasks in the Python per-tick loop (TASK_LOOP = "python", the path every
 task took before). The reference is the Python loop: hold, slip and torque-sense (one
-GraspSequence, disturbances as WrenchProfiles), pinch and twiddle (the Python task samples
-the C++ trajectory from dexhand.sim.manipulation_base's pose) must give the same recording
+GraspSequence, disturbances as WrenchProfiles), pinch, stepped pinch and twiddle (the Python
+task samples the C++ trajectory from dexhand.sim.manipulation_base's pose) must give the same recording
 bit for bit and the same summary."""
 
 from __future__ import annotations
@@ -147,22 +147,28 @@ def test_pinch_and_twiddle_take_the_cpp_loop_by_default():
     try:
         run_pinch(depth=0.004, period=0.6, settle=0.1)
         run_twiddle(angle=4.0, period=0.8, settle=0.1)
+        run_pinch(steps=(0.003, 0.0), step_time=0.3, step_dwell=0.1, settle=0.1)
     finally:
         Simulation.run_sequence = orig
-    assert [type(c).__name__ for c in calls] == ["MinJerkThereAndBack", "TurnBackAndForth"]
+    assert [type(c).__name__ for c in calls] == ["MinJerkThereAndBack", "TurnBackAndForth", "SteppedLevels"]
 
 
-def test_the_stepped_pinch_stays_on_the_python_loop():
-    # MinJerkThereAndBack has no stepped profile: the stepped pinch runs tick by tick.
-    _need_cpp_loop()
-    report.TASK_LOOP = "cpp"
-    orig = Simulation.run_sequence
-    Simulation.run_sequence = lambda *a, **kw: pytest.fail("the stepped pinch took the C++ loop")
-    try:
-        r = run_pinch(steps=(0.004, 0.0), step_time=0.3, step_dwell=0.1, settle=0.2)
-    finally:
-        Simulation.run_sequence = orig
-    assert len(r.reached_levels_m) == 2
+def test_the_stepped_pinch_in_the_cpp_loop_is_the_python_loop_bit_for_bit():
+    # dexhand.sim.SteppedLevels: the C++ loop runs it, the Python task samples it. Before it
+    # was bound (a numpy profile, the Python loop only) the stepped pinch ran at 0.37x real
+    # time on `dexhand run pinch --steps 0.01,0.02,0.03,0.02,0.01,0` (load 7.5 on 2 cores).
+    steps = (0.004, 0.008, 0.0)
+    ref, cpp = _both(lambda: run_pinch(steps=steps, step_time=0.3, step_dwell=0.1, settle=0.2))
+    a, b = ref.recording.arrays, cpp.recording.arrays
+    assert ref.levels_m == steps and len(ref.reached_levels_m) == 3
+    assert max(ref.reached_levels_m) > 0.004  # it moved through the levels
+    _same_recording(a, b)
+    _same_fields(ref, cpp)
+    assert _untimed_lines(ref) == _untimed_lines(cpp)
+    s_ref, s_cpp = pinch_summary(ref, 0), pinch_summary(cpp, 0)
+    assert s_ref["levels_m"] and s_ref["steps_m"] == "0.004,0.008,0"
+    assert {k: v for k, v in s_ref.items() if k not in TIMED_KEYS} == \
+        {k: v for k, v in s_cpp.items() if k not in TIMED_KEYS}
 
 
 def test_a_bad_task_loop_is_refused_by_name():

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import dexhand
+import dexhand.sim
 from dexhand.cli import main
 from dexhand.tasks import run_pinch
 from dexhand.tasks.manipulate import there_and_back
@@ -101,21 +102,78 @@ def test_cli_runs_the_pinch(capsys):
     assert "pinch block: HELD" in out and "RMS" in out
 
 
-def test_stepped_profile_goes_through_the_levels_with_exact_derivatives():
-    from dexhand.tasks.pinch import stepped
+def _stepped_numpy(s, levels, step_time, dwell):
+    """The stepped pinch's profile as python/dexhand/tasks/pinch.py had it (pinch.stepped,
+    in Python, before dexhand.sim.SteppedLevels replaced it): the reference below."""
+    from dexhand.tasks.manipulate import min_jerk
 
+    leg = step_time + dwell
+    prev = 0.0
+    for k, level in enumerate(levels):
+        r = s - k * leg
+        if r < 0.0:
+            break
+        if r < step_time:
+            u, du, ddu = min_jerk(r / step_time)
+            d = level - prev
+            return prev + d * u, d * du / step_time, d * ddu / step_time ** 2
+        prev = level
+    return prev, 0.0, 0.0
+
+
+STEPPED_CASES = [
+    ((0.01, 0.02, 0.03, 0.02, 0.01, 0.0), 1.0, 0.5),   # `dexhand run pinch --steps` defaults
+    ((0.01, 0.02, 0.0), 0.3, 0.1),                      # short moves
+    ((0.004,), 0.7, 0.0),                               # one level, no dwell
+    ((0.02, -0.005, 0.013), 1.3, 0.25),                 # down and past the start
+]
+
+
+@pytest.mark.parametrize("levels,move,dwell", STEPPED_CASES)
+def test_stepped_levels_is_the_old_numpy_profile_bit_for_bit(levels, move, dwell):
+    # dexhand.sim.SteppedLevels (C++, what both loops and the daemon now run) against the
+    # numpy profile it replaced, at 1 kHz ticks and off-tick times, before, during and after
+    # the motion: the same operations in the same order, so equal, not close.
+    tr = dexhand.sim.SteppedLevels(np.array([0.0, 0.0, -1.0]), list(levels), move, dwell)
+    end = len(levels) * (move + dwell)
+    times = np.concatenate([np.arange(-0.01, end + 0.5, 0.001), np.linspace(0.0, end, 997)])
+    for s in times:
+        assert tr.profile(float(s)) == _stepped_numpy(float(s), levels, move, dwell), s
+
+
+def test_stepped_profile_goes_through_the_levels_with_exact_derivatives():
+    # Closed form: at the end of each move the level, during its dwell the level at rest;
+    # velocity and acceleration the derivatives of the value (central differences).
     levels, move, dwell = (0.01, 0.02, 0.0), 1.0, 0.5
+    tr = dexhand.sim.SteppedLevels(np.array([0.0, 0.0, -1.0]), list(levels), move, dwell)
     for k, lv in enumerate(levels):
-        assert stepped(k * 1.5 + 1.0, levels, move, dwell)[0] == pytest.approx(lv)  # end of move
-        assert stepped(k * 1.5 + 1.4, levels, move, dwell) == (pytest.approx(lv), 0.0, 0.0)
-    # Velocity and acceleration are the derivatives of the value (central differences).
+        assert tr.profile(k * 1.5 + 1.0)[0] == pytest.approx(lv)  # end of move
+        assert tr.profile(k * 1.5 + 1.4) == (pytest.approx(lv), 0.0, 0.0)
     h = 1e-6
     for s in (0.3, 1.9, 3.7):
-        x0, v, a = stepped(s, levels, move, dwell)
-        xp, vp, _ = stepped(s + h, levels, move, dwell)
-        xm, vm, _ = stepped(s - h, levels, move, dwell)
+        x0, v, a = tr.profile(s)
+        xp, vp, _ = tr.profile(s + h)
+        xm, vm, _ = tr.profile(s - h)
         assert v == pytest.approx((xp - xm) / (2 * h), abs=1e-7)
         assert a == pytest.approx((vp - vm) / (2 * h), abs=1e-5)
+    # sample: the pose moves the base along the (normalised) direction, twist and
+    # acceleration along it, no rotation.
+    base = np.eye(4)
+    base[:3, 3] = (0.01, -0.02, 0.05)
+    pose, twist, accel = tr.sample(0.3, base)
+    x, v, a = tr.profile(0.3)
+    np.testing.assert_array_equal(pose[:3, :3], np.eye(3))
+    np.testing.assert_allclose(pose[:3, 3], base[:3, 3] + [0.0, 0.0, -x], atol=1e-15)
+    np.testing.assert_allclose(twist, [0, 0, -v, 0, 0, 0], atol=1e-15)
+    np.testing.assert_allclose(accel, [0, 0, -a, 0, 0, 0], atol=1e-15)
+
+
+def test_stepped_levels_refuses_bad_parameters_by_name():
+    u = np.array([0.0, 0.0, -1.0])
+    for args in ((u, [], 1.0, 0.5), (u, [0.01] * 101, 1.0, 0.5), (u, [0.01], 0.0, 0.5),
+                 (u, [0.01], 1.0, -0.1), (u, [float("nan")], 1.0, 0.5), (np.zeros(3), [0.01], 1.0, 0.5)):
+        with pytest.raises(ValueError, match="SteppedLevels"):
+            dexhand.sim.SteppedLevels(*args)
 
 
 def test_stepped_pinch_reports_each_level_and_names_what_it_missed(capsys, tmp_path):

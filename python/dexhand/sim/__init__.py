@@ -12,7 +12,7 @@ The simulator's C++ parts (dexhand._core) are re-exported here, not from the top
 ``dexhand`` namespace, which is the controller's user API (issue 13): the plant
 (SimulatedHand, its TendonCommandCounters), the pybullet plugin client (PybulletPhysics),
 the C++ lock-step loop (LockStepLoop, GraspSequence) with its object trajectories
-(ObjectTrajectory, MinJerkThereAndBack, TurnBackAndForth; manipulation_base, the pose they
+(ObjectTrajectory, MinJerkThereAndBack, TurnBackAndForth, SteppedLevels; manipulation_base, the pose they
 start from) and disturbances (WrenchProfile, WrenchKind),
 the hand's C++ LCM host (LcmHandHost: what `dexhand sim --lcm` runs, dexhand.bus.sim_lcm),
 and the parameter tables of the plant (actuator_parameters, sensor_parameters: the ranges
@@ -27,9 +27,10 @@ except ImportError as e:  # a bare "No module named 'pybullet'" says nothing of 
         "(scripts/bootstrap installs it)", name="pybullet") from e
 
 from dexhand._core import (GraspSequence, LcmHandHost, LockStepLoop, MinJerkThereAndBack,
-                           ObjectTrajectory, PybulletPhysics, SimulatedHand, TendonCommandCounters,
-                           TurnBackAndForth, WrenchKind, WrenchProfile, actuator_parameters,
-                           manipulation_base, sensor_parameters, summarise_link_contacts)
+                           ObjectTrajectory, PybulletPhysics, SimulatedHand, SteppedLevels,
+                           TendonCommandCounters, TurnBackAndForth, WrenchKind, WrenchProfile,
+                           actuator_parameters, manipulation_base, sensor_parameters,
+                           summarise_link_contacts)
 
 from .actuators import ActuatorParams
 from .disturbances import Disturbance, Piecewise, Pulse, Ramp, Step
@@ -42,7 +43,7 @@ from .world import BUNDLED_OBJECTS, CONTACT_GROUPS, World
 
 __all__ = [
     "GraspSequence", "LcmHandHost", "LockStepLoop", "MinJerkThereAndBack", "ObjectTrajectory", "PybulletPhysics",
-    "SimulatedHand", "TendonCommandCounters", "TurnBackAndForth", "WrenchKind", "WrenchProfile",
+    "SimulatedHand", "SteppedLevels", "TendonCommandCounters", "TurnBackAndForth", "WrenchKind", "WrenchProfile",
     "actuator_parameters", "manipulation_base", "sensor_parameters", "summarise_link_contacts",
     "ActuatorParams", "BUNDLED_OBJECTS", "CONTACT_GROUPS", "Disturbance", "GraspPlacement",
     "GripController", "Piecewise", "Pulse", "Ramp", "Recording", "SensorParams", "Simulation",

@@ -45,8 +45,7 @@ class TaskTrajectory:
     - ``turn_back_and_forth``: ``amplitude`` rad about the axis ``vector`` through ``point``
       (palm frame), 0 -> +a -> 0 -> -a -> 0 per ``period`` s (dexhand.sim.TurnBackAndForth);
     - ``steps``: through ``levels`` (m) along ``vector``, each in ``period`` s (minimum
-      jerk) then held ``dwell`` s (pinch.stepped; the daemon's C++ twin is
-      sim::SteppedLevels).
+      jerk) then held ``dwell`` s (dexhand.sim.SteppedLevels).
     """
 
     kind: str
@@ -75,9 +74,9 @@ class TaskTrajectory:
                               dwell=float(dwell), levels=tuple(float(x) for x in levels))
 
     def cpp(self):
-        """The C++ trajectory the lock-step loop runs (None for ``steps``: it has no
-        binding; the in-process stepped pinch samples ``sample`` in the Python loop)."""
-        import dexhand
+        """The C++ trajectory the lock-step loop runs and the daemon builds from TASK_COMMAND
+        (dexhand.sim.MinJerkThereAndBack, TurnBackAndForth, SteppedLevels)."""
+        import dexhand.sim
 
         if self.kind == "there_and_back":
             return dexhand.sim.MinJerkThereAndBack(np.array(self.vector), self.amplitude, self.period,
@@ -85,28 +84,15 @@ class TaskTrajectory:
         if self.kind == "turn_back_and_forth":
             return dexhand.sim.TurnBackAndForth(np.array(self.vector), self.amplitude,
                                                 np.array(self.point), self.period, self.cycles)
-        return None
+        if self.kind == "steps":
+            return dexhand.sim.SteppedLevels(np.array(self.vector), list(self.levels), self.period,
+                                             self.dwell)
+        raise ValueError(f"TaskTrajectory: unknown kind {self.kind!r}")
 
     def sampler(self):
-        """``f(s, base) -> (pose 4x4, twist 6, accel 6)``: the C++ trajectory's sample where
-        there is one (the same bits as the C++ loop), else pinch.stepped in numpy."""
-        cpp = self.cpp()
-        if cpp is not None:
-            return cpp.sample
-        from .pinch import stepped
-
-        u = np.asarray(self.vector, float)
-        u = u / np.linalg.norm(u)
-        levels, step_time, dwell = self.levels, self.period, self.dwell
-
-        def sample(s, base):
-            x, dx, ddx = stepped(s, levels, step_time, dwell)
-            pose = base.copy()
-            pose[:3, 3] = base[:3, 3] + x * u
-            return (pose, np.concatenate([dx * u, np.zeros(3)]),
-                    np.concatenate([ddx * u, np.zeros(3)]))
-
-        return sample
+        """``f(s, base) -> (pose 4x4, twist 6, accel 6)``: the C++ trajectory's sample (the
+        same bits as the C++ loop and the daemon)."""
+        return self.cpp().sample
 
     def lcm_fields(self) -> dict:
         """The trajectory's fields of task_command_t (dexhand.bus.task_client.make_task)."""

@@ -161,10 +161,10 @@ def run_trajectory_task(sim, ctrl: dexhand.GraspController, trajectory: Trajecto
                         progress: bool = False, spec=None):
     """Drive ``ctrl`` CLOSE -> HOLD -> MANIPULATE along ``trajectory`` for ``duration`` s:
     in the C++ lock-step loop with ``cpp_trajectory`` (dexhand.sim.MinJerkThereAndBack,
-    TurnBackAndForth) where report.use_lock_step(sim), else (or when ``cpp_trajectory`` is
-    None: no C++ twin, e.g. the stepped pinch) through an ObjectTrajectoryTask in the
+    TurnBackAndForth, SteppedLevels) where report.use_lock_step(sim), else (or when
+    ``cpp_trajectory`` is None: no C++ twin) through an ObjectTrajectoryTask in the
     Python loop. The two runs are the same bits when ``trajectory`` is
-    ``cpp_trajectory.sample`` (pinch, twiddle): both start from manipulation_base's pose
+    ``cpp_trajectory.sample`` (pinch, stepped pinch, twiddle): both start from manipulation_base's pose
     and sample one trajectory (tests/python/test_task_lock_step.py). Returns (recording, task); task is the
     ObjectTrajectoryTask or a report.SequenceRun with its ``reference`` list rebuilt from
     ``trajectory`` on the C++ loop's base and t_manipulate (the (t + dt, pose) the Python

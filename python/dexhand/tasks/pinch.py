@@ -31,7 +31,7 @@ from .host import TaskTrajectory
 from .registry import PLANT_PARAMS, TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
                      lock_step_config, task_simulation)
-from .manipulate import (HOLD_BEFORE_MANIPULATE, ObjectTrajectoryTask, manipulation_config, min_jerk,
+from .manipulate import (HOLD_BEFORE_MANIPULATE, ObjectTrajectoryTask, manipulation_config,
                          quat_to_matrix, rotation_vector, run_trajectory_task)
 
 PINCH_DIRECTION = np.array([0.0, 0.0, -1.0])  # palm -z: toward the palm face
@@ -41,23 +41,6 @@ PINCH_DIRECTION = np.array([0.0, 0.0, -1.0])  # palm -z: toward the palm face
 #: the object's rotation stays under STEP_TILT_DEG.
 STEP_TOLERANCE_M = 0.001
 STEP_TILT_DEG = 3.0
-
-
-def stepped(s: float, levels, step_time: float, dwell: float) -> tuple[float, float, float]:
-    """Displacement (m) through ``levels`` (m, from 0): each move minimum jerk over
-    ``step_time`` s, then ``dwell`` s at the level; value and its two time derivatives."""
-    leg = step_time + dwell
-    prev = 0.0
-    for k, level in enumerate(levels):
-        r = s - k * leg
-        if r < 0.0:
-            break
-        if r < step_time:
-            u, du, ddu = min_jerk(r / step_time)
-            d = level - prev
-            return prev + d * u, d * du / step_time, d * ddu / step_time ** 2
-        prev = level
-    return prev, 0.0, 0.0
 
 
 @dataclasses.dataclass
@@ -155,33 +138,22 @@ def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, c
 
     levels = tuple(float(x) for x in steps) if steps is not None else ()
     if levels:
-        if not all(np.isfinite(x) and 0.0 <= x <= 0.05 for x in levels):
+        if len(levels) > 100 or not all(np.isfinite(x) and 0.0 <= x <= 0.05 for x in levels):
             sim.close()
-            raise ValueError(f"pinch: steps must be levels in [0, 0.05] m, got {levels}")
+            raise ValueError(f"pinch: steps must be 1 to 100 levels in [0, 0.05] m, got {levels}")
         depth, period, cycles, dwell = max(levels), len(levels) * (step_time + step_dwell), 1, 0.0
 
-    # The out-and-back pinch: one implementation for both loops, the C++ trajectory the C++
-    # loop runs (the Python task samples it). The stepped pinch has no C++ twin: numpy, on
-    # the Python loop.
-    cpp = None if levels else dexhand.sim.MinJerkThereAndBack(direction, depth, period, cycles, dwell)
-
-    def trajectory(s, base):
-        if cpp is not None:
-            return cpp.sample(s, base)
-        x, dx, ddx = stepped(s, levels, step_time, step_dwell)
-        pose = base.copy()
-        pose[:3, 3] = base[:3, 3] + x * direction
-        twist = np.concatenate([dx * direction, np.zeros(3)])
-        accel = np.concatenate([ddx * direction, np.zeros(3)])
-        return pose, twist, accel
+    # The trajectory as parameters (for a host in other processes, tasks/host.py) and its C++
+    # twin (dexhand.sim.MinJerkThereAndBack or SteppedLevels): one implementation for both
+    # loops, the C++ loop runs it and the Python task samples it.
+    spec = (TaskTrajectory.steps(direction, levels, step_time, step_dwell) if levels else
+            TaskTrajectory.there_and_back(direction, depth, period, cycles, dwell))
+    cpp = spec.cpp()
 
     motion = cycles * (period + dwell)
     duration = 1.0 + HOLD_BEFORE_MANIPULATE + motion + settle  # closing takes < 0.5 s
     wall = time.perf_counter()
-    # The same trajectory as parameters, for a host in other processes (tasks/host.py).
-    spec = (TaskTrajectory.steps(direction, levels, step_time, step_dwell) if levels else
-            TaskTrajectory.there_and_back(direction, depth, period, cycles, dwell))
-    rec, task = run_trajectory_task(sim, ctrl, trajectory, cpp, duration, progress, spec=spec)
+    rec, task = run_trajectory_task(sim, ctrl, cpp.sample, cpp, duration, progress, spec=spec)
     wall = time.perf_counter() - wall
     a = rec.arrays
     t = a["t"]

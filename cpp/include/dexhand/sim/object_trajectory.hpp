@@ -72,7 +72,7 @@ class SteppedLevels final : public ObjectTrajectory {
  public:
   static constexpr int kMaxLevels = 100;
   SteppedLevels() = default;
-  /// 	hrows std::invalid_argument on a zero direction, step_time <= 0, dwell < 0, no
+  /// \throws std::invalid_argument on a zero direction, step_time <= 0, dwell < 0, no
   ///         levels or more than kMaxLevels, a non-finite level
   SteppedLevels(const Eigen::Vector3d& direction, const double* levels, int num_levels, double step_time,
                 double dwell);
