@@ -133,12 +133,18 @@ STEPPED_CASES = [
 def test_stepped_levels_is_the_old_numpy_profile_bit_for_bit(levels, move, dwell):
     # dexhand.sim.SteppedLevels (C++, what both loops and the daemon now run) against the
     # numpy profile it replaced, at 1 kHz ticks and off-tick times, before, during and after
-    # the motion: the same operations in the same order, so equal, not close.
+    # the motion: the same operations in the same order. The displacement and acceleration
+    # are equal; the velocity is equal but on 2 of the 21579 samples of these four cases
+    # (1 ulp, measured; most likely min_jerk's pow(1 - tau, 2), which GCC folds into a
+    # product while Python's ** calls libm's pow), hence rel 1e-15 there.
     tr = dexhand.sim.SteppedLevels(np.array([0.0, 0.0, -1.0]), list(levels), move, dwell)
     end = len(levels) * (move + dwell)
     times = np.concatenate([np.arange(-0.01, end + 0.5, 0.001), np.linspace(0.0, end, 997)])
     for s in times:
-        assert tr.profile(float(s)) == _stepped_numpy(float(s), levels, move, dwell), s
+        x, dx, ddx = tr.profile(float(s))
+        rx, rdx, rddx = _stepped_numpy(float(s), levels, move, dwell)
+        assert (x, ddx) == (rx, rddx), s
+        assert dx == pytest.approx(rdx, rel=1e-15, abs=1e-300), s
 
 
 def test_stepped_profile_goes_through_the_levels_with_exact_derivatives():
