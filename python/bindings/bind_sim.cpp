@@ -587,7 +587,8 @@ void bind_sim(py::module_& m) {
                        const TendonVector& fallback_tension, bool pin_object, std::int64_t utime0,
                        std::uint64_t seed, std::vector<sim::WrenchProfile> disturbances,
                        const Eigen::Matrix3d& wrist_rotation, int realtime_priority, bool lock_memory, int cpu,
-                       bool handle_signals, int max_datagrams_per_tick, int drain_every) {
+                       bool handle_signals, int max_datagrams_per_tick, int drain_every,
+                       int placer_constraint) {
              sim::LcmHandHostOptions o;
              o.group = group;
              o.port = port;
@@ -607,6 +608,7 @@ void bind_sim(py::module_& m) {
              o.handle_signals = handle_signals;
              o.max_datagrams_per_tick = max_datagrams_per_tick;
              o.drain_every = drain_every;
+             o.placer_constraint = placer_constraint;
              return std::make_unique<sim::LcmHandHost>(physics, plant, o);
            }),
            py::arg("physics"), py::arg("plant"), py::kw_only(), py::arg("group"), py::arg("port"),
@@ -616,7 +618,8 @@ void bind_sim(py::module_& m) {
            py::arg("disturbances") = std::vector<sim::WrenchProfile>{},
            py::arg("wrist_rotation") = Eigen::Matrix3d::Identity(), py::arg("realtime_priority") = 0,
            py::arg("lock_memory") = false, py::arg("cpu") = -2, py::arg("handle_signals") = true,
-           py::arg("max_datagrams_per_tick") = 128, py::arg("drain_every") = 100, py::keep_alive<1, 2>(),
+           py::arg("max_datagrams_per_tick") = 128, py::arg("drain_every") = 100,
+           py::arg("placer_constraint") = -1, py::keep_alive<1, 2>(),
            py::keep_alive<1, 3>())
       .def("run",
            [](sim::LcmHandHost& host, std::int64_t tick, std::int64_t end_tick) {
@@ -657,6 +660,7 @@ void bind_sim(py::module_& m) {
             d["in_fallback"] = c.in_fallback.load();
             d["clamped"] = c.clamped.load();
             d["bookkeeping_max_s"] = static_cast<double>(c.bookkeeping_max_ns.load()) * 1e-9;
+            d["placer_released_tick"] = c.placer_released_tick.load();
             d["datagrams"] = h.datagrams();
             d["datagrams_refused"] = h.datagrams_refused();
             return d;

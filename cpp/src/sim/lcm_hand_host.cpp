@@ -120,6 +120,10 @@ void require(bool ok, const char* what) {
 
 }  // namespace
 
+bool placer_releases(Mode mode) noexcept {
+  return mode == Mode::kHold || mode == Mode::kManipulate || mode == Mode::kHybrid;
+}
+
 LcmHandHost::LcmHandHost(const PybulletPhysics& physics, SimulatedHand& plant, const LcmHandHostOptions& options)
     : physics_(physics), plant_(plant), options_(options), contacts_(kMaxPhysicsContacts), rng_(options.seed) {
   const LcmHandHostOptions& o = options_;
@@ -142,6 +146,9 @@ LcmHandHost::LcmHandHost(const PybulletPhysics& physics, SimulatedHand& plant, c
   noise_tension_.setZero(o.noise_block, sp.tension_draws());
   noise_mocap_.setZero(o.noise_block, sp.mocap_draws());
   plant_.reserve(static_cast<std::size_t>(o.drain_every) + 1);
+  require(o.placer_constraint >= -1, "placer_constraint must be a constraint id or -1");
+  require(o.placer_constraint < 0 || physics_.object() >= 0, "a placer needs an object");
+  placer_ = o.placer_constraint;
   if (o.pin_object && physics_.object() >= 0) {
     Eigen::Vector3d v, w;
     physics_.base_state(physics_.object(), pin_position_, pin_orientation_, v, w);
@@ -177,6 +184,7 @@ void LcmHandHost::on_command(const void* data, std::size_t size) {
   }
   // Non-finite entries go on to the plant, which clamps and counts them (as a driver would).
   command_ = m.command.tension;
+  command_mode_ = m.command.mode;
   have_command_ = true;
   last_command_ns_ = monotonic_ns();
   counters_.in_fallback.store(false, std::memory_order_relaxed);
@@ -214,7 +222,15 @@ void LcmHandHost::tick_once(std::int64_t tick) {
   }
   Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
   if (!options_.disturbances.empty()) sum_wrenches(options_.disturbances, t, options_.wrist_rotation, force, torque);
-  const JointVector& tau = plant_.actuate(have_command_ ? &command_ : nullptr, -1, -1, force, torque);
+  const bool fallback = counters_.in_fallback.load(std::memory_order_relaxed);
+  if (placer_ >= 0 && have_command_ && !fallback && placer_releases(command_mode_)) {
+    physics_.remove_constraint(placer_);  // the grasp is made: the object is the fingers' alone
+    placer_ = -1;
+    counters_.placer_released_tick.store(tick, std::memory_order_relaxed);
+  }
+  // The command's mode goes in the recording (-1: the fall-back's pretension, no command).
+  const int mode = have_command_ && !fallback ? static_cast<int>(command_mode_) : -1;
+  const JointVector& tau = plant_.actuate(have_command_ ? &command_ : nullptr, mode, -1, force, torque);
   step_physics(physics_, tau, !options_.disturbances.empty(), force, torque, options_.substeps);
   if (pinned_) {
     physics_.reset_base(physics_.object(), pin_position_, pin_orientation_);

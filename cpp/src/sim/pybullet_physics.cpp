@@ -58,6 +58,7 @@ struct PybulletPhysics::Api {
   DEXHAND_B3(b3CreatePoseCommandSetBaseOrientation);
   DEXHAND_B3(b3CreatePoseCommandSetBaseLinearVelocity);
   DEXHAND_B3(b3CreatePoseCommandSetBaseAngularVelocity);
+  DEXHAND_B3(b3InitRemoveUserConstraintCommand);
 #undef DEXHAND_B3
   DexhandPluginClientFn plugin_client = nullptr;
 
@@ -98,6 +99,7 @@ const PybulletPhysics::Api& PybulletPhysics::Api::of(const std::string& pybullet
   DEXHAND_BIND(b3CreatePoseCommandSetBaseOrientation);
   DEXHAND_BIND(b3CreatePoseCommandSetBaseLinearVelocity);
   DEXHAND_BIND(b3CreatePoseCommandSetBaseAngularVelocity);
+  DEXHAND_BIND(b3InitRemoveUserConstraintCommand);
 #undef DEXHAND_BIND
   DexhandPluginApiVersionFn plugin_version = nullptr;
   bind_symbol(plugin, plugin_version, DEXHAND_PLUGIN_API_VERSION_SYMBOL, "the plugin " + plugin_path);
@@ -303,6 +305,14 @@ void PybulletPhysics::reset_base(int body, const Eigen::Vector3d& position,
   api_->b3CreatePoseCommandSetBaseLinearVelocity(cmd, zero);
   api_->b3CreatePoseCommandSetBaseAngularVelocity(cmd, zero);
   api_->b3SubmitClientCommandAndWaitStatus(c, cmd);  // pybullet.c does not read its status either
+}
+
+bool PybulletPhysics::remove_constraint(int constraint) const {
+  // pybullet.c's removeConstraint: one command, its status says whether it was removed.
+  auto* c = static_cast<b3PhysicsClientHandle>(client());
+  const b3SharedMemoryStatusHandle st =
+      api_->b3SubmitClientCommandAndWaitStatus(c, api_->b3InitRemoveUserConstraintCommand(c, constraint));
+  return api_->b3GetStatusType(st) == CMD_REMOVE_USER_CONSTRAINT_COMPLETED;
 }
 
 }  // namespace dexhand::sim

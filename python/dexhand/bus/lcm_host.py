@@ -115,14 +115,29 @@ class LcmRun:
 
     def __init__(self):
         self.t_hold = None
+        self.t_release = None
+        self.closed_by_threshold = False
         self.t_manipulate = None
         self.base = None
         self.events: list = []
         self.reference: list = []
         self.acks: list = []          # (what, task_id, wall s waited)
+        self.roles_task_ids: set = set()  # the HYBRID role tasks sent (run_roles)
+        self.roles_task_seq: dict = {}    # task_id -> the tick of the newest state it used
+        self.roles_skipped = 0            # states the roles loop skipped (fell behind)
+        self.roles_first_wall = 0.0
         self.stats = None             # the daemon's last CONTROLLER_STATS
+        self.statuses: list = []      # (wall s, grasp_status_t) as they arrived
         self.daemon_log = ""
         self.sim_log = ""
+
+    def angle_at(self, t: np.ndarray) -> np.ndarray:
+        """run_roles: the reference angle (rad) the controller was sent for each time of
+        ``t`` (0 before), the lookup of twiddle_roles.RolesTwiddleTask.angle_at over the
+        same (time, angle) list."""
+        from dexhand.tasks.twiddle_roles import RolesTwiddleTask
+
+        return RolesTwiddleTask.angle_at(self, t)
 
 
 class LcmHost:
@@ -160,8 +175,28 @@ class LcmHost:
         """CLOSE -> HOLD -> MANIPULATE along ``trajectory`` (tasks/host.py TaskTrajectory)."""
         return self._run(sim, ctrl, duration, trajectory)
 
+    def run_placed(self, sim, ctrl, placer, duration: float, close_timeout: float,
+                   progress: bool = False):
+        """CLOSE -> HOLD from an open hand (tasks/grasp_reflex.py): `dexhand sim --lcm`
+        builds the same open hand and placer (sim_runner --open-hand, --placer) and lets the
+        object go before the first tick that applies a command in HOLD (sim/placer.py);
+        after ``close_timeout`` s of the plant's time without the daemon's CLOSE -> HOLD,
+        HOLD is sent. The run's t_hold is the tick the placer let go (the recording's
+        command mode), closed_by_threshold whether the daemon ended CLOSE itself."""
+        placer.forget()  # this process's copy of the plant is not the one that runs
+        return self._run(sim, ctrl, duration, None, close_timeout=close_timeout, placed=True)
+
+    def run_roles(self, sim, ctrl, roles, duration: float, progress: bool = False):
+        """CLOSE -> HOLD -> HYBRID with per-finger roles (tasks/host.py RolesPlan): the
+        task's own role object (e.g. twiddle_roles.TwiddleRoles) runs here, in this process,
+        on the HAND_STATE / OBJECT_STATE the simulator publishes and the daemon's
+        GRASP_STATUS, and its finger tasks go to the daemon as HYBRID TASK_COMMANDs
+        (RemoteRoles), which applies them with set_finger_task (see _drive_roles)."""
+        return self._run(sim, ctrl, duration, None, roles=roles)
+
     # ------------------------------------------------------------------ the run
-    def _run(self, sim, ctrl, duration: float, trajectory, hold_before_then: float | None = None):
+    def _run(self, sim, ctrl, duration: float, trajectory, hold_before_then: float | None = None,
+             roles=None, close_timeout: float = CLOSE_TIMEOUT, placed: bool = False):
         from dexhand.bus import procs, sim_runner
         from dexhand.bus.task_client import MODES, TaskClient, make_task
         from dexhand.tasks.manipulate import HOLD_BEFORE_MANIPULATE
@@ -198,14 +233,16 @@ class LcmHost:
             extra = ["--task-plant", "--object", str(plant["object"]), "--seed", str(plant["seed"]),
                      "--record", str(rec_path), "--disturbances", str(dist_path)]
             for k, flag in (("mass", "--mass"), ("tension_noise", "--tension-noise"),
-                            ("size", "--size")):
+                            ("size", "--size"), ("placer", "--placer")):
                 if plant.get(k) is not None:
                     extra += [flag, repr(float(plant[k]))]
+            if plant.get("open_hand") is not None:
+                extra += ["--open-hand", ",".join(repr(float(x)) for x in plant["open_hand"])]
             simp = procs.start_sim(self.url, duration=duration, log=sim_log, extra=extra)
             # The daemon switches CLOSE -> HOLD when the grasp reflex ends (hold_after_close);
             # after close_timeout s of the plant's time without that, HOLD is sent, as the
             # in-process GraspTask / GraspSequence do.
-            close_ticks = int(round(CLOSE_TIMEOUT / dt))
+            close_ticks = int(round(close_timeout / dt))
             if not tc.wait_status(lambda s: s.state_seq >= 0 and (s.mode == MODES["HOLD"]
                                                                   or s.state_seq >= close_ticks),
                                   MODE_TIMEOUT):
@@ -214,7 +251,7 @@ class LcmHost:
             if tc.status.mode != MODES["HOLD"]:
                 st = tc.send(make_task(0, MODES["HOLD"]), wait=self.ack_timeout)
                 run.acks.append(("HOLD", st.task_id, 0.0))
-                self._say(f"the grasp reflex did not end in {CLOSE_TIMEOUT:g} s: HOLD sent")
+                self._say(f"the grasp reflex did not end in {close_timeout:g} s: HOLD sent")
             hold_seq = tc.status.state_seq
             self._say(f"closed: HOLD from the simulator's t = {hold_seq * dt:.3f} s")
             if trajectory is not None:
@@ -230,6 +267,9 @@ class LcmHost:
                 if st.task_result != 0:
                     raise RuntimeError(f"the daemon refused the MANIPULATE task ({trajectory})")
                 self._say(f"MANIPULATE ({trajectory.kind}) acknowledged (task {st.task_id})")
+            if roles is not None:
+                drive_roles(self, tc, simp, roles, sim.hand, dt,
+                            hold_seq + int(round(hold_before / dt)), run)
             # The simulator stops itself after `duration` simulated seconds; the bound is
             # for a broken run (the sim runs near real time; stalls add to it).
             try:
@@ -257,6 +297,17 @@ class LcmHost:
         hold = seqs[(modes == MODES["HOLD"]) & (seqs >= 0)]
         t0 = float(t[0])
         run.t_hold = float(hold.min() * dt) if len(hold) else None
+        run.closed_by_threshold = not any(w == "HOLD" for w, _, _ in run.acks)
+        if placed:
+            # The tick the placer let go: the first that applied a command in a mode that
+            # releases it (the recording's command mode, sim/placer.py), exact.
+            from dexhand.sim.placer import RELEASE_MODES
+
+            released = np.flatnonzero(np.isin(a["mode"], RELEASE_MODES))
+            if not len(released):
+                raise RuntimeError("the simulator's placer never let go (no command in HOLD "
+                                   "was applied):\n" + _tail(sim_log))
+            run.t_hold = run.t_release = float(t[released[0]])
         traj = [m for _, m in tc.statuses if m.trajectory != 0 and m.trajectory_start_seq >= 0]
         if traj and trajectory is not None:
             m = traj[0]
@@ -272,12 +323,182 @@ class LcmHost:
             sample = trajectory.sampler()
             run.reference = [(tk + dt, sample(tk + dt - run.t_manipulate, base)[0])
                              for tk in t[t >= run.t_manipulate]]
+        if roles is not None:
+            acked = [(w, m) for w, m in tc.statuses if m.task_id in run.roles_task_ids]
+            if not acked:
+                raise RuntimeError("the daemon acknowledged none of the HYBRID role tasks "
+                                   f"({len(run.roles_task_ids)} sent):\n" + _tail(daemon_log))
+            if any(m.task_result != 0 for _, m in acked):
+                raise RuntimeError("the daemon refused a HYBRID role task (a finger task it "
+                                   "did not take):\n" + _tail(daemon_log))
+            run.acks.append(("HYBRID", acked[0][1].task_id, acked[0][0] - run.roles_first_wall))
+        run.statuses = tc.statuses
         run.events = slip_events(tc.slip_events, tc.statuses, dt)
         run.stats = tc.stats
         self.last_run = run
         self._say(f"done: {len(t)} ticks recorded from t = {t0:.3f} s, {len(tc.statuses)} "
                   f"GRASP_STATUS, {len(run.events)} slip events")
         return rec, run
+
+
+class RemoteRoles:
+    """What a task's role object (twiddle_roles.TwiddleRoles) calls on its controller,
+    for a controller in dexhand-daemon: ``status()`` from the latest GRASP_STATUS (the
+    contacts' points and normals), ``set_mode`` and ``set_finger_task`` (the binding's
+    arguments and defaults: the role's selection, dexhand.role_selection) kept, and sent
+    as one HYBRID TASK_COMMAND for the four fingers by ``task()``. The ring, with no task,
+    is FREE, as the controller's HybridTasks default."""
+
+    def __init__(self, hand, tc):
+        self.fingers_names = list(hand.fingers)
+        self.tc = tc
+        self.mode = None
+        self.fingers = [{"role": "FREE"} for _ in self.fingers_names]
+        self.tasks: dict = {}
+
+    def status(self):
+        import types
+
+        s = self.tc.status
+        return types.SimpleNamespace(
+            contact_point=np.array([c.point for c in s.contacts], dtype=float),
+            contact_normal=np.array([c.normal for c in s.contacts], dtype=float))
+
+    def set_mode(self, mode) -> None:
+        self.mode = mode
+
+    def set_finger_task(self, finger: str, role, selection=None, position=(0.0, 0.0, 0.0),
+                        force=(0.0, 0.0, 0.0)) -> None:
+        # Kept as given (called every tick): checked and converted once per task().
+        self.tasks[finger] = (role, selection, position, force)
+
+    def task(self):
+        """The HYBRID TASK_COMMAND of the finger tasks set so far. ValueError, as the
+        binding's set_finger_task, for a selection outside [0, 1] or a non-finite number."""
+        import dexhand
+        from dexhand.bus.task_client import MODES, make_task
+
+        for finger, (role, selection, position, force) in self.tasks.items():
+            sel = np.asarray(dexhand.role_selection(role) if selection is None else selection,
+                             float)
+            pos, f = np.asarray(position, float), np.asarray(force, float)
+            if not (np.isfinite(sel).all() and np.isfinite(pos).all() and np.isfinite(f).all()
+                    and (sel >= 0).all() and (sel <= 1).all()):
+                raise ValueError(f"set_finger_task ({finger}): selection must be in [0, 1], "
+                                 f"all finite")
+            self.fingers[self.fingers_names.index(finger)] = {
+                "role": int(role), "selection": tuple(sel), "position": tuple(pos),
+                "force": tuple(f)}
+        return make_task(0, MODES["HYBRID"], fingers=self.fingers)
+
+
+#: States the roles' loop may fall behind the simulator before it skips to the newest
+#: (each skipped state is an integral step of the role object not taken; counted)
+ROLES_MAX_BACKLOG = 50
+#: SCHED_FIFO priority asked for the roles' loop thread (below the daemon's loop, 80):
+#: on a loaded machine, a loop at normal priority fell 243 ticks behind the simulator
+#: (p50, measured); without the permission it runs at normal priority and says so.
+ROLES_RT_PRIORITY = 10
+
+
+def drive_roles(host: "LcmHost", tc, simp, roles, hand, dt: float, start_seq: int, run) -> None:
+    """The HYBRID plan's loop (LcmHost.run_roles): from the state of tick ``start_seq``
+    on, for every HAND_STATE / OBJECT_STATE pair the simulator publishes, in order, what the
+    in-process RolesTwiddleTask does at that tick: ``roles.start`` at the first, then
+    ``roles.update`` with the reference of the next tick (the profile at t + dt); after
+    each batch of states read at once, the newest finger tasks go out as one HYBRID
+    TASK_COMMAND (a new task_id each: the daemon applies each once). Every state is used,
+    in order, even when the loop falls behind (a stall): the role object's integral then
+    takes the same steps as in-process; only the newest tasks are sent. Until the simulator
+    exits."""
+    from dexhand.bus import procs
+    from dexhand.bus.udpm import Bus
+    from dexhand_lcm import hand_state_t, object_state_t
+
+    remote = RemoteRoles(hand, tc)
+    obj = roles.make(remote, hand, dt)
+    bus = Bus(procs.with_recv_buf(host.url))
+    last_hand = [None]
+    pairs: list = []
+
+    def on_hand(_ch, data):
+        last_hand[0] = hand_state_t.decode(data)
+
+    def on_object(_ch, data):
+        o = object_state_t.decode(data)
+        h = last_hand[0]
+        if h is not None and h.seq == o.seq:
+            pairs.append((h, o))
+
+    bus.subscribe("HAND_STATE", on_hand)
+    bus.subscribe("OBJECT_STATE", on_object)
+    t_start = None
+    run.reference = []
+    run.roles_skipped = 0
+    old_sched = _raise_priority(ROLES_RT_PRIORITY)
+    if old_sched is None:
+        host._say(f"the roles' loop runs at normal priority (SCHED_FIFO {ROLES_RT_PRIORITY} "
+                  f"not allowed)")
+    try:
+        while simp.poll() is None:
+            bus.handle_timeout(20.0)
+            if not pairs:
+                continue
+            batch = pairs[:]
+            del pairs[:]
+            if len(batch) > ROLES_MAX_BACKLOG and t_start is not None:
+                run.roles_skipped += len(batch) - ROLES_MAX_BACKLOG
+                batch = batch[-ROLES_MAX_BACKLOG:]
+            for h, o in batch:
+                if h.seq < start_seq:
+                    continue
+                t = h.seq * dt
+                if t_start is None:
+                    obj.start(h, o)
+                    t_start = t
+                    run.t_manipulate = t
+                    host._say(f"HYBRID roles from the simulator's t = {t:.3f} s")
+                angle = roles.angle(t + dt - t_start)
+                obj.update(angle, o, h)
+                run.reference.append((t + dt, angle))
+            if t_start is not None:
+                task = remote.task()
+                if not run.roles_task_ids:
+                    run.roles_first_wall = time.time()
+                run.roles_task_ids.add(task.task_id)
+                run.roles_task_seq[task.task_id] = batch[-1][0].seq
+                tc.send(task)
+    finally:
+        bus.close()
+        if old_sched is not None:
+            _restore_priority(old_sched)
+    if run.roles_skipped:
+        host._say(f"the roles' loop fell behind: {run.roles_skipped} state(s) skipped")
+    if t_start is None:
+        raise RuntimeError(f"the simulator stopped before the roles began (tick {start_seq})")
+
+
+
+def _raise_priority(priority: int):
+    """SCHED_FIFO ``priority`` for the calling thread; the old (policy, param), or None
+    when not allowed."""
+    import os
+
+    try:
+        old = (os.sched_getscheduler(0), os.sched_getparam(0))
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+        return old
+    except (OSError, AttributeError):
+        return None
+
+
+def _restore_priority(old) -> None:
+    import os
+
+    try:
+        os.sched_setscheduler(0, old[0], old[1])
+    except OSError:
+        pass
 
 
 def _read(p: Path) -> str:

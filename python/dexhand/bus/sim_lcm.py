@@ -15,7 +15,11 @@ Pacing:
 Until the first HAND_COMMAND arrives the object is pinned where it was placed (as in a
 fixture), so a controller that starts late still finds it in the grasp; at the first
 command it is released and the actuators start at that command's tensions (--no-pin: the
-object is free from the start and falls if nothing holds it).
+object is free from the start and falls if nothing holds it). With a placer instead (the
+grasp from an open hand: sim_runner --open-hand, dexhand/sim/placer.py) the object is
+held by its force-bounded constraint until the first tick that applies a command in
+HOLD, MANIPULATE or HYBRID, and let go before that tick's physics. Both hosts record each
+tick's command mode (the recording's ``mode``).
 
 Command watchdog (wall-clock pacing, as a hardware driver would): when no HAND_COMMAND
 has arrived for --command-timeout seconds (default 0.1) after the first one, the tensions
@@ -84,7 +88,9 @@ def report_line(server, what: str, extra: str = "", time_s: float | None = None)
             + (f", {server.resent} states re-sent" if server.lockstep else "")
             + f"; command watchdog: {server.fallbacks} fall-backs to {server.fallback[0]:g} N"
             + (" (now)" if server.in_fallback else "")
-            + f"; recording bookkeeping max {server.bookkeeping_max * 1e3:.2f} ms" + extra)
+            + f"; recording bookkeeping max {server.bookkeeping_max * 1e3:.2f} ms"
+            + (f"; placer let go at tick {server.placer_released_tick}"
+               if getattr(server, "placer_released_tick", -1) >= 0 else "") + extra)
 
 
 class SimLcmServer:
@@ -95,10 +101,12 @@ class SimLcmServer:
     def __init__(self, sim, url: str = DEFAULT_URL, *, lockstep: bool = False,
                  log=sys.stderr, progress_every: float = 5.0, pin: bool = True,
                  record=None, command_timeout: float = 0.1,
-                 fallback_tension: float | None = None):
+                 fallback_tension: float | None = None, placer=None):
         """record: None (keep nothing: drop the rows every CHUNK_TICKS), "stream" (the
         Simulation streams to a file: see Simulation.stream_recording), or "memory" (keep
-        everything in the Simulation, for short in-process runs)."""
+        everything in the Simulation, for short in-process runs). placer: a
+        dexhand.sim.placer.Placer holding the object, let go before the first tick that
+        applies a command in HOLD, MANIPULATE or HYBRID (placer.releases)."""
         from dexhand.bus.udpm import Bus
 
         self.sim = sim
@@ -109,7 +117,10 @@ class SimLcmServer:
         self.progress_every = progress_every
         self.stop_requested = False
         self.command: np.ndarray | None = None
+        self.command_mode = -1         # of the command applied (-1: none, or the fall-back)
         self.command_state_seq = -1
+        self.placer = placer
+        self.placer_released_tick = -1
         self.received = 0
         self.malformed = 0
         self.overruns = 0
@@ -143,6 +154,7 @@ class SimLcmServer:
             return
         self.received += 1
         self.command = np.asarray(msg.tendon_tension, dtype=float)
+        self.command_mode = int(msg.mode)
         self.command_state_seq = msg.state_seq
         self.last_command_wall = time.perf_counter()
         self.in_fallback = False
@@ -210,14 +222,25 @@ class SimLcmServer:
             if (not self.lockstep and self.last_command_wall is not None and not self.in_fallback
                     and time.perf_counter() - self.last_command_wall > self.command_timeout):
                 self.command = self.fallback   # commands stopped: the safe tensions
+                self.command_mode = -1
                 self.in_fallback = True
                 self.fallbacks += 1
+            if self.placer is not None and self.command is not None:
+                from dexhand.sim.placer import releases
+
+                if self.command_mode >= 0 and releases(self.command_mode):
+                    self.placer.release()  # the grasp is made: the object is the fingers' alone
+                    self.placer = None
+                    self.placer_released_tick = sim.tick
+            # The command's mode goes in the recording (as the C++ host records it).
+            command = (None if self.command is None else
+                       _Command(self.command, self.command_mode))
             if self.pinned and self.command is not None:
-                sim.step(self.command)
+                sim.step(command)
                 sim.release_object(preload=True)
                 self.pinned = False
             else:
-                sim.step(self.command)
+                sim.step(command)
             if self.record is None and sim.tick % self.CHUNK_TICKS == 0:
                 self._drain()
             if not self.lockstep:
@@ -254,6 +277,15 @@ class SimLcmServer:
             print(report_line(self, what), file=self.log, flush=True)
 
 
+class _Command:
+    """A command for Simulation.step: the tensions and the mode (recorded)."""
+
+    __slots__ = ("tension", "mode")
+
+    def __init__(self, tension, mode: int):
+        self.tension, self.mode = tension, mode
+
+
 class CppSimLcmServer:
     """Runs a dexhand.sim.Simulation as LCM hardware through the C++ host (LcmHandHost):
     no Python per tick (the module doc). The same constructor options, run() and summary as
@@ -267,7 +299,7 @@ class CppSimLcmServer:
     def __init__(self, sim, url: str = DEFAULT_URL, *, log=sys.stderr, progress_every: float = 5.0,
                  pin: bool = True, record=None, command_timeout: float = 0.1,
                  fallback_tension: float | None = None, rt_priority: int = 0, mlock: bool = False,
-                 cpu: int = -2):
+                 cpu: int = -2, placer=None):
         from dexhand.bus.udpm import parse_url
 
         why = cpp_host_unavailable(sim, url, record)
@@ -293,7 +325,10 @@ class CppSimLcmServer:
             utime0=self.utime0, seed=sim.seed,
             disturbances=[d.wrench_profile() for d in sim.disturbances],
             wrist_rotation=np.asarray(w.wrist_rotation, float), realtime_priority=int(rt_priority),
-            lock_memory=bool(mlock), cpu=int(cpu), handle_signals=True)
+            lock_memory=bool(mlock), cpu=int(cpu), handle_signals=True,
+            placer_constraint=-1 if placer is None or placer.id is None else int(placer.id))
+        if placer is not None:
+            placer.forget()  # the C++ host removes it (lcm_hand_host.hpp)
         self._counters = self.host.counters
 
     # the fields report_line reads, from the host's counters
@@ -308,6 +343,7 @@ class CppSimLcmServer:
     in_fallback = property(lambda self: self._c("in_fallback"))
     clamped = property(lambda self: self._c("clamped"))
     bookkeeping_max = property(lambda self: self._c("bookkeeping_max_s"))
+    placer_released_tick = property(lambda self: self._c("placer_released_tick"))
 
     def request_stop(self, *_args) -> None:
         self.host.stop()

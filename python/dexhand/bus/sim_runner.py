@@ -12,7 +12,9 @@ seconds starting at --pull-at (simulated s), held for --pull-for, then removed.
 --task-plant builds the Simulation the in-process tasks build (tasks/report.py
 task_simulation: the table under the object, --mass, --tension-noise, --size), so a task
 run over LCM (dexhand.bus.lcm_host) has the plant its in-process run has;
---disturbances adds the task's wrenches (a JSON list written by disturbances_to_json).
+--disturbances adds the task's wrenches (a JSON list written by disturbances_to_json);
+--open-hand THUMB,FINGERS opens the hand around the object, held by the placer (--placer
+WEIGHTS) until the first command in HOLD (the grasp from an open hand, sim/placer.py).
 These options are the Python host's; a C++ host of `dexhand sim --lcm` (issue 12) needs
 them too for the tasks over LCM.
 """
@@ -67,6 +69,25 @@ def disturbances_from_json(text: str, where: str = "--disturbances") -> list:
     return out
 
 
+def open_hand(sim, args):
+    """--open-hand THUMB,FINGERS [--placer W]: grasp_reflex.open_hand_plant on ``sim``; the
+    Placer."""
+    from dexhand.sim.placer import PLACER_WEIGHTS
+    from dexhand.tasks.grasp_reflex import open_hand_plant
+
+    try:
+        thumb, fingers = (float(x) for x in args.open_hand.split(","))
+    except ValueError:
+        raise SystemExit(f"--open-hand expects THUMB,FINGERS (m), got {args.open_hand!r}") from None
+    for name, v in (("thumb", thumb), ("fingers", fingers)):
+        if not (math.isfinite(v) and 0 <= v <= 0.05):
+            raise SystemExit(f"--open-hand: {name} {v} m must be in [0, 0.05]")
+    weights = PLACER_WEIGHTS if args.placer is None else args.placer
+    if not (math.isfinite(weights) and weights > 0):
+        raise SystemExit(f"--placer must be a finite number of weights > 0, got {weights}")
+    return open_hand_plant(sim, args.seed, thumb, fingers, weights)
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m dexhand.bus.sim_runner", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -83,10 +104,22 @@ def main(argv=None) -> int:
                    help="--task-plant: tension sensors' noise std (N)")
     p.add_argument("--size", type=float, default=None,
                    help="--task-plant: the object's dimensions scaled by this")
+    p.add_argument("--open-hand", default=None, metavar="THUMB,FINGERS",
+                   help="--task-plant: the hand open around the object, the thumb's tip THUMB m "
+                        "and index and middle FINGERS m from it (tasks/grasp_reflex.py "
+                        "open_hand_plant), the object held by the placer")
+    p.add_argument("--placer", type=float, default=None, metavar="WEIGHTS",
+                   help="with --open-hand: the placer's force bound in object weights (default "
+                        "sim/placer.py PLACER_WEIGHTS); it lets go before the first tick that "
+                        "applies a HAND_COMMAND in HOLD, MANIPULATE or HYBRID")
     p.add_argument("--disturbances", default=None, metavar="FILE",
                    help="JSON list of wrenches on the object (sim_runner.disturbances_to_json)")
     args = p.parse_args(argv)
     args.lcm = True
+    if (args.open_hand is not None or args.placer is not None) and not args.task_plant:
+        raise SystemExit("--open-hand and --placer go with --task-plant")
+    if args.placer is not None and args.open_hand is None:
+        raise SystemExit("--placer goes with --open-hand")
     if args.pull is None and not args.task_plant and args.disturbances is None:
         return sim_lcm.cli_main(args)
     from dexhand.sim import Simulation
@@ -103,6 +136,7 @@ def main(argv=None) -> int:
         except (OSError, ValueError) as e:
             raise SystemExit(f"--disturbances {args.disturbances}: {e}") from None
     obj = None if args.object.lower() == "none" else args.object
+    placer = None
     if args.task_plant:
         for flag, v in (("--mass", args.mass), ("--tension-noise", args.tension_noise),
                         ("--size", args.size)):
@@ -111,6 +145,8 @@ def main(argv=None) -> int:
         from dexhand.tasks.report import task_simulation
 
         sim = task_simulation(obj, args.seed, args.mass, args.tension_noise, args.size)
+        if args.open_hand is not None:
+            placer = open_hand(sim, args)
     else:
         sim = Simulation(obj, seed=args.seed, grasp=not args.no_grasp, gui=args.gui)
     what = f"{obj}"
@@ -129,15 +165,22 @@ def main(argv=None) -> int:
         sim.add_disturbance(d)
     if extra:
         what += f" with {len(extra)} disturbance(s)"
+    if placer is not None:
+        thumb, fingers = args.open_hand.split(",")
+        what += (f", the hand open (thumb {float(thumb) * 1e3:g} mm, index and middle "
+                 f"{float(fingers) * 1e3:g} mm from it) and the object held by the placer "
+                 f"({placer.weights:g} weights) until HOLD")
     try:
         if args.record:
             sim.stream_recording(args.record)
         server = sim_lcm.make_server(sim, args.url, lockstep=args.lockstep,
                                      python_host=args.python_host, rt_priority=args.rt_priority,
-                                     mlock=args.mlock, cpu=args.cpu, pin=not args.no_pin,
+                                     mlock=args.mlock, cpu=args.cpu,
+                                     pin=not args.no_pin and placer is None,
                                      record="stream" if args.record else None,
                                      command_timeout=args.command_timeout,
-                                     fallback_tension=args.fallback_tension)
+                                     fallback_tension=args.fallback_tension,
+                                     placer=placer)
         signal.signal(signal.SIGINT, server.request_stop)
         signal.signal(signal.SIGTERM, server.request_stop)
         print(f"[dexhand sim] serving {what} on {args.url}", file=sys.stderr, flush=True)

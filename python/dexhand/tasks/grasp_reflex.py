@@ -8,11 +8,13 @@ grasping force."
 
 The run: the hand open (sim/initial_grasp.open_hand_grasp: the thumb's tip OPEN_THUMB_M
 from the object, index and middle OPEN_FINGER_M, each backed off along its contact's
-normal), the object placed between the fingers and held there by the placer (Placer: a
-constraint with a force bound of PLACER_WEIGHTS weights, as an experimenter's hand would,
-so that it does not fall while the tips travel), the controller in CLOSE (its grasp reflex,
-control/grasp_reflex.hpp) until the thumb's normal force passes the threshold; then HOLD,
-and the placer lets go at that tick. The object is then the grasp's alone.
+normal), the object placed between the fingers and held there by the placer (sim/placer.py
+Placer: a constraint with a force bound of PLACER_WEIGHTS weights, as an experimenter's
+hand would, so that it does not fall while the tips travel), the controller in CLOSE (its
+grasp reflex, control/grasp_reflex.hpp) until the thumb's normal force passes the
+threshold; then HOLD, and the placer lets go at that tick. The object is then the grasp's
+alone. With `--lcm URL` the same run goes to dexhand-daemon and `dexhand sim --lcm`, whose
+placer lets go at the first command in HOLD (sim/placer.py).
 
 The verdict (GraspResult.ok, `completed` in the summary):
 - closed: the threshold was passed before the close timeout;
@@ -35,6 +37,9 @@ from pathlib import Path
 import numpy as np
 
 import dexhand
+# The placer (what holds the object until HOLD) is the simulator's, so that `dexhand sim
+# --lcm` can hold and release it too; re-exported here.
+from dexhand.sim.placer import PLACER_WEIGHTS, Placer
 
 from .grasp_task import GraspTask, Phase
 from .registry import PLANT_PARAMS, TaskParam, TaskSpec, common_summary, register_task
@@ -51,35 +56,25 @@ MAX_QP_FAILURE_SHARE = 0.01
 GRASP_FINGERS = ("thumb", "index", "middle")
 
 
-#: The placer's force bound, in the object's weights: it holds the object up against
-#: gravity but gives way to the closing fingers (they push it into the thumb's path, as a
-#: hand placing an object between spread fingers would), so that letting go does not
-#: release a squeeze the fingers built against an immovable object.
-PLACER_WEIGHTS = 2.0
+def open_hand_plant(sim, seed: int, thumb_opening: float, finger_opening: float,
+                    placer_weights: float = PLACER_WEIGHTS) -> Placer:
+    """Open ``sim``'s hand around its object (initial_grasp.open_hand_grasp: the thumb's
+    tip ``thumb_opening`` m and index and middle ``finger_opening`` m from the object, each
+    backed off along its contact normal) and place the object there (a Placer, returned).
+    The same plant in-process and in `dexhand sim --lcm` (sim_runner --open-hand)."""
+    from dexhand.sim.initial_grasp import open_hand_grasp
 
-
-class Placer:
-    """What holds the object between the open fingers until the grasp takes it: a pybullet
-    fixed constraint of the object to the world at its start pose, its force bounded by
-    PLACER_WEIGHTS times the object's weight (N; the bound applies to each of the
-    constraint's rows). ``release()`` removes it."""
-
-    def __init__(self, sim):
-        import pybullet as p
-
-        w = sim.world
-        self._p, self._client = p, w.client
-        pos, orn = w.body_pose(sim.object_id)
-        self.id = p.createConstraint(sim.object_id, -1, -1, -1, p.JOINT_FIXED, [0, 0, 0],
-                                     [0, 0, 0], pos.tolist(), childFrameOrientation=orn.tolist(),
-                                     physicsClientId=w.client)
-        self.max_force = PLACER_WEIGHTS * sim.object_mass * float(np.linalg.norm(sim.gravity_palm))
-        p.changeConstraint(self.id, maxForce=self.max_force, physicsClientId=w.client)
-
-    def release(self) -> None:
-        if self.id is not None:
-            self._p.removeConstraint(self.id, physicsClientId=self._client)
-            self.id = None
+    placement = open_hand_grasp(sim.hand, sim.object_model, center=sim.placement.object_position,
+                                seed=seed, thumb_opening=thumb_opening,
+                                finger_opening=finger_opening)
+    sim.world.set_joint_positions(placement.q)
+    placer = Placer(sim, placer_weights)
+    # What a host in another process needs to build the same plant (bus/lcm_host.py).
+    plant = dict(getattr(sim, "task_plant", None) or {})
+    plant.update(open_hand=(float(thumb_opening), float(finger_opening)),
+                 placer=float(placer_weights))
+    sim.task_plant = plant
+    return placer
 
 
 class OpenHandGrasp(GraspTask):
@@ -210,8 +205,10 @@ def run_grasp(object: str = "block", thumb_opening: float | None = None,
     after which HOLD begins anyway (then ``closed`` is False; None: 1 s, or half the
     duration if that is shorter). ``mass``, ``tension_noise``,
     ``size``: the plant's (report.task_simulation; the controller is not told).
-    Runs in the Python loop (the placer is let go from Python)."""
-    from dexhand.sim.initial_grasp import OPEN_FINGER_M, OPEN_THUMB_M, open_hand_grasp
+    In-process it runs in the Python loop (OpenHandGrasp lets the placer go); over LCM
+    (`--lcm`, tasks/host.py) `dexhand sim --lcm` holds the object with the same placer and
+    lets it go at the daemon's CLOSE -> HOLD (sim/placer.py)."""
+    from dexhand.sim.initial_grasp import OPEN_FINGER_M, OPEN_THUMB_M
 
     thumb_opening = OPEN_THUMB_M if thumb_opening is None else float(thumb_opening)
     finger_opening = OPEN_FINGER_M if finger_opening is None else float(finger_opening)
@@ -223,11 +220,7 @@ def run_grasp(object: str = "block", thumb_opening: float | None = None,
                          f"{duration!r}")
     sim = task_simulation(object, seed, mass, tension_noise, size)
     try:
-        placement = open_hand_grasp(sim.hand, sim.object_model, center=sim.placement.object_position,
-                                    seed=seed, thumb_opening=thumb_opening,
-                                    finger_opening=finger_opening)
-        sim.world.set_joint_positions(placement.q)
-        placer = Placer(sim)
+        placer = open_hand_plant(sim, seed, thumb_opening, finger_opening)
         cfg = config or lock_step_config(dexhand.ControllerConfig())
         if threshold is not None:
             if not (np.isfinite(threshold) and threshold > 0):
@@ -236,9 +229,11 @@ def run_grasp(object: str = "block", thumb_opening: float | None = None,
         cfg.object = object
         cfg.gravity = sim.gravity_palm
         ctrl = dexhand.GraspController(sim.hand, cfg)
-        task = OpenHandGrasp(ctrl, placer, close_timeout)
+        from .host import current_host
+
         wall = time.perf_counter()
-        rec = sim.run(task, duration=duration, progress=progress)
+        rec, task = current_host().run_placed(sim, ctrl, placer, duration, close_timeout,
+                                              progress)
         wall = time.perf_counter() - wall
     except Exception:
         sim.close()

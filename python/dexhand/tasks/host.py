@@ -3,7 +3,8 @@
 A task (hold, slip, pinch, twiddle, torque-sense) builds its Simulation (the plant: object,
 seed, mass, noise, size, the disturbances it adds) and its controller config, and states
 what it commands: CLOSE (the grasp reflex) -> HOLD -> optionally MANIPULATE along a
-``TaskTrajectory`` (sent as parameters) or HYBRID with per-finger roles. The host runs it:
+``TaskTrajectory`` (sent as parameters) or HYBRID with per-finger roles (``RolesPlan``:
+the task's role object, run beside the controller). The host runs it:
 
 - ``InProcessHost`` (the default): the controller and the simulator stepped together in
   lock-step (Simulation.run_sequence's C++ loop, or the Python loop), as before;
@@ -101,6 +102,38 @@ class TaskTrajectory:
                 "dwell": self.dwell, "levels": self.levels}
 
 
+@dataclasses.dataclass(frozen=True)
+class RolesPlan:
+    """HYBRID with explicit per-finger roles (seed 004 sec. 5): the twiddle's roles
+    (twiddle_roles.RolePlan ``plan`` about ``axis``), the angle ``amplitude`` rad times
+    ``profile(s)[0]`` (s since the roles began). The role object (``make``: a
+    twiddle_roles.TwiddleRoles on any controller that has status(), set_mode and
+    set_finger_task) is the same on both hosts: in-process it drives the GraspController
+    every tick of the Python loop (``task``: twiddle_roles.RolesTwiddleTask), over LCM it
+    runs in the host's process on the simulator's states and its finger tasks go to the
+    daemon as HYBRID TASK_COMMANDs (bus/lcm_host.py drive_roles)."""
+
+    plan: object
+    axis: tuple
+    amplitude: float
+    profile: object
+
+    def make(self, controller, hand, dt: float):
+        from .twiddle_roles import TwiddleRoles
+
+        return TwiddleRoles(controller, hand, self.plan, self.axis, dt)
+
+    def angle(self, s: float) -> float:
+        """The reference angle (rad) at s s since the roles began."""
+        return self.amplitude * self.profile(s)[0]
+
+    def task(self, controller, hand, dt: float):
+        from .twiddle_roles import RolesTwiddleTask
+
+        return RolesTwiddleTask(controller, hand, self.plan, self.axis, self.amplitude,
+                                self.profile, dt=dt)
+
+
 class InProcessHost:
     """The controller and the simulator in one process, lock-step (report.py, manipulate.py)."""
 
@@ -121,6 +154,21 @@ class InProcessHost:
 
         return run_trajectory_task(sim, ctrl, trajectory.sampler(), trajectory.cpp(), duration,
                                    progress)
+
+    def run_placed(self, sim, ctrl, placer, duration: float, close_timeout: float,
+                   progress: bool = False):
+        """CLOSE -> HOLD from an open hand, the object held by ``placer`` (sim/placer.py)
+        until HOLD begins, the Python loop (grasp_reflex.OpenHandGrasp). Returns
+        (recording, task: t_hold, closed_by_threshold, t_release)."""
+        from .grasp_reflex import OpenHandGrasp
+
+        task = OpenHandGrasp(ctrl, placer, close_timeout)
+        return sim.run(task, duration=duration, progress=progress), task
+
+    def run_roles(self, sim, ctrl, roles: RolesPlan, duration: float, progress: bool = False):
+        """CLOSE -> HOLD -> HYBRID with the roles, the Python per-tick loop."""
+        task = roles.task(ctrl, sim.hand, sim.dt)
+        return sim.run(task, duration=duration, progress=progress), task
 
 
 _HOST = [None]

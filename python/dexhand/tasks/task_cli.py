@@ -398,9 +398,6 @@ def cli_twiddle(args: argparse.Namespace) -> int:
     period = number(args, "--period", positive=True)
     cycles = _cycles(args)
     out = _check_common(args)
-    if args.roles and getattr(args, "lcm", ""):
-        raise ArgumentError("--roles with --lcm: the roles run in-process only (the LCM host "
-                            "has no plan for them yet); drop one of the two")
     print(f"dexhand run twiddle: {args.object}, +-{angle:.0f} deg, {period:.1f} s per cycle, "
           f"{cycles} cycle(s), {'explicit roles (HYBRID)' if args.roles else 'object level'}",
           flush=True)

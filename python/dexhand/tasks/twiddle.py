@@ -167,10 +167,6 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
     # and R @ base rounded differently and grew to 9.8 um over a default run).
     wall = time.perf_counter()
     if roles:
-        from .host import InProcessHost, current_host
-        if not isinstance(current_host(), InProcessHost):
-            raise ValueError("twiddle --roles runs in-process only: the LCM host has no plan "
-                             "for the roles yet (TASK_COMMAND carries them; nothing sends them)")
         rec, task = run_roles_task(sim, ctrl, plan, axis, amp, period, cycles,
                                    duration, progress)
     else:
@@ -241,13 +237,14 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
 
 def run_roles_task(sim, ctrl, plan: RolePlan, axis, amp: float, period: float, cycles: int,
                    duration: float, progress: bool = False):
-    """The roles twiddle (twiddle_roles.RolesTwiddleTask) in the Python per-tick loop.
-    Returns (recording, task)."""
-    from .twiddle_roles import RolesTwiddleTask
+    """The roles twiddle on the current host (tasks/host.py RolesPlan): in-process
+    twiddle_roles.RolesTwiddleTask in the Python per-tick loop; over LCM the same role
+    object beside dexhand-daemon. Returns (recording, task or run)."""
+    from .host import RolesPlan, current_host
 
-    task = RolesTwiddleTask(ctrl, sim.hand, plan, axis, amp,
-                            lambda s: back_and_forth(s, period, cycles), dt=sim.dt)
-    return sim.run(task, duration=duration, progress=progress), task
+    roles = RolesPlan(plan, tuple(float(x) for x in axis), float(amp),
+                      lambda s: back_and_forth(s, period, cycles))
+    return current_host().run_roles(sim, ctrl, roles, duration, progress)
 
 
 #: A twiddle meets its target when both signed extremes reach this share of the amplitude.

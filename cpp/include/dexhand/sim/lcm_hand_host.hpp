@@ -16,6 +16,13 @@
 /// velocity after every step); at the first command it is released and the actuators jump
 /// to that command (SimulatedHand::preload), as Simulation.release_object(preload=True).
 ///
+/// The placer (python/dexhand/sim/placer.py; the grasp from an open hand): a pybullet
+/// constraint made from Python that holds the object until the grasp is made. It is removed
+/// before the physics of the first tick that applies a HAND_COMMAND whose mode is HOLD,
+/// MANIPULATE or HYBRID (placer_releases: the daemon's CLOSE -> HOLD), as the Python host
+/// does; counters().placer_released_tick says when. The command's mode is recorded each
+/// tick (the recording's ``mode``; -1 on fall-back ticks and before the first command).
+///
 /// Command watchdog: when no HAND_COMMAND was read for command_timeout_s after the first
 /// one, the plant gets the fall-back tensions until commands come again (counted once per
 /// fall-back), as a hardware driver would.
@@ -61,6 +68,7 @@ struct LcmHandHostOptions {
   double command_timeout_s = 0.1;       ///< s without HAND_COMMAND before the fall-back (> 0)
   TendonVector fallback_tension = TendonVector::Constant(2.0);  ///< N, within the tendon limits
   bool pin_object = true;               ///< pinned until the first command (needs an object)
+  int placer_constraint = -1;           ///< pybullet constraint id of the placer (-1: none)
   std::int64_t utime0 = 0;              ///< us, the messages' utime at tick 0 (wall clock)
   std::uint64_t seed = 0;               ///< of the sensor noise
   int noise_block = 16;                 ///< ticks of noise drawn at a time (>= 1)
@@ -87,7 +95,12 @@ struct LcmHandHostCounters {
   std::atomic<bool> in_fallback{false};
   std::atomic<std::int64_t> clamped{0};        ///< bad tension entries the plant clamped
   std::atomic<std::int64_t> bookkeeping_max_ns{0};  ///< longest drop of the recorded rows
+  std::atomic<std::int64_t> placer_released_tick{-1};  ///< the tick the placer let go (-1: not yet)
 };
+
+/// The command modes at which the placer lets go: the grasp is made (HOLD) or used
+/// (MANIPULATE, HYBRID); not IDLE, CLOSE or SAFE.
+bool placer_releases(Mode mode) noexcept;
 
 class LcmHandHost {
  public:
@@ -143,7 +156,9 @@ class LcmHandHost {
   Eigen::MatrixXd noise_joint_, noise_tension_, noise_mocap_;
 
   TendonVector command_ = TendonVector::Zero();
+  Mode command_mode_ = Mode::kIdle;
   bool have_command_ = false;
+  int placer_ = -1;
   std::int64_t last_command_ns_ = 0;
   bool pinned_ = false;
   Eigen::Vector3d pin_position_ = Eigen::Vector3d::Zero();

@@ -74,6 +74,11 @@ class PybulletPhysics {
   /// as resetBasePositionAndOrientation + resetBaseVelocity (a pinned object, World.reset_body).
   void reset_base(int body, const Eigen::Vector3d& position, const Eigen::Vector4d& orientation_xyzw) const;
 
+  /// Remove the user constraint \p constraint (pybullet's createConstraint id), as
+  /// pybullet.removeConstraint (the placer, python/dexhand/sim/placer.py). \return whether
+  /// pybullet removed it (false: no such constraint).
+  bool remove_constraint(int constraint) const;
+
   /// The plugin still holds the client (false after pybullet unloaded it or disconnected).
   bool connected() const;
   int hand() const { return hand_; }
