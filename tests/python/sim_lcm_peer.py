@@ -46,13 +46,14 @@ class HandListener:
             self.bus.handle_timeout(50)
         return cond()
 
-    def command(self, tension, state_seq: int, seq: int = 0) -> None:
-        """A HOLD HAND_COMMAND with these 32 tensions, answering ``state_seq``."""
+    def command(self, tension, state_seq: int, seq: int = 0, mode: int | None = None) -> None:
+        """A HAND_COMMAND (mode: hand_command_t.MODE_*, default HOLD) with these 32
+        tensions, answering ``state_seq``."""
         m = hand_command_t()
         m.seq, m.state_seq = seq, state_seq
         m.num_tendons, m.tendon_tension = 32, list(map(float, tension))
         m.num_joints, m.joint_torque = 16, [0.0] * 16
-        m.mode = hand_command_t.MODE_HOLD
+        m.mode = hand_command_t.MODE_HOLD if mode is None else mode
         self.bus.publish("HAND_COMMAND", m.encode())
 
 

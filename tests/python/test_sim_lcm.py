@@ -163,3 +163,60 @@ def test_sim_keeps_no_recording_without_record_and_streams_with_it(tmp_path, hos
     assert len(rec) == n >= 400
     assert np.all(np.diff(rec.t) > 0) and rec.t[0] == 0.0
     assert rec.q.shape == (n, 16) and rec.mode.dtype == np.int64
+
+
+@pytest.mark.parametrize("host", HOSTS)
+def test_the_placer_holds_the_object_until_the_first_command_in_hold(tmp_path, host):
+    """sim_runner --task-plant --open-hand (the grasp from an open hand over LCM,
+    dexhand/sim/placer.py): the hand open around the block, the block held by the placer
+    while the commands are CLOSE, let go before the first tick that applies a HOLD command,
+    on both hosts. The commands are 1 N on every tendon (the tendons' minimum: no finger
+    reaches the block, 2 mm away or more), so the placer alone holds it: it stays within
+    0.5 mm while CLOSE (2 weights of force bound against 1 of gravity), and falls (to the
+    task table under it) once let go: more than 2 mm below within 0.3 s of simulated time
+    (free fall: 441 mm). The recording's command mode is CLOSE before the release tick the
+    log names and HOLD from it."""
+    from dexhand.sim.recording import Recording
+    from dexhand_lcm import hand_command_t
+
+    url = lcm_test_url()
+    bus = Bus(url)
+    rec = tmp_path / "sim.rec"
+    proc = subprocess.Popen([sys.executable, "-m", "dexhand.bus.sim_runner", "--url", url,
+                             "--duration", "120", "--task-plant", "--object", "block",
+                             "--open-hand", "0.02,0.002", "--record", str(rec), *HOSTS[host]],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    T = np.ones(32)
+    try:
+        assert bus.wait(lambda: len(bus.objects) >= 20, 60, proc), \
+            f"no OBJECT_STATE from dexhand sim; stderr: {proc.stderr and stop(proc)[1]}"
+        z0 = bus.objects[-1].position[2]
+
+        def sent(mode, until):
+            bus.command(T, bus.states[-1].seq, mode=mode)
+            return until()
+        n0 = len(bus.objects)
+        assert bus.wait(lambda: sent(hand_command_t.MODE_CLOSE, lambda: len(bus.objects) >= n0 + 300),
+                        60, proc)
+        held = max(abs(o.position[2] - z0) for o in bus.objects[n0:])
+        assert held < 5e-4, held
+        n1 = len(bus.objects)
+        assert bus.wait(lambda: sent(hand_command_t.MODE_HOLD, lambda: len(bus.objects) >= n1 + 300),
+                        60, proc)
+        fell = z0 - min(o.position[2] for o in bus.objects[n1:])
+        assert fell > 2e-3, fell
+    finally:
+        rc, err = stop(proc)
+    assert rc == 0, err
+    assert f"({'C++' if host == 'cpp' else 'Python'} host)" in err, err
+    m = re.search(r"placer let go at tick (\d+)", err)
+    assert m, err
+    k = int(m.group(1))
+    a = Recording.load(rec).arrays
+    ticks = np.round(a["t"] / 1e-3).astype(int)
+    i = int(np.searchsorted(ticks, k))
+    assert ticks[i] == k
+    mode = a["mode"]
+    assert mode[i] == hand_command_t.MODE_HOLD, mode[i - 3:i + 3]
+    before = mode[:i][mode[:i] >= 0]
+    assert len(before) and (before == hand_command_t.MODE_CLOSE).all(), np.unique(before)

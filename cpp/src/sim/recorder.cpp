@@ -53,7 +53,12 @@ void Recorder::open_stream(const std::string& path, const std::string& meta_json
     throw std::runtime_error("Recorder: cannot write '" + path + "': " + std::strerror(errno));
   }
   stream_.reset(f);
-  stream_buffer_.resize(1 << 20);
+  // 64 KiB, not 1 MiB: the write comes in the simulator's tick (`dexhand sim --lcm
+  // --record`), and on this machine one 1 MiB write() took 11 ms p50 (16 ms max) against
+  // 0.014 ms p50 for 64 KiB (16 of them: 0.2 ms); every 347 ticks (1 MiB of rows) the
+  // tick stalled past the daemon's 20 ms watchdog, 16 trips per 6 s twiddle, which moved the
+  // roles twiddle's + extreme by 1.3-1.7 deg against the in-process run (measured).
+  stream_buffer_.resize(64 << 10);
   std::setvbuf(f, stream_buffer_.data(), _IOFBF, stream_buffer_.size());
   std::string header = "DEXHAND-RECORDING-STREAM 2\n{\"fields\": {";
   std::size_t widest = 0;

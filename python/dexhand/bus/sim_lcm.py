@@ -28,7 +28,7 @@ fall back to the pretension (--fallback-tension, default ControllerConfig().pret
 
 Recording: nothing is kept without --record (the simulator's rows are dropped every
 100 ticks, their memory reused); with --record PATH every tick is written to PATH as it
-goes (C++ Recorder stream, 1 MiB buffered; Recording.load reads it) and only the current
+goes (C++ Recorder stream, 64 KiB buffered; Recording.load reads it) and only the current
 tick is kept. Either way memory is bounded for runs of hours; the longest drop of the
 rows is reported (max, ms).
 

@@ -183,7 +183,9 @@ def main(argv=None) -> int:
                                      placer=placer)
         signal.signal(signal.SIGINT, server.request_stop)
         signal.signal(signal.SIGTERM, server.request_stop)
-        print(f"[dexhand sim] serving {what} on {args.url}", file=sys.stderr, flush=True)
+        kind = "C++" if isinstance(server, sim_lcm.CppSimLcmServer) else "Python"
+        print(f"[dexhand sim] serving {what} on {args.url} ({kind} host)", file=sys.stderr,
+              flush=True)
         return server.run(args.duration)
     finally:
         if args.record:

@@ -409,7 +409,7 @@ def cli_twiddle(args: argparse.Namespace) -> int:
 
 
 #: The tasks `--lcm URL` runs on the daemon (their plan goes through tasks/host.py).
-LCM_TASKS = ("hold", "pinch", "twiddle", "slip", "torque-sense")
+LCM_TASKS = ("hold", "pinch", "twiddle", "slip", "torque-sense", "grasp")
 
 #: task name -> (help, add_arguments, cli_main)
 TASKS = {
@@ -452,6 +452,9 @@ def main(task: str, argv: list[str]) -> int:
     add(p)
     args = p.parse_args(argv)
     try:
+        if getattr(args, "lcm", "") and task not in LCM_TASKS:
+            raise ArgumentError(f"--lcm: the {task} task runs in-process only (the LCM host "
+                                f"has a plan for {', '.join(LCM_TASKS)})")
         if getattr(args, "lcm", "") and task in LCM_TASKS:
             # The same task on the daemon and the simulator over LCM (tasks/host.py).
             from dexhand.bus.lcm_host import LcmHost

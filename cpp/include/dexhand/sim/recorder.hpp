@@ -43,8 +43,9 @@ class Recorder {
   /// Stream rows to \p path from now on (recording.py reads it: Recording.load). File:
   /// "DEXHAND-RECORDING-STREAM 2\n", one JSON line {"fields": {name: [row shape]}, "meta":
   /// \p meta_json}, then one record per tick: every channel's row in channel order,
-  /// little-endian float64 (NaN where a channel has no row). Written through a 1 MiB stdio
-  /// buffer: one write call per ~400 ticks of the hand's channels.
+  /// little-endian float64 (NaN where a channel has no row). Written through a 64 KiB stdio
+  /// buffer: one write call per ~21 ticks of `dexhand sim --lcm`'s channels (each short:
+  /// a 1 MiB write stalled the tick past the daemon's watchdog, recorder.cpp).
   /// \throws std::runtime_error naming the path if it cannot be opened.
   void open_stream(const std::string& path, const std::string& meta_json);
   /// Append row \p index of every channel to the stream (no-op without one).
