@@ -1,4 +1,5 @@
-"""One task script, two hosts (issue 14): the twiddle and the slip run in-process (lock-step)
+"""One task script, two hosts (issue 14): the twiddle (object level and with the explicit
+roles), the slip and the grasp from an open hand run in-process (lock-step or the Python loop)
 and over LCM against the real dexhand-daemon and the real `dexhand sim --lcm` as separate
 processes (loopback, ttl=0, each test on its own port: conftest.lcm_test_url), from the
 same task function (tasks/host.py, bus/lcm_host.py); `dexhand task` without a daemon
@@ -20,6 +21,7 @@ the asserts depends on how long anything took.
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 
@@ -64,6 +66,43 @@ TWIDDLE_OFF_AXIS_TOL_DEG = 2.5
 # asserted on both), 0.2 on the peak ratio (2x the worst 0.11 seen).
 SLIP_DISTANCE_TOL_M = 0.003
 SLIP_PEAK_RATIO_TOL = 0.2
+
+# Twiddle +-10 deg with the explicit roles (twiddle_roles: thumb FULCRUM, index MOVER,
+# middle FOLLOWER on HYBRID; seed 0, one 4 s cycle). Over LCM the role object runs in the
+# host's process on the simulator's states and streams its finger tasks as HYBRID
+# TASK_COMMANDs (lcm_host.drive_roles); they reach the daemon 1-2 ticks after the state
+# they answer (p50 1, p90 2-3, measured from GRASP_STATUS) where in-process they are used
+# the next tick. Measured in-process: +9.71 / -9.83 deg, RMS 0.93, off-axis 1.05,
+# contact-line estimate within 1.73 deg. Over LCM (5 runs, load 12-16, the simulator at
+# 0.4x real time): +9.60..+9.81 / -9.91..-10.03 deg, RMS 0.90-0.94, off-axis 1.23-1.52,
+# estimate within 1.49-2.08. Worst differences: extremes 0.20 deg, RMS 0.03, off-axis 0.46
+# (always larger over LCM: the late finger tasks at the turnarounds), estimate 0.35.
+# Bounds: about twice those (the RMS's rounded up to 0.1 deg: one watchdog trip, 0-2 per
+# run, is a tick of pretension in the turn). Before the simulator's recording stream wrote
+# in 64 KiB pieces (sim/recorder.cpp), its 1 MiB writes tripped the daemon's watchdog 16
+# times a run and the + extreme was 1.3-1.7 deg over: these bounds would have failed.
+# The verdict (completed) is not compared: in-process the estimate is 0.27 deg inside its
+# 2 deg target and the LCM runs straddle it.
+ROLES_ANGLE_TOL_DEG = 0.4
+ROLES_RMS_TOL_DEG = 0.1
+ROLES_OFF_AXIS_TOL_DEG = 1.0
+ROLES_ESTIMATE_TOL_DEG = 0.7
+
+# The grasp from an open hand (grasp_reflex, block, seed 0): the simulator's placer holds
+# the block until the first command in HOLD (sim/placer.py), so over LCM the release tick,
+# and with it the closing time and the pose the displacement is measured from, is the
+# recording's, exact. Measured in-process: closed in 118 ms, force-closed with margin
+# 0.0700, thumb 0.20 mm off the fingers' line, final displacement 0.13 mm (max 0.49), tilt
+# 0.20 deg, 0 QP failures in 1882 HOLD ticks. Over LCM (4 runs): closed in 120-134 ms,
+# margin 0.0696-0.0701, line 0.25-0.36 mm, final 0.07-0.11 mm (max 0.39-0.47), tilt
+# 0.27-0.43 deg, 0 QP failures. Worst differences: closing 16 ms (the thumb's closing
+# commands arrive a tick or more late and the daemon decides on the estimate it has then),
+# margin 0.0003, line 0.15 mm, final 0.07 mm, tilt 0.23 deg. Bounds: about twice those.
+GRASP_CLOSING_TOL_S = 0.030
+GRASP_MARGIN_TOL = 0.001
+GRASP_LINE_TOL_MM = 0.3
+GRASP_DISPLACEMENT_TOL_MM = 0.15
+GRASP_TILT_TOL_DEG = 0.5
 
 
 def _lcm_host(tmp_path):
@@ -115,6 +154,75 @@ def test_slip_over_lcm_matches_in_process(tmp_path):
         (local.lines(), remote.lines())
     # The reflex fired on the daemon as in-process (its counter, from GRASP_STATUS).
     assert local.slip_firings > 0 and remote.slip_firings > 0, (local.lines(), remote.lines())
+
+
+def test_roles_twiddle_over_lcm_matches_in_process(tmp_path):
+    """`dexhand run twiddle --roles --lcm`'s path: the same role object, in-process and beside
+    the daemon, within the tolerances stated above."""
+    from dexhand.tasks.host import using_host
+    from dexhand.tasks.twiddle import run_twiddle
+
+    local = run_twiddle(angle=10.0, seed=0, roles=True)
+    host = _lcm_host(tmp_path)
+    with using_host(host):
+        remote = run_twiddle(angle=10.0, seed=0, roles=True, plot=tmp_path / "roles.png")
+    assert local.held and remote.held, (local.lines(), remote.lines())
+    assert local.roles and remote.roles
+    # The daemon ran the roles: it acknowledged the HYBRID role tasks and was in HYBRID.
+    run = host.last_run
+    assert [w for w, _, _ in run.acks] == ["CLOSE", "HYBRID"], run.acks
+    assert len(run.roles_task_ids) > 100, len(run.roles_task_ids)
+    assert any(m.mode == 4 for _, m in run.statuses), "the daemon never reported HYBRID"
+    # ... from the tick the in-process run began them (HOLD's start is known to 10 ms, the
+    # roles begin hold_before_then after it).
+    assert abs(remote.t_manipulate - local.t_manipulate) <= 0.05, (local.t_manipulate,
+                                                                   remote.t_manipulate)
+    diffs = {
+        "+extreme": (remote.achieved_pos_deg - local.achieved_pos_deg, ROLES_ANGLE_TOL_DEG),
+        "-extreme": (remote.achieved_neg_deg - local.achieved_neg_deg, ROLES_ANGLE_TOL_DEG),
+        "rms": (remote.rms_angle_error_deg - local.rms_angle_error_deg, ROLES_RMS_TOL_DEG),
+        "off-axis": (remote.off_axis_rotation_max_deg - local.off_axis_rotation_max_deg,
+                     ROLES_OFF_AXIS_TOL_DEG),
+        "estimate": (remote.estimate_error_deg - local.estimate_error_deg, ROLES_ESTIMATE_TOL_DEG),
+    }
+    bad = {k: v for k, v in diffs.items() if abs(v[0]) > v[1]}
+    assert not bad, (bad, local.lines(), remote.lines())
+    assert (tmp_path / "roles.png").stat().st_size > 10_000
+
+
+def test_grasp_from_an_open_hand_over_lcm_matches_in_process(tmp_path):
+    """`dexhand run grasp --lcm`'s path: the simulator's placer lets go at the daemon's
+    CLOSE -> HOLD, and the grasp's numbers agree within the tolerances stated above."""
+    from dexhand.tasks.grasp_reflex import run_grasp
+    from dexhand.tasks.host import using_host
+
+    local = run_grasp(object="block", seed=0)
+    host = _lcm_host(tmp_path)
+    with using_host(host):
+        remote = run_grasp(object="block", seed=0, plot=tmp_path / "grasp.png")
+    assert local.ok, local.lines()
+    assert remote.ok, remote.lines()
+    run = host.last_run
+    # The daemon ended CLOSE itself (the thumb's threshold), no HOLD was sent, and the
+    # simulator let the placer go at the first tick that applied a command in HOLD: the
+    # tick its log names, the run's t_hold.
+    assert remote.closed and [w for w, _, _ in run.acks] == ["CLOSE"], run.acks
+    m = re.search(r"placer let go at tick (\d+)", run.sim_log)
+    assert m, run.sim_log
+    assert abs(int(m.group(1)) * 1e-3 - run.t_release) < 1e-9, (m.group(1), run.t_release)
+    assert remote.t_hold == run.t_release
+    diffs = {
+        "closing_s": (remote.closing_time_s - local.closing_time_s, GRASP_CLOSING_TOL_S),
+        "margin": (remote.closure_margin - local.closure_margin, GRASP_MARGIN_TOL),
+        "line_mm": (remote.thumb_line_offset_mm - local.thumb_line_offset_mm, GRASP_LINE_TOL_MM),
+        "final_mm": (remote.final_displacement_mm - local.final_displacement_mm,
+                     GRASP_DISPLACEMENT_TOL_MM),
+        "tilt_deg": (remote.max_tilt_deg - local.max_tilt_deg, GRASP_TILT_TOL_DEG),
+    }
+    bad = {k: v for k, v in diffs.items() if abs(v[0]) > v[1]}
+    assert not bad, (bad, local.lines(), remote.lines())
+    assert remote.hold_qp_failures == local.hold_qp_failures == 0
+    assert (tmp_path / "grasp.png").stat().st_size > 10_000
 
 
 def _dexhand_task(*args, timeout=120):

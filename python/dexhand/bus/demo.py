@@ -4,15 +4,18 @@ Each task runs from its own task script (dexhand.tasks: the one `dexhand run <ta
 in-process) on the LCM host (dexhand.bus.lcm_host): dexhand-daemon and `dexhand sim --lcm`
 as separate processes on loopback (ttl=0), in real time. In order:
 
+0. the grasp reflex from an open hand (sec. 6.1): the fingers open around the block, the
+   simulator's placer holding it (dexhand/sim/placer.py), the thumb closing until its
+   normal force passes the threshold; the daemon goes to HOLD and the placer lets go;
 1. the stepped pinch (seed 004 sec. 4 and 6.1: "down approximately 1 cm at a time, and
    return"): levels 10, 20, 10, 0 mm toward the palm;
 2. the slip reflex with a pull (fig. 5): a 3 N tangential ramp; the reflex raises the grip
    when |f_t|/f_n passes 0.35;
 3. the twiddle (sec. 5): the block turned back and forth about the thumb's contact normal.
 
-Each prints its summary (the same lines as `dexhand run <task>`) and writes its plot into
---out. The grasp reflex from an open hand (`dexhand run grasp`, being built) is the
-hook DEMO_TASKS leaves: a task added there with an LCM plan runs here too.
+Each prints its summary (the same lines as `dexhand run <task>`), where the wall time went
+(the daemon's and the simulator's start, the run's real-time factor) and writes its plot
+into --out. A task added to DEMO_TASKS with an LCM plan runs here too.
 
     from dexhand.bus.demo import run_demo
     run_demo(out_dir="out/demo")
@@ -41,6 +44,12 @@ def _slip(out_dir: Path, seed: int, twiddle_angle: float):
     return run_slip(force=3.0, seed=seed, plot=out_dir / "slip.png")
 
 
+def _grasp(out_dir: Path, seed: int, twiddle_angle: float):
+    from dexhand.tasks.grasp_reflex import run_grasp
+
+    return run_grasp(seed=seed, plot=out_dir / "grasp.png")
+
+
 def _twiddle(out_dir: Path, seed: int, twiddle_angle: float):
     from dexhand.tasks.twiddle import run_twiddle
 
@@ -48,10 +57,10 @@ def _twiddle(out_dir: Path, seed: int, twiddle_angle: float):
 
 
 #: (name, what it shows, run(out_dir, seed, twiddle_angle) -> a task result with lines(),
-#: held and the plot it wrote). The hook for the grasp reflex from an open hand: when
-#: dexhand.tasks has it as a task whose controller plan goes through tasks/host.py (CLOSE
-#: from an open hand, then HOLD), add ("grasp", "...", _grasp) first.
+#: held and the plot it wrote). A task whose controller plan goes through tasks/host.py
+#: runs here by adding it.
 DEMO_TASKS = [
+    ("grasp", "grasp reflex from an open hand: the placer lets go at HOLD", _grasp),
     ("pinch", "stepped pinch 10-20-10-0 mm toward the palm", _pinch),
     ("slip", "slip reflex under a 3 N tangential pull", _slip),
     ("twiddle", "twiddle about the thumb's contact normal", _twiddle),
@@ -85,7 +94,10 @@ def run_demo(*, url: str | None = None, out_dir: str | Path = "out/demo", seed: 
             for line in r.lines():
                 print(line, file=out)
             missed = getattr(r, "missed", None)
-            if missed is None and hasattr(r, "steps_ok") and r.levels_m and not r.steps_ok():
+            if callable(missed):  # the grasp: its missed targets
+                for m in missed():
+                    print(f"  MISSED: {m}", file=out)
+            elif missed is None and hasattr(r, "steps_ok") and r.levels_m and not r.steps_ok():
                 print("  MISSED: a level or the tilt target (see the steps line)", file=out)
             print(f"  plot: {out_dir / (name + '.png')}  ({time.perf_counter() - wall:.0f} s wall)",
                   file=out, flush=True)
@@ -96,6 +108,7 @@ def run_demo(*, url: str | None = None, out_dir: str | Path = "out/demo", seed: 
                       f"{s.compute_p99_us:.0f} us, {s.late_ticks} late, {s.host_stalls} host "
                       f"stalls, {s.rejected_inputs} rejected inputs; acknowledged: "
                       + ", ".join(f"{w} in {1e3 * d:.0f} ms" for w, _, d in run.acks), file=out)
+                print(f"  {run.wall_line()}", file=out)
     held = {n: bool(r.held) for n, r in results.items()}
     say(f"done in {time.perf_counter() - wall0:.0f} s: "
         + ", ".join(f"{n} {'held' if h else 'NOT held'}" for n, h in held.items()))

@@ -128,8 +128,25 @@ class LcmRun:
         self.roles_first_wall = 0.0
         self.stats = None             # the daemon's last CONTROLLER_STATS
         self.statuses: list = []      # (wall s, grasp_status_t) as they arrived
+        #: time.time() at: begin, daemon_up (its first CONTROLLER_STATS), sim_started (the
+        #: process), first_state (the first GRASP_STATUS answering a state), sim_done, end
+        self.wall: dict = {}
+        self.duration = 0.0           # s of the simulator's time
         self.daemon_log = ""
         self.sim_log = ""
+
+    def wall_line(self) -> str:
+        """Where the wall time went: the daemon's start, the simulator's start (its first
+        state answered), the run (its real-time factor) and the stop."""
+        w = self.wall
+        if not {"begin", "daemon_up", "sim_started", "first_state", "sim_done", "end"} <= set(w):
+            return "wall: incomplete"
+        run = w["sim_done"] - w["first_state"]
+        return (f"wall {w['end'] - w['begin']:.1f} s: daemon up {w['daemon_up'] - w['begin']:.1f} s, "
+                f"simulator's first state {w['first_state'] - w['sim_started']:.1f} s after its "
+                f"start, the run {run:.1f} s ({self.duration / run if run > 0 else 0:.2f}x real "
+                f"time), "
+                f"stop {w['end'] - w['sim_done']:.1f} s")
 
     def angle_at(self, t: np.ndarray) -> np.ndarray:
         """run_roles: the reference angle (rad) the controller was sent for each time of
@@ -216,6 +233,8 @@ class LcmHost:
         dist_path.write_text(sim_runner.disturbances_to_json(sim.disturbances))
         daemon_log, sim_log = work / "daemon.log", work / "sim.log"
         run = LcmRun()
+        run.duration = float(duration)
+        run.wall["begin"] = time.time()
         daemon = simp = tc = None
         try:
             daemon = procs.start_daemon(self.url, config=cfg_path, log=daemon_log)
@@ -223,6 +242,7 @@ class LcmHost:
             if not tc.wait_stats(lambda s: True, START_TIMEOUT):
                 raise RuntimeError(f"dexhand-daemon did not start within {START_TIMEOUT:g} s:\n"
                                    + _tail(daemon_log))
+            run.wall["daemon_up"] = time.time()
             wall = time.monotonic()
             st = tc.send(make_task(0, MODES["CLOSE"]), wait=self.ack_timeout)
             run.acks.append(("CLOSE", st.task_id, time.monotonic() - wall))
@@ -239,6 +259,7 @@ class LcmHost:
             if plant.get("open_hand") is not None:
                 extra += ["--open-hand", ",".join(repr(float(x)) for x in plant["open_hand"])]
             simp = procs.start_sim(self.url, duration=duration, log=sim_log, extra=extra)
+            run.wall["sim_started"] = time.time()
             # The daemon switches CLOSE -> HOLD when the grasp reflex ends (hold_after_close);
             # after close_timeout s of the plant's time without that, HOLD is sent, as the
             # in-process GraspTask / GraspSequence do.
@@ -278,11 +299,16 @@ class LcmHost:
                 raise RuntimeError(f"`dexhand sim --lcm` did not finish {duration:g} s of "
                                    f"simulated time within {duration * 20 + START_TIMEOUT:g} s "
                                    f"of wall time:\n" + _tail(sim_log)) from None
+            run.wall["sim_done"] = time.time()
             time.sleep(0.1)  # the last GRASP_STATUS
         finally:
             codes = procs.stop_session(simp, daemon)
             if tc is not None:
                 tc.close()
+        run.wall["end"] = time.time()
+        first = [w for w, m in tc.statuses if m.state_seq >= 0]
+        if first:
+            run.wall["first_state"] = first[0]
         run.daemon_log, run.sim_log = _read(daemon_log), _read(sim_log)
         if codes and codes[0] not in (0, None):
             raise RuntimeError(f"`dexhand sim --lcm` exited with status {codes[0]}:\n" + _tail(sim_log))
