@@ -43,6 +43,7 @@ def test_each_task_lists_only_its_own_options(task, own, foreign, capsys):
     # the daemon or the simulator starts
     (["twiddle", "--lcm", "udpm://239.255.76.67:7667"], "--lcm"),
     (["slip", "--lcm", "tcp://localhost"], "--lcm"),
+    (["grasp", "--lcm", "udpm://239.255.76.67:7667"], "--lcm"),
 ])
 def test_bad_numbers_are_refused_before_the_run(argv, option, capsys, tmp_path):
     plot = tmp_path / "never.png"
