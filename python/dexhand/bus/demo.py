@@ -31,34 +31,43 @@ import time
 from pathlib import Path
 
 
+# Each returns (result, plot): the task run without its plot, and the call that writes the
+# plot, which run_demo makes in a worker thread while the next task runs (the plots cost
+# 2-6 s of wall each, matplotlib's import included, against 4-12 s for a run; measured).
 def _pinch(out_dir: Path, seed: int, twiddle_angle: float):
-    from dexhand.tasks.pinch import run_pinch
+    from dexhand.tasks.pinch import PINCH_DIRECTION, plot_pinch, run_pinch
 
-    return run_pinch(steps=(0.01, 0.02, 0.01, 0.0), step_time=1.0, step_dwell=0.5, seed=seed,
-                     plot=out_dir / "pinch.png")
+    r = run_pinch(steps=(0.01, 0.02, 0.01, 0.0), step_time=1.0, step_dwell=0.5, seed=seed)
+    return r, lambda: plot_pinch(r, out_dir / "pinch.png", PINCH_DIRECTION)
 
 
 def _slip(out_dir: Path, seed: int, twiddle_angle: float):
-    from dexhand.tasks.slip import run_slip
+    from dexhand.tasks.slip import plot_slip, run_slip
 
-    return run_slip(force=3.0, seed=seed, plot=out_dir / "slip.png")
+    r = run_slip(force=3.0, seed=seed)
+    return r, lambda: plot_slip(r, out_dir / "slip.png")
 
 
 def _grasp(out_dir: Path, seed: int, twiddle_angle: float):
-    from dexhand.tasks.grasp_reflex import run_grasp
+    import dexhand
+    from dexhand.tasks.grasp_reflex import plot_grasp, run_grasp
 
-    return run_grasp(seed=seed, plot=out_dir / "grasp.png")
+    r = run_grasp(seed=seed)
+    cfg = dexhand.ControllerConfig()
+    cfg.close_threshold = r.threshold_n  # what the plot reads of the run's config
+    return r, lambda: plot_grasp(r, out_dir / "grasp.png", cfg)
 
 
 def _twiddle(out_dir: Path, seed: int, twiddle_angle: float):
-    from dexhand.tasks.twiddle import run_twiddle
+    from dexhand.tasks.twiddle import plot_twiddle, run_twiddle
 
-    return run_twiddle(angle=twiddle_angle, seed=seed, plot=out_dir / "twiddle.png")
+    r = run_twiddle(angle=twiddle_angle, seed=seed)
+    return r, lambda: plot_twiddle(r, out_dir / "twiddle.png")
 
 
-#: (name, what it shows, run(out_dir, seed, twiddle_angle) -> a task result with lines(),
-#: held and the plot it wrote). A task whose controller plan goes through tasks/host.py
-#: runs here by adding it.
+#: (name, what it shows, run(out_dir, seed, twiddle_angle) -> (a task result with lines()
+#: and held, a call that writes its plot <out_dir>/<name>.png)). A task whose controller
+#: plan goes through tasks/host.py runs here by adding it.
 DEMO_TASKS = [
     ("grasp", "grasp reflex from an open hand: the placer lets go at HOLD", _grasp),
     ("pinch", "stepped pinch 10-20-10-0 mm toward the palm", _pinch),
@@ -85,11 +94,19 @@ def run_demo(*, url: str | None = None, out_dir: str | Path = "out/demo", seed: 
     results = {}
     wall0 = time.perf_counter()
     host = LcmHost(url, out=None)
+    # One worker writes the plots, in order, while the next task runs; it imports
+    # matplotlib first, during the first run. The main thread does not touch matplotlib.
+    from concurrent.futures import ThreadPoolExecutor
+
+    plots = ThreadPoolExecutor(max_workers=1, thread_name_prefix="demo-plots")
+    plots.submit(_import_pyplot)
+    written = []
     with using_host(host):
         for name, what, fn in tasks:
             say(f"--- {name}: {what}")
             wall = time.perf_counter()
-            r = fn(out_dir, seed, twiddle_angle)
+            r, plot = fn(out_dir, seed, twiddle_angle)
+            written.append((name, plots.submit(plot)))
             results[name] = r
             for line in r.lines():
                 print(line, file=out)
@@ -99,8 +116,8 @@ def run_demo(*, url: str | None = None, out_dir: str | Path = "out/demo", seed: 
                     print(f"  MISSED: {m}", file=out)
             elif missed is None and hasattr(r, "steps_ok") and r.levels_m and not r.steps_ok():
                 print("  MISSED: a level or the tilt target (see the steps line)", file=out)
-            print(f"  plot: {out_dir / (name + '.png')}  ({time.perf_counter() - wall:.0f} s wall)",
-                  file=out, flush=True)
+            print(f"  plot: {out_dir / (name + '.png')} (written in the background)  "
+                  f"({time.perf_counter() - wall:.0f} s wall)", file=out, flush=True)
             run = host.last_run
             if run is not None and run.stats is not None:
                 s = run.stats
@@ -109,10 +126,23 @@ def run_demo(*, url: str | None = None, out_dir: str | Path = "out/demo", seed: 
                       f"stalls, {s.rejected_inputs} rejected inputs; acknowledged: "
                       + ", ".join(f"{w} in {1e3 * d:.0f} ms" for w, _, d in run.acks), file=out)
                 print(f"  {run.wall_line()}", file=out)
+    wait = time.perf_counter()
+    plots.shutdown(wait=True)
+    for name, f in written:
+        f.result()  # a plot that failed raises here, naming its error
+    say(f"plots written ({time.perf_counter() - wait:.1f} s waited for the last): "
+        + ", ".join(str(out_dir / (n + ".png")) for n, _ in written))
     held = {n: bool(r.held) for n, r in results.items()}
     say(f"done in {time.perf_counter() - wall0:.0f} s: "
         + ", ".join(f"{n} {'held' if h else 'NOT held'}" for n, h in held.items()))
     return results
+
+
+def _import_pyplot() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot  # noqa: F401
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:

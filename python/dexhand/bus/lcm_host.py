@@ -302,7 +302,7 @@ class LcmHost:
             run.wall["sim_done"] = time.time()
             time.sleep(0.1)  # the last GRASP_STATUS
         finally:
-            codes = procs.stop_session(simp, daemon)
+            codes = procs.stop_session(simp, daemon, linger=0.0)  # no logger to wait for
             if tc is not None:
                 tc.close()
         run.wall["end"] = time.time()
