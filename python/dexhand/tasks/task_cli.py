@@ -408,7 +408,9 @@ def cli_twiddle(args: argparse.Namespace) -> int:
                                                         args.tension_noise, args.size))
 
 
-#: The tasks `--lcm URL` runs on the daemon (their plan goes through tasks/host.py).
+#: The tasks `--lcm URL` runs on the daemon (their plan goes through tasks/host.py; every
+#: task with _common's --lcm must be here, or --lcm would run it in-process. controlled-slip's
+#: own --lcm publishes its CONSTRAINT_STATE instead).
 LCM_TASKS = ("hold", "pinch", "twiddle", "slip", "torque-sense", "grasp")
 
 #: task name -> (help, add_arguments, cli_main)
@@ -452,9 +454,6 @@ def main(task: str, argv: list[str]) -> int:
     add(p)
     args = p.parse_args(argv)
     try:
-        if getattr(args, "lcm", "") and task not in LCM_TASKS:
-            raise ArgumentError(f"--lcm: the {task} task runs in-process only (the LCM host "
-                                f"has a plan for {', '.join(LCM_TASKS)})")
         if getattr(args, "lcm", "") and task in LCM_TASKS:
             # The same task on the daemon and the simulator over LCM (tasks/host.py).
             from dexhand.bus.lcm_host import LcmHost
