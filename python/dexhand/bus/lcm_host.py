@@ -465,8 +465,14 @@ def drive_roles(host: "LcmHost", tc, simp, roles, hand, dt: float, start_seq: in
     if old_sched is None:
         host._say(f"the roles' loop runs at normal priority (SCHED_FIFO {ROLES_RT_PRIORITY} "
                   f"not allowed)")
+    # A bound for a broken run, as the plain wait for the simulator (not a deadline).
+    give_up = time.monotonic() + run.duration * 20 + START_TIMEOUT
     try:
         while simp.poll() is None:
+            if time.monotonic() > give_up:
+                raise RuntimeError(f"`dexhand sim --lcm` did not finish {run.duration:g} s of "
+                                   f"simulated time within {run.duration * 20 + START_TIMEOUT:g} s "
+                                   f"of wall time (the roles' loop)")
             bus.handle_timeout(20.0)
             if not pairs:
                 continue
