@@ -52,6 +52,11 @@ START_TIMEOUT = 60.0
 MODE_TIMEOUT = 60.0
 #: s of the plant's time after which a CLOSE that did not end goes to HOLD (GraspTask's)
 CLOSE_TIMEOUT = 1.0
+#: SCHED_FIFO priority the simulator's C++ host asks for (below the daemon's loop, 80; said
+#: in its log when not had): a hardware stand-in starved of CPU stalls past the daemon's
+#: 20 ms watchdog, whose safe commands then reach the plant (the roles twiddle under the
+#: full test suite's load: + extreme 1.16 deg off, measured); as a hand driver would run.
+SIM_RT_PRIORITY = 70
 
 
 def _yaml_value(v) -> str:
@@ -251,7 +256,8 @@ class LcmHost:
                       f"seed {plant['seed']}, {duration:.2f} s, {len(sim.disturbances)} "
                       f"disturbance(s))")
             extra = ["--task-plant", "--object", str(plant["object"]), "--seed", str(plant["seed"]),
-                     "--record", str(rec_path), "--disturbances", str(dist_path)]
+                     "--record", str(rec_path), "--disturbances", str(dist_path),
+                     "--rt-priority", str(SIM_RT_PRIORITY)]
             for k, flag in (("mass", "--mass"), ("tension_noise", "--tension-noise"),
                             ("size", "--size"), ("placer", "--placer")):
                 if plant.get(k) is not None:
