@@ -398,9 +398,6 @@ def cli_twiddle(args: argparse.Namespace) -> int:
     period = number(args, "--period", positive=True)
     cycles = _cycles(args)
     out = _check_common(args)
-    if args.roles and getattr(args, "lcm", ""):
-        raise ArgumentError("--roles with --lcm: the roles run in-process only (the LCM host "
-                            "has no plan for them yet); drop one of the two")
     print(f"dexhand run twiddle: {args.object}, +-{angle:.0f} deg, {period:.1f} s per cycle, "
           f"{cycles} cycle(s), {'explicit roles (HYBRID)' if args.roles else 'object level'}",
           flush=True)
@@ -411,8 +408,10 @@ def cli_twiddle(args: argparse.Namespace) -> int:
                                                         args.tension_noise, args.size))
 
 
-#: The tasks `--lcm URL` runs on the daemon (their plan goes through tasks/host.py).
-LCM_TASKS = ("hold", "pinch", "twiddle", "slip", "torque-sense")
+#: The tasks `--lcm URL` runs on the daemon (their plan goes through tasks/host.py; every
+#: task with _common's --lcm must be here, or --lcm would run it in-process. controlled-slip's
+#: own --lcm publishes its CONSTRAINT_STATE instead).
+LCM_TASKS = ("hold", "pinch", "twiddle", "slip", "torque-sense", "grasp")
 
 #: task name -> (help, add_arguments, cli_main)
 TASKS = {
