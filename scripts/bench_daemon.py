@@ -78,6 +78,18 @@ def cpu_seconds(pid: int) -> float:
         return float("nan")
 
 
+def cpu_times() -> dict:
+    """Per CPU: irq, softirq and steal time so far (s; /proc/stat). Steal is time the host
+    ran something else while this vCPU had work: the VM stalls of one vCPU."""
+    out = {}
+    hz = os.sysconf("SC_CLK_TCK")
+    for line in Path("/proc/stat").read_text().splitlines():
+        f = line.split()
+        if f and f[0].startswith("cpu") and f[0] != "cpu":
+            out[f[0][3:]] = {"irq": int(f[6]) / hz, "softirq": int(f[7]) / hz, "steal": int(f[8]) / hz}
+    return out
+
+
 def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, tmp: Path,
              config: Path | None = None) -> dict:
     from dexhand.bus import logs, procs
@@ -108,12 +120,21 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
         # The measured window starts now: the baseline runs alongside for the same time.
         t0 = time.time()
         cpu0 = cpu_seconds(daemon.pid)
+        times0 = cpu_times()
         base = subprocess.Popen([str(base_bin), "--rate", str(rate), "--duration", str(duration)],
                                 stdout=subprocess.PIPE, text=True)
+        # And one bare loop pinned to each CPU: the floating one sits on whichever CPU the
+        # daemon's loop does not (the scheduler pushes it off the busy one), so only the
+        # one on the loop's CPU sees the same vCPU's stalls.
+        pinned = {c: subprocess.Popen([str(base_bin), "--rate", str(rate), "--duration", str(duration),
+                                       "--cpu", str(c)], stdout=subprocess.PIPE, text=True)
+                  for c in sorted(os.sched_getaffinity(0))}
         out, _ = base.communicate(timeout=duration + 30)
         baseline = json.loads(out)
+        bare_on = {c: json.loads(p.communicate(timeout=30)[0]) for c, p in pinned.items()}
         t1 = time.time()
         cpu1 = cpu_seconds(daemon.pid)
+        times1 = cpu_times()
         held = tc.status.mode == 2 and sum(c.in_contact for c in tc.status.contacts) >= 3
         load_after = os.getloadavg()
     finally:
@@ -149,6 +170,8 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
                        "spin_polls_per_tick": float(m.group(5)), "spin_ticks": int(m.group(6)),
                        "sleep_ticks": int(m.group(7)), "phase_scatter_us": float(m.group(8)),
                        "realtime_missing": int(m.group(9))})
+    m = re.search(r"late ticks \(deadline ns, woke us after it, previous tick ended us after it, cpu\):(.*)", d_text)
+    daemon_late_log = [[float(x) for x in item.split(",")] for item in m.group(1).split()] if m else []
     log = logs.read_log(log_path)
     # HAND_COMMAND seq counts every command the daemon published (the last is its exit's).
     daemon_commands = log["HAND_COMMAND"][-1][1].seq if log.get("HAND_COMMAND") else 0
@@ -202,6 +225,19 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
         },
         "baseline": {**baseline, "late_rate": baseline["late"] / max(1, baseline["ticks"])},
     }
+    m = re.search(r"on CPU (\d+)", d_text)
+    loop_cpu = int(m.group(1)) if m else -1
+    r["loop_cpu"] = loop_cpu
+    r["bare_on_cpu"] = {str(c): {"ticks": b["ticks"], "late": b["late"], "wakeup_p99_us": b["wakeup_p99_us"]}
+                        for c, b in bare_on.items()}
+    same = bare_on.get(loop_cpu)
+    r["late_ratio_to_same_cpu"] = (
+        (r["daemon"]["late_rate"] / (same["late"] / max(1, same["ticks"]))) if same and same["late"] > 0
+        else float("nan") if not same else 0.0 if r["daemon"]["late_rate"] == 0 else float("inf"))
+    # Per CPU over the window, ms per s: the host's steal, interrupts and softirqs.
+    r["cpu_ms_per_s"] = {c: {k: round(1e3 * (times1[c][k] - times0[c][k]) / max(1e-9, t1 - t0), 1)
+                             for k in times0[c]} for c in times0 if c in times1}
+    r["late_breakdown"] = late_breakdown(daemon_late_log, baseline.pop("late_log", []), t0, t1, 1e9 / rate)
     b = r["baseline"]["late_rate"]
     r["late_ratio_to_baseline"] = (r["daemon"]["late_rate"] / b) if b > 0 else (
         0.0 if r["daemon"]["late_rate"] == 0 else float("inf"))
@@ -218,6 +254,37 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
                                     - d["publish_delay_p50_us"], 1)
     r["goals"] = goals(r)
     return r
+
+
+def late_breakdown(daemon_log: list, bare_log: list, t0: float, t1: float, period_ns: float) -> dict:
+    """Where the daemon's late ticks of the window come from (issue 19). Each entry is
+    [deadline ns (CLOCK_MONOTONIC), woke us after it, previous tick ended us after it, cpu].
+    shared: the bare loop was late in an overlapping stall (the host, both loops alike);
+    ran long: of the others, those whose own previous tick ended past their deadline (the
+    tick's wait or work, not the sleep); woke late: the others (the sleep woke late on
+    the daemon's CPU while the bare loop's did not)."""
+    # The logs are CLOCK_MONOTONIC, the window wall time (t0, t1).
+    shift = time.clock_gettime(time.CLOCK_MONOTONIC) - time.time()
+    lo_w, hi_w = (t0 + shift) * 1e9, (t1 + shift) * 1e9
+    ivals = [(b[0] + min(b[2], 0.0) * 1e3, b[0] + b[1] * 1e3) for b in bare_log]
+    out = {"shared": 0, "ran_long": 0, "woke_late": 0, "by_cpu": {}, "bare_by_cpu": {},
+           "daemon_only_us": []}
+    for b in bare_log:
+        out["bare_by_cpu"][str(int(b[3]))] = out["bare_by_cpu"].get(str(int(b[3])), 0) + 1
+    for d in daemon_log:
+        if not (lo_w <= d[0] <= hi_w):
+            continue
+        # The stall lay between the sleep's start (or, for a tick that ran long, the
+        # deadline before) and the wake-up.
+        a0 = d[0] + d[2] * 1e3 if d[2] < 0 else d[0] - period_ns
+        a1 = d[0] + d[1] * 1e3
+        if any(b0 <= a1 and a0 <= b1 for b0, b1 in ivals):
+            out["shared"] += 1
+            continue
+        out["ran_long" if d[2] > 0 else "woke_late"] += 1
+        out["by_cpu"][str(int(d[3]))] = out["by_cpu"].get(str(int(d[3])), 0) + 1
+        out["daemon_only_us"].append([round(d[1]), round(d[2])])
+    return out
 
 
 def goals(r: dict) -> dict:
@@ -264,6 +331,13 @@ FIGURES = [
     ("late ticks", lambda r: r["daemon"]["late_ticks"]),
     ("bare loop late ticks", lambda r: r["baseline"]["late"]),
     ("late ratio to bare", lambda r: r["late_ratio_to_baseline"]),
+    ("bare loop on the loop's CPU: late ticks", lambda r: r["bare_on_cpu"].get(str(r["loop_cpu"]), {}).get("late", float("nan"))),
+    ("bare loop on the other CPU: late ticks", lambda r: next((b["late"] for c, b in r["bare_on_cpu"].items()
+                                                                if c != str(r["loop_cpu"])), float("nan"))),
+    ("late ratio to the bare loop on its CPU", lambda r: r["late_ratio_to_same_cpu"]),
+    ("late ticks shared with the bare loop", lambda r: r["late_breakdown"]["shared"]),
+    ("late ticks, daemon only: ran long", lambda r: r["late_breakdown"]["ran_long"]),
+    ("late ticks, daemon only: woke late", lambda r: r["late_breakdown"]["woke_late"]),
     ("overruns", lambda r: r["daemon"]["overruns"]),
     ("states lost", lambda r: r["dropped"]["states_lost"]),
     ("allocations in ticks", lambda r: r["allocations_in_ticks"]),
@@ -362,7 +436,13 @@ def main(argv=None) -> int:
                       f"{r['dropped']['command_seq_gaps_at_logger']}, commands lost ~{r['dropped']['commands_lost_approx']}; late ticks {d['late_ticks']}/"
                       f"{d['ticks']} ({100 * d['late_rate']:.2f} %) vs bare loop {b['late']}/{b['ticks']} "
                       f"({100 * b['late_rate']:.2f} %): ratio {r['late_ratio_to_baseline']:.2f}; "
-                      f"overruns {d['overruns']}; wake-up p50/p99/max {d['wakeup_us_run']['p50']:.0f}/"
+                      f"(shared with the bare loop {r['late_breakdown']['shared']}, daemon only: ran long "
+                      f"{r['late_breakdown']['ran_long']}, woke late {r['late_breakdown']['woke_late']}, "
+                      f"on CPUs {r['late_breakdown']['by_cpu']}, bare loop's on {r['late_breakdown']['bare_by_cpu']}); "
+                      f"bare loops pinned: " + ", ".join(f"CPU {c} {b['late']}" for c, b in r['bare_on_cpu'].items()) +
+                      f" (the loop on CPU {r['loop_cpu']}: ratio {r['late_ratio_to_same_cpu']:.2f}); "
+                      f"steal/irq/softirq ms per s: " + ", ".join(f"CPU {c} {v['steal']}/{v['irq']}/{v['softirq']}" for c, v in r['cpu_ms_per_s'].items()) +
+                      f"; overruns {d['overruns']}; wake-up p50/p99/max {d['wakeup_us_run']['p50']:.0f}/"
                       f"{d['wakeup_us_run']['p99']:.0f}/{d['wakeup_us_run']['max']:.0f} us (bare "
                       f"{b['wakeup_p50_us']:.0f}/{b['wakeup_p99_us']:.0f}/{b['wakeup_max_us']:.0f}); "
                       f"state age p50/p99 {d.get('state_age_p50_us', 0):.0f}/{d.get('state_age_p99_us', 0):.0f} us, "

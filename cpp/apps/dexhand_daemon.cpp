@@ -831,6 +831,19 @@ class Daemon {
                state_age_.percentile(0.5), state_age_.percentile(0.99), state_age_.max(),
                publish_delay_.percentile(0.5), publish_delay_.percentile(0.99),
                publish_delay_.max(), counted_allocations());
+  {
+    // Where each late tick's time went (bench_daemon.py matches them with the bare loop's).
+    const LoopStats& ls = loop_.stats();
+    const std::int64_t n = std::min<std::int64_t>(ls.late_ticks, LoopStats::kLateLog);
+    std::fprintf(stderr, "  late ticks (deadline ns, woke us after it, previous tick ended us after it, cpu):");
+    for (std::int64_t i = ls.late_ticks - n; i < ls.late_ticks; ++i) {
+      const LateTick& l = ls.late_log[static_cast<std::size_t>(i % LoopStats::kLateLog)];
+      std::fprintf(stderr, " %lld,%.0f,%.0f,%d", static_cast<long long>(l.deadline_ns),
+                   static_cast<double>(l.wakeup_ns - l.deadline_ns) * 1e-3,
+                   static_cast<double>(l.previous_end_ns - l.deadline_ns) * 1e-3, l.cpu);
+    }
+    std::fprintf(stderr, "\n");
+  }
   if (direct_) {
     std::fprintf(stderr,
                  "  direct I/O: state received -> command sent p50 %.1f us, p99 %.1f us; state "

@@ -5,7 +5,15 @@
 // ControllerConfig::tendon_rows (1 hard tendon rows with the second solve when infeasible,
 // the default; 2 soft rows, unfinished; 0 none), so that one run gives the ratios between
 // them on the same machine state.
+// BM_StepAfterSleep: the same step with the default rows, back to back (wait:0), each call
+// after a sleep to the next millisecond deadline (wait:1; clock_nanosleep, as the daemon's
+// loop waits for its state) or after a busy wait to it (wait:2: the CPU kept). The ratio
+// of wait:1 to wait:0 is what a cold working set after the wait costs, and wait:2 says
+// whether it comes from giving up the CPU (issue 19: the daemon's compute p50 against
+// this bench's).
 // Run: build/cpp/bench/bench_grasp_controller
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <vector>
@@ -24,7 +32,11 @@ double percentile(std::vector<double> v, double p) {
   return v[static_cast<size_t>(p * static_cast<double>(v.size() - 1))];
 }
 
-void BM_StepManipulate4Contacts(benchmark::State& state) {
+enum class Between { kNothing, kSleep, kSpin };
+
+/// \param between before each step: nothing (back to back), a sleep to the next 1 ms
+/// deadline, or a busy wait to it (the CPU kept, no other task runs on it).
+void step_manipulate_4_contacts(benchmark::State& state, int tendon_rows, Between between) {
   const HandModel hand = HandModel::from_urdf(HandModel::default_urdf_path());
   JointVector q0;
   // A posture (found by a search, tools kept out of the repo) where the sphere's weight
@@ -37,7 +49,7 @@ void BM_StepManipulate4Contacts(benchmark::State& state) {
   const ObjectModel sphere = testing::sphere_through_fingertips(hand, q0, fingers, pose0);
   ControllerConfig cfg;
   cfg.grasp_fingers = 0xF;
-  cfg.tendon_rows = static_cast<int>(state.range(0));
+  cfg.tendon_rows = tendon_rows;
   GraspController ctrl(hand, sphere, cfg);
   testing::RigidGraspPlant plant(hand, sphere, fingers, q0, pose0);
   TendonVector tension = testing::squeeze_tensions(hand, sphere, pose0, q0, fingers, 1.5);
@@ -62,7 +74,26 @@ void BM_StepManipulate4Contacts(benchmark::State& state) {
   }
   std::int64_t faults = 0, qp_fail = 0, contacts_lost = 0;
   double max_residual_margin = 0.0;
+  timespec deadline{};
+  clock_gettime(CLOCK_MONOTONIC, &deadline);
   for (auto _ : state) {
+    if (between != Between::kNothing) {
+      deadline.tv_nsec += 1'000'000;
+      if (deadline.tv_nsec >= 1'000'000'000) {
+        deadline.tv_nsec -= 1'000'000'000;
+        ++deadline.tv_sec;
+      }
+      if (between == Between::kSleep) {
+        while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) != 0) {
+        }
+      } else {
+        timespec now{};
+        do {
+          clock_gettime(CLOCK_MONOTONIC, &now);
+        } while (now.tv_sec < deadline.tv_sec ||
+                 (now.tv_sec == deadline.tv_sec && now.tv_nsec < deadline.tv_nsec));
+      }
+    }
     reference(t);
     const HandState s = plant.hand_state(t, seq++, tension);
     const ObjectState o = plant.object_state(t);
@@ -94,7 +125,17 @@ void BM_StepManipulate4Contacts(benchmark::State& state) {
   state.counters["tendon_violation_ticks"] = static_cast<double>(ctrl.status().tendon_violation_ticks);
   state.counters["tendon_rows_dropped_ticks"] = static_cast<double>(ctrl.status().tendon_rows_dropped_ticks);
 }
+void BM_StepManipulate4Contacts(benchmark::State& state) {
+  step_manipulate_4_contacts(state, static_cast<int>(state.range(0)), Between::kNothing);
+}
 BENCHMARK(BM_StepManipulate4Contacts)->ArgName("tendon_rows")->Arg(1)->Arg(2)->Arg(0)->Iterations(20000)->Unit(benchmark::kMicrosecond);
+
+/// Arg 0: back to back; 1: after a sleep to the next 1 ms deadline; 2: after a busy wait to
+/// it (5 s of waits each).
+void BM_StepAfterSleep(benchmark::State& state) {
+  step_manipulate_4_contacts(state, 1, static_cast<Between>(state.range(0)));
+}
+BENCHMARK(BM_StepAfterSleep)->ArgName("wait")->Arg(0)->Arg(1)->Arg(2)->Iterations(5000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -1,5 +1,6 @@
 #include "dexhand/rt/periodic_loop.hpp"
 
+#include <sched.h>
 #include <time.h>
 
 #include <cerrno>
@@ -28,6 +29,7 @@ void PeriodicLoop::run(const std::function<bool(const TickTiming&)>& tick) {
   running_.store(true);
   std::int64_t deadline = monotonic_ns() + period_ns_;
   TickTiming t;
+  std::int64_t previous_end = monotonic_ns();
   while (running_.load(std::memory_order_relaxed)) {
     timespec ts{};
     ts.tv_sec = deadline / 1'000'000'000;
@@ -41,6 +43,8 @@ void PeriodicLoop::run(const std::function<bool(const TickTiming&)>& tick) {
     t.skipped = 0;
     stats_.wakeup.add(t.wakeup_latency_us);
     if (wake - deadline > period_ns_) {
+      stats_.late_log[static_cast<std::size_t>(stats_.late_ticks % LoopStats::kLateLog)] =
+          LateTick{deadline, wake, previous_end, sched_getcpu()};
       ++stats_.late_ticks;
       // Skip the deadlines that passed during the stall instead of bursting through them.
       t.skipped = (wake - deadline) / period_ns_;
@@ -49,6 +53,7 @@ void PeriodicLoop::run(const std::function<bool(const TickTiming&)>& tick) {
     }
     const bool more = tick(t);
     const std::int64_t done = monotonic_ns();
+    previous_end = done;
     stats_.compute.add(static_cast<double>(done - wake) * 1e-3);
     ++stats_.ticks;
     ++t.tick;

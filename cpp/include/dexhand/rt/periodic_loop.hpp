@@ -3,6 +3,7 @@
 /// PeriodicLoop: a fixed-rate loop on clock_nanosleep with absolute deadlines
 /// (CLOCK_MONOTONIC), measuring each tick's wake-up latency and compute time.
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -24,13 +25,26 @@ struct TickTiming {
   std::int64_t skipped = 0;       ///< deadlines skipped before this tick (a stall)
 };
 
+/// One late tick, for telling where its time went (issue 19): a tick that woke late
+/// because its own previous tick ran past this deadline (previous_end_ns > deadline_ns),
+/// or one whose sleep was woken late (the host: a stall of its vCPU, an interrupt).
+struct LateTick {
+  std::int64_t deadline_ns = 0;      ///< its (shifted) deadline (CLOCK_MONOTONIC)
+  std::int64_t wakeup_ns = 0;        ///< when it started
+  std::int64_t previous_end_ns = 0;  ///< when the tick before it returned (the sleep began)
+  int cpu = -1;                      ///< the CPU it woke on
+};
+
 struct LoopStats {
+  /// The most recent late ticks kept (a ring: late_log[i % kLateLog] for i < late_ticks).
+  static constexpr int kLateLog = 256;
   std::int64_t ticks = 0;
   std::int64_t overruns = 0;     ///< ticks whose compute ran past the next deadline
   std::int64_t late_ticks = 0;   ///< ticks that woke more than one period late
   std::int64_t skipped = 0;      ///< deadlines skipped after stalls
   LatencyHistogram wakeup;       ///< wake-up latency (us)
   LatencyHistogram compute;      ///< callback time (us)
+  std::array<LateTick, kLateLog> late_log{};  ///< the last kLateLog late ticks
 };
 
 /// Ask for real-time scheduling: SCHED_FIFO at \p priority, memory locked, and a
