@@ -90,8 +90,17 @@ def cpu_times() -> dict:
     return out
 
 
+def pin_process(pid: int, cpu: int) -> None:
+    """Every thread of a process on one CPU (threads made later inherit it)."""
+    for tid in os.listdir(f"/proc/{pid}/task"):
+        try:
+            os.sched_setaffinity(int(tid), {cpu})
+        except OSError:
+            pass
+
+
 def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, tmp: Path,
-             config: Path | None = None) -> dict:
+             config: Path | None = None, peers_cpu: int | None = None) -> dict:
     from dexhand.bus import logs, procs
     from dexhand.bus.task_client import TaskClient
 
@@ -114,6 +123,9 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
         if not tc.wait_status(lambda s: s.mode == 2, 60):
             raise RuntimeError(f"{name}: no HOLD within 60 s")
         tc.mode("HOLD")
+        if peers_cpu is not None:
+            for pid in (sim.pid, logger.pid):
+                pin_process(pid, peers_cpu)
         base_bin = procs.daemon_path().parent / "dexhand-loop-baseline"
         if not base_bin.exists():
             base_bin = ROOT / "build" / "cpp" / "apps" / "dexhand-loop-baseline"
@@ -225,7 +237,7 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
         },
         "baseline": {**baseline, "late_rate": baseline["late"] / max(1, baseline["ticks"])},
     }
-    m = re.search(r"on CPU (\d+)", d_text)
+    m = re.search(r"loop: [^;\n]*on CPU (\d+);", d_text)
     loop_cpu = int(m.group(1)) if m else -1
     r["loop_cpu"] = loop_cpu
     r["bare_on_cpu"] = {str(c): {"ticks": b["ticks"], "late": b["late"], "wakeup_p99_us": b["wakeup_p99_us"]}
@@ -404,6 +416,8 @@ def main(argv=None) -> int:
     p.add_argument("--runs", type=int, default=3, help="runs of every case (default 3)")
     p.add_argument("--set", action="append", default=[], metavar="daemon.KEY=VALUE",
                    help="override a daemon key of config/daemon.yaml (repeatable)")
+    p.add_argument("--peers-cpu", type=int, default=None, metavar="N",
+                   help="pin the simulator and the logger to CPU N (to measure what they do to the loop's CPU)")
     p.add_argument("--json", default=None, help="also write the results here")
     args = p.parse_args(argv)
     if not args.duration > 0:
@@ -423,7 +437,8 @@ def main(argv=None) -> int:
                 print(f"[bench] run {run + 1}/{args.runs}, {case}: daemon + sim, {args.duration:.0f} s at "
                       f"{args.rate:.0f} Hz (load average {os.getloadavg()[0]:.2f}) ...",
                       file=sys.stderr, flush=True)
-                r = run_case(case, args.duration, args.rate, case == "loaded", 7760 + i, tmp, config)
+                r = run_case(case, args.duration, args.rate, case == "loaded", 7760 + i, tmp, config,
+                             args.peers_cpu)
                 r["run"] = run + 1
                 r["settings"] = args.set
                 results.append(r)

@@ -30,9 +30,11 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "dexhand/control/grasp_controller.hpp"
 #include "dexhand/io/daemon_config.hpp"
@@ -219,8 +221,34 @@ std::int32_t realtime_io_thread(const char* name, int priority, int cpu) {
   return missing;
 }
 
+// -1 is resolved once, at start (resolve_cpus), so every thread sees the same choice.
 int loop_cpu_of(const DaemonSettings& d) { return d.loop_cpu == -2 ? -1 : choose_cpu(d.loop_cpu, true); }
 int io_cpu_of(const DaemonSettings& d) { return d.io_cpu == -2 ? -1 : choose_cpu(d.io_cpu, false); }
+
+/// loop_cpu -1: the allowed CPU with the fewest device interrupts (the last on a tie);
+/// io_cpu -1: another one. Said at start, with the counts it chose by.
+void resolve_cpus(DaemonSettings& d) {
+  if (d.loop_cpu == -1) {
+    std::ifstream f("/proc/interrupts");
+    std::stringstream text;
+    text << f.rdbuf();
+    const std::vector<std::int64_t> irqs = device_interrupts_per_cpu(text.str());
+    const std::vector<int> allowed = allowed_cpu_list();
+    const int c = quietest_cpu(irqs, allowed);
+    if (c >= 0) d.loop_cpu = c;
+    std::string counts;
+    for (const int a : allowed) {
+      counts += (counts.empty() ? "" : ", ") + std::string("CPU ") + std::to_string(a) + " " +
+                std::to_string(static_cast<std::size_t>(a) < irqs.size() ? irqs[static_cast<std::size_t>(a)] : 0);
+    }
+    std::fprintf(stderr, "[dexhand-daemon] loop CPU %d: the fewest device interrupts (%s)\n", c,
+                 counts.c_str());
+  }
+  if (d.io_cpu == -1) {
+    const int c = choose_io_cpu(d.loop_cpu == -2 ? -1 : d.loop_cpu);
+    if (c >= 0) d.io_cpu = c;
+  }
+}
 
 std::int64_t realtime_ns() {
   timespec ts{};
@@ -944,6 +972,7 @@ int main(int argc, char** argv) {
       config.daemon.lcm_url = opt.lcm_url;
     }
     if (opt.rate) set_daemon_rate(config, *opt.rate, *hand);
+    resolve_cpus(config.daemon);
     // Warn when the kernel caps the receive buffer below what is asked.
     std::ifstream rmem("/proc/sys/net/core/rmem_max");
     long rmem_max = 0;

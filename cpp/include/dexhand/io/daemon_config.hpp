@@ -46,10 +46,11 @@ struct DaemonSettings {
   double state_spin_us = 150.0;
   /// /dev/cpu_dma_latency held at this many us while running (-1: do not ask).
   int cpu_dma_latency_us = 0;
-  /// The loop thread's CPU (-1: the last CPU the process may use; -2: do not pin).
+  /// The loop thread's CPU (-1: of the CPUs the process may use, the one that took the
+  /// fewest device interrupts so far (/proc/interrupts), the last on a tie; -2: do not pin).
   int loop_cpu = -1;
-  /// The I/O threads' CPU (receive, publish, main; -1: the first allowed CPU; -2: do
-  /// not pin).
+  /// The I/O threads' CPU (receive, publish, main; -1: the first allowed CPU other than
+  /// the loop's; -2: do not pin).
   int io_cpu = -1;
   int receive_buffer_bytes = 4 * 1024 * 1024;  ///< udpm kernel receive buffer (bytes)
   int queue_capacity = 1000;             ///< LCM subscription queue (messages)

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace dexhand {
 
@@ -59,6 +60,24 @@ std::string allowed_cpus();
 /// \p cpu if >= 0; for -1 the last allowed CPU (\p last = true) or the first one.
 /// \return -1 if there is no such CPU.
 int choose_cpu(int cpu, bool last);
+/// Device interrupts taken so far per CPU, from the text of /proc/interrupts: the sum of
+/// the numbered lines (the devices' IRQs; not LOC, RES, CAL...), indexed by CPU number
+/// (CPUs missing from the header count 0). Empty if the text has no "CPUn" header.
+std::vector<std::int64_t> device_interrupts_per_cpu(const std::string& proc_interrupts);
+/// Of \p allowed, the CPU that took the fewest device interrupts (\p interrupts, from
+/// device_interrupts_per_cpu), the highest-numbered on a tie (so, without counts, the last
+/// allowed CPU). A real-time loop pinned there is not held up by the devices' interrupt
+/// handlers and their softirqs (on this VM the block device's interrupts all go to CPU 1,
+/// and a bare loop pinned there was late 2-4x as often as one on CPU 0: issue 19).
+/// \return -1 if \p allowed is empty.
+int quietest_cpu(const std::vector<std::int64_t>& interrupts, const std::vector<int>& allowed);
+/// The CPUs this process may use, lowest first.
+std::vector<int> allowed_cpu_list();
+/// The loop's CPU for "-1": quietest_cpu of /proc/interrupts over the allowed CPUs.
+int choose_loop_cpu();
+/// The I/O threads' CPU for "-1": the first allowed CPU other than \p loop_cpu (the loop's
+/// own when it is the only one). \return -1 if none.
+int choose_io_cpu(int loop_cpu);
 /// Pin the calling thread to \p cpu. \return empty on success, else why not.
 std::string pin_this_thread(int cpu);
 
