@@ -14,6 +14,15 @@ parts of the round trip the daemon measures itself: state age at step (kernel re
 step start), compute (step start -> command ready) and publish delay (command ready ->
 the kernel took it).
 
+Where the late ticks come from (issue 19): both loops log their late ticks (deadline,
+wake-up, the previous tick's end, CPU), and a bare loop pinned to each CPU runs beside the
+floating one. Each run says how many of the daemon's late ticks were shared with the bare
+loop (the same host stall), and of the others how many ran long (its own previous tick
+ended past the deadline) or woke late (its sleep); the late ratio to the bare loop pinned
+to the daemon's loop CPU (the floating bare loop is pushed off that CPU by the scheduler,
+so it samples the other vCPU's stalls); and per CPU the host's steal, the interrupt and
+the softirq time over the window (/proc/stat).
+
 It runs every case --runs times (default 3), prints the load average with each run, the
 spread (min / median / max) of every figure per case, whether each run met issue 19's
 goals (round trip p50 < 120 us and p99 < 300 us, late ticks within 1.1x of the bare
@@ -22,7 +31,7 @@ allocations in ticks), and which part of the round trip moved between the fastes
 slowest run of a case and between idle and loaded.
 
 Usage: .venv/bin/python scripts/bench_daemon.py [--duration 60] [--runs 3] [--rate 1000]
-           [--set daemon.KEY=VALUE ...] [--json OUT]
+           [--set daemon.KEY=VALUE ...] [--peers-cpu N] [--json OUT]
 --set overrides a daemon.* key of config/daemon.yaml (e.g. daemon.direct_io=false, the
 path through the receive and publisher threads), to measure one lever at a time.
 Run it with nothing else running (no build): it measures the host.

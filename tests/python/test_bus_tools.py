@@ -216,6 +216,26 @@ def _bench_result(rtt50, rtt99, late, bare_late, parts=(40.0, 30.0, 20.0, 5.0)):
     return r
 
 
+def test_bench_daemon_sorts_the_late_ticks():
+    """Where the daemon's late ticks come from, as bench_daemon sorts them (logs made here;
+    the expected classes follow from the intervals: a daemon stall overlapping the bare
+    loop's is shared, else it ran long when its previous tick ended past its deadline, else
+    its sleep woke late; a tick outside the window is not counted)."""
+    import time
+
+    b = _bench_module()
+    now = time.time()
+    m = time.clock_gettime(time.CLOCK_MONOTONIC) * 1e9
+    bare = [[m, 5000.0, -900.0, 0]]                  # a 5 ms stall of the bare loop
+    daemon = [[m + 1e6, 2000.0, -800.0, 1],          # inside it: shared
+              [m + 1e9, 1200.0, 1150.0, 1],          # its previous tick ended 1.15 ms late
+              [m + 2e9, 1500.0, -850.0, 1],          # slept, woke 1.5 ms late
+              [m + 100e9, 1500.0, -850.0, 1]]        # after the window
+    out = b.late_breakdown(daemon, bare, now - 10.0, now + 10.0, 1e6)
+    assert (out["shared"], out["ran_long"], out["woke_late"]) == (1, 1, 1), out
+    assert out["by_cpu"] == {"1": 2} and out["bare_by_cpu"] == {"0": 1}, out
+
+
 def test_bench_daemon_goals_spread_and_the_part_that_moved(tmp_path):
     """Issue 19's goals as bench_daemon judges them (numbers made here, the expected verdicts
     from the issue's rules): p50 < 120 us and p99 < 300 us; late ticks within 1.1x of the bare
