@@ -25,6 +25,7 @@ daemon:
   watchdog:
     timeout: 0.02               # s without a fresh HAND_STATE -> SAFE [0.002, 1]
     resume_within: 0.2          # s: shorter gaps resume the task, longer ones go IDLE
+    ride_through: 0.15          # s after the timeout the last good HOLD command is held before SAFE [0, 0.5]; timeout + it <= resume_within
   channels:
     hand_state: "HAND_STATE"
     object_state: "OBJECT_STATE"

@@ -7,7 +7,8 @@ It closes the hand (CLOSE, then the daemon's own CLOSE -> HOLD), then watches: t
 position (OBJECT_STATE) against where it was when HOLD began, the daemon's mode
 (GRASP_STATUS), the watchdog state (CONTROLLER_STATS), and the RSS of the daemon and the
 simulator every 10 s. At the end it stops both by pid and reads their summaries (watchdog
-trips, the simulator's recording bookkeeping max, its command-watchdog fall-backs).
+trips and ride-throughs, the simulator's recording bookkeeping max, its command-watchdog
+fall-backs).
 
 Usage: .venv/bin/python scripts/soak.py --duration 3600 --load 1 [--hostile [--hostile-rate HZ]]
        [--sim-priority P] [--out soak.json]
@@ -112,7 +113,7 @@ def main(argv: list[str] | None = None) -> int:
                                        stdout=subprocess.PIPE, text=True)
         t0 = time.monotonic()
         rss0 = rss_mb(daemon.pid)
-        samples, not_hold, stale = [], 0, 0
+        samples, not_hold, stale, riding = [], 0, 0, 0
         last_pos = None
         max_err = 0.0
         next_sample = t0
@@ -128,7 +129,9 @@ def main(argv: list[str] | None = None) -> int:
                 next_sample += 10.0
                 st, stats = tc.status, tc.stats
                 not_hold += int(st is None or st.mode != 2)
-                stale += int(stats is None or stats.watchdog_state != 0)
+                # WATCHDOG_RIDING_THROUGH (3): a late state, the last command held; not stale
+                riding += int(stats is not None and stats.watchdog_state == 3)
+                stale += int(stats is None or stats.watchdog_state not in (0, 3))
                 # (s, daemon RSS MB, sim RSS MB, the block's error now (m), 1-min load average)
                 err_now = float(np.linalg.norm(np.array(last_pos) - p0)) if last_pos is not None else float("nan")
                 samples.append((round(time.monotonic() - t0, 1), rss_mb(daemon.pid), rss_mb(sim.pid),
@@ -142,7 +145,12 @@ def main(argv: list[str] | None = None) -> int:
             held_at_end=bool(st is not None and st.mode == 2 and end_err < 0.005),
             object_error_max_m=max_err, object_error_end_m=end_err,
             load_average_max=max(x[4] for x in samples) if samples else None,
-            samples_not_hold=not_hold, samples_watchdog_not_ok=stale, rss_samples=samples)
+            samples_not_hold=not_hold, samples_watchdog_not_ok=stale,
+            samples_riding_through=riding, rss_samples=samples)
+        if tc.stats is not None:
+            result["daemon_watchdog_trips_stats"] = tc.stats.watchdog_trips
+            result["daemon_ride_throughs_stats"] = tc.stats.ride_throughs
+            result["daemon_ride_through_max_ms_stats"] = tc.stats.ride_through_max_us * 1e-3
         after = [s for s in samples if s[0] >= 60.0] or samples
         for i, who in ((1, "daemon"), (2, "sim")):
             first, last = after[0][i], after[-1][i]
@@ -164,6 +172,11 @@ def main(argv: list[str] | None = None) -> int:
         slog = sim_log.read_text() if sim_log.exists() else ""
         m = re.search(r"watchdog: (\d+) trips", dlog)
         result["daemon_watchdog_trips"] = int(m.group(1)) if m else None
+        m = re.search(r"(\d+) ride-throughs \(longest gap ([\d.]+) ms\)", dlog)
+        result["daemon_ride_throughs"] = int(m.group(1)) if m else None
+        result["daemon_ride_through_max_ms"] = float(m.group(2)) if m else None
+        m = re.search(r"(\d+) host\s+stalls", dlog)
+        result["daemon_host_stalls"] = int(m.group(1)) if m else None
         m = re.search(r"allocations in ticks: (\d+)", dlog)
         result["daemon_allocations_in_ticks"] = int(m.group(1)) if m else None
         m = re.findall(r"recording bookkeeping max ([\d.]+) ms", slog)

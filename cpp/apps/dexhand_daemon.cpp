@@ -81,6 +81,9 @@ constexpr const char* kUsage =
     "\n"
     "Watchdog: no fresh HAND_STATE for daemon.watchdog.timeout (default 20 ms) while the\n"
     "daemon ran on time -> SAFE (pretension); a host stall is counted, not tripped on.\n"
+    "In HOLD, MANIPULATE and HYBRID the last good command is held for a further\n"
+    "daemon.watchdog.ride_through (default 150 ms) before SAFE, as a hand driver rides a\n"
+    "late packet; a state within it ends the ride-through (counted), with no trip.\n"
     "When the state returns within daemon.watchdog.resume_within (200 ms) the task\n"
     "resumes, else IDLE. TASK_COMMAND ESTOP -> SAFE until RESET. SIGINT / SIGTERM: a\n"
     "last safe command, a final CONTROLLER_STATS, exit 0. Exit 2 on a bad option or config.\n";
@@ -610,7 +613,14 @@ class Daemon {
     const std::int64_t start = monotonic_ns();
     if (input_.object_state().try_read_from_consumer(object_)) have_object_ = true;
 
-    const Watchdog::Action action = watchdog_.update(start, lateness_ns, fresh);
+    // Ride-through (watchdog.ride_through, 150 ms): a late state is met as a hand driver
+    // meets a late packet, by holding the last command, not by dropping the grip to the
+    // pretension. Only a command stepped from a valid state in a mode that holds the object
+    // (HOLD, MANIPULATE, HYBRID) and passed the last line below is held: it is safe and
+    // bounded already (DESIGN.md: bad numbers never reach the actuators). The window is
+    // bounded by the config (timeout + ride_through <= resume_within, <= 0.5 s) and counts
+    // from the last valid state only, so no input can stretch it; past it, SAFE.
+    const Watchdog::Action action = watchdog_.update(start, lateness_ns, fresh, may_ride_);
     if (action == Watchdog::Action::kTrip) {
       interrupted_mode_ = controller_.mode();
     } else if (action == Watchdog::Action::kIdle) {
@@ -621,6 +631,7 @@ class Daemon {
     if (watchdog_.stale()) {
       cmd = safe_;
       cmd.state_seq = last_state_seq_;
+      may_ride_ = false;
     } else if (fresh) {
       HandState s = state_.message.state;
       s.time = static_cast<double>(state_.received_ns - t0_ns_) * 1e-9;
@@ -635,6 +646,7 @@ class Daemon {
       state_age_.add(static_cast<double>(age) * 1e-3);
       trajectory_reference(state_.message, o);
       cmd = controller_.step(s, o, now);
+      may_ride_ = cmd.mode == Mode::kHold || cmd.mode == Mode::kManipulate || cmd.mode == Mode::kHybrid;
       if (controller_.status().allocation_saturated) ++saturated_ticks_;
       cmd.state_seq = s.seq;
       last_state_seq_ = s.seq;
@@ -662,6 +674,7 @@ class Daemon {
       cmd = safe_;
       cmd.state_seq = seq;
       ++limit_violations_;
+      may_ride_ = false;
     }
     last_command_ = cmd;
     cmd.seq = ++command_seq_;
@@ -715,6 +728,9 @@ class Daemon {
     if (const UdpmCounters* u = transport_->udpm_counters()) s.rejected_datagrams = u->refused();
     s.skipped_states = input_.skipped_states();
     s.watchdog_state = static_cast<std::int8_t>(watchdog_.state());
+    s.watchdog_trips = watchdog_.trips();
+    s.ride_throughs = watchdog_.ride_throughs();
+    s.ride_through_max_us = watchdog_.ride_through_max() * 1e6;
     s.realtime_missing = realtime_missing_.load();
     return s;
   }
@@ -782,7 +798,7 @@ class Daemon {
                  "  inputs: %lld states, %lld objects, %lld tasks; rejected %lld (malformed %lld, "
                  "bad size %lld, non-finite %lld, out of range %lld, out of order %lld (seq jumps "
                  "%lld); by the controller %lld); skipped states %lld; source restarts %lld\n"
-                 "  watchdog: %lld trips, %lld resumes, state %d; estops %lld; CLOSE -> HOLD %lld; "
+                 "  watchdog: %lld trips, %lld resumes, %lld ride-throughs (longest gap %.1f ms), state %d; estops %lld; CLOSE -> HOLD %lld; "
                  "commands dropped %lld; tasks dropped %lld; limit violations %lld; publish "
                  "errors %lld\n",
                  static_cast<long long>(s.ticks), static_cast<long long>(steps_),
@@ -804,7 +820,9 @@ class Daemon {
                  static_cast<long long>(s.skipped_states),
                  static_cast<long long>(c.source_restarts.load()),
                  static_cast<long long>(watchdog_.trips()),
-                 static_cast<long long>(watchdog_.resumes()), static_cast<int>(s.watchdog_state),
+                 static_cast<long long>(watchdog_.resumes()),
+                 static_cast<long long>(watchdog_.ride_throughs()), watchdog_.ride_through_max() * 1e3,
+                 static_cast<int>(s.watchdog_state),
                  static_cast<long long>(estops_), static_cast<long long>(auto_holds_),
                  static_cast<long long>(commands_.dropped()),
                  static_cast<long long>(s.tasks_dropped),
@@ -882,6 +900,7 @@ class Daemon {
   StampedObjectState object_;
   bool have_object_ = false;
   HandCommand safe_, last_command_;
+  bool may_ride_ = false;  // last_command_ may be held through a gap (see serve)
   std::int64_t command_seq_ = 0, last_state_seq_ = -1;
   std::int64_t steps_ = 0, repeats_ = 0, auto_holds_ = 0, limit_violations_ = 0, estops_ = 0;
   std::int64_t tick_compute_ns_ = 0, compute_overruns_ = 0;
@@ -955,10 +974,11 @@ int main(int argc, char** argv) {
     daemon->add_missing(realtime_io_thread("receive", config.daemon.realtime_priority - 1,
                                            io_cpu_of(config.daemon)));
     std::fprintf(stderr,
-                 "[dexhand-daemon] %s at %.0f Hz on %s; watchdog %.0f ms (resume within %.0f "
-                 "ms); object %s\n",
+                 "[dexhand-daemon] %s at %.0f Hz on %s; watchdog %.0f ms (ride through %.0f ms, "
+                 "resume within %.0f ms); object %s\n",
                  opt.config.c_str(), config.daemon.rate_hz, daemon->url().c_str(),
-                 config.daemon.watchdog.timeout * 1e3, config.daemon.watchdog.resume_within * 1e3,
+                 config.daemon.watchdog.timeout * 1e3, config.daemon.watchdog.ride_through * 1e3,
+                 config.daemon.watchdog.resume_within * 1e3,
                  config.controller.object.c_str());
     if (!guard_active) {
       std::fprintf(stderr, "[dexhand-daemon] warning: the allocation guard is not active; "

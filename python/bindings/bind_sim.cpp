@@ -611,7 +611,7 @@ void bind_sim(py::module_& m) {
            }),
            py::arg("physics"), py::arg("plant"), py::kw_only(), py::arg("group"), py::arg("port"),
            py::arg("dt") = 1e-3, py::arg("substeps") = 1, py::arg("contacts") = true,
-           py::arg("command_timeout") = 0.1, py::arg("fallback_tension"), py::arg("pin_object") = true,
+           py::arg("command_timeout") = 0.25, py::arg("fallback_tension"), py::arg("pin_object") = true,
            py::arg("utime0") = 0, py::arg("seed") = 0,
            py::arg("disturbances") = std::vector<sim::WrenchProfile>{},
            py::arg("wrist_rotation") = Eigen::Matrix3d::Identity(), py::arg("realtime_priority") = 0,
@@ -659,6 +659,8 @@ void bind_sim(py::module_& m) {
             d["bookkeeping_max_s"] = static_cast<double>(c.bookkeeping_max_ns.load()) * 1e-9;
             d["datagrams"] = h.datagrams();
             d["datagrams_refused"] = h.datagrams_refused();
+            d["datagrams_unsubscribed"] = h.datagrams_unsubscribed();
+            d["own_filtered"] = h.own_filtered();
             return d;
           },
           "What run() did so far (readable while it runs, from another thread)")

@@ -990,7 +990,7 @@ class LcmHandHost(metaclass=_pybind11_type):
     """The simulated hand on LCM udpm with no Python per tick (sim/lcm_hand_host.hpp)."""
     def __init__(self, physics: PybulletPhysics, plant: SimulatedHand, *, group: str, port: int,
                  dt: float = 1e-3, substeps: int = 1, contacts: bool = True,
-                 command_timeout: float = 0.1, fallback_tension: _Vec, pin_object: bool = True,
+                 command_timeout: float = 0.25, fallback_tension: _Vec, pin_object: bool = True,
                  utime0: int = 0, seed: int = 0, disturbances: list[WrenchProfile] = ...,
                  wrist_rotation: _Vec = ..., realtime_priority: int = 0, lock_memory: bool = False,
                  cpu: int = -2, handle_signals: bool = True, max_datagrams_per_tick: int = 128,

@@ -3,9 +3,10 @@ udpm with ttl=0 on loopback (each test on its own port), recorded with the proje
 
 Timing bounds and why (this host stalls 10-140 ms at random; 2 shared cores):
 - every wait is bounded (process start-up: pybullet loads in 1-3 s; 30 s bound);
-- SAFE after the sim is killed: the watchdog trips 20 ms after the last state, plus one
+- SAFE after the sim is killed in HOLD: the watchdog rides through (the last HOLD command
+  held) to timeout + ride_through = 170 ms after the last state, then trips, plus one
   tick; measured at the logger, which itself may be delayed by a stall, so the bound is
-  timeout + 2 ms when no host stall was counted, else timeout + 150 ms (the worst stall);
+  170 ms + 2 ms when no host stall was counted, else 170 ms + 150 ms (the worst stall);
 - overruns: a tick overruns only if the host stalls inside it (compute p99 ~80 us, the
   state wait ends at 0.85 of the period); the bare 1 kHz loop here is late in up to ~7 %
   of periods, so overruns are bounded by 10 % of ticks (and reported).
@@ -141,6 +142,7 @@ def test_close_then_hold_holds_the_block_and_answers_every_state(pair):
 def test_watchdog_safe_when_the_sim_dies_and_recovers_with_a_new_one(pair):
     pair.grasp()
     assert pair.tc.wait_stats(lambda s: s.watchdog_state == 0, 5)
+    assert pair.tc.wait_status(lambda s: s.mode == 2, 10)  # HOLD: the mode that rides through
     time.sleep(0.5)
     pair.sims[0].kill()
     pair.sims[0].wait(10)
@@ -161,9 +163,20 @@ def test_watchdog_safe_when_the_sim_dies_and_recovers_with_a_new_one(pair):
     first_safe = next(u for u, m in cmds if u > t_last and m.mode == 5)
     delay_ms = (first_safe - t_last) * 1e-3
     stats = log["CONTROLLER_STATS"][-1][1]
-    bound = 20.0 + (150.0 if stats.host_stalls else 2.0)
+    # config/daemon.yaml: timeout 20 ms + ride_through 150 ms, in HOLD (the sim was killed
+    # holding the block): the last HOLD command is held until then.
+    window = 20.0 + 150.0
+    bound = window + (150.0 if stats.host_stalls else 2.0)
     assert delay_ms <= bound, (delay_ms, stats.host_stalls)
-    assert delay_ms >= 19.0, delay_ms  # not before the timeout
+    assert delay_ms >= window - 1.0, delay_ms  # not before the ride-through ends
+    # Until then: the command that answered the last state, repeated unchanged (HOLD).
+    t_answer, answer = next((u, m) for u, m in cmds if m.state_seq == seqs[cut - 1])
+    held = [m for u, m in cmds if t_answer < u < first_safe]
+    assert held and all(
+        m.mode == 2 and m.state_seq == seqs[cut - 1] and
+        list(m.tendon_tension) == list(answer.tendon_tension) for m in held), \
+        sorted({(m.mode, m.state_seq) for m in held})
+    assert stats.watchdog_trips >= 1 and stats.ride_throughs >= 0
     # Every command between the trip and the new sim is the safe one (pretension).
     t_new = states[cut][0]
     between = [m for u, m in cmds if first_safe <= u < t_new]
@@ -172,7 +185,8 @@ def test_watchdog_safe_when_the_sim_dies_and_recovers_with_a_new_one(pair):
     t_end = states[-1][0]
     after = [m for u, m in cmds if t_new + 100_000 < u < t_end]
     assert len(after) > 100 and all(m.mode == 0 for m in after), sorted({m.mode for m in after})
-    print(f"\n[watchdog] SAFE {delay_ms:.1f} ms after the last state (timeout 20 ms); "
+    print(f"\n[watchdog] SAFE {delay_ms:.1f} ms after the last state (timeout 20 ms + ride "
+          f"through 150 ms; {len(held)} HOLD commands held); "
           f"host stalls {stats.host_stalls}")
 
 

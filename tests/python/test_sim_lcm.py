@@ -118,7 +118,7 @@ def test_sim_without_lcm_is_a_clear_error():
 @pytest.mark.parametrize("host", HOSTS)
 def test_command_watchdog_falls_back_to_the_pretension_when_commands_stop(host):
     """Issue 12 item 4: when the daemon died the simulated hand applied its last tensions
-    forever; a hardware driver falls back to a safe command. After --command-timeout (0.1 s)
+    forever; a hardware driver falls back to a safe command. After --command-timeout (0.25 s)
     without a HAND_COMMAND the tensions go to the pretension (2 N, ControllerConfig's)."""
     url = lcm_test_url()
     bus = Bus(url)

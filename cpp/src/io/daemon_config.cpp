@@ -83,6 +83,7 @@ const std::vector<Key>& daemon_keys() {
       D("daemon.stats_rate_hz", c.daemon.stats_rate_hz, 0.1, 1000.0),
       D("daemon.watchdog.timeout", c.daemon.watchdog.timeout, 0.002, 1.0),
       D("daemon.watchdog.resume_within", c.daemon.watchdog.resume_within, 0.002, 60.0),
+      D("daemon.watchdog.ride_through", c.daemon.watchdog.ride_through, 0.0, 0.5),
       S("daemon.channels.hand_state", c.daemon.inputs.hand_state),
       S("daemon.channels.object_state", c.daemon.inputs.object_state),
       S("daemon.channels.task_command", c.daemon.inputs.task_command),

@@ -112,6 +112,7 @@ std::string default_daemon_config_yaml() {
     << "  watchdog:\n"
     << "    timeout: " << real(d.watchdog.timeout) << "               # s without a fresh HAND_STATE -> SAFE [0.002, 1]\n"
     << "    resume_within: " << real(d.watchdog.resume_within) << "          # s: shorter gaps resume the task, longer ones go IDLE\n"
+    << "    ride_through: " << real(d.watchdog.ride_through) << "          # s after the timeout the last good HOLD command is held before SAFE [0, 0.5]; timeout + it <= resume_within\n"
     << "  channels:\n"
     << "    hand_state: " << quoted(d.inputs.hand_state) << "\n"
     << "    object_state: " << quoted(d.inputs.object_state) << "\n"

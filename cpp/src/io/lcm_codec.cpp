@@ -428,6 +428,9 @@ const std::vector<std::uint8_t>& MessageEncoder::controller_stats(const Controll
   m.skipped_states = s.skipped_states;
   m.watchdog_state = s.watchdog_state;
   m.realtime_missing = s.realtime_missing;
+  m.watchdog_trips = s.watchdog_trips;
+  m.ride_throughs = s.ride_throughs;
+  m.ride_through_max_us = s.ride_through_max_us;
   encode_into(m, impl_->buf);
   return impl_->buf;
 }

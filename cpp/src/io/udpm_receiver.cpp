@@ -1,6 +1,7 @@
 #include "dexhand/io/udpm_receiver.hpp"
 
 #include <arpa/inet.h>
+#include <linux/filter.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -278,6 +279,20 @@ int UdpmReceiver::on_fragment(const std::uint8_t* d, std::size_t n, const sockad
   return dispatch(slot->channel, slot->data.data(), slot->size);
 }
 
+int UdpmReceiver::ignore_source_port(std::uint16_t port) {
+  // A UDP socket's filter sees the datagram from its UDP header: bytes 0-1 are the
+  // source port (big-endian, as BPF_H loads it).
+  sock_filter code[] = {
+      BPF_STMT(BPF_LD | BPF_H | BPF_ABS, 0),
+      BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, port, 0, 1),
+      BPF_STMT(BPF_RET | BPF_K, 0),           // drop
+      BPF_STMT(BPF_RET | BPF_K, 0xFFFFFFFFu),  // keep all of it
+  };
+  sock_fprog prog{static_cast<unsigned short>(sizeof(code) / sizeof(code[0])), code};
+  if (setsockopt(fd_, SOL_SOCKET, SO_ATTACH_FILTER, &prog, sizeof(prog)) < 0) return -errno;
+  return 0;
+}
+
 // ------------------------------------------------------------------------ UdpmSender
 
 UdpmSender::UdpmSender(const std::string& group, int port) : buffer_(kMaxDatagram, 0) {
@@ -303,6 +318,15 @@ UdpmSender::UdpmSender(const std::string& group, int port) : buffer_(kMaxDatagra
   to_.sin_family = AF_INET;
   to_.sin_addr = group_addr;
   to_.sin_port = htons(static_cast<std::uint16_t>(port));
+  // Bound now (the first sendto would pick the same kind of port), so the port is known.
+  sockaddr_in any{};
+  any.sin_family = AF_INET;
+  any.sin_addr.s_addr = htonl(INADDR_ANY);
+  any.sin_port = 0;
+  if (bind(fd_, reinterpret_cast<const sockaddr*>(&any), sizeof(any)) < 0) fail("bind");
+  socklen_t len = sizeof(any);
+  if (getsockname(fd_, reinterpret_cast<sockaddr*>(&any), &len) < 0) fail("getsockname");
+  local_port_ = ntohs(any.sin_port);
 }
 
 UdpmSender::~UdpmSender() {

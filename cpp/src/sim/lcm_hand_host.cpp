@@ -151,6 +151,9 @@ LcmHandHost::LcmHandHost(const PybulletPhysics& physics, SimulatedHand& plant, c
   sender_ = std::make_unique<UdpmSender>(o.group, o.port);
   receiver_ = std::make_unique<UdpmReceiver>(o.group, o.port);
   receiver_->subscribe("HAND_COMMAND", [this](const void* data, std::size_t size) { on_command(data, size); });
+  // Not our own HAND_STATE and OBJECT_STATE back (multicast loop). Without the filter
+  // (refused by the kernel) they are read and counted as unsubscribed, as before.
+  own_filtered_ = receiver_->ignore_source_port(sender_->local_port()) == 0;
 }
 
 LcmHandHost::~LcmHandHost() = default;
@@ -167,6 +170,7 @@ void LcmHandHost::release_realtime() { levers_.reset(); }
 
 std::int64_t LcmHandHost::datagrams() const { return receiver_->counters().datagrams.load(); }
 std::int64_t LcmHandHost::datagrams_refused() const { return receiver_->counters().refused(); }
+std::int64_t LcmHandHost::datagrams_unsubscribed() const { return receiver_->counters().unsubscribed.load(); }
 
 void LcmHandHost::on_command(const void* data, std::size_t size) {
   HandCommandMessage m;

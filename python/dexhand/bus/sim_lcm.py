@@ -18,9 +18,13 @@ command it is released and the actuators start at that command's tensions (--no-
 object is free from the start and falls if nothing holds it).
 
 Command watchdog (wall-clock pacing, as a hardware driver would): when no HAND_COMMAND
-has arrived for --command-timeout seconds (default 0.1) after the first one, the tensions
+has arrived for --command-timeout seconds (default 0.25) after the first one, the tensions
 fall back to the pretension (--fallback-tension, default ControllerConfig().pretension =
 2 N, clamped to the tendon limits) until commands come again; each fall-back is counted.
+Why 0.25 s: the daemon rides through a late HAND_STATE for up to 20 + 150 ms
+(daemon.watchdog), and this VM stalls its processes by up to ~190 ms (issue 12's soak:
+with 0.1 s each such stall dropped the grip to 2 N); 0.25 s is above both and still a
+quarter of a second from a dead daemon to the safe tensions.
 
 Recording: nothing is kept without --record (the simulator's rows are dropped every
 100 ticks, their memory reused); with --record PATH every tick is written to PATH as it
@@ -65,6 +69,11 @@ def check_url(url: str) -> str:
     return check(url)
 
 
+# s without HAND_COMMAND before the command watchdog falls back (the module docstring says
+# why 0.25; the C++ host's LcmHandHostOptions::command_timeout_s has the same default).
+DEFAULT_COMMAND_TIMEOUT = 0.25
+
+
 def fallback_tensions(sim, fallback_tension: float | None) -> np.ndarray:
     """The command watchdog's tensions: fallback_tension (default the controller's
     pretension) on every tendon, clamped to the tendon limits."""
@@ -94,7 +103,7 @@ class SimLcmServer:
 
     def __init__(self, sim, url: str = DEFAULT_URL, *, lockstep: bool = False,
                  log=sys.stderr, progress_every: float = 5.0, pin: bool = True,
-                 record=None, command_timeout: float = 0.1,
+                 record=None, command_timeout: float = DEFAULT_COMMAND_TIMEOUT,
                  fallback_tension: float | None = None):
         """record: None (keep nothing: drop the rows every CHUNK_TICKS), "stream" (the
         Simulation streams to a file: see Simulation.stream_recording), or "memory" (keep
@@ -265,7 +274,7 @@ class CppSimLcmServer:
     resent = 0
 
     def __init__(self, sim, url: str = DEFAULT_URL, *, log=sys.stderr, progress_every: float = 5.0,
-                 pin: bool = True, record=None, command_timeout: float = 0.1,
+                 pin: bool = True, record=None, command_timeout: float = DEFAULT_COMMAND_TIMEOUT,
                  fallback_tension: float | None = None, rt_priority: int = 0, mlock: bool = False,
                  cpu: int = -2):
         from dexhand.bus.udpm import parse_url
@@ -358,7 +367,9 @@ class CppSimLcmServer:
                           f"; C++ host: tick p50 {t['compute_p50_us']:.0f} us, p99 {t['compute_p99_us']:.0f} us, "
                           f"max {t['compute_max_us']:.0f} us; wake-up late p99 {t['wakeup_p99_us']:.0f} us, "
                           f"max {t['wakeup_max_us']:.0f} us; {c['late_ticks']} late ticks; "
-                          f"{c['datagrams']} datagrams read ({c['datagrams_refused']} refused), "
+                          f"{c['datagrams']} datagrams read ({c['datagrams_refused']} refused, "
+                          f"{c['datagrams_unsubscribed']} on other channels; own states "
+                          f"{'filtered by the kernel' if c['own_filtered'] else 'read back'}), "
                           f"{c['send_errors']} send errors"),
               file=self.log, flush=True)
 
@@ -428,9 +439,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--record", metavar="PATH", default=None,
                         help="stream the run's Recording to PATH as it goes (Recording.load "
                              "reads it); without it nothing is kept")
-    parser.add_argument("--command-timeout", type=float, default=0.1, metavar="S",
+    parser.add_argument("--command-timeout", type=float, default=DEFAULT_COMMAND_TIMEOUT, metavar="S",
                         help="fall back to the pretension when no HAND_COMMAND came for S "
-                             "seconds (default 0.1; wall-clock pacing only)")
+                             f"seconds (default {DEFAULT_COMMAND_TIMEOUT}: above the daemon's "
+                             "ride-through and this VM's stalls; wall-clock pacing only)")
     parser.add_argument("--fallback-tension", type=float, default=None, metavar="N",
                         help="the fall-back tension (default ControllerConfig().pretension, 2 N)")
     parser.add_argument("--gui", action="store_true", help="pybullet GUI (if a display exists)")

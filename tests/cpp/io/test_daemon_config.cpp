@@ -62,6 +62,7 @@ TEST(DaemonConfig, ShippedFileHoldsEveryKeyAtTheDefaults) {
   EXPECT_EQ(file.daemon.lcm_url, def.daemon.lcm_url);
   EXPECT_EQ(file.daemon.watchdog.timeout, 0.02);
   EXPECT_EQ(file.daemon.watchdog.resume_within, 0.2);
+  EXPECT_EQ(file.daemon.watchdog.ride_through, 0.15);
   EXPECT_EQ(file.daemon.outputs.controller_stats, "CONTROLLER_STATS");
   EXPECT_EQ(file.controller.dt, 1e-3);
 }
@@ -108,6 +109,10 @@ TEST(DaemonConfig, RefusesCrossKeyViolationsFromTheControllerCheck) {
   expect_error("daemon:\n  lcm_url: \"udpm://239.255.76.67:7667\"\n", {"ttl=0"});
   expect_error("daemon:\n  watchdog: {timeout: 0.3, resume_within: 0.2}\n",
                {"watchdog.resume_within", "allowed"});
+  // The ride-through ends before the resume window: 0.05 + 0.2 > 0.2.
+  expect_error("daemon:\n  watchdog: {timeout: 0.05, ride_through: 0.2}\n",
+               {"test.yaml", "watchdog.ride_through", "resume_within"});
+  expect_error("daemon:\n  watchdog: {ride_through: -0.1}\n", {"daemon.watchdog.ride_through", "allowed"});
   // config/daemon.yaml: "mu: ... (< slip.threshold)"; the default threshold is 0.35.
   expect_error("controller:\n  mu: 0.5\n", {"mu", "below slip.threshold"});
   expect_error("controller:\n  mu: 0.3\n  slip: {threshold: 0.3}\n", {"mu", "below slip.threshold"});

@@ -70,6 +70,7 @@ TEST(DaemonConfigText, GeneratedTextReadsBackToEveryDefault) {
   EXPECT_EQ(read.daemon.stats_rate_hz, d.stats_rate_hz);
   EXPECT_EQ(read.daemon.watchdog.timeout, d.watchdog.timeout);
   EXPECT_EQ(read.daemon.watchdog.resume_within, d.watchdog.resume_within);
+  EXPECT_EQ(read.daemon.watchdog.ride_through, d.watchdog.ride_through);
   EXPECT_EQ(read.daemon.inputs.hand_state, d.inputs.hand_state);
   EXPECT_EQ(read.daemon.inputs.object_state, d.inputs.object_state);
   EXPECT_EQ(read.daemon.inputs.task_command, d.inputs.task_command);

@@ -111,6 +111,8 @@ struct ControllerStatsSample {
                limit_violations = 0, rejected_datagrams = 0, tasks_dropped = 0;
   std::int8_t watchdog_state = 0;
   std::int32_t realtime_missing = 0;  ///< RealtimeMissing bits (rt/realtime_host.hpp)
+  std::int64_t watchdog_trips = 0, ride_throughs = 0;
+  double ride_through_max_us = 0;     ///< us, the longest gap ridden through
 };
 
 /// Byte sizes of the fixed-size inputs.

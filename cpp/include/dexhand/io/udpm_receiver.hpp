@@ -92,6 +92,15 @@ class UdpmReceiver {
   /// \return 1 if a complete message was dispatched, else 0.
   int on_datagram(const std::uint8_t* data, std::size_t size, const sockaddr_in& from);
 
+  /// Have the kernel drop every datagram whose UDP source port is \p port before it is
+  /// queued (a classic BPF socket filter), so a process does not read back what its own
+  /// UdpmSender sent (multicast loop: the simulator got its own HAND_STATE and
+  /// OBJECT_STATE, two useless reads a tick). Exact: the sender's socket is bound to that
+  /// port on every address without SO_REUSEADDR, so no other socket on the host sends
+  /// from it; peers on the same URL are not touched. \return 0, or -errno if the kernel
+  /// refused the filter (nothing changes then).
+  int ignore_source_port(std::uint16_t port);
+
   const UdpmCounters& counters() const { return counters_; }
   int fd() const { return fd_; }
 
@@ -145,11 +154,15 @@ class UdpmSender {
 
   /// Largest payload of one datagram for \p channel (bytes).
   static std::size_t max_payload(const std::string& channel);
+  /// The UDP port this socket sends from (bound at construction; see
+  /// UdpmReceiver::ignore_source_port).
+  std::uint16_t local_port() const { return local_port_; }
 
  private:
   int fd_ = -1;
   sockaddr_in to_{};
   std::uint32_t seqno_ = 0;
+  std::uint16_t local_port_ = 0;
   std::vector<std::uint8_t> buffer_;  // one datagram, made once
 };
 

@@ -18,7 +18,7 @@
 ///
 /// Command watchdog: when no HAND_COMMAND was read for command_timeout_s after the first
 /// one, the plant gets the fall-back tensions until commands come again (counted once per
-/// fall-back), as a hardware driver would.
+/// fall-back), as a hardware driver would (command_timeout_s says why 0.25 s).
 ///
 /// Noise: the sensor models' standard normal draws come from a std::mt19937_64 seeded
 /// with `seed`, refilled noise_block ticks at a time (not numpy's streams: a wall-clock run
@@ -58,7 +58,12 @@ struct LcmHandHostOptions {
   double dt = 1e-3;                     ///< s, the tick period
   int substeps = 1;                     ///< physics steps per tick
   bool contacts = true;                 ///< read the hand-object contacts each tick
-  double command_timeout_s = 0.1;       ///< s without HAND_COMMAND before the fall-back (> 0)
+  /// s without HAND_COMMAND before the fall-back (> 0). 0.25: above the daemon's watchdog
+  /// timeout + ride-through (20 + 150 ms), which holds the last command through a late
+  /// state, and above this VM's process stalls (up to ~190 ms, issue 12's soak; with 0.1 s
+  /// each dropped the grip to 2 N); a dead daemon still gets the hand to the fall-back in
+  /// a quarter of a second.
+  double command_timeout_s = 0.25;
   TendonVector fallback_tension = TendonVector::Constant(2.0);  ///< N, within the tendon limits
   bool pin_object = true;               ///< pinned until the first command (needs an object)
   std::int64_t utime0 = 0;              ///< us, the messages' utime at tick 0 (wall clock)
@@ -114,6 +119,12 @@ class LcmHandHost {
   /// The receiver's refusals by reason (hostile datagrams), and its totals.
   std::int64_t datagrams() const;
   std::int64_t datagrams_refused() const;
+  /// Datagrams read on channels nobody here subscribed to (with own_filtered(), only other
+  /// peers' messages: the daemon's status and stats, a logger's ...).
+  std::int64_t datagrams_unsubscribed() const;
+  /// The kernel drops our own HAND_STATE / OBJECT_STATE before they are read (multicast
+  /// loop; UdpmReceiver::ignore_source_port); false if it refused the filter.
+  bool own_filtered() const { return own_filtered_; }
   /// Ask for the options' real-time levers for the calling thread (the one that calls
   /// run()). \return what could not be had, and why ("" if all); again: the same answer.
   const std::string& acquire_realtime();
@@ -146,6 +157,7 @@ class LcmHandHost {
   bool have_command_ = false;
   std::int64_t last_command_ns_ = 0;
   bool pinned_ = false;
+  bool own_filtered_ = false;
   Eigen::Vector3d pin_position_ = Eigen::Vector3d::Zero();
   Eigen::Vector4d pin_orientation_ = Eigen::Vector4d(0.0, 0.0, 0.0, 1.0);
 
