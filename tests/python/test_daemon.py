@@ -18,6 +18,7 @@ import os
 import random
 import re
 import shutil
+import signal
 import struct
 import subprocess
 import sys
@@ -188,6 +189,132 @@ def test_watchdog_safe_when_the_sim_dies_and_recovers_with_a_new_one(pair):
     print(f"\n[watchdog] SAFE {delay_ms:.1f} ms after the last state (timeout 20 ms + ride "
           f"through 150 ms; {len(held)} HOLD commands held); "
           f"host stalls {stats.host_stalls}")
+
+
+def _state_gaps(log, since_utime: int, min_us: int = 30_000):
+    """(utime before, utime after, seq before) of each pause in the sim's HAND_STATEs longer
+    than min_us from 100 ms before since_utime, by the logger's kernel receive times (SO_TIMESTAMP: a
+    stall of the logger itself does not move them). Forged states (out of range) are not
+    the sim's and are left out."""
+    real = [(u, m) for u, m in log["HAND_STATE"]
+            if u >= since_utime - 100_000 and all(abs(q) < 10.0 for q in m.q)]
+    return [(a, b, ma.seq) for (a, ma), (b, _) in zip(real, real[1:]) if b - a > min_us]
+
+
+def _stall_sim(pid: int, seconds: float) -> None:
+    """A VM stall of the simulator alone: SIGSTOP, then SIGCONT (at least seconds later)."""
+    os.kill(pid, signal.SIGSTOP)
+    try:
+        time.sleep(seconds)
+    finally:
+        os.kill(pid, signal.SIGCONT)
+
+
+def test_watchdog_rides_through_a_stalled_sim_holding_the_last_hold_command(pair):
+    """The soak's trips (issue 12): the simulator stalled ~100 ms and the daemon sent the
+    pretension alone for the stall. With watchdog.ride_through (150 ms) the daemon holds
+    its last HOLD command, as a hand driver holds a late packet's set-point.
+
+    The sim is SIGSTOPped for 100 ms, up to 6 times. A stall of this test's process can
+    lengthen a pause, so each pause is measured at the logger (kernel receive times) and
+    only pauses of 40-140 ms are judged: the daemon sees at most one timeout (20 ms, else
+    it counts a host stall and extends) later, below its 170 ms window. Nothing here is a
+    wall-clock pass criterion: a longer pause is skipped, not failed."""
+    pair.grasp()
+    assert pair.tc.wait_status(lambda s: s.mode == 2, 10)
+    time.sleep(0.5)
+    sim = pair.sims[0]
+    since = int(time.time() * 1e6)
+    for _ in range(6):
+        _stall_sim(sim.pid, 0.1)
+        time.sleep(0.4)  # the grasp settles; > resume_within between pauses
+    stats = pair.tc.stats
+    assert pair.stop() == 0, pair.daemon_log()
+    log = logs.read_log(pair.log_path)
+    gaps = _state_gaps(log, since)
+    judged = [(a, b, seq) for a, b, seq in gaps if 40_000 <= b - a <= 140_000]
+    assert judged, [(b - a) * 1e-3 for a, b, _ in gaps]
+    cmds = log["HAND_COMMAND"]
+    for a, b, seq in judged:
+        inside = [(u, m) for u, m in cmds if a < u < b]
+        # No SAFE: every command in the pause is the answer to the last state, in HOLD,
+        # and some came past the 20 ms timeout (where SAFE was sent before).
+        assert inside and all(m.mode == 2 and m.state_seq == seq for _, m in inside), \
+            sorted({(m.mode, m.state_seq - seq) for _, m in inside})
+        assert any(u > a + 25_000 for u, _ in inside)
+        answer = next(m for u, m in cmds if m.state_seq == seq)
+        assert all(list(m.tendon_tension) == list(answer.tendon_tension) for _, m in inside)
+    assert stats.ride_throughs >= len(judged), (stats.ride_throughs, len(judged))
+    # Each ridden-through gap is at most the window (20 + 150 ms).
+    assert 0.0 < stats.ride_through_max_us <= 170_000.0 + 1000.0
+    # The block stayed held: within 5 mm of where it was before the pauses.
+    obj = [(u, m) for u, m in log["OBJECT_STATE"] if all(abs(x) < 10 for x in m.position)]
+    z0 = next(m.position[2] for u, m in obj if u >= since)
+    assert abs(obj[-1][1].position[2] - z0) < 0.005, (z0, obj[-1][1].position[2])
+    print(f"\n[ride-through] pauses {[round((b - a) * 1e-3) for a, b, _ in gaps]} ms, "
+          f"{len(judged)} judged; daemon: {stats.ride_throughs} ride-throughs (longest "
+          f"{stats.ride_through_max_us * 1e-3:.1f} ms), {stats.watchdog_trips} trips, "
+          f"{stats.host_stalls} host stalls")
+
+
+def test_watchdog_goes_safe_when_a_stall_outlasts_the_ride_through_forged_states_or_not(pair):
+    """Stale beyond the window still goes SAFE: the sim is stopped for 400 ms while this
+    test floods out-of-range HAND_STATEs with far-future seqs (issue 12 item 6's forgeries).
+    They are refused and must not extend the ride-through: the last HOLD command is held
+    from the last valid state until timeout + ride_through (170 ms), then SAFE, and the gap
+    (> resume_within) ends in IDLE. The lower bound is exact (the daemon cannot send SAFE
+    before 170 ms after it took the state the logger stamped); SAFE must come before the
+    sim resumes (400 ms: a daemon stall of up to 230 ms is allowed for)."""
+    import lcm
+    from dexhand_lcm import hand_state_t
+
+    pair.grasp()
+    assert pair.tc.wait_status(lambda s: s.mode == 2, 10)
+    time.sleep(0.5)
+    sim = pair.sims[0]
+    lc = lcm.LCM(pair.url)
+    last_seq = pair.tc.stats.ticks  # any number: the forged seqs are far ahead of the sim's
+    forged = hand_state_t()
+    forged.num_joints, forged.num_tendons = 16, 32
+    forged.q = [1e9] * 16
+    forged.qd = [0.0] * 16
+    forged.tendon_tension = [3.0] * 32
+    since = int(time.time() * 1e6)
+    os.kill(sim.pid, signal.SIGSTOP)
+    sent = 0
+    try:
+        t_end = time.monotonic() + 0.4
+        while time.monotonic() < t_end:
+            forged.seq = last_seq + 10**9 + sent
+            forged.utime = int(time.time() * 1e6) + 10**9
+            lc.publish("HAND_STATE", forged.encode())
+            sent += 1
+            time.sleep(0.001)
+    finally:
+        os.kill(sim.pid, signal.SIGCONT)
+    time.sleep(0.6)
+    stats = pair.tc.stats
+    assert pair.stop() == 0, pair.daemon_log()
+    log = logs.read_log(pair.log_path)
+    all_gaps = _state_gaps(log, since)
+    gaps = [g for g in all_gaps if g[1] - g[0] >= 400_000]
+    assert len(gaps) == 1, [(b - a) * 1e-3 for a, b, _ in all_gaps]
+    a, b, seq = gaps[0]
+    inside = [(u, m) for u, m in log["HAND_COMMAND"] if a < u < b]
+    first_safe = next(u for u, m in inside if m.mode == 5)
+    before = [m for u, m in inside if u < first_safe]
+    after = [m for u, m in inside if u >= first_safe]
+    assert (first_safe - a) * 1e-3 >= 170.0 - 1.0, (first_safe - a) * 1e-3
+    assert before and all(m.mode == 2 and m.state_seq == seq for m in before)
+    assert after and all(m.mode == 5 and max(m.tendon_tension) <= 2.0 + 1e-9 for m in after)
+    assert stats.watchdog_trips >= 1 and stats.rejected_out_of_range >= sent // 2, \
+        (stats.watchdog_trips, stats.rejected_out_of_range, sent)
+    # The gap was longer than resume_within (200 ms): IDLE once the sim is back (up to its
+    # last state: the daemon's last command at shut-down is SAFE).
+    t_end = log["HAND_STATE"][-1][0]
+    assert {m.mode for u, m in log["HAND_COMMAND"] if b + 100_000 < u < t_end} == {0}
+    print(f"\n[ride-through] SAFE {(first_safe - a) * 1e-3:.1f} ms after the last valid state "
+          f"(window 170 ms), {sent} forged states sent, {stats.rejected_out_of_range} refused")
 
 
 def test_estop_latches_until_reset(pair):
