@@ -144,6 +144,38 @@ def test_command_watchdog_falls_back_to_the_pretension_when_commands_stop(host):
 
 
 @pytest.mark.parametrize("host", HOSTS)
+def test_sim_does_not_read_back_its_own_states_and_peers_still_get_them(host):
+    """Issue 12 (noticed): the simulator received its own HAND_STATE and OBJECT_STATE
+    (multicast loop), two useless reads a tick. The kernel now drops datagrams from the
+    simulator's own sending port before its receiver reads them (a BPF socket filter), and
+    only those: this test's listener on the same URL gets every state, and the simulator
+    reads exactly the datagrams this test sent it (its port is its own: nothing else is
+    on it)."""
+    url = lcm_test_url()
+    bus = Bus(url)
+    proc = start(url, "--object", "none", *HOSTS[host])
+    sent = 0
+    try:
+        assert bus.wait(lambda: len(bus.states) >= 20, 60, proc), "no HAND_STATE"
+        T = np.full(32, 2.0)
+        for _ in range(50):
+            bus.command(T, bus.states[-1].seq)
+            sent += 1
+            bus.wait(lambda: False, 0.01)
+        assert bus.wait(lambda: len(bus.states) >= 500, 60, proc)
+    finally:
+        rc, err = stop(proc)
+    assert rc == 0, err
+    m = re.search(r"(\d+) datagrams read \((\d+) refused, (\d+) on other channels; own states "
+                  r"filtered by the kernel\)", err)
+    assert m, err
+    n_states = int(re.search(r"(\d+) states sent", err).group(1))
+    # Before: about 2 datagrams a tick more (its own HAND_STATE and OBJECT_STATE).
+    assert int(m.group(1)) == sent and int(m.group(3)) == 0, (m.groups(), sent, n_states)
+    assert n_states >= 500 and len(bus.objects) >= 400
+
+
+@pytest.mark.parametrize("host", HOSTS)
 def test_sim_keeps_no_recording_without_record_and_streams_with_it(tmp_path, host):
     """Issue 12 item 3: without --record nothing is kept (the recorder is drained every 100
     ticks); with it the run is streamed and reads back tick for tick."""

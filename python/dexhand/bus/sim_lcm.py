@@ -112,7 +112,9 @@ class SimLcmServer:
 
         self.sim = sim
         self.url = check_url(url)
-        self.lc = Bus(self.url)  # receives through UdpmReceiver: no packet crashes it
+        # Receives through UdpmReceiver (no packet crashes it); its own HAND_STATE and
+        # OBJECT_STATE are dropped by the kernel before they are read (skip_own).
+        self.lc = Bus(self.url, skip_own=True)
         self.lockstep = lockstep
         self.log = log
         self.progress_every = progress_every
@@ -259,8 +261,14 @@ class SimLcmServer:
         return self.sim.command_counters.total
 
     def _report(self, what: str) -> None:
-        if self.log is not None:
-            print(report_line(self, what), file=self.log, flush=True)
+        if self.log is None:
+            return
+        rx = self.lc.receiver
+        extra = "" if rx is None else (
+            f"; {rx.counters['datagrams']} datagrams read ({rx.refused()} refused, "
+            f"{rx.counters['unsubscribed']} on other channels; own states "
+            f"{'filtered by the kernel' if self.lc.own_filtered else 'read back'})")
+        print(report_line(self, what, extra), file=self.log, flush=True)
 
 
 class CppSimLcmServer:

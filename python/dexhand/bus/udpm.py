@@ -36,6 +36,7 @@ _LONG = struct.Struct(">IIIIHH")
 _TIMEVAL = struct.Struct("@ll")
 _SO_TIMESTAMP = getattr(socket, "SO_TIMESTAMP", 29)  # Linux's value; Python 3.11 lacks the name
 _CMSG_TIMEVAL = socket.CMSG_SPACE(_TIMEVAL.size)
+_SO_ATTACH_FILTER = getattr(socket, "SO_ATTACH_FILTER", 26)  # Linux's value
 
 
 def _timeval_utime(ancdata) -> int:
@@ -291,27 +292,85 @@ class UdpmReceiver:
         c = self.counters
         return c["bad_header"] + c["bad_channel"] + c["too_large"] + c["bad_fragment"]
 
+    def ignore_source_port(self, port: int) -> bool:
+        """Have the kernel drop datagrams whose UDP source port is ``port`` before they are
+        queued (a classic BPF socket filter; the C++ UdpmReceiver::ignore_source_port): a
+        process does not read back what its own UdpmSender sent (multicast loop). False if
+        the kernel refused the filter (nothing changes then)."""
+        import ctypes
+
+        # ldh [0] (a UDP socket's filter sees the UDP header first: the source port);
+        # jeq port ? drop : keep all
+        ins = struct.Struct("=HBBI")
+        code = b"".join((ins.pack(0x28, 0, 0, 0), ins.pack(0x15, 0, 1, port),
+                         ins.pack(0x06, 0, 0, 0), ins.pack(0x06, 0, 0, 0xFFFFFFFF)))
+        buf = ctypes.create_string_buffer(code, len(code))
+        prog = struct.pack("@HP", 4, ctypes.addressof(buf))  # struct sock_fprog
+        try:
+            self.sock.setsockopt(socket.SOL_SOCKET, _SO_ATTACH_FILTER, prog)
+        except OSError:
+            return False
+        return True
+
+
+class UdpmSender:
+    """LCM short messages (one datagram, "LC02") from a bound socket with TTL 0 and
+    multicast loop on, as LCM's publisher sends them (the C++ UdpmSender's twin); its
+    ``port`` is known, so the same process's receiver can ignore what it sent."""
+
+    def __init__(self, group: str, port: int):
+        self.to = (group, port)
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM, socket.IPPROTO_UDP)
+        self.sock.setsockopt(socket.IPPROTO_IP, socket.IP_MULTICAST_TTL, 0)
+        self.sock.setsockopt(socket.IPPROTO_IP, socket.IP_MULTICAST_LOOP, 1)
+        self.sock.bind(("0.0.0.0", 0))
+        self.port = self.sock.getsockname()[1]
+        self.seqno = 0
+
+    @staticmethod
+    def fits(channel: str, size: int) -> bool:
+        return 8 + len(channel) + 1 + size <= 65507
+
+    def publish(self, channel: str, data: bytes) -> None:
+        head = struct.pack(">II", _MAGIC_SHORT, self.seqno) + channel.encode("ascii") + b"\0"
+        self.seqno = (self.seqno + 1) & 0xFFFFFFFF
+        self.sock.sendto(head + data, self.to)
+
+    def close(self) -> None:
+        self.sock.close()
+
 
 class Bus:
     """LCM publishing plus receiving: on udpm through UdpmReceiver, on memq through LCM.
     The methods the project used on lcm.LCM: publish, subscribe(channel, handler(channel,
     data)), fileno, handle, handle_timeout(ms)."""
 
-    def __init__(self, url: str = DEFAULT_URL, **receiver_options):
+    def __init__(self, url: str = DEFAULT_URL, *, skip_own: bool = False, **receiver_options):
+        """skip_own (udpm): publish one-datagram messages through our own UdpmSender and
+        have the kernel drop them from our receiver (the simulator does not read back its
+        own HAND_STATE and OBJECT_STATE); larger messages still go through LCM."""
         import lcm
 
         self.url = check_url(url)
         parsed = parse_url(url)
         self._lcm = lcm.LCM(url)
         self.receiver = None
+        self.sender = None
+        self.own_filtered = False
         if parsed.provider == "udpm":
             opts = dict(receiver_options)
             if "recv_buf_size" in parsed.options:
                 opts.setdefault("recv_buf", int(parsed.options["recv_buf_size"]))
             self.receiver = UdpmReceiver(parsed.group, parsed.port, **opts)
+            if skip_own:
+                self.sender = UdpmSender(parsed.group, parsed.port)
+                self.own_filtered = self.receiver.ignore_source_port(self.sender.port)
 
     def publish(self, channel: str, data: bytes) -> None:
-        self._lcm.publish(channel, data)
+        if self.sender is not None and UdpmSender.fits(channel, len(data)):
+            self.sender.publish(channel, data)
+        else:
+            self._lcm.publish(channel, data)
 
     def subscribe(self, channel: str, handler) -> None:
         if self.receiver is not None:
@@ -341,6 +400,8 @@ class Bus:
     def close(self) -> None:
         if self.receiver is not None:
             self.receiver.close()
+        if self.sender is not None:
+            self.sender.close()
 
 
 def run_logger(url: str, path: str, channels: str = ".*", duration: float | None = None,
