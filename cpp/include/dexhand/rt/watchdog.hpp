@@ -25,10 +25,14 @@ struct WatchdogConfig {
   double resume_within = 0.2;   ///< s: a shorter gap resumes the task, a longer one idles
   /// s after the timeout that the last good command is held before SAFE (0: SAFE at the
   /// timeout). Bounded: timeout + ride_through <= resume_within and ride_through <= 0.5 s.
-  /// Why 150 ms: a hand driver holds its last command through a late packet (a servo
-  /// amplifier keeps its set-point until its own comm-loss timeout, typically 100s of ms),
-  /// and this VM stalls its processes by up to ~190 ms (issue 12's soak), each of which
-  /// was a trip to the pretension alone.
+  /// Why: on a late packet a hand driver keeps applying its last set-point until its own
+  /// command timeout (the simulated hand's: 250 ms, sim/lcm_hand_host.hpp), so holding the
+  /// last command is what the hand does anyway; sending the pretension instead drops the
+  /// grip for the stall, which is how issue 12's soak lost the block (this VM stalls the
+  /// simulator by ~100 ms, up to ~190 ms). DESIGN.md's rule is kept: no stale state is
+  /// stepped (the command held was computed from a fresh, checked state), and stale past
+  /// the window still goes SAFE. Why 150 ms: above the ~100 ms stalls measured, below
+  /// resume_within (200 ms) minus the timeout, so a gap that ends in IDLE was SAFE first.
   double ride_through = 0.15;
   /// \throws std::invalid_argument naming the key and its range.
   void validate() const;
