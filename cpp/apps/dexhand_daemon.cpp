@@ -662,6 +662,12 @@ class Daemon {
         slips_pushed_ = true;
       }
       controller_.clear_slip_events();
+    } else if (watchdog_.state() == Watchdog::State::kEstop) {
+      // ESTOP (or mode SAFE) acts at once, not at the next state: a ride-through would
+      // otherwise repeat the last HOLD command for up to its window.
+      cmd = safe_;
+      cmd.state_seq = last_state_seq_;
+      may_ride_ = false;
     } else {
       cmd = last_command_;  // no new state in this period: repeat
       ++repeats_;

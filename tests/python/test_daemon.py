@@ -317,6 +317,42 @@ def test_watchdog_goes_safe_when_a_stall_outlasts_the_ride_through_forged_states
           f"(window 170 ms), {sent} forged states sent, {stats.rejected_out_of_range} refused")
 
 
+def test_estop_during_a_ride_through_is_safe_at_once(pair):
+    """ESTOP while the daemon rides through a late state: SAFE from the tick that takes it,
+    not at the end of the window (a ride-through repeats the last HOLD command). The sim is
+    stopped for 300 ms and the ESTOP sent 50 ms in; a try is judged only if the logger saw
+    the TASK_COMMAND within 100 ms of the last state (a stall of this test can send it
+    later, where the trip at 170 ms would make SAFE anyway): then a SAFE command comes
+    before the trip could have made one, and no HOLD command after it."""
+    pair.grasp()
+    assert pair.tc.wait_status(lambda s: s.mode == 2, 10)
+    time.sleep(0.5)
+    sim = pair.sims[0]
+    since = int(time.time() * 1e6)
+    os.kill(sim.pid, signal.SIGSTOP)
+    try:
+        time.sleep(0.05)
+        pair.tc.estop()
+        time.sleep(0.25)
+    finally:
+        os.kill(sim.pid, signal.SIGCONT)
+    time.sleep(0.3)
+    assert pair.stop() == 0, pair.daemon_log()
+    log = logs.read_log(pair.log_path)
+    gaps = [g for g in _state_gaps(log, since) if g[1] - g[0] >= 290_000]
+    assert len(gaps) == 1, gaps
+    a, b, seq = gaps[0]
+    t_estop = next(u for u, m in log["TASK_COMMAND"] if m.request == 1)
+    if not a < t_estop < a + 100_000:
+        pytest.skip(f"the ESTOP left {(t_estop - a) * 1e-3:.0f} ms after the last state (a stall)")
+    after = [(u, m) for u, m in log["HAND_COMMAND"] if t_estop < u < b]
+    first_safe = next(u for u, m in after if m.mode == 5)
+    assert first_safe < a + 165_000, (first_safe - a) * 1e-3  # the trip is at 170 ms
+    assert all(m.mode == 5 for u, m in after if u >= first_safe)
+    print(f"\n[ride-through] ESTOP {(t_estop - a) * 1e-3:.0f} ms into the pause, SAFE "
+          f"{(first_safe - t_estop) * 1e-3:.1f} ms after it")
+
+
 def test_estop_latches_until_reset(pair):
     pair.grasp()
     time.sleep(0.3)
