@@ -132,10 +132,14 @@ def main(argv: list[str] | None = None) -> int:
                 # WATCHDOG_RIDING_THROUGH (3): a late state, the last command held; not stale
                 riding += int(stats is not None and stats.watchdog_state == 3)
                 stale += int(stats is None or stats.watchdog_state not in (0, 3))
-                # (s, daemon RSS MB, sim RSS MB, the block's error now (m), 1-min load average)
+                # (s, daemon RSS MB, sim RSS MB, the block's error now (m), 1-min load average,
                 err_now = float(np.linalg.norm(np.array(last_pos) - p0)) if last_pos is not None else float("nan")
+                # ... then the daemon's counts so far: watchdog trips, ride-throughs, states
+                # refused out of range, inputs refused by the controller (when a step happened)
+                counts = ((stats.watchdog_trips, stats.ride_throughs, stats.rejected_out_of_range,
+                           stats.rejected_by_controller) if stats is not None else (None,) * 4)
                 samples.append((round(time.monotonic() - t0, 1), rss_mb(daemon.pid), rss_mb(sim.pid),
-                                round(err_now, 5), os.getloadavg()[0]))
+                                round(err_now, 5), os.getloadavg()[0], *counts))
         result["daemon_rss_mb_before_hostile"] = rss0
         result["daemon_rss_mb_max"] = max(x[1] for x in samples) if samples else None
         st = tc.status
