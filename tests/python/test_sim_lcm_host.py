@@ -97,7 +97,7 @@ def test_hostile_datagrams_do_not_crash_the_cpp_host():
     finally:
         rc, err = stop(proc)
     assert rc == 0, err
-    m = re.search(r"(\d+) datagrams read \((\d+) refused\)", err)
+    m = re.search(r"(\d+) datagrams read \((\d+) refused", err)
     assert m, err
     # Of the mixed flood some datagrams are plausible (random channels, unsubscribed) and not
     # refused; the 200 claims (too large) and the 200 unterminated ones (bad channel) are.
