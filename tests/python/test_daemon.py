@@ -568,7 +568,9 @@ def test_counters_mean_what_they_say_and_count_by_category(tmp_path):
             bus.publish("HAND_STATE", b"\x00" * 7)           # malformed
             bus.close()
             assert tc.wait_stats(lambda s: s.rejected_malformed >= 1 and s.rejected_out_of_order >= 1
-                                 and s.rejected_out_of_range >= 1, 10), vars(tc.stats)
+                                 and s.rejected_out_of_range >= 1, 10), \
+                (None if tc.stats is None else
+                 {k: getattr(tc.stats, k) for k in tc.stats.__slots__ if k.startswith("rejected")})
             time.sleep(1.0)
         daemon.send_signal(__import__("signal").SIGINT)
         assert daemon.wait(10) == 0, (tmp_path / "d.log").read_text()
@@ -577,7 +579,8 @@ def test_counters_mean_what_they_say_and_count_by_category(tmp_path):
         procs.stop(daemon)
         procs.stop(logger)
     s = logs.read_log(tmp_path / "c.lcmlog")["CONTROLLER_STATS"][-1][1]
-    assert (s.rejected_malformed, s.rejected_out_of_order, s.rejected_out_of_range) == (1, 1, 1), vars(s)
+    assert (s.rejected_malformed, s.rejected_out_of_order, s.rejected_out_of_range) == (1, 1, 1), \
+        {k: getattr(s, k) for k in s.__slots__ if k.startswith("rejected")}
     assert s.rejected_inputs == (s.rejected_malformed + s.rejected_bad_size + s.rejected_non_finite
                                  + s.rejected_out_of_range + s.rejected_out_of_order
                                  + s.rejected_by_controller + s.limit_violations)
