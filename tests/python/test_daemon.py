@@ -3,9 +3,10 @@ udpm with ttl=0 on loopback (each test on its own port), recorded with the proje
 
 Timing bounds and why (this host stalls 10-140 ms at random; 2 shared cores):
 - every wait is bounded (process start-up: pybullet loads in 1-3 s; 30 s bound);
-- SAFE after the sim is killed: the watchdog trips 20 ms after the last state, plus one
+- SAFE after the sim is killed in HOLD: the watchdog rides through (the last HOLD command
+  held) to timeout + ride_through = 170 ms after the last state, then trips, plus one
   tick; measured at the logger, which itself may be delayed by a stall, so the bound is
-  timeout + 2 ms when no host stall was counted, else timeout + 150 ms (the worst stall);
+  170 ms + 2 ms when no host stall was counted, else 170 ms + 150 ms (the worst stall);
 - overruns: a tick overruns only if the host stalls inside it (compute p99 ~80 us, the
   state wait ends at 0.85 of the period); the bare 1 kHz loop here is late in up to ~7 %
   of periods, so overruns are bounded by 10 % of ticks (and reported).
@@ -17,6 +18,7 @@ import os
 import random
 import re
 import shutil
+import signal
 import struct
 import subprocess
 import sys
@@ -141,6 +143,7 @@ def test_close_then_hold_holds_the_block_and_answers_every_state(pair):
 def test_watchdog_safe_when_the_sim_dies_and_recovers_with_a_new_one(pair):
     pair.grasp()
     assert pair.tc.wait_stats(lambda s: s.watchdog_state == 0, 5)
+    assert pair.tc.wait_status(lambda s: s.mode == 2, 10)  # HOLD: the mode that rides through
     time.sleep(0.5)
     pair.sims[0].kill()
     pair.sims[0].wait(10)
@@ -161,9 +164,20 @@ def test_watchdog_safe_when_the_sim_dies_and_recovers_with_a_new_one(pair):
     first_safe = next(u for u, m in cmds if u > t_last and m.mode == 5)
     delay_ms = (first_safe - t_last) * 1e-3
     stats = log["CONTROLLER_STATS"][-1][1]
-    bound = 20.0 + (150.0 if stats.host_stalls else 2.0)
+    # config/daemon.yaml: timeout 20 ms + ride_through 150 ms, in HOLD (the sim was killed
+    # holding the block): the last HOLD command is held until then.
+    window = 20.0 + 150.0
+    bound = window + (150.0 if stats.host_stalls else 2.0)
     assert delay_ms <= bound, (delay_ms, stats.host_stalls)
-    assert delay_ms >= 19.0, delay_ms  # not before the timeout
+    assert delay_ms >= window - 1.0, delay_ms  # not before the ride-through ends
+    # Until then: the command that answered the last state, repeated unchanged (HOLD).
+    t_answer, answer = next((u, m) for u, m in cmds if m.state_seq == seqs[cut - 1])
+    held = [m for u, m in cmds if t_answer < u < first_safe]
+    assert held and all(
+        m.mode == 2 and m.state_seq == seqs[cut - 1] and
+        list(m.tendon_tension) == list(answer.tendon_tension) for m in held), \
+        sorted({(m.mode, m.state_seq) for m in held})
+    assert stats.watchdog_trips >= 1 and stats.ride_throughs >= 0
     # Every command between the trip and the new sim is the safe one (pretension).
     t_new = states[cut][0]
     between = [m for u, m in cmds if first_safe <= u < t_new]
@@ -172,8 +186,171 @@ def test_watchdog_safe_when_the_sim_dies_and_recovers_with_a_new_one(pair):
     t_end = states[-1][0]
     after = [m for u, m in cmds if t_new + 100_000 < u < t_end]
     assert len(after) > 100 and all(m.mode == 0 for m in after), sorted({m.mode for m in after})
-    print(f"\n[watchdog] SAFE {delay_ms:.1f} ms after the last state (timeout 20 ms); "
+    print(f"\n[watchdog] SAFE {delay_ms:.1f} ms after the last state (timeout 20 ms + ride "
+          f"through 150 ms; {len(held)} HOLD commands held); "
           f"host stalls {stats.host_stalls}")
+
+
+def _state_gaps(log, since_utime: int, min_us: int = 30_000):
+    """(utime before, utime after, seq before) of each pause in the sim's HAND_STATEs longer
+    than min_us from 100 ms before since_utime, by the logger's kernel receive times (SO_TIMESTAMP: a
+    stall of the logger itself does not move them). Forged states (out of range) are not
+    the sim's and are left out."""
+    real = [(u, m) for u, m in log["HAND_STATE"]
+            if u >= since_utime - 100_000 and all(abs(q) < 10.0 for q in m.q)]
+    return [(a, b, ma.seq) for (a, ma), (b, _) in zip(real, real[1:]) if b - a > min_us]
+
+
+def _stall_sim(pid: int, seconds: float) -> None:
+    """A VM stall of the simulator alone: SIGSTOP, then SIGCONT (at least seconds later)."""
+    os.kill(pid, signal.SIGSTOP)
+    try:
+        time.sleep(seconds)
+    finally:
+        os.kill(pid, signal.SIGCONT)
+
+
+def test_watchdog_rides_through_a_stalled_sim_holding_the_last_hold_command(pair):
+    """The soak's trips (issue 12): the simulator stalled ~100 ms and the daemon sent the
+    pretension alone for the stall. With watchdog.ride_through (150 ms) the daemon holds
+    its last HOLD command, as a hand driver holds a late packet's set-point.
+
+    The sim is SIGSTOPped for 100 ms, up to 6 times. A stall of this test's process can
+    lengthen a pause, so each pause is measured at the logger (kernel receive times) and
+    only pauses of 40-140 ms are judged: the daemon sees at most one timeout (20 ms, else
+    it counts a host stall and extends) later, below its 170 ms window. Nothing here is a
+    wall-clock pass criterion: a longer pause is skipped, not failed."""
+    pair.grasp()
+    assert pair.tc.wait_status(lambda s: s.mode == 2, 10)
+    time.sleep(0.5)
+    sim = pair.sims[0]
+    since = int(time.time() * 1e6)
+    for _ in range(6):
+        _stall_sim(sim.pid, 0.1)
+        time.sleep(0.4)  # the grasp settles; > resume_within between pauses
+    stats = pair.tc.stats
+    assert pair.stop() == 0, pair.daemon_log()
+    log = logs.read_log(pair.log_path)
+    gaps = _state_gaps(log, since)
+    judged = [(a, b, seq) for a, b, seq in gaps if 40_000 <= b - a <= 140_000]
+    assert judged, [(b - a) * 1e-3 for a, b, _ in gaps]
+    cmds = log["HAND_COMMAND"]
+    for a, b, seq in judged:
+        inside = [(u, m) for u, m in cmds if a < u < b]
+        # No SAFE: every command in the pause is the answer to the last state, in HOLD,
+        # and some came past the 20 ms timeout (where SAFE was sent before).
+        assert inside and all(m.mode == 2 and m.state_seq == seq for _, m in inside), \
+            sorted({(m.mode, m.state_seq - seq) for _, m in inside})
+        assert any(u > a + 25_000 for u, _ in inside)
+        answer = next(m for u, m in cmds if m.state_seq == seq)
+        assert all(list(m.tendon_tension) == list(answer.tendon_tension) for _, m in inside)
+    assert stats.ride_throughs >= len(judged), (stats.ride_throughs, len(judged))
+    # Each ridden-through gap is at most the window (20 + 150 ms).
+    assert 0.0 < stats.ride_through_max_us <= 170_000.0 + 1000.0
+    # The block stayed held: within 5 mm of where it was before the pauses.
+    obj = [(u, m) for u, m in log["OBJECT_STATE"] if all(abs(x) < 10 for x in m.position)]
+    z0 = next(m.position[2] for u, m in obj if u >= since)
+    assert abs(obj[-1][1].position[2] - z0) < 0.005, (z0, obj[-1][1].position[2])
+    print(f"\n[ride-through] pauses {[round((b - a) * 1e-3) for a, b, _ in gaps]} ms, "
+          f"{len(judged)} judged; daemon: {stats.ride_throughs} ride-throughs (longest "
+          f"{stats.ride_through_max_us * 1e-3:.1f} ms), {stats.watchdog_trips} trips, "
+          f"{stats.host_stalls} host stalls")
+
+
+def test_watchdog_goes_safe_when_a_stall_outlasts_the_ride_through_forged_states_or_not(pair):
+    """Stale beyond the window still goes SAFE: the sim is stopped for 400 ms while this
+    test floods out-of-range HAND_STATEs with far-future seqs (issue 12 item 6's forgeries).
+    They are refused and must not extend the ride-through: the last HOLD command is held
+    from the last valid state until timeout + ride_through (170 ms), then SAFE, and the gap
+    (> resume_within) ends in IDLE. The lower bound is exact (the daemon cannot send SAFE
+    before 170 ms after it took the state the logger stamped); SAFE must come before the
+    sim resumes (400 ms: a daemon stall of up to 230 ms is allowed for)."""
+    import lcm
+    from dexhand_lcm import hand_state_t
+
+    pair.grasp()
+    assert pair.tc.wait_status(lambda s: s.mode == 2, 10)
+    time.sleep(0.5)
+    sim = pair.sims[0]
+    lc = lcm.LCM(pair.url)
+    last_seq = pair.tc.stats.ticks  # any number: the forged seqs are far ahead of the sim's
+    forged = hand_state_t()
+    forged.num_joints, forged.num_tendons = 16, 32
+    forged.q = [1e9] * 16
+    forged.qd = [0.0] * 16
+    forged.tendon_tension = [3.0] * 32
+    since = int(time.time() * 1e6)
+    os.kill(sim.pid, signal.SIGSTOP)
+    sent = 0
+    try:
+        t_end = time.monotonic() + 0.4
+        while time.monotonic() < t_end:
+            forged.seq = last_seq + 10**9 + sent
+            forged.utime = int(time.time() * 1e6) + 10**9
+            lc.publish("HAND_STATE", forged.encode())
+            sent += 1
+            time.sleep(0.001)
+    finally:
+        os.kill(sim.pid, signal.SIGCONT)
+    time.sleep(0.6)
+    stats = pair.tc.stats
+    assert pair.stop() == 0, pair.daemon_log()
+    log = logs.read_log(pair.log_path)
+    all_gaps = _state_gaps(log, since)
+    gaps = [g for g in all_gaps if g[1] - g[0] >= 400_000]
+    assert len(gaps) == 1, [(b - a) * 1e-3 for a, b, _ in all_gaps]
+    a, b, seq = gaps[0]
+    inside = [(u, m) for u, m in log["HAND_COMMAND"] if a < u < b]
+    first_safe = next(u for u, m in inside if m.mode == 5)
+    before = [m for u, m in inside if u < first_safe]
+    after = [m for u, m in inside if u >= first_safe]
+    assert (first_safe - a) * 1e-3 >= 170.0 - 1.0, (first_safe - a) * 1e-3
+    assert before and all(m.mode == 2 and m.state_seq == seq for m in before)
+    assert after and all(m.mode == 5 and max(m.tendon_tension) <= 2.0 + 1e-9 for m in after)
+    assert stats.watchdog_trips >= 1 and stats.rejected_out_of_range >= sent // 2, \
+        (stats.watchdog_trips, stats.rejected_out_of_range, sent)
+    # The gap was longer than resume_within (200 ms): IDLE once the sim is back (up to its
+    # last state: the daemon's last command at shut-down is SAFE).
+    t_end = log["HAND_STATE"][-1][0]
+    assert {m.mode for u, m in log["HAND_COMMAND"] if b + 100_000 < u < t_end} == {0}
+    print(f"\n[ride-through] SAFE {(first_safe - a) * 1e-3:.1f} ms after the last valid state "
+          f"(window 170 ms), {sent} forged states sent, {stats.rejected_out_of_range} refused")
+
+
+def test_estop_during_a_ride_through_is_safe_at_once(pair):
+    """ESTOP while the daemon rides through a late state: SAFE from the tick that takes it,
+    not at the end of the window (a ride-through repeats the last HOLD command). The sim is
+    stopped for 300 ms and the ESTOP sent 50 ms in; a try is judged only if the logger saw
+    the TASK_COMMAND within 100 ms of the last state (a stall of this test can send it
+    later, where the trip at 170 ms would make SAFE anyway): then a SAFE command comes
+    before the trip could have made one, and no HOLD command after it."""
+    pair.grasp()
+    assert pair.tc.wait_status(lambda s: s.mode == 2, 10)
+    time.sleep(0.5)
+    sim = pair.sims[0]
+    since = int(time.time() * 1e6)
+    os.kill(sim.pid, signal.SIGSTOP)
+    try:
+        time.sleep(0.05)
+        pair.tc.estop()
+        time.sleep(0.25)
+    finally:
+        os.kill(sim.pid, signal.SIGCONT)
+    time.sleep(0.3)
+    assert pair.stop() == 0, pair.daemon_log()
+    log = logs.read_log(pair.log_path)
+    gaps = [g for g in _state_gaps(log, since) if g[1] - g[0] >= 290_000]
+    assert len(gaps) == 1, gaps
+    a, b, seq = gaps[0]
+    t_estop = next(u for u, m in log["TASK_COMMAND"] if m.request == 1)
+    if not a < t_estop < a + 100_000:
+        pytest.skip(f"the ESTOP left {(t_estop - a) * 1e-3:.0f} ms after the last state (a stall)")
+    after = [(u, m) for u, m in log["HAND_COMMAND"] if t_estop < u < b]
+    first_safe = next(u for u, m in after if m.mode == 5)
+    assert first_safe < a + 165_000, (first_safe - a) * 1e-3  # the trip is at 170 ms
+    assert all(m.mode == 5 for u, m in after if u >= first_safe)
+    print(f"\n[ride-through] ESTOP {(t_estop - a) * 1e-3:.0f} ms into the pause, SAFE "
+          f"{(first_safe - t_estop) * 1e-3:.1f} ms after it")
 
 
 def test_estop_latches_until_reset(pair):
@@ -391,7 +568,9 @@ def test_counters_mean_what_they_say_and_count_by_category(tmp_path):
             bus.publish("HAND_STATE", b"\x00" * 7)           # malformed
             bus.close()
             assert tc.wait_stats(lambda s: s.rejected_malformed >= 1 and s.rejected_out_of_order >= 1
-                                 and s.rejected_out_of_range >= 1, 10), vars(tc.stats)
+                                 and s.rejected_out_of_range >= 1, 10), \
+                (None if tc.stats is None else
+                 {k: getattr(tc.stats, k) for k in tc.stats.__slots__ if k.startswith("rejected")})
             time.sleep(1.0)
         daemon.send_signal(__import__("signal").SIGINT)
         assert daemon.wait(10) == 0, (tmp_path / "d.log").read_text()
@@ -400,7 +579,8 @@ def test_counters_mean_what_they_say_and_count_by_category(tmp_path):
         procs.stop(daemon)
         procs.stop(logger)
     s = logs.read_log(tmp_path / "c.lcmlog")["CONTROLLER_STATS"][-1][1]
-    assert (s.rejected_malformed, s.rejected_out_of_order, s.rejected_out_of_range) == (1, 1, 1), vars(s)
+    assert (s.rejected_malformed, s.rejected_out_of_order, s.rejected_out_of_range) == (1, 1, 1), \
+        {k: getattr(s, k) for k in s.__slots__ if k.startswith("rejected")}
     assert s.rejected_inputs == (s.rejected_malformed + s.rejected_bad_size + s.rejected_non_finite
                                  + s.rejected_out_of_range + s.rejected_out_of_order
                                  + s.rejected_by_controller + s.limit_violations)

@@ -118,7 +118,7 @@ def test_sim_without_lcm_is_a_clear_error():
 @pytest.mark.parametrize("host", HOSTS)
 def test_command_watchdog_falls_back_to_the_pretension_when_commands_stop(host):
     """Issue 12 item 4: when the daemon died the simulated hand applied its last tensions
-    forever; a hardware driver falls back to a safe command. After --command-timeout (0.1 s)
+    forever; a hardware driver falls back to a safe command. After --command-timeout (0.25 s)
     without a HAND_COMMAND the tensions go to the pretension (2 N, ControllerConfig's)."""
     url = lcm_test_url()
     bus = Bus(url)
@@ -141,6 +141,38 @@ def test_command_watchdog_falls_back_to_the_pretension_when_commands_stop(host):
     assert rc == 0, err
     m = re.search(r"command watchdog: (\d+) fall-backs to 2 N", err)
     assert m and int(m.group(1)) >= 1, err
+
+
+@pytest.mark.parametrize("host", HOSTS)
+def test_sim_does_not_read_back_its_own_states_and_peers_still_get_them(host):
+    """Issue 12 (noticed): the simulator received its own HAND_STATE and OBJECT_STATE
+    (multicast loop), two useless reads a tick. The kernel now drops datagrams from the
+    simulator's own sending port before its receiver reads them (a BPF socket filter), and
+    only those: this test's listener on the same URL gets every state, and the simulator
+    reads exactly the datagrams this test sent it (its port is its own: nothing else is
+    on it)."""
+    url = lcm_test_url()
+    bus = Bus(url)
+    proc = start(url, "--object", "none", *HOSTS[host])
+    sent = 0
+    try:
+        assert bus.wait(lambda: len(bus.states) >= 20, 60, proc), "no HAND_STATE"
+        T = np.full(32, 2.0)
+        for _ in range(50):
+            bus.command(T, bus.states[-1].seq)
+            sent += 1
+            bus.wait(lambda: False, 0.01)
+        assert bus.wait(lambda: len(bus.states) >= 500, 60, proc)
+    finally:
+        rc, err = stop(proc)
+    assert rc == 0, err
+    m = re.search(r"(\d+) datagrams read \((\d+) refused, (\d+) on other channels; own states "
+                  r"filtered by the kernel\)", err)
+    assert m, err
+    n_states = int(re.search(r"(\d+) states sent", err).group(1))
+    # Before: about 2 datagrams a tick more (its own HAND_STATE and OBJECT_STATE).
+    assert int(m.group(1)) == sent and int(m.group(3)) == 0, (m.groups(), sent, n_states)
+    assert n_states >= 500 and len(bus.objects) >= 400
 
 
 @pytest.mark.parametrize("host", HOSTS)
