@@ -12,6 +12,7 @@
 #include "dexhand/control/controller_parameters.hpp"
 #include "dexhand/control/grasp_controller.hpp"
 #include "dexhand/control/hand_io.hpp"
+#include "dexhand/control/hybrid_law.hpp"
 #include "dexhand/control/link_contact_force_estimator.hpp"
 #include "dexhand/control/slip_reflex.hpp"
 #include "dexhand/control/tendon_allocator.hpp"
@@ -147,6 +148,18 @@ void bind_control(py::module_& m) {
            },
            py::arg("tau"), "(tensions (32), feasible) for joint torques tau (16, N m).")
       .def_property_readonly("pretension", &TendonAllocator::pretension);
+  m.def(
+      "hybrid_force_scale",
+      [](const TendonAllocator& a, int finger, const Eigen::Vector4d& base, const Eigen::Vector4d& force) {
+        if (finger < 0 || finger >= kNumFingers)
+          throw std::invalid_argument("hybrid_force_scale: finger must be in [0, 4), got " +
+                                      std::to_string(finger));
+        return hybrid_force_scale(a, finger, base, force);
+      },
+      py::arg("allocator"), py::arg("finger"), py::arg("base"), py::arg("force"),
+      "The largest s in [0, 1] with finger's tendon tensions for tau_f = base + s * force "
+      "(dim 4 each, N m) within the limits: HYBRID's exact bound on the push along the normal "
+      "(hybrid_law.hpp).");
 
   py::class_<LinkContactSpec>(m, "LinkContactSpec",
                               "A contact fixed on a finger link: link name, point and inward normal in its frame.")

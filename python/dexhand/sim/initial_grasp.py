@@ -70,12 +70,14 @@ def _rotation_thin_along_x(half: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def finger_ik(hand: dexhand.HandModel, finger: str, target: np.ndarray, q0: np.ndarray,
               rng: np.random.Generator, tries: int = 12, iterations: int = 200,
-              damping: float = 1e-5) -> tuple[np.ndarray, float]:
+              damping: float = 1e-5, start: np.ndarray | None = None) -> tuple[np.ndarray, float]:
     """Joint angles of one finger putting its tip-sphere centre at `target` (palm frame).
 
     Damped least squares dq = J^T (J J^T + damping I)^-1 e on the linear rows of
     HandModel.fingertip_jacobian, clamped to the joint limits; restarts from random
     postures (rng) when the first, from mid-range, does not converge to 0.1 mm.
+    ``start`` (4, rad): the first try's posture of this finger instead of mid-range (the
+    finger has one redundant joint: a start picks the branch).
     Returns (q (16,) with only this finger's joints changed, error in m).
     """
     fi = hand.finger_index(finger)
@@ -85,7 +87,8 @@ def finger_ik(hand: dexhand.HandModel, finger: str, target: np.ndarray, q0: np.n
     best_err, best_q = np.inf, q0.copy()
     for k in range(tries):
         q = q0.copy()
-        q[idx] = 0.5 * (lo + hi) if k == 0 else rng.uniform(lo, hi)
+        q[idx] = ((0.5 * (lo + hi) if start is None else np.asarray(start, dtype=float))
+                  if k == 0 else rng.uniform(lo, hi))
         for _ in range(iterations):
             e = target - hand.fingertip_pose(finger, q)[:3, 3]
             if np.linalg.norm(e) < 1e-7:

@@ -82,12 +82,48 @@ from .controlled_slip import _dir, _matrix_quat, _quat_matrix, code, state_targe
 from .registry import common_summary
 from .report import ControllerCounters, controller_counters, finish_figure
 
-#: The pinch fingers and the free ones (palm y of the pinch line: the middle finger's).
-PINCH_FINGERS = ("thumb", "middle")
-FREE_FINGERS = ("index", "ring")
-PINCH_Y = 0.0
-#: The object's centre (palm x, z; m): initial_grasp.py's grasp centre.
-CENTER_XZ = (0.085, 0.075)
+@dataclasses.dataclass(frozen=True)
+class PinchPosture:
+    """Where the pinch is made: two fingertips press the cylinder's side from palm -x
+    (fingers[0]) and +x (fingers[1]) at palm y ``pinch_y``, the cylinder's centre at palm
+    (x, z) ``center_xz`` (m); ``start``: each pinch finger's IK start (rad, its 4 joints;
+    a finger has one redundant joint, and the start picks the branch with the larger
+    normal-force bound, normal_force_bound)."""
+
+    name: str
+    fingers: tuple
+    pinch_y: float
+    center_xz: tuple
+    start: tuple
+
+    @property
+    def free(self) -> tuple:
+        return tuple(f for f in ("thumb", "index", "middle", "ring") if f not in self.fingers)
+
+
+#: The pinch posture of the task. Chosen by the tendon bound (normal_force_bound over
+#: centres x 0.085-0.115, z 0.045-0.065, pinch y -0.025-0.025 m in 5 mm steps, six IK
+#: branches per finger, the can's weight shared): thumb and index reach 10.9 N here
+#: (thumb 10.90 N, index 10.98 N; tests/python/test_controlled_pinch.py), above the can's
+#: spin onset 7.46 N; thumb and middle reach at most 9.25 N anywhere on that grid and
+#: 5.1 N in THUMB_MIDDLE; thumb and ring 5.7 N. z 0.050: the can's bottom 17 mm above the
+#: palm, clear of the straight free fingers (tip radius 11 mm).
+THUMB_INDEX = PinchPosture("thumb-index", ("thumb", "index"), -0.005, (0.120, 0.060),
+                           ((-0.266, 0.666, 0.265, 1.236), (0.331, 0.179, 0.976, 0.454)))
+#: The earlier posture (initial_grasp.py's grasp centre, thumb and middle): the middle
+#: presses at most ~5.1 N here (tests/python/test_hybrid_tendon_limit.py), below the
+#: can's spin onset.
+THUMB_MIDDLE = PinchPosture("thumb-middle", ("thumb", "middle"), 0.0, (0.085, 0.075),
+                            (None, None))
+POSTURES = {p.name: p for p in (THUMB_INDEX, THUMB_MIDDLE)}
+#: Backwards names (the thumb-middle posture's fingers; test_hybrid_tendon_limit.py).
+PINCH_FINGERS = THUMB_MIDDLE.fingers
+FREE_FINGERS = THUMB_MIDDLE.free
+#: Damping of the fingers (N s/m, HYBRID hybrid_damping; the MOVER's normal axis gets a
+#: tenth). The default 3 N s/m let the can oscillate along the pinch line between the
+#: FULCRUM's spring and the MOVER after release, growing until the can was dropped at
+#: 0.7 s; at 15 N s/m it settles within 0.05 s (measured, seed 0).
+HYBRID_DAMPING = 15.0
 #: Tangential stiffness of the MOVER fingers (N/m; HYBRID hybrid_stiffness). The
 #: default 300 N/m lets each fingertip sag 6 mm under half the can's weight (1.87 N); at
 #: 2000 N/m it is 0.9 mm.
@@ -112,8 +148,15 @@ SLIDE_DRIFT_M = 0.002
 SPIN_DEG = 2.0
 #: Onset of the slip while the grip is lowered: the object's angular speed about the
 #: pinch line (rad/s; the can) or its speed (m/s; the pen) first above these.
-ONSET_RATE_RAD_S = 0.2
+#: The rate is above Bullet's twisting creep: at a grip 1.5 times the onset the can turns
+#: at 0.02-0.07 rad/s, at any solver iteration count (50 or 300; measured, seed 0).
+ONSET_RATE_RAD_S = 0.1
 ONSET_SPEED_M_S = 0.01
+#: The simulated onset may lie this fraction of the predicted onset either side of it
+#: (beyond the detection lag, onset_lag): the prediction's inputs are measured at one tick,
+#: the offset of the centre of mass from the pinch line (0.75 mm) to +-0.05 mm (7 %), and
+#: the contact forces follow the grip to +-3 % over the ramp (measured, seed 0).
+ONSET_TOL_REL = 0.10
 #: The grip is raised this many seconds of the current rate before the target.
 RAISE_LEAD_S = 0.03
 
@@ -141,37 +184,66 @@ class PinchObject:
 #: spin's onset m g d / (2 c) = 7.5 N against the slide's W / (2 mu) = 3.7 N (the [2, 2]
 #: band between); the fingers' actuators hold 11 N. The pen: 10 g, r 4.5 mm.
 PINCH_OBJECTS = {
-    "soda_can": PinchObject("soda_can", "spin", 0.001, 0.0, 15.0),
+    "soda_can": PinchObject("soda_can", "spin", -0.0009, 0.0, 10.0),
     "pen": PinchObject("pen", "slide", 0.0, 1.0, 0.01),
 }
-#: Desired states, seed 000's contact type numbers (thumb, middle).
+#: Desired states, seed 000's contact type numbers (the two pinch fingers).
 STATES = {"spin": (2, 2), "slide": (3, 3), "hold": (1, 1)}
 
 
 def pinch_placement(hand: dexhand.HandModel, obj: dexhand.ObjectModel, offset: float,
-                    seed: int = 0):
+                    seed: int = 0, posture: PinchPosture = THUMB_MIDDLE):
     """(q, object position, object quaternion wxyz): the cylinder's axis along palm -y,
-    its centre at CENTER_XZ and palm y = PINCH_Y + offset, the thumb and middle tip
-    spheres touching its side at palm y = PINCH_Y (initial_grasp.finger_ik)."""
+    its centre at posture.center_xz and palm y = posture.pinch_y + offset, the two pinch
+    tip spheres touching its side at palm y = posture.pinch_y (initial_grasp.finger_ik
+    from posture.start)."""
     from dexhand.sim.initial_grasp import finger_ik
 
     if obj.shape != dexhand.ObjectModel.Shape.CYLINDER:
         raise ValueError(f"controlled-slip pinch: {obj.name} is not a cylinder")
     r = float(obj.half_extents[0])
-    rt = hand.fingertip_radius("middle")
-    x, z = CENTER_XZ
+    x, z = posture.center_xz
     rng = np.random.default_rng(seed)
     q = np.zeros(hand.num_joints)
-    for f, side in zip(PINCH_FINGERS, (-1.0, 1.0)):
-        q, err = finger_ik(hand, f, np.array([x + side * (r + rt), PINCH_Y, z]), q, rng)
+    for f, side, start in zip(posture.fingers, (-1.0, 1.0), posture.start):
+        rt = hand.fingertip_radius(f)
+        q, err = finger_ik(hand, f, np.array([x + side * (r + rt), posture.pinch_y, z]), q, rng,
+                           start=start)
         if err > 1e-4:
             raise RuntimeError(f"controlled-slip pinch: the {f} cannot reach {obj.name}'s side "
                                f"(tip error {1e3 * err:.2f} mm)")
     quat = np.array([math.cos(math.pi / 4), math.sin(math.pi / 4), 0.0, 0.0])  # z -> palm -y
-    return q, np.array([x, PINCH_Y + offset, z]), quat
+    return q, np.array([x, posture.pinch_y + offset, z]), quat
 
 
-def simulator_friction(sim) -> tuple[float, float]:
+def normal_force_bound(hand: dexhand.HandModel, finger: str, q, normal, tangential=(0, 0, 0),
+                       gravity=None, pretension: float = 2.0) -> float:
+    """The largest push (N) that ``finger`` at ``q`` can make along ``normal`` (palm frame,
+    unit: the direction the tip pushes) within its tendon limits while it also carries
+    ``tangential`` (N, palm) and its own weight: HYBRID's bound exactly
+    (hybrid_force_scale, control/hybrid_law.hpp, with the tangents and gravity kept
+    whole; the null-space posture torque, zero at the posture held, is left out).
+    ``gravity``: palm frame (m/s^2; the hand model's if None). 0 if the tangential load
+    and gravity alone exceed the limits."""
+    fi = hand.finger_index(finger)
+    sl = slice(4 * fi, 4 * fi + 4)
+    J = np.asarray(hand.fingertip_jacobian(finger, q))[:3]   # 3 x 4, this finger's joints
+    g0 = np.asarray(hand.get_gravity()).copy()
+    try:
+        if gravity is not None:
+            hand.set_gravity(np.asarray(gravity, dtype=float))
+        g = np.asarray(hand.gravity(np.asarray(q, dtype=float)))[sl]
+    finally:
+        hand.set_gravity(g0)
+    al = dexhand.TendonAllocator(hand, pretension)
+    base = g + J.T @ np.asarray(tangential, dtype=float)
+    if dexhand.hybrid_force_scale(al, fi, g, base - g) < 1.0:
+        return 0.0
+    ref = 1000.0   # N: far above any finger's reach, so the scale is the bound / ref
+    return ref * dexhand.hybrid_force_scale(al, fi, base, J.T @ (ref * np.asarray(normal, dtype=float)))
+
+
+def simulator_friction(sim, fingers=THUMB_MIDDLE.fingers) -> tuple[float, float]:
     """(mu, c): Bullet's combined lateral friction (the product) and twisting coefficient
     c = s_o mu_f + s_f mu_o (m) between the object and the pinch fingertips, read from
     pybullet (getDynamicsInfo). Raises if the two fingertips differ."""
@@ -182,7 +254,7 @@ def simulator_friction(sim) -> tuple[float, float]:
     info = pb.getDynamicsInfo(sim.object_id, -1, physicsClientId=cl)
     mu_o, s_o = float(info[1]), float(info[7])
     vals = set()
-    for f in PINCH_FINGERS:
+    for f in fingers:
         g = sim.hand.finger_index(f)
         links = [ln for ln, grp in enumerate(w.contact_group_of_link) if grp == g]
         # The fingertip: the group's link with the most spinning friction (its rubber).
@@ -197,37 +269,86 @@ def simulator_friction(sim) -> tuple[float, float]:
 
 @dataclasses.dataclass
 class PinchGrasp:
-    """The pinch as measured at one tick (palm axes, origin at the centre of mass)."""
+    """The pinch in its analysis frame A: palm axes with the origin at the centre of mass
+    (the defaults), or, as measured (measure_pinch), the pinch frame: x along the line from
+    the first contact to the second, the origin midway, so that the contact frames are
+    axis-aligned and the cone rows exact (twist_cone.hpp)."""
 
-    points: np.ndarray         # 2 x 3 m: thumb, middle contact points
-    normals: np.ndarray        # 2 x 3 outward unit normals (radial, the cylinder's side)
+    points: np.ndarray         # 2 x 3 m: the two pinch fingers' contact points (A)
+    normals: np.ndarray        # 2 x 3 outward unit normals (A)
     normal_forces: np.ndarray  # 2 N
     grip: float                # the commanded normal force at that tick, N
     mu: float
     twist_coefficient: float   # c (m): twisting limit c F per contact
-    load: np.ndarray           # 6: gravity + pull at the centre of mass [f; 0], palm frame
+    load: np.ndarray           # 6: gravity + pull at the centre of mass, a wrench at A's origin
+    frame: np.ndarray = dataclasses.field(default_factory=lambda: np.eye(3))  # A's axes in palm
+    com: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(3))  # centre of mass (A)
+    normal_angle_deg: float = 0.0  # the measured normals' largest angle from the pinch line
 
     def forces(self, grip: float) -> np.ndarray:
         """The normal forces at another grip: proportional to the command."""
         return self.normal_forces * (grip / self.grip)
 
+    @property
+    def line(self) -> np.ndarray:
+        """The pinch line's unit direction, first contact to second, in palm axes."""
+        d = self.points[1] - self.points[0]
+        return self.frame @ (d / np.linalg.norm(d))
+
+    def twist_palm(self, twist) -> np.ndarray:
+        """A twist [v; w] at A's origin in A's axes -> at the centre of mass, palm axes."""
+        v, w = np.asarray(twist[:3], dtype=float), np.asarray(twist[3:], dtype=float)
+        return np.concatenate([self.frame @ (v + np.cross(w, self.com)), self.frame @ w])
+
+    def offset(self) -> np.ndarray:
+        """The centre of mass from the pinch line (palm axes, m): its perpendicular part."""
+        mid = 0.5 * (self.points[0] + self.points[1])
+        d = self.points[1] - self.points[0]
+        u = d / np.linalg.norm(d)
+        r = self.com - mid
+        return self.frame @ (r - (r @ u) * u)
+
+    def load_moment(self) -> float:
+        """The load's moment about the pinch line (N m, about the first-to-second direction)."""
+        mid = 0.5 * (self.points[0] + self.points[1])
+        d = self.points[1] - self.points[0]
+        return float(np.cross(self.com - mid, self.load[:3]) @ (d / np.linalg.norm(d)))
+
 
 def measure_pinch(truth: dict, grip: float, mu: float, c: float, mass: float, gravity_palm,
-                  pull_palm) -> PinchGrasp:
-    """The PinchGrasp of one tick's Simulation.truth()."""
+                  pull_palm, fingers=THUMB_MIDDLE.fingers) -> PinchGrasp:
+    """The PinchGrasp of one tick's Simulation.truth() (``fingers``: the pinch's two), in
+    the pinch frame (PinchGrasp). The contact normals are taken along the pinch line: the
+    cylinder's radial normals at Bullet's contact points are within normal_angle_deg of it
+    (0.3 deg, measured), inside seed 000's tolerance band (sec. 2.5.1), and two contacts
+    on one line are the degenerate case where the spin about the line is reciprocal to
+    every contact wrench: the 0.3 deg, rounded, decided which sense of the spin was
+    permitted (the predicted outcome flipped between 'held' and a spin against gravity)."""
     p = np.asarray(truth["object_position"])
     R = _quat_matrix(truth["object_quaternion"])
-    idx = [0, dexhand.utah_mit_hand().finger_index(PINCH_FINGERS[1])]
+    idx = [dexhand.utah_mit_hand().finger_index(f) for f in fingers]
     if not np.all(np.asarray(truth["contact_count"])[idx] > 0):
         raise RuntimeError(f"controlled-slip pinch: a pinch finger is not touching "
                            f"(contact counts {np.asarray(truth['contact_count'])[:4]})")
     pts = np.asarray(truth["contact_point"])[idx] - p
     axis = R[:, 2]
     rad = [x - (x @ axis) * axis for x in pts]
-    normals = np.array([r / np.linalg.norm(r) for r in rad])
-    f = mass * np.asarray(gravity_palm, dtype=float) + np.asarray(pull_palm, dtype=float)
-    return PinchGrasp(pts, normals, np.asarray(truth["contact_normal_force"])[idx].copy(),
-                      float(grip), mu, c, np.concatenate([f, np.zeros(3)]))
+    radial = np.array([r / np.linalg.norm(r) for r in rad])
+    u = (pts[1] - pts[0]) / np.linalg.norm(pts[1] - pts[0])
+    ang = max(math.degrees(math.acos(min(1.0, abs(float(n @ u))))) for n in radial)
+    # The pinch frame: x = u, z = the palm z made perpendicular to u (or palm y).
+    ref = np.array([0.0, 0.0, 1.0]) if abs(u[2]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    z = ref - (ref @ u) * u
+    z /= np.linalg.norm(z)
+    A = np.column_stack([u, np.cross(z, u), z])
+    mid = 0.5 * (pts[0] + pts[1])
+    half = 0.5 * float(np.linalg.norm(pts[1] - pts[0]))
+    com = A.T @ (-mid)
+    f = A.T @ (mass * np.asarray(gravity_palm, dtype=float) + np.asarray(pull_palm, dtype=float))
+    return PinchGrasp(np.array([[-half, 0.0, 0.0], [half, 0.0, 0.0]]),
+                      np.array([[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]]),
+                      np.asarray(truth["contact_normal_force"])[idx].copy(), float(grip), mu, c,
+                      np.concatenate([f, np.cross(com, f)]), A, com, ang)
 
 
 def slip_grasp_at(m: PinchGrasp, grip: float):
@@ -247,7 +368,7 @@ def slip_grasp_at(m: PinchGrasp, grip: float):
 class PinchPrediction:
     state: tuple
     outcome: str             # held, unique, multiple
-    twist: np.ndarray | None  # unit twist [v; w], palm axes at the centroid
+    twist: np.ndarray | None  # unit twist [v; w], palm axes at the centre of mass
 
 
 def predict_pinch(m: PinchGrasp, grip: float) -> PinchPrediction:
@@ -261,12 +382,13 @@ def predict_pinch(m: PinchGrasp, grip: float) -> PinchPrediction:
     out = {0: "held", 1: "unique", 2: "multiple"}[int(mo.outcome.value)]
     twist = None
     if out == "unique":
-        twist = np.asarray(mo.twist) / np.linalg.norm(mo.twist)
+        twist = np.asarray(mo.twist)
     elif out == "multiple":
         twist = slip.narrow_by_finite_motion(g, types, slip.slip_motion(
             slip.grasp_permissible_twists(g, types), m.load), 1e-12)
-        if twist is not None:
-            twist = np.asarray(twist) / np.linalg.norm(twist)
+    if twist is not None:
+        twist = m.twist_palm(twist)
+        twist = twist / np.linalg.norm(twist)
     return PinchPrediction(tuple(int(c) for c in state), out, twist)
 
 
@@ -321,8 +443,11 @@ class _PinchDriver:
     current rate, it goes back to hold_grip."""
 
     def __init__(self, sim, obj: PinchObject, ctrl, tips, hold_grip, slip_grip, desired,
-                 target, lower_start, lower_s, pull_palm, mu, c):
+                 target, lower_start, lower_s, pull_palm, mu, c, posture: PinchPosture):
         self.sim, self.obj, self.controller, self.tips = sim, obj, ctrl, tips
+        self.posture = posture
+        d = tips[posture.fingers[1]] - tips[posture.fingers[0]]
+        self.line = d / np.linalg.norm(d)   # the pinch line, palm -x finger to +x finger
         self.hold, self.slip, self.desired, self.target = hold_grip, slip_grip, desired, target
         self.lower_start, self.lower_s, self.pull = lower_start, lower_s, pull_palm
         self.mu, self.c = mu, c
@@ -367,9 +492,15 @@ class _PinchDriver:
             self.grip = (self.hold if self.t_raise is not None or self.slip is None
                          else self.hold + s * (self.slip - self.hold))
         self.grips.append(self.grip)
-        for f in PINCH_FINGERS:
-            self.controller.set_finger_task(f, role.MOVER, position=self.tips[f],
-                                            force=(self.grip, 0.0, 0.0))
+        # The palm -x finger is the FULCRUM, its target grip / K inside the object along the
+        # pinch line, so that it rests at the placed tip under the MOVER's grip; the other
+        # presses with the grip. (Two MOVERs leave the pair's common motion along the
+        # line free: it drifted 6 mm along palm x in 0.6 s, measured.)
+        fa, fb = self.posture.fingers
+        press = self.grip / self.controller.config.hybrid_stiffness
+        self.controller.set_finger_task(fa, role.FULCRUM, position=self.tips[fa] + press * self.line)
+        self.controller.set_finger_task(fb, role.MOVER, position=self.tips[fb],
+                                        force=(self.grip, 0.0, 0.0))
         return self.controller.step(hs, ob, t)
 
     def _measure(self, tr):
@@ -377,13 +508,13 @@ class _PinchDriver:
         self.R0 = _quat_matrix(tr["object_quaternion"])
         try:
             m = measure_pinch(tr, self.grip, self.mu, self.c, self.sim.object_mass,
-                              self.sim.gravity_palm, self.pull)
+                              self.sim.gravity_palm, self.pull, self.posture.fingers)
         except RuntimeError as e:
             self.error = str(e)
             self.slip = self.hold
             return
         self.measured = m
-        self.spin_axis = (m.points[1] - m.points[0]) / np.linalg.norm(m.points[1] - m.points[0])
+        self.spin_axis = m.line
         self.intervals = state_intervals(m, 0.3, self.hold)
         if self.slip is None:
             band = band_of(self.intervals, STATES[self.desired])
@@ -393,10 +524,22 @@ class _PinchDriver:
                 self.slip = self.hold
                 return
             a, b = max(band, key=lambda ab: ab[1] - ab[0])
-            # The spin and the slide a quarter of the band under its top (a slow slip;
-            # the onset is at the top), the hold in its middle.
-            self.slip = b - 0.25 * (b - a) if self.desired != "hold" else 0.5 * (a + b)
+            # The band's middle: the ramp down passes the onset (the band's top) and goes
+            # on, so the slip's speed grows from the onset (onset_from_rate).
+            self.slip = 0.5 * (a + b)
             self.chosen = True
+
+
+def onset_lag(threshold: float, inertia: float, ramp_rate: float, k: float) -> float:
+    """How far (N) the grip has fallen past the onset when the slip's rate first reaches
+    ``threshold`` (rad/s or m/s), the grip falling at ``ramp_rate`` (N/s): past the onset the
+    two contacts' limit k F each (k = c for the twist, mu for the slide) falls short of the
+    load by 2 k dF, so the rate is (k ramp_rate / inertia) (t - t0)^2 and the grip has fallen
+    dF = sqrt(threshold inertia ramp_rate / k). ``inertia``: about the pinch line (kg m^2)
+    or the mass (kg). The creep is left out: it only shortens the lag."""
+    if ramp_rate <= 0 or k <= 0:
+        return 0.0
+    return math.sqrt(threshold * inertia * ramp_rate / k)
 
 
 def rotation_about(R0, R1, axis) -> float:
@@ -421,6 +564,8 @@ def rotation_vector(R0, R1) -> np.ndarray:
 class PinchResult(ControllerCounters):
     object: str
     seed: int
+    posture: str                      # PinchPosture.name
+    fingers: tuple                    # the two pinch fingers (palm -x side, +x side)
     desired: str
     desired_state: tuple
     pull_n: float
@@ -433,12 +578,14 @@ class PinchResult(ControllerCounters):
     predicted_band_n: list
     predicted_onset_n: float
     onset_n: float
+    onset_lag_n: float                # the detection's lag behind the onset (onset_lag)
+    ramp_rate_n_s: float              # the grip's rate while it is lowered (N/s)
     predicted_state: tuple
     predicted_outcome: str
     predicted_twist: list | None      # palm frame, at the centroid
     desired_twist: list
     simulated_state: tuple
-    drift_mm: list                    # thumb, middle (object frame)
+    drift_mm: list                    # the two pinch fingers (object frame)
     spin_deg: float                   # rotation about the pinch line over the slip window
     obtained_twist: list              # [translation (m); rotation vector (rad)] over the window
     twist_axis_error_deg: float       # predicted vs obtained: the rotation axis (spin) or
@@ -447,7 +594,8 @@ class PinchResult(ControllerCounters):
     gravity_phi_deg: float
     gravity_work_share: float         # of the most work gravity could do on the predicted twist
     gravity_palm: list
-    offset_mm: float                  # centre of mass off the pinch line (measured, along the axis)
+    offset_mm: float                  # centre of mass off the pinch line (measured, along palm y)
+    normal_angle_deg: float           # the measured contact normals' angle from the pinch line
     sim_twist_limit_nm: float         # 2 c F at the predicted onset (both contacts)
     hertz_twist_limit_nm: float       # eq. 6.19 Salisbury fingertip, 2 M(F) at the same F
     gravity_moment_nm: float          # |load moment about the pinch line| at lowering
@@ -479,7 +627,7 @@ class PinchResult(ControllerCounters):
                if self.desired == "spin" else
                f"final distance {1e3 * self.final:.1f} mm (target {1e3 * self.target:.1f})")
         return [
-            f"controlled-slip {self.object} (pinch thumb-middle): desired {self.desired} "
+            f"controlled-slip {self.object} (pinch {self.posture}): desired {self.desired} "
             f"{list(self.desired_state)}, pull {self.pull_n:.2f} N; wrist by eq. 3.7: theta "
             f"{self.gravity_theta_deg:.1f} deg, phi {self.gravity_phi_deg:.1f} deg, gravity "
             f"{_dir(self.gravity_palm)} (palm)",
@@ -491,6 +639,7 @@ class PinchResult(ControllerCounters):
             f"  predicted band {band} N; grip {'chosen' if self.grip_chosen else 'given'} "
             f"{self.slip_grip_n:.2f} N (held at {self.hold_grip_n:.2f} N)",
             f"  predicted onset {self.predicted_onset_n:.2f} N, simulated onset {self.onset_n:.2f} N"
+            f" (detection lag {self.onset_lag_n:.2f} N at {self.ramp_rate_n_s:.2f} N/s)"
             f" (torsion there: Bullet 2cF {1e3 * self.sim_twist_limit_nm:.2f} mN m, "
             f"Salisbury Hertz eq. 6.19 {1e3 * self.hertz_twist_limit_nm:.2f} mN m)",
             f"  predicted state {list(self.predicted_state)} ({self.predicted_outcome}), twist {tw};"
@@ -504,8 +653,9 @@ class PinchResult(ControllerCounters):
         ]
 
 
-def simulated_pinch_state(a: dict, i0: int, i1: int, axis) -> tuple[tuple, np.ndarray, float]:
-    """(thumb, middle) types over ticks i0..i1: 4 lost, 3 slid (object-frame drift over
+def simulated_pinch_state(a: dict, i0: int, i1: int, axis,
+                          idx=(0, 2)) -> tuple[tuple, np.ndarray, float]:
+    """The two pinch fingers' (indices ``idx``) types over ticks i0..i1: 4 lost, 3 slid (object-frame drift over
     SLIDE_DRIFT_M), 2 twisted (the object turned over SPIN_DEG about the pinch line;
     both contacts, a rigid object on one line), else 1; the drifts (m) and the spin (deg)."""
     def obj(i, k):
@@ -515,7 +665,7 @@ def simulated_pinch_state(a: dict, i0: int, i1: int, axis) -> tuple[tuple, np.nd
     spin = math.degrees(rotation_about(_quat_matrix(a["object_quaternion_true"][i0]),
                                        _quat_matrix(a["object_quaternion_true"][i1]), axis))
     out, drift = [], []
-    for k in (0, 2):
+    for k in idx:
         if a["contact_count"][i1, k] == 0:
             out.append(4)
             drift.append(math.nan)
@@ -527,11 +677,12 @@ def simulated_pinch_state(a: dict, i0: int, i1: int, axis) -> tuple[tuple, np.nd
 
 
 def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
-                         pull: float | None = None, hold_grip: float = 11.0,
+                         pull: float | None = None, hold_grip: float = 8.3,
                          slip_grip: float | None = None, target: float | None = None,
                          pull_start: float = 0.4, ramp: float = 0.3, lower_start: float = 0.9,
-                         lower_s: float = 1.0, duration: float = 2.6, seed: int = 0,
-                         plot: str | Path | None = None, progress: bool = False) -> PinchResult:
+                         lower_s: float = 1.0, duration: float = 3.0, seed: int = 0,
+                         plot: str | Path | None = None, progress: bool = False,
+                         posture: str = THUMB_INDEX.name) -> PinchResult:
     """The pinch task (module doc). ``desired``: 'spin' (the can), 'slide' (the pen) or
     'hold'; ``target``: deg (spin) or m (slide), 0: never raise; ``pull`` N along the
     desired slide (palm frame as placed). Targets (``missed``): the simulated state is the
@@ -543,6 +694,10 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
 
     from .controlled_slip import _check
 
+    if posture not in POSTURES:
+        raise ValueError(f"controlled-slip pinch: posture must be one of "
+                         f"{', '.join(POSTURES)}, got {posture!r}")
+    pp = POSTURES[posture]
     if object not in PINCH_OBJECTS:
         raise ValueError(f"controlled-slip pinch: object must be one of "
                          f"{', '.join(PINCH_OBJECTS)}, got {object!r}")
@@ -572,20 +727,25 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
     wrist = _matrix_quat(np.asarray(slip.gravity_hand_rotation(ga.theta, ga.phi)))
     hand = dexhand.utah_mit_hand()
     om = dexhand.ObjectModel.bundled(object)
-    q, pos, quat = pinch_placement(hand, om, po.offset_m, seed)
+    q, pos, quat = pinch_placement(hand, om, po.offset_m, seed, pp)
     sim = Simulation(object=object, seed=seed, object_position=pos, object_quaternion=quat,
                      q0=q, wrist_quaternion=tuple(wrist), table="below", hand=hand)
     try:
-        mu, c = simulator_friction(sim)
+        mu, c = simulator_friction(sim, pp.fingers)
         cfg = dexhand.ControllerConfig()
         cfg.object = object
         cfg.gravity = sim.gravity_palm
         cfg.hybrid_stiffness = HYBRID_STIFFNESS
+        cfg.hybrid_damping = HYBRID_DAMPING
         ctrl = dexhand.GraspController(sim.hand, cfg)
         ctrl.set_mode(dexhand.Mode.HYBRID)
-        for f in FREE_FINGERS:
+        for f in pp.free:
             ctrl.set_finger_task(f, dexhand.FingerRole.FREE)
-        tips = {f: hand.fingertip_pose(f, q)[:3, 3].copy() for f in PINCH_FINGERS}
+        # The tangential targets lifted by the sag under half the weight, (m g / 2) / K
+        # against gravity: the pinned object is then already carried when released (a
+        # target at the placed tip let it drop 5 mm onto the free fingers, measured).
+        lift = -0.5 * sim.object_mass * np.asarray(sim.gravity_palm, dtype=float) / HYBRID_STIFFNESS
+        tips = {f: hand.fingertip_pose(f, q)[:3, 3] + lift for f in pp.fingers}
         pull_palm = pull * td[:3] / max(np.linalg.norm(td[:3]), 1e-12) if pull else np.zeros(3)
         if pull:
             sim.add_disturbance(Ramp(force=tuple(pull_palm), start=pull_start, duration=ramp,
@@ -593,12 +753,13 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
         sim.pin_object()
         drv = _PinchDriver(sim, po, ctrl, tips, hold_grip, slip_grip, desired,
                            target if desired != "hold" else 0.0, lower_start, lower_s,
-                           pull_palm, mu, c)
+                           pull_palm, mu, c, pp)
         drv.chosen = False
         wall = time.perf_counter()
         rec = sim.run(drv, duration=duration, progress=progress)
         wall = time.perf_counter() - wall
         gravity_palm = np.asarray(sim.gravity_palm, dtype=float)
+        sim_mass = float(sim.object_mass)
     finally:
         sim.close()
     if drv.measured is None:
@@ -613,7 +774,8 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
     i_l = int(np.searchsorted(t, lower_start))
     i_r = int(np.searchsorted(t, drv.t_raise)) if drv.t_raise is not None else len(t) - 1
     axis = drv.spin_axis
-    sim_state, drift, spin = simulated_pinch_state(a, i_l, i_r, axis)
+    fidx = tuple(hand.finger_index(f) for f in pp.fingers)
+    sim_state, drift, spin = simulated_pinch_state(a, i_l, i_r, axis, fidx)
     ints = drv.intervals
     held_state = STATES["hold"]
     band = band_of(ints, want)
@@ -628,6 +790,13 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
         speed = np.linalg.norm(a["object_linear_velocity_true"][i_l:i_r + 1], axis=1)
         fast = np.nonzero(speed > ONSET_SPEED_M_S)[0]
     onset = float(a["grip"][i_l + fast[0]]) if fast.size else math.nan
+    ramp_rate = (hold_grip - drv.slip) / lower_s
+    if desired == "spin" or (desired == "hold" and po.desired == "spin"):
+        Rb = _quat_matrix(a["object_quaternion_true"][i_l])
+        inertia = float(axis @ Rb @ np.asarray(om.inertia) @ Rb.T @ axis)
+        lag = onset_lag(ONSET_RATE_RAD_S, inertia, ramp_rate, c)
+    else:
+        lag = onset_lag(ONSET_SPEED_M_S, sim_mass, ramp_rate, mu)
     P = a["object_position_true"]
     dp = P[i_r] - P[i_l]
     rv = rotation_vector(_quat_matrix(a["object_quaternion_true"][i_l]),
@@ -654,10 +823,19 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
     final_dist = float(np.linalg.norm(P[-1] - P[i_l]))
     final = final_ang if desired == "spin" else final_dist
     tail = t >= t[-1] - 0.2
-    in_grasp = bool(np.all(a["contact_count"][tail][:, [0, 2]] > 0))
-    v_tail = np.linalg.norm(a["object_linear_velocity_true"][tail], axis=1).max()
-    w_tail = np.linalg.norm(a["object_angular_velocity_true"][tail], axis=1).max()
-    held_end = in_grasp and v_tail < 0.005 and w_tail < 0.05
+    in_grasp = bool(np.all(a["contact_count"][tail][:, list(fidx)] > 0))
+    i_t = int(np.nonzero(tail)[0][0])
+    # The mean speed over the tail: the can jitters at up to 10 mm/s about a point
+    # steady to 0.1 mm (the fingers' damping on the sensed joint rates; measured, seed 0).
+    v_tail = float(np.linalg.norm(a["object_position_true"][-1] - a["object_position_true"][i_t])
+                   / max(float(t[-1] - t[i_t]), 1e-9))
+    turn_tail = abs(rotation_about(_quat_matrix(a["object_quaternion_true"][i_t]),
+                                   _quat_matrix(a["object_quaternion_true"][-1]), axis))
+    # Held: in the grasp, under 5 mm/s on average, and turning over the last 0.2 s no more than the
+    # onset rate would (Bullet's twisting creep comes in bursts up to 0.095 rad/s, 0.04
+    # rad/s on average at 1.5 times the onset grip: measured, seed 0).
+    held_end = (in_grasp and v_tail < 0.005
+                and turn_tail <= ONSET_RATE_RAD_S * float(t[-1] - t[i_t]))
     unwanted = sim_state != want
     missed = state_targets_missed(sim_state, pred.state, want, desired, err)
     if desired != "hold":
@@ -665,19 +843,28 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
         if target and not abs(final - target) <= tol:
             missed.append(f"target: final {final:.4g}, target {target:.4g} +- {tol:g}")
     if not held_end:
-        missed.append("held: the object is moving or left the grasp at the end")
+        missed.append(f"held: the object is moving or left the grasp at the end (in the "
+                      f"grasp {in_grasp}, mean speed {1e3 * v_tail:.1f} mm/s, turned "
+                      f"{math.degrees(turn_tail):.2f} deg over the last 0.2 s)")
+    if desired != "hold":
+        tol = ONSET_TOL_REL * predicted_onset
+        if not (predicted_onset - lag - tol <= onset <= predicted_onset + tol):
+            missed.append(f"onset: simulated {onset:.3f} N, predicted {predicted_onset:.3f} N "
+                          f"(allowed [{predicted_onset - lag - tol:.3f}, "
+                          f"{predicted_onset + tol:.3f}] N: detection lag {lag:.3f} N, "
+                          f"+- {100 * ONSET_TOL_REL:.0f} %)")
     onset_force = predicted_onset if np.isfinite(predicted_onset) else drv.slip
     Fon = m.forces(onset_force)
     # The load's moment about the pinch line through the contacts (N m).
-    p_mid = 0.5 * (m.points[0] + m.points[1])
-    moment = float(np.cross(-p_mid, m.load[:3]) @ axis)
+    moment = m.load_moment()
     r = PinchResult(
-        object=object, seed=seed, desired=desired, desired_state=want, pull_n=float(pull),
+        object=object, seed=seed, posture=pp.name, fingers=pp.fingers, desired=desired, desired_state=want, pull_n=float(pull),
         hold_grip_n=float(hold_grip), slip_grip_n=float(drv.slip), grip_chosen=bool(drv.chosen),
         mu=mu, twist_coefficient_m=c,
         predicted_intervals=[(float(x), float(y), code(s)) for x, y, s in ints],
         predicted_band_n=[(float(x), float(y)) for x, y in band],
-        predicted_onset_n=float(predicted_onset), onset_n=onset, predicted_state=pred.state,
+        predicted_onset_n=float(predicted_onset), onset_n=onset, onset_lag_n=float(lag),
+        ramp_rate_n_s=float(ramp_rate), predicted_state=pred.state,
         predicted_outcome=pred.outcome,
         predicted_twist=None if pred.twist is None else [float(x) for x in pred.twist],
         desired_twist=[float(x) for x in td], simulated_state=sim_state,
@@ -685,7 +872,7 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
         obtained_twist=[float(x) for x in np.concatenate([dp, rv])], twist_axis_error_deg=err,
         gravity_theta_deg=math.degrees(ga.theta), gravity_phi_deg=math.degrees(ga.phi),
         gravity_work_share=share, gravity_palm=[float(x) for x in gravity_palm],
-        offset_mm=float(1e3 * (-p_mid @ np.array([0.0, 1.0, 0.0]))),
+        offset_mm=float(1e3 * m.offset()[1]), normal_angle_deg=m.normal_angle_deg,
         sim_twist_limit_nm=float(c * Fon.sum()),
         hertz_twist_limit_nm=float(sum(hertz_salisbury_limit(F) for F in Fon)),
         gravity_moment_nm=abs(moment), target=float(target if desired != "hold" else 0.0),
@@ -713,13 +900,14 @@ def pinch_summary(r: PinchResult) -> dict:
              predicted_band_n=" ".join(f"{x:.4f}-{y:.4f}" for x, y in r.predicted_band_n),
              predicted_states=" ".join(f"{x:.4f}-{y:.4f}:{s}" for x, y, s in r.predicted_intervals),
              predicted_onset_N=r.predicted_onset_n, onset_N=r.onset_n,
+             onset_lag_N=r.onset_lag_n, ramp_rate_N_s=r.ramp_rate_n_s,
              predicted_state=code(r.predicted_state), predicted_outcome=r.predicted_outcome,
              simulated_state=code(r.simulated_state),
              state_agrees=r.simulated_state == r.predicted_state,
              **{f"predicted_twist_{k}": float(x) for k, x in zip(TWIST_KEYS, pt)},
              **{f"desired_twist_{k}": float(x) for k, x in zip(TWIST_KEYS, r.desired_twist)},
              **{f"obtained_twist_{k}": float(x) for k, x in zip(TWIST_KEYS, r.obtained_twist)},
-             drift_thumb_mm=r.drift_mm[0], drift_middle_mm=r.drift_mm[1], spin_deg=r.spin_deg,
+             posture=r.posture, drift_a_mm=r.drift_mm[0], drift_b_mm=r.drift_mm[1], spin_deg=r.spin_deg,
              twist_axis_error_deg=r.twist_axis_error_deg,
              gravity_theta_deg=r.gravity_theta_deg, gravity_phi_deg=r.gravity_phi_deg,
              gravity_work_share=r.gravity_work_share,
@@ -745,9 +933,10 @@ def plot_pinch(r: PinchResult, path: Path) -> Path:
     t = a["t"]
     fig, ax = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
     ax[0].plot(t, r.grips, "C3", label="grip (commanded normal force)")
-    fn = a["contact_normal_force_true"][:, [0, 2]]
-    ax[0].plot(t, fn[:, 0], "C0", lw=0.8, label="thumb normal force")
-    ax[0].plot(t, fn[:, 1], "C1", lw=0.8, label="middle normal force")
+    fid = [dexhand.utah_mit_hand().finger_index(f) for f in r.fingers]
+    fn = a["contact_normal_force_true"][:, fid]
+    for k, f in enumerate(r.fingers):
+        ax[0].plot(t, fn[:, k], f"C{k}", lw=0.8, label=f"{f} normal force")
     for lo, hi in r.predicted_band_n:
         ax[0].axhspan(lo, hi, color="C2", alpha=0.2, label=f"predicted {list(r.desired_state)} band")
     ax[0].set_ylabel("N")
@@ -765,8 +954,8 @@ def plot_pinch(r: PinchResult, path: Path) -> Path:
         ax[1].axhline(r.target if r.desired == "spin" else 1e3 * r.target, color="k", ls="--",
                       lw=1, label="target")
     ax[1].legend(loc="upper left", fontsize=7)
-    d = np.array([simulated_pinch_state(a, i_l, i, ax_spin)[1] for i in idx])
-    for k, n in enumerate(PINCH_FINGERS):
+    d = np.array([simulated_pinch_state(a, i_l, i, ax_spin, tuple(fid))[1] for i in idx])
+    for k, n in enumerate(r.fingers):
         ax[2].plot(t[idx], 1e3 * d[:, k], label=n)
     ax[2].axhline(1e3 * SLIDE_DRIFT_M, color="k", ls="--", lw=1, label="slid above")
     ax[2].set_ylabel("contact drift, object frame (mm)")
