@@ -782,14 +782,17 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
     top = [x for x in ints if x[1] >= hold_grip - 1e-9]
     predicted_onset = top[0][0] if top and top[0][2] == held_state else math.nan
     pred = predict_pinch(m, drv.slip)
-    # Onset: the grip when the object first moves at the onset rate after lowering began.
+    # Onset: the grip when the object's rate passes the onset rate for good (it stays above
+    # until the raise): past the onset the slip only speeds up, while Bullet's creep comes
+    # in bursts that crossed 0.1 rad/s once at 8.1 N (seed 1; measured).
     if desired == "spin" or (desired == "hold" and po.desired == "spin"):
-        rate = np.abs(a["object_angular_velocity_true"][i_l:i_r + 1] @ axis)
-        fast = np.nonzero(rate > ONSET_RATE_RAD_S)[0]
+        rate, th = np.abs(a["object_angular_velocity_true"][i_l:i_r + 1] @ axis), ONSET_RATE_RAD_S
     else:
-        speed = np.linalg.norm(a["object_linear_velocity_true"][i_l:i_r + 1], axis=1)
-        fast = np.nonzero(speed > ONSET_SPEED_M_S)[0]
-    onset = float(a["grip"][i_l + fast[0]]) if fast.size else math.nan
+        rate = np.linalg.norm(a["object_linear_velocity_true"][i_l:i_r + 1], axis=1)
+        th = ONSET_SPEED_M_S
+    slow = np.nonzero(rate <= th)[0]
+    k_on = (0 if not slow.size else int(slow[-1]) + 1) if rate.size and rate[-1] > th else None
+    onset = float(a["grip"][i_l + k_on]) if k_on is not None else math.nan
     ramp_rate = (hold_grip - drv.slip) / lower_s
     if desired == "spin" or (desired == "hold" and po.desired == "spin"):
         Rb = _quat_matrix(a["object_quaternion_true"][i_l])
