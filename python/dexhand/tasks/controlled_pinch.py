@@ -168,6 +168,8 @@ class PinchObject:
     offset_m: float             # centre of mass off the pinch line along palm +y (m)
     default_pull_n: float       # pull along the desired slide (N; 0: gravity alone)
     default_target: float       # deg (spin) or m (slide)
+    posture: str = "thumb-index"  # the default PinchPosture
+    default_hold_n: float = 8.3   # the grip before and after the slip (N)
 
     def desired_twist(self) -> np.ndarray:
         """The desired unit twist [v; w] at the centroid, palm frame (as placed, before the
@@ -180,12 +182,16 @@ class PinchObject:
         return np.array([0.0, -1.0, 0.0, 0.0, 0.0, 0.0])
 
 
-#: The can: 0.38 kg, r 33 mm; its centre 1.0 mm off the pinch line. The offset sets the
-#: spin's onset m g d / (2 c) = 7.5 N against the slide's W / (2 mu) = 3.7 N (the [2, 2]
-#: band between); the fingers' actuators hold 11 N. The pen: 10 g, r 4.5 mm.
+#: The can: 0.38 kg, r 33 mm; its centre 0.9 mm off the pinch line toward palm -y (so that
+#: the spin lowers its -y end, the shorter one over the hand: 10 deg turn 7 mm clear of
+#: the palm). The offset sets the spin's onset m g d / (2 c) = 6.7 N against the slide's
+#: W / (2 mu) = 3.7 N (the [2, 2] band between; measured d 0.75 mm at the hold: 5.6 N);
+#: held at 8.3 N, under the fingers' tendon bound 9.25 N (THUMB_INDEX). The pen: 10 g,
+#: r 4.5 mm, in the thumb-middle posture (the thumb cannot reach a pen between it and the
+#: index at THUMB_INDEX's centre), held at 3 N.
 PINCH_OBJECTS = {
-    "soda_can": PinchObject("soda_can", "spin", -0.0009, 0.0, 10.0),
-    "pen": PinchObject("pen", "slide", 0.0, 1.0, 0.01),
+    "soda_can": PinchObject("soda_can", "spin", -0.0009, 0.0, 10.0, "thumb-index", 8.3),
+    "pen": PinchObject("pen", "slide", 0.0, 1.0, 0.01, "thumb-middle", 3.0),
 }
 #: Desired states, seed 000's contact type numbers (the two pinch fingers).
 STATES = {"spin": (2, 2), "slide": (3, 3), "hold": (1, 1)}
@@ -627,7 +633,7 @@ class PinchResult(ControllerCounters):
                if self.desired == "spin" else
                f"final distance {1e3 * self.final:.1f} mm (target {1e3 * self.target:.1f})")
         return [
-            f"controlled-slip {self.object} (pinch {self.posture}): desired {self.desired} "
+            f"controlled-pinch {self.object} ({self.posture}): desired {self.desired} "
             f"{list(self.desired_state)}, pull {self.pull_n:.2f} N; wrist by eq. 3.7: theta "
             f"{self.gravity_theta_deg:.1f} deg, phi {self.gravity_phi_deg:.1f} deg, gravity "
             f"{_dir(self.gravity_palm)} (palm)",
@@ -676,13 +682,17 @@ def simulated_pinch_state(a: dict, i0: int, i1: int, axis,
     return tuple(out), np.array(drift), spin
 
 
+class PinchLost(RuntimeError):
+    """The object left the pinch before the grip was lowered: no slip to compare."""
+
+
 def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
-                         pull: float | None = None, hold_grip: float = 8.3,
+                         pull: float | None = None, hold_grip: float | None = None,
                          slip_grip: float | None = None, target: float | None = None,
                          pull_start: float = 0.4, ramp: float = 0.3, lower_start: float = 0.9,
                          lower_s: float = 1.0, duration: float = 3.0, seed: int = 0,
                          plot: str | Path | None = None, progress: bool = False,
-                         posture: str = THUMB_INDEX.name) -> PinchResult:
+                         posture: str | None = None) -> PinchResult:
     """The pinch task (module doc). ``desired``: 'spin' (the can), 'slide' (the pen) or
     'hold'; ``target``: deg (spin) or m (slide), 0: never raise; ``pull`` N along the
     desired slide (palm frame as placed). Targets (``missed``): the simulated state is the
@@ -694,6 +704,8 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
 
     from .controlled_slip import _check
 
+    if object in PINCH_OBJECTS and posture is None:
+        posture = PINCH_OBJECTS[object].posture
     if posture not in POSTURES:
         raise ValueError(f"controlled-slip pinch: posture must be one of "
                          f"{', '.join(POSTURES)}, got {posture!r}")
@@ -707,6 +719,7 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
         raise ValueError(f"controlled-slip: the {object} is modelled for desired "
                          f"{po.desired!r} or 'hold', got {desired!r}")
     pull = po.default_pull_n if pull is None else pull
+    hold_grip = po.default_hold_n if hold_grip is None else hold_grip
     target = po.default_target if target is None else target
     _check(pull=pull, hold_grip=hold_grip, slip_grip=slip_grip, target=target,
            pull_start=pull_start, ramp=ramp, lower_start=lower_start, lower_s=lower_s,
@@ -763,10 +776,11 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
     finally:
         sim.close()
     if drv.measured is None:
-        raise RuntimeError(f"controlled-slip pinch: {drv.error or 'the grasp was not measured'}")
+        raise PinchLost(f"controlled-pinch {object}: at the lowering (t = {lower_start:g} s): "
+                        f"{drv.error or 'the grasp was not measured'}")
     m = drv.measured
     if drv.error:
-        raise RuntimeError(f"controlled-slip pinch: {drv.error}")
+        raise RuntimeError(f"controlled-pinch {object}: {drv.error}")
     a = dict(rec.arrays)
     t = a["t"]
     # The grip this task commands (HYBRID forces); status_grip is the controller's nominal.
@@ -895,7 +909,7 @@ def pinch_summary(r: PinchResult) -> dict:
     a = r.recording.arrays
     outcome = ("held" if r.simulated_state == STATES["hold"] else "dropped"
                if 4 in r.simulated_state else "slid")
-    d = common_summary("controlled-slip", r.object, r.seed, r, a, 0, r.ok, outcome)
+    d = common_summary("controlled-pinch", r.object, r.seed, r, a, 0, r.ok, outcome)
     pt = r.predicted_twist if r.predicted_twist is not None else [math.nan] * 6
     d.update(desired=r.desired, desired_state=code(r.desired_state), pull_n=r.pull_n,
              hold_grip_n=r.hold_grip_n, slip_grip_n=r.slip_grip_n, grip_chosen=r.grip_chosen,
@@ -967,3 +981,69 @@ def plot_pinch(r: PinchResult, path: Path) -> Path:
     title = (f"controlled-slip {r.object}: desired {r.desired}, predicted "
              f"{list(r.predicted_state)}, simulated {list(r.simulated_state)}")
     return finish_figure(fig, ax, r.t_lower, title, path)
+
+
+def add_arguments(p) -> None:
+    p.add_argument("--object", choices=tuple(PINCH_OBJECTS), default="soda_can",
+                   help="soda_can: spins about the pinch line between thumb and index under "
+                        "gravity, [2, 2]; pen: slides along its axis, [3, 3], the wrist turned "
+                        "by eq. 3.7 (UNFINISHED: it leaves the pinch at release, see the module doc)")
+    p.add_argument("--desired", choices=("spin", "slide", "hold"), default=None,
+                   help="the object's own slip (default) or hold")
+    p.add_argument("--posture", choices=tuple(POSTURES), default=None,
+                   help="where the pinch is made (default: the object's; thumb-middle cannot "
+                        "reach the can's spin onset within its tendons)")
+    p.add_argument("--pull", type=float, default=None,
+                   help="pull along the desired slide, N (default: the object's; can 0, pen 1)")
+    p.add_argument("--hold-grip", type=float, default=None,
+                   help="grip before and after, N, in [0.3, 15] (default: can 8.3, pen 3)")
+    p.add_argument("--slip-grip", type=float, default=None,
+                   help="grip to lower to, N (default: the middle of the predicted band)")
+    p.add_argument("--target", type=float, default=None,
+                   help="raise the grip again at this angle (deg, can; default 10) or distance "
+                        "(m, pen; default 0.01); 0: never")
+    p.add_argument("--lower-s", type=float, default=1.0, help="the grip's ramp down, s (default 1)")
+    p.add_argument("--duration", type=float, default=3.0, help="simulated s (default 3)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--plot", default="out/controlled-pinch.png", help="PNG ('' for none)")
+    p.add_argument("--json", default="", metavar="FILE", help="write the summary as JSON")
+
+
+def cli_main(argv: list[str]) -> int:
+    """``dexhand run controlled-pinch ...``: 0 when every target is met, 1 (MISSED lines)
+    when not, 2 on a bad option."""
+    import argparse
+    import json
+    import sys
+
+    p = argparse.ArgumentParser(prog="dexhand run controlled-pinch",
+                                description=__doc__.split("\n\n")[0])
+    add_arguments(p)
+    args = p.parse_args(argv)
+    try:
+        if args.seed < 0:
+            raise ValueError(f"--seed must be >= 0, got {args.seed}")
+        for k in ("lower_s", "duration"):
+            v = getattr(args, k)
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"--{k.replace('_', '-')} must be a finite number > 0, got {v}")
+        r = run_controlled_pinch(object=args.object, desired=args.desired, pull=args.pull,
+                                 hold_grip=args.hold_grip, slip_grip=args.slip_grip,
+                                 target=args.target, lower_s=args.lower_s,
+                                 duration=args.duration, seed=args.seed,
+                                 plot=args.plot or None, posture=args.posture)
+    except PinchLost as e:
+        print(f"controlled-pinch {args.object}: no slip to compare")
+        print(f"  MISSED: grasp: {e}")
+        return 1
+    except (RuntimeError, ValueError, FileNotFoundError) as e:
+        print(f"dexhand run controlled-pinch: error: {e}", file=sys.stderr)
+        return 2
+    print("\n".join(r.lines()))
+    if args.plot:
+        print(f"  plot: {args.plot}")
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(pinch_summary(r), indent=2) + "\n")
+        print(f"  summary: {args.json}")
+    return 0 if r.ok else 1
