@@ -116,3 +116,114 @@ def test_the_salisbury_hertz_limit_is_eq_6_19():
     for F_lb in (0.5, 1.0, 4.0):
         assert cp.hertz_salisbury_limit(F_lb * lb) == pytest.approx(
             1.15e-2 * F_lb ** (4 / 3) * inlb, rel=0.02)
+
+
+# --- The posture: the tendons' bound on the push against the can's spin onset ---------
+
+def _bound_by_bisection(hand, finger, q, normal, tangential):
+    """The same bound from the allocator's own 'within limits' flag, bisected: a second
+    route to HYBRID's closed form (hybrid_force_scale)."""
+    import dexhand
+
+    al = dexhand.TendonAllocator(hand)
+    fi = hand.finger_index(finger)
+    J = np.asarray(hand.fingertip_jacobian(finger, q))[:3]
+    g = np.asarray(hand.gravity(q))[4 * fi:4 * fi + 4]
+    lo, hi = 0.0, 100.0
+    for _ in range(60):
+        F = 0.5 * (lo + hi)
+        tau = np.zeros(hand.num_joints)
+        tau[4 * fi:4 * fi + 4] = g + J.T @ (F * np.asarray(normal) + np.asarray(tangential))
+        lo, hi = (F, hi) if al.allocate(tau)[1] else (lo, F)
+    return lo
+
+
+def test_thumb_and_index_can_press_past_the_cans_spin_onset():
+    import dexhand
+
+    hand = dexhand.utah_mit_hand()
+    om = dexhand.ObjectModel.bundled("soda_can")
+    po = cp.PINCH_OBJECTS["soda_can"]
+    # The closed-form onset m g d / (2 c), c of the bundled can on the fingertip rubber
+    # (test_the_simulators_can_friction): 6.7 N at d = 0.9 mm.
+    onset = om.mass * 9.81 * abs(po.offset_m) / (2 * (1e-4 * 1.0 + 3e-4 * 0.5))
+    tang = np.array([0.0, 0.0, 0.5 * om.mass * 9.81])  # each finger carries half the weight
+    bounds = {}
+    for pp in (cp.THUMB_INDEX, cp.THUMB_MIDDLE):
+        q, _, _ = cp.pinch_placement(hand, om, po.offset_m, 0, pp)
+        for f, push in zip(pp.fingers, ([1.0, 0, 0], [-1.0, 0, 0])):
+            b = cp.normal_force_bound(hand, f, q, push, tang)
+            assert b == pytest.approx(_bound_by_bisection(hand, f, q, push, tang), abs=1e-9)
+            bounds[pp.name, f] = b
+    # Thumb-index: both above the onset and the task's hold grip (9.25 N and 13.3 N, the
+    # posture search of controlled_pinch.THUMB_INDEX); thumb-middle: the middle is not.
+    assert min(bounds["thumb-index", "thumb"], bounds["thumb-index", "index"]) > \
+        po.default_hold_n > onset
+    assert bounds["thumb-middle", "middle"] < onset
+
+
+def test_onset_lag_is_the_integrated_slip():
+    # Past the onset the net torque is 2 c dF(t) = 2 c r t: integrate I w' = 2 c r t to the
+    # threshold, numerically, against the closed form sqrt(threshold I r / c).
+    I, r, c, th = 5.75e-4, 3.6, 2.5e-4, 0.1
+    dt, w, t = 1e-6, 0.0, 0.0
+    while w < th:
+        w += 2 * c * r * t / I * dt
+        t += dt
+    assert cp.onset_lag(th, I, r, c) == pytest.approx(r * t, rel=1e-4)
+
+
+# --- On the hand (pybullet) -------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def can_run():
+    return cp.run_controlled_pinch(object="soda_can", seed=0)
+
+
+def test_the_can_spins_about_the_pinch_line_at_the_predicted_grip(can_run):
+    r = can_run
+    assert r.posture == "thumb-index" and r.fingers == ("thumb", "index")
+    # The band's top: the two contacts share the weight's moment M about the pinch line in
+    # halves (equal twisting stiffness), and both twist once the larger contact force's
+    # limit c F is below M / 2 (the closed form of test_the_spin_band_is_the_closed_form).
+    # The weight's part along the pinch line (-0.015 N here: the line 0.2 deg off level)
+    # adds to the first contact and takes from the second, half each. Measured: 2 c F =
+    # 1.00046 M with it, 1.0018 M without; the bound is 1e-3.
+    F1, F2 = r.onset_forces_n
+    F = max(F1 - 0.5 * r.line_load_n, F2 + 0.5 * r.line_load_n)
+    assert 2 * r.twist_coefficient_m * F == pytest.approx(r.gravity_moment_nm, rel=1e-3)
+    assert r.predicted_state == (2, 2) and r.simulated_state == (2, 2) and not r.unwanted_slip
+    # Simulated onset: the grip at which the rate passes 0.1 rad/s for good lags the onset
+    # by onset_lag (closed form, 0.92 N here), within ONSET_TOL_REL either side (seeds 0-3:
+    # 5.58/5.14, 5.88/6.02, 5.76/5.29, 5.76/5.17 N predicted/simulated, measured).
+    tol = cp.ONSET_TOL_REL * r.predicted_onset_n
+    assert r.predicted_onset_n - r.onset_lag_n - tol <= r.onset_n <= r.predicted_onset_n + tol
+    # The spin is about the pinch line (palm x as placed): 1.4 deg at seed 0.
+    assert r.twist_axis_error_deg < 5.0
+    assert abs(r.final - r.target) <= 5.0 and r.held and r.ok, r.missed
+
+
+def test_cli_controlled_pinch(tmp_path, capsys):
+    import json
+
+    from dexhand import cli
+
+    with pytest.raises(SystemExit) as e:
+        cli.main(["run", "controlled-pinch", "--help"])
+    assert e.value.code == 0
+    assert "--posture" in capsys.readouterr().out
+    assert cli.main(["run", "controlled-pinch", "--lower-s", "0"]) == 2
+    assert "--lower-s must be a finite number > 0, got 0.0" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as e:
+        cli.main(["run", "controlled-pinch", "--object", "block"])
+    assert e.value.code == 2
+    # The pen leaves the pinch before the grip is lowered (the module doc): exit 1, MISSED.
+    assert cli.main(["run", "controlled-pinch", "--object", "pen", "--plot", ""]) == 1
+    out = capsys.readouterr().out
+    assert "MISSED: grasp:" in out and "not touching" in out
+    js = tmp_path / "can.json"
+    rc = cli.main(["run", "controlled-pinch", "--plot", "", "--json", str(js)])
+    d = json.loads(js.read_text())
+    assert rc == (0 if not d["missed"] else 1)
+    assert d["task"] == "controlled-pinch" and d["posture"] == "thumb-index"
+    assert d["predicted_state"] == 22 and np.isfinite(d["onset_N"])

@@ -585,6 +585,8 @@ class PinchResult(ControllerCounters):
     predicted_onset_n: float
     onset_n: float
     onset_lag_n: float                # the detection's lag behind the onset (onset_lag)
+    onset_forces_n: list              # the two normal forces at the predicted onset (N)
+    line_load_n: float                # the load along the pinch line, first to second contact (N)
     ramp_rate_n_s: float              # the grip's rate while it is lowered (N/s)
     predicted_state: tuple
     predicted_outcome: str
@@ -795,6 +797,11 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
     band = band_of(ints, want)
     top = [x for x in ints if x[1] >= hold_grip - 1e-9]
     predicted_onset = top[0][0] if top and top[0][2] == held_state else math.nan
+    if desired != "hold":
+        # The onset of the desired slip: the top of its band (for the spin, where the larger
+        # contact force's torsion limit c F_max falls to half the load's moment; a strip of
+        # one contact twisting, [2, 1], lies between it and the hold, 0.04 N wide at seed 1).
+        predicted_onset = max(b for _, b in band) if band else math.nan
     pred = predict_pinch(m, drv.slip)
     # Onset: the grip when the object's rate passes the onset rate for good (it stays above
     # until the raise): past the onset the slip only speeds up, while Bullet's creep comes
@@ -881,6 +888,7 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
         predicted_intervals=[(float(x), float(y), code(s)) for x, y, s in ints],
         predicted_band_n=[(float(x), float(y)) for x, y in band],
         predicted_onset_n=float(predicted_onset), onset_n=onset, onset_lag_n=float(lag),
+        onset_forces_n=[float(x) for x in Fon], line_load_n=float(m.load[:3] @ (m.frame.T @ m.line)),
         ramp_rate_n_s=float(ramp_rate), predicted_state=pred.state,
         predicted_outcome=pred.outcome,
         predicted_twist=None if pred.twist is None else [float(x) for x in pred.twist],
