@@ -1,36 +1,34 @@
 """Controlled slip in a two-finger pinch (seed 000 ch. 3, 6 and 8; issue 16): the soda can
 spinning between two fingers, the pen sliding along its axis.
 
-STATUS: the analysis (PinchGrasp .. state_intervals, simulator_friction,
-hertz_salisbury_limit) is done and tested (tests/python/test_controlled_pinch.py: the
-band's two boundaries in closed form, Bullet's twisting law measured). The run on the hand,
-run_controlled_pinch, is UNFINISHED and not in the CLI: neither object is held still
-enough for the slip to be the predicted one. What bounds it, measured at seed 0:
-- HOLD (the grasp controller's force distribution) with grasp_fingers = thumb + middle:
-  the QP is infeasible on every tick (status qp_feasible 0) and the fallback forces are
-  1.4-1.7 N at any grip (2-10 N): two hard-finger contacts on one line cannot balance a
-  moment about it, and the distribution has no soft-finger contact. It stays infeasible
-  with the rotation gains at their minimum and a 1 g object model (no moment asked).
-- HYBRID (this file): within 50 ms of closing, with the can pinned (the simulator holds it),
-  the middle fingertip moves +10.9 mm along palm y (the index, used instead, moves +10.9
-  mm too; the thumb stays within 0.5 mm), MOVER or FULCRUM, grip 6 or 11 N, stiffness 300
-  or 2000 N/m. The pinch line is then 9 deg off palm x and off the centre of mass by 3.5 mm
-  instead of 1 mm: the can's weight moment (12.9 mN m) exceeds the torsion limit at any
-  grip the fingers hold (2 c F = 5.5 mN m at 11 N), it spins 24 deg on release and rests on
-  the palm. With the can placed 1 mm off that walked line instead (centre at palm y 6.5
-  mm), the pair of force-controlled fingers translates 7 mm along palm x within 0.1 s of
-  the release (their common mode is free), the can turns 30 deg and is dropped at 0.75 s.
-  The cause is in the HYBRID law or the fingers' abduction (not this file's).
-- The pen (r 4.5 mm) squeezes out of the pinch 0.15 s after release (HYBRID, 4 N, wrist
-  turned by eq. 3.7), and out of the three-finger HOLD grasp within 0.1 s at 1 or 4 N,
-  palm up: between two fingertip spheres (r 11 mm) a thin cylinder is unstable.
+STATUS: the can's spin runs on the hand and meets its targets (seeds 0-3; `dexhand run
+controlled-pinch`, tests/python/test_controlled_pinch.py). The pen's slide is UNFINISHED:
+the pen leaves the pinch about 0.1 s after release (measured, seed 0: with FULCRUM + MOVER
+the oscillation along the pinch line grows; with two FULCRUMs it is squeezed out along palm
+z, its contact points 0.4 mm apart across the line at 5 N: a thin cylinder between two
+fingertip spheres). What bounded the can before, measured:
+- HOLD (the force distribution) with thumb + middle: the QP is infeasible on every tick, two
+  hard-finger contacts on one line cannot balance a moment about it. Not used.
+- HYBRID thumb + middle: the middle can push at most 5.1 N in that posture within its
+  tendons (hybrid_force_scale), under the can's spin onset. THUMB_INDEX reaches 9.25 N.
+- Two MOVERs leave the pair's common motion along the pinch line free (6 mm drift in
+  0.6 s): the palm -x finger is now the FULCRUM. hybrid_damping 3 N s/m let the can
+  oscillate along the line until dropped: 15 N s/m (HYBRID_DAMPING).
+- The can turned 3 deg onto the palm at the old centre: it is now 60 mm above the palm with
+  its centre of mass toward -y, so that the spin lowers the shorter end over the hand.
+Bullet's twisting friction creeps below its limit (the can turns at 0.02-0.07 rad/s at 1.5
+times the onset grip, at 50 or 300 solver iterations; the fingers' damping on the sensed
+joint rates shakes the can at up to 10 mm/s about a point steady to 0.1 mm): the onset is
+where the spin rate passes ONSET_RATE_RAD_S for good, and its lag behind the predicted onset
+is in closed form (onset_lag).
 
-The grasp: the thumb and the middle fingertip press the object's side from palm -x and +x
-at one palm y (the pinch line, along palm x), the cylinder's axis along palm y
-(initial_grasp.py's placement, two fingers). The index and ring are FREE (straight, clear
-of the object). The controller runs HYBRID (seed 004 eq. 1): both pinch fingers are MOVERs,
-force along the contact normal (the grip, commanded directly) and stiffness along the
-tangents. (The grasp controller's HOLD is not used: its force distribution has hard-finger
+The grasp (PinchPosture): two fingertips (the can: thumb and index; the pen: thumb and
+middle) press the object's side from palm -x and +x at one palm y (the pinch line, along
+palm x), the cylinder's axis along palm y. The other fingers are FREE (straight, clear of
+the object). The controller runs HYBRID (seed 004 eq. 1): the palm -x finger is a FULCRUM
+(stiff, its target grip / K inside the object), the other a MOVER, force along the contact
+normal (the grip, commanded directly) and stiffness along the tangents; the tangential
+targets are lifted by the sag under half the weight. (The grasp controller's HOLD is not used: its force distribution has hard-finger
 contacts, for which two contacts on one line cannot balance a moment about the line, so
 its QP is infeasible for the can's offset weight and it falls back to 1.4 N; and in HOLD
 the three-finger pen squeezes out of the grasp within 0.1 s at any grip, measured.)

@@ -576,8 +576,8 @@ def run_controlled_slip(object: str = "block", desired: str = "slide", pull: flo
 
     if object != "block":
         raise ValueError(f"controlled-slip: only the block is modelled (two flat faces, seed "
-                         f"000 sec. 7.2); got object {object!r} (the can and the pen: not done, "
-                         f"see dexhand.tasks.controlled_pinch)")
+                         f"000 sec. 7.2); got object {object!r} (the can and the pen: dexhand run "
+                         f"controlled-pinch)")
     if desired not in DESIRED:
         raise ValueError(f"controlled-slip: desired must be one of {', '.join(DESIRED)}, "
                          f"got {desired!r}")
