@@ -13,9 +13,10 @@ abduction, which no axis asked for (the law asked -0.55 N m). A FULCRUM pressing
 stiffness (its target 5.5 mm inside the can) walked the same way (+10.96 mm). The law now
 scales its push along the normal to what the tendons can pull (hybrid_force_scale), so the finger
 presses at most ~5.1 N here: a limit of the finger's tendons in this posture, not of the
-law. What is left (about 1 mm) is the command shaper's per-tendon rate limit during the
-first ~12 ms (all tendons rise 4 N/ms alike): with max_tension_rate 40000 N/s the walk is
-0.00 mm (measured 2026-12-15).
+law. What was left (1.0-1.3 mm) was the command shaper's per-tendon rate limit during the
+first ~12 ms (all tendons rose 4 N/ms alike, the abduction extensor's larger step cut
+short); the shaper now scales each finger's change as a whole (command_shaper.hpp) and
+the walk is 0.003 mm, the abduction within 0.006 deg (measured, seed 0, issue 14).
 """
 
 from __future__ import annotations
@@ -91,10 +92,11 @@ def pinch11():
 @pytest.mark.parametrize("role", ["MOVER", "FULCRUM"])
 def test_middle_tip_holds_palm_y_under_an_infeasible_grip(role, pinch11):
     r, _, _ = pinch11 if role == "MOVER" else _pinch(11.0, role)
-    # Before the fix: +10.85 mm (MOVER) and +10.96 mm (FULCRUM), the abduction at its
-    # +20.1 deg limit; after: 1.3 mm, 2.5 deg (measured).
-    assert np.abs(r["dy"]).max() < 2e-3
-    assert np.abs(r["abd"]).max() < 5.0
+    # Before the force scale: +10.85 mm (MOVER) and +10.96 mm (FULCRUM), the abduction at
+    # its +20.1 deg limit; with it and the per-tendon rate limit: 1.3 mm, 2.5 deg; with the
+    # per-finger rate limit: 0.0027 / 0.0029 mm, 0.005 deg (measured). 0.1 mm allowed.
+    assert np.abs(r["dy"]).max() < 1e-4
+    assert np.abs(r["abd"]).max() < 0.5
     assert not r["fault"].any()
 
 

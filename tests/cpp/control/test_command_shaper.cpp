@@ -48,6 +48,44 @@ TEST(CommandShaper, RateAndTendonLimits) {
   EXPECT_TRUE((s.cmd.tension.array() <= s.hand.tension_max().array()).all());
 }
 
+// The rate limit scales a finger's change as a whole (issue 14). From the pretension
+// (zero joint torque) a torque tau_f on one finger asks T = p + |A^-1 tau| per pair; the
+// shaper must command p + s (T - p) with s = step / max|T - p| (closed form), so that
+// finger's joint torque is exactly s tau_f: the same direction, none added. A finger whose
+// change is within the step is left whole, and the other fingers are untouched.
+TEST(CommandShaper, RateLimitScalesAFingerAsAWhole) {
+  Shaper s;
+  const double step = s.config.max_tension_rate * s.config.dt;
+  JointVector tau = JointVector::Zero();
+  tau.segment<4>(4) << 0.05, -0.08, 0.04, 0.02;     // index: far above one step
+  tau.segment<4>(8) << 1e-4, 2e-4, -1e-4, 5e-5;      // middle: within one step
+  TendonVector asked;
+  ASSERT_TRUE(s.allocator.allocate(tau, asked));
+  const TendonVector before = s.cmd.tension;
+  const double change = (asked - before).segment<8>(8).cwiseAbs().maxCoeff();
+  ASSERT_GT(change, 2.0 * step);
+  ASSERT_LT((asked - before).segment<8>(16).cwiseAbs().maxCoeff(), step);
+  bool saturated = true;
+  ASSERT_EQ(shape_command(s.hand, s.config, s.allocator, s.q, tau, s.state, s.cmd, saturated), 0u);
+  EXPECT_FALSE(saturated);
+  const double k = step / change;
+  const Eigen::Matrix<double, 8, 1> expect_index = before.segment<8>(8) + k * (asked - before).segment<8>(8);
+  EXPECT_LT((s.cmd.tension.segment<8>(8) - expect_index).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_NEAR((s.cmd.tension - before).segment<8>(8).cwiseAbs().maxCoeff(), step, 1e-12);
+  EXPECT_LT((s.cmd.joint_torque.segment<4>(4) - k * tau.segment<4>(4)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((s.cmd.tension.segment<8>(16) - asked.segment<8>(16)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((s.cmd.joint_torque.segment<4>(8) - tau.segment<4>(8)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(s.cmd.tension.segment<8>(0), before.segment<8>(0));
+  EXPECT_EQ(s.cmd.tension.segment<8>(24), before.segment<8>(24));
+  // A per-tendon clip would have moved every index tendon that asked more than a step by
+  // exactly a step: a different torque direction (the bug this replaces).
+  const TendonVector per_tendon =
+      asked.array().max(before.array() - step).min(before.array() + step).matrix();
+  const JointVector tau_clip = s.hand.tendon_matrix() * per_tendon;
+  const double cos_clip = tau_clip.segment<4>(4).normalized().dot(tau.segment<4>(4).normalized());
+  EXPECT_LT(cos_clip, 1.0 - 1e-3);
+}
+
 TEST(CommandShaper, JointLimitPushAndNonFiniteTorque) {
   Shaper s;
   s.config.max_tension_rate = 1e9;

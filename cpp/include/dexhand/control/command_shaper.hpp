@@ -28,7 +28,11 @@ JointVector joint_limit_torque(const HandModel& hand, const ControllerConfig& co
 /// \brief Shape \p tau (dim 16, N m) at joint positions \p q into \p command.tension
 /// (dim 32, N) and command.joint_torque = R T:
 ///   tau_j += k_l (lo_j - q_j) below lo_j = q_min,j + 0.05 rad (and symmetrically above),
-///   T = allocate(tau), then |T - T_prev| <= max_tension_rate dt, then T_min <= T <= T_max.
+///   T = allocate(tau); per finger f (tendons 8f..8f+7) T_f = T_prev,f + s_f (T_f - T_prev,f)
+///   with s_f = min(1, max_tension_rate dt / max_k |T_k - T_prev,k|), the one largest s that
+///   keeps every tendon of the finger within the rate limit (so the finger's joint torque
+///   moves along the line from the last command to the one asked: the limit adds no torque
+///   of its own); then T_min <= T <= T_max.
 /// \param[out] saturated some tension was clipped at T_max in the allocation
 /// \return kFaultNonFiniteCommand (and nothing written) if \p tau is not finite, else 0.
 /// @note Real-time safe: no allocation, no locks, no I/O.

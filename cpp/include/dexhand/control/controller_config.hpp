@@ -22,7 +22,7 @@ struct ControllerConfig {
 
   // --- Tendons and command limits
   double pretension = 2.0;           ///< N in every tendon: the safe command
-  double max_tension_rate = 4000.0;  ///< N/s per tendon (rate limit of the command)
+  double max_tension_rate = 4000.0;  ///< N/s, the fastest tendon of a finger (the finger scaled as a whole)
 
   // --- The grasp
   /// Fingers that take part in the grasp, bit f for finger f (thumb 1, index 2,
