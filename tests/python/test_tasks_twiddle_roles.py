@@ -132,8 +132,10 @@ def test_a_bad_role_plan_is_refused(bad):
 GOAL_XFAIL = {
     "block": ("held, no tendon at its limit, but legs reach 18.6-23.4 of 30 deg (RMS 7.0, "
               "off-axis 4.5, estimate 37 deg off): index and middle at the block's friction "
-              "limit (|f_t|/f_n 0.67, mu 0.6) slide along the face; a larger grip is bounded "
-              "by the thumb MCP flexor (38.6 N of 50 at 3 N)"),
+              "limit (|f_t|/f_n 0.67, mu 0.6) slide along the face; traced "
+              "(scripts/twiddle_trace.py): +-1.5-1.8 N of it along palm y, the tips held "
+              "there by their abduction's tendon friction (9.6 mm/rad lever), torsion only "
+              "3.7 mN m; a larger grip is bounded by the thumb MCP flexor (38.6 N of 50 at 3 N)"),
     "cassette": ("held, no tendon at its limit, legs 26.0-27.2 of 30 deg, off-axis 1.33 deg "
                  "(met), but RMS 2.90 deg and the contact estimate 11.7 deg off (the contacts "
                  "slide on the face)"),

@@ -27,8 +27,35 @@ a leg (RMS 7.0 deg, off-axis 4.5): the index and middle are at the block's frict
 (|f_t|/f_n up to 0.67 against mu = 0.6) and slide along the face (-12.6 / +19.0 mm at
 the +30 deg turnaround where a rigid grip moves 4.3 mm), so the contact-line estimate is
 37 deg off. A larger grip is bounded by the tendons: at 3 N the thumb MCP flexor peaks at
-38.6 N and the index/middle abduction extensors at 42.3 / 40.9 N of 50. What resists the
-turn that hard (the inertia asks for under 1 mN m) is not traced yet.
+38.6 N and the index/middle abduction extensors at 42.3 / 40.9 N of 50.
+
+What resists the turn, traced from pybullet's contact forces per tick (scripts/
+twiddle_trace.py, block +-30 deg, one cycle, seed 0, issue 14):
+- torsion: the moment about the axis that no reported contact force explains is Bullet's
+  spinning friction at its bound, +-3.6-3.7 mN m against the sum of c F_n = 3.7 mN m
+  (c = 0.28 mm: tip 0.3 mm x block mu 0.6 + block 0.1 mm x tip mu 1); gravity's moment is
+  under 1.6 mN m, the inertia's under 1.1. Overcoming it takes 0.27 N of tangential force
+  on a 13.5 mm arm: not what saturates the index and middle;
+- what does: friction along palm y. The index and middle carry +-1.5-1.8 N along palm y
+  (outward while |angle| grows, inward while it shrinks) of their mu F_n = 2.0 N, which
+  leaves 0.2-1.6 N along z for the turn. The face's material under them converges
+  R (1 - cos a) along y (1.8 mm at 30 deg) and the tips do not follow: in the grasp
+  posture a tip moves along y only through its abduction, 9.6 mm/rad (the Jacobian's
+  y row is (9.6, 0, 0, 0) mm/rad at q = (0, 48.5, 60.4, 51.6) deg), so the abduction's
+  tendon friction (bound 0.015 N m, sim/actuators.py) holds the tip against 1.56 N along
+  y, and the controller's estimate does not see it (estimated f_y 0.00 N). The tips slide
+  along y, and sliding friction points along the slip.
+- the y friction also turns against the turn: once the contacts are 13-20 mm off the
+  axis along z, r_z f_y of the index and middle cancels most of their r_y f_z (the
+  contacts together give only +4 mN m net, against the torsion's -3.7).
+- tracking palm y instead (lateral_free False) does not free them: the HYBRID law maps a
+  force through the contact point's Jacobian, whose y row for the abduction is nearly
+  zero there, so a -7 N y command asked +0.014 N m of the abduction (the wrong sign, under
+  the tendon friction) and the abduction stayed within 0.5 deg for 1.3 s, then the middle
+  snapped into its +20 deg limit at 11 N (measured, with the per-finger rate limit).
+So the bound is the posture: a placement whose fingers move the tips along y by more than
+9.6 mm/rad, or a joint-level abduction feed-forward of the material points' y, is what
+would lift it; neither is done.
 
 The angle is estimated as seed 004 sec. 5 reads it off the contacts: "the change in the
 angle formed by lines between contact points at f_1 and f_2", here the estimated contact
