@@ -7,7 +7,9 @@ credit card) to over 2.5 cm (a wood block) were successfully and repeatedly rota
 degrees back and forth"): +-30 deg for 3 cycles on block, cassette and card, held, off-axis
 rotation under 3 deg, angle error RMS under 1 deg, the contact-line estimate within 2 deg
 of the true angle (twiddle.TWIDDLE_*). It is not reached on any object: those tests are
-strict xfails with the measured reason (seed 0, period 8 s). The object-level mode does
+strict xfails with the measured reason (seed 0, period 8 s). Block and cassette now reach
+the angle (95 / 91 %) and meet the off-axis bound at the roles' placement; RMS (1.4 deg)
+and the estimate (4.2 / 18 deg) are what is missed. The object-level mode does
 worse there (measured, same runs without roles: block and cassette dropped, SAFE after the
 QP fails, the thumb MCP flexor and abduction extensor at 50 N), so it has no goal test
 here. The other tests check the roles themselves, at +-10 deg."""
@@ -23,7 +25,7 @@ import dexhand
 from dexhand.tasks import run_twiddle
 from dexhand.tasks.twiddle import (TWIDDLE_ESTIMATE_DEG, TWIDDLE_OFF_AXIS_DEG, TWIDDLE_RMS_DEG,
                                    twiddle_summary)
-from dexhand.tasks.twiddle_roles import RolePlan, contact_line_angle
+from dexhand.tasks.twiddle_roles import RolePlan, contact_line_angle, rolling_contact_angle
 
 GOAL_DEG, GOAL_CYCLES, GOAL_PERIOD = 30.0, 3, 8.0
 
@@ -44,10 +46,10 @@ def test_the_roles_run_on_the_hybrid_law(roles10):
 
 def test_the_fulcrum_stays_and_the_mover_and_follower_move_opposite(roles10):
     # Seed 004 sec. 5: "f_2 is stationary throughout the task" (the thumb, measured within
-    # 0.68 mm at seed 0; 1 mm allowed), while the index and middle contacts move along palm
+    # 0.40 mm at seed 0, 0.68 at the other tasks' placement; 1 mm allowed), while the index and middle contacts move along palm
     # z in opposite directions, by about 13.5 mm sin(10 deg) = 2.3 mm each (closed form,
-    # the contacts 13.5 mm either side of the axis; half of that required, they slide too:
-    # measured -1.52 and +3.17 mm).
+    # the contacts 13.5 mm either side of the axis; half of that required, they roll and
+    # slide too: measured -1.68 and +1.59 mm; -1.52 / +3.17 at the other tasks' placement).
     a = roles10.recording.arrays
     t = a["t"]
     i0 = int(np.searchsorted(t, roles10.t_manipulate))
@@ -75,9 +77,10 @@ def test_the_mover_and_follower_push_with_the_grip(roles10):
 
 
 def test_the_roles_track_ten_degrees(roles10):
-    # measured at seed 0: legs +9.27, -0.51, -9.43, +0.64 deg, RMS 0.92 deg, off-axis
-    # 1.03 deg, contact estimate within 1.74 deg: the goal's tolerances (issue 14) hold at
-    # this amplitude, so the summary's targets are all met
+    # measured at seed 0 (twiddle.ROLES_GRASP_CENTER, the rolling contact estimate): legs
+    # +10.7, -0.8, -10.5, +0.7 deg, RMS 0.74 deg, off-axis 0.42 deg, contact estimate within
+    # 0.40 deg (the plain contact line: 3.99): the goal's tolerances (issue 14) hold at this
+    # amplitude, so the summary's targets are all met
     assert roles10.achieved_pos_deg > 8.0 and roles10.achieved_neg_deg < -8.0
     assert roles10.rms_angle_error_deg < TWIDDLE_RMS_DEG
     assert roles10.off_axis_rotation_max_deg < TWIDDLE_OFF_AXIS_DEG
@@ -120,6 +123,35 @@ def test_contact_line_angle_closed_form():
     assert np.allclose(got - got[0], th - th[0], atol=1e-12)
 
 
+def test_rolling_contact_angle_reads_a_turn_of_the_fingertips_material():
+    # Closed form: move only the middle's MCP by dq; the middle tip's material at its
+    # contact moves by J_p dq (v_p = v_c + w x (p - c)), and the line from the index's
+    # contact to the middle's (27 mm along palm y) turns about palm x by
+    # (l x J_p dq) . x / |l|^2. Nothing moves before ``start``, and the index (still) adds
+    # nothing. The same motion split in 50 steps gives the same sum to first order.
+    from dexhand.sim.initial_grasp import three_finger_grasp
+
+    hand = dexhand.utah_mit_hand()
+    pl = three_finger_grasp(hand, dexhand.ObjectModel.bundled("block"))
+    cp = np.asarray(pl.contact_points)
+    n, dq = 51, 1e-3
+    q = np.tile(pl.q, (n, 1))
+    q[:, 9] += np.r_[0.0, np.linspace(dq / 50, dq, 50)]
+    pts = np.tile(cp, (n, 1, 1))
+    got = rolling_contact_angle(hand, q, pts, 1, 2, np.array([1.0, 0.0, 0.0]), start=0)
+    J = np.asarray(hand.fingertip_jacobian("middle", pl.q))
+    off = cp[2] - np.asarray(hand.fingertip_pose("middle", pl.q))[:3, 3]
+    d = (J[:3] - np.cross(off, J[3:].T).T)[:, 1] * dq
+    line = cp[2] - cp[1]
+    line[0] = 0.0
+    expect = np.cross(line, d)[0] / (line @ line)
+    assert abs(expect) > 1e-4                       # a real turn (MCP moves the tip in z)
+    assert got[0] == 0.0
+    assert got[-1] == pytest.approx(expect, rel=1e-3)
+    late = rolling_contact_angle(hand, q, pts, 1, 2, np.array([1.0, 0.0, 0.0]), start=n - 1)
+    assert np.all(late == 0.0)
+
+
 @pytest.mark.parametrize("bad", [dict(mover="thumb"), dict(follower="pinky"), dict(grip=0.0),
                                  dict(stiffness=float("nan")), dict(follower_selection=1.5),
                                  dict(integral_gain=-1.0)])
@@ -130,15 +162,13 @@ def test_a_bad_role_plan_is_refused(bad):
 
 # --- The goal (issue 14, seed 004 sec. 6.2), measured at seed 0, 8 s a cycle: not reached.
 GOAL_XFAIL = {
-    "block": ("held, no tendon at its limit, but legs reach 18.6-23.4 of 30 deg (RMS 7.0, "
-              "off-axis 4.5, estimate 37 deg off): index and middle at the block's friction "
-              "limit (|f_t|/f_n 0.67, mu 0.6) slide along the face; traced "
-              "(scripts/twiddle_trace.py): +-1.5-1.8 N of it along palm y, the tips held "
-              "there by their abduction's tendon friction (9.6 mm/rad lever), torsion only "
-              "3.7 mN m; a larger grip is bounded by the thumb MCP flexor (38.6 N of 50 at 3 N)"),
-    "cassette": ("held, no tendon at its limit, legs 26.0-27.2 of 30 deg, off-axis 1.33 deg "
-                 "(met), but RMS 2.90 deg and the contact estimate 11.7 deg off (the contacts "
-                 "slide on the face)"),
+    "block": ("held, legs +30.2 / -28.5 deg every cycle, off-axis 1.51 deg (met), no tendon at "
+              "its limit (at twiddle.ROLES_GRASP_CENTER), but RMS 1.40 deg (goal 1) and the "
+              "rolling contact estimate 4.18 deg off (goal 2): the contacts slip at each "
+              "turnaround (2.4 deg at the first, +30 deg) and the estimate does not see slip"),
+    "cassette": ("held, legs +29.6 / -27.4 deg every cycle, off-axis 0.97 deg (met), but RMS "
+                 "1.34 deg and the rolling contact estimate 18.4 deg off: slip at the "
+                 "turnarounds adds up over the 3 cycles"),
     "card": ("dropped in HOLD before the roles begin: at 0.19 s the distribution has no "
              "feasible forces (kFaultNoFeasibleForces, SAFE); the card's hold (contacts on one "
              "line, closing.md issue 14) is not this task's to fix"),
@@ -157,3 +187,43 @@ def test_sixty_degrees_three_cycles_with_the_roles_meets_the_goal(object, reques
     assert r.off_axis_rotation_max_deg < TWIDDLE_OFF_AXIS_DEG
     assert r.rms_angle_error_deg < TWIDDLE_RMS_DEG
     assert r.estimate_error_deg < TWIDDLE_ESTIMATE_DEG
+
+
+@pytest.mark.parametrize("object", ["block", "cassette"])
+def test_why_sixty_degrees_slides_the_block_along_palm_y(object):
+    # What bounds the block's +-30 deg (traced with pybullet's contact forces,
+    # scripts/twiddle_trace.py; twiddle_roles module doc). The turn about palm x moves the
+    # face's material under the index and middle along palm y: each converges by
+    # R (1 - cos 30 deg) = 1.8 mm for R = 13.5 mm (closed form). Along palm y a finger
+    # moves its contact point only through its abduction (axis palm z; the flexion joints
+    # move it along y not at all), by the distance from that axis: the point Jacobian
+    # v_p = v_c + w x (p - c) from the model's tip Jacobian and tip radius. For the block
+    # the placed contact lies on the axis (0.0 mm/rad planned, 1.35 / 1.51 mm/rad in the
+    # sim after closing): no abduction within the 20 deg limit follows 1.8 mm, so the
+    # contacts slide along y and the sliding friction points mostly along y (measured
+    # +-1.5-1.8 N of mu F_n = 2.0 N). The cassette's thinner face puts its contacts 8.5 mm
+    # off the axis: 0.21 rad follows 1.8 mm, inside the limit, and it turns further
+    # (26-27 deg against the block's 18-23). A placement that changes this changes this test.
+    from dexhand.sim.initial_grasp import three_finger_grasp
+
+    hand = dexhand.utah_mit_hand()
+    pl = three_finger_grasp(hand, dexhand.ObjectModel.bundled(object))
+    cp = np.asarray(pl.contact_points)
+    R = 0.5 * abs(cp[2, 1] - cp[1, 1])
+    converge = R * (1.0 - np.cos(np.radians(GOAL_DEG)))
+    assert R == pytest.approx(0.0135, abs=1e-3)
+    for k in (1, 2):
+        name = hand.fingers[k]
+        J = np.asarray(hand.fingertip_jacobian(name, pl.q))
+        off = cp[k] - np.asarray(hand.fingertip_pose(name, pl.q))[:3, 3]
+        assert np.linalg.norm(off) == pytest.approx(hand.fingertip_radius(name), rel=0.05)
+        Jp = J[:3] - np.cross(off, J[3:].T).T
+        lever = abs(Jp[1, 0])                                   # m/rad, the abduction
+        assert np.abs(Jp[1, 1:]).max() < 1e-4                   # flexion: no y
+        abd_hi = np.asarray(hand.joint_limits())[1, 4 * k]
+        if object == "block":
+            assert lever < 1e-3                                 # 0.0 mm/rad
+            assert converge > lever * abd_hi + 1e-3             # can not follow by 1 mm
+        else:
+            assert lever == pytest.approx(8.5e-3, abs=1e-3)
+            assert converge / lever < abd_hi                    # 0.21 of 0.35 rad

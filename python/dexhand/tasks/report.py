@@ -140,14 +140,19 @@ TASK_TABLE: str | float | None = "below"
 
 
 def task_simulation(object: str, seed: int, mass: float | None = None,
-                    tension_noise: float | None = None, size: float | None = None):
+                    tension_noise: float | None = None, size: float | None = None,
+                    grasp_center=None):
     """The Simulation a task runs in, with the three plant parameters a sweep varies:
     ``mass`` (kg; the object's mass in pybullet, World.set_object_mass; None: the URDF's)
     and ``tension_noise`` (N; SensorParams.tension_noise_std, the tension sensors' white
     noise; None: its default). The controller keeps the URDF's mass either way. A table
     under the object (TASK_TABLE) catches a drop.
     ``size``: the object's dimensions scaled by this (sim/object_scale.py; None: 1), the
-    grasp placed on the scaled object, the controller keeps the URDF's size."""
+    grasp placed on the scaled object, the controller keeps the URDF's size.
+    ``grasp_center``: where the object's centre is placed (palm frame, m; None: the
+    Simulation's default); the roles twiddle places nearer the palm (twiddle.py). Not in
+    ``task_plant``: a host in another process builds the default placement."""
+    center = {} if grasp_center is None else {"grasp_center": tuple(float(v) for v in grasp_center)}
     import tempfile
 
     from dexhand.sim import SensorParams, Simulation
@@ -166,10 +171,10 @@ def task_simulation(object: str, seed: int, mass: float | None = None,
         # and pybullet's body), and removed after it
         with tempfile.TemporaryDirectory(prefix="dexhand-size-") as d:
             sim = Simulation(object=scaled_object_urdf(object, float(size), d), seed=seed,
-                             sensors=sensors, table=TASK_TABLE)
+                             sensors=sensors, table=TASK_TABLE, **center)
         sim.object_name = f"{object} x{float(size)!r}"  # the recording's metadata
     else:
-        sim = Simulation(object=object, seed=seed, sensors=sensors, table=TASK_TABLE)
+        sim = Simulation(object=object, seed=seed, sensors=sensors, table=TASK_TABLE, **center)
     if mass is not None:
         try:
             sim.world.set_object_mass(sim.object_id, float(mass))

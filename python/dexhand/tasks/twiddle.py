@@ -46,9 +46,20 @@ from .host import TaskTrajectory
 from .registry import PLANT_PARAMS, TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
                      lock_step_config, task_simulation)
-from .twiddle_roles import RolePlan, contact_line_angle
+from .twiddle_roles import RolePlan, contact_line_angle, rolling_contact_angle
 
 FINGERS = ("thumb", "index", "middle")
+
+#: Where the roles twiddle places the object's centre (palm frame, m): 10 mm nearer the
+#: palm than the other tasks' (Simulation's grasp_center x = 0.085). At 0.085 the block's
+#: +x face puts the index and middle contact points on their abduction axes (palm z), so
+#: they cannot move along palm y, where the turn moves the face under them by 1.8 mm at
+#: 30 deg: they slide there and the sliding friction goes along y
+#: (test_tasks_twiddle_roles.py: test_why_sixty_degrees_slides_the_block_along_palm_y).
+#: At 0.075 they are 10 mm off the axes. Measured, block +-30 deg, one 8 s cycle, seed 0:
+#: legs +18.4 / -22.4 -> +30.2 / -28.5 deg, RMS 7.27 -> 1.35 deg, off-axis 2.59 -> 1.51
+#: (0.070: +30.2 / -28.5, RMS 1.25).
+ROLES_GRASP_CENTER = (0.075, -0.0135, 0.075)
 
 
 def back_and_forth(s: float, period: float, cycles: int) -> tuple[float, float, float]:
@@ -144,7 +155,8 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
     axis = np.asarray(axis, dtype=float)
     axis = axis / np.linalg.norm(axis)
     amp = np.radians(angle)
-    sim = task_simulation(object, seed, mass, tension_noise, size)
+    sim = task_simulation(object, seed, mass, tension_noise, size,
+                          grasp_center=ROLES_GRASP_CENTER if roles else None)
     pivot = np.asarray(sim.placement.contact_points[0], dtype=float)  # thumb contact
     plan = plan or RolePlan()
     if config is not None:
@@ -207,8 +219,14 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
     # the tip frames, no slip assumed) read worse (5.7 deg against 2.0 at grip 3 N): the
     # tips slide, 4 mm along z over that cycle.
     cp = a["status_contact_point"]
-    line = contact_line_angle(cp, 1, 2, axis)
-    ang_c = np.degrees(line - line[i0])
+    if roles:
+        # with the fingertips' rolling (twiddle_roles.rolling_contact_angle): at the roles'
+        # placement the line alone reads 7.1 of 10.7 deg (3.99 deg off, +-10 deg, seed 0),
+        # this within 0.40 deg
+        ang_c = np.degrees(rolling_contact_angle(sim.hand, a["q"], cp, 1, 2, axis, i0))
+    else:
+        line = contact_line_angle(cp, 1, 2, axis)
+        ang_c = np.degrees(line - line[i0])
     e = ang[i0:] - ang_ref[i0:]
     # the true angle at the end of each leg (0 -> +amp -> 0 -> -amp -> 0 per cycle)
     legs = 4 * cycles

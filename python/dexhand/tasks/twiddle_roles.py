@@ -20,14 +20,14 @@ its own normal stays in its plane, so the fingertip translates with the contact)
   +-10 deg cycle, measured at seed 0);
 - along palm y the mover and the follower are free (RolePlan.lateral_free).
 
-Measured (seed 0, `run_twiddle(..., roles=True)`): +-10 deg on the block meets every goal
-tolerance (RMS 0.92 deg, off-axis 1.03, estimate within 1.74). At +-30 deg for 3 cycles
-(8 s each) the block is held with no tendon at its limit but reaches only 18.6 to 23.4 deg
-a leg (RMS 7.0 deg, off-axis 4.5): the index and middle are at the block's friction limit
-(|f_t|/f_n up to 0.67 against mu = 0.6) and slide along the face (-12.6 / +19.0 mm at
-the +30 deg turnaround where a rigid grip moves 4.3 mm), so the contact-line estimate is
-37 deg off. A larger grip is bounded by the tendons: at 3 N the thumb MCP flexor peaks at
-38.6 N and the index/middle abduction extensors at 42.3 / 40.9 N of 50.
+Measured (seed 0, `run_twiddle(..., roles=True)`, at twiddle.ROLES_GRASP_CENTER, the
+object 10 mm nearer the palm than the other tasks place it): +-10 deg on the block meets
+every goal tolerance (RMS 0.74 deg, off-axis 0.42, estimate within 0.40). At +-30 deg for
+3 cycles (8 s each) the block is held with no tendon at its limit, legs +30.2 / -28.5 deg
+every cycle, off-axis 1.51 deg, RMS 1.40 deg, estimate 4.18 deg off; the cassette +29.6 /
+-27.4, off-axis 0.97, RMS 1.34, estimate 18.4 (slip at the turnarounds, which the rolling
+estimate does not see, adds up). At the other tasks' placement the block reached only
+18.6-23.4 deg a leg (RMS 7.0 deg): why, below.
 
 What resists the turn, traced from pybullet's contact forces per tick (scripts/
 twiddle_trace.py, block +-30 deg, one cycle, seed 0, issue 14):
@@ -40,11 +40,13 @@ twiddle_trace.py, block +-30 deg, one cycle, seed 0, issue 14):
   (outward while |angle| grows, inward while it shrinks) of their mu F_n = 2.0 N, which
   leaves 0.2-1.6 N along z for the turn. The face's material under them converges
   R (1 - cos a) along y (1.8 mm at 30 deg) and the tips do not follow: in the grasp
-  posture a tip moves along y only through its abduction, 9.6 mm/rad (the Jacobian's
-  y row is (9.6, 0, 0, 0) mm/rad at q = (0, 48.5, 60.4, 51.6) deg), so the abduction's
-  tendon friction (bound 0.015 N m, sim/actuators.py) holds the tip against 1.56 N along
-  y, and the controller's estimate does not see it (estimated f_y 0.00 N). The tips slide
-  along y, and sliding friction points along the slip.
+  posture a finger moves its contact point along y only through its abduction (axis palm
+  z), by the point's distance from that axis: 1.35 / 1.51 mm/rad (the tip centre's is
+  9.6, the 11 mm tip radius back toward the axis; flexion: 0). The y force is held by
+  the joint structure and the abduction's tendon friction (J^T f on the abduction
+  0.017 N m = applied 0.002 + friction bound 0.015, sim/actuators.py), unseen by the
+  controller's estimate (f_y 0.00 N). The tips slide along y, and sliding friction points
+  along the slip.
 - the y friction also turns against the turn: once the contacts are 13-20 mm off the
   axis along z, r_z f_y of the index and middle cancels most of their r_y f_z (the
   contacts together give only +4 mN m net, against the torsion's -3.7).
@@ -53,14 +55,17 @@ twiddle_trace.py, block +-30 deg, one cycle, seed 0, issue 14):
   zero there, so a -7 N y command asked +0.014 N m of the abduction (the wrong sign, under
   the tendon friction) and the abduction stayed within 0.5 deg for 1.3 s, then the middle
   snapped into its +20 deg limit at 11 N (measured, with the per-finger rate limit).
-So the bound is the posture: a placement whose fingers move the tips along y by more than
-9.6 mm/rad, or a joint-level abduction feed-forward of the material points' y, is what
-would lift it; neither is done.
+So the bound was the placement: there the block's contact points lie on the abduction axes
+(0.0 mm/rad planned, 1.35-1.51 in the sim), so nothing the law asks moves them along y.
+The roles' placement (twiddle.ROLES_GRASP_CENTER) puts them 10 mm off those axes: +-30
+deg then reaches +30.2 / -28.5 deg (above).
 
-The angle is estimated as seed 004 sec. 5 reads it off the contacts: "the change in the
-angle formed by lines between contact points at f_1 and f_2", here the estimated contact
-points (ControllerStatus.contact_point) of the mover and the fulcrum, projected on the
-plane normal to the axis (contact_line_angle).
+The angle is estimated as seed 004 sec. 5 reads it off the contacts, "the change in the
+angle formed by lines between contact points", with the fingertips' rolling taken into
+account (rolling_contact_angle: the object's material at the mover's and the follower's
+contacts moved by the fingertips' material there, from the measured joint angles). The
+plain line through the estimated contact points (contact_line_angle) reads the rolling
+as less turn: 3.99 deg off at +-10 deg against 0.40 (block, seed 0).
 """
 
 from __future__ import annotations
@@ -131,6 +136,36 @@ def contact_line_angle(points: np.ndarray, a: int, b: int, axis: np.ndarray) -> 
     e2 = np.cross(axis, e1)
     d = points[:, b] - points[:, a]
     return np.unwrap(np.arctan2(d @ e2, d @ e1))
+
+
+def rolling_contact_angle(hand: dexhand.HandModel, q: np.ndarray, points: np.ndarray, a: int,
+                          b: int, axis: np.ndarray, start: int = 0) -> np.ndarray:
+    """Seed 004 sec. 5 with the fingertips' rolling: the object's turn (rad, per row, 0 up to
+    ``start``) about the unit ``axis``, from the measured joint angles ``q`` (n, 16) and the
+    estimated contact points ``points`` (n, fingers, 3) of fingers ``a`` and ``b``. Without
+    slip the object's material at a contact moves with the fingertip's material there,
+    d_k = J_p(q_k) (q_k+1 - q_k) with J_p the contact point's Jacobian (v_p = v_c + w x
+    (p - c), from the tip Jacobian); the two contacts' relative motion turns the line
+    between them by (l x (d_b - d_a)) . axis / |l|^2, l the line in the plane normal to
+    the axis. The line through the contact points themselves reads the rolling as less
+    turn (they move with the tip centres: 7.1 of 10.7 deg, block +-10 deg roles, seed 0);
+    this one is within 0.40 deg there. Slip is not seen: it adds up."""
+    axis = np.asarray(axis, dtype=float)
+    axis = axis / np.linalg.norm(axis)
+    names = hand.fingers
+    theta = np.zeros(len(q))
+
+    def moved(f: int, k: int) -> np.ndarray:
+        J = np.asarray(hand.fingertip_jacobian(names[f], q[k]))
+        off = points[k, f] - np.asarray(hand.fingertip_pose(names[f], q[k]))[:3, 3]
+        Jp = J[:3] - np.cross(off, J[3:].T).T
+        return Jp @ (q[k + 1, 4 * f:4 * f + 4] - q[k, 4 * f:4 * f + 4])
+
+    for k in range(start, len(q) - 1):
+        line = points[k, b] - points[k, a]
+        line = line - (line @ axis) * axis
+        theta[k + 1] = theta[k] + np.cross(line, moved(b, k) - moved(a, k)) @ axis / (line @ line)
+    return theta
 
 
 class TwiddleRoles:
