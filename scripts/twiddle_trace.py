@@ -14,7 +14,9 @@ Prints, over MANIPULATE:
   and the tendon-friction bound of that joint (sim/actuators.py).
 
 Usage: .venv/bin/python scripts/twiddle_trace.py [--object block] [--angle 30]
-       [--cycles 1] [--no-lateral-free]
+       [--cycles 1] [--no-lateral-free] [--tasks-placement]
+--tasks-placement: the other tasks' placement instead of twiddle.ROLES_GRASP_CENTER (where
+the block's contacts lie on the abduction axes: the issue-14 numbers in twiddle_roles.py).
 """
 
 from __future__ import annotations
@@ -37,7 +39,10 @@ def main() -> None:
     ap.add_argument("--cycles", type=int, default=1)
     ap.add_argument("--period", type=float, default=8.0)
     ap.add_argument("--no-lateral-free", action="store_true")
+    ap.add_argument("--tasks-placement", action="store_true")
     a = ap.parse_args()
+    if a.tasks_placement:
+        tw.ROLES_GRASP_CENTER = None
     log, meta = [], {}
 
     def traced(sim, ctrl, plan, axis, amp, period, cycles, duration, progress=False):

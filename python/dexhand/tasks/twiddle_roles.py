@@ -30,7 +30,7 @@ estimate does not see, adds up). At the other tasks' placement the block reached
 18.6-23.4 deg a leg (RMS 7.0 deg): why, below.
 
 What resists the turn, traced from pybullet's contact forces per tick (scripts/
-twiddle_trace.py, block +-30 deg, one cycle, seed 0, issue 14):
+twiddle_trace.py --tasks-placement, block +-30 deg, one cycle, seed 0, issue 14):
 - torsion: the moment about the axis that no reported contact force explains is Bullet's
   spinning friction at its bound, +-3.6-3.7 mN m against the sum of c F_n = 3.7 mN m
   (c = 0.28 mm: tip 0.3 mm x block mu 0.6 + block 0.1 mm x tip mu 1); gravity's moment is
