@@ -169,9 +169,9 @@ GOAL_XFAIL = {
     "cassette": ("held, legs +29.6 / -27.4 deg every cycle, off-axis 0.97 deg (met), but RMS "
                  "1.34 deg and the rolling contact estimate 18.4 deg off: slip at the "
                  "turnarounds adds up over the 3 cycles"),
-    "card": ("dropped in HOLD before the roles begin: at 0.19 s the distribution has no "
-             "feasible forces (kFaultNoFeasibleForces, SAFE); the card's hold (contacts on one "
-             "line, closing.md issue 14) is not this task's to fix"),
+    "card": ("dropped 0.1 s into the roles (SAFE from 0.63 s, 494 QP failures; at the other "
+             "tasks' placement in HOLD at 0.19 s with no feasible forces): the card's hold "
+             "(contacts on one line, closing.md issue 14) is not met"),
 }
 
 

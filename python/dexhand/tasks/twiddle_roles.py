@@ -164,7 +164,10 @@ def rolling_contact_angle(hand: dexhand.HandModel, q: np.ndarray, points: np.nda
     for k in range(start, len(q) - 1):
         line = points[k, b] - points[k, a]
         line = line - (line @ axis) * axis
-        theta[k + 1] = theta[k] + np.cross(line, moved(b, k) - moved(a, k)) @ axis / (line @ line)
+        l2 = line @ line
+        turn = np.cross(line, moved(b, k) - moved(a, k)) @ axis / l2 if l2 > 1e-10 else np.nan
+        # no line (contacts lost, the object dropped): the estimate stops where it was
+        theta[k + 1] = theta[k] + (turn if np.isfinite(turn) else 0.0)
     return theta
 
 
