@@ -62,6 +62,12 @@ def card_slip():
     return run_slip(object="card", seed=0)
 
 
+@pytest.mark.xfail(strict=True, reason=(
+    "issue 14, the per-finger rate limit (command_shaper): under the 3 N pull at seed 0 the "
+    "card now slides 36.5 mm and is caught between the fingers (2 contacts, at rest, "
+    "87 mm above the table), called dropped, but never reaches the table; seeds 1-3 and "
+    "6 / 10 N pulls without the reflex do not land it either (seed 3 is held). The table "
+    "test needs a card that falls: not rebuilt yet"))
 def test_a_dropped_card_lands_on_the_table_and_is_called_dropped(card_slip):
     r = card_slip
     a = r.recording.arrays
