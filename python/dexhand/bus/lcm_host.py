@@ -262,6 +262,8 @@ class LcmHost:
                             ("size", "--size"), ("placer", "--placer")):
                 if plant.get(k) is not None:
                     extra += [flag, repr(float(plant[k]))]
+            if plant.get("grasp_center") is not None:
+                extra += ["--grasp-center", ",".join(repr(float(x)) for x in plant["grasp_center"])]
             if plant.get("open_hand") is not None:
                 extra += ["--open-hand", ",".join(repr(float(x)) for x in plant["open_hand"])]
             simp = procs.start_sim(self.url, duration=duration, log=sim_log, extra=extra)

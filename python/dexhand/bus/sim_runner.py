@@ -104,6 +104,9 @@ def main(argv=None) -> int:
                    help="--task-plant: tension sensors' noise std (N)")
     p.add_argument("--size", type=float, default=None,
                    help="--task-plant: the object's dimensions scaled by this")
+    p.add_argument("--grasp-center", default=None, metavar="X,Y,Z",
+                   help="--task-plant: the object's centre in the palm frame (m; default the "
+                        "Simulation's), e.g. the roles twiddle's twiddle.ROLES_GRASP_CENTER")
     p.add_argument("--open-hand", default=None, metavar="THUMB,FINGERS",
                    help="--task-plant: the hand open around the object, the thumb's tip THUMB m "
                         "and index and middle FINGERS m from it (tasks/grasp_reflex.py "
@@ -116,8 +119,17 @@ def main(argv=None) -> int:
                    help="JSON list of wrenches on the object (sim_runner.disturbances_to_json)")
     args = p.parse_args(argv)
     args.lcm = True
-    if (args.open_hand is not None or args.placer is not None) and not args.task_plant:
-        raise SystemExit("--open-hand and --placer go with --task-plant")
+    if (args.open_hand is not None or args.placer is not None
+            or args.grasp_center is not None) and not args.task_plant:
+        raise SystemExit("--open-hand, --placer and --grasp-center go with --task-plant")
+    center = None
+    if args.grasp_center is not None:
+        try:
+            center = tuple(float(x) for x in args.grasp_center.split(","))
+        except ValueError:
+            center = ()
+        if len(center) != 3 or not all(math.isfinite(v) for v in center):
+            raise SystemExit(f"--grasp-center expects X,Y,Z (m, finite), got {args.grasp_center!r}")
     if args.placer is not None and args.open_hand is None:
         raise SystemExit("--placer goes with --open-hand")
     if args.pull is None and not args.task_plant and args.disturbances is None:
@@ -144,7 +156,8 @@ def main(argv=None) -> int:
                 raise SystemExit(f"{flag} must be a finite number >= 0, got {v}")
         from dexhand.tasks.report import task_simulation
 
-        sim = task_simulation(obj, args.seed, args.mass, args.tension_noise, args.size)
+        sim = task_simulation(obj, args.seed, args.mass, args.tension_noise, args.size,
+                              grasp_center=center)
         if args.open_hand is not None:
             placer = open_hand(sim, args)
     else:

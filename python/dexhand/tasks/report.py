@@ -150,8 +150,8 @@ def task_simulation(object: str, seed: int, mass: float | None = None,
     ``size``: the object's dimensions scaled by this (sim/object_scale.py; None: 1), the
     grasp placed on the scaled object, the controller keeps the URDF's size.
     ``grasp_center``: where the object's centre is placed (palm frame, m; None: the
-    Simulation's default); the roles twiddle places nearer the palm (twiddle.py). Not in
-    ``task_plant``: a host in another process builds the default placement."""
+    Simulation's default); the roles twiddle places nearer the palm (twiddle.py); in
+    ``task_plant`` so that a host in another process builds the same placement."""
     center = {} if grasp_center is None else {"grasp_center": tuple(float(v) for v in grasp_center)}
     import tempfile
 
@@ -184,7 +184,8 @@ def task_simulation(object: str, seed: int, mass: float | None = None,
         sim.object_mass = float(mass)
     # What a host in another process needs to build the same plant (bus/lcm_host.py).
     sim.task_plant = {"object": object, "seed": seed, "mass": mass,
-                      "tension_noise": tension_noise, "size": size, "table": TASK_TABLE}
+                      "tension_noise": tension_noise, "size": size, "table": TASK_TABLE,
+                      "grasp_center": center.get("grasp_center")}
     return sim
 
 
