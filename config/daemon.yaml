@@ -122,6 +122,12 @@ controller:
   hybrid_damping: 3.0
   # HYBRID: proportional gain on the force error (stable below 2); [0, 2)
   hybrid_force_gain: 0.5
+  # HYBRID joint tasks (seed 001 P/T-fingers): stiffness of the position-controlled joints; [0, 100] N m/rad
+  joint_hold_kp: 0.3
+  # HYBRID joint tasks: damping of the position-controlled joints; [0, 10] N m s/rad
+  joint_hold_kd: 0.001
+  # HYBRID joint tasks: viscous damping of the torque-controlled joints; [0, 10] N m s/rad
+  joint_torque_damping: 0.0
   # --- Input checks
   # a state older than this is stale: safe command (>= dt); (0, 1] s
   stale_after: 0.02

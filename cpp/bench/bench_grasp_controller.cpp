@@ -8,6 +8,7 @@
 // Run: build/cpp/bench/bench_grasp_controller
 #include <algorithm>
 #include <chrono>
+#include <string>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -95,6 +96,71 @@ void BM_StepManipulate4Contacts(benchmark::State& state) {
   state.counters["tendon_rows_dropped_ticks"] = static_cast<double>(ctrl.status().tendon_rows_dropped_ticks);
 }
 BENCHMARK(BM_StepManipulate4Contacts)->ArgName("tendon_rows")->Arg(1)->Arg(2)->Arg(0)->Iterations(20000)->Unit(benchmark::kMicrosecond);
+
+// Issue 17: the enveloping path, HYBRID with every finger on a joint task (seed 001's P/T
+// joints) and range(0) link contacts whose forces step() estimates from the tensions
+// (0: none configured; 4: two per T-finger, as the envelop task; 8: four links on two
+// fingers). The difference between the arguments is the LinkContactForceEstimator's cost.
+void BM_StepEnvelopJointTasks(benchmark::State& state) {
+  const HandModel hand = HandModel::from_urdf(HandModel::default_urdf_path());
+  JointVector q0;
+  q0 << 0.049, 0.952, 0.578, 0.866, -0.154, 0.079, 1.576, 0.549, -0.024, 0.905, 0.309, 1.277,
+      -0.031, 0.447, 1.401, 1.257;
+  const std::vector<int> fingers{0, 1, 2, 3};
+  Eigen::Isometry3d pose0;
+  const ObjectModel sphere = testing::sphere_through_fingertips(hand, q0, fingers, pose0);
+  ControllerConfig cfg;
+  GraspController ctrl(hand, sphere, cfg);
+  std::vector<LinkContactSpec> all;
+  for (const char* f : {"index", "ring"}) {
+    for (const char* l : {"_proximal", "_middle", "_distal", "_tip"}) {
+      all.push_back({std::string(f) + l, Eigen::Vector3d(0.015, 0.0, -0.006), Eigen::Vector3d(0.0, 0.0, -1.0)});
+    }
+  }
+  std::vector<LinkContactSpec> use;
+  if (state.range(0) == 4) use = {all[1], all[2], all[5], all[6]};
+  if (state.range(0) == 8) use = all;
+  if (!use.empty()) ctrl.configure_link_contacts(use);
+  ctrl.set_mode(Mode::kHybrid);
+  for (int f = 0; f < kNumFingers; ++f) {
+    JointTask task;
+    task.position = q0.segment<kJointsPerFinger>(kJointsPerFinger * f);
+    if (f == 1 || f == 3) {
+      task.selection << 1.0, 0.0, 0.0, 0.0;
+      task.torque << 0.0, 0.03, 0.02, 0.01;
+    }
+    ctrl.set_finger_joint_task(f, task);
+  }
+  testing::RigidGraspPlant plant(hand, sphere, fingers, q0, pose0);
+  TendonVector tension = testing::squeeze_tensions(hand, sphere, pose0, q0, fingers, 1.5);
+  double t = 0.0;
+  std::int64_t seq = 0, faults = 0;
+  for (int k = 0; k < 100; ++k) {
+    tension = ctrl.step(plant.hand_state(t, seq++, tension), plant.object_state(t), t).tension;
+    plant.step(hand.tendon_matrix() * tension, 1e-3);
+    t += 1e-3;
+  }
+  std::vector<double> total, model;
+  for (auto _ : state) {
+    const HandState s = plant.hand_state(t, seq++, tension);
+    const ObjectState o = plant.object_state(t);
+    const auto t0 = std::chrono::steady_clock::now();
+    const HandCommand& cmd = ctrl.step(s, o, t);
+    total.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    benchmark::DoNotOptimize(cmd.tension);
+    model.push_back(ctrl.status().stage_us[0]);
+    faults += ctrl.status().faults != 0;
+    tension = cmd.tension;
+    plant.step(hand.tendon_matrix() * tension, 1e-3);
+    t += 1e-3;
+  }
+  state.counters["p50_us"] = percentile(total, 0.5);
+  state.counters["p99_us"] = percentile(total, 0.99);
+  state.counters["model_contacts_estimate_p50_us"] = percentile(model, 0.5);
+  state.counters["faulted_ticks"] = static_cast<double>(faults);
+  state.counters["link_contacts"] = static_cast<double>(ctrl.status().num_link_contacts);
+}
+BENCHMARK(BM_StepEnvelopJointTasks)->ArgName("link_contacts")->Arg(0)->Arg(4)->Arg(8)->Iterations(20000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

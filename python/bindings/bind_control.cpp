@@ -352,7 +352,32 @@ void bind_control(py::module_& m) {
         std::array<bool, kNumFingers> b{};
         for (int f = 0; f < kNumFingers; ++f) b[f] = s.contacts[f].near_singular;
         return b;
-      });
+      })
+      .def_readonly("num_link_contacts", &ControllerStatus::num_link_contacts,
+                    "contacts of GraspController.configure_link_contacts")
+      .def_property_readonly("link_contact_force", [](const ControllerStatus& s) {
+        Eigen::MatrixXd m(s.num_link_contacts, 3);
+        for (int i = 0; i < s.num_link_contacts; ++i) m.row(i) = s.link_contacts[i].force;
+        return m;
+      }, "link contacts' forces on the object from the measured tensions, palm frame (n x 3, N)")
+      .def_property_readonly("link_contact_point", [](const ControllerStatus& s) {
+        Eigen::MatrixXd m(s.num_link_contacts, 3);
+        for (int i = 0; i < s.num_link_contacts; ++i) m.row(i) = s.link_contacts[i].point;
+        return m;
+      }, "link contacts' points, palm frame (n x 3, m)")
+      .def_property_readonly("link_contact_normal", [](const ControllerStatus& s) {
+        Eigen::MatrixXd m(s.num_link_contacts, 3);
+        for (int i = 0; i < s.num_link_contacts; ++i) m.row(i) = s.link_contacts[i].normal;
+        return m;
+      }, "link contacts' normals into the object, palm frame (n x 3)")
+      .def_property_readonly("link_contact_finger", [](const ControllerStatus& s) {
+        std::vector<int> v(static_cast<std::size_t>(s.num_link_contacts));
+        for (int i = 0; i < s.num_link_contacts; ++i) v[static_cast<std::size_t>(i)] = s.link_contacts[i].finger;
+        return v;
+      }, "link contacts' fingers (model order)")
+      .def_property_readonly("link_torque_residual", [](const ControllerStatus& s) {
+        return Eigen::Matrix<double, kNumFingers, 1>(s.link_torque_residual.data());
+      }, "per finger |sum J_i^T f_i - tau_ext| of the link-contact estimate (N m)");
 
   // The Python controller keeps its hand alive (shared_ptr) for its lifetime.
   py::class_<PyController>(m, "GraspController", R"pbdoc(
@@ -403,6 +428,48 @@ void bind_control(py::module_& m) {
            py::arg("position") = Eigen::Vector3d::Zero(), py::arg("force") = Eigen::Vector3d::Zero(),
            "HYBRID: role, selection diagonal in [n, t, o] (default: the role's), fingertip target "
            "(palm frame, m) and force target (task frame, N).")
+      .def("set_finger_joint_task",
+           [](PyController& p, const std::string& finger, const Eigen::Vector4d& selection,
+              const Eigen::Vector4d& position, const Eigen::Vector4d& torque) {
+             const int f = p.hand->finger_index(finger);
+             JointTask t;
+             t.selection = selection;
+             t.position = position;
+             t.torque = torque;
+             if (!p.ctrl->set_finger_joint_task(f, t)) {
+               throw std::invalid_argument("set_finger_joint_task(" + finger +
+                                           "): selection must be in [0, 1], all values finite");
+             }
+           },
+           py::arg("finger"), py::arg("selection") = Eigen::Vector4d::Ones(),
+           py::arg("position") = Eigen::Vector4d::Zero(), py::arg("torque") = Eigen::Vector4d::Zero(),
+           "HYBRID: command the finger on its joints (seed 001 P/T-fingers) until the next "
+           "set_finger_task on it: per joint (abduction, mcp, pip, dip) selection 1 = held at "
+           "position (rad), 0 = torque (N m) beyond gravity and C qd.")
+      .def("configure_link_contacts",
+           [](PyController& p, const std::vector<LinkContactSpec>& contacts, double friction_weight,
+              double normal_weight, double filter_hz) {
+             LinkContactForceEstimatorConfig c;
+             c.friction_weight = friction_weight;
+             c.normal_weight = normal_weight;
+             c.filter_hz = filter_hz;
+             p.ctrl->configure_link_contacts(contacts, c);
+           },
+           py::arg("contacts"), py::arg("friction_weight") = LinkContactForceEstimatorConfig{}.friction_weight,
+           py::arg("normal_weight") = LinkContactForceEstimatorConfig{}.normal_weight,
+           py::arg("filter_hz") = 0.0,
+           "Contacts on any finger link (LinkContactSpec) whose forces step() estimates from the "
+           "measured tensions every tick (status().link_contact_force); [] removes them. Not "
+           "real-time (it allocates): call it between ticks.")
+      .def("set_link_contact",
+           [](PyController& p, int i, const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {
+             if (!p.ctrl->set_link_contact(i, point, normal)) {
+               throw std::invalid_argument("set_link_contact: no link contact " + std::to_string(i) +
+                                           ", or not a finite point and a unit normal");
+             }
+           },
+           py::arg("i"), py::arg("point_in_link"), py::arg("normal_in_link"),
+           "Move link contact i on its link (link frame, m; unit normal).")
       .def("clear_slip_events", [](PyController& p) { p.ctrl->clear_slip_events(); })
       .def_property_readonly("num_slip_events", [](const PyController& p) { return p.ctrl->slip_reflex().num_events(); },
                              "How many slip_events() would return (a cheap check per tick).")

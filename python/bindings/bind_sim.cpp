@@ -19,6 +19,7 @@
 #include "dexhand/sim/lcm_hand_host.hpp"
 #include "dexhand/sim/lock_step_loop.hpp"
 #include "dexhand/sim/object_trajectory.hpp"
+#include "dexhand/sim/physics_tick.hpp"
 #include "dexhand/sim/pybullet_physics.hpp"
 #include "dexhand/sim/sim_parameters.hpp"
 #include "dexhand/sim/simulated_hand.hpp"
@@ -189,6 +190,10 @@ void bind_sim(py::module_& m) {
                              "The plugin still holds the physics client")
       .def("set_bodies", &PybulletPhysics::set_bodies, py::arg("hand"), py::arg("q_index"), py::arg("u_index"),
            py::arg("object"))
+      .def("set_extra_objects", &PybulletPhysics::set_extra_objects, py::arg("bodies"),
+           "The objects beside the loop object whose truth the loop reads too "
+           "(SimulatedHand.set_extra_objects), in the plant's order")
+      .def_property_readonly("extra_objects", &PybulletPhysics::extra_objects)
       .def("joint_states",
            [](const PybulletPhysics& pb) {
              JointVector q, qd;
@@ -266,6 +271,14 @@ void bind_sim(py::module_& m) {
       "The simulator's contact summary per link of body A (rows: base, then link 0..n-1) of "
       "getContactPoints rows (n, 24; contact_rows()) whose body B is body_b (-1: any), world "
       "frame: force on B, normal_force, count, point (on A), normal (into B).");
+  m.def("object_pair_index", [](int i, int j, int num_objects) {
+        if (!(0 <= i && i < j && j < num_objects)) {
+          throw py::value_error("object_pair_index: need 0 <= i < j < num_objects, got i = " + std::to_string(i) +
+                                ", j = " + std::to_string(j) + ", num_objects = " + std::to_string(num_objects));
+        }
+        return sim::object_pair_index(i, j, num_objects);
+      }, py::arg("i"), py::arg("j"), py::arg("num_objects"),
+      "Row of object pair (i, j) in the object_contact_* channels: (0, 1), (0, 2), .., (1, 2), ...");
   m.def("actuator_parameters", [] { return parameter_dicts(sim::actuator_parameters()); },
         "The parameter table of the simulator's ActuatorParams: one dict per field (name, lo, hi, "
         "hi_closed, unit, doc, range), the ranges SimulatedHand and ActuatorParams.check() apply.");
@@ -342,6 +355,10 @@ void bind_sim(py::module_& m) {
                if (contacts) n = std::min(pb.contact_points(cps.data(), kMaxContacts), kMaxContacts);
              }
              h.sense(tick, t, q, qd, pos, orn, v, w, cps.data(), n);
+             if (h.num_extra_objects() > 0) {
+               std::vector<ContactPoint> buffer;  // the extra objects' truth: off the C++ loops' path
+               sim::sense_extra_objects(pb, h, contacts, buffer);
+             }
              return py::make_tuple(h.hand_state(), h.object_state());
            },
            py::arg("pybullet"), py::arg("tick"), py::arg("t"), py::arg("contacts"),
@@ -368,9 +385,49 @@ void bind_sim(py::module_& m) {
              d["contact_count"] = numbers(t.contacts.count);
              d["contact_point"] = rows_of(t.contacts.point);
              for (const auto& item : link_contacts_dict(t.link_contacts, "contact_link_")) d[item.first] = item.second;
+             if (!t.extra_objects.empty()) {
+               py::list extra, pairs;
+               for (const auto& e : t.extra_objects) {
+                 py::dict x = link_contacts_dict(e.link_contacts, "contact_link_");
+                 x["position"] = e.position;
+                 x["quaternion"] = e.quaternion;
+                 x["linear_velocity"] = e.linear_velocity;
+                 x["angular_velocity"] = e.angular_velocity;
+                 extra.append(x);
+               }
+               for (const auto& c : t.object_contacts) pairs.append(link_contacts_dict(c, ""));
+               d["extra_objects"] = extra;
+               d["object_contacts"] = pairs;
+             }
              return d;
            },
            "The truth of the last sense(), palm frame, as numpy arrays.")
+      .def("set_extra_objects", &SimulatedHand::set_extra_objects, py::arg("count"),
+           "Record this many objects beside the loop object (object 0): their truth per tick "
+           "(extra_object_*, extra_contact_link_*, object_contact_* channels); before the first tick.")
+      .def_property_readonly("num_extra_objects", &SimulatedHand::num_extra_objects)
+      .def("sense_extra_object",
+           [](SimulatedHand& h, int k, const Eigen::Vector3d& position, const Eigen::Vector4d& quaternion_xyzw,
+              const Eigen::Vector3d& linear_velocity, const Eigen::Vector3d& angular_velocity,
+              const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& contacts) {
+             std::array<ContactPoint, kMaxContacts> cps;
+             const int n = read_contact_rows(contacts, cps);
+             h.sense_extra_object(k, position, quaternion_xyzw, linear_velocity, angular_velocity, cps.data(), n);
+           },
+           py::arg("k"), py::arg("position"), py::arg("quaternion_xyzw"), py::arg("linear_velocity"),
+           py::arg("angular_velocity"), py::arg("contacts"),
+           "After sense: extra object k's base pose and twist (world) and getContactPoints(hand, "
+           "object k)'s rows (n, 24), as sense takes them.")
+      .def("sense_object_pair",
+           [](SimulatedHand& h, int pair,
+              const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& contacts) {
+             std::array<ContactPoint, kMaxContacts> cps;
+             const int n = read_contact_rows(contacts, cps);
+             h.sense_object_pair(pair, cps.data(), n);
+           },
+           py::arg("pair"), py::arg("contacts"),
+           "After sense: getContactPoints(object i, object j)'s rows for pair (i, j) "
+           "(object_pair_index; object 0 the loop object).")
       .def("record_status", &SimulatedHand::record_status, py::arg("status"))
       .def("actuate_command",
            [](SimulatedHand& h, const HandCommand& c, const py::handle& force, const py::handle& torque) {

@@ -69,6 +69,7 @@ def test_plant_matches_the_numpy_models_tick_by_tick(seed):
     mc = MotionCapture(sensors, r_mocap)
     act = TendonActuators(hand, actuators)
     lower, upper = (np.asarray(a) for a in hand.joint_limits())
+    R = np.asarray(hand.tendon_matrix())
     friction = None
     Rw = quat_to_matrix(wxyz_to_xyzw(wrist_q))
     for k, cmd in enumerate(cmds):
@@ -100,8 +101,17 @@ def test_plant_matches_the_numpy_models_tick_by_tick(seed):
         free = (q_true > lower + 1e-4) & (q_true < upper - 1e-4)
         tau = tau + friction.torque(qd_true, bound * free)
         np.testing.assert_allclose(taus[k], tau, rtol=1e-9, atol=1e-12, err_msg=f"tau, tick {k}")
+        # The row records the torque pybullet was given for this tick's step (issue 17),
+        # bit for bit; joint_torque_true is R T of the tensions read at t, which differs by
+        # the actuators' advance, the damping and the friction.
+        np.testing.assert_array_equal(rec.joint_torque_applied[k], taus[k], err_msg=f"tick {k}")
+        np.testing.assert_allclose(rec.joint_torque_true[k], R @ rec.tendon_tension_true[k],
+                                   rtol=0, atol=1e-12)
         if k + 1 < len(cmds):
             np.testing.assert_allclose(rec.joint_friction[k + 1], bound, rtol=1e-12)
+    # The friction and damping are what set the two apart (measured: up to the bound).
+    gap = np.abs(rec.joint_torque_applied - rec.joint_torque_true).max()
+    assert gap > 1e-3, gap
     # The truth itself, transformed to the palm frame, against pybullet's world-frame state
     # of the last tick (read independently here).
     assert act.counters.nonfinite == 1 and act.counters.negative == 1 and act.counters.above_max == 1

@@ -165,6 +165,10 @@ def tendon():
 def test_through_the_tendons_the_sphere_still_moves_toward_the_wrist(tendon):
     r = tendon
     assert r.plant == "tendon" and r.tendon_clipped_ticks == 0
+    # The real-time controller ran every tick (HYBRID joint tasks): no input rejected, no
+    # safe command, its step() timed.
+    assert r.controller_safe_ticks == 0 and r.controller_rejected_inputs == 0
+    assert np.isfinite(r.compute_us_p50) and r.compute_us_p99 >= r.compute_us_p50
     assert r.picked and r.in_torque_set and r.theorem2_holds and r.theorem2_holds_with_gravity
     assert {"index_middle", "ring_middle"} <= set(r.contact_links) and r.contacts_inner_links == 2
     # Measured at seed 0: held, 4.2 mm toward the wrist, 0.2 degrees off.

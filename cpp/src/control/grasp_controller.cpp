@@ -105,6 +105,7 @@ void GraspController::reset() noexcept {
   data_.internal_force.reset();
   data_.fallback_mask = 0;
   estimator_.reset();
+  if (link_estimator_) link_estimator_->reset();
   tracker_.reset();
   slip_.reset(data_.grip_nominal);
 }
@@ -150,7 +151,36 @@ bool GraspController::set_finger_task(int finger, FingerRole role, const Eigen::
   t.selection[finger] = selection;
   t.position[finger] = position;
   t.force[finger] = force;
+  t.on_joints[finger] = false;
   return true;
+}
+
+bool GraspController::set_finger_joint_task(int finger, const JointTask& task) noexcept {
+  if (finger < 0 || finger >= kNumFingers || !task.selection.allFinite() ||
+      !task.position.allFinite() || !task.torque.allFinite() ||
+      (task.selection.array() < 0.0).any() || (task.selection.array() > 1.0).any()) {
+    return false;
+  }
+  data_.hybrid.joint[finger] = task;
+  data_.hybrid.on_joints[finger] = true;
+  return true;
+}
+
+void GraspController::configure_link_contacts(const std::vector<LinkContactSpec>& contacts,
+                                              const LinkContactForceEstimatorConfig& config) {
+  if (contacts.empty()) {
+    link_estimator_.reset();
+  } else {
+    LinkContactForceEstimatorConfig c = config;
+    c.dt = config_.dt;
+    link_estimator_ = std::make_unique<LinkContactForceEstimator>(hand_, contacts, c);
+  }
+  status_.num_link_contacts = 0;
+}
+
+bool GraspController::set_link_contact(int i, const Eigen::Vector3d& point_in_link,
+                                       const Eigen::Vector3d& normal_in_link) noexcept {
+  return link_estimator_ && link_estimator_->set_contact(i, point_in_link, normal_in_link);
 }
 
 // ---------------------------------------------------------------- the safe command
@@ -198,6 +228,8 @@ void GraspController::measure(const HandState& s, const ObjectState& o, double t
     ctx.force[f] = estimator_.force(f);
     ctx.near_singular[f] = estimator_.near_singular(f);
   }
+  // Seed 001 eq. 2 on any link: the external torque R T - (g + C qd) at this tick's q.
+  if (link_estimator_) link_estimator_->update(ctx.q, s.tension, d.gravity + d.coriolis);
   tracker_.update(ctx.contact, ctx.force);
   for (int f = 0; f < kNumFingers; ++f) {
     ctx.in_contact[f] = tracker_.in_contact(f);
@@ -342,6 +374,17 @@ void GraspController::report() noexcept {
     c.slip_ratio = SlipReflex::slip_ratio(c.force, c.normal);
     c.near_singular = estimator_.near_singular(f);
   }
+  if (!link_estimator_) return;
+  const LinkContactForceEstimator& e = *link_estimator_;
+  status_.num_link_contacts = e.num_contacts();
+  for (int i = 0; i < e.num_contacts(); ++i) {
+    LinkContactStatus& c = status_.link_contacts[i];
+    c.finger = e.finger(i);
+    c.point = e.point(i);
+    c.normal = e.normal(i);
+    c.force = e.force(i);
+  }
+  for (int f = 0; f < kNumFingers; ++f) status_.link_torque_residual[f] = e.torque_residual(f);
 }
 
 const HandCommand& GraspController::step(const HandState& state, const ObjectState& object,

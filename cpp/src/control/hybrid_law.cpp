@@ -40,6 +40,10 @@ double hybrid_force_scale(const TendonAllocator& allocator, int f, const FingerV
 void hybrid_law(const TickContext& ctx, const ControllerConfig& config, const JointVector& posture,
                 HybridTasks& tasks, LawOutput& out, const TendonAllocator* allocator) noexcept {
   for (int f = 0; f < kNumFingers; ++f) {
+    if (tasks.on_joints[f]) {
+      joint_task_law(ctx, config, f, tasks.joint[f], out);
+      continue;
+    }
     if (tasks.role[f] == FingerRole::kFree) {
       free_finger_law(ctx, config, f, posture, out);
       continue;

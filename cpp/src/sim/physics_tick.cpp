@@ -17,6 +17,36 @@ void sense_physics(const PybulletPhysics& physics, SimulatedHand& plant, std::in
     if (contacts) nc = std::min(physics.contact_points(buffer.data(), kMaxPhysicsContacts), kMaxPhysicsContacts);
   }
   plant.sense(tick, t, q, qd, pos, orn, v, w, buffer.data(), nc);
+  sense_extra_objects(physics, plant, contacts, buffer);
+}
+
+void sense_extra_objects(const PybulletPhysics& physics, SimulatedHand& plant, bool contacts,
+                         std::vector<ContactPoint>& buffer) {
+  const std::vector<int>& extra = physics.extra_objects();
+  const int m = std::min(static_cast<int>(extra.size()), plant.num_extra_objects());
+  if (m == 0) return;
+  if (buffer.size() < static_cast<std::size_t>(kMaxPhysicsContacts)) buffer.resize(kMaxPhysicsContacts);
+  Eigen::Vector3d pos, v, w;
+  Eigen::Vector4d orn;
+  for (int k = 0; k < m; ++k) {
+    physics.base_state(extra[k], pos, orn, v, w);
+    int nc = 0;
+    if (contacts) {
+      nc = std::min(physics.contact_points(physics.hand(), extra[k], buffer.data(), kMaxPhysicsContacts),
+                    kMaxPhysicsContacts);
+    }
+    plant.sense_extra_object(k, pos, orn, v, w, buffer.data(), nc);
+  }
+  if (!contacts) return;
+  const int n = m + 1;
+  auto body = [&](int i) { return i == 0 ? physics.object() : extra[i - 1]; };
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const int nc = std::min(physics.contact_points(body(i), body(j), buffer.data(), kMaxPhysicsContacts),
+                              kMaxPhysicsContacts);
+      plant.sense_object_pair(object_pair_index(i, j, n), buffer.data(), nc);
+    }
+  }
 }
 
 void sum_wrenches(const std::vector<WrenchProfile>& profiles, double t, const Eigen::Matrix3d& wrist_rotation,

@@ -61,6 +61,7 @@ void SimulatedHand::add_channels() {
   ch_.tension = r.add("tendon_tension", {kNumTendons});
   ch_.tension_true = r.add("tendon_tension_true", {kNumTendons});
   ch_.torque_true = r.add("joint_torque_true", {kNumJoints});
+  ch_.torque_applied = r.add("joint_torque_applied", {kNumJoints});
   ch_.command = r.add("tension_command", {kNumTendons});
   ch_.applied = r.add("tension_applied", {kNumTendons});
   ch_.friction = r.add("joint_friction", {kNumJoints});
@@ -95,6 +96,67 @@ void SimulatedHand::set_contact_groups(std::vector<int> group_of_link) {
   ch_.link_normal_force = r.add("contact_link_normal_force_true", {links + 1});
   ch_.link_count = r.add("contact_link_count", {links + 1});
   for (int id : {ch_.link_force, ch_.link_normal_force, ch_.link_count}) r.pad(id, static_cast<std::size_t>(rows_));
+}
+
+void SimulatedHand::set_extra_objects(int count) {
+  if (!options_.has_object) throw std::logic_error("SimulatedHand.set_extra_objects: no loop object");
+  if (rows_ > 0) throw std::logic_error("SimulatedHand.set_extra_objects: call it before the first tick");
+  if (ch_.extra_position >= 0) throw std::logic_error("SimulatedHand.set_extra_objects: already set");
+  if (count < 1) throw std::invalid_argument("SimulatedHand.set_extra_objects: count must be >= 1");
+  const int links = static_cast<int>(group_of_link_.size());
+  truth_.extra_objects.resize(static_cast<std::size_t>(count));
+  for (auto& e : truth_.extra_objects) e.link_contacts.resize(links);
+  const int pairs = num_object_pairs(count + 1);
+  truth_.object_contacts.resize(static_cast<std::size_t>(pairs));
+  for (auto& c : truth_.object_contacts) c.resize(0);  // an object's base: one row
+  Recorder& r = recorder_;
+  ch_.extra_position = r.add("extra_object_position_true", {count, 3});
+  ch_.extra_quaternion = r.add("extra_object_quaternion_true", {count, 4});
+  ch_.extra_linear_velocity = r.add("extra_object_linear_velocity_true", {count, 3});
+  ch_.extra_angular_velocity = r.add("extra_object_angular_velocity_true", {count, 3});
+  if (!options_.record_contacts) return;
+  ch_.extra_link_force = r.add("extra_contact_link_force_true", {count, links + 1, 3});
+  ch_.extra_link_normal_force = r.add("extra_contact_link_normal_force_true", {count, links + 1});
+  ch_.extra_link_count = r.add("extra_contact_link_count", {count, links + 1});
+  ch_.pair_force = r.add("object_contact_force_true", {pairs, 3});
+  ch_.pair_point = r.add("object_contact_point_true", {pairs, 3});
+  ch_.pair_normal = r.add("object_contact_normal_true", {pairs, 3});
+  ch_.pair_normal_force = r.add("object_contact_normal_force_true", {pairs});
+  ch_.pair_count = r.add("object_contact_count", {pairs});
+}
+
+void SimulatedHand::sense_extra_object(int k, const Eigen::Vector3d& position,
+                                       const Eigen::Vector4d& quaternion_xyzw,
+                                       const Eigen::Vector3d& linear_velocity,
+                                       const Eigen::Vector3d& angular_velocity,
+                                       const ContactPoint* contacts, int num_contacts) {
+  if (k < 0 || k >= num_extra_objects()) {
+    throw std::out_of_range("SimulatedHand.sense_extra_object: no extra object " + std::to_string(k));
+  }
+  PlantTruth::ExtraObject& e = truth_.extra_objects[static_cast<std::size_t>(k)];
+  const Eigen::Matrix3d Rt = wrist_rotation_.transpose();
+  e.position = Rt * (position - wrist_position_);
+  e.quaternion = palm_quaternion(wrist_xyzw_, quaternion_xyzw);
+  e.linear_velocity = Rt * linear_velocity;
+  e.angular_velocity = Rt * angular_velocity;
+  if (!options_.record_contacts) return;
+  summarise_link_contacts(contacts, num_contacts, e.link_contacts);
+  for (auto& f : e.link_contacts.force) f = (Rt * f).eval();
+  for (auto& x : e.link_contacts.point) x = (Rt * (x - wrist_position_)).eval();
+  for (auto& n : e.link_contacts.normal) n = (Rt * n).eval();
+}
+
+void SimulatedHand::sense_object_pair(int pair, const ContactPoint* contacts, int num_contacts) {
+  if (pair < 0 || pair >= static_cast<int>(truth_.object_contacts.size())) {
+    throw std::out_of_range("SimulatedHand.sense_object_pair: no object pair " + std::to_string(pair));
+  }
+  if (!options_.record_contacts) return;
+  LinkContacts& c = truth_.object_contacts[static_cast<std::size_t>(pair)];
+  summarise_link_contacts(contacts, num_contacts, c);  // every point on the base row
+  const Eigen::Matrix3d Rt = wrist_rotation_.transpose();
+  c.force[0] = Rt * c.force[0];
+  c.point[0] = Rt * (c.point[0] - wrist_position_);
+  c.normal[0] = Rt * c.normal[0];
 }
 
 void SimulatedHand::set_wrist(const Eigen::Vector3d& position, const Eigen::Vector4d& quaternion_xyzw,
@@ -197,7 +259,13 @@ void SimulatedHand::record_status(const ControllerStatus& s) {
         {"status_tendon_slack", {}}, {"status_tendon_rows_dropped", {}},
         {"status_tendon_rows_dropped_ticks", {}},
         // issue 14 (soft rows): the largest exceedance of a tendon limit
-        {"status_tendon_violation", {}}, {"status_tendon_violation_ticks", {}}};
+        {"status_tendon_violation", {}}, {"status_tendon_violation_ticks", {}},
+        // issue 17: contacts on any link (configure_link_contacts); NaN past num_link_contacts
+        {"status_num_link_contacts", {}}, {"status_link_contact_force", {kMaxLinkContacts, 3}},
+        {"status_link_contact_point", {kMaxLinkContacts, 3}},
+        {"status_link_contact_normal", {kMaxLinkContacts, 3}},
+        {"status_link_contact_finger", {kMaxLinkContacts}},
+        {"status_link_torque_residual", {kNumFingers}}};
     for (const auto& [name, shape] : fields) status_channels_.push_back(r.add(name, shape));
   }
   // Rows of ticks without a status are NaN; a second status in one tick replaces the first.
@@ -260,6 +328,23 @@ void SimulatedHand::record_status(const ControllerStatus& s) {
   scalar(static_cast<double>(s.tendon_rows_dropped_ticks));
   scalar(s.tendon_violation);
   scalar(static_cast<double>(s.tendon_violation_ticks));
+  scalar(s.num_link_contacts);
+  double* link_force = row();
+  double* link_point = row();
+  double* link_normal = row();
+  double* link_finger = row();
+  const double nan = std::nan("");
+  for (int i = 0; i < kMaxLinkContacts; ++i) {
+    const LinkContactStatus& lc = s.link_contacts[static_cast<std::size_t>(i)];
+    const bool used = i < s.num_link_contacts;
+    for (int k = 0; k < 3; ++k) {
+      link_force[3 * i + k] = used ? lc.force[k] : nan;
+      link_point[3 * i + k] = used ? lc.point[k] : nan;
+      link_normal[3 * i + k] = used ? lc.normal[k] : nan;
+    }
+    link_finger[i] = used ? lc.finger : nan;
+  }
+  put(row(), s.link_torque_residual.data(), kNumFingers);
 }
 
 void SimulatedHand::record(const TendonVector& sent, int mode, const Eigen::Vector3d& force_world,
@@ -276,6 +361,7 @@ void SimulatedHand::record(const TendonVector& sent, int mode, const Eigen::Vect
   put(r.append(ch_.tension_true), tr.tension.data(), kNumTendons);
   const JointVector torque = actuators_.R() * tr.tension;
   put(r.append(ch_.torque_true), torque.data(), kNumJoints);
+  r.append(ch_.torque_applied);  // filled by actuate() once the actuators have advanced
   put(r.append(ch_.command), sent.data(), kNumTendons);
   put(r.append(ch_.applied), actuators_.commanded().data(), kNumTendons);
   put(r.append(ch_.friction), joint_friction_.data(), kNumJoints);
@@ -317,9 +403,53 @@ void SimulatedHand::record(const TendonVector& sent, int mode, const Eigen::Vect
         }
       }
     }
+    if (ch_.extra_position >= 0) record_extra_objects();
   }
-  r.stream_row(static_cast<std::size_t>(rows_));
-  ++rows_;
+}
+
+void SimulatedHand::record_extra_objects() {
+  Recorder& r = recorder_;
+  const PlantTruth& tr = truth_;
+  const int m = num_extra_objects();
+  double* pos = r.append(ch_.extra_position);
+  double* quat = r.append(ch_.extra_quaternion);
+  double* lin = r.append(ch_.extra_linear_velocity);
+  double* ang = r.append(ch_.extra_angular_velocity);
+  for (int k = 0; k < m; ++k) {
+    const PlantTruth::ExtraObject& e = tr.extra_objects[static_cast<std::size_t>(k)];
+    put(pos + 3 * k, e.position.data(), 3);
+    put(quat + 4 * k, e.quaternion.data(), 4);
+    put(lin + 3 * k, e.linear_velocity.data(), 3);
+    put(ang + 3 * k, e.angular_velocity.data(), 3);
+  }
+  if (ch_.extra_link_force < 0) return;
+  double* lf = r.append(ch_.extra_link_force);
+  double* ln = r.append(ch_.extra_link_normal_force);
+  double* lk = r.append(ch_.extra_link_count);
+  for (int k = 0; k < m; ++k) {
+    const LinkContacts& lc = tr.extra_objects[static_cast<std::size_t>(k)].link_contacts;
+    const int rows = lc.rows();
+    for (int i = 0; i < rows; ++i) {
+      const auto j = static_cast<std::size_t>(i);
+      put(lf + 3 * (k * rows + i), lc.force[j].data(), 3);
+      ln[k * rows + i] = lc.normal_force[j];
+      lk[k * rows + i] = lc.count[j];
+    }
+  }
+  double* pf = r.append(ch_.pair_force);
+  double* pp = r.append(ch_.pair_point);
+  double* pn = r.append(ch_.pair_normal);
+  double* pnf = r.append(ch_.pair_normal_force);
+  double* pc = r.append(ch_.pair_count);
+  for (std::size_t p = 0; p < tr.object_contacts.size(); ++p) {
+    const LinkContacts& c = tr.object_contacts[p];
+    const int i = static_cast<int>(p);
+    put(pf + 3 * i, c.force[0].data(), 3);
+    put(pp + 3 * i, c.point[0].data(), 3);
+    put(pn + 3 * i, c.normal[0].data(), 3);
+    pnf[i] = c.normal_force[0];
+    pc[i] = c.count[0];
+  }
 }
 
 JointVector SimulatedHand::inverse_inertia() {
@@ -361,6 +491,12 @@ const JointVector& SimulatedHand::actuate(const TendonVector* command, int mode,
       tau_ += friction_.torque(truth_.qd, bound.cwiseProduct(free));
     }
   }
+  // This tick's row gets the torque pybullet is given for the step from t to t + dt (the
+  // implicit friction, when on, pybullet adds itself within joint_friction); then it is done.
+  const auto row = static_cast<std::size_t>(rows_);
+  put(recorder_.row(ch_.torque_applied, row), tau_.data(), kNumJoints);
+  recorder_.stream_row(row);
+  ++rows_;
   return tau_;
 }
 

@@ -29,8 +29,8 @@ except ImportError as e:  # a bare "No module named 'pybullet'" says nothing of 
 from dexhand._core import (GraspSequence, LcmHandHost, LockStepLoop, MinJerkThereAndBack,
                            ObjectTrajectory, PybulletPhysics, SimulatedHand, SteppedLevels,
                            TendonCommandCounters, TurnBackAndForth, WrenchKind, WrenchProfile,
-                           actuator_parameters, manipulation_base, sensor_parameters,
-                           summarise_link_contacts)
+                           actuator_parameters, manipulation_base, object_pair_index,
+                           sensor_parameters, summarise_link_contacts)
 
 from .actuators import ActuatorParams
 from .disturbances import Disturbance, Piecewise, Pulse, Ramp, Step
@@ -44,7 +44,8 @@ from .world import BUNDLED_OBJECTS, CONTACT_GROUPS, World
 __all__ = [
     "GraspSequence", "LcmHandHost", "LockStepLoop", "MinJerkThereAndBack", "ObjectTrajectory", "PybulletPhysics",
     "SimulatedHand", "SteppedLevels", "TendonCommandCounters", "TurnBackAndForth", "WrenchKind", "WrenchProfile",
-    "actuator_parameters", "manipulation_base", "sensor_parameters", "summarise_link_contacts",
+    "actuator_parameters", "manipulation_base", "object_pair_index", "sensor_parameters",
+    "summarise_link_contacts",
     "ActuatorParams", "BUNDLED_OBJECTS", "CONTACT_GROUPS", "Disturbance", "GraspPlacement",
     "GripController", "Piecewise", "Pulse", "Ramp", "Recording", "SensorParams", "Simulation",
     "Step", "World", "three_finger_grasp",

@@ -11,7 +11,8 @@ Fields (n ticks; palm frame unless the name says world; quaternions w, x, y, z):
 | tendon_tension_true | (n, 32) | true actuator tensions (N) |
 | tension_command | (n, 32) | commanded tensions as sent (N; NaN kept as sent) |
 | tension_applied | (n, 32) | the command after the checks (N) |
-| joint_torque_true | (n, 16) | R T of the true tensions (N m) |
+| joint_torque_true | (n, 16) | R T of the true tensions at t (N m): the tendons' torque alone, without the joint damping and the tendon friction |
+| joint_torque_applied | (n, 16) | the joint torque pybullet is given for the step from t to t + dt (N m): R T of the tensions after the actuators advanced, - b qd, + the explicit tendon friction (with the implicit friction, pybullet adds its own within joint_friction) |
 | joint_friction | (n, 16) | tendon friction torque bound per joint (N m) |
 | object_position, object_quaternion | (n, 3), (n, 4) | measured (mocap stand-in) object pose |
 | object_position_true, object_quaternion_true | (n, 3), (n, 4) | true object pose |
@@ -22,6 +23,13 @@ Fields (n ticks; palm frame unless the name says world; quaternions w, x, y, z):
 | contact_point_true | (n, 5, 3) | normal-force-weighted mean contact point (m; NaN if none) |
 | contact_link_force_true | (n, L + 1, 3) | contact force on the object from each hand link, row 0 the base (palm), row i + 1 pybullet link i (N) |
 | contact_link_normal_force_true, contact_link_count | (n, L + 1) | per hand link: summed normal force (N), points |
+| extra_object_position_true, extra_object_quaternion_true | (n, m, 3), (n, m, 4) | the m objects beside the loop object (Simulation's extra_objects), true pose |
+| extra_object_linear_velocity_true, extra_object_angular_velocity_true | (n, m, 3) | their true twist |
+| extra_contact_link_force_true | (n, m, L + 1, 3) | contact force on extra object k from each hand link, rows as contact_link_force_true (N) |
+| extra_contact_link_normal_force_true, extra_contact_link_count | (n, m, L + 1) | per extra object and hand link: summed normal force (N), points |
+| object_contact_force_true | (n, P, 3) | per object pair (i, j), i < j (object 0 the loop object, k + 1 extra object k; P = (m + 1) m / 2 rows in dexhand.sim.object_pair_index order): the force of object i on object j (N) |
+| object_contact_point_true, object_contact_normal_true | (n, P, 3) | the pair's merged contact: the point on i, the unit normal into j (NaN without contact) |
+| object_contact_normal_force_true, object_contact_count | (n, P) | the pair's summed normal force (N), points |
 | disturbance_force, disturbance_torque | (n, 3) | external wrench on the object, palm frame |
 | mode | (n,) | the command's mode (int, -1 if none) |
 | command_rejected | (n,) | cumulative count of bad command entries (clamped or rejected) |

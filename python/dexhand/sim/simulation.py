@@ -38,7 +38,7 @@ import pybullet as p
 
 import dexhand
 from dexhand._core import (GraspSequence, LockStepLoop, ObjectTrajectory,
-                           SimulatedHand, TendonCommandCounters)
+                           SimulatedHand, TendonCommandCounters, object_pair_index)
 
 from .actuators import ActuatorParams
 from .disturbances import Disturbance
@@ -114,6 +114,12 @@ class Simulation:
     pybullet_capi : the loop's pybullet calls through its C API on the client pybullet hands
         the simulator's plugin (World, pybullet_plugin.py); False: its Python API (the same
         numbers, ~30 us a tick slower).
+    extra_objects : more objects beside ``object`` (issue 17: several objects at once), each
+        (name or URDF path, position, quaternion w x y z), palm frame. Their truth is
+        recorded every tick (extra_object_*_true, extra_contact_link_*: the hand's contacts
+        with each per link, object_contact_*: every object pair's contacts, the loop object
+        being object 0; see recording.py); the sensors and the controller see the loop
+        object alone. Their pybullet ids: ``extra_object_ids``.
     """
 
     def __init__(self, object: str | Path | None = "block", seed: int = 0, *, grasp: bool = True,
@@ -123,7 +129,8 @@ class Simulation:
                  sensors: SensorParams | None = None, table: float | str | None = None,
                  wall: float | None = None, record_contacts: bool = True, gui: bool = False,
                  hand: dexhand.HandModel | None = None, grasp_center=(0.085, -0.0135, 0.075),
-                 preload: bool = True, solver_iterations: int = 50, pybullet_capi: bool = True):
+                 preload: bool = True, solver_iterations: int = 50, pybullet_capi: bool = True,
+                 extra_objects=()):
         if int(seed) != seed or seed < 0:
             raise ValueError(f"Simulation: seed must be a non-negative integer, got {seed!r}")
         self.seed = int(seed)
@@ -174,6 +181,25 @@ class Simulation:
                 self.object_id = w.add_object(object_path, object_position,
                                               wxyz_to_xyzw(object_quaternion))
             w.set_loop_object(self.object_id)
+            self.extra_object_ids = []
+            for k, extra in enumerate(extra_objects):
+                try:
+                    name, pos, quat = extra
+                    pos = np.asarray(pos, dtype=float).reshape(3)
+                    quat = np.asarray(quat, dtype=float).reshape(4)
+                except (TypeError, ValueError):
+                    raise ValueError(f"Simulation: extra_objects[{k}] must be (object, position (3,), "
+                                     f"quaternion w x y z (4,)), got {extra!r}") from None
+                if not (np.all(np.isfinite(pos)) and np.all(np.isfinite(quat))
+                        and np.linalg.norm(quat) > 0.5):
+                    raise ValueError(f"Simulation: extra_objects[{k}]: bad pose: position {pos}, "
+                                     f"quaternion (w, x, y, z) {quat}")
+                if self.object_id is None:
+                    raise ValueError("Simulation: extra_objects need a loop object (object=...)")
+                self.extra_object_ids.append(
+                    w.add_object(resolve_object_urdf(name), pos, wxyz_to_xyzw(quat / np.linalg.norm(quat))))
+            if w.capi is not None:
+                w.capi.set_extra_objects(self.extra_object_ids)
             #: world z of the table top, or None (no table).
             self.table_top = None
             self.table_id = None
@@ -221,6 +247,8 @@ class Simulation:
             joint_bias=self.joint_bias, tension_bias=self.tension_bias)
         self.plant.set_preload_first_command(self.preload)
         self.plant.set_contact_groups(self.world.contact_group_of_link)
+        if self.extra_object_ids:
+            self.plant.set_extra_objects(len(self.extra_object_ids))
         self._set_plant_wrist()
         if self._implicit_friction:
             self.world.set_joint_friction(np.asarray(self.plant.joint_friction), check=False)
@@ -365,8 +393,28 @@ class Simulation:
                 contacts = (contact_rows(p.getContactPoints(w.hand_id, o, physicsClientId=c))
                             if self.record_contacts else _NO_CONTACTS)
                 plant.sense(self.tick, self.time, q, qd, pos, orn, v, om, contacts)
+                if self.extra_object_ids:
+                    self._sense_extra_objects()
             self._obs = (plant.hand_state, plant.object_state)
         return self._obs
+
+    def _sense_extra_objects(self) -> None:
+        """The extra objects' truth through pybullet's Python API (sense_capi reads it
+        through the C API)."""
+        w, c, plant, record = self.world, self.world.client, self.plant, self.record_contacts
+        for k, b in enumerate(self.extra_object_ids):
+            pos, orn = p.getBasePositionAndOrientation(b, physicsClientId=c)
+            v, om = p.getBaseVelocity(b, physicsClientId=c)
+            rows = (contact_rows(p.getContactPoints(w.hand_id, b, physicsClientId=c)) if record
+                    else _NO_CONTACTS)
+            plant.sense_extra_object(k, pos, orn, v, om, rows)
+        if record:
+            bodies = [self.object_id, *self.extra_object_ids]
+            n = len(bodies)
+            for i in range(n):
+                for j in range(i + 1, n):
+                    rows = contact_rows(p.getContactPoints(bodies[i], bodies[j], physicsClientId=c))
+                    plant.sense_object_pair(object_pair_index(i, j, n), rows)
 
     # ---------------------------------------------------------------- stepping
     def _disturbance_world(self, t: float):

@@ -36,13 +36,17 @@ The run, lock-step on simulated time (1 ms ticks, no wall-clock anywhere in it):
 T_c, to see the motion fail or go elsewhere.
 
 Two plants (``plant=``, ``--plant``):
-- "tendon" (default): the joint torques of every tick are computed from the measured q
-  and qd and go to the 32 tendons (TendonAllocator); dexhand.sim.Simulation makes the
-  joint torques from them (actuator lag, slew limit, tendon friction, joint damping) and
-  measures the tensions (noise, bias, play). From the analysis on, the T-finger contacts
-  (fixed on their links) get their forces estimated every tick from the measured tensions
-  (LinkContactForceEstimator, seed 001 eq. 2), compared with pybullet's per-link contact
-  forces (the estimate_* numbers; what bounds them is in EnvelopResult).
+- "tendon" (default): the real-time controller runs every tick: a dexhand.GraspController
+  in HYBRID with every finger on a joint task (seed 001's P- and T-fingers,
+  control/joint_task_law.hpp) computes the joint torques from the measured q and qd and
+  sends the 32 tendon tensions (its command shaper: allocation, joint-limit push, rate and
+  tendon limits); dexhand.sim.Simulation makes the joint torques from them (actuator lag,
+  slew limit, tendon friction, joint damping) and measures the tensions (noise, bias,
+  play). From the analysis on, the same step() estimates the forces of the T-finger
+  contacts (fixed on their links) from the measured tensions (configure_link_contacts:
+  LinkContactForceEstimator, seed 001 eq. 2) into its status and the recording
+  (status_link_contact_force), compared with pybullet's per-link contact forces (the
+  estimate_* numbers; what bounds them is in EnvelopResult).
 - "torque": joint torques straight into pybullet, no sensors (the first version).
 """
 
@@ -286,33 +290,53 @@ class _Hand:
         self.world.step()
 
 
-class _TendonHand(_Hand):
-    """The same joint torques through the simulated plant (dexhand.sim.Simulation): the
-    controller's side sees only the sensors (measured q, qd), allocates the torques to the
-    32 tendons (TendonAllocator, pretension PRETENSION_N) and sends tensions; the plant's
-    actuators (5 ms lag, slew limit), tendon friction and damping make the joint torques.
-    ``on_tick(hand_state)`` (if set) sees each tick's measurements before the command."""
+class _ControllerHand:
+    """The same joint law through the real-time controller and the simulated plant
+    (dexhand.sim.Simulation): a dexhand.GraspController in HYBRID with every finger on a
+    joint task (seed 001's P- and T-fingers, joint_task_law.hpp): the T-fingers' flexion
+    joints at their torques, their abduction and the other fingers held in position, on
+    the measured q and qd. step() allocates the torques to the 32 tendons (pretension
+    PRETENSION_N, the command shaper's joint-limit push, rate and tendon limits) and the
+    plant's actuators (5 ms lag, slew limit), tendon friction and damping make the joint
+    torques. After configure_link_contacts the same step() estimates the link contacts'
+    forces from the measured tensions (seed 001 eq. 2), in its status and the recording
+    (status_link_contact_force)."""
 
-    def __init__(self, hand, sim, q_hold):
-        super().__init__(hand, sim.world, q_hold)
-        self.sim = sim
-        self.alloc = dexhand.TendonAllocator(hand, PRETENSION_N)
-        self.on_tick = None
+    def __init__(self, hand, sim, q_hold, object_urdf: str):
+        self.hand, self.sim, self.world = hand, sim, sim.world
+        self.q_hold = np.asarray(q_hold, dtype=float)
+        cfg = dexhand.ControllerConfig()
+        cfg.object = object_urdf
+        cfg.pretension = PRETENSION_N
+        cfg.gravity = sim.gravity_palm
+        cfg.joint_hold_kp = HOLD_KP_TENDON
+        cfg.joint_hold_kd = HOLD_KD_TENDON
+        # The torque plant's damping, less what the plant's joints have of their own.
+        cfg.joint_torque_damping = T_DAMPING - sim.actuator_params.joint_damping
+        self.ctrl = dexhand.GraspController(hand, cfg)
+        self.ctrl.set_mode(dexhand.Mode.HYBRID)
         self.clipped = 0  #: ticks whose torques the tendons could not make (T_max)
+        self.set_torque(np.zeros(3))
+
+    def set_torque(self, tau) -> None:
+        """The same (mcp, pip, dip) torques on each T-finger (N m)."""
+        for f in self.hand.fingers:
+            o = 4 * self.hand.finger_index(f)
+            if f in T_FINGERS:
+                self.ctrl.set_finger_joint_task(f, selection=(1.0, 0.0, 0.0, 0.0),
+                                                position=self.q_hold[o:o + 4],
+                                                torque=(0.0, *np.asarray(tau, dtype=float)))
+            else:
+                self.ctrl.set_finger_joint_task(f, position=self.q_hold[o:o + 4])
 
     def tick(self) -> None:
-        hs, _ = self.sim.observe()
-        q, qd = np.asarray(hs.q), np.asarray(hs.qd)
-        g = np.asarray(self.hand.gravity(q))
-        tau = HOLD_KP_TENDON * (self.q_hold - q) - HOLD_KD_TENDON * qd + g
-        i = self.t_index
-        # The torque plant's damping, less what the plant's joints have of their own.
-        tau[i] = self.tau_t + g[i] - (T_DAMPING - self.sim.actuator_params.joint_damping) * qd[i]
-        T, ok = self.alloc.allocate(tau)
-        self.clipped += not ok
-        if self.on_tick is not None:
-            self.on_tick(hs)
-        self.sim.step(T)
+        sim = self.sim
+        hs, os_ = sim.observe()
+        cmd = self.ctrl.step(hs, os_, sim.time)
+        status = self.ctrl.status()
+        self.clipped += bool(status.allocation_saturated)
+        sim.record_status(status)
+        sim.step(cmd)
 
 
 def _initial_posture(hand) -> np.ndarray:
@@ -385,6 +409,13 @@ class EnvelopResult:
     #: forces outside it, which no estimate from torques can recover (the bound), N
     estimate_seen_error_n: float = float("nan")
     truth_unseen_n: float = float("nan")
+    #: The "tendon" plant's GraspController (HYBRID, joint tasks): its safe ticks and
+    #: rejected inputs over the run, and its step() compute time from the verify phase on
+    #: (us; wall clock, for the report only). 0 / NaN on the "torque" plant.
+    controller_safe_ticks: int = 0
+    controller_rejected_inputs: int = 0
+    compute_us_p50: float = float("nan")
+    compute_us_p99: float = float("nan")
 
     @property
     def missed(self) -> list[str]:
@@ -448,14 +479,34 @@ def _in_cone(contact_force: np.ndarray, normal: np.ndarray, mu: float) -> bool:
     return fn >= 0 and ft <= mu * fn * math.sqrt(2) + 1e-9
 
 
-def _estimate_errors(hand, est, specs, log, rec, verify_from: int, manipulate_from: int) -> dict:
-    """EnvelopResult's estimate_* numbers from the in-loop estimates (``log``) and, for the
-    decomposition, the same estimator replayed on the recording's true signals."""
-    ticks = np.asarray(log["tick"])
-    E, T = np.asarray(log["est"]), np.asarray(log["true"])  # (n, k, 3)
-    normals = np.asarray(est.normals)
+def _controller_numbers(status, rec, since: int) -> dict:
+    """EnvelopResult's controller_* numbers: the GraspController's counters and its step()
+    compute time (us, p50 and p99 from the tick ``since`` on; wall clock, for the report
+    only)."""
+    us = np.asarray(rec["status_compute_us"])[since:]
+    us = us[np.isfinite(us)]
+    return dict(controller_safe_ticks=int(status.safe_ticks),
+                controller_rejected_inputs=int(status.rejected_inputs),
+                compute_us_p50=float(np.percentile(us, 50)) if us.size else math.nan,
+                compute_us_p99=float(np.percentile(us, 99)) if us.size else math.nan)
+
+
+def _estimate_errors(hand, specs, rows, rec, verify_from: int, manipulate_from: int) -> dict:
+    """EnvelopResult's estimate_* numbers from the controller's in-loop estimates in the
+    recording (status_link_contact_force, the ticks from ``verify_from`` on) against
+    pybullet's per-link forces (contact_link_force_true, links ``rows``) and, for the
+    decomposition, the same estimator replayed off-line on the recording's true signals."""
+    k = len(specs)
+    ticks = np.arange(verify_from, len(rec["t"]))
+    E = np.asarray(rec["status_link_contact_force"])[ticks, :k]  # (n, k, 3)
+    T = np.asarray(rec["contact_link_force_true"])[ticks][:, rows]
+    est = dexhand.LinkContactForceEstimator(hand, specs)
     half = verify_from + (manipulate_from - verify_from) // 2
     win = (ticks >= half) & (ticks < manipulate_from)
+    # The contacts' normals in the palm frame at the window's last tick (the sphere fixed).
+    q_end = rec["q_true"][ticks[win][-1]]
+    est.update(q_end, np.zeros(hand.num_tendons), np.zeros(hand.num_joints))
+    normals = np.asarray(est.normals)
 
     def worst(d):
         return float(np.linalg.norm(d, axis=2).mean(axis=0).max())
@@ -550,6 +601,7 @@ def run_envelop(tau=None, duration: float = 0.3, seed: int = 0, friction: float 
             sim = Simulation(f.name, seed=int(seed), grasp=False, object_position=start, q0=q0,
                              hand=hand)
             world, body = sim.world, sim.object_id
+            ctl = _ControllerHand(hand, sim, q0, f.name)  # reads the sphere's URDF
         else:
             world = World(hand, pybullet_capi=False)
             world.set_joint_positions(q0)
@@ -563,7 +615,8 @@ def run_envelop(tau=None, duration: float = 0.3, seed: int = 0, friction: float 
         pos0, _ = world.body_pose(body)
         fix = p.createConstraint(body, -1, -1, -1, p.JOINT_FIXED, [0, 0, 0], [0, 0, 0],
                                  pos0.tolist(), physicsClientId=c)
-        ctl = _TendonHand(hand, sim, q0) if sim is not None else _Hand(hand, world, q0)
+        if sim is None:
+            ctl = _Hand(hand, world, q0)
         # 1. envelop
         ctl.set_torque(CLOSE_TORQUE_TENDON if sim is not None else CLOSE_TORQUE)
         for _ in range(int(round(ENVELOP_S / world.dt))):
@@ -588,24 +641,15 @@ def run_envelop(tau=None, duration: float = 0.3, seed: int = 0, friction: float 
         contact_links = [lc.link for lc in analysed]
         inner = [lk for lk in contact_links if lk.endswith(("_proximal", "_middle"))]
         # The controller's side: the analysed T-finger contacts, fixed on their links, and
-        # their forces estimated from the measured tensions every tick from here on.
-        est_log = None
+        # their forces estimated from the measured tensions in every step() from here on.
+        specs = []
         if sim is not None:
             est_contacts = [lc for f in T_FINGERS for lc in a.contacts[f]]
             specs = [dexhand.LinkContactSpec(lc.link, point_in_link(world, lc.link_index, lc.point),
                                              vector_in_link(world, lc.link_index, lc.normal))
                      for lc in est_contacts]
-            est = dexhand.LinkContactForceEstimator(hand, specs)
+            ctl.ctrl.configure_link_contacts(specs)
             rows = [lc.link_index + 1 for lc in est_contacts]
-            est_log = {"tick": [], "est": [], "true": []}
-
-            def estimate(hs):
-                est.update(hs.q, hs.tension, hand.gravity(np.asarray(hs.q)))
-                est_log["tick"].append(sim.tick)
-                est_log["est"].append(np.array(est.raw_forces))
-                est_log["true"].append(np.asarray(sim.truth()["contact_link_force"])[rows])
-
-            ctl.on_tick = estimate
         # 3. verify: the sphere still fixed, the T-fingers at tau
         ctl.set_torque(tau)
         verify_from = sim.tick if sim is not None else 0
@@ -660,9 +704,11 @@ def run_envelop(tau=None, duration: float = 0.3, seed: int = 0, friction: float 
             ctl.tick()
             touching = sample(k)
         wall = time.perf_counter() - wall
-        errors = (_estimate_errors(hand, est, specs, est_log, sim.recording(), verify_from,
-                                   manipulate_from)
-                  if sim is not None else {})
+        errors = {}
+        if sim is not None:
+            rec = sim.recording()
+            errors = _estimate_errors(hand, specs, rows, rec, verify_from, manipulate_from)
+            errors.update(_controller_numbers(ctl.ctrl.status(), rec, verify_from))
     finally:
         (sim if sim is not None else world).close()
     d = pos[-1] - pos[0]
@@ -750,11 +796,16 @@ def plot_envelop(result: EnvelopResult, path: Path) -> Path:
 
 
 def envelop_summary(result: EnvelopResult) -> dict:
-    """The run as a JSON-able dict: registry.COMMON_KEYS (no GraspController runs here:
-    its counters are 0 and its step() timing NaN) and the envelop's numbers."""
+    """The run as a JSON-able dict: registry.COMMON_KEYS (on the "torque" plant no
+    GraspController runs: its counters are 0 and its step() timing NaN; on the "tendon"
+    plant they are the HYBRID controller's, with no QP) and the envelop's numbers."""
     d = controller_free_summary("envelop", f"sphere r={RADIUS * 1e3:g} mm", result.seed,
                                 result.held, result.ok, result.max_force_ratio,
-                                result.peak_contact_n, result.real_time_factor)
+                                result.peak_contact_n, result.real_time_factor,
+                                rejected_inputs=result.controller_rejected_inputs)
+    d.update(tendon_saturated_ticks=result.tendon_clipped_ticks,
+             safe_ticks=result.controller_safe_ticks,
+             tick_compute_us_p50=result.compute_us_p50, tick_compute_us_p99=result.compute_us_p99)
     d.update(direction_error_deg=result.direction_error_deg, distance_m=result.distance_m,
              progress_m=result.progress_m, contacts_inner_links=result.contacts_inner_links,
              contact_links=",".join(result.contact_links),

@@ -244,6 +244,14 @@ class TwoObjectsResult:
     lift_mm_t: np.ndarray = dataclasses.field(repr=False, default=None)  # (n, 2)
     real_time_factor: float = float("nan")
     peak_contact_n: float = 0.0
+    plant: str = "torque"
+    #: The "tendon" plant's GraspController: ticks whose torques hit T_max, safe ticks and
+    #: rejected inputs; the share of ticks with an A-B contact in the recording's per-tick
+    #: truth (object_contact_count). 0 / NaN on the "torque" plant.
+    tendon_clipped_ticks: int = 0
+    controller_safe_ticks: int = 0
+    controller_rejected_inputs: int = 0
+    ab_contact_ticks: float = float("nan")
 
     @property
     def missed(self) -> list[str]:
@@ -270,19 +278,107 @@ class TwoObjectsResult:
             f"{self.rejected_calls} rejected calls",
             f"  A-B contact: sliding {self.rolling_slip_mm:.2f} mm, A rolled "
             f"{self.relative_roll_deg:.1f} deg about B",
+            *([f"  tendon plant (GraspController joint tasks): {self.tendon_clipped_ticks} ticks "
+               f"at T_max, {self.controller_safe_ticks} safe ticks; A-B in contact on "
+               f"{100 * self.ab_contact_ticks:.0f} % of the ticks (recorded truth)"]
+              if self.plant == "tendon" else []),
             *(f"  MISSED: {m}" for m in self.missed),
         ]
 
 
+class _TorqueHand:
+    """The "torque" plant: joint torques straight into pybullet, the held joints on its
+    implicit position motors (an explicit PD on a distal link, ~1e-6 kg m^2 about the dip,
+    at 1 ms is unstable for any useful damping: measured, the dips swung +-90 mrad per
+    tick)."""
+
+    def __init__(self, hand, world, q0):
+        import pybullet as p
+
+        self.hand, self.world = hand, world
+        self.idx = _flex_index(hand)
+        others = np.setdiff1d(np.arange(hand.num_joints), self.idx)
+        p.setJointMotorControlArray(
+            world.hand_id, [world.joint_ids[j] for j in others], p.POSITION_CONTROL,
+            targetPositions=[float(q0[j]) for j in others],
+            forces=[float(v) for v in np.asarray(hand.effort_limits())[others]],
+            physicsClientId=world.client)
+
+    def tick(self, tau9: np.ndarray) -> None:
+        """``tau9``: the torques of the controlled joints (FINGERS x FLEX) beyond their weight
+        and damping (N m)."""
+        q, qd = self.world.joint_states()
+        g = np.asarray(self.hand.gravity(q))
+        tau = g.copy()  # the held joints: their weight; the motors hold them
+        tau[self.idx] = tau9 + g[self.idx] - DAMPING * qd[self.idx]
+        self.world.set_joint_torques(tau)
+        self.world.step()
+
+    def close(self) -> None:
+        self.world.close()
+
+
+class _TendonHand:
+    """The "tendon" plant (dexhand.sim.Simulation, cylinder A the loop object, B an extra
+    object whose truth the recording keeps too): the real-time controller runs every tick, a
+    dexhand.GraspController in HYBRID with every finger on a joint task (seed 001's P/T
+    joints, control/joint_task_law.hpp): the FLEX joints of the thumb, index and middle at
+    the rolling controller's torques (plus their weight and C qd, less the damping), the
+    dips and the ring held in position (joint_hold_kp, _kd on the measured q: the gains of
+    the envelop's tendon plant), through the tendons (allocation, joint-limit push, rate and
+    tendon limits), the actuators' lag, the tendon friction and the noisy sensors."""
+
+    def __init__(self, hand, sim, q0, object_urdf: str):
+        from .envelop import HOLD_KD_TENDON, HOLD_KP_TENDON, PRETENSION_N
+
+        self.hand, self.sim, self.world = hand, sim, sim.world
+        self.q0 = np.asarray(q0, dtype=float)
+        cfg = dexhand.ControllerConfig()
+        cfg.object = object_urdf
+        cfg.pretension = PRETENSION_N
+        cfg.gravity = sim.gravity_palm
+        cfg.joint_hold_kp = HOLD_KP_TENDON
+        cfg.joint_hold_kd = HOLD_KD_TENDON
+        cfg.joint_torque_damping = DAMPING - sim.actuator_params.joint_damping
+        self.ctrl = dexhand.GraspController(hand, cfg)
+        self.ctrl.set_mode(dexhand.Mode.HYBRID)
+        self.clipped = 0
+        for f in hand.fingers:
+            o = 4 * hand.finger_index(f)
+            self.ctrl.set_finger_joint_task(f, position=self.q0[o:o + 4])
+
+    def tick(self, tau9: np.ndarray) -> None:
+        for i, f in enumerate(FINGERS):
+            o = 4 * self.hand.finger_index(f)
+            # FLEX = (abd, mcp, pip) torque-controlled, the dip held.
+            self.ctrl.set_finger_joint_task(f, selection=(0.0, 0.0, 0.0, 1.0),
+                                            position=self.q0[o:o + 4],
+                                            torque=(*tau9[3 * i:3 * i + 3], 0.0))
+        sim = self.sim
+        hs, os_ = sim.observe()
+        cmd = self.ctrl.step(hs, os_, sim.time)
+        status = self.ctrl.status()
+        self.clipped += bool(status.allocation_saturated)
+        sim.record_status(status)
+        sim.step(cmd)
+
+    def close(self) -> None:
+        self.sim.close()
+
+
+PLANTS = ("torque", "tendon")
+
+
 def run_two_objects(layout: str = "cradle", lift: float = 0.005, period: float = 1.0,
                     seed: int = 0, friction: float = FRICTION,
-                    plot: str | Path | None = None) -> TwoObjectsResult:
+                    plot: str | Path | None = None, plant: str = "torque") -> TwoObjectsResult:
     """Run the two-cylinder task (module docstring). ``lift`` (m): how far up and back;
     ``period`` (s) of the out-and-back; ``seed`` > 0 moves the whole set-up (both
-    cylinders and the fingers' contacts) by up to +-2 mm in x and z (seed 0: nominal)."""
-    import pybullet as p
-
-    from dexhand.sim import World
+    cylinders and the fingers' contacts) by up to +-2 mm in x and z (seed 0: nominal).
+    ``plant``: "torque" (joint torques straight into pybullet, the held joints on its
+    position motors) or "tendon" (the GraspController's joint tasks through the tendons,
+    actuators and sensors of dexhand.sim.Simulation; _TendonHand)."""
+    from dexhand.sim import Simulation, World
     from dexhand.sim.world import quat_to_matrix
 
     if layout not in LAYOUTS:
@@ -295,39 +391,44 @@ def run_two_objects(layout: str = "cradle", lift: float = 0.005, period: float =
         raise ValueError("run_two_objects: period and friction must be > 0")
     if int(seed) != seed or seed < 0:
         raise ValueError(f"run_two_objects: seed must be a non-negative integer, got {seed!r}")
+    if plant not in PLANTS:
+        raise ValueError(f"run_two_objects: plant must be one of {PLANTS}, got {plant!r}")
     shift = np.zeros(3)
     if seed > 0:
         rng = np.random.default_rng(seed)
         shift = np.array([rng.uniform(-2e-3, 2e-3), 0.0, rng.uniform(-2e-3, 2e-3)])
     hand = dexhand.utah_mit_hand()
     q0 = _posture(hand, layout, shift)
-    world = World(hand, pybullet_capi=False)
+    qx = np.array([math.sin(math.pi / 4), 0.0, 0.0, math.cos(math.pi / 4)])  # z -> -y
+    R0 = quat_to_matrix(qx)
+    qx_wxyz = np.r_[qx[3], qx[:3]]
     wall = time.perf_counter()
+    with tempfile.NamedTemporaryFile("w", suffix=".urdf", delete=False) as f:
+        f.write(_cylinder_urdf(friction))
     try:
-        world.set_joint_positions(q0)
-        qx = np.array([math.sin(math.pi / 4), 0.0, 0.0, math.cos(math.pi / 4)])  # z -> -y
-        R0 = quat_to_matrix(qx)
-        with tempfile.NamedTemporaryFile("w", suffix=".urdf", delete=False) as f:
-            f.write(_cylinder_urdf(friction))
-        try:
+        if plant == "tendon":
+            sim = Simulation(f.name, seed=int(seed), grasp=False, object_position=CENTER_A + shift,
+                             object_quaternion=qx_wxyz, q0=q0, hand=hand,
+                             extra_objects=[(f.name, CENTER_B + shift, qx_wxyz)])
+            bodies = [sim.object_id, *sim.extra_object_ids]
+            try:
+                driver = _TendonHand(hand, sim, q0, f.name)
+            except Exception:
+                sim.close()
+                raise
+            world = sim.world
+        else:
+            world = World(hand, pybullet_capi=False)
+            world.set_joint_positions(q0)
             bodies = [world.add_object(f.name, c + shift, qx) for c in (CENTER_A, CENTER_B)]
-        finally:
-            os.unlink(f.name)
+            driver = _TorqueHand(hand, world, q0)
+    finally:
+        os.unlink(f.name)
+    try:
         names = link_names(world)
         mu_hand, mu_obj = friction * 1.0, friction * friction
-        idx = _flex_index(hand)
-        others = np.setdiff1d(np.arange(hand.num_joints), idx)
-        # The held joints (abductions, dips, the ring) on pybullet's implicit position
-        # motors: an explicit PD on a distal link (~1e-6 kg m^2 about the dip) at 1 ms is
-        # unstable for any useful damping (measured: the dips swung +-90 mrad per tick).
-        p.setJointMotorControlArray(
-            world.hand_id, [world.joint_ids[j] for j in others], p.POSITION_CONTROL,
-            targetPositions=[float(q0[j]) for j in others],
-            forces=[float(v) for v in np.asarray(hand.effort_limits())[others]],
-            physicsClientId=world.client)
         # A first step so that pybullet has the contacts (the tips are 0.2 mm inside).
-        world.set_joint_torques(np.asarray(hand.gravity(q0)))
-        world.step()
+        driver.tick(np.zeros(9))
         model, _ = build_grasp(world, hand, bodies, names, mu_hand, mu_obj)
         conditions = conditions_of(model.grasp)
         controller = ("rolling (eq. 22-23)" if model.controller is not None
@@ -365,9 +466,6 @@ def run_two_objects(layout: str = "cradle", lift: float = 0.005, period: float =
                     h = -Bm.T @ wg
                     fsq = model.finger_rows * np.repeat(SQUEEZE, 2)
                     kint = Nm.T @ fsq
-            q, qd = world.joint_states()
-            g = np.asarray(hand.gravity(q))
-            tau = np.asarray(g).copy()  # the held joints: their weight; the motors hold them
             if model.controller is not None and not lost:
                 e, ed = Bm.T @ (pos - pd), Bm.T @ (vel - vd)
                 if not ctl.torque_into(e, ed, Bm.T @ ad, kp, kv, kint, h, tau6):
@@ -380,10 +478,7 @@ def run_two_objects(layout: str = "cradle", lift: float = 0.005, period: float =
                 tau6[:] = 0.0
             # The pair's force is shared: the index and the middle (mirror images about
             # B's mid-plane) each take half of the index-column torques.
-            tau[idx] = np.concatenate([tau6[0:3], 0.5 * tau6[3:6], 0.5 * tau6[3:6]])
-            tau[idx] += g[idx] - DAMPING * qd[idx]
-            world.set_joint_torques(tau)
-            world.step()
+            driver.tick(np.concatenate([tau6[0:3], 0.5 * tau6[3:6], 0.5 * tau6[3:6]]))
             err[k] = 1e3 * np.array([np.hypot(*(pos[0:2] - pd[0:2])),
                                      np.hypot(*(pos[3:5] - pd[3:5]))])
             lifts[k] = 1e3 * (pos[[1, 4]] - p0[[1, 4]])
@@ -405,8 +500,16 @@ def run_two_objects(layout: str = "cradle", lift: float = 0.005, period: float =
         for b in bodies:
             peak = max([peak] + [lc.normal_force for lc in hand_contacts(world, b, names)])
         wall = time.perf_counter() - wall
+        extra = {}
+        if plant == "tendon":
+            st = driver.ctrl.status()
+            rec = driver.sim.recording()
+            extra = dict(tendon_clipped_ticks=int(driver.clipped),
+                         controller_safe_ticks=int(st.safe_ticks),
+                         controller_rejected_inputs=int(st.rejected_inputs),
+                         ab_contact_ticks=float(np.mean(rec.object_contact_count[:, 0] > 0)))
     finally:
-        world.close()
+        driver.close()
     fallen = bool(np.abs(lifts[-1]).max() > 20.0)
     held = bool(all(final_contacts.values()) and touching and not fallen and not lost)
     settled = int(round(SETTLE_S / 1e-3 / 2))  # the controller's own first 150 ms left out
@@ -416,7 +519,8 @@ def run_two_objects(layout: str = "cradle", lift: float = 0.005, period: float =
         lift_mm=1e3 * lift, rolling_slip_mm=1e3 * slip,
         relative_roll_deg=float(roll - ab0), rebuilds=rebuilds, rejected_calls=rejected,
         duration=n * 1e-3, t=np.arange(n) * 1e-3, error_mm=err, lift_d_mm=lift_d,
-        lift_mm_t=lifts, real_time_factor=float(n * 1e-3 / wall), peak_contact_n=float(peak))
+        lift_mm_t=lifts, real_time_factor=float(n * 1e-3 / wall), peak_contact_n=float(peak),
+        plant=plant, **extra)
     if plot is not None:
         plot_two_objects(result, Path(plot))
     return result
@@ -464,6 +568,11 @@ def two_objects_summary(result: TwoObjectsResult) -> dict:
                                 result.seed, result.held, result.ok, math.nan,
                                 result.peak_contact_n, result.real_time_factor,
                                 rejected_inputs=result.rejected_calls)
+    if result.plant == "tendon":
+        d.update(tendon_saturated_ticks=result.tendon_clipped_ticks,
+                 safe_ticks=result.controller_safe_ticks,
+                 rejected_inputs=result.controller_rejected_inputs + result.rejected_calls)
+    d.update(plant=result.plant, ab_contact_ticks=result.ab_contact_ticks)
     d.update(layout=result.layout, condition_1=c["condition_1"],
              condition_2=c["condition_2"], condition_3=c["condition_3"], I_M=c["I_M"],
              I_I=c["I_I"], I_IO=c["I_IO"],
@@ -476,10 +585,11 @@ def two_objects_summary(result: TwoObjectsResult) -> dict:
 
 
 def run_two_objects_summary(layout: str = "cradle", lift: float = 0.005, period: float = 1.0,
-                            seed: int = 0, friction: float = FRICTION) -> dict:
+                            seed: int = 0, friction: float = FRICTION,
+                            plant: str = "torque") -> dict:
     """run_two_objects with these parameters (no plot), as two_objects_summary's dict."""
     return two_objects_summary(run_two_objects(layout=layout, lift=lift, period=period,
-                                               seed=seed, friction=friction))
+                                               seed=seed, friction=friction, plant=plant))
 
 
 register_task(TaskSpec("two-objects", run_two_objects_summary, (
@@ -488,6 +598,7 @@ register_task(TaskSpec("two-objects", run_two_objects_summary, (
     TaskParam("period", 1.0, float, "--period", "s of the out-and-back"),
     TaskParam("seed", 0, int, "--seed", "start offset of the cylinders (0: nominal)"),
     TaskParam("friction", FRICTION, float, "--friction", "each cylinder's lateral friction"),
+    TaskParam("plant", "torque", str, "--plant", "torque (joint torques into pybullet) or tendon"),
 ), doc="two cylinders rolling on each other in one hand, seed 002's controller"))
 
 
@@ -504,6 +615,9 @@ def add_two_objects_arguments(p) -> None:
     p.add_argument("--friction", type=float, default=FRICTION,
                    help=f"each cylinder's lateral friction (default {FRICTION}: mu 0.8 with the "
                         f"hand, 0.64 between them)")
+    p.add_argument("--plant", default="torque", metavar="|".join(PLANTS),
+                   help="torque: joint torques straight into pybullet (default); tendon: the "
+                        "GraspController's joint tasks through the tendons, actuators and sensors")
     p.add_argument("--plot", default="out/two-objects.png",
                    help="PNG to write (default out/two-objects.png; '' for none)")
     p.add_argument("--json", default="", metavar="FILE", help="write the summary as JSON")
@@ -520,12 +634,14 @@ def cli_two_objects(args) -> int:
     friction = task_cli.number(args, "--friction", positive=True)
     if args.seed < 0:
         raise task_cli.ArgumentError(f"--seed must be a non-negative integer, got {args.seed}")
+    if args.plant not in PLANTS:
+        raise task_cli.ArgumentError(f"--plant must be one of {', '.join(PLANTS)}, got {args.plant!r}")
     plot = task_cli.output_path(args, "--plot")
     out = task_cli.output_path(args, "--json")
     print(f"dexhand run two-objects: {args.layout}, two cylinders r = {RADIUS * 1e3:g} mm, lift "
           f"{lift * 1e3:g} mm and back in {period:g} s", flush=True)
     result = run_two_objects(layout=args.layout, lift=lift, period=period, seed=args.seed,
-                             friction=friction, plot=plot)
+                             friction=friction, plot=plot, plant=args.plant)
     print("\n".join(result.lines()))
     if plot:
         print(f"  plot: {plot}")

@@ -484,3 +484,173 @@ TEST(GraspController, DISABLED_Issue14SoftTendonRowsExceedTheCeilingLeastInOneSo
 
 }  // namespace
 }  // namespace dexhand
+
+// Issue 17: seed 001's enveloping path through step(): HYBRID with fingers on joint tasks
+// (P- and T-fingers, joint_task_law) and contacts on inner links, estimated every tick
+// from the tensions (LinkContactForceEstimator inside the controller).
+namespace dexhand {
+namespace {
+
+ControllerConfig envelop_config() {
+  ControllerConfig c = test_config();
+  c.joint_hold_kp = 0.3;
+  c.joint_hold_kd = 0.001;
+  c.joint_torque_damping = 0.002;
+  return c;
+}
+
+// Index and ring as T-fingers (abduction held, flexion torque-controlled), thumb and
+// middle as P-fingers, every joint's target the posture q.
+void set_envelop_tasks(GraspController& ctrl, const JointVector& q, const FingerVector& tau_t) {
+  for (int f = 0; f < kNumFingers; ++f) {
+    JointTask t;
+    t.position = q.segment<kJointsPerFinger>(f * kJointsPerFinger);
+    if (f == 1 || f == 3) {
+      t.selection << 1.0, 0.0, 0.0, 0.0;
+      t.torque = tau_t;
+    }
+    ASSERT_TRUE(ctrl.set_finger_joint_task(f, t));
+  }
+}
+
+std::vector<LinkContactSpec> envelop_contacts() {
+  // A middle-link and a distal-link contact on each T-finger (points and normals in the
+  // link frame; the normals roughly along the links' palmar side).
+  return {{"index_middle", {0.02, 0.0, -0.006}, {0.0, 0.0, -1.0}},
+          {"index_distal", {0.015, 0.0, -0.006}, Eigen::Vector3d(0.3, 0.0, -1.0).normalized()},
+          {"ring_middle", {0.02, 0.0, -0.006}, {0.0, 0.0, -1.0}},
+          {"ring_distal", {0.015, 0.0, -0.006}, Eigen::Vector3d(0.3, 0.0, -1.0).normalized()}};
+}
+
+// The joint-task law in closed form: at rest (qd = 0), R T of the command is g + tau* on a
+// T-finger's flexion joints and g + kp (q* - q) on held joints (C qd = 0; the joint-limit
+// push is off in test_config, nothing clips at these torques).
+TEST(GraspController, Issue17JointTasksCommandTheSeed001TorquesAndHolds) {
+  Scenario sc;
+  const ControllerConfig cfg = envelop_config();
+  GraspController ctrl(hand(), sc.sphere, cfg);
+  ctrl.set_mode(Mode::kHybrid);
+  JointVector target = sc.q0;
+  target[4 * 2 + 1] += 0.1;  // the middle finger's mcp held 0.1 rad away
+  const FingerVector tau_t(0.0, 0.03, 0.02, 0.01);
+  set_envelop_tasks(ctrl, target, tau_t);
+  HandState s;
+  s.q = sc.q0;
+  s.tension = TendonVector::Constant(2.0);
+  ObjectState o;
+  o.valid = true;
+  o.position = sc.pose0.translation();
+  const HandCommand& cmd = ctrl.step(s, o, 0.0);
+  ASSERT_EQ(ctrl.status().faults, 0u);
+  HandData d(hand());
+  compute_all_terms(hand(), d, sc.q0, JointVector::Zero());
+  JointVector expect = d.gravity;
+  for (int f : {1, 3}) expect.segment<3>(4 * f + 1) += tau_t.tail<3>();
+  expect[4 * 2 + 1] += cfg.joint_hold_kp * 0.1;
+  EXPECT_LT((cmd.joint_torque - expect).cwiseAbs().maxCoeff(), 1e-9);
+  // set_finger_task takes a finger back to the Cartesian law: its torque changes.
+  ASSERT_TRUE(ctrl.set_finger_task(2, FingerRole::kFree, Eigen::Vector3d::Zero(),
+                                   Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()));
+  s.seq = 1;
+  s.time = o.time = 1e-3;
+  ctrl.step(s, o, 1e-3);
+  EXPECT_GT(std::abs(ctrl.command().joint_torque[4 * 2 + 1] - expect[4 * 2 + 1]), 0.02);
+  // Bad joint tasks are refused.
+  JointTask bad;
+  bad.selection[0] = 1.5;
+  EXPECT_FALSE(ctrl.set_finger_joint_task(1, bad));
+  bad = JointTask{};
+  bad.torque[2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(ctrl.set_finger_joint_task(1, bad));
+  EXPECT_FALSE(ctrl.set_finger_joint_task(4, JointTask{}));
+}
+
+// The link forces in the status are seed 001 eq. 2 solved for the f_i: tensions built so
+// that R T - g = sum_i J_i^T f_i for known forces (one contact per T-finger: 3 unknowns,
+// 4 torques, a unique least-squares solution) come back as those forces.
+TEST(GraspController, Issue17LinkContactForcesInTheStatusMatchTheForcesBuiltIntoTheTensions) {
+  Scenario sc;
+  GraspController ctrl(hand(), sc.sphere, envelop_config());
+  const std::vector<LinkContactSpec> contacts = {envelop_contacts()[0], envelop_contacts()[3]};
+  // The estimator's regularisation made negligible (its defaults, 1e-6 m^2 on the friction,
+  // bias these tangential forces by ~2.5 mN, measured): the least-squares solution of a
+  // full-rank 4 x 3 system is then the force itself.
+  LinkContactForceEstimatorConfig weights;
+  weights.friction_weight = 1e-12;
+  weights.normal_weight = 1e-16;
+  ctrl.configure_link_contacts(contacts, weights);
+  ASSERT_NE(ctrl.link_estimator(), nullptr);
+  const std::array<Eigen::Vector3d, 2> f_true = {Eigen::Vector3d(0.2, -0.1, 0.8),
+                                                 Eigen::Vector3d(-0.1, 0.15, 0.6)};
+  HandData d(hand());
+  compute_all_terms(hand(), d, sc.q0, JointVector::Zero());
+  JointVector tau = d.gravity;
+  for (int i = 0; i < 2; ++i) {
+    const LinkPointJacobian J = link_point_jacobian(hand(), sc.q0, contacts[i].link, contacts[i].point_in_link);
+    tau.segment<kJointsPerFinger>(kJointsPerFinger * J.finger) += J.jacobian.transpose() * f_true[i];
+  }
+  TendonAllocator alloc(hand(), 2.0);
+  HandState s;
+  s.q = sc.q0;
+  ASSERT_TRUE(alloc.allocate(tau, s.tension));
+  ObjectState o;
+  o.valid = true;
+  o.position = sc.pose0.translation();
+  ctrl.set_mode(Mode::kHybrid);
+  ctrl.step(s, o, 0.0);
+  const ControllerStatus& st = ctrl.status();
+  ASSERT_EQ(st.num_link_contacts, 2);
+  EXPECT_EQ(st.link_contacts[0].finger, 1);
+  EXPECT_EQ(st.link_contacts[1].finger, 3);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LT((st.link_contacts[i].force - f_true[i]).norm(), 1e-5) << "contact " << i;
+  }
+  EXPECT_LT(st.link_torque_residual[1], 1e-8);
+  EXPECT_LT(st.link_torque_residual[3], 1e-8);
+  // Removing them empties the status.
+  ctrl.configure_link_contacts({});
+  ctrl.step(s, o, 1e-3);
+  EXPECT_EQ(ctrl.status().num_link_contacts, 0);
+  EXPECT_THROW(ctrl.configure_link_contacts({{"no_such_link", {0, 0, 0}, {0, 0, 1}}}),
+               std::invalid_argument);
+}
+
+// The tick of the enveloping path allocates nothing: joint tasks on every finger, four link
+// contacts estimated, one of them moved on its link every tick. The plant's fingers touch
+// nothing (the object far away, its state fixed), so the joint law holds them where they are.
+TEST(GraspController, Issue17EnvelopTicksAllocateNothing) {
+  Scenario sc;
+  GraspController ctrl(hand(), sc.sphere, envelop_config());
+  ctrl.configure_link_contacts(envelop_contacts());
+  ctrl.set_mode(Mode::kHybrid);
+  set_envelop_tasks(ctrl, sc.q0, FingerVector::Zero());
+  Eigen::Isometry3d far = sc.pose0;
+  far.translation() += Eigen::Vector3d(0.0, 0.0, 0.3);
+  testing::RigidGraspPlant plant(hand(), sc.sphere, {}, sc.q0, far);
+  ObjectState o = plant.object_state(0.0);
+  TendonVector tension = TendonVector::Constant(2.0);
+  double t = 0.0;
+  long allocations = 0;
+  for (int k = 0; k < 2010; ++k) {
+    const HandState s = plant.hand_state(t, k, tension);
+    o.time = t;
+    {
+      testing::AllocationCounter counter;
+      ctrl.step(s, o, t);
+      ASSERT_TRUE(ctrl.set_link_contact(1, {0.016, 0.0, -0.006}, {0.0, 0.0, -1.0}));
+      if (k >= 10) allocations += counter.count();  // after a warm-up of 10 ticks
+    }
+    tension = ctrl.command().tension;
+    plant.step(hand().tendon_matrix() * tension, 1e-3);
+    t += 1e-3;
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(ctrl.status().num_link_contacts, 4);
+  EXPECT_EQ(ctrl.status().faults, 0u);
+  EXPECT_EQ(ctrl.status().safe_ticks, 0);
+  // Held: every joint within 0.05 rad of its target after 2 s.
+  EXPECT_LT((plant.q() - sc.q0).cwiseAbs().maxCoeff(), 0.05);
+}
+
+}  // namespace
+}  // namespace dexhand

@@ -97,6 +97,11 @@ struct ControllerConfig {
   double hybrid_damping = 3.0;      ///< N s/m
   double hybrid_force_gain = 0.5;   ///< proportional correction on the force error (1)
 
+  // --- HYBRID joint tasks (seed 001 P- and T-fingers on the joints; joint_task_law.hpp)
+  double joint_hold_kp = 0.3;          ///< N m/rad: position-controlled joints toward their target
+  double joint_hold_kd = 0.001;        ///< N m s/rad: their damping
+  double joint_torque_damping = 0.0;   ///< N m s/rad: viscous damping on torque-controlled joints
+
   // --- Input checks and watchdog
   double stale_after = 0.02;        ///< s: a state older than this is stale -> safe command
   double joint_margin = 0.3;        ///< rad: q beyond the limits by more is rejected

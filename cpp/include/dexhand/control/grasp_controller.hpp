@@ -28,6 +28,7 @@
 #include "dexhand/control/hand_io.hpp"
 #include "dexhand/control/hybrid_law.hpp"
 #include "dexhand/control/input_check.hpp"
+#include "dexhand/control/link_contact_force_estimator.hpp"
 #include "dexhand/control/slip_reflex.hpp"
 #include "dexhand/control/tendon_allocator.hpp"
 #include "dexhand/control/tendon_force_estimator.hpp"
@@ -45,6 +46,18 @@ struct ContactStatus {
   double slip_ratio = 0.0;  ///< |f_t| / f_n of the estimate
   bool near_singular = false;
 };
+
+/// A contact on any finger link (configure_link_contacts): its force from the measured
+/// tensions (LinkContactForceEstimator, seed 001 eq. 2).
+struct LinkContactStatus {
+  int finger = 0;                                     ///< model order
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();    ///< palm frame (m)
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< into the object (palm frame)
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();    ///< estimated force on the object (palm frame, N)
+};
+
+/// Link contacts at most: every link of every finger.
+constexpr int kMaxLinkContacts = kNumFingers * LinkContactForceEstimator::kMaxContactsPerFinger;
 
 struct ControllerStatus {
   double time = 0.0;
@@ -79,6 +92,11 @@ struct ControllerStatus {
   /// with the rows). Soft rows (tendon_rows = 1): the least exceedance the cones and
   /// bounds allow.
   double tendon_violation = 0.0;
+  /// The link contacts of configure_link_contacts (the first num_link_contacts entries),
+  /// estimated this tick, and per finger |sum J_i^T f_i - tau_ext| (N m, 0 without contacts).
+  int num_link_contacts = 0;
+  std::array<LinkContactStatus, kMaxLinkContacts> link_contacts{};
+  std::array<double, kNumFingers> link_torque_residual{};
   // Counters since construction.
   std::int64_t ticks = 0;
   std::int64_t rejected_inputs = 0;   ///< ticks whose input was rejected
@@ -130,6 +148,23 @@ class GraspController {
   /// the force-controlled axes (task frame, N). \return false on bad input.
   bool set_finger_task(int finger, FingerRole role, const Eigen::Vector3d& selection,
                        const Eigen::Vector3d& position, const Eigen::Vector3d& force) noexcept;
+  /// HYBRID: command finger \p f on its joints (seed 001's P- and T-fingers,
+  /// joint_task_law.hpp) until the next set_finger_task on it. \return false (ignored) on
+  /// non-finite input or a selection outside [0, 1].
+  bool set_finger_joint_task(int finger, const JointTask& task) noexcept;
+  /// \brief Contacts on any finger link whose forces step() estimates every tick from the
+  /// measured tensions (LinkContactForceEstimator: tau_ext = R T - (g + C qd) at the
+  /// measured q, seed 001 eq. 2), reported in status().link_contacts. An empty list removes
+  /// them. Not real-time: it allocates (call it between ticks, like the constructor).
+  /// \throws std::invalid_argument as LinkContactForceEstimator's constructor.
+  void configure_link_contacts(const std::vector<LinkContactSpec>& contacts,
+                               const LinkContactForceEstimatorConfig& config = {});
+  /// Move link contact \p i on its link (LinkContactForceEstimator::set_contact).
+  /// @note Real-time safe.
+  bool set_link_contact(int i, const Eigen::Vector3d& point_in_link,
+                        const Eigen::Vector3d& normal_in_link) noexcept;
+  /// The link-contact estimator (nullptr when no link contacts are configured).
+  const LinkContactForceEstimator* link_estimator() const noexcept { return link_estimator_.get(); }
   /// Change the slip threshold (|f_t| / f_n), e.g. from TASK_COMMAND.
   void set_slip_threshold(double threshold) noexcept;
   /// Change the CLOSE threshold on the thumb's normal force (N).
@@ -167,6 +202,7 @@ class GraspController {
   ContactTracker tracker_;
   SlipReflex slip_;
   ForceDistributionBank bank_;
+  std::unique_ptr<LinkContactForceEstimator> link_estimator_;
   ControllerData data_;
   HandCommand command_;
   ControllerStatus status_;

@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "dexhand/control/controller_config.hpp"
+#include "dexhand/control/joint_task_law.hpp"
 #include "dexhand/control/tendon_allocator.hpp"
 #include "dexhand/control/tick_context.hpp"
 #include "dexhand/grasp/contact.hpp"
@@ -39,9 +40,14 @@ struct HybridTasks {
   std::array<Eigen::Vector3d, kNumFingers> position = zero_per_finger<Eigen::Vector3d>();   ///< desired fingertip (palm frame, m)
   std::array<Eigen::Vector3d, kNumFingers> force = zero_per_finger<Eigen::Vector3d>();      ///< desired force (task frame, N)
   std::array<Contact, kNumFingers> task_frame;
+  /// Fingers commanded on their joints instead (seed 001 P/T-fingers; set by
+  /// GraspController::set_finger_joint_task, cleared by set_finger_task).
+  std::array<bool, kNumFingers> on_joints{};
+  std::array<JointTask, kNumFingers> joint{};
 };
 
-/// \brief Seed 004 eq. 1 per finger with a role other than kFree (kFree: free_finger_law):
+/// \brief Seed 004 eq. 1 per finger with a role other than kFree (kFree: free_finger_law;
+/// a finger with on_joints set: joint_task_law):
 ///   F = S (K dx - D v) + (I - S) (f_d + k_f (f_d - f_measured) - 0.1 D v)   (task frame)
 ///   tau_f = g + C qd + Jc^T R F + N^T posture,  tau_model_f = g + C qd,
 /// with R = [n t o] the task frame, dx = R^T (x_d - tip), v = R^T Jc qd; K, D and k_f are

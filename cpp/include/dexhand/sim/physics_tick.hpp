@@ -28,6 +28,12 @@ constexpr int kMaxPhysicsContacts = 256;
 void sense_physics(const PybulletPhysics& physics, SimulatedHand& plant, std::int64_t tick, double t,
                    bool contacts, std::vector<ContactPoint>& buffer);
 
+/// After plant.sense(): the truth of the extra objects (PybulletPhysics::extra_objects,
+/// SimulatedHand::set_extra_objects): their base states, the hand's contacts with each and,
+/// with \p contacts, every object pair's contacts. sense_physics() calls it.
+void sense_extra_objects(const PybulletPhysics& physics, SimulatedHand& plant, bool contacts,
+                         std::vector<ContactPoint>& buffer);
+
 /// The sum of \p profiles at \p t (world frame, N and N m); palm-frame ones turned by
 /// \p wrist_rotation (Simulation._disturbance_world, term for term).
 void sum_wrenches(const std::vector<WrenchProfile>& profiles, double t, const Eigen::Matrix3d& wrist_rotation,

@@ -78,6 +78,10 @@ class PybulletPhysics {
   bool connected() const;
   int hand() const { return hand_; }
   int object() const { return object_; }
+  /// The objects beside the loop object whose truth the loop reads too (issue 17:
+  /// SimulatedHand::set_extra_objects), in the plant's order.
+  void set_extra_objects(std::vector<int> bodies) { extra_objects_ = std::move(bodies); }
+  const std::vector<int>& extra_objects() const { return extra_objects_; }
 
  private:
   struct Api;
@@ -95,6 +99,7 @@ class PybulletPhysics {
   int token_ = -1;
   int hand_ = -1;
   int object_ = -1;
+  std::vector<int> extra_objects_;
   std::array<int, kNumJoints> q_index_{};
   std::array<int, kNumJoints> u_index_{};
 };

@@ -56,7 +56,27 @@ struct PlantTruth {
   Eigen::Vector3d object_angular_velocity = Eigen::Vector3d::Zero();
   ContactSummary contacts;  ///< palm frame
   LinkContacts link_contacts;  ///< palm frame, per hand link (sized by set_contact_groups)
+  /// The objects beside the loop object (set_extra_objects), palm frame: object k + 1.
+  struct ExtraObject {
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
+    Eigen::Vector4d quaternion = Eigen::Vector4d(1.0, 0.0, 0.0, 0.0);
+    Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();
+    Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();
+    LinkContacts link_contacts;  ///< per hand link: the hand's contacts with this object
+  };
+  std::vector<ExtraObject> extra_objects;
+  /// Per object pair (i, j), i < j, objects numbered 0 (the loop object) to m, pairs in
+  /// the order (0, 1), (0, 2), .., (1, 2), ..: the contacts of object i's base (row 0: the
+  /// force on object j, the merged point on i, the normal into j), palm frame.
+  std::vector<LinkContacts> object_contacts;
 };
+
+/// Pairs of \p num_objects objects (i < j), in object_pair_index() order.
+inline int num_object_pairs(int num_objects) { return num_objects * (num_objects - 1) / 2; }
+/// The index of pair (i, j), i < j < num_objects: (0, 1), (0, 2), .., (0, n-1), (1, 2), ...
+inline int object_pair_index(int i, int j, int num_objects) {
+  return i * num_objects - i * (i + 1) / 2 + (j - i - 1);
+}
 
 class SimulatedHand {
  public:
@@ -71,6 +91,25 @@ class SimulatedHand {
   /// also sizes the per-link contact truth (channels contact_link_*, one row per link and
   /// the base first). \throws std::logic_error when called again with another link count
   void set_contact_groups(std::vector<int> group_of_link);
+
+  /// \brief Record \p count objects beside the loop object (issue 17: several objects held
+  /// at once): each tick their true pose and twist, the hand's contacts with each per link
+  /// and the contacts of every object pair (the loop object is object 0; channels
+  /// extra_object_*, extra_contact_link_*, object_contact_*). Call after
+  /// set_contact_groups and before the first tick; then sense_extra_object() and
+  /// sense_object_pair() after each sense(). Not real-time (adds channels).
+  /// \throws std::logic_error without a loop object, after the first tick, or if called twice.
+  void set_extra_objects(int count);
+  int num_extra_objects() const { return static_cast<int>(truth_.extra_objects.size()); }
+  /// After sense(): extra object \p k's (0-based) true base pose, quaternion (x, y, z, w)
+  /// and twist (world), and the hand's contact points with it (body A the hand).
+  /// \throws std::out_of_range for a bad \p k.
+  void sense_extra_object(int k, const Eigen::Vector3d& position, const Eigen::Vector4d& quaternion_xyzw,
+                          const Eigen::Vector3d& linear_velocity, const Eigen::Vector3d& angular_velocity,
+                          const ContactPoint* contacts, int num_contacts);
+  /// After sense(): the contact points of object pair \p pair (object_pair_index; body A
+  /// object i, body B object j). \throws std::out_of_range for a bad \p pair.
+  void sense_object_pair(int pair, const ContactPoint* contacts, int num_contacts);
 
   /// Standard normal draws for the next ticks, one row per tick per sensor (row-major,
   /// SensorParams::*_draws() columns each); the host refills when noise_ticks_left() is 0.
@@ -140,6 +179,7 @@ class SimulatedHand {
   void add_channels();
   void record(const TendonVector& sent, int mode, const Eigen::Vector3d& force_world,
               const Eigen::Vector3d& torque_world);
+  void record_extra_objects();
 
   SimulatedHandOptions options_;
   const HandModel& hand_;
@@ -173,13 +213,17 @@ class SimulatedHand {
 
   Recorder recorder_;
   struct Channels {
-    int t, q, qd, q_true, qd_true, tension, tension_true, torque_true, command, applied, friction, mode,
-        rejected;
+    int t, q, qd, q_true, qd_true, tension, tension_true, torque_true, torque_applied, command, applied,
+        friction, mode, rejected;
     int object_position, object_quaternion, object_position_true, object_quaternion_true,
         object_linear_velocity_true, object_angular_velocity_true, disturbance_force,
         disturbance_torque;
     int contact_force, contact_normal_force, contact_count, contact_point;
     int link_force = -1, link_normal_force = -1, link_count = -1;
+    int extra_position = -1, extra_quaternion = -1, extra_linear_velocity = -1,
+        extra_angular_velocity = -1, extra_link_force = -1, extra_link_normal_force = -1,
+        extra_link_count = -1;
+    int pair_force = -1, pair_point = -1, pair_normal = -1, pair_normal_force = -1, pair_count = -1;
   } ch_{};
   std::vector<int> status_channels_;
 };
