@@ -88,6 +88,7 @@ def test_cli_writes_json_and_plot(tmp_path):
     (["--period", "0"], "--period"),
     (["--friction", "inf"], "--friction"),
     (["--seed", "-1"], "--seed"),
+    (["--plant", "rope"], "--plant"),
 ])
 def test_cli_rejects_bad_options_before_running(argv, option, capsys, tmp_path):
     plot = tmp_path / "p.png"
@@ -102,3 +103,44 @@ def test_bad_arguments_name_what_is_wrong():
         T.run_two_objects(layout="sideways")
     with pytest.raises(ValueError, match="period"):
         T.run_two_objects(period=0.0)
+    with pytest.raises(ValueError, match="plant"):
+        T.run_two_objects(plant="rope")
+
+
+# The tendon plant (issue 17): the rolling controller's torques as the GraspController's joint
+# tasks, through the tendons, actuators and sensors; cylinder B an extra object of the
+# simulation, so the recording's truth holds both and their contact.
+
+@pytest.fixture(scope="module")
+def tendon():
+    return T.run_two_objects(plant="tendon")
+
+
+def test_on_the_tendon_plant_the_pair_is_held_with_the_same_conditions(tendon, cradle):
+    r = tendon
+    assert r.plant == "tendon" and r.held
+    assert r.conditions == cradle.conditions  # table 1 (a), as on the torque plant
+    assert r.controller.startswith("rolling") and r.rejected_calls == 0
+    assert r.controller_safe_ticks == 0 and r.controller_rejected_inputs == 0
+    assert r.tendon_clipped_ticks == 0
+    # The recording's per-tick truth of the A-B contact (object_contact_count): touching
+    # on every tick, as pybullet's contact query at the end says.
+    assert r.ab_contact_ticks == 1.0
+    # Measured at seed 0: 4.08 mm at most, 1.40 mm at the end.
+    assert r.tracking_error_mm < 6.0 and r.final_error_mm < 2.0
+
+
+def test_the_tendon_friction_is_what_bounds_the_tracking():
+    from dexhand.sim import ActuatorParams
+
+    # The same run without the tendons' Coulomb friction meets the 2 mm target (measured:
+    # 0.99 mm); with it, 4.08 mm (the test above).
+    r = T.run_two_objects(plant="tendon",
+                          actuators=ActuatorParams(friction_offset=0.0, friction_coefficient=0.0))
+    assert r.held and r.tracking_error_mm <= T.MAX_TRACKING_MM
+
+
+@pytest.mark.xfail(strict=True, reason="issue 17: on the tendon plant the tendon friction keeps "
+                   "the tracking error above 2 mm (4.08 mm measured at seed 0)")
+def test_goal_the_tendon_plant_tracks_within_2_mm(tendon):
+    assert tendon.ok

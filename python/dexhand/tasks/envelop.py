@@ -313,6 +313,16 @@ class _ControllerHand:
         cfg.joint_hold_kd = HOLD_KD_TENDON
         # The torque plant's damping, less what the plant's joints have of their own.
         cfg.joint_torque_damping = T_DAMPING - sim.actuator_params.joint_damping
+        # The first tendon plant's law had neither of the command shaper's two additions;
+        # the task keeps it so. The joint-limit push: the middle finger and the thumb are
+        # parked at their mcp's lower limit on purpose, and the push (0.5 N m/rad inside
+        # 0.05 rad) would fight their hold. The rate limit: the plant's actuators slew-limit
+        # (5000 N/s) and lag (5 ms) themselves. Measured (seeds 0-3): with both at their
+        # defaults the enveloped configuration differs a little, the pick from T_c becomes
+        # (0.03, 0.02, 0.01) N m, and the sphere moves 1.1-1.2 mm toward the wrist in 0.3 s
+        # (0.4-1.2 deg off: below MIN_DISTANCE_M); without them (0.04, 0.02, 0.01), 4.9-5.1 mm.
+        cfg.joint_limit_stiffness = 0.0
+        cfg.max_tension_rate = 1e6
         self.ctrl = dexhand.GraspController(hand, cfg)
         self.ctrl.set_mode(dexhand.Mode.HYBRID)
         self.clipped = 0  #: ticks whose torques the tendons could not make (T_max)

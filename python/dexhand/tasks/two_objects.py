@@ -30,6 +30,16 @@ the middle take half of the pair's torques each; the dips and the ring are held 
 position (pybullet's position motors). The trajectory: settle, both cylinders up (palm
 +z) by ``lift`` and back (minimum jerk), settle. The RollingController is rebuilt (it
 allocates) every 10 ms in Python; only its per-tick torque_into is the loop's form.
+
+Two plants (``plant=``, ``--plant``): "torque" (default; the above, joint torques straight
+into pybullet) and "tendon": the same torques as joint tasks of a dexhand.GraspController
+(HYBRID, control/joint_task_law.hpp) through the tendons, actuators and sensors of
+dexhand.sim.Simulation, cylinder B an extra object of the simulation, so the recording's
+per-tick truth has both cylinders, the hand's contacts with each and their A-B contact
+(object_contact_*). The grasp model and the rolling law read the cylinders' states and the
+contacts from pybullet's truth (the plant's motion capture covers one object); the joint
+law runs on the measured q and qd. Not the default: it misses the 2 mm tracking target
+(run_two_objects says what bounds it).
 """
 
 from __future__ import annotations
@@ -371,13 +381,22 @@ PLANTS = ("torque", "tendon")
 
 def run_two_objects(layout: str = "cradle", lift: float = 0.005, period: float = 1.0,
                     seed: int = 0, friction: float = FRICTION,
-                    plot: str | Path | None = None, plant: str = "torque") -> TwoObjectsResult:
+                    plot: str | Path | None = None, plant: str = "torque",
+                    actuators=None) -> TwoObjectsResult:
     """Run the two-cylinder task (module docstring). ``lift`` (m): how far up and back;
     ``period`` (s) of the out-and-back; ``seed`` > 0 moves the whole set-up (both
     cylinders and the fingers' contacts) by up to +-2 mm in x and z (seed 0: nominal).
     ``plant``: "torque" (joint torques straight into pybullet, the held joints on its
     position motors) or "tendon" (the GraspController's joint tasks through the tendons,
-    actuators and sensors of dexhand.sim.Simulation; _TendonHand)."""
+    actuators and sensors of dexhand.sim.Simulation; _TendonHand). ``actuators``: the
+    tendon plant's dexhand.sim.ActuatorParams (None: the defaults).
+
+    Measured on the tendon plant (cradle, seed 0): held, tracking error max 4.08 mm (target
+    MAX_TRACKING_MM), final 1.40 mm; with the tendon friction off (friction_offset =
+    friction_coefficient = 0) 0.99 / 0.18 mm, with the actuators' lag off alone 4.05 / 1.28
+    mm, with the command shaper's joint-limit push and rate limit off 4.08 / 2.05 mm: the
+    tendons sticking in their sheaths is what bounds it (the cylinders weigh 19 g: the
+    torques that move them are of the order of the friction)."""
     from dexhand.sim import Simulation, World
     from dexhand.sim.world import quat_to_matrix
 
@@ -408,7 +427,7 @@ def run_two_objects(layout: str = "cradle", lift: float = 0.005, period: float =
     try:
         if plant == "tendon":
             sim = Simulation(f.name, seed=int(seed), grasp=False, object_position=CENTER_A + shift,
-                             object_quaternion=qx_wxyz, q0=q0, hand=hand,
+                             object_quaternion=qx_wxyz, q0=q0, hand=hand, actuators=actuators,
                              extra_objects=[(f.name, CENTER_B + shift, qx_wxyz)])
             bodies = [sim.object_id, *sim.extra_object_ids]
             try:
@@ -507,7 +526,9 @@ def run_two_objects(layout: str = "cradle", lift: float = 0.005, period: float =
             extra = dict(tendon_clipped_ticks=int(driver.clipped),
                          controller_safe_ticks=int(st.safe_ticks),
                          controller_rejected_inputs=int(st.rejected_inputs),
-                         ab_contact_ticks=float(np.mean(rec.object_contact_count[:, 0] > 0)))
+                         # from the first step on (tick 0 reads the set-up before pybullet
+                         # has made any contact)
+                         ab_contact_ticks=float(np.mean(rec.object_contact_count[1:, 0] > 0)))
     finally:
         driver.close()
     fallen = bool(np.abs(lifts[-1]).max() > 20.0)
