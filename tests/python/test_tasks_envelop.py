@@ -151,11 +151,12 @@ def test_bad_arguments_name_what_is_wrong():
         E.run_envelop(plant="rope")
 
 
-# The tendon plant: the torques go to the tendons (TendonAllocator), through the simulated
-# actuators, tendon friction and the 32 noisy tension sensors (dexhand.sim.Simulation);
-# the link contact forces are estimated from the measured tensions every tick
-# (LinkContactForceEstimator) and compared with pybullet's own per-link contact forces
-# (the recording's contact_link_force_true).
+# The tendon plant: the real-time controller (GraspController in HYBRID, seed 001's P/T
+# joint tasks) sends the tendon tensions, through the simulated actuators, tendon friction
+# and the 32 noisy tension sensors (dexhand.sim.Simulation); the same step() estimates the
+# link contact forces from the measured tensions every tick (configure_link_contacts:
+# LinkContactForceEstimator), and the recording's status_link_contact_force is compared
+# with pybullet's own per-link contact forces (the recording's contact_link_force_true).
 
 @pytest.fixture(scope="module")
 def tendon():
@@ -171,7 +172,8 @@ def test_through_the_tendons_the_sphere_still_moves_toward_the_wrist(tendon):
     assert np.isfinite(r.compute_us_p50) and r.compute_us_p99 >= r.compute_us_p50
     assert r.picked and r.in_torque_set and r.theorem2_holds and r.theorem2_holds_with_gravity
     assert {"index_middle", "ring_middle"} <= set(r.contact_links) and r.contacts_inner_links == 2
-    # Measured at seed 0: held, 4.2 mm toward the wrist, 0.2 degrees off.
+    # Measured at seed 0: held, 5.1 mm toward the wrist, 0.2 degrees off (picked
+    # (0.04, 0.02, 0.01) N m).
     assert r.held and r.ok
     assert r.direction_error_deg <= E.MAX_DIRECTION_ERROR_DEG
     assert r.distance_m >= E.MIN_DISTANCE_M
@@ -181,10 +183,10 @@ def test_through_the_tendons_the_sphere_still_moves_toward_the_wrist(tendon):
 def test_link_forces_from_the_tensions_against_pybullets(tendon):
     r = tendon
     # Expected: pybullet's contact forces per link (its constraint solver). Measured at seed 0
-    # (sphere fixed, second half of the verify phase): 0.62 N mean error per contact against
-    # 0.79 N of mean normal force. What bounds it: a finger with two link contacts has 6
-    # force components for 4 joint torques, and 0.50 N of pybullet's forces lie where no
-    # torque sees them (seed 001's contact force set is a plane there); the rest, 0.35 N, is
+    # (sphere fixed, second half of the verify phase): 0.57 N mean error per contact against
+    # 0.70 N of mean normal force. What bounds it: a finger with two link contacts has 6
+    # force components for 4 joint torques, and 0.46 N of pybullet's forces lie where no
+    # torque sees them (seed 001's contact force set is a plane there); the rest, 0.39 N, is
     # the torque error (tendon friction, sensor bias and play, the contact points fixed at
     # the analysis) through the smallest singular value of [J_1^T J_2^T], ~10 mm.
     assert r.estimate_true_normal_n > 0.5

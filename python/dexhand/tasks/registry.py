@@ -142,9 +142,10 @@ def controller_free_summary(task: str, object: str, seed: int, held: bool, ok: b
                             max_force_ratio: float, peak_grip_n: float,
                             real_time_factor: float, rejected_inputs: int = 0) -> dict:
     """The COMMON_KEYS and TIMING_KEYS of a task that runs its own control law instead of
-    a GraspController (envelop, two-objects; issue 17): the controller's counters are 0,
-    its step() timing NaN. completed: every target met; outcome: held (completed),
-    dropped (not held) or missed (held, a target missed)."""
+    a GraspController (envelop and two-objects on their "torque" plants; issue 17): the
+    controller's counters are 0, its step() timing NaN (on their "tendon" plants the tasks
+    put their GraspController's counters and timing over these). completed: every target
+    met; outcome: held (completed), dropped (not held) or missed (held, a target missed)."""
     return dict(task=task, object=object, seed=int(seed), held=bool(held), completed=bool(ok),
                 outcome="held" if ok else ("dropped" if not held else "missed"),
                 max_force_ratio=float(max_force_ratio), qp_failures=0,

@@ -581,7 +581,8 @@ def plot_two_objects(result: TwoObjectsResult, path: Path) -> Path:
 
 def two_objects_summary(result: TwoObjectsResult) -> dict:
     """The run as a JSON-able dict of flat values (a sweep's table row): registry.COMMON_KEYS
-    (no GraspController here: its counters 0, its step() timing NaN), condition_1..3, I_M,
+    (on the "torque" plant no GraspController: its counters 0, its step() timing NaN; on the
+    "tendon" plant its safe ticks, saturated ticks and rejected inputs), condition_1..3, I_M,
     I_I, I_IO and the tracking numbers. `dexhand run two-objects --json` adds
     ``conditions``, the three booleans as a list."""
     c = result.conditions
