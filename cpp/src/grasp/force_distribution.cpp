@@ -151,24 +151,20 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
   Pvals_.setZero(nv_ * (nv_ + 1) / 2);
   q_.setZero(nv_);
   z0_.setZero(nv_);
-  // Factorise once (identity) rather than move-assign a sized but never-computed LLT or
-  // LDLT: that copies an uninitialised ComputationInfo (UBSan, issue 12 item 9).
+  // Factorise once (identity) rather than move-assign a sized but never-computed LLT:
+  // that copies an uninitialised ComputationInfo (UBSan, issue 12 item 9).
   llt_.compute(Eigen::MatrixXd::Identity(nv_, nv_));
-  ldlt_.compute(Eigen::MatrixXd::Identity(nv_, nv_));
-  AS_.setZero(nv_, nv_);
-  PiAS_.setZero(nv_, nv_);
-  S_.setZero(nv_, nv_);
-  rhs_.setZero(nv_);
-  ys_.setZero(nv_);
+  PiA_.setZero(nv_, rows_);
+  pia_ok_.assign(static_cast<size_t>(rows_), 0);
+  S_.setZero(rows_, rows_);
+  rhs_.setZero(rows_);
+  ys_.setZero(rows_);
+  ldl_tmp_.setZero(rows_);
+  ldl_perm_.assign(static_cast<size_t>(rows_), 0);
   zp_.setZero(nv_);
   Piq_.setZero(nv_);
   Az_.setZero(rows_);
   y_full_.setZero(rows_);
-  ldlt_big_.compute(Eigen::MatrixXd::Identity(rows_, rows_));
-  PiAS_big_.setZero(nv_, rows_);
-  S_big_.setZero(rows_, rows_);
-  rhs_big_.setZero(rows_);
-  ys_big_.setZero(rows_);
   act_idx_.assign(static_cast<size_t>(rows_), 0);
   prev_idx_.assign(static_cast<size_t>(rows_), 0);
   act_sign_.assign(static_cast<size_t>(rows_), 0);
@@ -506,6 +502,7 @@ const ForceDistributionResult& ForceDistribution::solve(
     llt_.compute(P_);
     Piq_ = q_;
     llt_.solveInPlace(Piq_);
+    std::fill(pia_ok_.begin(), pia_ok_.end(), 0);  // A and P are this call's
     // Warm start point: the last good forces in the new null space.
     if (has_last_) {
       tmp_m_ = lam_last_ - lam_p_;
@@ -735,9 +732,10 @@ bool ForceDistribution::polish() noexcept {
   // Equality-constrained QP on the active rows S (targets b = u or l):
   //   P z + q + A_S^T y = 0,  A_S z = b  ->  (A_S P^-1 A_S^T) y = -A_S P^-1 q - b,
   //   z = -P^-1 (q + A_S^T y).
-  // The Schur complement is padded with the identity to a fixed size (k, or all rows
-  // for a degenerate vertex with more active rows than variables, where the pivoted
-  // LDLT's zero pivots give a least-norm multiplier), so no size ever changes.
+  // The Schur complement is factorised on its n x n corner by a diagonally pivoted LDL^T
+  // (factor_schur), the arithmetic of Eigen's LDLT with zero pivots read as a
+  // pseudo-inverse: at a degenerate vertex (more active rows than variables) S is
+  // singular, and its zero pivots give zero multipliers.
   worst_dual_ = worst_primal_ = -1;
   if (!polish_budget_left()) return false;
   ++result_.polish_solves;
@@ -749,42 +747,102 @@ bool ForceDistribution::polish() noexcept {
   return ok;
 }
 
+bool ForceDistribution::factor_schur(int n) noexcept {
+  // In place on the lower triangle of S_'s n x n corner: Pi S Pi^T = L D L^T, L unit lower
+  // (below the diagonal), D on the diagonal, Pi the transpositions ldl_perm_ (the largest
+  // remaining diagonal first, the first of equals). Eigen's ldlt_inplace<Lower>::unblocked,
+  // step for step; false where it reports NumericalIssue (a zero pivot whose column is not
+  // zero, or a nonzero pivot after a zero one).
+  Eigen::MatrixXd& S = S_;
+  bool found_zero = false, ok = true;
+  for (int k = 0; k < n; ++k) {
+    int p = k;
+    double best = std::abs(S(k, k));
+    for (int j = k + 1; j < n; ++j) {
+      if (std::abs(S(j, j)) > best) {
+        best = std::abs(S(j, j));
+        p = j;
+      }
+    }
+    ldl_perm_[static_cast<size_t>(k)] = p;
+    if (p != k) {
+      for (int j = 0; j < k; ++j) std::swap(S(k, j), S(p, j));
+      for (int i = p + 1; i < n; ++i) std::swap(S(i, k), S(i, p));
+      std::swap(S(k, k), S(p, p));
+      for (int i = k + 1; i < p; ++i) std::swap(S(i, k), S(p, i));
+    }
+    if (k > 0) {
+      for (int j = 0; j < k; ++j) ldl_tmp_[j] = S(j, j) * S(k, j);
+      double d = 0.0;
+      for (int j = 0; j < k; ++j) d += S(k, j) * ldl_tmp_[j];
+      S(k, k) -= d;
+      for (int i = k + 1; i < n; ++i) {
+        double v = 0.0;
+        for (int j = 0; j < k; ++j) v += S(i, j) * ldl_tmp_[j];
+        S(i, k) -= v;
+      }
+    }
+    const double akk = S(k, k);
+    const bool valid = std::abs(akk) > 0.0;
+    if (valid) {
+      for (int i = k + 1; i < n; ++i) S(i, k) /= akk;
+    } else {
+      for (int i = k + 1; i < n; ++i) ok = ok && S(i, k) == 0.0;
+    }
+    if (found_zero && valid) ok = false;
+    else if (!valid) found_zero = true;
+  }
+  return ok;
+}
+
+void ForceDistribution::solve_schur(int n) noexcept {
+  // ys = S^+ rhs from factor_schur's factors (Eigen's LDLT::solve: a pivot within
+  // DBL_MIN of zero gives a zero component).
+  Eigen::MatrixXd& S = S_;
+  for (int k = 0; k < n; ++k) ys_[k] = rhs_[k];
+  for (int k = 0; k < n; ++k) std::swap(ys_[k], ys_[ldl_perm_[static_cast<size_t>(k)]]);
+  for (int i = 1; i < n; ++i) {
+    double v = 0.0;
+    for (int j = 0; j < i; ++j) v += S(i, j) * ys_[j];
+    ys_[i] -= v;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (std::abs(S(i, i)) > std::numeric_limits<double>::min()) ys_[i] /= S(i, i);
+    else ys_[i] = 0.0;
+  }
+  for (int i = n - 2; i >= 0; --i) {
+    double v = 0.0;
+    for (int j = i + 1; j < n; ++j) v += S(j, i) * ys_[j];
+    ys_[i] -= v;
+  }
+  for (int k = n - 1; k >= 0; --k) std::swap(ys_[k], ys_[ldl_perm_[static_cast<size_t>(k)]]);
+}
+
 bool ForceDistribution::polish_once() noexcept {
   const int n = n_act_;
-  const bool big = n > nv_;
-  Eigen::MatrixXd& PiAS = big ? PiAS_big_ : PiAS_;
-  Eigen::MatrixXd& S = big ? S_big_ : S_;
-  Eigen::VectorXd& rhs = big ? rhs_big_ : rhs_;
-  Eigen::VectorXd& ys = big ? ys_big_ : ys_;
   for (int a = 0; a < n; ++a) {
     const int i = act_idx_[static_cast<size_t>(a)];
-    auto col = PiAS.col(a);
+    if (pia_ok_[static_cast<size_t>(i)]) continue;
+    auto col = PiA_.col(i);
     col = A_.row(i).transpose();
     llt_.solveInPlace(col);
+    pia_ok_[static_cast<size_t>(i)] = 1;
   }
-  S.setIdentity();
-  rhs.setZero();
   for (int a = 0; a < n; ++a) {
     const int i = act_idx_[static_cast<size_t>(a)];
-    for (int b = 0; b < n; ++b) S(a, b) = A_.row(i).dot(PiAS.col(b));
+    for (int b = 0; b <= a; ++b) S_(a, b) = A_.row(i).dot(PiA_.col(act_idx_[static_cast<size_t>(b)]));
     const double target = act_sign_[static_cast<size_t>(a)] > 0 ? u_[i] : l_[i];
-    rhs[a] = -A_.row(i).dot(Piq_) - target;
+    rhs_[a] = -A_.row(i).dot(Piq_) - target;
   }
-  if (big) {
-    ldlt_big_.compute(S);
-    if (ldlt_big_.info() != Eigen::Success) return false;
-    ys = ldlt_big_.solve(rhs);
-  } else {
-    ldlt_.compute(S);
-    if (ldlt_.info() != Eigen::Success) return false;
-    ys = ldlt_.solve(rhs);
-  }
+  if (!factor_schur(n)) return false;
+  solve_schur(n);
+  const auto ys = ys_.head(n);
   if (!ys.allFinite()) return false;
   zp_ = -Piq_;
-  for (int a = 0; a < n; ++a) zp_.noalias() -= ys[a] * PiAS.col(a);
+  for (int a = 0; a < n; ++a) zp_.noalias() -= ys[a] * PiA_.col(act_idx_[static_cast<size_t>(a)]);
   // KKT check of the whole QP: multiplier signs, then primal feasibility of every row.
   // The worst violation of each kind is kept for the active-set steps.
-  const double ymax = n > 0 ? ys.head(n).cwiseAbs().maxCoeff() : 0.0;
+  const double ymax = n > 0 ? ys.cwiseAbs().maxCoeff() : 0.0;
   const double dtol = kPolishTolerance * (1.0 + ymax);
   worst_dual_ = -1;
   double worst = 0.0;

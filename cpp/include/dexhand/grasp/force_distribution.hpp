@@ -258,6 +258,8 @@ class ForceDistribution {
   bool select_active_from_osqp() noexcept;
   bool polish() noexcept;
   bool polish_once() noexcept;
+  bool factor_schur(int n) noexcept;
+  void solve_schur(int n) noexcept;
   void report_iterate(const Grasp& grasp, const Wrench& w) noexcept;
   bool iterate_passes(const Grasp& grasp, const Wrench& w, double f_min, double f_max) noexcept;
   bool polish_with_steps() noexcept;
@@ -300,14 +302,13 @@ class ForceDistribution {
   Eigen::VectorXd l_, u_, q_, z0_, y_last_;
   bool has_last_ = false, last_failed_ = false;
 
-  // Polishing workspaces (k x k, padded so that sizes never change).
+  // Polishing workspaces (sized once for every row, so that no size ever changes).
   Eigen::LLT<Eigen::MatrixXd> llt_;            // of P
-  Eigen::LDLT<Eigen::MatrixXd> ldlt_;          // of the padded Schur complement
-  Eigen::MatrixXd AS_, PiAS_, S_;              // k x k: active rows, P^-1 A_S^T, A_S P^-1 A_S^T
-  Eigen::VectorXd rhs_, ys_, zp_, Piq_, Az_, y_full_;
-  Eigen::LDLT<Eigen::MatrixXd> ldlt_big_;      // degenerate vertices: all rows, padded
-  Eigen::MatrixXd PiAS_big_, S_big_;
-  Eigen::VectorXd rhs_big_, ys_big_;
+  Eigen::MatrixXd PiA_;                        // nv x rows: P^-1 A_i^T, column i filled when row i is first used in a call
+  std::vector<char> pia_ok_;                   // rows: column i of PiA_ is of this call
+  Eigen::MatrixXd S_;                          // rows x rows; its n x n corner: A_S P^-1 A_S^T, then its LDL^T
+  Eigen::VectorXd rhs_, ys_, ldl_tmp_, zp_, Piq_, Az_, y_full_;
+  std::vector<int> ldl_perm_;                  // the LDL^T's diagonal pivots (transpositions)
   std::vector<int> act_idx_, prev_idx_;
   std::vector<signed char> act_sign_, prev_sign_;
   int n_act_ = 0, n_prev_ = 0;
