@@ -188,10 +188,15 @@ def test_the_can_spins_about_the_pinch_line_at_the_predicted_grip(can_run):
     # limit c F is below M / 2 (the closed form of test_the_spin_band_is_the_closed_form).
     # The weight's part along the pinch line (-0.015 N here: the line 0.2 deg off level)
     # adds to the first contact and takes from the second, half each. Measured: 2 c F =
-    # 1.00046 M with it, 1.0018 M without; the bound is 1e-3.
+    # 1.00046 M with it (1.0018 M without) before the command shaper's per-finger rate
+    # limit; after it the can rests in a slightly different pose, the line load is
+    # -0.032 N, and 2 c F = 1.00106 M with it, 1.0042 M without. What is left is what the
+    # closed form leaves out and the exact cone arithmetic keeps (the normals' tilt off
+    # the line). The bound, 2e-3, is about twice that residual and half of what leaving
+    # the line load out makes.
     F1, F2 = r.onset_forces_n
     F = max(F1 - 0.5 * r.line_load_n, F2 + 0.5 * r.line_load_n)
-    assert 2 * r.twist_coefficient_m * F == pytest.approx(r.gravity_moment_nm, rel=1e-3)
+    assert 2 * r.twist_coefficient_m * F == pytest.approx(r.gravity_moment_nm, rel=2e-3)
     assert r.predicted_state == (2, 2) and r.simulated_state == (2, 2) and not r.unwanted_slip
     # Simulated onset: the grip at which the rate passes 0.1 rad/s for good lags the onset
     # by onset_lag (closed form, 0.92 N here), within ONSET_TOL_REL either side (seeds 0-3:
