@@ -1,6 +1,8 @@
 """The tasks' table (issue 14): a dropped object lands on a static table under the hand
-instead of falling forever, the verdict says dropped, and the table changes nothing in a
-hold that never reaches it.
+instead of falling forever, clear of the hand its contacts stay out of the hand's contact
+summary, and the table changes nothing in a hold that never reaches it. (The slip task's
+own DROPPED verdict on a table landing is not tested here: see FLICK for why no pulled
+object lands robustly.)
 
 Where the numbers come from: the table top is Simulation.TABLE_BELOW_OBJECT_M (12 cm)
 under the object's start, clear of the hand's lowest link (the palm base at world z =
@@ -16,8 +18,7 @@ import pytest
 import dexhand
 from dexhand.sim import Simulation
 from dexhand.sim.disturbances import Pulse
-from dexhand.tasks.report import lock_step_config, run_grasp_hold
-from dexhand.tasks.slip import run_slip, slip_summary
+from dexhand.tasks.report import lock_step_config, run_grasp_hold, task_simulation
 
 
 def test_the_table_is_below_the_object_and_clear_of_the_hand():
@@ -57,32 +58,69 @@ def test_a_hold_that_never_reaches_the_table_is_the_same_run_bit_for_bit():
     assert a["contact_count"].sum() > 0
 
 
-@pytest.fixture(scope="module")
-def card_slip():
-    return run_slip(object="card", seed=0)
+#: A sideways flick out of the grasp, palm frame (palm = world in the tasks' Simulation):
+#: 5 N along -y (between the fingertips) and 3 N up for 0.1 s from 0.5 s (HOLD from
+#: ~0.03 s). Measured with this fixture's run at seeds 0-3: the block leaves the grasp,
+#: flies clear of the hand and lands flat on the table at world y = -0.16 to -0.18 m, at
+#: rest (|v| < 2e-5 m/s), pybullet reporting 4 object-table points and none with the hand.
+#: Far from the outcome's edges: -4 or -6 N along y, or 0.08 / 0.12 s, land it on the table
+#: too (y -0.17 to -0.46 m); the edges are 2 N up (it stays on the fingers) and 4 N up
+#: (thrown past the table's 0.5 m half width). Why not a slip-task pull (run_slip: a ramp or
+#: step that stays on): a pull that slides the object off the palm (hand-object friction
+#: 0.6 for the block, 0.5 for the card) also slides it off the table (table 0.5 x object:
+#: 0.3, 0.25), so a pulled object lands only where the hand's geometry catches it, and
+#: that outcome flips with the seed and the force (the card at 6 N: seed 2 held; 8 N: on
+#: the palm, 60 mm above the table; 60-100 N steps, seeds 0-3: half fall past the table).
+FLICK = Pulse(force=(0.0, -5.0, 3.0), start=0.5, duration=0.1, frame="palm")
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "issue 14, the per-finger rate limit (command_shaper): under the 3 N pull at seed 0 the "
-    "card now slides 36.5 mm and is caught between the fingers (2 contacts, at rest, "
-    "87 mm above the table), called dropped, but never reaches the table; seeds 1-3 and "
-    "6 / 10 N pulls without the reflex do not land it either (seed 3 is held). The table "
-    "test needs a card that falls: not rebuilt yet"))
-def test_a_dropped_card_lands_on_the_table_and_is_called_dropped(card_slip):
-    r = card_slip
-    a = r.recording.arrays
-    assert r.dropped and not r.held
-    assert "DROPPED" in r.lines()[0]
-    assert slip_summary(r)["outcome"] == "dropped"
-    # On the table: the card's centre is not below the top (the pull keeps pressing it
-    # down there), it is at rest, and the slide ended within the 1 m table (before: 165 m).
-    top = a["object_position_true"][0, 2] - Simulation.TABLE_BELOW_OBJECT_M  # palm = world here
+@pytest.fixture(scope="module", params=[0, 1])
+def flicked_block(request):
+    """The tasks' Simulation (report.task_simulation: TASK_TABLE) after the flick, with
+    pybullet's own contact points read before the simulation is closed."""
+    sim = task_simulation("block", request.param)
+    try:
+        rec, task, _ = run_grasp_hold(sim, lock_step_config(dexhand.ControllerConfig()), "block",
+                                      [FLICK], 2.0)
+        w = sim.world
+        points = {name: len(p.getContactPoints(a, b, physicsClientId=w.client))
+                  for name, (a, b) in {"hand_object": (w.hand_id, sim.object_id),
+                                       "object_table": (sim.object_id, sim.table_id),
+                                       "hand_table": (w.hand_id, sim.table_id)}.items()}
+        top = sim.table_top
+    finally:
+        sim.close()
+    return rec.arrays, task, points, top
+
+
+def test_a_dropped_object_lands_on_the_table_clear_of_the_hand(flicked_block):
+    a, task, points, top = flicked_block
+    assert task.t_hold is not None and task.t_hold < FLICK.start  # held before the flick
+    tail = a["t"] >= a["t"][-1] - 0.2
+    # It left the grasp (slip.py's "dropped": not all three grasp fingers in contact over
+    # the last 0.2 s; hold.py's: more than 2 cm below its start) ...
+    assert not np.all(a["status_num_contacts"][tail] == 3)
+    assert a["object_position_true"][-1, 2] < a["object_position_true"][0, 2] - 0.02
+    # ... onto the table, flat: its centre the block's half height (urdf/objects/block.urdf,
+    # box 0.13 x 0.06 x 0.03 m) above the top, within the contact's penetration; at rest;
+    # inside the 1 m x 1 m table (world.add_table, centred on the world origin)
     z_end = a["object_position_true"][-1, 2]
-    assert top - 1e-3 < z_end < top + 0.0429  # at most the card's half length above it
-    assert np.abs(a["object_linear_velocity_true"][-1]).max() < 1e-2
-    assert r.slip_distance_m < 1.0
-    # The table's contacts never enter the hand's contact summary: none at the end.
-    assert a["status_num_contacts"][-1] == 0 and a["contact_count"][-1].sum() == 0
+    assert z_end - top == pytest.approx(0.015, abs=1e-3)
+    assert np.abs(a["object_linear_velocity_true"][-1]).max() < 1e-3
+    assert np.all(np.abs(a["object_position_true"][-1, :2]) < 0.5)
+    # pybullet's own contacts at the end: the object on the table, nothing of the hand on
+    # it, the hand clear of the table
+    assert points["object_table"] > 0
+    assert points["hand_object"] == 0 and points["hand_table"] == 0
+    # The table's contacts never enter the hand's contact summary: the table carries the
+    # object over the whole last 0.2 s, and the recording's hand contact counts (truth,
+    # per finger group and per link) and the controller's contact count are all zero
+    # there; a summary that counted the object's contacts with every body would read
+    # points["object_table"] (4, the box's corners).
+    assert a["object_position_true"][tail, 2].max() - top < 0.015 + 1e-3
+    assert a["contact_count"][tail].sum() == 0 and a["contact_link_count"][tail].sum() == 0
+    assert a["contact_count"][-1].sum() == points["hand_object"]
+    assert np.all(a["status_num_contacts"][tail] == 0)
 
 
 def test_the_card_hold_is_held_and_stays_in_range():
@@ -94,7 +132,7 @@ def test_the_card_hold_is_held_and_stays_in_range():
     # torque about that line is ~1e-3 of it and the card stays (0.31 mm at seed 0). It is
     # still held on the fallback forces, not a distributed grasp: the goal is kept in
     # test_tasks_grasp.py::test_the_card_is_held_by_a_distributed_grasp (strict xfail).
-    # A dropped card's verdict on the table: test_a_dropped_card_lands_on_the_table_... .
+    # A dropped object on the table: test_a_dropped_object_lands_on_the_table_clear_of_the_hand.
     from dexhand.tasks.hold import run_hold
 
     from dexhand.tasks.hold import hold_summary
