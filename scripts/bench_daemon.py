@@ -191,6 +191,14 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
                        "spin_polls_per_tick": float(m.group(5)), "spin_ticks": int(m.group(6)),
                        "sleep_ticks": int(m.group(7)), "phase_scatter_us": float(m.group(8)),
                        "realtime_missing": int(m.group(9))})
+    # The receive path (issue 12/19): every datagram the daemon's socket read, and those on
+    # channels it does not subscribe to (its own outputs over the multicast loop, unless
+    # the kernel filters them), per tick of the whole run (the final stats' ticks).
+    m = re.search(r"udpm: (\d+) datagrams, (\d+) messages, (\d+) unsubscribed", d_text)
+    if m:
+        inside.update({"udpm_datagrams": int(m.group(1)), "udpm_messages": int(m.group(2)),
+                       "udpm_unsubscribed": int(m.group(3))})
+    inside["own_filtered"] = "own datagrams filtered by the kernel" in d_text
     m = re.search(r"late ticks \(deadline ns, woke us after it, previous tick ended us after it, cpu\):(.*)", d_text)
     daemon_late_log = [[float(x) for x in item.split(",")] for item in m.group(1).split()] if m else []
     log = logs.read_log(log_path)
@@ -235,7 +243,7 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
             "command_seq_gaps_at_logger": res["command_seq_gaps"],
         },
         "daemon": {
-            "ticks": ticks, "late_ticks": late, "late_rate": late / max(1, ticks),
+            "ticks": ticks, "ticks_total": final.ticks, "late_ticks": late, "late_rate": late / max(1, ticks),
             "overruns": last.overruns - first.overruns,
             "host_stalls": last.host_stalls - first.host_stalls,
             "wakeup_us_run": {"p50": final.wakeup_p50_us, "p99": final.wakeup_p99_us,
@@ -342,6 +350,10 @@ FIGURES = [
     ("outside the daemon p50 (us)", lambda r: r["daemon"].get("outside_p50_us", float("nan"))),
     ("state arrival after deadline p50 (us)", lambda r: r["daemon"].get("arrival_p50_us", float("nan"))),
     ("spin polls per tick", lambda r: r["daemon"].get("spin_polls_per_tick", float("nan"))),
+    ("datagrams read per tick", lambda r: r["daemon"].get("udpm_datagrams", float("nan")) / max(
+        1, r["daemon"].get("ticks_total", 0))),
+    ("datagrams on other channels per tick", lambda r: r["daemon"].get("udpm_unsubscribed", float("nan")) / max(
+        1, r["daemon"].get("ticks_total", 0))),
     ("ticks that spun (%)", lambda r: 100.0 * r["daemon"].get("spin_ticks", float("nan")) / max(
         1, r["daemon"].get("spin_ticks", 0) + r["daemon"].get("sleep_ticks", 0))),
     ("phase scatter (us)", lambda r: r["daemon"].get("phase_scatter_us", float("nan"))),

@@ -294,6 +294,9 @@ class Daemon {
     io_cpu_ = io_cpu_of(config.daemon);
     direct_ = config.daemon.direct_io && transport_->can_publish_now() &&
               transport_->receive_fd() >= 0;
+    // Not our own HAND_COMMAND, GRASP_STATUS, SLIP_EVENT and CONTROLLER_STATS back over
+    // the multicast loop (an hour's soak: 4.0 M of 11.2 M datagrams read were those).
+    own_filter_why_not_ = transport_->ignore_own_datagrams();
     lead_ns_ = static_cast<std::int64_t>(config.daemon.state_lead_us * 1e3);
     spin_ns_ = static_cast<std::int64_t>(config.daemon.state_spin_us * 1e3);
     // The loop's encoder makes its buffer now, not in the first tick.
@@ -397,6 +400,13 @@ class Daemon {
                  io_cpu_ >= 0 ? std::to_string(io_cpu_).c_str() : "",
                  direct_ ? "direct I/O (the loop reads the socket and sends HAND_COMMAND)"
                          : "I/O through the receive and publisher threads");
+    if (own_filter_why_not_.empty()) {
+      std::fprintf(stderr, "[dexhand-daemon] own datagrams filtered by the kernel (its senders' "
+                   "ports; peers on the URL still get them)\n");
+    } else {
+      std::fprintf(stderr, "[dexhand-daemon] own datagrams not filtered (%s): read back and "
+                   "counted as unsubscribed\n", own_filter_why_not_.c_str());
+    }
     if (realtime_missing_.load() != 0) {
       std::fprintf(stderr, "[dexhand-daemon] warning: real-time levers missing (bits %d, "
                    "CONTROLLER_STATS.realtime_missing)\n", realtime_missing_.load());
@@ -866,7 +876,7 @@ class Daemon {
     std::fprintf(stderr,
                  "  udpm: %lld datagrams, %lld messages, %lld unsubscribed; refused %lld (bad "
                  "header %lld, bad channel %lld, too large %lld, bad fragment %lld), %lld "
-                 "incomplete evicted\n",
+                 "incomplete evicted; own datagrams %s; %lld published through LCM\n",
                  static_cast<long long>(u->datagrams.load()),
                  static_cast<long long>(u->messages.load()),
                  static_cast<long long>(u->unsubscribed.load()),
@@ -875,7 +885,9 @@ class Daemon {
                  static_cast<long long>(u->bad_channel.load()),
                  static_cast<long long>(u->too_large.load()),
                  static_cast<long long>(u->bad_fragment.load()),
-                 static_cast<long long>(u->evicted.load()));
+                 static_cast<long long>(u->evicted.load()),
+                 own_filter_why_not_.empty() ? "filtered by the kernel" : "not filtered",
+                 static_cast<long long>(transport_->publish_fallbacks()));
   }
   std::fprintf(stderr,
                "  state age at step p50 %.1f us, p99 %.1f us, max %.1f us; command publish delay "
@@ -939,6 +951,7 @@ class Daemon {
   bool slips_pushed_ = false;
   LatencyHistogram phase_error_;  // state's arrival - (deadline + lead) + period / 2 (us)
   std::atomic<std::int32_t> realtime_missing_{0};
+  std::string own_filter_why_not_;  // "" when the kernel drops our own datagrams
 
   // Loop-thread state.
   std::int64_t t0_ns_ = 0, end_ns_ = INT64_MAX, wait_ns_ = 0;

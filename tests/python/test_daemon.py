@@ -740,3 +740,82 @@ def test_a_real_time_lever_not_granted_is_reported_at_start_and_in_the_stats(tmp
         assert not missing & 8, (missing, text)
     if "SCHED_FIFO 80, memory locked" in text:
         assert not missing & 3, (missing, text)
+
+
+@pytest.mark.parametrize("direct_io", ["true", "false"])
+def test_daemon_does_not_read_back_its_own_outputs_and_peers_still_get_them(tmp_path, direct_io):
+    """Issues 12/19: the daemon read back its own HAND_COMMAND, GRASP_STATUS and
+    CONTROLLER_STATS over the multicast loop (an hour's soak: 4.0 M of its 11.2 M datagrams
+    read). The kernel now drops datagrams from the daemon's own sending ports (the loop's
+    and the publisher's: both paths, direct I/O or not) before its receiver reads them, and
+    only those: a plain LCM subscriber on the same URL gets every output, and the daemon
+    reads exactly the datagrams this test sent it (the port is this test's own, by pid:
+    nothing else is on it). Without the filter it would read one more datagram per
+    HAND_COMMAND it sent, each counted as unsubscribed."""
+    import lcm
+    from dexhand_lcm import hand_command_t, hand_state_t
+
+    from dexhand.bus.udpm import Bus
+
+    url = new_url()
+    config = _config_with(tmp_path, direct_io=direct_io)
+    daemon = procs.start_daemon(url, config=config, log=tmp_path / "d.log")
+    peer = lcm.LCM(procs.with_recv_buf(url))  # LCM's own receiver: independent of ours
+    got = {"HAND_COMMAND": [], "GRASP_STATUS": 0, "CONTROLLER_STATS": 0}
+
+    def on_command(ch, data):
+        c = hand_command_t.decode(data)
+        got["HAND_COMMAND"].append((c.seq, c.state_seq))
+
+    def on_other(ch, data):
+        got[ch] += 1
+
+    peer.subscribe("HAND_COMMAND", on_command)
+    peer.subscribe("GRASP_STATUS", on_other)
+    peer.subscribe("CONTROLLER_STATS", on_other)
+    bus = Bus(url)  # sends the states only (subscribes to nothing)
+    n = 200
+    try:
+        m = hand_state_t()
+        m.num_joints, m.q, m.qd = 16, [0.0] * 16, [0.0] * 16
+        m.num_tendons, m.tendon_tension = 32, [2.0] * 32
+        end = time.monotonic() + 20
+        while got["CONTROLLER_STATS"] == 0 and time.monotonic() < end:
+            peer.handle_timeout(50)
+        assert got["CONTROLLER_STATS"] > 0, (tmp_path / "d.log").read_text()
+        for k in range(1, n + 1):
+            m.utime, m.seq = 1000 * k, k
+            bus.publish("HAND_STATE", m.encode())
+            time.sleep(0.001)
+            while peer.handle_timeout(0) > 0:
+                pass
+        # The last state cannot be skipped (nothing came after it): once it is answered
+        # the daemon has read all n.
+        end = time.monotonic() + 15
+        while all(s != n for _, s in got["HAND_COMMAND"]) and time.monotonic() < end:
+            peer.handle_timeout(50)
+        assert any(s == n for _, s in got["HAND_COMMAND"]), (tmp_path / "d.log").read_text()
+        end = time.monotonic() + 0.5  # more outputs while the daemon runs on
+        while time.monotonic() < end:
+            peer.handle_timeout(50)
+        daemon.send_signal(signal.SIGINT)
+        assert daemon.wait(10) == 0, (tmp_path / "d.log").read_text()
+    finally:
+        bus.close()
+        procs.stop(daemon)
+    text = (tmp_path / "d.log").read_text()
+    assert "own datagrams filtered by the kernel (its senders' ports" in text, text
+    u = re.search(r"udpm: (\d+) datagrams, (\d+) messages, (\d+) unsubscribed; refused (\d+).*; own "
+                  r"datagrams filtered by the kernel; (\d+) published through LCM", text)
+    assert u, text
+    datagrams, messages, unsubscribed, refused, fallbacks = map(int, u.groups())
+    assert (datagrams, messages, unsubscribed, refused) == (n, n, 0, 0), (u.groups(), text)
+    assert fallbacks == 0, text
+    # The peer got the daemon's outputs from both senders: every HAND_COMMAND from the
+    # first it saw to the last (seq counts each one the daemon sent; the loop's sender with
+    # direct I/O, the publisher's without), GRASP_STATUS and CONTROLLER_STATS from the
+    # publisher thread (100 Hz, 10 Hz; the test ran for > 0.7 s of states and waits).
+    seqs = [c for c, _ in got["HAND_COMMAND"]]
+    assert seqs == list(range(seqs[0], seqs[0] + len(seqs))), "HAND_COMMAND seq gaps at the peer"
+    assert len(seqs) >= 500 and got["GRASP_STATUS"] >= 50, (len(seqs), got["GRASP_STATUS"])
+    assert ("direct I/O (the loop reads the socket" in text) == (direct_io == "true"), text

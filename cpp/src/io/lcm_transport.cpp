@@ -5,8 +5,12 @@
 
 #include <arpa/inet.h>
 
+#include <atomic>
+
 #include <cerrno>
 #include <cstdlib>
+#include <cstring>
+#include <mutex>
 #include <stdexcept>
 #include <vector>
 
@@ -51,12 +55,31 @@ class LcmTransport final : public MessageTransport {
       if (it != parsed.options.end()) ro.receive_buffer_bytes = std::atoi(it->second.c_str());
       receiver_ = std::make_unique<UdpmReceiver>(parsed.group, parsed.port, ro);
       sender_ = std::make_unique<UdpmSender>(parsed.group, parsed.port);
+      // publish() has its own sender (a UdpmSender is one thread's: publish_now is the
+      // loop's), so every datagram of ours leaves from a port we know (LCM's send socket
+      // takes an ephemeral port at its first sendto and does not say which).
+      publish_sender_ = std::make_unique<UdpmSender>(parsed.group, parsed.port);
     }
   }
 
   int publish(const std::string& channel, const void* data, std::size_t size) override {
+    if (publish_sender_) {
+      std::lock_guard<std::mutex> lock(publish_mutex_);
+      // A message over one datagram (none of dexhand's) or a full socket buffer goes
+      // through LCM instead, which fragments and waits: its echo is not filtered (read
+      // and counted as unsubscribed).
+      if (publish_sender_->send(channel, data, size) == 0) return 0;
+      ++publish_fallbacks_;
+    }
     return lcm_.publish(channel, data, static_cast<unsigned int>(size));
   }
+
+  std::string ignore_own_datagrams() override {
+    if (!receiver_) return "memq: no datagrams";
+    const int rc = receiver_->ignore_source_ports({sender_->local_port(), publish_sender_->local_port()});
+    return rc == 0 ? std::string() : std::string("the kernel refused the socket filter: ") + std::strerror(-rc);
+  }
+  std::int64_t publish_fallbacks() const override { return publish_fallbacks_.load(); }
 
   void subscribe(const std::string& channel, Handler handler) override {
     if (receiver_) {
@@ -100,7 +123,10 @@ class LcmTransport final : public MessageTransport {
   LcmTransportOptions options_;
   lcm::LCM lcm_;
   std::unique_ptr<UdpmReceiver> receiver_;
-  std::unique_ptr<UdpmSender> sender_;
+  std::unique_ptr<UdpmSender> sender_;          // publish_now (the loop)
+  std::unique_ptr<UdpmSender> publish_sender_;  // publish (any thread, under publish_mutex_)
+  std::mutex publish_mutex_;
+  std::atomic<std::int64_t> publish_fallbacks_{0};
   std::vector<std::unique_ptr<Entry>> handlers_;
 };
 

@@ -280,15 +280,25 @@ int UdpmReceiver::on_fragment(const std::uint8_t* d, std::size_t n, const sockad
 }
 
 int UdpmReceiver::ignore_source_port(std::uint16_t port) {
-  // A UDP socket's filter sees the datagram from its UDP header: bytes 0-1 are the
-  // source port (big-endian, as BPF_H loads it).
-  sock_filter code[] = {
-      BPF_STMT(BPF_LD | BPF_H | BPF_ABS, 0),
-      BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, port, 0, 1),
-      BPF_STMT(BPF_RET | BPF_K, 0),           // drop
-      BPF_STMT(BPF_RET | BPF_K, 0xFFFFFFFFu),  // keep all of it
-  };
-  sock_fprog prog{static_cast<unsigned short>(sizeof(code) / sizeof(code[0])), code};
+  return ignore_source_ports(std::vector<std::uint16_t>{port});
+}
+
+int UdpmReceiver::ignore_source_ports(const std::vector<std::uint16_t>& ports) {
+  // One program for all ports (a second SO_ATTACH_FILTER replaces the first). A UDP
+  // socket's filter sees the datagram from its UDP header: bytes 0-1 are the source port
+  // (big-endian, as BPF_H loads it). Port k's test jumps, on equal, over the remaining
+  // tests and the "keep" to the "drop" at the end.
+  if (ports.empty() || ports.size() > 64) return -EINVAL;
+  const auto n = static_cast<unsigned char>(ports.size());
+  std::vector<sock_filter> code;
+  code.push_back(BPF_STMT(BPF_LD | BPF_H | BPF_ABS, 0));
+  for (unsigned char k = 0; k < n; ++k) {
+    // From test k, "drop" is n - 1 - k tests and the keep ahead.
+    code.push_back(BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, ports[k], static_cast<unsigned char>(n - k), 0));
+  }
+  code.push_back(BPF_STMT(BPF_RET | BPF_K, 0xFFFFFFFFu));  // keep all of it
+  code.push_back(BPF_STMT(BPF_RET | BPF_K, 0));            // drop
+  sock_fprog prog{static_cast<unsigned short>(code.size()), code.data()};
   if (setsockopt(fd_, SOL_SOCKET, SO_ATTACH_FILTER, &prog, sizeof(prog)) < 0) return -errno;
   return 0;
 }

@@ -57,6 +57,14 @@ class MessageTransport {
                           std::size_t /*size*/) noexcept {
     return -1;
   }
+  /// Have the kernel drop, before the receive socket reads them, the datagrams this
+  /// transport sent itself (udpm's multicast loop hands every one back; the daemon does
+  /// not subscribe to its outputs). Peers on the same URL still get them. Call before
+  /// the loop. \return "" when filtered, else why not (memq, or the kernel refused).
+  virtual std::string ignore_own_datagrams() { return "this transport has no datagrams"; }
+  /// Messages publish() handed to LCM (fragmented or waiting) because its own sender
+  /// could not take them; their echo is not filtered.
+  virtual std::int64_t publish_fallbacks() const { return 0; }
 };
 
 struct LcmTransportOptions {

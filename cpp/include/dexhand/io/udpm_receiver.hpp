@@ -100,6 +100,10 @@ class UdpmReceiver {
   /// from it; peers on the same URL are not touched. \return 0, or -errno if the kernel
   /// refused the filter (nothing changes then).
   int ignore_source_port(std::uint16_t port);
+  /// ignore_source_port for several ports at once (a process with more than one sender:
+  /// the daemon's loop and publisher thread; a later call replaces the earlier filter).
+  /// \return 0, -EINVAL for no port or more than 64, or -errno if the kernel refused.
+  int ignore_source_ports(const std::vector<std::uint16_t>& ports);
 
   const UdpmCounters& counters() const { return counters_; }
   int fd() const { return fd_; }
