@@ -222,6 +222,76 @@ TEST(UdpmSender, WhatTheLoopSendsArrivesAsLcmWouldDeliverIt) {
   EXPECT_EQ(t->handle_ready(8), 0);
 }
 
+/// Poll \p t's socket and dispatch until \p done or ~5 s.
+template <class Done>
+void pump(MessageTransport& t, Done done) {
+  for (int i = 0; i < 50 && !done(); ++i) {
+    pollfd p{t.receive_fd(), POLLIN, 0};
+    poll(&p, 1, 100);
+    ASSERT_GE(t.handle_ready(8), 0);
+  }
+}
+
+TEST(UdpmReceiver, IgnoresExactlyTheGivenSourcePorts) {
+  // Three senders on the group; the filter names two. Expected: only the third's
+  // datagrams are read (counted), in order; the kernel keeps one socket's datagrams in
+  // send order, so once the third's last one is read the others' were dropped, not late.
+  UdpmSender a("239.255.76.67", test_port()), b("239.255.76.67", test_port()),
+      c("239.255.76.67", test_port());
+  ASSERT_NE(a.local_port(), b.local_port());
+  UdpmReceiver rx("239.255.76.67", test_port());
+  Received got;
+  rx.subscribe("X", [&](const void* d, std::size_t n) { got.add(d, n); });
+  ASSERT_EQ(rx.ignore_source_ports({a.local_port(), b.local_port()}), 0);
+  EXPECT_EQ(rx.ignore_source_ports({}), -EINVAL);
+  for (std::uint8_t k = 0; k < 2; ++k) {
+    const std::uint8_t ta[] = {'a', k}, tb[] = {'b', k}, tc[] = {'c', k};
+    ASSERT_EQ(a.send("X", ta, 2), 0);
+    ASSERT_EQ(b.send("X", tb, 2), 0);
+    ASSERT_EQ(c.send("X", tc, 2), 0);
+  }
+  for (int i = 0; i < 50 && got.messages.size() < 2; ++i) {
+    pollfd p{rx.fd(), POLLIN, 0};
+    poll(&p, 1, 100);
+    ASSERT_GE(rx.handle_ready(8), 0);
+  }
+  ASSERT_EQ(got.messages.size(), 2u);
+  EXPECT_EQ(got.messages[0], (std::vector<std::uint8_t>{'c', 0}));
+  EXPECT_EQ(got.messages[1], (std::vector<std::uint8_t>{'c', 1}));
+  EXPECT_EQ(rx.handle_ready(8), 0);
+  EXPECT_EQ(rx.counters().datagrams.load(), 2);
+}
+
+TEST(LcmTransport, IgnoresItsOwnDatagramsFromBothSendersAndPeersStillGetThem) {
+  // The daemon's case: publish_now (the loop's sender) and publish (the publisher
+  // thread's) on channels the transport itself subscribes to here, so an echo would be
+  // dispatched. Expected: with the filter nothing of its own is read (0 datagrams), a
+  // peer transport on the same URL gets both messages, and what the peer sends still
+  // arrives (only the own ports are dropped).
+  std::unique_ptr<MessageTransport> self = make_lcm_transport(test_url());
+  std::unique_ptr<MessageTransport> peer = make_lcm_transport(test_url());
+  Received mine, theirs;
+  self->subscribe("OUT", [&](const void* d, std::size_t n) { mine.add(d, n); });
+  self->subscribe("IN", [&](const void* d, std::size_t n) { mine.add(d, n); });
+  peer->subscribe("OUT", [&](const void* d, std::size_t n) { theirs.add(d, n); });
+  ASSERT_EQ(self->ignore_own_datagrams(), "");
+  const std::vector<std::uint8_t> one(100, 1), two(200, 2), three(50, 3);
+  ASSERT_EQ(self->publish_now("OUT", one.data(), one.size()), 0);
+  ASSERT_EQ(self->publish("OUT", two.data(), two.size()), 0);
+  pump(*peer, [&] { return theirs.messages.size() >= 2; });
+  ASSERT_EQ(theirs.messages.size(), 2u);
+  EXPECT_EQ(theirs.messages[0], one);
+  EXPECT_EQ(theirs.messages[1], two);
+  ASSERT_EQ(peer->publish_now("IN", three.data(), three.size()), 0);
+  pump(*self, [&] { return !mine.messages.empty(); });
+  ASSERT_EQ(mine.messages.size(), 1u);
+  EXPECT_EQ(mine.messages[0], three);
+  EXPECT_EQ(self->udpm_counters()->datagrams.load(), 1);
+  EXPECT_EQ(self->publish_fallbacks(), 0);
+  // memq has no datagrams to filter: it says so.
+  EXPECT_NE(make_lcm_transport("memq://")->ignore_own_datagrams(), "");
+}
+
 TEST(UdpmSender, RefusesWhatDoesNotFitOneDatagramInsteadOfFragmenting) {
   // LCM fragments above one datagram; the loop's sender never does (its messages are
   // ~0.5 kB): 65507 bytes of UDP minus the 8-byte header and "HAND_COMMAND\0".
