@@ -106,9 +106,21 @@ def test_daemon_help_and_bad_config(tmp_path):
 
 
 def test_close_then_hold_holds_the_block_and_answers_every_state(pair):
+    from dexhand.bus.udpm import Bus
+
     pair.grasp()
     assert pair.tc.wait_status(lambda s: s.mode == 2, 5)
-    time.sleep(3.0)
+    # Hold for 3000 of the sim's states (3 s of its time at 1 kHz), counted here, not 3 s
+    # of wall time: under load the sim ran at 0.2x real time (674 states in 3 s). At least
+    # 3 s of wall time too, as before; bounded at 120 s.
+    seen = [0]
+    bus = Bus(pair.url)
+    bus.subscribe("HAND_STATE", lambda ch, data: seen.__setitem__(0, seen[0] + 1))
+    t0 = time.monotonic()
+    while (seen[0] < 3000 or time.monotonic() < t0 + 3.0) and time.monotonic() < t0 + 120:
+        bus.handle_timeout(50)
+    bus.close()
+    assert seen[0] >= 3000, (seen[0], pair.daemon_log())
     st = pair.tc.status
     assert st.mode == 2
     assert sum(c.in_contact for c in st.contacts) >= 3
@@ -129,15 +141,28 @@ def test_close_then_hold_holds_the_block_and_answers_every_state(pair):
     assert res["command_seq_gaps"] == 0
     assert stats["overruns"] <= 0.1 * stats["ticks"], stats
     # At start-up the first HAND_STATE may come before the first OBJECT_STATE, and CLOSE
-    # needs the object: the controller rejects that tick (safe command). Nothing else.
-    assert stats["rejected_inputs"] <= 5, {k: v for k, v in stats.items() if k.startswith("rejected")}
+    # needs the object: the controller rejects that tick (safe command). Under load also:
+    # the sim sends HAND_STATE then OBJECT_STATE each tick, so after a pause of the sim
+    # longer than stale_after (20 ms) the first fresh state meets an object received over
+    # 20 ms ago, and the controller's input check rejects that one tick (object stale,
+    # input_check.cpp); a stall of the daemon's loop past 20 ms (a host stall) does the
+    # same to the state. Each such event (pauses of OBJECT_STATE over 18 ms at the logger:
+    # 20 ms less the logger's and the daemon's receive-time jitter; the daemon's host
+    # stalls) may explain one rejection. Nothing else. (Measured at load ~13: 8
+    # rejections after start-up, each within 15 ms of an object pause of 20.5-47.6 ms;
+    # 23 such pauses in that run.)
+    obj_t = [u for u, _ in log["OBJECT_STATE"]]
+    pauses = sum(1 for a, b in zip(obj_t, obj_t[1:]) if b - a > 18_000)
+    assert stats["rejected_inputs"] <= 5 + pauses + stats["host_stalls"], \
+        ({k: v for k, v in stats.items() if k.startswith("rejected")}, pauses, stats["host_stalls"])
     # The loop allocated nothing in any tick (the daemon's own malloc guard, self-checked).
     text = pair.daemon_log()
     assert "allocations in ticks: 0" in text and "allocation guard is not active" not in text, text
     print(f"\n[e2e] {res['states']} states, {res['unanswered']} unanswered "
           f"(skipped {stats['skipped_states']}), round trip p50 {res.get('rtt_p50_us', 0):.0f} us "
           f"p99 {res.get('rtt_p99_us', 0):.0f} us; overruns {stats['overruns']} / {stats['ticks']}; "
-          f"z {z_hold:.4f} -> {z_end:.4f}")
+          f"z {z_hold:.4f} -> {z_end:.4f}; rejected {stats['rejected_inputs']} (sim pauses > 18 ms "
+          f"{pauses}, host stalls {stats['host_stalls']})")
 
 
 def test_watchdog_safe_when_the_sim_dies_and_recovers_with_a_new_one(pair):
@@ -480,13 +505,23 @@ def test_lcm_spy_jar_has_every_type_and_spy_starts_under_xvfb(tmp_path):
     xvfb = subprocess.Popen(["Xvfb", display, "-screen", "0", "1280x800x24", "-nolisten", "tcp"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        time.sleep(1.0)
+        # Wait on events, not a fixed time (under load the JVM took over 6 s to print
+        # anything): Xvfb's socket, then lcm-spy's scan result, each bounded generously.
+        sock = f"/tmp/.X11-unix/X{display[1:]}"
+        end = time.monotonic() + 30
+        while not os.path.exists(sock) and xvfb.poll() is None and time.monotonic() < end:
+            time.sleep(0.1)
+        assert os.path.exists(sock), f"Xvfb {display} did not start (rc {xvfb.poll()})"
         cmd, env = tools.spy_command(new_url())
         env["DISPLAY"] = display
         out = tmp_path / "spy.log"
+        found = f"Found {len(logs.TYPES) + 1} LCM types"  # + contact_status_t
         with open(out, "w") as f:
             spy = subprocess.Popen(cmd, env=env, stdout=f, stderr=subprocess.STDOUT)
-        time.sleep(6.0)
+        end = time.monotonic() + 120
+        while found not in out.read_text() and spy.poll() is None and time.monotonic() < end:
+            time.sleep(0.2)
+        time.sleep(1.0)  # it keeps running past the scan (its window is up)
         alive = spy.poll() is None
         procs.stop(spy)
         text = out.read_text()
@@ -497,7 +532,7 @@ def test_lcm_spy_jar_has_every_type_and_spy_starts_under_xvfb(tmp_path):
         own = [ln for ln in text.splitlines()
                if not ln.startswith(("ClassDiscoverer", " ")) and ln.strip()]
         assert not [ln for ln in own if "Exception" in ln or "Error" in ln], own
-        assert f"Found {len(logs.TYPES) + 1} LCM types" in text, text  # + contact_status_t
+        assert found in text, text
     finally:
         xvfb.terminate()
         xvfb.wait(5)
@@ -545,32 +580,50 @@ def test_counters_mean_what_they_say_and_count_by_category(tmp_path):
     for a state: before, "overruns" counted those ticks (4,862 of 4,909); now overruns are
     ticks whose compute ran past the period (the no-input tick computes a repeated command,
     microseconds), and the wait shows in deadline_misses. Rejected inputs come by category
-    (one malformed, one out of range, one out of order sent here) and so do dropped tasks."""
+    (one malformed, one out of range, one out of order sent here) and so do dropped tasks.
+
+    The out-of-order state is a seq one below an accepted one, sent right after it. The
+    daemon judges order only while the source is live: a source silent for
+    watchdog.timeout (20 ms) may restart its seq (InputBridge::in_order), so a stall of
+    20 ms of this process between the two sends, or of the daemon's receiver between
+    taking them, turns the back step into a counted source restart. That was this test's
+    flake under load (1 in ~11 runs: the wait for out_of_order timed out). The pair is
+    sent again (higher seqs) until one is judged out of order, and every back step is
+    accounted for: out of order + source restarts (the daemon's log) = pairs sent."""
     from dexhand_lcm import hand_state_t
 
     from dexhand.bus.udpm import Bus
 
+    def rejected(stats):
+        return None if stats is None else {k: getattr(stats, k) for k in stats.__slots__
+                                           if k.startswith("rejected")}
+
     url = new_url()
     logger = procs.start_logger(url, tmp_path / "c.lcmlog")
     daemon = procs.start_daemon(url, rate=5000, log=tmp_path / "d.log")
+    pairs = 0
     try:
         with TaskClient(url) as tc:
             assert tc.wait_stats(lambda s: True, 15), (tmp_path / "d.log").read_text()
             bus = Bus(url)
             m = hand_state_t()
-            m.utime, m.seq, m.num_joints, m.q, m.qd = 10, 10, 16, [0.0] * 16, [0.0] * 16
+            m.num_joints, m.q, m.qd = 16, [0.0] * 16, [0.0] * 16
             m.num_tendons, m.tendon_tension = 32, [2.0] * 32
-            bus.publish("HAND_STATE", m.encode())            # accepted
-            m.seq, m.utime = 9, 11
-            bus.publish("HAND_STATE", m.encode())            # out of order
-            m.seq, m.utime, m.q = 11, 12, [50.0] * 16
+            while pairs < 5:
+                pairs += 1
+                base = 100 * pairs
+                m.seq, m.utime = base, base
+                bus.publish("HAND_STATE", m.encode())        # accepted
+                m.seq, m.utime = base - 1, base + 1
+                bus.publish("HAND_STATE", m.encode())        # out of order (or a restart)
+                if tc.wait_stats(lambda s: s.rejected_out_of_order >= 1, 5):
+                    break
+            m.seq, m.utime, m.q = 1000, 1000, [50.0] * 16
             bus.publish("HAND_STATE", m.encode())            # out of range (q far past limits)
             bus.publish("HAND_STATE", b"\x00" * 7)           # malformed
             bus.close()
             assert tc.wait_stats(lambda s: s.rejected_malformed >= 1 and s.rejected_out_of_order >= 1
-                                 and s.rejected_out_of_range >= 1, 10), \
-                (None if tc.stats is None else
-                 {k: getattr(tc.stats, k) for k in tc.stats.__slots__ if k.startswith("rejected")})
+                                 and s.rejected_out_of_range >= 1, 30), (pairs, rejected(tc.stats))
             time.sleep(1.0)
         daemon.send_signal(__import__("signal").SIGINT)
         assert daemon.wait(10) == 0, (tmp_path / "d.log").read_text()
@@ -579,8 +632,14 @@ def test_counters_mean_what_they_say_and_count_by_category(tmp_path):
         procs.stop(daemon)
         procs.stop(logger)
     s = logs.read_log(tmp_path / "c.lcmlog")["CONTROLLER_STATS"][-1][1]
-    assert (s.rejected_malformed, s.rejected_out_of_order, s.rejected_out_of_range) == (1, 1, 1), \
-        {k: getattr(s, k) for k in s.__slots__ if k.startswith("rejected")}
+    text = (tmp_path / "d.log").read_text()
+    restarts = int(re.search(r"source restarts (\d+)", text).group(1))
+    # Each pair's back step: judged out of order, or (the source silent 20 ms between the
+    # two, by the daemon's clock) a restart. A pair whose out_of_order was slow to show
+    # in the stats (5 s) adds to out_of_order, not restarts: hence >= 1, not == 1.
+    assert s.rejected_out_of_order >= 1 and s.rejected_out_of_order + restarts == pairs, \
+        (pairs, restarts, rejected(s))
+    assert (s.rejected_malformed, s.rejected_out_of_range) == (1, 1), rejected(s)
     assert s.rejected_inputs == (s.rejected_malformed + s.rejected_bad_size + s.rejected_non_finite
                                  + s.rejected_out_of_range + s.rejected_out_of_order
                                  + s.rejected_by_controller + s.limit_violations)
@@ -589,7 +648,6 @@ def test_counters_mean_what_they_say_and_count_by_category(tmp_path):
     # The designed wait makes most 5 kHz ticks end past their deadline; compute does not.
     assert s.overruns <= 0.1 * s.ticks, vars(s)
     assert s.deadline_misses >= s.overruns
-    text = (tmp_path / "d.log").read_text()
     assert "deadline misses (state wait included)" in text and "tasks dropped 0" in text
 
 
