@@ -31,10 +31,17 @@ std::uint32_t check_input(const HandModel& hand, const ControllerConfig& config,
   }
   if (needs_object) {
     const double qn = o.quaternion.norm();
+    // Stale object: older than stale_after and older than the last accepted state. A plant
+    // publishes a tick's hand state before its object state, so the first state after a
+    // pause longer than stale_after meets the object of the tick before the pause, which is
+    // exactly as new as the last accepted state: not stale (issue 12: one SAFE tick after
+    // every such pause undid the watchdog's ride-through). A tracker that stops while the
+    // hand goes on is still refused stale_after later. last_state_time -1e300: none yet.
+    const bool as_new_as_last = last_state_time > -1e299 && o.time >= last_state_time;
     if (!o.valid || !o.position.allFinite() || !o.quaternion.allFinite() ||
         !o.linear_velocity.allFinite() || !o.angular_velocity.allFinite() ||
         o.position.norm() > config.max_object_distance || std::abs(qn - 1.0) > 0.1 ||
-        time - o.time > config.stale_after) {
+        (time - o.time > config.stale_after && !as_new_as_last)) {
       faults |= kFaultObjectInvalid;
     }
   }

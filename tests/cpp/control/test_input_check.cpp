@@ -78,6 +78,14 @@ TEST(InputCheck, TheObjectIsCheckedOnlyWhereTheModeReadsIt) {
   in = Inputs();
   in.o.time = in.time - in.config.stale_after - 1e-6;
   EXPECT_EQ(in.check(true), kFaultObjectInvalid);
+  // After a plant's pause: the object is from the tick of the last accepted state (the
+  // plant publishes the hand state first), as new as it, so not stale; one tick older
+  // than the last accepted state (a tracker that stopped) it is.
+  EXPECT_EQ(in.check(true, in.o.time), 0u);
+  EXPECT_EQ(in.check(true, in.o.time + 1e-3), kFaultObjectInvalid);
+  in.o.time = in.time - 1e-3;  // within stale_after: accepted whatever the last state
+  EXPECT_EQ(in.check(true, in.time), 0u);
+  in.o.time = in.time - in.config.stale_after - 1e-6;
   // Bits add up: a NaN joint velocity and a bad object together.
   in.s.qd[1] = std::numeric_limits<double>::infinity();
   EXPECT_EQ(in.check(true), kFaultNonFiniteState | kFaultObjectInvalid);

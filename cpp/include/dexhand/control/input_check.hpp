@@ -34,7 +34,9 @@ bool mode_needs_object(Mode mode) noexcept;
 /// - kFaultStaleState: the state older than stale_after at \p time, or older than the last
 ///   accepted one (\p last_state_time);
 /// - kFaultObjectInvalid (only if \p needs_object): not valid, not finite, farther than
-///   max_object_distance, |quaternion| off 1 by more than 0.1, or stale.
+///   max_object_distance, |quaternion| off 1 by more than 0.1, or stale (older than
+///   stale_after at \p time and older than \p last_state_time: the object of the tick before
+///   a plant's pause is as new as the last accepted state).
 /// @note Real-time safe: no allocation, no locks, no I/O.
 std::uint32_t check_input(const HandModel& hand, const ControllerConfig& config, bool needs_object,
                           const HandState& state, const ObjectState& object, double time,
