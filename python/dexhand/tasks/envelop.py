@@ -290,6 +290,21 @@ class _Hand:
         self.world.step()
 
 
+def joint_task_config(sim, object_urdf: str, damping: float) -> dexhand.ControllerConfig:
+    """The ControllerConfig of a task whose fingers run joint tasks on the tendon plant
+    (envelop, two-objects): pretension PRETENSION_N, the hold gains HOLD_KP_TENDON and
+    HOLD_KD_TENDON, and ``damping`` (N m s/rad, the torque plant's) less what the plant's
+    joints have of their own."""
+    cfg = dexhand.ControllerConfig()
+    cfg.object = object_urdf
+    cfg.pretension = PRETENSION_N
+    cfg.gravity = sim.gravity_palm
+    cfg.joint_hold_kp = HOLD_KP_TENDON
+    cfg.joint_hold_kd = HOLD_KD_TENDON
+    cfg.joint_torque_damping = damping - sim.actuator_params.joint_damping
+    return cfg
+
+
 class _ControllerHand:
     """The same joint law through the real-time controller and the simulated plant
     (dexhand.sim.Simulation): a dexhand.GraspController in HYBRID with every finger on a
@@ -305,14 +320,7 @@ class _ControllerHand:
     def __init__(self, hand, sim, q_hold, object_urdf: str):
         self.hand, self.sim, self.world = hand, sim, sim.world
         self.q_hold = np.asarray(q_hold, dtype=float)
-        cfg = dexhand.ControllerConfig()
-        cfg.object = object_urdf
-        cfg.pretension = PRETENSION_N
-        cfg.gravity = sim.gravity_palm
-        cfg.joint_hold_kp = HOLD_KP_TENDON
-        cfg.joint_hold_kd = HOLD_KD_TENDON
-        # The torque plant's damping, less what the plant's joints have of their own.
-        cfg.joint_torque_damping = T_DAMPING - sim.actuator_params.joint_damping
+        cfg = joint_task_config(sim, object_urdf, T_DAMPING)
         # The first tendon plant's law had neither of the command shaper's two additions;
         # the task keeps it so. The joint-limit push: the middle finger and the thumb are
         # parked at their mcp's lower limit on purpose, and the push (0.5 N m/rad inside

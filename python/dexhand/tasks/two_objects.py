@@ -339,18 +339,11 @@ class _TendonHand:
     tendon limits), the actuators' lag, the tendon friction and the noisy sensors."""
 
     def __init__(self, hand, sim, q0, object_urdf: str):
-        from .envelop import HOLD_KD_TENDON, HOLD_KP_TENDON, PRETENSION_N
+        from .envelop import joint_task_config
 
         self.hand, self.sim, self.world = hand, sim, sim.world
         self.q0 = np.asarray(q0, dtype=float)
-        cfg = dexhand.ControllerConfig()
-        cfg.object = object_urdf
-        cfg.pretension = PRETENSION_N
-        cfg.gravity = sim.gravity_palm
-        cfg.joint_hold_kp = HOLD_KP_TENDON
-        cfg.joint_hold_kd = HOLD_KD_TENDON
-        cfg.joint_torque_damping = DAMPING - sim.actuator_params.joint_damping
-        self.ctrl = dexhand.GraspController(hand, cfg)
+        self.ctrl = dexhand.GraspController(hand, joint_task_config(sim, object_urdf, DAMPING))
         self.ctrl.set_mode(dexhand.Mode.HYBRID)
         self.clipped = 0
         for f in hand.fingers:
