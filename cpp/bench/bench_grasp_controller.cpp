@@ -10,7 +10,10 @@
 // loop waits for its state) or after a busy wait to it (wait:2: the CPU kept). The ratio
 // of wait:1 to wait:0 is what a cold working set after the wait costs, and wait:2 says
 // whether it comes from giving up the CPU (issue 19: the daemon's compute p50 against
-// this bench's).
+// this bench's). wait:3 sleeps to spin_us before the deadline and busy-waits the rest (the
+// daemon's hybrid wait: does a short spin bring the speed back?); wait:4 sleeps, then runs
+// a second controller's step on the same state, untimed (does warming the code and the
+// shared model bring it back, or is it this controller's own data?).
 // Run: build/cpp/bench/bench_grasp_controller
 #include <time.h>
 
@@ -33,11 +36,15 @@ double percentile(std::vector<double> v, double p) {
   return v[static_cast<size_t>(p * static_cast<double>(v.size() - 1))];
 }
 
-enum class Between { kNothing, kSleep, kSpin };
+enum class Between { kNothing, kSleep, kSpin, kSleepThenSpin, kSleepThenShadow };
 
 /// \param between before each step: nothing (back to back), a sleep to the next 1 ms
-/// deadline, or a busy wait to it (the CPU kept, no other task runs on it).
-void step_manipulate_4_contacts(benchmark::State& state, int tendon_rows, Between between) {
+/// deadline, a busy wait to it (the CPU kept, no other task runs on it), or a sleep to
+/// \p spin_us before it and a busy wait for the rest (the daemon's hybrid wait), or a sleep
+/// and then a step of a second controller of the same config on the same state (untimed:
+/// it warms the code and the shared HandModel, not this controller's own data).
+void step_manipulate_4_contacts(benchmark::State& state, int tendon_rows, Between between,
+                                std::int64_t spin_us = 0) {
   const HandModel hand = HandModel::from_urdf(HandModel::default_urdf_path());
   JointVector q0;
   // A posture (found by a search, tools kept out of the repo) where the sphere's weight
@@ -52,9 +59,11 @@ void step_manipulate_4_contacts(benchmark::State& state, int tendon_rows, Betwee
   cfg.grasp_fingers = 0xF;
   cfg.tendon_rows = tendon_rows;
   GraspController ctrl(hand, sphere, cfg);
+  GraspController shadow(hand, sphere, cfg);
   testing::RigidGraspPlant plant(hand, sphere, fingers, q0, pose0);
   TendonVector tension = testing::squeeze_tensions(hand, sphere, pose0, q0, fingers, 1.5);
   ctrl.set_mode(Mode::kManipulate);
+  shadow.set_mode(Mode::kManipulate);
   double t = 0.0;
   std::int64_t seq = 0;
   std::vector<double> total, stage[5];
@@ -69,6 +78,7 @@ void step_manipulate_4_contacts(benchmark::State& state, int tendon_rows, Betwee
   };
   for (int k = 0; k < 100; ++k) {  // warm-up: contacts found, first solves
     const HandState s = plant.hand_state(t, seq++, tension);
+    if (between == Between::kSleepThenShadow) shadow.step(s, plant.object_state(t), t);
     tension = ctrl.step(s, plant.object_state(t), t).tension;
     plant.step(hand.tendon_matrix() * tension, 1e-3);
     t += 1e-3;
@@ -84,10 +94,20 @@ void step_manipulate_4_contacts(benchmark::State& state, int tendon_rows, Betwee
         deadline.tv_nsec -= 1'000'000'000;
         ++deadline.tv_sec;
       }
-      if (between == Between::kSleep) {
+      if (between == Between::kSleep || between == Between::kSleepThenShadow) {
         while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) != 0) {
         }
       } else {
+        if (between == Between::kSleepThenSpin) {
+          timespec early = deadline;
+          early.tv_nsec -= static_cast<long>(spin_us * 1000);
+          if (early.tv_nsec < 0) {
+            early.tv_nsec += 1'000'000'000;
+            --early.tv_sec;
+          }
+          while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &early, nullptr) != 0) {
+          }
+        }
         timespec now{};
         do {
           clock_gettime(CLOCK_MONOTONIC, &now);
@@ -98,6 +118,10 @@ void step_manipulate_4_contacts(benchmark::State& state, int tendon_rows, Betwee
     reference(t);
     const HandState s = plant.hand_state(t, seq++, tension);
     const ObjectState o = plant.object_state(t);
+    if (between == Between::kSleepThenShadow) {
+      const HandCommand& warm = shadow.step(s, o, t);
+      benchmark::DoNotOptimize(warm.tension.data());
+    }
     const auto t0 = std::chrono::steady_clock::now();
     const HandCommand& cmd = ctrl.step(s, o, t);
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
@@ -131,12 +155,14 @@ void BM_StepManipulate4Contacts(benchmark::State& state) {
 }
 BENCHMARK(BM_StepManipulate4Contacts)->ArgName("tendon_rows")->Arg(1)->Arg(2)->Arg(0)->Iterations(20000)->Unit(benchmark::kMicrosecond);
 
-/// Arg 0: back to back; 1: after a sleep to the next 1 ms deadline; 2: after a busy wait to
-/// it (5 s of waits each).
+/// wait 0: back to back; 1: after a sleep to the next 1 ms deadline; 2: after a busy wait to
+/// it; 3: a sleep to spin_us before it, then a busy wait; 4: a sleep, then a second
+/// controller's step (5 s of waits each).
 void BM_StepAfterSleep(benchmark::State& state) {
-  step_manipulate_4_contacts(state, 1, static_cast<Between>(state.range(0)));
+  step_manipulate_4_contacts(state, 1, static_cast<Between>(state.range(0)), state.range(1));
 }
-BENCHMARK(BM_StepAfterSleep)->ArgName("wait")->Arg(0)->Arg(1)->Arg(2)->Iterations(5000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepAfterSleep)->ArgNames({"wait", "spin_us"})->Args({0, 0})->Args({1, 0})->Args({2, 0})
+    ->Args({3, 50})->Args({3, 200})->Args({3, 500})->Args({4, 0})->Iterations(5000)->Unit(benchmark::kMicrosecond);
 
 // Issue 17: the enveloping path, HYBRID with every finger on a joint task (seed 001's P/T
 // joints) and range(0) link contacts whose forces step() estimates from the tensions
