@@ -26,8 +26,8 @@ the softirq time over the window (/proc/stat).
 It runs every case --runs times (default 3), prints the load average with each run, the
 spread (min / median / max) of every figure per case, whether each run met issue 19's
 goals (round trip p50 < 120 us and p99 < 300 us, late ticks within 1.1x of the bare
-loop's or within two standard deviations of its count, 0 states lost, block held, 0
-allocations in ticks), and which part of the round trip moved between the fastest and
+loop's or within two standard deviations of its count (the sd of the difference of the two
+Poisson counts), 0 states lost, block held, 0 allocations in ticks), and which part of the round trip moved between the fastest and
 slowest run of a case and between idle and loaded.
 
 Usage: .venv/bin/python scripts/bench_daemon.py [--duration 60] [--runs 3] [--rate 1000]
@@ -282,6 +282,10 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
         d["outside_p50_us"] = round(r["round_trip_us"]["p50"] - d["state_age_p50_us"] - d["compute_p50_us"]
                                     - d["publish_delay_p50_us"], 1)
     r["goals"] = goals(r)
+    # The judgement before issue 19's follow-up, for comparison: the bare count's sd alone.
+    bare = r["baseline"]["late"] * d["ticks"] / max(1, r["baseline"]["ticks"])
+    r["late_ok_bare_sd_only"] = bool(r["late_ratio_to_baseline"] <= GOAL_LATE_RATIO or
+                                     d["late_ticks"] <= bare + 2 * math.sqrt(max(bare, 1.0)))
     return r
 
 
@@ -316,13 +320,27 @@ def late_breakdown(daemon_log: list, bare_log: list, t0: float, t1: float, perio
     return out
 
 
+def late_within_two_sd(late: int, ticks: int, bare_late: int, bare_ticks: int) -> bool:
+    """The daemon's late count within two standard deviations of the bare loop's, scaled to
+    its ticks (a two-sample Poisson comparison: the sd of the difference, both counts'
+    noise, at the pooled rate; one-sided: fewer is never a miss)."""
+    k = ticks / max(1, bare_ticks)
+    lam = (late + bare_late) / max(1, ticks + bare_ticks)  # per tick, pooled
+    sd = math.sqrt(lam * (ticks + k * k * bare_ticks))
+    return late <= k * bare_late + 2.0 * sd
+
+
 def goals(r: dict) -> dict:
     """Issue 19's goals for one case of one run."""
     d, b = r["daemon"], r["baseline"]
-    # Late ticks: within 1.1x of the bare loop's rate, or (small counts) within two
-    # standard deviations of the bare count (Poisson: sqrt(n)), scaled to the daemon's ticks.
-    bare = b["late"] * d["ticks"] / max(1, b["ticks"])
-    late_ok = r["late_ratio_to_baseline"] <= GOAL_LATE_RATIO or d["late_ticks"] <= bare + 2 * math.sqrt(max(bare, 1.0))
+    # Late ticks: within 1.1x of the bare loop's rate, or (small counts) within two standard
+    # deviations. Both counts are Poisson samples of their loops' rates, so the difference
+    # of the two has the variance of both: under "the daemon is no worse" (one rate, the
+    # pooled estimate) sd = sqrt(lam * (n_d + k^2 n_b)), k = n_d / n_b the scale of the bare
+    # count to the daemon's ticks. (The bare count's sd alone, sqrt(bare), treats it as the
+    # true rate: a daemon exactly as good as the bare loop then misses ~10 % of runs.)
+    late_ok = r["late_ratio_to_baseline"] <= GOAL_LATE_RATIO or late_within_two_sd(
+        d["late_ticks"], d["ticks"], b["late"], b["ticks"])
     g = {
         "rtt_p50": r["round_trip_us"]["p50"] < GOAL_P50_US,
         "rtt_p99": r["round_trip_us"]["p99"] < GOAL_P99_US,
@@ -416,6 +434,9 @@ def summarize(results: list[dict]) -> list[str]:
         lines.append(f"[bench]   goals met in {sum(met)}/{len(rs)} runs" + "".join(
             f"; run {i + 1} missed " + ", ".join(k for k, v in r["goals"].items() if not v and k != "all")
             for i, r in enumerate(rs) if not r["goals"]["all"]))
+        lines.append(f"[bench]   late-tick goal met in {sum(r['goals']['late_ticks'] for r in rs)}/{len(rs)} runs "
+                     f"(by the bare count's sd alone, the judgement before: "
+                     f"{sum(r.get('late_ok_bare_sd_only', False) for r in rs)}/{len(rs)})")
         if len(rs) > 1:
             fast = min(rs, key=lambda r: r["round_trip_us"]["p50"])
             slow = max(rs, key=lambda r: r["round_trip_us"]["p50"])

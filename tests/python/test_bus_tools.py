@@ -6,6 +6,7 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from dexhand import cli
@@ -239,17 +240,29 @@ def test_bench_daemon_sorts_the_late_ticks():
 def test_bench_daemon_goals_spread_and_the_part_that_moved(tmp_path):
     """Issue 19's goals as bench_daemon judges them (numbers made here, the expected verdicts
     from the issue's rules): p50 < 120 us and p99 < 300 us; late ticks within 1.1x of the bare
-    loop's, or, for small counts, within two standard deviations (sqrt) of the bare count."""
+    loop's, or, for small counts, within two standard deviations of the bare count (the sd of
+    the difference of two Poisson counts at their pooled rate: sqrt(d + b) for equal ticks)."""
     b = _bench_module()
     ok = b.goals(_bench_result(80.0, 200.0, late=33, bare_late=31))
     assert ok["all"], ok
     assert not b.goals(_bench_result(121.0, 200.0, 10, 10))["rtt_p50"]
     assert not b.goals(_bench_result(80.0, 300.0, 10, 10))["rtt_p99"]
-    # 4 vs 2: ratio 2, but within 2 sqrt(2) = 2.8 of the bare count -> met; 5 is not.
-    assert b.goals(_bench_result(80.0, 200.0, 4, 2))["late_ticks"]
-    assert not b.goals(_bench_result(80.0, 200.0, 5, 2))["late_ticks"]
-    # 125 vs 39: ratio 3.2, and 125 > 39 + 2 sqrt(39) = 51.5 -> missed.
+    # 8 vs 2: ratio 4, but 8 - 2 = 6 <= 2 sqrt(8 + 2) = 6.32 -> met; 9 vs 2: 7 > 2 sqrt(11) = 6.63.
+    assert b.goals(_bench_result(80.0, 200.0, 8, 2))["late_ticks"]
+    assert not b.goals(_bench_result(80.0, 200.0, 9, 2))["late_ticks"]
+    # 125 vs 39: ratio 3.2, and 125 - 39 = 86 > 2 sqrt(164) = 25.6 -> missed; 0 vs 0 met.
     assert not b.goals(_bench_result(80.0, 200.0, 125, 39))["late_ticks"]
+    assert b.goals(_bench_result(80.0, 200.0, 0, 0))["late_ticks"]
+    # Unequal ticks: 10 vs 5 bare late in half the daemon's ticks (scaled 10): met at once.
+    assert b.late_within_two_sd(10, 20000, 5, 10000) and not b.late_within_two_sd(40, 20000, 5, 10000)
+    # What two sd means: a daemon exactly as good as the bare loop (the same Poisson rate,
+    # seeded draws) misses one-sided at about the normal tail's 2.3 %, at small and large
+    # counts alike; the bare count's sd alone (the earlier judgement) missed ~10 %.
+    rng = np.random.default_rng(19)
+    for lam in (3.0, 30.0):
+        d, bl = rng.poisson(lam, 4000), rng.poisson(lam, 4000)
+        miss = np.mean([not b.late_within_two_sd(int(x), 20000, int(y), 20000) for x, y in zip(d, bl)])
+        assert 0.003 < miss < 0.04, (lam, miss)
     assert b.spread([3.0, 1.0, 2.0]) == "1.0 / 2.0 / 3.0"
     assert b.spread([1.0, 4.0]) == "1.0 / 2.5 / 4.0"
     fast = _bench_result(70.0, 200.0, 1, 1, parts=(40.0, 30.0, 20.0, -20.0))
