@@ -14,6 +14,7 @@ daemon:
   direct_io: true               # udpm: the loop reads the socket and sends HAND_COMMAND itself
   state_lead_us: 50.0           # us: the loop locks its phase so states arrive this long after its wake-up [0, 500]
   state_spin_us: 150.0          # us after the deadline the loop busy-polls for the state, then sleeps on the socket [0, 900]
+  warm_step: false              # before the state is due, step a second controller on the last state (warms the caches after the sleep)
   cpu_dma_latency_us: 0         # /dev/cpu_dma_latency held while running [-1 = do not ask, 10000]
   loop_cpu: -1                  # loop thread's CPU (-1: the allowed CPU with the fewest device interrupts, the last on a tie; -2: do not pin)
   io_cpu: -1                    # I/O threads' CPU (-1: the first allowed CPU other than the loop's; -2: do not pin)

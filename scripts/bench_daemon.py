@@ -191,6 +191,15 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
                        "spin_polls_per_tick": float(m.group(5)), "spin_ticks": int(m.group(6)),
                        "sleep_ticks": int(m.group(7)), "phase_scatter_us": float(m.group(8)),
                        "realtime_missing": int(m.group(9))})
+    m = re.search(r"warm steps (\d+) \(p50 ([\d.]+) us, p99 ([\d.]+) us\)", d_text)
+    if m:
+        inside.update({"warm_steps": int(m.group(1)), "warm_p50_us": float(m.group(2)),
+                       "warm_p99_us": float(m.group(3))})
+    m = re.search(r"compute p50 in ticks that slept ([\d.]+) us \((\d+)\), spun ([\d.]+) us \((\d+)\), "
+                  r"spun after a warm step ([\d.]+) us \((\d+)\)", d_text)
+    if m:
+        for i, k in enumerate(("slept", "spun", "warmed")):
+            inside.update({f"compute_{k}_p50_us": float(m.group(2 * i + 1)), f"compute_{k}_n": int(m.group(2 * i + 2))})
     # The receive path (issue 12/19): every datagram the daemon's socket read, and those on
     # channels it does not subscribe to (its own outputs over the multicast loop, unless
     # the kernel filters them), per tick of the whole run (the final stats' ticks).
@@ -374,6 +383,13 @@ FIGURES = [
         1, r["daemon"].get("ticks_total", 0))),
     ("ticks that spun (%)", lambda r: 100.0 * r["daemon"].get("spin_ticks", float("nan")) / max(
         1, r["daemon"].get("spin_ticks", 0) + r["daemon"].get("sleep_ticks", 0))),
+    ("compute p50, ticks that slept (us)", lambda r: r["daemon"].get("compute_slept_p50_us", float("nan"))),
+    ("compute p50, ticks that spun (us)", lambda r: r["daemon"].get("compute_spun_p50_us", float("nan"))),
+    ("compute p50, spun after a warm step (us)", lambda r: r["daemon"].get("compute_warmed_p50_us", float("nan"))),
+    ("ticks that spun after a warm step", lambda r: r["daemon"].get("compute_warmed_n", float("nan"))),
+    ("warm steps per tick", lambda r: r["daemon"].get("warm_steps", float("nan")) / max(
+        1, r["daemon"].get("ticks_total", 0))),
+    ("warm step p50 (us)", lambda r: r["daemon"].get("warm_p50_us", float("nan"))),
     ("phase scatter (us)", lambda r: r["daemon"].get("phase_scatter_us", float("nan"))),
     ("wake-up p50 (us)", lambda r: r["daemon"]["wakeup_us_run"]["p50"]),
     ("wake-up p99 (us)", lambda r: r["daemon"]["wakeup_us_run"]["p99"]),

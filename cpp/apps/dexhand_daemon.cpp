@@ -8,7 +8,8 @@
 //              due busy-polled, then a bounded ppoll) and sends HAND_COMMAND itself (one
 //              non-blocking sendto from a buffer made once), and locks its phase to the
 //              state stream (deadlines nudged so states arrive state_lead_us after its
-//              wake-up). No allocation, lock, exception or blocking call in a tick; the
+//              wake-up). With daemon.warm_step, the spin starts with a second controller's
+//              step on the last state (caches warm for the real one). No allocation, lock, exception or blocking call in a tick; the
 //              only I/O is non-blocking socket reads and one send (DESIGN.md's "no I/O"
 //              read as "no I/O that can wait": issue 19).
 //   publisher  encodes and publishes GRASP_STATUS, SLIP_EVENT and CONTROLLER_STATS (and
@@ -299,6 +300,7 @@ class Daemon {
     own_filter_why_not_ = transport_->ignore_own_datagrams();
     lead_ns_ = static_cast<std::int64_t>(config.daemon.state_lead_us * 1e3);
     spin_ns_ = static_cast<std::int64_t>(config.daemon.state_spin_us * 1e3);
+    if (config.daemon.warm_step && direct_) shadow_ = std::make_unique<GraspController>(hand, config.controller);
     // The loop's encoder makes its buffer now, not in the first tick.
     (void)loop_encoder_.hand_command(safe_, 0);
     status_every_ = std::max<std::int64_t>(1, std::llround(config.daemon.rate_hz / config.daemon.status_rate_hz));
@@ -400,6 +402,10 @@ class Daemon {
                  io_cpu_ >= 0 ? std::to_string(io_cpu_).c_str() : "",
                  direct_ ? "direct I/O (the loop reads the socket and sends HAND_COMMAND)"
                          : "I/O through the receive and publisher threads");
+    if (shadow_) {
+      std::fprintf(stderr, "[dexhand-daemon] warm step: a second controller steps on the last "
+                   "state before the next is due (its command discarded)\n");
+    }
     if (own_filter_why_not_.empty()) {
       std::fprintf(stderr, "[dexhand-daemon] own datagrams filtered by the kernel (its senders' "
                    "ports; peers on the URL still get them)\n");
@@ -457,6 +463,10 @@ class Daemon {
                                          task.selection[f], task.finger_position[f],
                                          task.finger_force[f])) {
           last_task_result_ = 1;  // TASK_REFUSED
+        }
+        if (shadow_) {  // the warm step runs HYBRID's paths with the same roles
+          shadow_->set_finger_task(f, static_cast<FingerRole>(task.finger_role[f]), task.selection[f],
+                                   task.finger_position[f], task.finger_force[f]);
         }
       }
       if (last_task_result_ != 0) return;
@@ -597,7 +607,10 @@ class Daemon {
                       t.deadline_ns - last_state_ns_ < kSpinWhileStatesWithinNs &&
                       phase_scatter_ns_ < 0.5 * static_cast<double>(spin_ns_);
     if (may_spin) spin ? ++spin_ticks_ : ++sleep_ticks_;
+    if (may_spin) wait_kind_ = spin ? kSpun : kSlept;
     const std::int64_t spin_end = t.deadline_ns + spin_ns_;
+    // The warm step takes the first part of the spin, once, if the state is not there yet.
+    bool warm = spin && warm_pending_;
     while (true) {
       // Everything queued first (bounded): of several states the newest is taken and the
       // others counted as skipped by the box.
@@ -607,6 +620,11 @@ class Daemon {
         return true;
       }
       if (got > 0) continue;
+      if (warm) {
+        warm = false;
+        warm_step();
+        continue;
+      }
       const std::int64_t now = monotonic_ns();
       if (now >= window_end) return false;
       if (spin && now < spin_end) {
@@ -618,6 +636,24 @@ class Daemon {
       pollfd p{transport_->receive_fd(), POLLIN, 0};
       ppoll(&p, 1, &ts, nullptr);
     }
+  }
+
+  /// daemon.warm_step: the shadow controller steps on the last state the real one stepped
+  /// (once per state; its command and slip events discarded), in the real one's mode, so
+  /// the code, the shared hand model and the TLB the real step needs are warm when the
+  /// state lands: a sleep of the loop lets other tasks evict them (BM_StepAfterSleep).
+  /// @note Real-time safe: GraspController::step() (no allocation, no locks, no I/O).
+  void warm_step() noexcept {
+    warm_pending_ = false;
+    const Mode mode = controller_.mode();
+    if (mode == Mode::kSafe || shadow_->mode() == Mode::kSafe) return;
+    shadow_->set_mode(mode);
+    const std::int64_t start = monotonic_ns();
+    (void)shadow_->step(warm_state_, warm_object_, warm_time_);
+    shadow_->clear_slip_events();
+    warm_us_.add(static_cast<double>(monotonic_ns() - start) * 1e-3);
+    ++warm_steps_;
+    wait_kind_ = kWarmed;
   }
 
   /// Direct I/O: nudge the deadlines so that states land state_lead_us after them (the
@@ -684,6 +720,12 @@ class Daemon {
       state_age_.add(static_cast<double>(age) * 1e-3);
       trajectory_reference(state_.message, o);
       cmd = controller_.step(s, o, now);
+      if (shadow_) {
+        warm_state_ = s;
+        warm_object_ = o;
+        warm_time_ = now;
+        warm_pending_ = true;
+      }
       may_ride_ = cmd.mode == Mode::kHold || cmd.mode == Mode::kManipulate || cmd.mode == Mode::kHybrid;
       if (controller_.status().allocation_saturated) ++saturated_ticks_;
       cmd.state_seq = s.seq;
@@ -724,7 +766,12 @@ class Daemon {
     cmd.seq = ++command_seq_;
     const std::int64_t ready = monotonic_ns();
     cmd.time = static_cast<double>(ready - t0_ns_) * 1e-9;
-    if (fresh) compute_.add(static_cast<double>(ready - start) * 1e-3);  // step()'s ticks only
+    if (fresh) {
+      compute_.add(static_cast<double>(ready - start) * 1e-3);  // step()'s ticks only
+      // By how the tick waited for its state (slept on the socket, spun, spun after the
+      // warm step): what the wait does to the step. Direct I/O only.
+      if (direct_) compute_by_wait_[wait_kind_].add(static_cast<double>(ready - start) * 1e-3);
+    }
     if (direct_) {
       // Sent from here: no publisher thread to wake. A full socket buffer drops this one
       // command (counted); the next tick sends the next.
@@ -914,7 +961,8 @@ class Daemon {
                  "arrival after the deadline p1 %.0f us, p50 %.0f us, p99 %.0f "
                  "us (lead %.0f us, spin to %.0f us); %lld phase acquisitions; %.1f spin polls "
                  "per tick; spun in %lld ticks, slept in %lld (phase scatter %.0f us); realtime "
-                 "missing %d\n",
+                 "missing %d; warm steps %lld (p50 %.1f us, p99 %.1f us); compute p50 in ticks that "
+                 "slept %.1f us (%lld), spun %.1f us (%lld), spun after a warm step %.1f us (%lld)\n",
                  in_daemon_.percentile(0.5), in_daemon_.percentile(0.99),
                  phase_error_.percentile(0.01) - half_period_us() + lead_us(),
                  phase_error_.percentile(0.5) - half_period_us() + lead_us(),
@@ -923,7 +971,11 @@ class Daemon {
                  static_cast<double>(spin_polls_) / static_cast<double>(std::max<std::int64_t>(1, s.ticks)),
                  static_cast<long long>(spin_ticks_), static_cast<long long>(sleep_ticks_),
                  phase_scatter_ns_ * 1e-3,
-                 realtime_missing_.load());
+                 realtime_missing_.load(), static_cast<long long>(warm_steps_),
+                 warm_us_.percentile(0.5), warm_us_.percentile(0.99),
+                 compute_by_wait_[kSlept].percentile(0.5), static_cast<long long>(compute_by_wait_[kSlept].count()),
+                 compute_by_wait_[kSpun].percentile(0.5), static_cast<long long>(compute_by_wait_[kSpun].count()),
+                 compute_by_wait_[kWarmed].percentile(0.5), static_cast<long long>(compute_by_wait_[kWarmed].count()));
   }
   }
 
@@ -950,6 +1002,17 @@ class Daemon {
   double phase_scatter_ns_ = 0.0;  // low-passed |phase error|
   bool slips_pushed_ = false;
   LatencyHistogram phase_error_;  // state's arrival - (deadline + lead) + period / 2 (us)
+  // daemon.warm_step: the shadow controller and the last state the real one stepped.
+  std::unique_ptr<GraspController> shadow_;
+  HandState warm_state_;
+  ObjectState warm_object_;
+  double warm_time_ = 0.0;
+  bool warm_pending_ = false;
+  std::int64_t warm_steps_ = 0;
+  LatencyHistogram warm_us_;
+  enum WaitKind { kSlept = 0, kSpun = 1, kWarmed = 2 };
+  int wait_kind_ = kSlept;  // how this tick waited for its first state
+  std::array<LatencyHistogram, 3> compute_by_wait_;  // compute (us) by WaitKind
   std::atomic<std::int32_t> realtime_missing_{0};
   std::string own_filter_why_not_;  // "" when the kernel drops our own datagrams
 

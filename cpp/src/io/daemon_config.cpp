@@ -73,6 +73,7 @@ const std::vector<Key>& daemon_keys() {
       B("daemon.direct_io", c.daemon.direct_io),
       D("daemon.state_lead_us", c.daemon.state_lead_us, 0.0, 500.0),
       D("daemon.state_spin_us", c.daemon.state_spin_us, 0.0, 900.0),
+      B("daemon.warm_step", c.daemon.warm_step),
       I("daemon.cpu_dma_latency_us", c.daemon.cpu_dma_latency_us, -1, 10000),
       I("daemon.loop_cpu", c.daemon.loop_cpu, -2, 1023),
       I("daemon.io_cpu", c.daemon.io_cpu, -2, 1023),

@@ -101,6 +101,7 @@ std::string default_daemon_config_yaml() {
     << "  direct_io: " << (d.direct_io ? "true" : "false") << "               # udpm: the loop reads the socket and sends HAND_COMMAND itself\n"
     << "  state_lead_us: " << real(d.state_lead_us) << "           # us: the loop locks its phase so states arrive this long after its wake-up [0, 500]\n"
     << "  state_spin_us: " << real(d.state_spin_us) << "          # us after the deadline the loop busy-polls for the state, then sleeps on the socket [0, 900]\n"
+    << "  warm_step: " << (d.warm_step ? "true" : "false") << "              # before the state is due, step a second controller on the last state (warms the caches after the sleep)\n"
     << "  cpu_dma_latency_us: " << d.cpu_dma_latency_us << "         # /dev/cpu_dma_latency held while running [-1 = do not ask, 10000]\n"
     << "  loop_cpu: " << d.loop_cpu << "                  # loop thread's CPU (-1: the allowed CPU with the fewest device interrupts, the last on a tie; -2: do not pin)\n"
     << "  io_cpu: " << d.io_cpu << "                    # I/O threads' CPU (-1: the first allowed CPU other than the loop's; -2: do not pin)\n"

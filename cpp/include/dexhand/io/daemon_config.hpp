@@ -44,6 +44,11 @@ struct DaemonSettings {
   /// How long after its deadline the loop busy-polls the socket for the state before it
   /// sleeps on it (us; 0: never spin). Only while states come (direct_io only).
   double state_spin_us = 150.0;
+  /// Before the state is due, the loop steps a second controller (same config, its
+  /// command discarded) on the last state, so that the code and the hand model the real
+  /// step runs are back in cache after the sleep (issue 19: step() p50 ~15 us warm, ~40 us
+  /// after a 1 ms sleep). Only in ticks that would spin for the state (direct_io).
+  bool warm_step = false;
   /// /dev/cpu_dma_latency held at this many us while running (-1: do not ask).
   int cpu_dma_latency_us = 0;
   /// The loop thread's CPU (-1: of the CPUs the process may use, the one that took the
