@@ -652,5 +652,57 @@ TEST(GraspController, Issue17EnvelopTicksAllocateNothing) {
   EXPECT_LT((plant.q() - sc.q0).cwiseAbs().maxCoeff(), 0.05);
 }
 
+// Issue 19, the daemon's warm step (daemon.warm_step): a second controller of the same
+// config, sharing the HandModel, steps on the last state before each real step. The real
+// controller's commands must not change by one bit: the expected values are the same
+// loop's without the shadow (both with no wall-clock bound on the QP, so that nothing but
+// the inputs decides).
+TEST(GraspController, Issue19AShadowControllerOnTheSameHandModelChangesNoCommand) {
+  ControllerConfig cfg;
+  cfg.grasp_fingers = 0x7;
+  cfg.qp_time_limit_us = 0.0;
+  Loop alone(cfg), warmed(cfg);
+  GraspController shadow(hand(), warmed.sc.sphere, cfg);
+  HandState last_state;
+  ObjectState last_object;
+  double last_time = 0.0;
+  bool have_last = false;
+  const Mode modes[] = {Mode::kClose, Mode::kHold, Mode::kManipulate};
+  int warm_steps = 0;
+  for (int k = 0; k < 600; ++k) {
+    if (k % 200 == 0) {
+      alone.ctrl.set_mode(modes[k / 200]);
+      warmed.ctrl.set_mode(modes[k / 200]);
+    }
+    if (k == 450) {  // MANIPULATE towards a reference 2 mm away
+      Eigen::Isometry3d ref = alone.plant.pose();
+      ref.translation() += Eigen::Vector3d(0.002, 0.0, 0.001);
+      ASSERT_TRUE(alone.ctrl.set_object_reference(ref, Eigen::Matrix<double, 6, 1>::Zero(), Eigen::Matrix<double, 6, 1>::Zero()));
+      ASSERT_TRUE(warmed.ctrl.set_object_reference(ref, Eigen::Matrix<double, 6, 1>::Zero(), Eigen::Matrix<double, 6, 1>::Zero()));
+    }
+    if (have_last) {  // as Daemon::warm_step: the real one's mode, its last inputs
+      shadow.set_mode(warmed.ctrl.mode());
+      (void)shadow.step(last_state, last_object, last_time);
+      shadow.clear_slip_events();
+      ++warm_steps;
+    }
+    const HandState s = warmed.plant.hand_state(warmed.t, warmed.seq, warmed.tension);
+    const ObjectState o = warmed.plant.object_state(warmed.t);
+    last_state = s;
+    last_object = o;
+    last_time = warmed.t;
+    have_last = true;
+    alone.tick();
+    warmed.tick();
+    ASSERT_EQ(alone.ctrl.command().tension, warmed.ctrl.command().tension) << "tick " << k;
+    ASSERT_EQ(alone.ctrl.command().joint_torque, warmed.ctrl.command().joint_torque) << "tick " << k;
+    ASSERT_EQ(alone.plant.pose().matrix(), warmed.plant.pose().matrix()) << "tick " << k;
+  }
+  EXPECT_EQ(warm_steps, 599);
+  EXPECT_EQ(shadow.mode(), Mode::kManipulate);
+  EXPECT_EQ(alone.ctrl.status().num_contacts, 3);  // the grasp held through all three modes
+  EXPECT_EQ(alone.ctrl.status().faults, 0u);
+}
+
 }  // namespace
 }  // namespace dexhand
