@@ -293,6 +293,12 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
     r["goals"] = goals(r)
     # The judgement before issue 19's follow-up, for comparison: the bare count's sd alone.
     bare = r["baseline"]["late"] * d["ticks"] / max(1, r["baseline"]["ticks"])
+    # The same test against the bare loop pinned to the daemon's loop CPU (the same vCPU's
+    # stalls; the floating one mostly runs on the other CPU).
+    same = r["bare_on_cpu"].get(str(r["loop_cpu"]))
+    r["late_ok_same_cpu"] = bool(same is not None and (
+        (same["late"] > 0 and d["late_rate"] <= GOAL_LATE_RATIO * same["late"] / max(1, same["ticks"])) or
+        late_within_two_sd(d["late_ticks"], d["ticks"], same["late"], same["ticks"])))
     r["late_ok_bare_sd_only"] = bool(r["late_ratio_to_baseline"] <= GOAL_LATE_RATIO or
                                      d["late_ticks"] <= bare + 2 * math.sqrt(max(bare, 1.0)))
     return r
@@ -452,7 +458,8 @@ def summarize(results: list[dict]) -> list[str]:
             for i, r in enumerate(rs) if not r["goals"]["all"]))
         lines.append(f"[bench]   late-tick goal met in {sum(r['goals']['late_ticks'] for r in rs)}/{len(rs)} runs "
                      f"(by the bare count's sd alone, the judgement before: "
-                     f"{sum(r.get('late_ok_bare_sd_only', False) for r in rs)}/{len(rs)})")
+                     f"{sum(r.get('late_ok_bare_sd_only', False) for r in rs)}/{len(rs)}; against the bare "
+                     f"loop pinned to the loop's CPU: {sum(r.get('late_ok_same_cpu', False) for r in rs)}/{len(rs)})")
         if len(rs) > 1:
             fast = min(rs, key=lambda r: r["round_trip_us"]["p50"])
             slow = max(rs, key=lambda r: r["round_trip_us"]["p50"])
