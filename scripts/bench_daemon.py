@@ -26,8 +26,8 @@ the softirq time over the window (/proc/stat).
 It runs every case --runs times (default 3), prints the load average with each run, the
 spread (min / median / max) of every figure per case, whether each run met issue 19's
 goals (round trip p50 < 120 us and p99 < 300 us, late ticks within 1.1x of the bare
-loop's or within two standard deviations of its count, 0 states lost, block held, 0
-allocations in ticks), and which part of the round trip moved between the fastest and
+loop's or within two standard deviations of its count (the sd of the difference of the two
+Poisson counts), 0 states lost, block held, 0 allocations in ticks), and which part of the round trip moved between the fastest and
 slowest run of a case and between idle and loaded.
 
 Usage: .venv/bin/python scripts/bench_daemon.py [--duration 60] [--runs 3] [--rate 1000]
@@ -191,6 +191,15 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
                        "spin_polls_per_tick": float(m.group(5)), "spin_ticks": int(m.group(6)),
                        "sleep_ticks": int(m.group(7)), "phase_scatter_us": float(m.group(8)),
                        "realtime_missing": int(m.group(9))})
+    m = re.search(r"warm steps (\d+) \(p50 ([\d.]+) us, p99 ([\d.]+) us\)", d_text)
+    if m:
+        inside.update({"warm_steps": int(m.group(1)), "warm_p50_us": float(m.group(2)),
+                       "warm_p99_us": float(m.group(3))})
+    m = re.search(r"compute p50 in ticks that slept ([\d.]+) us \((\d+)\), spun ([\d.]+) us \((\d+)\), "
+                  r"spun after a warm step ([\d.]+) us \((\d+)\)", d_text)
+    if m:
+        for i, k in enumerate(("slept", "spun", "warmed")):
+            inside.update({f"compute_{k}_p50_us": float(m.group(2 * i + 1)), f"compute_{k}_n": int(m.group(2 * i + 2))})
     # The receive path (issue 12/19): every datagram the daemon's socket read, and those on
     # channels it does not subscribe to (its own outputs over the multicast loop, unless
     # the kernel filters them), per tick of the whole run (the final stats' ticks).
@@ -282,6 +291,16 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
         d["outside_p50_us"] = round(r["round_trip_us"]["p50"] - d["state_age_p50_us"] - d["compute_p50_us"]
                                     - d["publish_delay_p50_us"], 1)
     r["goals"] = goals(r)
+    # The judgement before issue 19's follow-up, for comparison: the bare count's sd alone.
+    bare = r["baseline"]["late"] * d["ticks"] / max(1, r["baseline"]["ticks"])
+    # The same test against the bare loop pinned to the daemon's loop CPU (the same vCPU's
+    # stalls; the floating one mostly runs on the other CPU).
+    same = r["bare_on_cpu"].get(str(r["loop_cpu"]))
+    r["late_ok_same_cpu"] = bool(same is not None and (
+        (same["late"] > 0 and d["late_rate"] <= GOAL_LATE_RATIO * same["late"] / max(1, same["ticks"])) or
+        late_within_two_sd(d["late_ticks"], d["ticks"], same["late"], same["ticks"])))
+    r["late_ok_bare_sd_only"] = bool(r["late_ratio_to_baseline"] <= GOAL_LATE_RATIO or
+                                     d["late_ticks"] <= bare + 2 * math.sqrt(max(bare, 1.0)))
     return r
 
 
@@ -316,13 +335,27 @@ def late_breakdown(daemon_log: list, bare_log: list, t0: float, t1: float, perio
     return out
 
 
+def late_within_two_sd(late: int, ticks: int, bare_late: int, bare_ticks: int) -> bool:
+    """The daemon's late count within two standard deviations of the bare loop's, scaled to
+    its ticks (a two-sample Poisson comparison: the sd of the difference, both counts'
+    noise, at the pooled rate; one-sided: fewer is never a miss)."""
+    k = ticks / max(1, bare_ticks)
+    lam = (late + bare_late) / max(1, ticks + bare_ticks)  # per tick, pooled
+    sd = math.sqrt(lam * (ticks + k * k * bare_ticks))
+    return late <= k * bare_late + 2.0 * sd
+
+
 def goals(r: dict) -> dict:
     """Issue 19's goals for one case of one run."""
     d, b = r["daemon"], r["baseline"]
-    # Late ticks: within 1.1x of the bare loop's rate, or (small counts) within two
-    # standard deviations of the bare count (Poisson: sqrt(n)), scaled to the daemon's ticks.
-    bare = b["late"] * d["ticks"] / max(1, b["ticks"])
-    late_ok = r["late_ratio_to_baseline"] <= GOAL_LATE_RATIO or d["late_ticks"] <= bare + 2 * math.sqrt(max(bare, 1.0))
+    # Late ticks: within 1.1x of the bare loop's rate, or (small counts) within two standard
+    # deviations. Both counts are Poisson samples of their loops' rates, so the difference
+    # of the two has the variance of both: under "the daemon is no worse" (one rate, the
+    # pooled estimate) sd = sqrt(lam * (n_d + k^2 n_b)), k = n_d / n_b the scale of the bare
+    # count to the daemon's ticks. (The bare count's sd alone, sqrt(bare), treats it as the
+    # true rate: a daemon exactly as good as the bare loop then misses ~10 % of runs.)
+    late_ok = r["late_ratio_to_baseline"] <= GOAL_LATE_RATIO or late_within_two_sd(
+        d["late_ticks"], d["ticks"], b["late"], b["ticks"])
     g = {
         "rtt_p50": r["round_trip_us"]["p50"] < GOAL_P50_US,
         "rtt_p99": r["round_trip_us"]["p99"] < GOAL_P99_US,
@@ -356,6 +389,13 @@ FIGURES = [
         1, r["daemon"].get("ticks_total", 0))),
     ("ticks that spun (%)", lambda r: 100.0 * r["daemon"].get("spin_ticks", float("nan")) / max(
         1, r["daemon"].get("spin_ticks", 0) + r["daemon"].get("sleep_ticks", 0))),
+    ("compute p50, ticks that slept (us)", lambda r: r["daemon"].get("compute_slept_p50_us", float("nan"))),
+    ("compute p50, ticks that spun (us)", lambda r: r["daemon"].get("compute_spun_p50_us", float("nan"))),
+    ("compute p50, spun after a warm step (us)", lambda r: r["daemon"].get("compute_warmed_p50_us", float("nan"))),
+    ("ticks that spun after a warm step", lambda r: r["daemon"].get("compute_warmed_n", float("nan"))),
+    ("warm steps per tick", lambda r: r["daemon"].get("warm_steps", float("nan")) / max(
+        1, r["daemon"].get("ticks_total", 0))),
+    ("warm step p50 (us)", lambda r: r["daemon"].get("warm_p50_us", float("nan"))),
     ("phase scatter (us)", lambda r: r["daemon"].get("phase_scatter_us", float("nan"))),
     ("wake-up p50 (us)", lambda r: r["daemon"]["wakeup_us_run"]["p50"]),
     ("wake-up p99 (us)", lambda r: r["daemon"]["wakeup_us_run"]["p99"]),
@@ -416,6 +456,10 @@ def summarize(results: list[dict]) -> list[str]:
         lines.append(f"[bench]   goals met in {sum(met)}/{len(rs)} runs" + "".join(
             f"; run {i + 1} missed " + ", ".join(k for k, v in r["goals"].items() if not v and k != "all")
             for i, r in enumerate(rs) if not r["goals"]["all"]))
+        lines.append(f"[bench]   late-tick goal met in {sum(r['goals']['late_ticks'] for r in rs)}/{len(rs)} runs "
+                     f"(by the bare count's sd alone, the judgement before: "
+                     f"{sum(r.get('late_ok_bare_sd_only', False) for r in rs)}/{len(rs)}; against the bare "
+                     f"loop pinned to the loop's CPU: {sum(r.get('late_ok_same_cpu', False) for r in rs)}/{len(rs)})")
         if len(rs) > 1:
             fast = min(rs, key=lambda r: r["round_trip_us"]["p50"])
             slow = max(rs, key=lambda r: r["round_trip_us"]["p50"])
