@@ -25,7 +25,8 @@ import dexhand
 from dexhand.tasks import run_twiddle
 from dexhand.tasks.twiddle import (TWIDDLE_ESTIMATE_DEG, TWIDDLE_OFF_AXIS_DEG, TWIDDLE_RMS_DEG,
                                    twiddle_summary)
-from dexhand.tasks.twiddle_roles import RolePlan, contact_line_angle, rolling_contact_angle
+from dexhand.tasks.twiddle_roles import (RolePlan, contact_line_angle, rolling_contact_angle,
+                                         rolling_gain)
 
 GOAL_DEG, GOAL_CYCLES, GOAL_PERIOD = 30.0, 3, 8.0
 
@@ -152,9 +153,39 @@ def test_rolling_contact_angle_reads_a_turn_of_the_fingertips_material():
     assert np.all(late == 0.0)
 
 
+def test_rolling_gain_against_the_tip_frames_motion():
+    # Independent of the Jacobians: the material point fixed in the tip's frame, carried by
+    # fingertip_pose from q to q + eps dq (dq = J_c^+ way, the least-norm joint motion
+    # that moves the tip centre along ``way``), moves along ``way`` by rolling_gain x eps
+    # (first order). A point at the tip centre moves with it: 1 exactly. The block's index
+    # and middle in the roles' grasp: about 1.31 (their tips turn as they flex).
+    from dexhand.sim.initial_grasp import three_finger_grasp
+    from dexhand.tasks.twiddle import ROLES_GRASP_CENTER
+
+    hand = dexhand.utah_mit_hand()
+    pl = three_finger_grasp(hand, dexhand.ObjectModel.bundled("block"), center=ROLES_GRASP_CENTER)
+    cp = np.asarray(pl.contact_points)
+    way = np.array([0.0, 0.0, 1.0])
+    eps = 1e-6
+    for k in (1, 2):
+        name = hand.fingers[k]
+        T0 = np.asarray(hand.fingertip_pose(name, pl.q))
+        assert rolling_gain(hand, name, pl.q, T0[:3, 3], way) == pytest.approx(1.0, abs=1e-12)
+        J = np.asarray(hand.fingertip_jacobian(name, pl.q))[:3]
+        dq = np.zeros(16)
+        dq[4 * k:4 * k + 4] = np.linalg.pinv(J) @ way
+        T1 = np.asarray(hand.fingertip_pose(name, pl.q + eps * dq))
+        local = np.linalg.solve(T0, np.r_[cp[k], 1.0])
+        moved = (T1 @ local)[:3] - cp[k]
+        got = rolling_gain(hand, name, pl.q, cp[k], way)
+        assert got == pytest.approx(moved @ way / eps, rel=1e-4)
+        assert 1.2 < got < 1.4
+
+
 @pytest.mark.parametrize("bad", [dict(mover="thumb"), dict(follower="pinky"), dict(grip=0.0),
                                  dict(stiffness=float("nan")), dict(follower_selection=1.5),
-                                 dict(integral_gain=-1.0)])
+                                 dict(integral_gain=-1.0), dict(friction_lead=-1e-3),
+                                 dict(reference_gain=float("inf")), dict(lead_rate=0.0)])
 def test_a_bad_role_plan_is_refused(bad):
     with pytest.raises(ValueError, match="RolePlan"):
         RolePlan(**bad).check()

@@ -20,8 +20,9 @@ yet (the object-level mode keeps its C++ run, bit for bit the Python one).
 The angle is measured two ways: from the simulator's true orientation, and as seed
 004 sec. 5 reads it off the contacts, "the change in the angle formed by lines between
 contact points": the line from the index's (mover's) to the middle's (follower's)
-estimated contact point in the plane normal to the axis (twiddle_roles.contact_line_angle;
-why not the fulcrum's line: see run_twiddle).
+estimated contact point in the plane normal to the axis, with the fingertips' rolling
+(twiddle_roles.rolling_contact_angle; why not the fulcrum's line: see run_twiddle). Both
+modes place the object at ROLES_GRASP_CENTER.
 
 The issue-14 goal (seed 004 sec. 6.2, "repeatedly rotated 60 degrees back and forth"):
 +-30 deg for 3 cycles, held, off-axis rotation under 3 deg, angle error RMS under 1 deg,
@@ -46,20 +47,26 @@ from .host import TaskTrajectory
 from .registry import PLANT_PARAMS, TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
                      lock_step_config, task_simulation)
-from .twiddle_roles import RolePlan, contact_line_angle, rolling_contact_angle
+from .twiddle_roles import RolePlan, rolling_contact_angle
 
 FINGERS = ("thumb", "index", "middle")
 
-#: Where the roles twiddle places the object's centre (palm frame, m): 10 mm nearer the
-#: palm than the other tasks' (Simulation's grasp_center x = 0.085). At 0.085 the block's
-#: +x face puts the index and middle contact points on their abduction axes (palm z), so
-#: they cannot move along palm y, where the turn moves the face under them by 1.8 mm at
-#: 30 deg: they slide there and the sliding friction goes along y
+#: Where the twiddle places the object's centre (palm frame, m), with or without the roles
+#: (the name is from when only the roles used it): 10 mm nearer the palm than the other
+#: tasks' (Simulation's grasp_center x = 0.085), 3 mm farther from it along z. At x 0.085
+#: the block's +x face puts the index and middle contact points on their abduction axes
+#: (palm z), so they cannot move along palm y, where the turn moves the face under them by
+#: 1.8 mm at 30 deg: they slide there and the sliding friction goes along y
 #: (test_tasks_twiddle_roles.py: test_why_sixty_degrees_slides_the_block_along_palm_y).
 #: At 0.075 they are 10 mm off the axes. Measured, block +-30 deg, one 8 s cycle, seed 0:
 #: legs +18.4 / -22.4 -> +30.2 / -28.5 deg, RMS 7.27 -> 1.35 deg, off-axis 2.59 -> 1.51
-#: (0.070: +30.2 / -28.5, RMS 1.25).
-ROLES_GRASP_CENTER = (0.075, -0.0135, 0.075)
+#: (0.070: +30.2 / -28.5, RMS 1.25). z 0.075 -> 0.078: at -28.5 deg the block's corner
+#: met the palm (pybullet's palm contact from -28.4 deg on, 0.1-0.4 N, the block held
+#: there while the reference went on to -30 and back to -27; the legs now reach -29.2).
+#: The object-level mode (MANIPULATE) was placed at the other tasks' centre: there its
+#: tips slid on the face, so neither contact estimate held (the line 2.82 deg off, the
+#: rolling one 4.05; +-10 deg, seed 0); here the rolling one is 0.34 deg off.
+ROLES_GRASP_CENTER = (0.075, -0.0135, 0.078)
 
 
 def back_and_forth(s: float, period: float, cycles: int) -> tuple[float, float, float]:
@@ -96,7 +103,7 @@ class TwiddleResult(ControllerCounters):
     off_axis_rotation_max_deg: float  # true rotation about the other two axes
     rms_position_error_mm: float      # object centre vs its reference
     final_angle_deg: float
-    contact_angle_pos_deg: float      # from the index-middle contact line (estimated)
+    contact_angle_pos_deg: float      # from the index-middle contacts, rolling (estimated)
     contact_angle_neg_deg: float
     closing_time_s: float
     real_time_factor: float
@@ -104,7 +111,7 @@ class TwiddleResult(ControllerCounters):
     roles: bool = False                 # explicit HYBRID roles (twiddle_roles) or object level
     angles_deg: list = dataclasses.field(default_factory=list)  # true angle at each leg's end
     leg_targets_deg: list = dataclasses.field(default_factory=list)
-    estimate_error_deg: float = float("nan")  # max |mover-follower contact line - true|
+    estimate_error_deg: float = float("nan")  # max |mover-follower contact estimate - true|
     axis: np.ndarray = dataclasses.field(repr=False, default=None)
     recording: object = dataclasses.field(repr=False, default=None)
     angle: np.ndarray = dataclasses.field(repr=False, default=None)        # true (deg)
@@ -125,7 +132,7 @@ class TwiddleResult(ControllerCounters):
             f"  roles: {'explicit (HYBRID: thumb fulcrum, index mover, middle follower)' if self.roles else 'implicit (MANIPULATE, object-level computed torque)'}",
             f"  per leg (true, at each leg's end): "
             + ", ".join(f"{x:+.1f}" for x in self.angles_deg) + " deg",
-            f"  from the index-middle contact line (estimated contacts): "
+            f"  from the index-middle contacts with rolling (estimated): "
             f"{self.contact_angle_pos_deg:+.1f} / {self.contact_angle_neg_deg:+.1f} deg, "
             f"max error {self.estimate_error_deg:.2f} deg",
             f"  tracking: angle RMS {self.rms_angle_error_deg:.2f} deg, max "
@@ -156,7 +163,7 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
     axis = axis / np.linalg.norm(axis)
     amp = np.radians(angle)
     sim = task_simulation(object, seed, mass, tension_noise, size,
-                          grasp_center=ROLES_GRASP_CENTER if roles else None)
+                          grasp_center=ROLES_GRASP_CENTER)
     pivot = np.asarray(sim.placement.contact_points[0], dtype=float)  # thumb contact
     plan = plan or RolePlan()
     if config is not None:
@@ -208,21 +215,16 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
         pos_err = 1e3 * np.linalg.norm((p - p[i0]) - (ref[:, :3, 3] - task.base[:3, 3]), axis=1)[i0:]
     # Seed 004 sec. 5: the angle "found by noting the change in the angle formed by lines
     # between contact points", here the mover's (index) and the follower's (middle)
-    # estimated contacts, in the plane normal to the axis. Not the fulcrum-mover line: the
+    # estimated contacts, in the plane normal to the axis, with the fingertips' rolling
+    # (twiddle_roles.rolling_contact_angle: the object's material at the contacts moved by
+    # the tips' material, from the measured joint angles). Not the fulcrum-mover line: the
     # index and middle slide along the face together (4.2 mm over a +-10 deg roles cycle),
     # which that line reads as a turn (17.8 deg max error against 2.6 for this one, block
-    # seed 0, grip 2 N). Taking the fingertips' rolling out (the material points moved by
-    # the tip frames, no slip assumed) read worse (5.7 deg against 2.0 at grip 3 N): the
-    # tips slide, 4 mm along z over that cycle.
+    # seed 0, grip 2 N). The line alone reads the rolling as less turn (it moves with the
+    # tip centres): 3.99 deg off at +-10 deg with the roles, 3.72 without, against 0.40 and
+    # 0.34 for this one (block, seed 0, ROLES_GRASP_CENTER).
     cp = a["status_contact_point"]
-    if roles:
-        # with the fingertips' rolling (twiddle_roles.rolling_contact_angle): at the roles'
-        # placement the line alone reads 7.1 of 10.7 deg (3.99 deg off, +-10 deg, seed 0),
-        # this within 0.40 deg
-        ang_c = np.degrees(rolling_contact_angle(sim.hand, a["q"], cp, 1, 2, axis, i0))
-    else:
-        line = contact_line_angle(cp, 1, 2, axis)
-        ang_c = np.degrees(line - line[i0])
+    ang_c = np.degrees(rolling_contact_angle(sim.hand, a["q"], cp, 1, 2, axis, i0))
     e = ang[i0:] - ang_ref[i0:]
     # the true angle at the end of each leg (0 -> +amp -> 0 -> -amp -> 0 per cycle)
     legs = 4 * cycles
@@ -348,7 +350,7 @@ def plot_twiddle(result: TwiddleResult, path: Path) -> Path:
     fig, ax = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True)
     ax[0].plot(t, result.angle_ref, "k--", label="reference")
     ax[0].plot(t, result.angle, "C0", label="true")
-    ax[0].plot(t, result.angle_contacts, "C1", lw=0.8, label="index-middle contact line (est.)")
+    ax[0].plot(t, result.angle_contacts, "C1", lw=0.8, label="index-middle contacts, rolling (est.)")
     ax[0].set_ylabel("rotation about the axis (deg)")
     ax[0].legend(loc="upper right", fontsize=8)
     f = a["status_force"]

@@ -97,7 +97,10 @@ class RolePlan:
     #: follower (measured: the block then turns about the mover, -9.5 deg in 0.2 s, and the
     #: fulcrum slides), 1 tracks like the mover (+-10 deg: RMS 0.86 deg against 1.30 at 0.3)
     follower_selection: float = 1.0
-    grip: float = 3.0                # N, the mover's and the follower's normal force (2 N: +-30 deg drops)
+    #: N, the mover's and the follower's normal force. 2 N: +-30 deg drops; 3 N: the
+    #: block's contacts slip at the first turnaround (the estimate 2.31 deg off over 3
+    #: cycles); 4 N: the thumb's MCP flexor at 49.6 N and RMS 1.01 (seed 0, issue 14)
+    grip: float = 3.5
     fulcrum_press: float = 2.0       # the fulcrum's press, in grips (it takes both)
     #: 1/s on the contact-point error (tangential). +-30 deg, one cycle: block 5 -> off-axis
     #: 2.3 deg, 10 -> 17.8 deg and tendons at 50 N; cassette 5 -> RMS 2.8 deg, 20 -> 1.5 deg
@@ -108,6 +111,17 @@ class RolePlan:
     #: the 1.8 mm the contacts converge at +-30 deg drove the middle abduction into its
     #: limit (+20.1 deg) and then the thumb MCP flexor to 50 N (measured, seed 0)
     lateral_free: bool = True
+    #: m: the mover's and the follower's targets led along the way their contacts move by
+    #: lead tanh(w / lead_rate), w the reference's angular rate (rad/s), so that at a
+    #: turnaround the stiffness force flips through the joints' tendon friction band
+    #: at once instead of as the reference creeps back (0: no lead)
+    friction_lead: float = 0.0005
+    #: the mover's and the follower's targets (their tip centres) move by this share of
+    #: their contacts' reference displacement; None: 1 / rolling_gain at the start, from
+    #: the model (the object's material under a rolling tip moves 1.31 x the tip centre
+    #: on the block)
+    reference_gain: float | None = None
+    lead_rate: float = 0.05         # rad/s
 
     def check(self) -> None:
         names = (self.fulcrum, self.mover, self.follower)
@@ -121,6 +135,15 @@ class RolePlan:
         if not 0.0 <= self.follower_selection <= 1.0:
             raise ValueError(f"RolePlan.follower_selection must be in [0, 1], got "
                              f"{self.follower_selection!r}")
+        for k in ("friction_lead", "reference_gain"):
+            v = getattr(self, k)
+            if v is None and k == "reference_gain":
+                continue
+            if not (np.isfinite(v) and v >= 0):
+                raise ValueError(f"RolePlan.{k} must be a finite number >= 0, got {v!r}")
+        if not (np.isfinite(self.lead_rate) and self.lead_rate > 0):
+            raise ValueError(f"RolePlan.lead_rate must be a finite number > 0, got "
+                             f"{self.lead_rate!r}")
         if not (np.isfinite(self.integral_gain) and self.integral_gain >= 0):
             raise ValueError(f"RolePlan.integral_gain must be a finite number >= 0, got "
                              f"{self.integral_gain!r}")
@@ -171,6 +194,22 @@ def rolling_contact_angle(hand: dexhand.HandModel, q: np.ndarray, points: np.nda
     return theta
 
 
+def rolling_gain(hand: dexhand.HandModel, finger: str, q: np.ndarray, point: np.ndarray,
+                 way: np.ndarray) -> float:
+    """How far the material under ``finger``'s tip at the contact ``point`` (palm frame, m)
+    moves along ``way`` per unit of tip-centre motion along it, without slip: the tip
+    centre moved along the unit ``way`` by the least-norm joint motion dq = J_c^+ way
+    (measured joint angles ``q``), the material point by J_p dq (v_p = v_c + w x (p - c),
+    as rolling_contact_angle). 1 for a tip that translates; 1.31 for the block's index and
+    middle in the roles' grasp (their tips turn as they flex)."""
+    way = np.asarray(way, dtype=float) / np.linalg.norm(way)
+    J = np.asarray(hand.fingertip_jacobian(finger, q))
+    off = np.asarray(point, dtype=float) - np.asarray(hand.fingertip_pose(finger, q))[:3, 3]
+    Jp = J[:3] - np.cross(off, J[3:].T).T
+    dq = np.linalg.pinv(J[:3]) @ way
+    return float(way @ Jp @ dq)
+
+
 class TwiddleRoles:
     """Sets the three roles on ``controller`` every tick (see the module docstring).
     ``start`` in HOLD switches to HYBRID and captures the fingertips, contacts and object
@@ -198,6 +237,15 @@ class TwiddleRoles:
         self.R0 = quat_to_matrix(np.asarray(object_state.quaternion))
         self.p0 = np.asarray(object_state.position, dtype=float).copy()
         self.correction = np.zeros((3, 3))
+        self.last_angle = None
+        self.gain = np.ones(3)
+        for k in (1, 2):
+            if self.plan.reference_gain is not None:
+                self.gain[k] = self.plan.reference_gain
+            else:
+                way = np.cross(self.axis, self.contact0[k] - self.pivot)
+                self.gain[k] = 1.0 / rolling_gain(self.hand, self.fingers[self.ids[k]], q,
+                                                  self.contact0[k], way)
         self.controller.set_mode(dexhand.Mode.HYBRID)
         self.started = True
 
@@ -206,6 +254,9 @@ class TwiddleRoles:
         Rm = quat_to_matrix(np.asarray(object_state.quaternion)) @ self.R0.T
         pm = np.asarray(object_state.position, dtype=float)
         q = np.asarray(hand_state.q)
+        rate = 0.0 if self.last_angle is None else (angle - self.last_angle) / self.dt
+        self.last_angle = angle
+        lead = p.friction_lead * np.tanh(rate / p.lead_rate)
         targets = []
         for k in range(3):
             c = self.contact0[k]
@@ -213,7 +264,11 @@ class TwiddleRoles:
             err = desired - (pm + Rm @ (c - self.p0))
             err -= (err @ self.normal[k]) * self.normal[k]      # tangential only
             self.correction[k] += p.integral_gain * self.dt * err
-            x = self.tip0[k] + desired - c + self.correction[k]
+            x = self.tip0[k] + self.gain[k] * (desired - c) + self.correction[k]
+            if k > 0 and lead != 0.0:
+                # only the target: the integral still drives the object to the reference
+                way = np.cross(self.axis, desired - self.pivot)
+                x = x + lead * way / np.linalg.norm(way)
             if k > 0 and p.lateral_free:
                 # zero stiffness force along palm y: the target's y is the tip's own
                 x[1] = self.hand.fingertip_pose(self.fingers[self.ids[k]], q)[1, 3]
