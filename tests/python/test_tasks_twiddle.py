@@ -2,9 +2,12 @@
 block about the thumb's contact normal (palm x, through the thumb contact) +10 deg, back,
 -10 deg and back, in 4 s, with MANIPULATE's rotational reference.
 
-Measured at seed 0: +10.3 / -10.3 deg (103%), angle RMS 0.30 deg (max 1.22), off-axis
-2.3 deg, centre RMS 0.37 mm, final -0.08 deg; the contact-line estimate (seed 6.2) reads
-+9.1 / -9.6 deg. Tolerances leave about a factor of two."""
+Measured at seed 0 (twiddle.ROLES_GRASP_CENTER): legs +10.11 / -10.11 deg, angle RMS
+0.12 deg (max 0.31), off-axis 0.20 deg, centre RMS 0.11 mm, final -0.03 deg; the contact
+estimate with the tips' rolling within 0.34 deg (seed 1: 0.49). At the other tasks'
+placement (before issue 14's change): RMS 0.33, off-axis 2.3, the contact line 2.82 deg
+off and the rolling estimate 4.05 (the tips slid there), so `dexhand run twiddle` exited
+1. Tolerances leave about a factor of two."""
 
 from __future__ import annotations
 
@@ -12,7 +15,7 @@ import numpy as np
 import pytest
 
 from dexhand.tasks import run_twiddle
-from dexhand.tasks.twiddle import back_and_forth
+from dexhand.tasks.twiddle import TWIDDLE_ESTIMATE_DEG, back_and_forth, twiddle_summary
 
 
 @pytest.fixture(scope="module")
@@ -39,6 +42,14 @@ def test_angle_from_the_contact_line_matches_the_true_rotation(twiddled):
     # between contact points"; here estimated contacts of index and middle.
     assert twiddled.contact_angle_pos_deg > 0.7 * twiddled.achieved_pos_deg
     assert twiddled.contact_angle_neg_deg < 0.7 * twiddled.achieved_neg_deg
+
+
+def test_the_contact_estimate_meets_the_goal_and_the_run_its_targets(twiddled):
+    # issue 14's estimate bound (twiddle.TWIDDLE_ESTIMATE_DEG, 2 deg) at every tick; the
+    # run is `dexhand run twiddle`'s default, which then exits 0 (no MISSED target)
+    assert twiddled.estimate_error_deg < TWIDDLE_ESTIMATE_DEG
+    d = twiddle_summary(twiddled, 0)
+    assert d["completed"] and d["missed"] == "", d["missed"]
 
 
 def test_twiddle_runs_without_faults(twiddled):

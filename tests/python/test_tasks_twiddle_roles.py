@@ -5,14 +5,13 @@ the controller's HYBRID law through GraspController.set_finger_task.
 The goal is issue 14's, from seed 004 sec. 6.2 ("objects ranging in thickness from 1 mm (a
 credit card) to over 2.5 cm (a wood block) were successfully and repeatedly rotated 60
 degrees back and forth"): +-30 deg for 3 cycles on block, cassette and card, held, off-axis
-rotation under 3 deg, angle error RMS under 1 deg, the contact-line estimate within 2 deg
-of the true angle (twiddle.TWIDDLE_*). It is not reached on any object: those tests are
-strict xfails with the measured reason (seed 0, period 8 s). Block and cassette now reach
-the angle (95 / 91 %) and meet the off-axis bound at the roles' placement; RMS (1.4 deg)
-and the estimate (4.2 / 18 deg) are what is missed. The object-level mode does
-worse there (measured, same runs without roles: block and cassette dropped, SAFE after the
-QP fails, the thumb MCP flexor and abduction extensor at 50 N), so it has no goal test
-here. The other tests check the roles themselves, at +-10 deg."""
+rotation under 3 deg, angle error RMS under 1 deg, the contact estimate within 2 deg of
+the true angle (twiddle.TWIDDLE_*). It is met on block and cassette (seed 0, period 8 s);
+the card is a strict xfail with the measured reason. The object-level mode does worse
+there (measured before issue 14's friction lead, at the other tasks' placement: block and
+cassette dropped, SAFE after the QP fails, the thumb MCP flexor and abduction extensor at
+50 N), so it has no goal test here. The other tests check the roles themselves, at +-10
+deg."""
 
 from __future__ import annotations
 
@@ -23,8 +22,8 @@ import pytest
 
 import dexhand
 from dexhand.tasks import run_twiddle
-from dexhand.tasks.twiddle import (TWIDDLE_ESTIMATE_DEG, TWIDDLE_OFF_AXIS_DEG, TWIDDLE_RMS_DEG,
-                                   twiddle_summary)
+from dexhand.tasks.twiddle import (ROLES_GRIP, TWIDDLE_ESTIMATE_DEG, TWIDDLE_OFF_AXIS_DEG,
+                                   TWIDDLE_RMS_DEG, twiddle_summary)
 from dexhand.tasks.twiddle_roles import (RolePlan, contact_line_angle, rolling_contact_angle,
                                          rolling_gain)
 
@@ -47,10 +46,12 @@ def test_the_roles_run_on_the_hybrid_law(roles10):
 
 def test_the_fulcrum_stays_and_the_mover_and_follower_move_opposite(roles10):
     # Seed 004 sec. 5: "f_2 is stationary throughout the task" (the thumb, measured within
-    # 0.40 mm at seed 0, 0.68 at the other tasks' placement; 1 mm allowed), while the index and middle contacts move along palm
-    # z in opposite directions, by about 13.5 mm sin(10 deg) = 2.3 mm each (closed form,
-    # the contacts 13.5 mm either side of the axis; half of that required, they roll and
-    # slide too: measured -1.68 and +1.59 mm; -1.52 / +3.17 at the other tasks' placement).
+    # 0.41 mm at seed 0, 0.68 at the other tasks' placement; 1 mm allowed), while the index
+    # and middle contacts move along palm z in opposite directions, by about 13.5 mm
+    # sin(10 deg) = 2.3 mm each (closed form, the contacts 13.5 mm either side of the axis;
+    # half of that required: the tips roll, so their contacts move 1 / 1.31 of the
+    # material's way (twiddle_roles.rolling_gain): measured -1.53 and +1.42 mm; -1.52 /
+    # +3.17 at the other tasks' placement).
     a = roles10.recording.arrays
     t = a["t"]
     i0 = int(np.searchsorted(t, roles10.t_manipulate))
@@ -67,11 +68,11 @@ def test_the_fulcrum_stays_and_the_mover_and_follower_move_opposite(roles10):
 def test_the_mover_and_follower_push_with_the_grip(roles10):
     # force control along their normals (HYBRID, S_n = 0): the true normal forces (Bullet's)
     # near the plan's grip; the fulcrum takes both (plan.fulcrum_press = 2 grips). Measured
-    # medians 3.36, 3.36 and 6.81 N for a 3 N grip.
+    # medians 3.57, 3.46 and 7.07 N for the block's 3.5 N grip (twiddle.ROLES_GRIP).
     a = roles10.recording.arrays
     i0 = int(np.searchsorted(a["t"], roles10.t_manipulate))
     fn = a["contact_normal_force_true"][i0 + 500:, :3]
-    grip = RolePlan().grip
+    grip = ROLES_GRIP["block"]
     assert np.median(fn[:, 1]) == pytest.approx(grip, rel=0.3)
     assert np.median(fn[:, 2]) == pytest.approx(grip, rel=0.3)
     assert np.median(fn[:, 0]) == pytest.approx(fn[:, 1:].sum(axis=1).mean(), rel=0.15)
@@ -79,9 +80,9 @@ def test_the_mover_and_follower_push_with_the_grip(roles10):
 
 def test_the_roles_track_ten_degrees(roles10):
     # measured at seed 0 (twiddle.ROLES_GRASP_CENTER, the rolling contact estimate): legs
-    # +10.7, -0.8, -10.5, +0.7 deg, RMS 0.74 deg, off-axis 0.42 deg, contact estimate within
-    # 0.40 deg (the plain contact line: 3.99): the goal's tolerances (issue 14) hold at this
-    # amplitude, so the summary's targets are all met
+    # +9.7, +0.5, -9.4, -0.4 deg (extremes +-10.0), RMS 0.65 deg, off-axis 0.38 deg, contact
+    # estimate within 0.33 deg: the goal's tolerances (issue 14) hold at this amplitude, so
+    # the summary's targets are all met
     assert roles10.achieved_pos_deg > 8.0 and roles10.achieved_neg_deg < -8.0
     assert roles10.rms_angle_error_deg < TWIDDLE_RMS_DEG
     assert roles10.off_axis_rotation_max_deg < TWIDDLE_OFF_AXIS_DEG
@@ -191,15 +192,13 @@ def test_a_bad_role_plan_is_refused(bad):
         RolePlan(**bad).check()
 
 
-# --- The goal (issue 14, seed 004 sec. 6.2), measured at seed 0, 8 s a cycle: not reached.
+# --- The goal (issue 14, seed 004 sec. 6.2), seed 0, 8 s a cycle. Measured (RMS, off-axis,
+# estimate error, deg): block 0.92, 1.24, 0.49 (seed 1: 0.92, 1.73, 0.61); cassette 0.61,
+# 1.87, 0.52 (seed 1: 0.59, 1.85, 0.48); legs +29.3 / -29.2 deg or more every cycle, no
+# tendon at its bound. The RMS margin is the block's 8 %: what is left is the turnaround
+# (the object sticks about 0.3 s as the reference turns back, then catches up). The card
+# is not reached: a strict xfail with the measured reason.
 GOAL_XFAIL = {
-    "block": ("held, legs +30.2 / -28.5 deg every cycle, off-axis 1.51 deg (met), no tendon at "
-              "its limit (at twiddle.ROLES_GRASP_CENTER), but RMS 1.40 deg (goal 1) and the "
-              "rolling contact estimate 4.18 deg off (goal 2): the contacts slip at each "
-              "turnaround (2.4 deg at the first, +30 deg) and the estimate does not see slip"),
-    "cassette": ("held, legs +29.6 / -27.4 deg every cycle, off-axis 0.97 deg (met), but RMS "
-                 "1.34 deg and the rolling contact estimate 18.4 deg off: slip at the "
-                 "turnarounds adds up over the 3 cycles"),
     "card": ("dropped 0.1 s into the roles (SAFE from 0.63 s, 494 QP failures; at the other "
              "tasks' placement in HOLD at 0.19 s with no feasible forces): the card's hold "
              "(contacts on one line, closing.md issue 14) is not met"),
@@ -208,7 +207,8 @@ GOAL_XFAIL = {
 
 @pytest.mark.parametrize("object", ["block", "cassette", "card"])
 def test_sixty_degrees_three_cycles_with_the_roles_meets_the_goal(object, request):
-    request.applymarker(pytest.mark.xfail(strict=True, reason=GOAL_XFAIL[object]))
+    if object in GOAL_XFAIL:
+        request.applymarker(pytest.mark.xfail(strict=True, reason=GOAL_XFAIL[object]))
     r = run_twiddle(object=object, angle=GOAL_DEG, period=GOAL_PERIOD, cycles=GOAL_CYCLES,
                     roles=True)
     assert r.held and r.completed
@@ -218,6 +218,11 @@ def test_sixty_degrees_three_cycles_with_the_roles_meets_the_goal(object, reques
     assert r.off_axis_rotation_max_deg < TWIDDLE_OFF_AXIS_DEG
     assert r.rms_angle_error_deg < TWIDDLE_RMS_DEG
     assert r.estimate_error_deg < TWIDDLE_ESTIMATE_DEG
+    d = twiddle_summary(r, 0)
+    assert d["completed"] and d["missed"] == "", d["missed"]
+    # within the hand's limits: no tick with a tendon command at its bound (grip 4 N put
+    # the thumb's MCP flexor at 49.6 N, 28 ticks saturated, on the block)
+    assert d["tendon_saturated_ticks"] == 0
 
 
 @pytest.mark.parametrize("object", ["block", "cassette"])

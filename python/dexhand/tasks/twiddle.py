@@ -68,6 +68,14 @@ FINGERS = ("thumb", "index", "middle")
 #: rolling one 4.05; +-10 deg, seed 0); here the rolling one is 0.34 deg off.
 ROLES_GRASP_CENTER = (0.075, -0.0135, 0.078)
 
+#: The roles' grip (RolePlan.grip, N) per object, set as seed 004 sec. 6.2 sets its
+#: fulcrum's ("monitored until it is within an empirically acceptable range"); others
+#: RolePlan's 3 N. Measured, +-30 deg for 3 cycles, seed 0: the block at 3 N slips at the
+#: first turnaround (the estimate 2.31 deg off), at 4 N its thumb MCP flexor reaches
+#: 49.6 N (28 ticks at a tendon bound, RMS 1.01 deg); the cassette at 3.5 N has 31 ticks
+#: with the thumb abduction extensor at 50 N (21 at seed 1), none at 3 N.
+ROLES_GRIP = {"block": 3.5}
+
 
 def back_and_forth(s: float, period: float, cycles: int) -> tuple[float, float, float]:
     """Angle profile in units of the amplitude: 0 -> +1 -> 0 -> -1 -> 0 per ``period``,
@@ -165,7 +173,7 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
     sim = task_simulation(object, seed, mass, tension_noise, size,
                           grasp_center=ROLES_GRASP_CENTER)
     pivot = np.asarray(sim.placement.contact_points[0], dtype=float)  # thumb contact
-    plan = plan or RolePlan()
+    plan = plan or RolePlan(grip=ROLES_GRIP.get(object, RolePlan.grip))
     if config is not None:
         cfg = config
     elif roles:

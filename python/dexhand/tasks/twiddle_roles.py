@@ -22,12 +22,37 @@ its own normal stays in its plane, so the fingertip translates with the contact)
 
 Measured (seed 0, `run_twiddle(..., roles=True)`, at twiddle.ROLES_GRASP_CENTER, the
 object 10 mm nearer the palm than the other tasks place it): +-10 deg on the block meets
-every goal tolerance (RMS 0.74 deg, off-axis 0.42, estimate within 0.40). At +-30 deg for
-3 cycles (8 s each) the block is held with no tendon at its limit, legs +30.2 / -28.5 deg
-every cycle, off-axis 1.51 deg, RMS 1.40 deg, estimate 4.18 deg off; the cassette +29.6 /
--27.4, off-axis 0.97, RMS 1.34, estimate 18.4 (slip at the turnarounds, which the rolling
-estimate does not see, adds up). At the other tasks' placement the block reached only
-18.6-23.4 deg a leg (RMS 7.0 deg): why, below.
+every goal tolerance (RMS 0.65 deg, off-axis 0.38, estimate within 0.33). +-30 deg for 3
+cycles (8 s each) meets issue 14's goal on block and cassette: block RMS 0.92 deg, off-axis
+1.24, estimate within 0.49 (seed 1: 0.92, 1.73, 0.61); cassette 0.61, 1.87, 0.52 (seed 1:
+0.59, 1.85, 0.48); legs to +29.3 / -29.2 deg or more; no tendon at its bound. Before
+(issue 14, last stop): block RMS 1.40, estimate 4.18; cassette 1.34, 18.4. What changed,
+each measured on the block, one cycle unless said:
+- the turnarounds stuck and then snapped: at +30 deg the joints stood still 0.35 s while
+  the reference turned back (the error grew to 3.2 deg), then the block jumped 9 deg in
+  0.2 s and the contacts slipped (the rolling estimate lost 2.3 deg; later turnarounds
+  added to it). A higher grip holds the contacts through it (3 -> 4 N: estimate 4.2 ->
+  0.73 deg over one cycle; the block at 3 N with the other changes below still slips
+  once, 2.31 deg over 3 cycles, so its grip is 3.5 N, twiddle.ROLES_GRIP); the friction
+  lead (RolePlan.friction_lead, 0.5 mm: RMS 1.46 -> 1.30; 1 mm: 1.52, it overshoots)
+  flips the stiffness force at the turnaround instead of waiting for the reference;
+- the fingertips roll: the object's material under the index and middle moves 1.31 x
+  their tip centres (rolling_gain), so targets that moved the tip centres by the contact
+  points' reference displacement turned the block ahead of the reference (+1.5 deg at
+  +15, then a larger overshoot on the way back); scaled by 1 / 1.31 (RolePlan.
+  reference_gain None): 1.20 -> 0.95 deg (0.7 and 0.85 fixed: 0.95 both);
+- at -28.5 deg the block's corner met the palm (pybullet's palm contact, 0.1-0.4 N) and
+  stayed there while the reference went on to -30 and back to -27 (5.5 deg of error):
+  the placement 3 mm farther from the palm (z 0.078): -29.7 deg, RMS 1.30 -> 1.20.
+Tried and dropped: damping 20 N s/m (estimate 5.2 deg), raising the grip only as the
+reference slows toward a turnaround (3 N + 1 N: the estimate still 2.12 deg off over 3
+cycles), a proportional term on the contact-point error (0.5: RMS 1.46 -> 1.24; 1.0
+dropped the block). What is left in the RMS is still the turnaround: the object sticks
+about 0.3 s as the reference turns back and then catches up (per 2 s window, RMS 1.2-1.3
+deg across a turnaround against 0.6-0.8 elsewhere). What holds it is not found: not the
+joints' tendon friction alone (the DIP and PIP break away at 0.06-0.2 N at the tip, under
+the 0.5 N of the lead); a candidate not measured is the palm-y friction that the index
+and middle carry (+-1.5 N of mu F_n, below), which reverses with the turn.
 
 What resists the turn, traced from pybullet's contact forces per tick (scripts/
 twiddle_trace.py --tasks-placement, block +-30 deg, one cycle, seed 0, issue 14):
@@ -97,10 +122,9 @@ class RolePlan:
     #: follower (measured: the block then turns about the mover, -9.5 deg in 0.2 s, and the
     #: fulcrum slides), 1 tracks like the mover (+-10 deg: RMS 0.86 deg against 1.30 at 0.3)
     follower_selection: float = 1.0
-    #: N, the mover's and the follower's normal force. 2 N: +-30 deg drops; 3 N: the
-    #: block's contacts slip at the first turnaround (the estimate 2.31 deg off over 3
-    #: cycles); 4 N: the thumb's MCP flexor at 49.6 N and RMS 1.01 (seed 0, issue 14)
-    grip: float = 3.5
+    #: N, the mover's and the follower's normal force (2 N: +-30 deg drops); the twiddle
+    #: task sets it per object (twiddle.ROLES_GRIP)
+    grip: float = 3.0
     fulcrum_press: float = 2.0       # the fulcrum's press, in grips (it takes both)
     #: 1/s on the contact-point error (tangential). +-30 deg, one cycle: block 5 -> off-axis
     #: 2.3 deg, 10 -> 17.8 deg and tendons at 50 N; cassette 5 -> RMS 2.8 deg, 20 -> 1.5 deg
