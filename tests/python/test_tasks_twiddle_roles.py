@@ -193,8 +193,8 @@ def test_a_bad_role_plan_is_refused(bad):
 
 
 # --- The goal (issue 14, seed 004 sec. 6.2), seed 0, 8 s a cycle. Measured (RMS, off-axis,
-# estimate error, deg): block 0.92, 1.24, 0.49 (seed 1: 0.92, 1.73, 0.61); cassette 0.61,
-# 1.87, 0.52 (seed 1: 0.59, 1.85, 0.48); legs +29.3 / -29.2 deg or more every cycle, no
+# estimate error, deg): block 0.92, 1.24, 0.49 (seed 1: 0.92, 1.73, 0.61); cassette 0.59,
+# 1.84, 0.47 (seed 1: 0.59, 1.85, 0.48); legs +29.3 / -29.2 deg or more every cycle, no
 # tendon at its bound. The RMS margin is the block's 8 %: what is left is the turnaround
 # (the object sticks about 0.3 s as the reference turns back, then catches up). The card
 # is not reached: a strict xfail with the measured reason.

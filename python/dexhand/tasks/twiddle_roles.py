@@ -24,7 +24,7 @@ Measured (seed 0, `run_twiddle(..., roles=True)`, at twiddle.ROLES_GRASP_CENTER,
 object 10 mm nearer the palm than the other tasks place it): +-10 deg on the block meets
 every goal tolerance (RMS 0.65 deg, off-axis 0.38, estimate within 0.33). +-30 deg for 3
 cycles (8 s each) meets issue 14's goal on block and cassette: block RMS 0.92 deg, off-axis
-1.24, estimate within 0.49 (seed 1: 0.92, 1.73, 0.61); cassette 0.61, 1.87, 0.52 (seed 1:
+1.24, estimate within 0.49 (seed 1: 0.92, 1.73, 0.61); cassette 0.59, 1.84, 0.47 (seed 1:
 0.59, 1.85, 0.48); legs to +29.3 / -29.2 deg or more; no tendon at its bound. Before
 (issue 14, last stop): block RMS 1.40, estimate 4.18; cassette 1.34, 18.4. What changed,
 each measured on the block, one cycle unless said:
