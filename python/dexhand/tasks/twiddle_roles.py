@@ -22,12 +22,37 @@ its own normal stays in its plane, so the fingertip translates with the contact)
 
 Measured (seed 0, `run_twiddle(..., roles=True)`, at twiddle.ROLES_GRASP_CENTER, the
 object 10 mm nearer the palm than the other tasks place it): +-10 deg on the block meets
-every goal tolerance (RMS 0.74 deg, off-axis 0.42, estimate within 0.40). At +-30 deg for
-3 cycles (8 s each) the block is held with no tendon at its limit, legs +30.2 / -28.5 deg
-every cycle, off-axis 1.51 deg, RMS 1.40 deg, estimate 4.18 deg off; the cassette +29.6 /
--27.4, off-axis 0.97, RMS 1.34, estimate 18.4 (slip at the turnarounds, which the rolling
-estimate does not see, adds up). At the other tasks' placement the block reached only
-18.6-23.4 deg a leg (RMS 7.0 deg): why, below.
+every goal tolerance (RMS 0.65 deg, off-axis 0.38, estimate within 0.33). +-30 deg for 3
+cycles (8 s each) meets issue 14's goal on block and cassette: block RMS 0.92 deg, off-axis
+1.24, estimate within 0.49 (seed 1: 0.92, 1.73, 0.61); cassette 0.59, 1.84, 0.47 (seed 1:
+0.59, 1.85, 0.48); legs to +29.3 / -29.2 deg or more; no tendon at its bound. Before
+(issue 14, last stop): block RMS 1.40, estimate 4.18; cassette 1.34, 18.4. What changed,
+each measured on the block, one cycle unless said:
+- the turnarounds stuck and then snapped: at +30 deg the joints stood still 0.35 s while
+  the reference turned back (the error grew to 3.2 deg), then the block jumped 9 deg in
+  0.2 s and the contacts slipped (the rolling estimate lost 2.3 deg; later turnarounds
+  added to it). A higher grip holds the contacts through it (3 -> 4 N: estimate 4.2 ->
+  0.73 deg over one cycle; the block at 3 N with the other changes below still slips
+  once, 2.31 deg over 3 cycles, so its grip is 3.5 N, twiddle.ROLES_GRIP); the friction
+  lead (RolePlan.friction_lead, 0.5 mm: RMS 1.46 -> 1.30; 1 mm: 1.52, it overshoots)
+  flips the stiffness force at the turnaround instead of waiting for the reference;
+- the fingertips roll: the object's material under the index and middle moves 1.31 x
+  their tip centres (rolling_gain), so targets that moved the tip centres by the contact
+  points' reference displacement turned the block ahead of the reference (+1.5 deg at
+  +15, then a larger overshoot on the way back); scaled by 1 / 1.31 (RolePlan.
+  reference_gain None): 1.20 -> 0.95 deg (0.7 and 0.85 fixed: 0.95 both);
+- at -28.5 deg the block's corner met the palm (pybullet's palm contact, 0.1-0.4 N) and
+  stayed there while the reference went on to -30 and back to -27 (5.5 deg of error):
+  the placement 3 mm farther from the palm (z 0.078): -29.7 deg, RMS 1.30 -> 1.20.
+Tried and dropped: damping 20 N s/m (estimate 5.2 deg), raising the grip only as the
+reference slows toward a turnaround (3 N + 1 N: the estimate still 2.12 deg off over 3
+cycles), a proportional term on the contact-point error (0.5: RMS 1.46 -> 1.24; 1.0
+dropped the block). What is left in the RMS is still the turnaround: the object sticks
+about 0.3 s as the reference turns back and then catches up (per 2 s window, RMS 1.2-1.3
+deg across a turnaround against 0.6-0.8 elsewhere). What holds it is not found: not the
+joints' tendon friction alone (the DIP and PIP break away at 0.06-0.2 N at the tip, under
+the 0.5 N of the lead); a candidate not measured is the palm-y friction that the index
+and middle carry (+-1.5 N of mu F_n, below), which reverses with the turn.
 
 What resists the turn, traced from pybullet's contact forces per tick (scripts/
 twiddle_trace.py --tasks-placement, block +-30 deg, one cycle, seed 0, issue 14):
@@ -97,7 +122,9 @@ class RolePlan:
     #: follower (measured: the block then turns about the mover, -9.5 deg in 0.2 s, and the
     #: fulcrum slides), 1 tracks like the mover (+-10 deg: RMS 0.86 deg against 1.30 at 0.3)
     follower_selection: float = 1.0
-    grip: float = 3.0                # N, the mover's and the follower's normal force (2 N: +-30 deg drops)
+    #: N, the mover's and the follower's normal force (2 N: +-30 deg drops); the twiddle
+    #: task sets it per object (twiddle.ROLES_GRIP)
+    grip: float = 3.0
     fulcrum_press: float = 2.0       # the fulcrum's press, in grips (it takes both)
     #: 1/s on the contact-point error (tangential). +-30 deg, one cycle: block 5 -> off-axis
     #: 2.3 deg, 10 -> 17.8 deg and tendons at 50 N; cassette 5 -> RMS 2.8 deg, 20 -> 1.5 deg
@@ -108,6 +135,17 @@ class RolePlan:
     #: the 1.8 mm the contacts converge at +-30 deg drove the middle abduction into its
     #: limit (+20.1 deg) and then the thumb MCP flexor to 50 N (measured, seed 0)
     lateral_free: bool = True
+    #: m: the mover's and the follower's targets led along the way their contacts move by
+    #: lead tanh(w / lead_rate), w the reference's angular rate (rad/s), so that at a
+    #: turnaround the stiffness force flips through the joints' tendon friction band
+    #: at once instead of as the reference creeps back (0: no lead)
+    friction_lead: float = 0.0005
+    #: the mover's and the follower's targets (their tip centres) move by this share of
+    #: their contacts' reference displacement; None: 1 / rolling_gain at the start, from
+    #: the model (the object's material under a rolling tip moves 1.31 x the tip centre
+    #: on the block)
+    reference_gain: float | None = None
+    lead_rate: float = 0.05         # rad/s
 
     def check(self) -> None:
         names = (self.fulcrum, self.mover, self.follower)
@@ -121,6 +159,15 @@ class RolePlan:
         if not 0.0 <= self.follower_selection <= 1.0:
             raise ValueError(f"RolePlan.follower_selection must be in [0, 1], got "
                              f"{self.follower_selection!r}")
+        for k in ("friction_lead", "reference_gain"):
+            v = getattr(self, k)
+            if v is None and k == "reference_gain":
+                continue
+            if not (np.isfinite(v) and v >= 0):
+                raise ValueError(f"RolePlan.{k} must be a finite number >= 0, got {v!r}")
+        if not (np.isfinite(self.lead_rate) and self.lead_rate > 0):
+            raise ValueError(f"RolePlan.lead_rate must be a finite number > 0, got "
+                             f"{self.lead_rate!r}")
         if not (np.isfinite(self.integral_gain) and self.integral_gain >= 0):
             raise ValueError(f"RolePlan.integral_gain must be a finite number >= 0, got "
                              f"{self.integral_gain!r}")
@@ -171,6 +218,22 @@ def rolling_contact_angle(hand: dexhand.HandModel, q: np.ndarray, points: np.nda
     return theta
 
 
+def rolling_gain(hand: dexhand.HandModel, finger: str, q: np.ndarray, point: np.ndarray,
+                 way: np.ndarray) -> float:
+    """How far the material under ``finger``'s tip at the contact ``point`` (palm frame, m)
+    moves along ``way`` per unit of tip-centre motion along it, without slip: the tip
+    centre moved along the unit ``way`` by the least-norm joint motion dq = J_c^+ way
+    (measured joint angles ``q``), the material point by J_p dq (v_p = v_c + w x (p - c),
+    as rolling_contact_angle). 1 for a tip that translates; 1.31 for the block's index and
+    middle in the roles' grasp (their tips turn as they flex)."""
+    way = np.asarray(way, dtype=float) / np.linalg.norm(way)
+    J = np.asarray(hand.fingertip_jacobian(finger, q))
+    off = np.asarray(point, dtype=float) - np.asarray(hand.fingertip_pose(finger, q))[:3, 3]
+    Jp = J[:3] - np.cross(off, J[3:].T).T
+    dq = np.linalg.pinv(J[:3]) @ way
+    return float(way @ Jp @ dq)
+
+
 class TwiddleRoles:
     """Sets the three roles on ``controller`` every tick (see the module docstring).
     ``start`` in HOLD switches to HYBRID and captures the fingertips, contacts and object
@@ -198,6 +261,15 @@ class TwiddleRoles:
         self.R0 = quat_to_matrix(np.asarray(object_state.quaternion))
         self.p0 = np.asarray(object_state.position, dtype=float).copy()
         self.correction = np.zeros((3, 3))
+        self.last_angle = None
+        self.gain = np.ones(3)
+        for k in (1, 2):
+            if self.plan.reference_gain is not None:
+                self.gain[k] = self.plan.reference_gain
+            else:
+                way = np.cross(self.axis, self.contact0[k] - self.pivot)
+                self.gain[k] = 1.0 / rolling_gain(self.hand, self.fingers[self.ids[k]], q,
+                                                  self.contact0[k], way)
         self.controller.set_mode(dexhand.Mode.HYBRID)
         self.started = True
 
@@ -206,6 +278,9 @@ class TwiddleRoles:
         Rm = quat_to_matrix(np.asarray(object_state.quaternion)) @ self.R0.T
         pm = np.asarray(object_state.position, dtype=float)
         q = np.asarray(hand_state.q)
+        rate = 0.0 if self.last_angle is None else (angle - self.last_angle) / self.dt
+        self.last_angle = angle
+        lead = p.friction_lead * np.tanh(rate / p.lead_rate)
         targets = []
         for k in range(3):
             c = self.contact0[k]
@@ -213,7 +288,11 @@ class TwiddleRoles:
             err = desired - (pm + Rm @ (c - self.p0))
             err -= (err @ self.normal[k]) * self.normal[k]      # tangential only
             self.correction[k] += p.integral_gain * self.dt * err
-            x = self.tip0[k] + desired - c + self.correction[k]
+            x = self.tip0[k] + self.gain[k] * (desired - c) + self.correction[k]
+            if k > 0 and lead != 0.0:
+                # only the target: the integral still drives the object to the reference
+                way = np.cross(self.axis, desired - self.pivot)
+                x = x + lead * way / np.linalg.norm(way)
             if k > 0 and p.lateral_free:
                 # zero stiffness force along palm y: the target's y is the tip's own
                 x[1] = self.hand.fingertip_pose(self.fingers[self.ids[k]], q)[1, 3]
