@@ -266,3 +266,57 @@ def test_dexhand_task_is_acknowledged_by_the_daemon_and_hybrid_roles_are_taken(t
             assert tc.wait_stats(lambda s: s.rejected_out_of_range >= 1, 30)
     finally:
         procs.stop(daemon)
+
+
+def _text(path) -> str:
+    return path.read_text() if path.exists() else ""
+
+
+def _sim_run(tmp_path, name, spare):
+    """A 0.1 s `dexhand sim --lcm` of the tasks' block plant with no daemon on its URL (no
+    command: what it applies is the plant's alone), fresh or through a spare process with
+    the go after its plant is built; its recording."""
+    import numpy as np
+
+    from dexhand.sim.recording import Recording
+
+    rec, log = tmp_path / f"{name}.rec", tmp_path / f"{name}.log"
+    extra = ["--task-plant", "--object", "block", "--seed", "0", "--record", str(rec)]
+    if spare:
+        p = procs.start_sim(lcm_test_url(), duration=0.1, log=log, extra=extra,
+                            spare=procs.start_sim_spare(), go_later=True)
+        assert procs.wait_for(lambda: "start-up" in _text(log) or p.poll() is not None, 120.0)
+        procs.go(p)
+    else:
+        p = procs.start_sim(lcm_test_url(), duration=0.1, log=log, extra=extra)
+    assert p.wait(120.0) == 0, log.read_text()
+    text = log.read_text()
+    assert ("spare: imports" in text) == spare and "start-up: imports and arguments" in text
+    a = Recording.load(rec).arrays
+    return {k: np.asarray(a[k]) for k in ("t", "q_true", "object_position_true",
+                                         "object_quaternion_true", "tension_applied")}
+
+
+def test_a_spare_simulator_process_runs_the_plant_a_fresh_one_runs(tmp_path):
+    # Issue 14's start-up: the spare imports ahead, is handed its arguments, builds the
+    # plant and waits for the go; the run is the fresh process's to the bit (the same
+    # arguments, the same plant, no command either way: the truth is pybullet's alone).
+    import numpy as np
+
+    fresh = _sim_run(tmp_path, "fresh", spare=False)
+    spare = _sim_run(tmp_path, "spare", spare=True)
+    assert len(fresh["t"]) >= 100
+    for k in fresh:
+        np.testing.assert_array_equal(spare[k], fresh[k], err_msg=k)
+
+
+def test_a_simulator_waiting_for_its_go_exits_cleanly_without_it(tmp_path):
+    # The host gone before the go (stdin closed): exit 0, no tick run.
+    log = tmp_path / "sim.log"
+    p = procs.start_sim(lcm_test_url(), duration=0.1, log=log,
+                        extra=["--task-plant", "--object", "block", "--seed", "0"],
+                        spare=procs.start_sim_spare(), go_later=True)
+    assert procs.wait_for(lambda: "start-up" in _text(log) or p.poll() is not None, 120.0)
+    p.stdin.close()
+    assert p.wait(120.0) == 0
+    assert "serving" not in log.read_text()

@@ -93,7 +93,10 @@ def run_demo(*, url: str | None = None, out_dir: str | Path = "out/demo", seed: 
         + ", ".join(t[0] for t in tasks))
     results = {}
     wall0 = time.perf_counter()
-    host = LcmHost(url, out=None)
+    # keep_spare: each task's simulator process has done its imports while the task before
+    # it was scored (LcmHost; measured in the issue-14 note: the simulator's first state
+    # after its start, per task)
+    host = LcmHost(url, out=None, keep_spare=True)
     # One worker writes the plots, in order, while the next task runs; it imports
     # matplotlib first, during the first run. The main thread does not touch matplotlib.
     from concurrent.futures import ThreadPoolExecutor
@@ -101,7 +104,7 @@ def run_demo(*, url: str | None = None, out_dir: str | Path = "out/demo", seed: 
     plots = ThreadPoolExecutor(max_workers=1, thread_name_prefix="demo-plots")
     plots.submit(_import_pyplot)
     written = []
-    with using_host(host):
+    with host, using_host(host):  # host.close() stops the last spare
         for name, what, fn in tasks:
             say(f"--- {name}: {what}")
             wall = time.perf_counter()

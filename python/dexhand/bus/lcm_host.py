@@ -133,8 +133,8 @@ class LcmRun:
         self.roles_first_wall = 0.0
         self.stats = None             # the daemon's last CONTROLLER_STATS
         self.statuses: list = []      # (wall s, grasp_status_t) as they arrived
-        #: time.time() at: begin, daemon_up (its first CONTROLLER_STATS), sim_started (the
-        #: process), first_state (the first GRASP_STATUS answering a state), sim_done, end
+        #: time.time() at: begin, daemon_up (its first CONTROLLER_STATS), sim_started (its go,
+        #: procs.go), first_state (the first GRASP_STATUS answering a state), sim_done, end
         self.wall: dict = {}
         self.duration = 0.0           # s of the simulator's time
         self.daemon_log = ""
@@ -148,8 +148,8 @@ class LcmRun:
             return "wall: incomplete"
         run = w["sim_done"] - w["first_state"]
         return (f"wall {w['end'] - w['begin']:.1f} s: daemon up {w['daemon_up'] - w['begin']:.1f} s, "
-                f"simulator's first state {w['first_state'] - w['sim_started']:.1f} s after its "
-                f"start, the run {run:.1f} s ({self.duration / run if run > 0 else 0:.2f}x real "
+                f"simulator's first state {w['first_state'] - w['begin']:.1f} s "
+                f"({w['first_state'] - w['sim_started']:.1f} s after its go), the run {run:.1f} s ({self.duration / run if run > 0 else 0:.2f}x real "
                 f"time), "
                 f"stop {w['end'] - w['sim_done']:.1f} s")
 
@@ -168,12 +168,18 @@ class LcmHost:
     url: an LCM URL with ttl=0 (each run uses it; tests give each host its own port).
     work_dir: where the config, the recording and the logs go (default: a new temp dir).
     out: progress lines ("[lcm host] ...") go here (None: quiet).
+    keep_spare: start the next run's simulator process ahead (procs.start_sim_spare: here and
+    after each run, so that its imports, ~2 s of the ~3 s start-up on a loaded machine, are
+    done while a task plans or is scored); close() stops the last. Without it each run
+    starts its spare as the daemon starts (less ahead). Every run's simulator is still a
+    fresh process built from its arguments; only the imports are done before them.
     """
 
     name = "lcm"
 
     def __init__(self, url: str, *, work_dir: str | Path | None = None, out=sys.stderr,
-                 ack_timeout: float | None = None, qp_time_limit_us: float | None = None):
+                 ack_timeout: float | None = None, qp_time_limit_us: float | None = None,
+                 keep_spare: bool = False):
         from dexhand.bus.task_client import ACK_TIMEOUT
         from dexhand.bus.udpm import check_url
 
@@ -183,6 +189,31 @@ class LcmHost:
         self.ack_timeout = ACK_TIMEOUT if ack_timeout is None else ack_timeout
         self.qp_time_limit_us = qp_time_limit_us
         self.last_run: LcmRun | None = None
+        self.keep_spare = keep_spare
+        self._spare = None
+        if keep_spare:
+            from dexhand.bus import procs
+
+            self._spare = procs.start_sim_spare()  # its imports while the first task plans
+
+    def close(self) -> None:
+        """Stop the spare simulator process, if one waits."""
+        from dexhand.bus import procs
+
+        spare, self._spare = self._spare, None
+        if spare is not None:
+            if spare.stdin is not None:
+                try:
+                    spare.stdin.close()  # EOF: it ends by itself
+                except OSError:
+                    pass
+            procs.stop(spare)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
     def _say(self, *a) -> None:
         if self.out is not None:
@@ -241,20 +272,11 @@ class LcmHost:
         run.duration = float(duration)
         run.wall["begin"] = time.time()
         daemon = simp = tc = None
+        if self._spare is None or self._spare.poll() is not None:
+            self._spare = procs.start_sim_spare()  # its imports while the daemon starts
         try:
-            daemon = procs.start_daemon(self.url, config=cfg_path, log=daemon_log)
-            tc = TaskClient(procs.with_recv_buf(self.url), keep=True)
-            if not tc.wait_stats(lambda s: True, START_TIMEOUT):
-                raise RuntimeError(f"dexhand-daemon did not start within {START_TIMEOUT:g} s:\n"
-                                   + _tail(daemon_log))
-            run.wall["daemon_up"] = time.time()
-            wall = time.monotonic()
-            st = tc.send(make_task(0, MODES["CLOSE"]), wait=self.ack_timeout)
-            run.acks.append(("CLOSE", st.task_id, time.monotonic() - wall))
-            self._say(f"dexhand-daemon up on {self.url}; CLOSE acknowledged "
-                      f"(task {st.task_id}); starting `dexhand sim --lcm` ({plant['object']}, "
-                      f"seed {plant['seed']}, {duration:.2f} s, {len(sim.disturbances)} "
-                      f"disturbance(s))")
+            # The simulator builds its plant and server while the daemon starts, and waits
+            # for the go (procs.go) after CLOSE is acknowledged: nothing ticks before it.
             extra = ["--task-plant", "--object", str(plant["object"]), "--seed", str(plant["seed"]),
                      "--record", str(rec_path), "--disturbances", str(dist_path),
                      "--rt-priority", str(SIM_RT_PRIORITY)]
@@ -266,7 +288,23 @@ class LcmHost:
                 extra += ["--grasp-center", ",".join(repr(float(x)) for x in plant["grasp_center"])]
             if plant.get("open_hand") is not None:
                 extra += ["--open-hand", ",".join(repr(float(x)) for x in plant["open_hand"])]
-            simp = procs.start_sim(self.url, duration=duration, log=sim_log, extra=extra)
+            simp = procs.start_sim(self.url, duration=duration, log=sim_log, extra=extra,
+                                   spare=self._spare, go_later=True)
+            self._spare = None
+            daemon = procs.start_daemon(self.url, config=cfg_path, log=daemon_log)
+            tc = TaskClient(procs.with_recv_buf(self.url), keep=True)
+            if not tc.wait_stats(lambda s: True, START_TIMEOUT):
+                raise RuntimeError(f"dexhand-daemon did not start within {START_TIMEOUT:g} s:\n"
+                                   + _tail(daemon_log))
+            run.wall["daemon_up"] = time.time()
+            wall = time.monotonic()
+            st = tc.send(make_task(0, MODES["CLOSE"]), wait=self.ack_timeout)
+            run.acks.append(("CLOSE", st.task_id, time.monotonic() - wall))
+            self._say(f"dexhand-daemon up on {self.url}; CLOSE acknowledged "
+                      f"(task {st.task_id}); `dexhand sim --lcm` goes ({plant['object']}, "
+                      f"seed {plant['seed']}, {duration:.2f} s, {len(sim.disturbances)} "
+                      f"disturbance(s))")
+            procs.go(simp)
             run.wall["sim_started"] = time.time()
             # The daemon switches CLOSE -> HOLD when the grasp reflex ends (hold_after_close);
             # after close_timeout s of the plant's time without that, HOLD is sent, as the
@@ -313,6 +351,10 @@ class LcmHost:
             codes = procs.stop_session(simp, daemon, linger=0.0)  # no logger to wait for
             if tc is not None:
                 tc.close()
+            if self._spare is not None and self._spare is not simp:  # the run failed first
+                self.close()
+            if self.keep_spare:
+                self._spare = procs.start_sim_spare()
         run.wall["end"] = time.time()
         first = [w for w, m in tc.statuses if m.state_seq >= 0]
         if first:

@@ -89,15 +89,56 @@ def _popen(cmd: list[str], log) -> subprocess.Popen:
         return subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT)
 
 
+def start_sim_spare() -> subprocess.Popen:
+    """A spare `dexhand sim --lcm` (sim_runner.await_args): it imports and waits for its
+    arguments on stdin; start_sim(..., spare=it) hands them over. Its parent's exit closes
+    its stdin and it ends."""
+    return subprocess.Popen([sys.executable, "-m", "dexhand.bus.sim_runner", "--await-args"],
+                            stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+
+
 def start_sim(url: str, *, duration: float | None = None, log: str | Path | None = None,
-              extra: list[str] | None = None) -> subprocess.Popen:
+              extra: list[str] | None = None, spare: subprocess.Popen | None = None,
+              go_later: bool = False) -> subprocess.Popen:
     """`dexhand sim --lcm` as its own process (through dexhand.bus.sim_runner, which runs
-    dexhand.bus.sim_lcm and can add a pull; it works whether or not the cli has `sim`)."""
+    dexhand.bus.sim_lcm and can add a pull; it works whether or not the cli has `sim`).
+    ``spare`` (start_sim_spare, still waiting): that process runs it, its imports done.
+    ``go_later``: it builds its plant and server and waits for go(proc) before its first
+    tick (sim_runner --go-on-stdin)."""
     cmd = [sys.executable, "-m", "dexhand.bus.sim_runner", "--url", url]
     if duration is not None:
         cmd += ["--duration", str(duration)]
     cmd += extra or []
-    return _popen(cmd, log)
+    if go_later:
+        cmd.append("--go-on-stdin")
+    if spare is not None and spare.poll() is None:
+        import json
+
+        try:
+            spare.stdin.write((json.dumps({"argv": cmd[3:], "log": str(log) if log else None})
+                               + "\n").encode())
+            spare.stdin.flush()
+            if not go_later:
+                spare.stdin.close()
+            return spare
+        except OSError:  # it died: a fresh one
+            stop(spare)
+    if not go_later:
+        return _popen(cmd, log)
+    out = open(log, "w") if log else subprocess.DEVNULL
+    try:
+        return subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=out,
+                                stderr=subprocess.STDOUT if log else subprocess.DEVNULL)
+    finally:
+        if log:
+            out.close()  # the child keeps its own descriptor
+
+
+def go(proc: subprocess.Popen) -> None:
+    """The first tick for a simulator started with go_later (its stdin's line, then EOF)."""
+    proc.stdin.write(b"go\n")
+    proc.stdin.close()
 
 
 def start_logger(url: str, path: str | Path, channels: str = ".*", *,

@@ -26,8 +26,11 @@ import json
 import math
 import signal
 import sys
+import time
 
-from dexhand.bus import sim_lcm
+_T_IMPORT = time.perf_counter()  # this module's import: the start-up's first mark
+
+from dexhand.bus import sim_lcm  # noqa: E402
 
 
 def disturbances_to_json(disturbances) -> str:
@@ -88,7 +91,43 @@ def open_hand(sim, args):
     return open_hand_plant(sim, args.seed, thumb, fingers, weights)
 
 
+def await_args() -> int:
+    """A spare simulator (LcmHost's, procs.start_sim_spare): import what a run needs ahead
+    (while the daemon starts, or while the task before it is scored), then read one JSON
+    line {"argv": [...], "log": PATH} from stdin and run main(argv) with its output in the
+    log. The run itself is a fresh process's, built from its arguments as before; only the
+    imports are done ahead. An empty stdin (the host gone or closed) ends it with 0."""
+    import os
+
+    import pybullet  # noqa: F401  (the imports a task plant's run makes)
+
+    import dexhand  # noqa: F401
+    import dexhand.sim  # noqa: F401
+    import dexhand.sim.placer  # noqa: F401
+    import dexhand.tasks.grasp_reflex  # noqa: F401
+    import dexhand.tasks.report  # noqa: F401
+
+    t_ready = time.perf_counter()
+    line = sys.stdin.readline()
+    if not line.strip():
+        return 0
+    global _T_IMPORT  # main's start-up line then counts from the arguments
+    imports, waited, _T_IMPORT = t_ready - _T_IMPORT, time.perf_counter() - t_ready, time.perf_counter()
+    msg = json.loads(line)
+    if msg.get("log"):
+        fd = os.open(msg["log"], os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+        os.dup2(fd, 1)
+        os.dup2(fd, 2)
+        os.close(fd)
+    print(f"[dexhand sim] spare: imports {imports:.2f} s, done {waited:.2f} s before the "
+          f"arguments came",
+          file=sys.stderr, flush=True)
+    return main(list(msg["argv"]))
+
+
 def main(argv=None) -> int:
+    if (sys.argv[1:] if argv is None else list(argv)) == ["--await-args"]:
+        return await_args()
     p = argparse.ArgumentParser(prog="python -m dexhand.bus.sim_runner", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     sim_lcm.add_arguments(p)
@@ -111,6 +150,10 @@ def main(argv=None) -> int:
                    help="--task-plant: the hand open around the object, the thumb's tip THUMB m "
                         "and index and middle FINGERS m from it (tasks/grasp_reflex.py "
                         "open_hand_plant), the object held by the placer")
+    p.add_argument("--go-on-stdin", action="store_true",
+                   help="build the plant and the server, then wait for a line on stdin before "
+                        "the first tick (EOF: exit 0 without running); LcmHost builds the "
+                        "plant while the daemon starts")
     p.add_argument("--placer", type=float, default=None, metavar="WEIGHTS",
                    help="with --open-hand: the placer's force bound in object weights (default "
                         "sim/placer.py PLACER_WEIGHTS); it lets go before the first tick that "
@@ -156,6 +199,7 @@ def main(argv=None) -> int:
                 raise SystemExit(f"{flag} must be a finite number >= 0, got {v}")
         from dexhand.tasks.report import task_simulation
 
+        t_plant = time.perf_counter()
         sim = task_simulation(obj, args.seed, args.mass, args.tension_noise, args.size,
                               grasp_center=center)
         if args.open_hand is not None:
@@ -186,6 +230,7 @@ def main(argv=None) -> int:
     try:
         if args.record:
             sim.stream_recording(args.record)
+        t_server = time.perf_counter()
         server = sim_lcm.make_server(sim, args.url, lockstep=args.lockstep,
                                      python_host=args.python_host, rt_priority=args.rt_priority,
                                      mlock=args.mlock, cpu=args.cpu,
@@ -194,6 +239,17 @@ def main(argv=None) -> int:
                                      command_timeout=args.command_timeout,
                                      fallback_tension=args.fallback_tension,
                                      placer=placer)
+        if args.task_plant:  # where the start-up went (issue 14), on this process's clock
+            now = time.perf_counter()
+            print(f"[dexhand sim] start-up: imports and arguments {t_plant - _T_IMPORT:.2f} s, "
+                  f"the plant {t_server - t_plant:.2f} s, the server {now - t_server:.2f} s",
+                  file=sys.stderr, flush=True)
+        if args.go_on_stdin:  # before the signal handlers: a SIGINT here ends the process
+            wait = time.perf_counter()
+            if not sys.stdin.readline().strip():
+                return 0
+            print(f"[dexhand sim] ready {time.perf_counter() - wait:.2f} s before the go",
+                  file=sys.stderr, flush=True)
         signal.signal(signal.SIGINT, server.request_stop)
         signal.signal(signal.SIGTERM, server.request_stop)
         kind = "C++" if isinstance(server, sim_lcm.CppSimLcmServer) else "Python"
