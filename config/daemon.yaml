@@ -79,6 +79,8 @@ controller:
   grasp_stiffness: 300.0
   # fingertip damping per grasp finger; [0, 1000] N s/m
   grasp_damping: 2.0
+  # fingertip stiffness toward: 0 the contact point captured on the object at HOLD, 1 the current contact carried by the object's pose error (rolling fingertips); an integer in [0, 1]
+  grasp_stiffness_rolling: 0
   # object rotational stiffness added to the distributed wrench; [0, 100] N m/rad
   object_rotation_stiffness: 0.3
   # object rotational damping added to the distributed wrench; [0, 10] N m s/rad

@@ -618,6 +618,11 @@ class ControllerConfig(metaclass=_pybind11_type):
     @grasp_damping.setter
     def grasp_damping(self, value: float) -> None: ...
     @property
+    def grasp_stiffness_rolling(self) -> int:
+        """fingertip stiffness toward: 0 the contact point captured on the object at HOLD, 1 the current contact carried by the object's pose error (rolling fingertips) (an integer in [0, 1])"""
+    @grasp_stiffness_rolling.setter
+    def grasp_stiffness_rolling(self, value: int) -> None: ...
+    @property
     def object_rotation_stiffness(self) -> float:
         """object rotational stiffness added to the distributed wrench ([0, 100] N m/rad)"""
     @object_rotation_stiffness.setter

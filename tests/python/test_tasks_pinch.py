@@ -184,12 +184,10 @@ def test_stepped_levels_refuses_bad_parameters_by_name():
 
 def test_stepped_pinch_reports_each_level_and_names_what_it_missed(capsys, tmp_path):
     """Issue 14's stepped pinch (seed 004: "down approximately 1 cm at a time, and return"):
-    0-1-2-3-2-1-0 cm, each level within 1 mm and the tilt under 3 deg. Measured at seed 0
-    (block): 10.8, 21.6, 27.6, 20.4, 9.5, -1.6 mm, tilt 4.4 deg: the first level is reached,
-    the 30 mm one is not -- from ~20 mm the tendon rows cannot be met (the thumb MCP flexor,
-    tendon 2, would need more than its 50 N limit, urdf/README.md), the distribution drops
-    them and that tendon saturates. The target stays the seed's: the run exits 1 and names
-    the levels it missed; what is asserted here is that the report is the truth."""
+    0-1-2-3-2-1-0 cm, each level within 1 mm and the tilt under 3 deg, through the CLI.
+    Measured at seed 0 (block): 9.94, 19.92, 29.89, 20.05, 10.04, 0.04 mm, tilt 0.30 deg.
+    What is asserted here is that the report is the truth (exit code, MISSED lines, JSON);
+    the levels themselves below."""
     out = tmp_path / "pinch.json"
     rc = main(["run", "pinch", "--steps", "0.01,0.02,0.03,0.02,0.01,0", "--plot", "",
                "--json", str(out)])
@@ -207,6 +205,57 @@ def test_stepped_pinch_reports_each_level_and_names_what_it_missed(capsys, tmp_p
     for lv in missed_levels:
         assert f"MISSED: level {1e3 * lv:.0f} mm" in stdout
     assert d["completed"] == (rc == 0)
+
+
+# Issue 14's goal (seed 004 sec. 6.1): each level within STEP_TOLERANCE_M (1 mm) at the
+# end of its dwell and the tilt under STEP_TILT_DEG (3 deg), on block and cassette (the
+# card: test_card_pinch_is_not_reliable_but_fails_safe). Measured at seed 0, levels in mm:
+# block 9.94, 19.92, 29.89, 20.05, 10.04, 0.04, tilt 0.30 deg; cassette 10.00, 19.99, 29.92,
+# 20.12, 10.09, 0.07, tilt 0.35 deg; no tendon at its limit (thumb tendons 1 and 2 peak
+# 27.4 / 32.3 N block, 22.3 / 17.8 N cassette, of 50 N).
+FULL_STEPS = (0.01, 0.02, 0.03, 0.02, 0.01, 0.0)
+
+
+@pytest.mark.parametrize("obj", ["block", "cassette"])
+def test_stepped_pinch_reaches_every_level_within_1mm_without_tilting(obj, hand):
+    from dexhand.tasks.pinch import STEP_TILT_DEG, STEP_TOLERANCE_M
+
+    r = run_pinch(object=obj, steps=FULL_STEPS)
+    assert r.held and r.completed
+    for lv, reached in zip(r.levels_m, r.reached_levels_m):
+        assert abs(reached - lv) <= STEP_TOLERANCE_M, (lv, reached)
+    assert r.max_rotation_deg < STEP_TILT_DEG
+    a = r.recording.arrays
+    i0 = int(np.searchsorted(a["t"], r.t_manipulate))
+    t_max = np.asarray(hand.tension_limits()[1])
+    assert (a["tension_command"][i0:] < t_max - 1.0).all()  # no tendon at its limit
+
+
+def test_why_the_stepped_pinch_needs_the_rolling_stiffness_and_the_placement():
+    """The two causes, each measured against its fix at seed 0 (block):
+    - the fingertip stiffness toward the contact points captured at HOLD
+      (grasp_stiffness_rolling = 0): the tips roll as the block moves along their faces,
+      the captured points drift from the contacts and the spring pushes along the motion:
+      the demo's 10-20-10-0 mm pinch settles at 11.01, 21.88 mm, tilt 3.22 deg (pinch_config
+      then 9.94, 19.92, 10.01, 0.05 mm, tilt 0.30);
+    - the Simulation's default placement, 10 mm nearer the palm face: the 30 mm level stops
+      at 27.65 mm with the thumb's abduction extensor and MCP flexor (tendons 1, 2) held at
+      50 N less the 1 N margin by the distribution's tendon rows."""
+    import dexhand
+    from dexhand.tasks.pinch import pinch_config
+    from dexhand.tasks.report import lock_step_config
+
+    cfg = lock_step_config(pinch_config())
+    cfg.grasp_stiffness_rolling = 0
+    r = run_pinch(object="block", steps=(0.01, 0.02), config=cfg)
+    assert r.reached_levels_m[1] > 0.02 + 0.001  # past the 20 mm level by more than 1 mm
+    r = run_pinch(object="block", steps=(0.03,), grasp_center=(0.085, -0.0135, 0.075))
+    assert r.reached_levels_m[0] < 0.03 - 0.001
+    a = r.recording.arrays
+    t_max = np.asarray(dexhand.utah_mit_hand().tension_limits()[1])
+    end = a["t"] >= r.t_manipulate + 1.0  # the dwell at 30 mm
+    peak = a["tension_command"][end].max(axis=0)
+    assert set(np.flatnonzero(peak >= t_max - 1.0 - 0.1)) == {1, 2}
 
 
 def test_cli_refuses_bad_steps(capsys):

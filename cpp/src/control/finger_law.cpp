@@ -57,7 +57,11 @@ void grasp_finger_bias(const TickContext& ctx, const ControllerConfig& config, i
   }
   // Fingertip stiffness toward the contact's place on the reference pose (seed 004 sec. 6).
   const FingerVector qd_f = ctx.qd.segment<kJointsPerFinger>(o);
-  const Eigen::Vector3d target = ref.pose * state.contact_on_object[f];
+  // Rolling (grasp_stiffness_rolling): the contact as it is now, moved by the object's pose
+  // error, so the spring sees the pose error at the contact and not the fingertips' roll.
+  const Eigen::Vector3d target = config.grasp_stiffness_rolling
+                                     ? Eigen::Vector3d(ref.pose * (ctx.object_pose.inverse() * c))
+                                     : Eigen::Vector3d(ref.pose * state.contact_on_object[f]);
   const Eigen::Vector3d v_target =
       ref.twist.head<3>() + ref.twist.tail<3>().cross(target - ref.pose.translation());
   bias.stiffness_force = config.grasp_stiffness * (target - c) -

@@ -42,6 +42,17 @@ PINCH_DIRECTION = np.array([0.0, 0.0, -1.0])  # palm -z: toward the palm face
 STEP_TOLERANCE_M = 0.001
 STEP_TILT_DEG = 3.0
 
+#: Where the pinch places the object's centre (palm frame, m): 10 mm farther from the palm
+#: face (palm z) than the Simulation's default (0.085, -0.0135, 0.075). The pinch moves the
+#: object toward the palm, and from the default the 30 mm level needs more of the thumb's
+#: abduction extensor and MCP flexor (tendons 1 and 2) than their 50 N (urdf/README.md)
+#: less the distribution's 1 N margin: seed 0, block 27.65 mm with both held at 49.1 N by
+#: the tendon rows; cassette 23.65 mm with them and the middle's abduction extensor at 50 N,
+#: the rows dropped. Placed 10 mm out, the same 30 mm ends where the thumb has the lever:
+#: block 29.89 mm (peak 27.4 / 32.3 N), cassette 29.92 mm (22.3 / 17.8 N); 5 mm out the
+#: block reaches 29.89 but the cassette 28.81 (tests/python/test_tasks_pinch.py).
+PINCH_GRASP_CENTER = (0.085, -0.0135, 0.085)
+
 
 @dataclasses.dataclass
 class PinchResult(ControllerCounters):
@@ -98,6 +109,18 @@ class PinchResult(ControllerCounters):
         ]
 
 
+def pinch_config() -> dexhand.ControllerConfig:
+    """manipulation_config() with the fingertip stiffness on the rolling contacts
+    (grasp_stiffness_rolling = 1, issue 14). The pinch carries the object along the
+    fingertips' faces, so the round tips roll; with the stiffness toward the contact points
+    captured at HOLD the spring pushes along the motion by grasp_stiffness x the roll and the
+    block settles past each level, 0.08 x the level (seed 0, block: 10.86 mm at 10, 21.61 at
+    20, tilt 4.6 deg). With it toward the pose error at the contact: see the module doc."""
+    cfg = manipulation_config()
+    cfg.grasp_stiffness_rolling = 1
+    return cfg
+
+
 def reference_at(task: ObjectTrajectoryTask, t: np.ndarray) -> np.ndarray:
     """The (n, 4, 4) reference the controller used at each recorded time (identity-free:
     before MANIPULATE, the base pose)."""
@@ -116,7 +139,8 @@ def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, c
               config: dexhand.ControllerConfig | None = None, plot: str | Path | None = None,
               progress: bool = False, steps=None, step_time: float = 1.0,
               step_dwell: float = 0.5, mass: float | None = None,
-              tension_noise: float | None = None, size: float | None = None) -> PinchResult:
+              tension_noise: float | None = None, size: float | None = None,
+              grasp_center=None) -> PinchResult:
     """Grasp ``object`` (CLOSE -> HOLD for 0.5 s), then MANIPULATE it ``depth`` m along
     ``direction`` (palm frame; default -z, toward the palm) and back in ``period`` s,
     ``cycles`` times, and hold ``settle`` s more.
@@ -127,11 +151,14 @@ def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, c
     ``period`` the whole motion. The reached level is the true displacement at the end of
     each dwell. ``mass``, ``tension_noise``: the plant's object mass (kg) and tension-sensor
     noise (N) instead of the defaults (report.task_simulation; the controller is not told);
-    ``size``: the object's dimensions scaled by this (None: 1; sim/object_scale.py)."""
+    ``size``: the object's dimensions scaled by this (None: 1; sim/object_scale.py);
+    ``grasp_center``: where the object's centre is placed (palm frame, m; None:
+    PINCH_GRASP_CENTER)."""
     direction = np.asarray(direction, dtype=float)
     direction = direction / np.linalg.norm(direction)
-    sim = task_simulation(object, seed, mass, tension_noise, size)
-    cfg = config or lock_step_config(manipulation_config())
+    sim = task_simulation(object, seed, mass, tension_noise, size,
+                          grasp_center=PINCH_GRASP_CENTER if grasp_center is None else grasp_center)
+    cfg = config or lock_step_config(pinch_config())
     cfg.object = object
     cfg.gravity = sim.gravity_palm
     ctrl = dexhand.GraspController(sim.hand, cfg)

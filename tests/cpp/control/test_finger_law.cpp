@@ -117,5 +117,30 @@ TEST(FingerLaw, GraspFingerFollowsTheObjectAccelerationAndAppliesItsForce) {
   EXPECT_LT((out2.force_command[1] - Eigen::Vector3d(0.3, 0.0, 0.0)).norm(), 1e-12);
 }
 
+TEST(FingerLaw, RollingStiffnessSeesThePoseErrorAtTheContactNotTheRoll) {
+  // grasp_stiffness_rolling = 1 (issue 14): the target is T_ref T_obj^-1 c. A contact that
+  // rolled 2 mm from its captured place with the object on its reference pulls nothing
+  // (mode 0 pulls it back: K_g x 2 mm); with the object 1 mm off its reference (a pure
+  // translation) the pull is K_g x 1 mm back toward it, wherever the contact has rolled to.
+  testing::TickFixture fx;
+  fx.config.grasp_stiffness = 300.0;
+  ObjectReference ref;
+  ref.pose = fx.pose0;
+  GraspFingerState s;
+  s.contact_on_object[1] = ref.pose.inverse() * (fx.ctx.contact[1].point + Eigen::Vector3d(0.0, 0.0, 0.002));
+  s.captured_mask = 2u;
+  const auto pull = [&](int rolling) {
+    fx.config.grasp_stiffness_rolling = rolling;
+    GraspFingerState st = s;
+    LawOutput out;
+    grasp_finger_law(fx.ctx, fx.config, 1, ref, ObjectLawOutput(), FingerForces::Zero(), fx.q0, st, out);
+    return Eigen::Vector3d(out.force_command[1]);
+  };
+  EXPECT_LT((pull(0) - Eigen::Vector3d(0.0, 0.0, 0.6)).norm(), 1e-12);
+  EXPECT_LT(pull(1).norm(), 1e-12);
+  fx.ctx.object_pose.translation() += Eigen::Vector3d(0.001, 0.0, 0.0);
+  EXPECT_LT((pull(1) - Eigen::Vector3d(-0.3, 0.0, 0.0)).norm(), 1e-12);
+}
+
 }  // namespace
 }  // namespace dexhand

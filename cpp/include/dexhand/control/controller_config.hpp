@@ -54,6 +54,15 @@ struct ControllerConfig {
   /// (3 x 300 N/m), not as the object's mass times K_u; 0 leaves seed 003's law alone.
   double grasp_stiffness = 300.0;  ///< N/m per finger
   double grasp_damping = 2.0;      ///< N s/m per finger
+  /// Where the fingertip stiffness pulls (issue 14). 0: toward the contact point captured on
+  /// the object at HOLD, carried by the reference pose. The round fingertips roll, so that
+  /// object-fixed point drifts from the contact as the object moves: in the stepped pinch the
+  /// spring then pushes along the motion and the block settles 0.08 x the level past it
+  /// (measured: 10.86 mm at 10, 21.61 at 20). 1: toward the current contact point carried by
+  /// the object's pose error, target = T_ref T_obj^-1 c, so the spring is F = K dx with dx the
+  /// pose error at the contact and does not drift with rolling (10 -> 9.9x mm). 0 is the
+  /// default: the other tasks were tuned with it.
+  int grasp_stiffness_rolling = 0;
   /// Object-level rotational stiffness added to the wrench the distribution must produce
   /// (N m/rad, N m s/rad): K_u alone is scaled by the object's tiny inertia, and round
   /// fingertips roll, so without it a held block settles a few degrees off. 0 = seed 003.
