@@ -10,11 +10,13 @@ fig. 2. The reference is a minimum-jerk out-and-back profile; pose, twist and
 acceleration are its value and exact derivatives.
 
 Stepped (``steps``, `dexhand run pinch --steps 0.01,0.02,0.03,0.02,0.01,0`; issue 14):
-levels reached at seed 0, block: 10.8, 21.6, 27.6, 20.4, 9.5, -1.6 mm, tilt 4.4 deg (the
-targets, within 1 mm and under 3 deg, are met at 10 mm only); cassette 11.5, 22.7, 23.8 mm
-then dropped; card dropped at once. What bounds the block: from ~20 mm the tendon rows of
-the distribution cannot be met (the thumb MCP flexor, tendon 2, needs more than its 50 N),
-they are dropped on 6530 of the run's ticks and that tendon saturates on 6287.
+levels reached at seed 0: block 9.94, 19.92, 29.89, 20.05, 10.04, 0.04 mm, tilt 0.30 deg;
+cassette 10.00, 19.99, 29.92, 20.12, 10.09, 0.07 mm, tilt 0.35 deg (targets: within 1 mm,
+under 3 deg; the card is not met, test_tasks_pinch.py). Two changes got there, each
+measured against the other (pinch_config, PINCH_GRASP_CENTER): the fingertip stiffness
+on the rolling contacts (before: 0.08 x each level past it, 10.86 / 21.61 mm, tilt 4.6
+deg), and the placement 10 mm farther from the palm face (before: 27.65 mm at 30, the
+thumb's abduction extensor and MCP flexor held at their 50 N less the 1 N margin).
 """
 
 from __future__ import annotations
