@@ -1,12 +1,13 @@
 """Controlled slip in a two-finger pinch (seed 000 ch. 3, 6 and 8; issue 16): the soda can
 spinning between two fingers, the pen sliding along its axis.
 
-STATUS: the can's spin runs on the hand and meets its targets (seeds 0-3; `dexhand run
-controlled-pinch`, tests/python/test_controlled_pinch.py). The pen's slide is UNFINISHED:
-the pen leaves the pinch about 0.1 s after release (measured, seed 0: with FULCRUM + MOVER
-the oscillation along the pinch line grows; with two FULCRUMs it is squeezed out along palm
-z, its contact points 0.4 mm apart across the line at 5 N: a thin cylinder between two
-fingertip spheres). What bounded the can before, measured:
+STATUS: the can's spin and the pen's slide run on the hand and meet their targets (seeds
+0-3; `dexhand run controlled-pinch [--object pen]`, tests/python/test_controlled_pinch.py).
+The pen left the pinch about 0.1 s after release at the can's gains (2000 N/m, 15 N s/m):
+the damping acting on the joint rates' estimate, whose 100 Hz filter lags (not its noise:
+ideal sensors but that filter lose it too), on a 10 g object. At 500 N/m and 5 N s/m
+(PEN_STIFFNESS, PEN_DAMPING) it is held, slides at the predicted grip and is caught again.
+What bounded the can before, measured:
 - HOLD (the force distribution) with thumb + middle: the QP is infeasible on every tick, two
   hard-finger contacts on one line cannot balance a moment about it. Not used.
 - HYBRID thumb + middle: the middle can push at most 5.1 N in that posture within its
@@ -45,7 +46,11 @@ the hold, in the palm axes with the origin at the centre of mass):
   slides when the tangential load passes mu F, [3, 3]. The band of [2, 2] is the grip the
   task lowers to; it raises the grip again at the target angle.
 - The pen, ``desired='slide'``: pulled (and, the wrist turned by eq. 3.7, pulled by
-  gravity) along its axis: [3, 3] is the slide along the load.
+  gravity) along its axis: [3, 3] is the slide along the load, once half the load along
+  the axis passes mu F at the larger contact force (both contacts slide; below the smaller
+  one's, [3, 1] in a strip 0.04 N wide). Two frictionless points leave eq. 3.2 more than one
+  twist (the slide, and turns about the pinch line and the pen's axis that the load does no
+  work on); the predicted twist is the preferred translation (preferred_translation).
 
 The simulator's twisting limit (what the prediction uses, as the issue allows): Bullet's
 spinning friction is a torque limit c F_n per contact, c = s_a mu_b + s_b mu_a (m;
@@ -126,6 +131,21 @@ HYBRID_DAMPING = 15.0
 #: default 300 N/m lets each fingertip sag 6 mm under half the can's weight (1.87 N); at
 #: 2000 N/m it is 0.9 mm.
 HYBRID_STIFFNESS = 2000.0
+#: The pen's gains (N/m, N s/m). At the can's 2000 N/m and 15 N s/m the 10 g pen leaves the
+#: pinch 0.1 s after release along the pinch line (seed 0), and so at 15 N s/m with 5 or 40
+#: N s/m, or without the force feedback (hybrid_force_gain 0). The driver is the phase lag
+#: of the joint-rate estimate, not its noise: with every sensor ideal (raw backward
+#: difference) it holds; with every noise, bias and hysteresis zero but the 100 Hz rate
+#: filter kept it is lost at 0.47 s; it holds there at 1000 or 500 N/m. With the default
+#: sensors, 500 N/m: lost at 15 or 25 N s/m, held at 5, 8 and 10 N s/m (seeds 0-3, 1.5 s),
+#: the pen shaking at 4, 9 and 15 mm/s on average: the damping on the filtered joint rates
+#: drives the shake. Sag under half the pen's weight at 500 N/m: 0.1 mm.
+PEN_STIFFNESS = 500.0
+PEN_DAMPING = 5.0
+#: The pen's raise lead (s; RAISE_LEAD_S for the can): raised at 0.2 m/s, the pen slid on
+#: 0.8 mm (4 ms of that speed) before the grip came back (measured, seed 0); at the can's
+#: 0.03 s it was raised 6 mm short of a 10 mm target.
+PEN_RAISE_LEAD_S = 0.004
 #: The object is pinned (held in place by the simulator) for this long while the
 #: fingers' forces build up (the actuators lag; a released can falls 26 mm onto the
 #: palm in the first 0.3 s otherwise, measured).
@@ -155,7 +175,8 @@ ONSET_SPEED_M_S = 0.01
 #: the offset of the centre of mass from the pinch line (0.75 mm) to +-0.05 mm (7 %), and
 #: the contact forces follow the grip to +-3 % over the ramp (measured, seed 0).
 ONSET_TOL_REL = 0.10
-#: The grip is raised this many seconds of the current rate before the target.
+#: The grip is raised this many seconds of the current rate before the target (the can;
+#: PinchObject.raise_lead_s).
 RAISE_LEAD_S = 0.03
 
 
@@ -168,6 +189,9 @@ class PinchObject:
     default_target: float       # deg (spin) or m (slide)
     posture: str = "thumb-index"  # the default PinchPosture
     default_hold_n: float = 8.3   # the grip before and after the slip (N)
+    stiffness_n_m: float = 2000.0   # HYBRID hybrid_stiffness (N/m): HYBRID_STIFFNESS for the can
+    damping_n_s_m: float = 15.0     # HYBRID hybrid_damping (N s/m): HYBRID_DAMPING for the can
+    raise_lead_s: float = 0.03      # the grip is raised this many s of the current rate early
 
     def desired_twist(self) -> np.ndarray:
         """The desired unit twist [v; w] at the centroid, palm frame (as placed, before the
@@ -189,7 +213,8 @@ class PinchObject:
 #: index at THUMB_INDEX's centre), held at 3 N.
 PINCH_OBJECTS = {
     "soda_can": PinchObject("soda_can", "spin", -0.0009, 0.0, 10.0, "thumb-index", 8.3),
-    "pen": PinchObject("pen", "slide", 0.0, 1.0, 0.01, "thumb-middle", 3.0),
+    "pen": PinchObject("pen", "slide", 0.0, 1.0, 0.01, "thumb-middle", 3.0,
+                       PEN_STIFFNESS, PEN_DAMPING, PEN_RAISE_LEAD_S),
 }
 #: Desired states, seed 000's contact type numbers (the two pinch fingers).
 STATES = {"spin": (2, 2), "slide": (3, 3), "hold": (1, 1)}
@@ -388,12 +413,45 @@ def predict_pinch(m: PinchGrasp, grip: float) -> PinchPrediction:
     if out == "unique":
         twist = np.asarray(mo.twist)
     elif out == "multiple":
-        twist = slip.narrow_by_finite_motion(g, types, slip.slip_motion(
-            slip.grasp_permissible_twists(g, types), m.load), 1e-12)
+        perm = slip.grasp_permissible_twists(g, types)
+        twist = slip.narrow_by_finite_motion(g, types, slip.slip_motion(perm, m.load), 1e-12)
+        if twist is None:
+            twist = preferred_translation(perm, m.load)
     if twist is not None:
         twist = m.twist_palm(twist)
         twist = twist / np.linalg.norm(twist)
     return PinchPrediction(tuple(int(c) for c in state), out, twist)
+
+
+def preferred_translation(cone, load) -> np.ndarray | None:
+    """Of the translations [v; 0] in the permissible cone ``cone`` (TwistCone, rows A t >= 0),
+    the unit v the load's force does the most work on (seed 000 eq. 3.1: the preferred twists
+    are we . t > 0; among the translations, the most preferred): f projected onto the null
+    space of the rows it would violate (an active set over at most three rows), checked
+    exactly with cone.contains. None if no translation is preferred. For the pen's [3, 3] (two
+    frictionless points, normals along +-x) it is the load without its part along the pinch
+    line: where a slide between two fingertips goes when more than one twist is left (eq.
+    3.2 'multiple', narrow_by_finite_motion leaving more than one generator)."""
+    import itertools
+
+    f = np.asarray(load[:3], dtype=float)
+    A = np.asarray(cone.rows, dtype=float)[:, :3] if cone.num_rows else np.zeros((0, 3))
+    best, best_w = None, 0.0
+    for k in range(0, min(3, len(A)) + 1):
+        for S in itertools.combinations(range(len(A)), k):
+            v = f.copy()
+            if S:
+                B = A[list(S)]
+                v = v - B.T @ np.linalg.lstsq(B @ B.T, B @ v, rcond=None)[0]
+            n = np.linalg.norm(v)
+            if n < 1e-12:
+                continue
+            v = np.where(np.abs(v / n) < 1e-12, 0.0, v / n)
+            v /= np.linalg.norm(v)
+            w = float(f @ v)
+            if w > best_w + 1e-15 and cone.contains(np.concatenate([v, np.zeros(3)])):
+                best, best_w = np.concatenate([v, np.zeros(3)]), w
+    return best
 
 
 def state_intervals(m: PinchGrasp, lo: float, hi: float) -> list[tuple[float, float, tuple]]:
@@ -491,7 +549,7 @@ class _PinchDriver:
             s = min(1.0, (t - self.lower_start) / self.lower_s)
             if self.t_raise is None and self.target:
                 done, rate = self.progress(tr)
-                if done + RAISE_LEAD_S * rate >= self.target:
+                if done + self.obj.raise_lead_s * rate >= self.target:
                     self.t_raise = t
             self.grip = (self.hold if self.t_raise is not None or self.slip is None
                          else self.hold + s * (self.slip - self.hold))
@@ -748,8 +806,8 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
         cfg = dexhand.ControllerConfig()
         cfg.object = object
         cfg.gravity = sim.gravity_palm
-        cfg.hybrid_stiffness = HYBRID_STIFFNESS
-        cfg.hybrid_damping = HYBRID_DAMPING
+        cfg.hybrid_stiffness = po.stiffness_n_m
+        cfg.hybrid_damping = po.damping_n_s_m
         ctrl = dexhand.GraspController(sim.hand, cfg)
         ctrl.set_mode(dexhand.Mode.HYBRID)
         for f in pp.free:
@@ -757,7 +815,7 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
         # The tangential targets lifted by the sag under half the weight, (m g / 2) / K
         # against gravity: the pinned object is then already carried when released (a
         # target at the placed tip let it drop 5 mm onto the free fingers, measured).
-        lift = -0.5 * sim.object_mass * np.asarray(sim.gravity_palm, dtype=float) / HYBRID_STIFFNESS
+        lift = -0.5 * sim.object_mass * np.asarray(sim.gravity_palm, dtype=float) / po.stiffness_n_m
         tips = {f: hand.fingertip_pose(f, q)[:3, 3] + lift for f in pp.fingers}
         pull_palm = pull * td[:3] / max(np.linalg.norm(td[:3]), 1e-12) if pull else np.zeros(3)
         if pull:
@@ -992,8 +1050,8 @@ def plot_pinch(r: PinchResult, path: Path) -> Path:
 def add_arguments(p) -> None:
     p.add_argument("--object", choices=tuple(PINCH_OBJECTS), default="soda_can",
                    help="soda_can: spins about the pinch line between thumb and index under "
-                        "gravity, [2, 2]; pen: slides along its axis, [3, 3], the wrist turned "
-                        "by eq. 3.7 (UNFINISHED: it leaves the pinch at release, see the module doc)")
+                        "gravity, [2, 2]; pen: slides along its axis between thumb and middle, "
+                        "[3, 3], the wrist turned by eq. 3.7")
     p.add_argument("--desired", choices=("spin", "slide", "hold"), default=None,
                    help="the object's own slip (default) or hold")
     p.add_argument("--posture", choices=tuple(POSTURES), default=None,
