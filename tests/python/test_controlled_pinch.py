@@ -44,6 +44,50 @@ def test_the_spin_band_is_the_closed_form(d, mu, c):
     assert cp.predict_pinch(can_pinch(d, mu, c), 1.05 * spin).outcome == "held"
 
 
+def pen_pinch(F=3.0, mu=0.4, c=2.2e-4, pull=1.0):
+    """Thumb and middle touching the pen 4.5 mm either side of its axis (palm y), the pen
+    pulled, and pulled by gravity (the wrist turned by eq. 3.7), along palm -y."""
+    L = pull + 0.01 * 9.81
+    return cp.PinchGrasp(np.array([[-0.0045, 0, 0], [0.0045, 0, 0]]),
+                         np.array([[-1.0, 0, 0], [1.0, 0, 0]]), np.array([F, F]), F, mu, c,
+                         np.array([0, -L, 0, 0, 0, 0]))
+
+
+def test_the_pens_slide_band_is_the_closed_form():
+    # Half the load along the axis passes mu F at each contact: L / (2 mu). Below it both
+    # contacts slide, [3, 3]; above, held (the pen's axis through both contacts: no moment).
+    m = pen_pinch()
+    ints = cp.state_intervals(m, 0.3, 3.0)
+    L = 1.0 + 0.01 * 9.81
+    assert [s for _, _, s in ints] == [(3, 3), (1, 1)]
+    assert ints[0][1] == pytest.approx(L / (2 * 0.4), abs=2 * cp.BISECT_N)
+    # Eq. 3.2 leaves more than one twist (two frictionless points: the slide, and turns that
+    # the load does no work on); the predicted one is the preferred translation, the load.
+    pr = cp.predict_pinch(m, 1.0)
+    assert pr.state == (3, 3) and pr.outcome == "multiple"
+    np.testing.assert_allclose(pr.twist, [0, -1, 0, 0, 0, 0], atol=1e-12)
+
+
+def test_the_preferred_translation_drops_the_loads_part_along_the_normals():
+    from dexhand import slip
+
+    # Closed form: two frictionless points with normals +-x permit the translations with
+    # v_x = 0 (eq. 2.25-2.27: v_x > 0 is contrary to one, v_x < 0 to the other); the most
+    # work per unit speed is on the load's projection onto that plane.
+    m = pen_pinch()
+    g, gw = cp.slip_grasp_at(m, 1.0)
+    types = [slip.ContactType.POINT_WITHOUT_FRICTION] * 2
+    cone = slip.grasp_permissible_twists(g, types)
+    load = np.array([0.3, -1.0, 0.2, 0, 0, 0])
+    v = cp.preferred_translation(cone, load)
+    np.testing.assert_allclose(v, np.array([0, -1.0, 0.2, 0, 0, 0]) / np.hypot(1.0, 0.2),
+                               atol=1e-12)
+    # Point contacts with friction ([2, 2]) permit no translation but along the normals,
+    # which is contrary to one of them: none preferred.
+    cone = slip.grasp_permissible_twists(g, [slip.ContactType.POINT_WITH_FRICTION] * 2)
+    assert cp.preferred_translation(cone, load) is None
+
+
 def test_a_pinch_line_off_the_normals_spins_about_itself():
     # The middle 11 mm further along the can's axis than the thumb: the pinch line is 9 deg
     # off the contact normals and 4.5 mm from the centre of mass. The one motion of [2, 2]
@@ -208,6 +252,33 @@ def test_the_can_spins_about_the_pinch_line_at_the_predicted_grip(can_run):
     assert abs(r.final - r.target) <= 5.0 and r.held and r.ok, r.missed
 
 
+@pytest.mark.parametrize("seed", [0, 1, 2, 3])
+def test_the_pen_slides_along_its_axis_at_the_predicted_grip(seed):
+    r = cp.run_controlled_pinch(object="pen", seed=seed)
+    assert r.posture == "thumb-middle" and r.predicted_state == (3, 3)
+    assert r.simulated_state == (3, 3) and not r.unwanted_slip
+    # The band's top: half the load across the pinch line (pull 1 N + the pen's weight
+    # 0.098 N, along palm -y with the wrist turned by eq. 3.7) passes mu F at the larger
+    # contact force, F counting half the load along the line (as for the can): the closed
+    # form of test_the_pens_slide_band_is_the_closed_form. Measured 2 mu F / L_t = 0.9994,
+    # 0.9991, 0.9996, 1.0005 at seeds 0-3 (0.991-0.994 without the line load); bound 2e-3.
+    F1, F2 = r.onset_forces_n
+    L = r.pull_n + 0.01 * 9.81
+    Lt = np.sqrt(L ** 2 - r.line_load_n ** 2)
+    F = max(F1 - 0.5 * r.line_load_n, F2 + 0.5 * r.line_load_n)
+    assert 2 * r.mu * F == pytest.approx(Lt, rel=2e-3)
+    # Simulated onset (the speed past 10 mm/s for good) against the predicted, the task's
+    # bound (ONSET_TOL_REL beyond the closed-form lag, 0.023 N here): measured 1.248/1.292,
+    # 1.256/1.285, 1.277/1.299, 1.287/1.292 N at seeds 0-3.
+    tol = cp.ONSET_TOL_REL * r.predicted_onset_n
+    assert r.predicted_onset_n - r.onset_lag_n - tol <= r.onset_n <= r.predicted_onset_n + tol
+    # Along its axis: the preferred translation (the load less its part along the pinch
+    # line) against the pen's displacement, 5.5-5.8 deg at seeds 0-3 (the task allows 20).
+    assert r.twist_axis_error_deg < 10.0
+    # Caught again at 10 mm (10.5-10.7 mm measured), held to the end.
+    assert abs(r.final - r.target) <= 0.005 and r.held and r.ok, r.missed
+
+
 def test_cli_controlled_pinch(tmp_path, capsys):
     import json
 
@@ -222,10 +293,12 @@ def test_cli_controlled_pinch(tmp_path, capsys):
     with pytest.raises(SystemExit) as e:
         cli.main(["run", "controlled-pinch", "--object", "block"])
     assert e.value.code == 2
-    # The pen leaves the pinch before the grip is lowered (the module doc): exit 1, MISSED.
-    assert cli.main(["run", "controlled-pinch", "--object", "pen", "--plot", ""]) == 1
-    out = capsys.readouterr().out
-    assert "MISSED: grasp:" in out and "not touching" in out
+    js = tmp_path / "pen.json"
+    assert cli.main(["run", "controlled-pinch", "--object", "pen", "--plot", "", "--json",
+                     str(js)]) == 0
+    d = json.loads(js.read_text())
+    assert d["posture"] == "thumb-middle" and d["predicted_state"] == 33 and not d["missed"]
+    assert "target_distance_m" in d and np.isfinite(d["onset_N"])
     js = tmp_path / "can.json"
     rc = cli.main(["run", "controlled-pinch", "--plot", "", "--json", str(js)])
     d = json.loads(js.read_text())
