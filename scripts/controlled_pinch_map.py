@@ -12,8 +12,18 @@ speeds up), else [1, 1]. Prints the table and the agreement (all runs, and outsi
 of a predicted boundary), and writes the PNG (default docs/controlled_pinch_map.png) and a
 JSON of the runs beside it.
 
-Usage: .venv/bin/python scripts/controlled_pinch_map.py [--out PNG] [--seed N]
-  (10 grips, about 2 min on one core)
+With ``--object pen``: the map over grip and pull (seed 000 fig. 7.13's two axes: grasp
+force and external wrench), the pen between thumb and middle, pulled along its axis
+(PULLS) and held at 3 N, lowered to each of PEN_GRIPS over 0.3 s and kept 0.6 s. The
+predicted state at each (grip, pull) is the analysis' from the grasp measured in that run
+(its intervals over the grip); simulated: a contact slid when it drifted over 2 mm on the
+pen from the lowering to the last tick both fingers touched ([3, 3] both), lost ([4, 4])
+when a finger let go without that, else held. Writes docs/controlled_pinch_pull_map.png
+and its .json, with the closed-form boundary (the grip at which half the load across the
+pinch line is mu F at the larger contact force) drawn over it.
+
+Usage: .venv/bin/python scripts/controlled_pinch_map.py [--object soda_can|pen] [--out PNG]
+  [--seed N]   (the can: 10 grips, about 2 min on one core; the pen: 45 runs, about 2 min)
 """
 
 from __future__ import annotations
@@ -51,11 +61,128 @@ def simulated_state(r) -> tuple:
     return (2, 2) if turn > cp.ONSET_RATE_RAD_S * WINDOW_S else (1, 1)
 
 
+PULLS = (0.25, 0.5, 1.0, 1.5, 2.0)  # N along the pen's axis
+PEN_GRIPS = (0.5, 0.8, 1.1, 1.4, 1.7, 2.0, 2.3, 2.6, 2.9)  # N
+#: The extra runs either side of each pull's predicted onset (relative): the simulated onset
+#: was 0.3-3.4 % under the predicted at pull 1 N, seeds 0-3 (test_controlled_pinch.py).
+NEAR_REL = 0.05
+PEN_WEIGHT_N = dexhand.ObjectModel.bundled("pen").mass * 9.81
+
+
+def simulated_pen_state(r) -> tuple:
+    """The pen's state from the lowering to the last tick both pinch fingers touch: a contact
+    slid when its drift on the pen passed SLIDE_DRIFT_M on the way."""
+    a = r.recording.arrays
+    t = a["t"]
+    i0 = int(np.searchsorted(t, r.t_lower))
+    idx = tuple(dexhand.utah_mit_hand().finger_index(f) for f in r.fingers)
+    both = np.nonzero(np.all(a["contact_count"][:, list(idx)] > 0, axis=1))[0]
+    i_e = int(both[both >= i0][-1]) if np.any(both >= i0) else i0
+    # The largest drift on the way (every 10 ms): the last ticks before a loss can have a
+    # touching finger with no contact point (NaN).
+    drifts = np.array([cp.simulated_pinch_state(a, i0, i, np.array([1.0, 0.0, 0.0]), idx)[1]
+                       for i in list(range(i0, i_e, 10)) + [i_e]])
+    drift = np.nan_to_num(np.nanmax(np.where(np.isfinite(drifts), drifts, -1.0), axis=0), nan=0.0)
+    if np.any(drift > cp.SLIDE_DRIFT_M):
+        return tuple(3 if d > cp.SLIDE_DRIFT_M else 1 for d in drift)
+    return (4, 4) if i_e < len(t) - 1 else (1, 1)
+
+
+def predicted_at(intervals, grip) -> tuple:
+    for a, b, s in intervals:
+        if a - 1e-9 <= grip <= b + 1e-9:
+            return tuple(int(c) for c in str(int(s)))
+    raise ValueError(f"grip {grip} outside the predicted intervals {intervals}")
+
+
+def pull_map(args) -> int:
+    runs, predicted = [], []
+    for pull in PULLS:
+        grips, k = list(PEN_GRIPS), 0
+        while k < len(grips):
+            g = grips[k]
+            k += 1
+            r = cp.run_controlled_pinch(object="pen", pull=pull, slip_grip=g, target=0.0,
+                                        lower_s=LOWER_S, duration=0.9 + LOWER_S + KEEP_S,
+                                        seed=args.seed)
+            pred = predicted_at(r.predicted_intervals, g)
+            bounds = [b for _, b, _ in r.predicted_intervals[:-1]]
+            near = any(abs(g - b) <= BAND * b for b in bounds)
+            sim = simulated_pen_state(r)
+            # The closed form (test_controlled_pinch.py): the larger of F1 - l/2 and F2 + l/2
+            # (l the load along the line) reaches L_t / (2 mu), F_i = k_i g proportional to
+            # the grip as the analysis has them.
+            g_on = r.predicted_onset_n if math.isfinite(r.predicted_onset_n) else r.slip_grip_n
+            k1, k2 = (F / g_on for F in r.onset_forces_n)
+            L = pull + PEN_WEIGHT_N
+            Lt = math.sqrt(max(L ** 2 - r.line_load_n ** 2, 0.0))
+            half, l2 = Lt / (2 * r.mu), 0.5 * r.line_load_n
+            onset_cf = min((half + l2) / k1, (half - l2) / k2)
+            runs.append(dict(pull_n=pull, grip_n=g, predicted=list(pred), simulated=list(sim),
+                             agree=pred == sim, near_boundary=near))
+            if k == 1:
+                predicted.append(dict(pull_n=pull, intervals=r.predicted_intervals,
+                                      predicted_onset_n=r.predicted_onset_n,
+                                      closed_form_onset_n=onset_cf))
+                # Two runs NEAR_REL either side of the predicted onset: the boundary itself.
+                grips += [round(r.predicted_onset_n * (1 + s_), 3) for s_ in (-NEAR_REL, NEAR_REL)
+                          if 0.3 <= r.predicted_onset_n * (1 + s_) <= 2.95]
+            print(f"pull {pull:4.2f} N, grip {g:4.2f} N: predicted {list(pred)}, simulated "
+                  f"{list(sim)}{'' if pred == sim else '  DIFFERS'}"
+                  f"{'  (near a boundary)' if near else ''}", flush=True)
+    agree = sum(x["agree"] for x in runs)
+    far = [x for x in runs if not x["near_boundary"]]
+    print(f"agreement: {agree} of {len(runs)}; outside +-{100 * BAND:.0f} % of a boundary: "
+          f"{sum(x['agree'] for x in far)} of {len(far)}")
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.with_suffix(".json").write_text(json.dumps(dict(seed=args.seed, predicted=predicted,
+                                                        runs=runs), indent=2) + "\n")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    colors = {33: "C1", 31: "C4", 13: "C4", 22: "C2", 11: "C0", 44: "C3"}
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    dp = 0.5 * min(np.diff(PULLS))
+    for pm in predicted:
+        pull = pm["pull_n"]
+        for a, b, s in pm["intervals"]:
+            ax.fill_between([a, b], pull - dp, pull + dp, color=colors.get(int(s), "0.8"),
+                            alpha=0.25, lw=0)
+    cf = [(x["pull_n"], x["closed_form_onset_n"]) for x in predicted]
+    ax.plot([g for _, g in cf], [p_ for p_, _ in cf], "k--", lw=1,
+            label="closed form: 2 mu F = load across the line")
+    for x in runs:
+        c = int("".join(map(str, x["simulated"])))
+        ax.plot(x["grip_n"], x["pull_n"], "o" if x["agree"] else "x", color=colors.get(c, "k"),
+                ms=8)
+    for s, lab in ((33, "[3, 3] slide"), (31, "[3, 1]"), (11, "[1, 1] held")):
+        ax.fill_between([], [], [], color=colors[s], alpha=0.25, label=f"predicted {lab}")
+    ax.set_xlabel("grip (N)")
+    ax.set_ylabel("pull along the pen's axis (N)")
+    ax.legend(loc="upper left", fontsize=7)
+    ax.set_title(f"pen, thumb-middle pinch (seed {args.seed}): predicted constraint state "
+                 f"(bands), simulated (o agrees, x differs)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    print(f"map: {out}")
+    return 0
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--out", default="docs/controlled_pinch_map.png")
+    p.add_argument("--object", choices=("soda_can", "pen"), default="soda_can")
+    p.add_argument("--out", default=None,
+                   help="PNG (default docs/controlled_pinch_map.png, the pen's "
+                        "docs/controlled_pinch_pull_map.png)")
     p.add_argument("--seed", type=int, default=0)
     args = p.parse_args(argv)
+    if args.object == "pen":
+        args.out = args.out or "docs/controlled_pinch_pull_map.png"
+        return pull_map(args)
+    args.out = args.out or "docs/controlled_pinch_map.png"
     runs, ints = [], None
     for g in GRIPS:
         r = cp.run_controlled_pinch(object="soda_can", slip_grip=g, target=0.0, lower_s=LOWER_S,

@@ -279,6 +279,38 @@ def test_the_pen_slides_along_its_axis_at_the_predicted_grip(seed):
     assert abs(r.final - r.target) <= 0.005 and r.held and r.ok, r.missed
 
 
+def _pinch_map_script():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "scripts" / "controlled_pinch_map.py"
+    spec = importlib.util.spec_from_file_location("controlled_pinch_map", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.mark.parametrize("pull", [0.5, 2.0])
+def test_the_pens_state_over_pull_is_the_predicted_one_either_side_of_its_boundaries(pull):
+    # Two points of the map over grip and pull (scripts/controlled_pinch_map.py --object pen,
+    # docs/controlled_pinch_pull_map.png; seed 0: 54 of 55 runs agree, 40 of 40 outside
+    # +-10 % of a boundary): 5 % under the slide's onset (the simulated onset was 0.3-3.4 %
+    # under the predicted at pull 1 N, seeds 0-3) the pen slides, [3, 3]; 5 % over the top
+    # of the predicted states with a sliding contact it is held, [1, 1]. The map's own
+    # classification (simulated_pen_state).
+    mp = _pinch_map_script()
+    first = cp.run_controlled_pinch(object="pen", pull=pull, seed=0, target=0.0,
+                                    lower_s=mp.LOWER_S, duration=0.9 + mp.LOWER_S + mp.KEEP_S)
+    ints = first.predicted_intervals
+    held_from = ints[-1][0]
+    assert ints[0][2] == 33 and ints[-1][2] == 11
+    for g, want in ((0.95 * first.predicted_onset_n, (3, 3)), (1.05 * held_from, (1, 1))):
+        r = cp.run_controlled_pinch(object="pen", pull=pull, slip_grip=g, target=0.0, seed=0,
+                                    lower_s=mp.LOWER_S, duration=0.9 + mp.LOWER_S + mp.KEEP_S)
+        assert mp.predicted_at(r.predicted_intervals, g) == want
+        assert mp.simulated_pen_state(r) == want, (pull, g)
+
+
 def test_cli_controlled_pinch(tmp_path, capsys):
     import json
 
