@@ -311,6 +311,39 @@ def test_the_pens_state_over_pull_is_the_predicted_one_either_side_of_its_bounda
         assert mp.simulated_pen_state(r) == want, (pull, g)
 
 
+def test_wrist_onset_lag_is_the_integrated_spin():
+    # Past the onset the net moment is M0 (cos th - cos th_on) ~ M0 sin(th_on) w t: integrate
+    # I a = M0 sin(th_on) w t to the threshold, numerically, against the closed form.
+    I, M0, th_on, w, th = 5.75e-4, 2.7e-3, np.radians(26.0), np.radians(40.0) / 1.5, 0.1
+    dt, rate, t = 1e-6, 0.0, 0.0
+    while rate < th:
+        rate += M0 * np.sin(th_on) * w * t / I * dt
+        t += dt
+    assert cp.wrist_onset_lag_deg(th, I, M0, th_on, w) == pytest.approx(np.degrees(w * t), rel=1e-4)
+
+
+@pytest.mark.parametrize("seed", [0, 3])  # the nearest and the farthest of seeds 0-3
+def test_the_can_spins_where_the_turning_wrist_makes_gravity_overcome_the_twisting_limit(seed):
+    # The hand turned 40 deg about the pinch line, the grip 4.8 N (held there: the weight's
+    # moment about the line is M0 cos 40 deg), then turned back toward eq. 3.7's orientation
+    # (palm up) over 1.5 s: the moment grows as cos(theta) and passes 2 c F. The analysis on
+    # the grasp measured every 10 ms, at that tick's gravity, first predicts [2, 2] at
+    # 26.4-27.5 deg (seeds 0-3); the closed form from the grasp at the turn's start,
+    # arccos(2 c F_max / M0), 23.2-25.9 deg (the offset drifts during the turn). Simulated
+    # (the spin rate past 0.1 rad/s for good): 23.8, 20.6, 18.7, 16.6 deg.
+    r = cp.run_wrist_turn(seed=seed)
+    assert r.how == "gravity" and np.isfinite(r.predicted_onset_deg)
+    assert abs(r.closed_form_onset_deg - r.predicted_onset_deg) < 5.0
+    # The bound is the task's (ONSET_TOL_REL) on the moment, cos(theta), beyond the
+    # detection lag (closed form, wrist_onset_lag_deg: 12 deg here).
+    ratio = np.cos(np.radians(r.onset_deg)) / np.cos(np.radians(r.predicted_onset_deg))
+    hi = np.cos(np.radians(max(r.predicted_onset_deg - r.onset_lag_deg, 0.0))) / np.cos(
+        np.radians(r.predicted_onset_deg))
+    assert 1 - cp.ONSET_TOL_REL <= ratio <= hi + cp.ONSET_TOL_REL, (r.onset_deg, r.predicted_onset_deg)
+    # In the predicted sense, with only the two fingertips touching.
+    assert r.spin_sense_agrees and r.max_contacts == 1
+
+
 def test_cli_controlled_pinch(tmp_path, capsys):
     import json
 

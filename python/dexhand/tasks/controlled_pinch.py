@@ -966,6 +966,189 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
     return r
 
 
+# --- The wrist turned during the grasp (seed 000 eq. 3.5-3.7) -------------------------
+
+#: How often (s) the wrist-turn run measures the grasp and predicts its state.
+WRIST_PREDICT_EVERY_S = 0.01
+
+
+@dataclasses.dataclass
+class WristTurnResult:
+    """The can held at a fixed grip while the hand turns about the pinch line from
+    ``start_deg`` toward eq. 3.7's orientation for the spin (palm up, theta = 0): the weight's
+    moment about the line grows as cos(theta) and the can starts to spin where the analysis,
+    on the grasp measured at that tick and that tick's gravity, first predicts [2, 2]."""
+
+    seed: int
+    how: str                       # 'gravity' (set_gravity_in_palm) or 'pose' (set_wrist_pose)
+    grip_n: float
+    start_deg: float
+    turn_s: float
+    predicted_onset_deg: float     # the first angle with [2, 2] predicted (nan: never)
+    closed_form_onset_deg: float   # arccos(2 c F_max / M(0)), from the grasp at the turn's start
+    onset_deg: float               # where the spin rate passes ONSET_RATE_RAD_S for good
+    onset_lag_deg: float           # the detection's lag (closed form, wrist_onset_lag_deg)
+    spin_sense_agrees: bool        # the spin's sense about the line is the predicted twist's
+    max_contacts: int              # the most contact points of one pinch finger (1: tips only)
+    predictions: list              # (t, theta deg, state code) every WRIST_PREDICT_EVERY_S
+    recording: object = dataclasses.field(repr=False, default=None)
+
+
+def wrist_onset_lag_deg(threshold: float, inertia: float, moment0: float, onset_rad: float,
+                        turn_rate: float) -> float:
+    """How far (deg) the hand has turned past the onset when the spin rate reaches
+    ``threshold``: past it the weight's moment M0 cos(theta) exceeds the twisting limits by
+    M0 sin(theta_on) turn_rate t, so the rate is that times t^2 / (2 I) (as onset_lag, with
+    the moment growing instead of the limit falling). Creep is left out: it only shortens it."""
+    k = moment0 * math.sin(onset_rad) * turn_rate
+    if k <= 0:
+        return 0.0
+    return math.degrees(turn_rate * math.sqrt(2.0 * inertia * threshold / k))
+
+
+def run_wrist_turn(grip: float = 4.8, start_deg: float = 40.0, turn_s: float = 1.5,
+                   seed: int = 0, how: str = "gravity",
+                   target_deg: float = 10.0) -> WristTurnResult:
+    """The soda can in the thumb-index pinch, the hand turned by ``start_deg`` about palm x
+    (the pinch line) before the grasp is made; held at 8.3 N, lowered to ``grip`` over
+    0.3 s, then the hand turned back to palm up over ``turn_s`` at a constant rate; the grip
+    goes back to 8.3 N once the can has spun ``target_deg``.
+
+    ``how='gravity'`` turns gravity in the palm frame (Simulation.set_gravity_in_palm), the
+    same in the palm frame as turning the hand, up to the fictitious forces (centripetal
+    w^2 r = 0.013 m/s^2 here); ``how='pose'`` moves the hand's base pose
+    (Simulation.set_wrist_pose, about the line through the can's centre). The base is fixed
+    in pybullet: a pose set each tick teleports it without velocity, so the fingertips drag
+    the can back at the turn rate at the contacts, measured: the spin starts far from the
+    prediction and in the wrong sense (the module doc of this function's test)."""
+    from dexhand.sim import Simulation
+
+    from .controlled_slip import _check
+
+    _check(grip=grip, turn_s=turn_s)
+    if not turn_s > 0:
+        raise ValueError(f"run_wrist_turn: turn_s must be > 0, got {turn_s}")
+    if how not in ("gravity", "pose"):
+        raise ValueError(f"run_wrist_turn: how must be 'gravity' or 'pose', got {how!r}")
+    if not (0.0 < start_deg <= 90.0):
+        raise ValueError(f"run_wrist_turn: start_deg must be in (0, 90], got {start_deg}")
+    po, pp = PINCH_OBJECTS["soda_can"], THUMB_INDEX
+    hold = po.default_hold_n
+    if not (0.3 <= grip <= hold):
+        raise ValueError(f"run_wrist_turn: grip must be in [0.3, {hold}] N, got {grip}")
+    th0 = math.radians(start_deg)
+
+    def rot(a):
+        c_, s_ = math.cos(a), math.sin(a)
+        return np.array([[1.0, 0, 0], [0, c_, -s_], [0, s_, c_]])
+
+    hand = dexhand.utah_mit_hand()
+    om = dexhand.ObjectModel.bundled("soda_can")
+    q, pos, quat = pinch_placement(hand, om, po.offset_m, seed, pp)
+    R0 = rot(th0)
+    sim = Simulation(object="soda_can", seed=seed, object_position=pos, object_quaternion=quat,
+                     q0=q, wrist_quaternion=tuple(_matrix_quat(R0)), table="below", hand=hand)
+    lower_start, lower_s, turn_start = 0.9, 0.3, 1.2
+    preds = []
+    try:
+        mu, c = simulator_friction(sim, pp.fingers)
+        cfg = dexhand.ControllerConfig()
+        cfg.object = "soda_can"
+        cfg.gravity = sim.gravity_palm
+        cfg.hybrid_stiffness = po.stiffness_n_m
+        cfg.hybrid_damping = po.damping_n_s_m
+        ctrl = dexhand.GraspController(sim.hand, cfg)
+        ctrl.set_mode(dexhand.Mode.HYBRID)
+        for f in pp.free:
+            ctrl.set_finger_task(f, dexhand.FingerRole.FREE)
+        lift = -0.5 * sim.object_mass * np.asarray(sim.gravity_palm, dtype=float) / po.stiffness_n_m
+        tips = {f: hand.fingertip_pose(f, q)[:3, 3] + lift for f in pp.fingers}
+        sim.pin_object()
+        drv = _PinchDriver(sim, po, ctrl, tips, hold, None, "hold", 0.0, 1e9, 1.0, np.zeros(3),
+                           mu, c, pp)
+        every = int(round(WRIST_PREDICT_EVERY_S / sim.dt))
+        state = {"m0": None, "R_turn": None, "t_raise": None}
+
+        class _Turn:
+            def step(self, hs, ob, t):
+                if t >= lower_start:
+                    drv.grip = hold + min(1.0, (t - lower_start) / lower_s) * (grip - hold)
+                if state["t_raise"] is not None:
+                    drv.grip = hold
+                if t >= turn_start:
+                    tr = sim.truth()
+                    if state["R_turn"] is None:
+                        state["R_turn"] = _quat_matrix(tr["object_quaternion"])
+                    # Caught again at target_deg of spin (less RAISE_LEAD_S of its rate), as the
+                    # task does: a can spinning on swings its ends into the hand.
+                    ang = abs(math.degrees(rotation_about(
+                        state["R_turn"], _quat_matrix(tr["object_quaternion"]), drv.line)))
+                    w = abs(float(np.asarray(tr["object_angular_velocity"]) @ drv.line))
+                    if (state["t_raise"] is None
+                            and ang + RAISE_LEAD_S * math.degrees(w) >= target_deg):
+                        state["t_raise"] = t
+                    th = th0 * max(0.0, 1.0 - (t - turn_start) / turn_s)
+                    R = rot(th)
+                    if how == "gravity":
+                        sim.set_gravity_in_palm(R.T @ np.array([0.0, 0.0, -9.81]))
+                    else:
+                        sim.set_wrist_pose((R0 - R) @ pos, tuple(_matrix_quat(R)))
+                    if sim.tick % every == 0:
+                        try:
+                            m = measure_pinch(tr, drv.grip, mu, c, sim.object_mass,
+                                              sim.gravity_palm, np.zeros(3), pp.fingers)
+                        except RuntimeError:
+                            preds.append((t, math.degrees(th), 44, None))
+                        else:
+                            state["m0"] = state["m0"] or m
+                            pr = predict_pinch(m, drv.grip)
+                            preds.append((t, math.degrees(th), code(pr.state), pr.twist))
+                return drv.step(hs, ob, t)
+
+        rec = sim.run(_Turn(), duration=turn_start + turn_s + 0.2)
+    finally:
+        sim.close()
+    a = rec.arrays
+    t = a["t"]
+    m0 = state["m0"]
+    if m0 is None:
+        raise PinchLost("run_wrist_turn: the can left the pinch before the turn")
+    line = m0.line
+    th_of = lambda tt: start_deg * max(0.0, 1.0 - (tt - turn_start) / turn_s)  # noqa: E731
+    spin22 = [x for x in preds if x[2] == 22]
+    pred_deg = spin22[0][1] if spin22 else math.nan
+    # The weight's moment about the line at palm up, from the grasp at the turn's start (its
+    # gravity turned back to theta = 0), and the limit 2 c F at the larger force.
+    M0 = abs(float(np.cross(m0.com - 0.5 * (m0.points[0] + m0.points[1]),
+                            m0.frame.T @ (sim.object_mass * np.array([0.0, 0.0, -9.81])))
+                   @ np.array([1.0, 0.0, 0.0])))
+    lim = 2.0 * c * float(np.max(m0.forces(grip)))
+    cf_deg = math.degrees(math.acos(lim / M0)) if lim < M0 else math.nan
+    i0 = int(np.searchsorted(t, turn_start))
+    i1 = int(np.searchsorted(t, state["t_raise"])) if state["t_raise"] is not None else len(t) - 1
+    rate = np.asarray(a["object_angular_velocity_true"])[i0:i1 + 1] @ line
+    sense = float(np.sign(spin22[0][3][3:] @ line)) if spin22 and spin22[0][3] is not None else 1.0
+    fast = np.abs(rate) > ONSET_RATE_RAD_S
+    slow = np.nonzero(~fast)[0]
+    k_on = (int(slow[-1]) + 1 if slow.size else 0) if fast[-1] else None
+    onset_deg = th_of(t[i0 + k_on]) if k_on is not None and k_on < rate.size else math.nan
+    agrees = bool(k_on is not None and k_on < rate.size and np.sign(rate[k_on]) == sense)
+    Rb = _quat_matrix(a["object_quaternion_true"][i0])
+    inertia = float(line @ Rb @ np.asarray(om.inertia) @ Rb.T @ line)
+    lag = (wrist_onset_lag_deg(ONSET_RATE_RAD_S, inertia, M0, math.radians(pred_deg),
+                               math.radians(start_deg) / turn_s)
+           if math.isfinite(pred_deg) else math.nan)
+    fidx = [hand.finger_index(f) for f in pp.fingers]
+    return WristTurnResult(seed=seed, how=how, grip_n=float(grip), start_deg=float(start_deg),
+                           turn_s=float(turn_s), predicted_onset_deg=float(pred_deg),
+                           closed_form_onset_deg=float(cf_deg), onset_deg=float(onset_deg),
+                           onset_lag_deg=float(lag), spin_sense_agrees=agrees,
+                           max_contacts=int(np.max(np.asarray(a["contact_count"])[i0:i1 + 1, fidx])),
+                           predictions=[(float(x[0]), float(x[1]), int(x[2])) for x in preds],
+                           recording=rec)
+
+
+
 def pinch_summary(r: PinchResult) -> dict:
     """The JSON summary (registry COMMON_KEYS plus the task's numbers, flat values)."""
     from .controlled_slip import TWIST_KEYS
