@@ -81,7 +81,8 @@ import numpy as np
 
 import dexhand
 
-from .controlled_slip import _dir, _matrix_quat, _quat_matrix, code, state_targets_missed
+from .controlled_slip import (_dir, _matrix_quat, _quat_matrix, code, report_result,
+                              state_targets_missed)
 from .registry import common_summary
 from .report import ControllerCounters, controller_counters, finish_figure
 
@@ -740,6 +741,27 @@ def simulated_pinch_state(a: dict, i0: int, i1: int, axis,
     return tuple(out), np.array(drift), spin
 
 
+def pinch_controller(sim, po: PinchObject, pp: PinchPosture, q):
+    """(mu, c, the HYBRID GraspController with the free fingers FREE, the pinch fingers'
+    tangential targets): the task's set-up for ``po`` in posture ``pp`` placed at ``q``."""
+    mu, c = simulator_friction(sim, pp.fingers)
+    cfg = dexhand.ControllerConfig()
+    cfg.object = po.name
+    cfg.gravity = sim.gravity_palm
+    cfg.hybrid_stiffness = po.stiffness_n_m
+    cfg.hybrid_damping = po.damping_n_s_m
+    ctrl = dexhand.GraspController(sim.hand, cfg)
+    ctrl.set_mode(dexhand.Mode.HYBRID)
+    for f in pp.free:
+        ctrl.set_finger_task(f, dexhand.FingerRole.FREE)
+    # The tangential targets lifted by the sag under half the weight, (m g / 2) / K against
+    # gravity: the pinned object is then already carried when released (a target at the
+    # placed tip let it drop 5 mm onto the free fingers, measured).
+    lift = -0.5 * sim.object_mass * np.asarray(sim.gravity_palm, dtype=float) / po.stiffness_n_m
+    tips = {f: sim.hand.fingertip_pose(f, q)[:3, 3] + lift for f in pp.fingers}
+    return mu, c, ctrl, tips
+
+
 class PinchLost(RuntimeError):
     """The object left the pinch before the grip was lowered: no slip to compare."""
 
@@ -802,21 +824,7 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
     sim = Simulation(object=object, seed=seed, object_position=pos, object_quaternion=quat,
                      q0=q, wrist_quaternion=tuple(wrist), table="below", hand=hand)
     try:
-        mu, c = simulator_friction(sim, pp.fingers)
-        cfg = dexhand.ControllerConfig()
-        cfg.object = object
-        cfg.gravity = sim.gravity_palm
-        cfg.hybrid_stiffness = po.stiffness_n_m
-        cfg.hybrid_damping = po.damping_n_s_m
-        ctrl = dexhand.GraspController(sim.hand, cfg)
-        ctrl.set_mode(dexhand.Mode.HYBRID)
-        for f in pp.free:
-            ctrl.set_finger_task(f, dexhand.FingerRole.FREE)
-        # The tangential targets lifted by the sag under half the weight, (m g / 2) / K
-        # against gravity: the pinned object is then already carried when released (a
-        # target at the placed tip let it drop 5 mm onto the free fingers, measured).
-        lift = -0.5 * sim.object_mass * np.asarray(sim.gravity_palm, dtype=float) / po.stiffness_n_m
-        tips = {f: hand.fingertip_pose(f, q)[:3, 3] + lift for f in pp.fingers}
+        mu, c, ctrl, tips = pinch_controller(sim, po, pp, q)
         pull_palm = pull * td[:3] / max(np.linalg.norm(td[:3]), 1e-12) if pull else np.zeros(3)
         if pull:
             sim.add_disturbance(Ramp(force=tuple(pull_palm), start=pull_start, duration=ramp,
@@ -1051,18 +1059,7 @@ def run_wrist_turn(grip: float = 4.8, start_deg: float = 40.0, turn_s: float = 1
     lower_start, lower_s, turn_start = 0.9, 0.3, 1.2
     preds = []
     try:
-        mu, c = simulator_friction(sim, pp.fingers)
-        cfg = dexhand.ControllerConfig()
-        cfg.object = "soda_can"
-        cfg.gravity = sim.gravity_palm
-        cfg.hybrid_stiffness = po.stiffness_n_m
-        cfg.hybrid_damping = po.damping_n_s_m
-        ctrl = dexhand.GraspController(sim.hand, cfg)
-        ctrl.set_mode(dexhand.Mode.HYBRID)
-        for f in pp.free:
-            ctrl.set_finger_task(f, dexhand.FingerRole.FREE)
-        lift = -0.5 * sim.object_mass * np.asarray(sim.gravity_palm, dtype=float) / po.stiffness_n_m
-        tips = {f: hand.fingertip_pose(f, q)[:3, 3] + lift for f in pp.fingers}
+        mu, c, ctrl, tips = pinch_controller(sim, po, pp, q)
         sim.pin_object()
         drv = _PinchDriver(sim, po, ctrl, tips, hold, None, "hold", 0.0, 1e9, 1.0, np.zeros(3),
                            mu, c, pp)
@@ -1143,7 +1140,8 @@ def run_wrist_turn(grip: float = 4.8, start_deg: float = 40.0, turn_s: float = 1
                            turn_s=float(turn_s), predicted_onset_deg=float(pred_deg),
                            closed_form_onset_deg=float(cf_deg), onset_deg=float(onset_deg),
                            onset_lag_deg=float(lag), spin_sense_agrees=agrees,
-                           max_contacts=int(np.max(np.asarray(a["contact_count"])[i0:i1 + 1, fidx])),
+                           max_contacts=int(np.max(
+                               np.asarray(a["contact_count"])[i0:i1 + 1, fidx])),
                            predictions=[(float(x[0]), float(x[1]), int(x[2])) for x in preds],
                            recording=rec)
 
@@ -1260,7 +1258,6 @@ def cli_main(argv: list[str]) -> int:
     """``dexhand run controlled-pinch ...``: 0 when every target is met, 1 (MISSED lines)
     when not, 2 on a bad option."""
     import argparse
-    import json
     import sys
 
     p = argparse.ArgumentParser(prog="dexhand run controlled-pinch",
@@ -1286,11 +1283,4 @@ def cli_main(argv: list[str]) -> int:
     except (RuntimeError, ValueError, FileNotFoundError) as e:
         print(f"dexhand run controlled-pinch: error: {e}", file=sys.stderr)
         return 2
-    print("\n".join(r.lines()))
-    if args.plot:
-        print(f"  plot: {args.plot}")
-    if args.json:
-        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.json).write_text(json.dumps(pinch_summary(r), indent=2) + "\n")
-        print(f"  summary: {args.json}")
-    return 0 if r.ok else 1
+    return report_result(r, args, pinch_summary)

@@ -871,7 +871,6 @@ def cli_main(argv: list[str]) -> int:
     """``dexhand run controlled-slip ...``: 0 when every target is met, 1 (MISSED lines)
     when not, 2 on a bad option."""
     import argparse
-    import json
     import sys
 
     p = argparse.ArgumentParser(prog="dexhand run controlled-slip",
@@ -889,11 +888,20 @@ def cli_main(argv: list[str]) -> int:
     except (RuntimeError, ValueError, FileNotFoundError) as e:
         print(f"dexhand run controlled-slip: error: {e}", file=sys.stderr)
         return 2
+    return report_result(r, args, controlled_slip_summary)
+
+
+def report_result(r, args, summary) -> int:
+    """The CLI's tail for a result ``r`` (with lines() and ok): the summary lines, the plot's
+    and the JSON's paths (``summary(r)`` written to --json), and the exit code: 0 when
+    every target is met, else 1. Shared by controlled-slip and controlled-pinch."""
+    import json
+
     print("\n".join(r.lines()))
     if args.plot:
         print(f"  plot: {args.plot}")
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.json).write_text(json.dumps(controlled_slip_summary(r), indent=2) + "\n")
+        Path(args.json).write_text(json.dumps(summary(r), indent=2) + "\n")
         print(f"  summary: {args.json}")
     return 0 if r.ok else 1
