@@ -68,7 +68,11 @@ The wrist: the gravity strategy (eq. 3.5-3.7) for the desired twist sets the han
 pose before the grasp is made (Simulation(wrist_quaternion=...)): for the can's spin the
 centroid moves along palm -z, so the palm stays up (theta = phi = 0); for the pen's slide
 along palm -y the hand is turned 90 deg about palm x (theta = 90 deg) so that gravity
-lies along the pen's axis.
+lies along the pen's axis. run_wrist_turn turns it during the grasp instead: the can held
+at a grip that holds it with the hand turned 40 deg about the pinch line, then turned back
+toward eq. 3.7's palm up, the analysis run on the grasp measured every 10 ms (gravity turned
+in the palm frame; moving the fixed base by set_wrist_pose each tick drags the can at the
+contacts, see its doc).
 """
 
 from __future__ import annotations
