@@ -1031,8 +1031,9 @@ def run_wrist_turn(grip: float = 4.8, start_deg: float = 40.0, turn_s: float = 1
     w^2 r = 0.013 m/s^2 here); ``how='pose'`` moves the hand's base pose
     (Simulation.set_wrist_pose, about the line through the can's centre). The base is fixed
     in pybullet: a pose set each tick teleports it without velocity, so the fingertips drag
-    the can back at the turn rate at the contacts, measured: the spin starts far from the
-    prediction and in the wrong sense (the module doc of this function's test)."""
+    the can back at the turn rate at the contacts. Measured (seed 0, the defaults): the can
+    shakes at up to 0.28 rad/s during the turn, a second index link touches it at 16 deg, and
+    it spins the other way (-0.35 to -0.55 rad/s) while the analysis predicts it held."""
     from dexhand.sim import Simulation
 
     from .controlled_slip import _check
