@@ -1,12 +1,13 @@
 """Controlled slip in a two-finger pinch (seed 000 ch. 3, 6 and 8; issue 16): the soda can
 spinning between two fingers, the pen sliding along its axis.
 
-STATUS: the can's spin runs on the hand and meets its targets (seeds 0-3; `dexhand run
-controlled-pinch`, tests/python/test_controlled_pinch.py). The pen's slide is UNFINISHED:
-the pen leaves the pinch about 0.1 s after release (measured, seed 0: with FULCRUM + MOVER
-the oscillation along the pinch line grows; with two FULCRUMs it is squeezed out along palm
-z, its contact points 0.4 mm apart across the line at 5 N: a thin cylinder between two
-fingertip spheres). What bounded the can before, measured:
+STATUS: the can's spin and the pen's slide run on the hand and meet their targets (seeds
+0-3; `dexhand run controlled-pinch [--object pen]`, tests/python/test_controlled_pinch.py).
+The pen left the pinch about 0.1 s after release at the can's gains (2000 N/m, 15 N s/m):
+the damping acting on the joint rates' estimate, whose 100 Hz filter lags (not its noise:
+ideal sensors but that filter lose it too), on a 10 g object. At 500 N/m and 5 N s/m
+(PEN_STIFFNESS, PEN_DAMPING) it is held, slides at the predicted grip and is caught again.
+What bounded the can before, measured:
 - HOLD (the force distribution) with thumb + middle: the QP is infeasible on every tick, two
   hard-finger contacts on one line cannot balance a moment about it. Not used.
 - HYBRID thumb + middle: the middle can push at most 5.1 N in that posture within its
@@ -45,7 +46,11 @@ the hold, in the palm axes with the origin at the centre of mass):
   slides when the tangential load passes mu F, [3, 3]. The band of [2, 2] is the grip the
   task lowers to; it raises the grip again at the target angle.
 - The pen, ``desired='slide'``: pulled (and, the wrist turned by eq. 3.7, pulled by
-  gravity) along its axis: [3, 3] is the slide along the load.
+  gravity) along its axis: [3, 3] is the slide along the load, once half the load along
+  the axis passes mu F at the larger contact force (both contacts slide; below the smaller
+  one's, [3, 1] in a strip 0.04 N wide). Two frictionless points leave eq. 3.2 more than one
+  twist (the slide, and turns about the pinch line and the pen's axis that the load does no
+  work on); the predicted twist is the preferred translation (preferred_translation).
 
 The simulator's twisting limit (what the prediction uses, as the issue allows): Bullet's
 spinning friction is a torque limit c F_n per contact, c = s_a mu_b + s_b mu_a (m;
@@ -63,7 +68,11 @@ The wrist: the gravity strategy (eq. 3.5-3.7) for the desired twist sets the han
 pose before the grasp is made (Simulation(wrist_quaternion=...)): for the can's spin the
 centroid moves along palm -z, so the palm stays up (theta = phi = 0); for the pen's slide
 along palm -y the hand is turned 90 deg about palm x (theta = 90 deg) so that gravity
-lies along the pen's axis.
+lies along the pen's axis. run_wrist_turn turns it during the grasp instead: the can held
+at a grip that holds it with the hand turned 40 deg about the pinch line, then turned back
+toward eq. 3.7's palm up, the analysis run on the grasp measured every 10 ms (gravity turned
+in the palm frame; moving the fixed base by set_wrist_pose each tick drags the can at the
+contacts, see its doc).
 """
 
 from __future__ import annotations
@@ -76,7 +85,8 @@ import numpy as np
 
 import dexhand
 
-from .controlled_slip import _dir, _matrix_quat, _quat_matrix, code, state_targets_missed
+from .controlled_slip import (_dir, _matrix_quat, _quat_matrix, code, report_result,
+                              state_targets_missed)
 from .registry import common_summary
 from .report import ControllerCounters, controller_counters, finish_figure
 
@@ -126,6 +136,21 @@ HYBRID_DAMPING = 15.0
 #: default 300 N/m lets each fingertip sag 6 mm under half the can's weight (1.87 N); at
 #: 2000 N/m it is 0.9 mm.
 HYBRID_STIFFNESS = 2000.0
+#: The pen's gains (N/m, N s/m). At the can's 2000 N/m and 15 N s/m the 10 g pen leaves the
+#: pinch 0.1 s after release along the pinch line (seed 0), and so at 15 N s/m with 5 or 40
+#: N s/m, or without the force feedback (hybrid_force_gain 0). The driver is the phase lag
+#: of the joint-rate estimate, not its noise: with every sensor ideal (raw backward
+#: difference) it holds; with every noise, bias and hysteresis zero but the 100 Hz rate
+#: filter kept it is lost at 0.47 s; it holds there at 1000 or 500 N/m. With the default
+#: sensors, 500 N/m: lost at 15 or 25 N s/m, held at 5, 8 and 10 N s/m (seeds 0-3, 1.5 s),
+#: the pen shaking at 4, 9 and 15 mm/s on average: the damping on the filtered joint rates
+#: drives the shake. Sag under half the pen's weight at 500 N/m: 0.1 mm.
+PEN_STIFFNESS = 500.0
+PEN_DAMPING = 5.0
+#: The pen's raise lead (s; RAISE_LEAD_S for the can): raised at 0.2 m/s, the pen slid on
+#: 0.8 mm (4 ms of that speed) before the grip came back (measured, seed 0); at the can's
+#: 0.03 s it was raised 6 mm short of a 10 mm target.
+PEN_RAISE_LEAD_S = 0.004
 #: The object is pinned (held in place by the simulator) for this long while the
 #: fingers' forces build up (the actuators lag; a released can falls 26 mm onto the
 #: palm in the first 0.3 s otherwise, measured).
@@ -155,7 +180,8 @@ ONSET_SPEED_M_S = 0.01
 #: the offset of the centre of mass from the pinch line (0.75 mm) to +-0.05 mm (7 %), and
 #: the contact forces follow the grip to +-3 % over the ramp (measured, seed 0).
 ONSET_TOL_REL = 0.10
-#: The grip is raised this many seconds of the current rate before the target.
+#: The grip is raised this many seconds of the current rate before the target (the can;
+#: PinchObject.raise_lead_s).
 RAISE_LEAD_S = 0.03
 
 
@@ -168,6 +194,9 @@ class PinchObject:
     default_target: float       # deg (spin) or m (slide)
     posture: str = "thumb-index"  # the default PinchPosture
     default_hold_n: float = 8.3   # the grip before and after the slip (N)
+    stiffness_n_m: float = 2000.0   # HYBRID hybrid_stiffness (N/m): HYBRID_STIFFNESS for the can
+    damping_n_s_m: float = 15.0     # HYBRID hybrid_damping (N s/m): HYBRID_DAMPING for the can
+    raise_lead_s: float = 0.03      # the grip is raised this many s of the current rate early
 
     def desired_twist(self) -> np.ndarray:
         """The desired unit twist [v; w] at the centroid, palm frame (as placed, before the
@@ -189,7 +218,8 @@ class PinchObject:
 #: index at THUMB_INDEX's centre), held at 3 N.
 PINCH_OBJECTS = {
     "soda_can": PinchObject("soda_can", "spin", -0.0009, 0.0, 10.0, "thumb-index", 8.3),
-    "pen": PinchObject("pen", "slide", 0.0, 1.0, 0.01, "thumb-middle", 3.0),
+    "pen": PinchObject("pen", "slide", 0.0, 1.0, 0.01, "thumb-middle", 3.0,
+                       PEN_STIFFNESS, PEN_DAMPING, PEN_RAISE_LEAD_S),
 }
 #: Desired states, seed 000's contact type numbers (the two pinch fingers).
 STATES = {"spin": (2, 2), "slide": (3, 3), "hold": (1, 1)}
@@ -388,12 +418,45 @@ def predict_pinch(m: PinchGrasp, grip: float) -> PinchPrediction:
     if out == "unique":
         twist = np.asarray(mo.twist)
     elif out == "multiple":
-        twist = slip.narrow_by_finite_motion(g, types, slip.slip_motion(
-            slip.grasp_permissible_twists(g, types), m.load), 1e-12)
+        perm = slip.grasp_permissible_twists(g, types)
+        twist = slip.narrow_by_finite_motion(g, types, slip.slip_motion(perm, m.load), 1e-12)
+        if twist is None:
+            twist = preferred_translation(perm, m.load)
     if twist is not None:
         twist = m.twist_palm(twist)
         twist = twist / np.linalg.norm(twist)
     return PinchPrediction(tuple(int(c) for c in state), out, twist)
+
+
+def preferred_translation(cone, load) -> np.ndarray | None:
+    """Of the translations [v; 0] in the permissible cone ``cone`` (TwistCone, rows A t >= 0),
+    the unit v the load's force does the most work on (seed 000 eq. 3.1: the preferred twists
+    are we . t > 0; among the translations, the most preferred): f projected onto the null
+    space of the rows it would violate (an active set over at most three rows), checked
+    exactly with cone.contains. None if no translation is preferred. For the pen's [3, 3] (two
+    frictionless points, normals along +-x) it is the load without its part along the pinch
+    line: where a slide between two fingertips goes when more than one twist is left (eq.
+    3.2 'multiple', narrow_by_finite_motion leaving more than one generator)."""
+    import itertools
+
+    f = np.asarray(load[:3], dtype=float)
+    A = np.asarray(cone.rows, dtype=float)[:, :3] if cone.num_rows else np.zeros((0, 3))
+    best, best_w = None, 0.0
+    for k in range(0, min(3, len(A)) + 1):
+        for S in itertools.combinations(range(len(A)), k):
+            v = f.copy()
+            if S:
+                B = A[list(S)]
+                v = v - B.T @ np.linalg.lstsq(B @ B.T, B @ v, rcond=None)[0]
+            n = np.linalg.norm(v)
+            if n < 1e-12:
+                continue
+            v = np.where(np.abs(v / n) < 1e-12, 0.0, v / n)
+            v /= np.linalg.norm(v)
+            w = float(f @ v)
+            if w > best_w + 1e-15 and cone.contains(np.concatenate([v, np.zeros(3)])):
+                best, best_w = np.concatenate([v, np.zeros(3)]), w
+    return best
 
 
 def state_intervals(m: PinchGrasp, lo: float, hi: float) -> list[tuple[float, float, tuple]]:
@@ -491,7 +554,7 @@ class _PinchDriver:
             s = min(1.0, (t - self.lower_start) / self.lower_s)
             if self.t_raise is None and self.target:
                 done, rate = self.progress(tr)
-                if done + RAISE_LEAD_S * rate >= self.target:
+                if done + self.obj.raise_lead_s * rate >= self.target:
                     self.t_raise = t
             self.grip = (self.hold if self.t_raise is not None or self.slip is None
                          else self.hold + s * (self.slip - self.hold))
@@ -682,6 +745,27 @@ def simulated_pinch_state(a: dict, i0: int, i1: int, axis,
     return tuple(out), np.array(drift), spin
 
 
+def pinch_controller(sim, po: PinchObject, pp: PinchPosture, q):
+    """(mu, c, the HYBRID GraspController with the free fingers FREE, the pinch fingers'
+    tangential targets): the task's set-up for ``po`` in posture ``pp`` placed at ``q``."""
+    mu, c = simulator_friction(sim, pp.fingers)
+    cfg = dexhand.ControllerConfig()
+    cfg.object = po.name
+    cfg.gravity = sim.gravity_palm
+    cfg.hybrid_stiffness = po.stiffness_n_m
+    cfg.hybrid_damping = po.damping_n_s_m
+    ctrl = dexhand.GraspController(sim.hand, cfg)
+    ctrl.set_mode(dexhand.Mode.HYBRID)
+    for f in pp.free:
+        ctrl.set_finger_task(f, dexhand.FingerRole.FREE)
+    # The tangential targets lifted by the sag under half the weight, (m g / 2) / K against
+    # gravity: the pinned object is then already carried when released (a target at the
+    # placed tip let it drop 5 mm onto the free fingers, measured).
+    lift = -0.5 * sim.object_mass * np.asarray(sim.gravity_palm, dtype=float) / po.stiffness_n_m
+    tips = {f: sim.hand.fingertip_pose(f, q)[:3, 3] + lift for f in pp.fingers}
+    return mu, c, ctrl, tips
+
+
 class PinchLost(RuntimeError):
     """The object left the pinch before the grip was lowered: no slip to compare."""
 
@@ -744,21 +828,7 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
     sim = Simulation(object=object, seed=seed, object_position=pos, object_quaternion=quat,
                      q0=q, wrist_quaternion=tuple(wrist), table="below", hand=hand)
     try:
-        mu, c = simulator_friction(sim, pp.fingers)
-        cfg = dexhand.ControllerConfig()
-        cfg.object = object
-        cfg.gravity = sim.gravity_palm
-        cfg.hybrid_stiffness = HYBRID_STIFFNESS
-        cfg.hybrid_damping = HYBRID_DAMPING
-        ctrl = dexhand.GraspController(sim.hand, cfg)
-        ctrl.set_mode(dexhand.Mode.HYBRID)
-        for f in pp.free:
-            ctrl.set_finger_task(f, dexhand.FingerRole.FREE)
-        # The tangential targets lifted by the sag under half the weight, (m g / 2) / K
-        # against gravity: the pinned object is then already carried when released (a
-        # target at the placed tip let it drop 5 mm onto the free fingers, measured).
-        lift = -0.5 * sim.object_mass * np.asarray(sim.gravity_palm, dtype=float) / HYBRID_STIFFNESS
-        tips = {f: hand.fingertip_pose(f, q)[:3, 3] + lift for f in pp.fingers}
+        mu, c, ctrl, tips = pinch_controller(sim, po, pp, q)
         pull_palm = pull * td[:3] / max(np.linalg.norm(td[:3]), 1e-12) if pull else np.zeros(3)
         if pull:
             sim.add_disturbance(Ramp(force=tuple(pull_palm), start=pull_start, duration=ramp,
@@ -908,6 +978,180 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
     return r
 
 
+# --- The wrist turned during the grasp (seed 000 eq. 3.5-3.7) -------------------------
+
+#: How often (s) the wrist-turn run measures the grasp and predicts its state.
+WRIST_PREDICT_EVERY_S = 0.01
+
+
+@dataclasses.dataclass
+class WristTurnResult:
+    """The can held at a fixed grip while the hand turns about the pinch line from
+    ``start_deg`` toward eq. 3.7's orientation for the spin (palm up, theta = 0): the weight's
+    moment about the line grows as cos(theta) and the can starts to spin where the analysis,
+    on the grasp measured at that tick and that tick's gravity, first predicts [2, 2]."""
+
+    seed: int
+    how: str                       # 'gravity' (set_gravity_in_palm) or 'pose' (set_wrist_pose)
+    grip_n: float
+    start_deg: float
+    turn_s: float
+    predicted_onset_deg: float     # the first angle with [2, 2] predicted (nan: never)
+    closed_form_onset_deg: float   # arccos(2 c F_max / M(0)), from the grasp at the turn's start
+    onset_deg: float               # where the spin rate passes ONSET_RATE_RAD_S for good
+    onset_lag_deg: float           # the detection's lag (closed form, wrist_onset_lag_deg)
+    spin_sense_agrees: bool        # the spin's sense about the line is the predicted twist's
+    max_contacts: int              # the most contact points of one pinch finger (1: tips only)
+    predictions: list              # (t, theta deg, state code) every WRIST_PREDICT_EVERY_S
+    recording: object = dataclasses.field(repr=False, default=None)
+
+
+def wrist_onset_lag_deg(threshold: float, inertia: float, moment0: float, onset_rad: float,
+                        turn_rate: float) -> float:
+    """How far (deg) the hand has turned past the onset when the spin rate reaches
+    ``threshold``: past it the weight's moment M0 cos(theta) exceeds the twisting limits by
+    M0 sin(theta_on) turn_rate t, so the rate is that times t^2 / (2 I) (as onset_lag, with
+    the moment growing instead of the limit falling). Creep is left out: it only shortens it."""
+    k = moment0 * math.sin(onset_rad) * turn_rate
+    if k <= 0:
+        return 0.0
+    return math.degrees(turn_rate * math.sqrt(2.0 * inertia * threshold / k))
+
+
+def run_wrist_turn(grip: float = 4.8, start_deg: float = 40.0, turn_s: float = 1.5,
+                   seed: int = 0, how: str = "gravity",
+                   target_deg: float = 10.0) -> WristTurnResult:
+    """The soda can in the thumb-index pinch, the hand turned by ``start_deg`` about palm x
+    (the pinch line) before the grasp is made; held at 8.3 N, lowered to ``grip`` over
+    0.3 s, then the hand turned back to palm up over ``turn_s`` at a constant rate; the grip
+    goes back to 8.3 N once the can has spun ``target_deg``.
+
+    ``how='gravity'`` turns gravity in the palm frame (Simulation.set_gravity_in_palm), the
+    same in the palm frame as turning the hand, up to the fictitious forces (centripetal
+    w^2 r = 0.013 m/s^2 here); ``how='pose'`` moves the hand's base pose
+    (Simulation.set_wrist_pose, about the line through the can's centre). The base is fixed
+    in pybullet: a pose set each tick teleports it without velocity, so the fingertips drag
+    the can back at the turn rate at the contacts. Measured (seed 0, the defaults): the can
+    shakes at up to 0.28 rad/s during the turn, a second index link touches it at 16 deg, and
+    it spins the other way (-0.35 to -0.55 rad/s) while the analysis predicts it held."""
+    from dexhand.sim import Simulation
+
+    from .controlled_slip import _check
+
+    _check(grip=grip, turn_s=turn_s)
+    if not turn_s > 0:
+        raise ValueError(f"run_wrist_turn: turn_s must be > 0, got {turn_s}")
+    if how not in ("gravity", "pose"):
+        raise ValueError(f"run_wrist_turn: how must be 'gravity' or 'pose', got {how!r}")
+    if not (0.0 < start_deg <= 90.0):
+        raise ValueError(f"run_wrist_turn: start_deg must be in (0, 90], got {start_deg}")
+    po, pp = PINCH_OBJECTS["soda_can"], THUMB_INDEX
+    hold = po.default_hold_n
+    if not (0.3 <= grip <= hold):
+        raise ValueError(f"run_wrist_turn: grip must be in [0.3, {hold}] N, got {grip}")
+    th0 = math.radians(start_deg)
+
+    def rot(a):
+        c_, s_ = math.cos(a), math.sin(a)
+        return np.array([[1.0, 0, 0], [0, c_, -s_], [0, s_, c_]])
+
+    hand = dexhand.utah_mit_hand()
+    om = dexhand.ObjectModel.bundled("soda_can")
+    q, pos, quat = pinch_placement(hand, om, po.offset_m, seed, pp)
+    R0 = rot(th0)
+    sim = Simulation(object="soda_can", seed=seed, object_position=pos, object_quaternion=quat,
+                     q0=q, wrist_quaternion=tuple(_matrix_quat(R0)), table="below", hand=hand)
+    lower_start, lower_s, turn_start = 0.9, 0.3, 1.2
+    preds = []
+    try:
+        mu, c, ctrl, tips = pinch_controller(sim, po, pp, q)
+        sim.pin_object()
+        drv = _PinchDriver(sim, po, ctrl, tips, hold, None, "hold", 0.0, 1e9, 1.0, np.zeros(3),
+                           mu, c, pp)
+        every = int(round(WRIST_PREDICT_EVERY_S / sim.dt))
+        state = {"m0": None, "R_turn": None, "t_raise": None}
+
+        class _Turn:
+            def step(self, hs, ob, t):
+                if t >= lower_start:
+                    drv.grip = hold + min(1.0, (t - lower_start) / lower_s) * (grip - hold)
+                if state["t_raise"] is not None:
+                    drv.grip = hold
+                if t >= turn_start:
+                    tr = sim.truth()
+                    if state["R_turn"] is None:
+                        state["R_turn"] = _quat_matrix(tr["object_quaternion"])
+                    # Caught again at target_deg of spin (less RAISE_LEAD_S of its rate), as the
+                    # task does: a can spinning on swings its ends into the hand.
+                    ang = abs(math.degrees(rotation_about(
+                        state["R_turn"], _quat_matrix(tr["object_quaternion"]), drv.line)))
+                    w = abs(float(np.asarray(tr["object_angular_velocity"]) @ drv.line))
+                    if (state["t_raise"] is None
+                            and ang + RAISE_LEAD_S * math.degrees(w) >= target_deg):
+                        state["t_raise"] = t
+                    th = th0 * max(0.0, 1.0 - (t - turn_start) / turn_s)
+                    R = rot(th)
+                    if how == "gravity":
+                        sim.set_gravity_in_palm(R.T @ np.array([0.0, 0.0, -9.81]))
+                    else:
+                        sim.set_wrist_pose((R0 - R) @ pos, tuple(_matrix_quat(R)))
+                    if sim.tick % every == 0:
+                        try:
+                            m = measure_pinch(tr, drv.grip, mu, c, sim.object_mass,
+                                              sim.gravity_palm, np.zeros(3), pp.fingers)
+                        except RuntimeError:
+                            preds.append((t, math.degrees(th), 44, None))
+                        else:
+                            state["m0"] = state["m0"] or m
+                            pr = predict_pinch(m, drv.grip)
+                            preds.append((t, math.degrees(th), code(pr.state), pr.twist))
+                return drv.step(hs, ob, t)
+
+        rec = sim.run(_Turn(), duration=turn_start + turn_s + 0.2)
+    finally:
+        sim.close()
+    a = rec.arrays
+    t = a["t"]
+    m0 = state["m0"]
+    if m0 is None:
+        raise PinchLost("run_wrist_turn: the can left the pinch before the turn")
+    line = m0.line
+    th_of = lambda tt: start_deg * max(0.0, 1.0 - (tt - turn_start) / turn_s)  # noqa: E731
+    spin22 = [x for x in preds if x[2] == 22]
+    pred_deg = spin22[0][1] if spin22 else math.nan
+    # The weight's moment about the line at palm up, from the grasp at the turn's start (its
+    # gravity turned back to theta = 0), and the limit 2 c F at the larger force.
+    M0 = abs(float(np.cross(m0.com - 0.5 * (m0.points[0] + m0.points[1]),
+                            m0.frame.T @ (sim.object_mass * np.array([0.0, 0.0, -9.81])))
+                   @ np.array([1.0, 0.0, 0.0])))
+    lim = 2.0 * c * float(np.max(m0.forces(grip)))
+    cf_deg = math.degrees(math.acos(lim / M0)) if lim < M0 else math.nan
+    i0 = int(np.searchsorted(t, turn_start))
+    i1 = int(np.searchsorted(t, state["t_raise"])) if state["t_raise"] is not None else len(t) - 1
+    rate = np.asarray(a["object_angular_velocity_true"])[i0:i1 + 1] @ line
+    sense = float(np.sign(spin22[0][3][3:] @ line)) if spin22 and spin22[0][3] is not None else 1.0
+    fast = np.abs(rate) > ONSET_RATE_RAD_S
+    slow = np.nonzero(~fast)[0]
+    k_on = (int(slow[-1]) + 1 if slow.size else 0) if fast[-1] else None
+    onset_deg = th_of(t[i0 + k_on]) if k_on is not None and k_on < rate.size else math.nan
+    agrees = bool(k_on is not None and k_on < rate.size and np.sign(rate[k_on]) == sense)
+    Rb = _quat_matrix(a["object_quaternion_true"][i0])
+    inertia = float(line @ Rb @ np.asarray(om.inertia) @ Rb.T @ line)
+    lag = (wrist_onset_lag_deg(ONSET_RATE_RAD_S, inertia, M0, math.radians(pred_deg),
+                               math.radians(start_deg) / turn_s)
+           if math.isfinite(pred_deg) else math.nan)
+    fidx = [hand.finger_index(f) for f in pp.fingers]
+    return WristTurnResult(seed=seed, how=how, grip_n=float(grip), start_deg=float(start_deg),
+                           turn_s=float(turn_s), predicted_onset_deg=float(pred_deg),
+                           closed_form_onset_deg=float(cf_deg), onset_deg=float(onset_deg),
+                           onset_lag_deg=float(lag), spin_sense_agrees=agrees,
+                           max_contacts=int(np.max(
+                               np.asarray(a["contact_count"])[i0:i1 + 1, fidx])),
+                           predictions=[(float(x[0]), float(x[1]), int(x[2])) for x in preds],
+                           recording=rec)
+
+
+
 def pinch_summary(r: PinchResult) -> dict:
     """The JSON summary (registry COMMON_KEYS plus the task's numbers, flat values)."""
     from .controlled_slip import TWIST_KEYS
@@ -992,8 +1236,8 @@ def plot_pinch(r: PinchResult, path: Path) -> Path:
 def add_arguments(p) -> None:
     p.add_argument("--object", choices=tuple(PINCH_OBJECTS), default="soda_can",
                    help="soda_can: spins about the pinch line between thumb and index under "
-                        "gravity, [2, 2]; pen: slides along its axis, [3, 3], the wrist turned "
-                        "by eq. 3.7 (UNFINISHED: it leaves the pinch at release, see the module doc)")
+                        "gravity, [2, 2]; pen: slides along its axis between thumb and middle, "
+                        "[3, 3], the wrist turned by eq. 3.7")
     p.add_argument("--desired", choices=("spin", "slide", "hold"), default=None,
                    help="the object's own slip (default) or hold")
     p.add_argument("--posture", choices=tuple(POSTURES), default=None,
@@ -1019,7 +1263,6 @@ def cli_main(argv: list[str]) -> int:
     """``dexhand run controlled-pinch ...``: 0 when every target is met, 1 (MISSED lines)
     when not, 2 on a bad option."""
     import argparse
-    import json
     import sys
 
     p = argparse.ArgumentParser(prog="dexhand run controlled-pinch",
@@ -1045,11 +1288,4 @@ def cli_main(argv: list[str]) -> int:
     except (RuntimeError, ValueError, FileNotFoundError) as e:
         print(f"dexhand run controlled-pinch: error: {e}", file=sys.stderr)
         return 2
-    print("\n".join(r.lines()))
-    if args.plot:
-        print(f"  plot: {args.plot}")
-    if args.json:
-        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.json).write_text(json.dumps(pinch_summary(r), indent=2) + "\n")
-        print(f"  summary: {args.json}")
-    return 0 if r.ok else 1
+    return report_result(r, args, pinch_summary)
