@@ -83,6 +83,37 @@ def resolve_object_urdf(obj: str | os.PathLike) -> Path:
                      f"or a path to a .urdf file")
 
 
+#: Bullet's own rule for a box's margin (btConvexInternalShape::setSafeMargin): at most this
+#: share of the smallest half extent.
+SAFE_MARGIN_SHARE = 0.1
+
+
+def thin_box_margin(client: int, body: int) -> float | None:
+    """Give a box thinner than twice its collision margin Bullet's safe margin
+    (SAFE_MARGIN_SHARE x its smallest half extent); returns the new margin (m), or None
+    when the body's base is not such a box (nothing changed).
+
+    Why (issue 14, the card): pybullet's URDF importer sets every shape's margin to 1 mm;
+    btBoxShape keeps its outer size by shrinking its core box by the margin, so a box
+    with a half extent under 1 mm gets a negative core. For the card (0.76 mm thick, half
+    0.38 mm) Bullet's sphere-box contact then finds one face at its place and the other
+    0.62 mm outside it with a normal skewed by up to 0.024 rad (measured with
+    getClosestPoints; test_sim_world checks it): the thumb, on that face, held the card
+    with its tip 0.6 mm clear of the surface, and the card tilted 1.8 deg between the
+    fingers. A box 2 mm thick or more (every other bundled object) keeps Bullet's 1 mm.
+    """
+    shapes = p.getCollisionShapeData(body, -1, physicsClientId=client)
+    if len(shapes) != 1 or shapes[0][2] != p.GEOM_BOX:
+        return None
+    half = 0.5 * min(float(v) for v in shapes[0][3])
+    margin = float(p.getDynamicsInfo(body, -1, physicsClientId=client)[11])
+    if half >= margin:
+        return None
+    new = SAFE_MARGIN_SHARE * half
+    p.changeDynamics(body, -1, collisionMargin=new, physicsClientId=client)
+    return new
+
+
 def load_urdf(client: int, path: Path, what: str, *, source: Path | None = None, **kwargs) -> int:
     """pybullet.loadURDF with an error that names the file (pybullet's says only
     'Cannot load URDF file.'); `source`: the file `path` was derived from, for the error."""
@@ -326,6 +357,7 @@ class World:
         body = load_urdf(self.client, path, "object", basePosition=pos.tolist(),
                          baseOrientation=orn.tolist(), flags=p.URDF_USE_INERTIA_FROM_FILE)
         p.changeDynamics(body, -1, linearDamping=0.0, angularDamping=0.0, physicsClientId=self.client)
+        thin_box_margin(self.client, body)
         p.setCollisionFilterGroupMask(body, -1, _OBJECT, _HAND | _OBJECT | _ENVIRONMENT,
                                       physicsClientId=self.client)
         self.objects[body] = str(obj)
