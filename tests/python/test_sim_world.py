@@ -282,3 +282,51 @@ def test_the_link_summary_of_any_two_bodies_is_pybullets_points_merged(tmp_path)
         ab = body_contacts(w, a, b)
         assert [c.link for c in ab] == ["base"] and ab[0].normal_force > 0.5  # pushed with 1 N
         assert ab[0].normal[1] > 0.99  # into b, along +y
+
+
+def _face_seen_by_a_sphere(world, body, side, gap=5e-4, radius=0.011):
+    """(distance, point z in the box frame, normal) pybullet reports between ``body`` (a
+    box at the origin, unturned) and a sphere `gap` off its face on ``side`` (+1/-1 in z)."""
+    c = world.client
+    half = 0.5 * min(p.getCollisionShapeData(body, -1, physicsClientId=c)[0][3])
+    pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=c)
+    shape = p.createCollisionShape(p.GEOM_SPHERE, radius=radius, physicsClientId=c)
+    s = p.createMultiBody(0.0, shape, -1, [pos[0] + 0.003, pos[1] + 0.002,
+                                           pos[2] + side * (half + radius + gap)],
+                          physicsClientId=c)
+    cp = p.getClosestPoints(body, s, 0.01, physicsClientId=c)
+    p.removeBody(s, physicsClientId=c)
+    assert len(cp) == 1
+    return cp[0][8], cp[0][5][2] - pos[2], np.asarray(cp[0][7]), half
+
+
+@pytest.mark.parametrize("name", ["card", "block"])
+def test_a_thin_box_has_both_faces_where_its_urdf_puts_them(hand, name):
+    # Issue 14, the card: pybullet's URDF importer gives every shape a 1 mm margin and
+    # btBoxShape shrinks its core by it, so a box under 2 mm thick (the card: 0.76 mm) had
+    # a negative core; a sphere on one face then saw it 0.62 mm outside the box with a
+    # skewed normal (before World.add_object's thin_box_margin: distance -0.05 mm instead
+    # of 0.5, point at -0.93 mm instead of -0.38, normal off by 0.024). Expected: the
+    # URDF's geometry, closed form (the face at +-half, the distance the gap, the normal
+    # the face's), on both faces, from pybullet's own getClosestPoints.
+    from dexhand.sim.world import SAFE_MARGIN_SHARE
+
+    with World(hand) as w:
+        body = w.add_object(name, [0.2, 0.0, 0.3])
+        pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=w.client)
+        # lay the object's thinnest axis along world z, at a known place
+        half_extents = np.asarray(p.getCollisionShapeData(body, -1, physicsClientId=w.client)[0][3]) / 2
+        thin = int(np.argmin(half_extents))
+        rot = {0: [0.0, np.sqrt(0.5), 0.0, np.sqrt(0.5)], 1: [np.sqrt(0.5), 0.0, 0.0, np.sqrt(0.5)],
+               2: [0.0, 0.0, 0.0, 1.0]}[thin]
+        w.reset_body(body, [1.0, 1.0, 1.0], rot)
+        margin = p.getDynamicsInfo(body, -1, physicsClientId=w.client)[11]
+        for side in (+1, -1):
+            dist, z, n, half = _face_seen_by_a_sphere(w, body, side)
+            assert dist == pytest.approx(5e-4, abs=1e-6), (name, side)
+            assert z == pytest.approx(side * half, abs=1e-6), (name, side)
+            np.testing.assert_allclose(n, [0.0, 0.0, -side], atol=1e-6)
+    if name == "card":
+        assert margin == pytest.approx(SAFE_MARGIN_SHARE * 0.00038, rel=1e-6)
+    else:
+        assert margin == pytest.approx(0.001)  # pybullet's own, unchanged for a thick box
