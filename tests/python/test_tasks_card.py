@@ -118,3 +118,28 @@ def test_the_contact_filter_is_a_first_order_low_pass_on_the_object(card_hold):
             worst = max(worst, float(np.abs(a["status_contact_point"][k, f] - expect).max()))
     assert filtered_ticks > 0.9 * 3 * n
     assert worst < 1e-9
+
+
+#: Measured at seed 0 with this issue's fixes (`dexhand run pinch --object card --steps
+#: 0.01,0.02,0.03,0.02,0.01,0`): held, but the levels reached are 12.4, 23.9, 33.0, 24.5,
+#: 11.0, 2.1 mm and the tilt 21.3 deg; the distribution fails on 4792 of ~10500 MANIPULATE
+#: ticks, the allocator saturates a tendon on 2059 ticks and the slip reflex holds the grip
+#: at its 10 N cap (56 firings). The hold alone has no failure: the computed-torque demand
+#: of the moving card (and the grip the reflex raises with it) is what leaves the cones.
+PINCH_BOUND = ("held, levels 12.4/23.9/33.0/24.5/11.0/2.1 mm (5 of 6 outside 1 mm), tilt "
+               "21.3 deg; 4792 QP failures, 2059 tendon-saturated ticks, grip at its 10 N cap")
+
+
+@pytest.mark.xfail(strict=True, reason=PINCH_BOUND)
+def test_the_card_is_pinched_in_steps():
+    # Issue 14's targets: every level within 1 mm (pinch.STEP_TOLERANCE_M), tilt under 3 deg.
+    from dexhand.tasks import run_pinch
+    from dexhand.tasks.pinch import STEP_TOLERANCE_M
+
+    levels = (0.01, 0.02, 0.03, 0.02, 0.01, 0.0)
+    r = run_pinch(object="card", steps=levels, seed=0)
+    assert r.held, r.lines()
+    assert STEP_TOLERANCE_M == 0.001
+    reached = np.asarray(r.reached_levels_m)
+    assert np.all(np.abs(reached - np.asarray(levels)) <= STEP_TOLERANCE_M), reached
+    assert r.max_rotation_deg < 3.0, r.max_rotation_deg

@@ -169,9 +169,9 @@ GOAL_XFAIL = {
     "cassette": ("held, legs +29.6 / -27.4 deg every cycle, off-axis 0.97 deg (met), but RMS "
                  "1.34 deg and the rolling contact estimate 18.4 deg off: slip at the "
                  "turnarounds adds up over the 3 cycles"),
-    "card": ("dropped 0.1 s into the roles (SAFE from 0.63 s, 494 QP failures; at the other "
-             "tasks' placement in HOLD at 0.19 s with no feasible forces): the card's hold "
-             "(contacts on one line, closing.md issue 14) is not met"),
+    "card": ("dropped in the first leg (at its end +0.3 of +30 deg; SAFE on 8592 ticks, a "
+             "tendon saturated on 10905): the card's hold is now a distributed grasp "
+             "(test_tasks_card.py, 0 QP failures) but the roles turn it out of the grasp"),
 }
 
 
