@@ -124,8 +124,14 @@ def test_the_contact_filter_is_a_first_order_low_pass_on_the_object(card_hold):
 #: 0.01,0.02,0.03,0.02,0.01,0`): held, but the levels reached are 12.4, 23.9, 33.0, 24.5,
 #: 11.0, 2.1 mm and the tilt 21.3 deg; the distribution fails on 4792 of ~10500 MANIPULATE
 #: ticks, the allocator saturates a tendon on 2059 ticks and the slip reflex holds the grip
-#: at its 10 N cap (56 firings). The hold alone has no failure: the computed-torque demand
-#: of the moving card (and the grip the reflex raises with it) is what leaves the cones.
+#: at its 10 N cap (56 firings). What bounds it, traced from the recording: the hold has no
+#: failure, but as the fingers carry the card toward the palm (across the index-middle
+#: line) the card tilts about that line (2.2 deg at 8.6 mm, 7.6 deg at 33 mm) and the
+#: thumb's true contact (pybullet's points) drifts 0.19 -> 0.27-0.33 mm off the line,
+#: past mu t = 0.23 mm: from then on no forces in the mu = 0.3 cones balance the squeeze's
+#: moment, and a higher grip does not change that ratio. In the last levels the card also
+#: turns about the thumb's normal (to 21 deg). Not fixed here: it needs the tilt about the
+#: line controlled (the thumb kept on the line while the card moves).
 PINCH_BOUND = ("held, levels 12.4/23.9/33.0/24.5/11.0/2.1 mm (5 of 6 outside 1 mm), tilt "
                "21.3 deg; 4792 QP failures, 2059 tendon-saturated ticks, grip at its 10 N cap")
 
