@@ -42,10 +42,11 @@ def test_only_a_thin_object_gets_the_contact_filter():
 
 
 def test_a_bad_contact_filter_time_is_refused_by_name():
+    # the parameter table's range, [0, 1] s (controller_parameters.cpp), checked on set
     cfg = dexhand.ControllerConfig()
-    cfg.contact_filter_time = -0.01
-    with pytest.raises(ValueError, match="contact_filter_time"):
-        dexhand.GraspController(dexhand.utah_mit_hand(), cfg)
+    for bad in (-0.01, 2.0, float("nan")):
+        with pytest.raises(ValueError, match="contact_filter_time"):
+            cfg.contact_filter_time = bad
 
 
 @pytest.fixture(scope="module")

@@ -261,7 +261,6 @@ void GraspController::filter_contact_points() noexcept {
       kept = on_object;
       data_.contact_filter_mask |= bit;
     }
-    ctx.contact[f].point = pose * kept;
   }
 }
 
@@ -293,7 +292,16 @@ std::uint32_t GraspController::grasp_law(bool manipulate, double& qp_us) noexcep
   const bool rows = config_.tendon_rows != 0;
   data_.bias_mask = 0;
   if (rows) fill_tendon_rows(active, object);
-  const BankSolve r = bank_.distribute(active, ctx.contact, ctx.object_pose, ctx.grip,
+  // The distribution's grasp geometry: with config.contact_filter_time the low-passed
+  // points (filter_contact_points); the laws keep this tick's (a lagged point in the
+  // fingertip stiffness loop made the card's hold worse: 730-1413 QP failures at seeds 1-3).
+  std::array<FingertipContact, kNumFingers> geometry = ctx.contact;
+  for (int f = 0; f < kNumFingers; ++f) {
+    if (data_.contact_filter_mask & (1u << f)) {
+      geometry[f].point = ctx.object_pose * data_.contact_point_object[f];
+    }
+  }
+  const BankSolve r = bank_.distribute(active, geometry, ctx.object_pose, ctx.grip,
                                        object.wrench, out.force_command,
                                        rows ? &data_.tendon_rows : nullptr);
   qp_us = r.call_time_us;
