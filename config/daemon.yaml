@@ -90,8 +90,6 @@ controller:
   max_object_acceleration: 20.0
   # wall-clock bound on one force-distribution solve (0 = none); [0, 10000] us
   qp_time_limit_us: 200.0
-  # time constant of a low-pass on each contact point in the object frame (0 = off; thin objects, issue 14); [0, 1] s
-  contact_filter_time: 0.0
   # the force distribution keeps every grasp finger's tendons within their limits (rows of the QP): 1 hard (solved again without them when infeasible), 2 soft (one solve, exceeded least when they cannot all be met; unfinished), 0 off; an integer in [0, 2]
   tendon_rows: 1
   # tension kept free below T_max by the tendon-aware distribution; [0, 45] N

@@ -643,11 +643,6 @@ class ControllerConfig(metaclass=_pybind11_type):
     @qp_time_limit_us.setter
     def qp_time_limit_us(self, value: float) -> None: ...
     @property
-    def contact_filter_time(self) -> float:
-        """time constant of a low-pass on each contact point in the object frame (0 = off; thin objects, issue 14) ([0, 1] s)"""
-    @contact_filter_time.setter
-    def contact_filter_time(self, value: float) -> None: ...
-    @property
     def tendon_rows(self) -> int:
         """the force distribution keeps every grasp finger's tendons within their limits (rows of the QP): 1 hard (solved again without them when infeasible), 2 soft (one solve, exceeded least when they cannot all be met; unfinished), 0 off (an integer in [0, 2])"""
     @tendon_rows.setter

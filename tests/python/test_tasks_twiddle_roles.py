@@ -169,9 +169,12 @@ GOAL_XFAIL = {
     "cassette": ("held, legs +29.6 / -27.4 deg every cycle, off-axis 0.97 deg (met), but RMS "
                  "1.34 deg and the rolling contact estimate 18.4 deg off: slip at the "
                  "turnarounds adds up over the 3 cycles"),
-    "card": ("dropped in the first leg (at its end +0.3 of +30 deg; SAFE on 8592 ticks, a "
-             "tendon saturated on 10905): the card's hold is now a distributed grasp "
-             "(test_tasks_card.py, 0 QP failures) but the roles turn it out of the grasp"),
+    "card": ("dropped in the first leg (SAFE on 8543 ticks once it fell): since the thin-box "
+             "margin (sim/world.py) the hold is held, but the card snaps out about the "
+             "index-middle line a few tenths of a second into the roles (traced with a contact "
+             "filter since removed: at "
+             "+1.1 deg the thumb's true contact went from 0.03 to 0.51 mm off the line in "
+             "25 ms, then thumb and middle lost contact)"),
 }
 
 

@@ -115,7 +115,6 @@ const std::vector<ConfigParameter>& controller_parameters() {
       C_(max_internal_correction, T::kDouble, 0.0, 100.0, "N", "bound on |K_s integral e_h|"),
       O_(max_object_acceleration, T::kDouble, 0.0, 1e3, "m/s^2", "bound on the commanded object acceleration (and rad/s^2)"),
       C_(qp_time_limit_us, T::kDouble, 0.0, 1e4, "us", "wall-clock bound on one force-distribution solve (0 = none)"),
-      C_(contact_filter_time, T::kDouble, 0.0, 1.0, "s", "time constant of a low-pass on each contact point in the object frame (0 = off; thin objects, issue 14)"),
       C_(tendon_rows, T::kInt, 0.0, 2.0, "1", "the force distribution keeps every grasp finger's tendons within their limits (rows of the QP): 1 hard (solved again without them when infeasible), 2 soft (one solve, exceeded least when they cannot all be met; unfinished), 0 off"),
       C_(tendon_margin, T::kDouble, 0.0, 45.0, "N", "tension kept free below T_max by the tendon-aware distribution"),
       C_(posture_kp, T::kDouble, 0.0, 100.0, "N m/rad", "null-space posture stiffness toward the posture captured at the mode change"),

@@ -107,7 +107,6 @@ void GraspController::reset() noexcept {
   estimator_.reset();
   if (link_estimator_) link_estimator_->reset();
   tracker_.reset();
-  data_.contact_filter_mask = 0;
   slip_.reset(data_.grip_nominal);
 }
 
@@ -231,36 +230,10 @@ void GraspController::measure(const HandState& s, const ObjectState& o, double t
   }
   // Seed 001 eq. 2 on any link: the external torque R T - (g + C qd) at this tick's q.
   if (link_estimator_) link_estimator_->update(ctx.q, s.tension, d.gravity + d.coriolis);
-  filter_contact_points();
   tracker_.update(ctx.contact, ctx.force);
   for (int f = 0; f < kNumFingers; ++f) {
     ctx.in_contact[f] = tracker_.in_contact(f);
     ctx.normal_force[f] = tracker_.normal_force(f);
-  }
-}
-
-void GraspController::filter_contact_points() noexcept {
-  const double tau = config_.contact_filter_time;
-  if (!(tau > 0.0)) return;
-  TickContext& ctx = data_.tick;
-  const Eigen::Isometry3d& pose = ctx.object_pose;
-  const double a = config_.dt / (tau + config_.dt);  // backward-Euler first-order low-pass
-  for (int f = 0; f < kNumFingers; ++f) {
-    const unsigned bit = 1u << f;
-    if (!ctx.in_contact[f]) {  // the tracker's decision of the last tick
-      data_.contact_filter_mask &= ~bit;
-      continue;
-    }
-    // Where the point lies on the object: it moves there only as the tip rolls or slides,
-    // so the filter lags neither the object's motion nor the hand's.
-    const Eigen::Vector3d on_object = pose.inverse() * ctx.contact[f].point;
-    Eigen::Vector3d& kept = data_.contact_point_object[f];
-    if (data_.contact_filter_mask & bit) {
-      kept += a * (on_object - kept);
-    } else {
-      kept = on_object;
-      data_.contact_filter_mask |= bit;
-    }
   }
 }
 
@@ -292,16 +265,7 @@ std::uint32_t GraspController::grasp_law(bool manipulate, double& qp_us) noexcep
   const bool rows = config_.tendon_rows != 0;
   data_.bias_mask = 0;
   if (rows) fill_tendon_rows(active, object);
-  // The distribution's grasp geometry: with config.contact_filter_time the low-passed
-  // points (filter_contact_points); the laws keep this tick's (a lagged point in the
-  // fingertip stiffness loop made the card's hold worse: 730-1413 QP failures at seeds 1-3).
-  std::array<FingertipContact, kNumFingers> geometry = ctx.contact;
-  for (int f = 0; f < kNumFingers; ++f) {
-    if (data_.contact_filter_mask & (1u << f)) {
-      geometry[f].point = ctx.object_pose * data_.contact_point_object[f];
-    }
-  }
-  const BankSolve r = bank_.distribute(active, geometry, ctx.object_pose, ctx.grip,
+  const BankSolve r = bank_.distribute(active, ctx.contact, ctx.object_pose, ctx.grip,
                                        object.wrench, out.force_command,
                                        rows ? &data_.tendon_rows : nullptr);
   qp_us = r.call_time_us;

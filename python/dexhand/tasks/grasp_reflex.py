@@ -44,7 +44,7 @@ from dexhand.sim.placer import PLACER_WEIGHTS, Placer
 from .grasp_task import GraspTask, Phase
 from .registry import PLANT_PARAMS, TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
-                     lock_step_config, set_task_object, task_simulation)
+                     lock_step_config, task_simulation)
 
 #: m: the object is held if it ends within this of where the placer let it go (the hold
 #: task's 10 mm, hold.py).
@@ -226,7 +226,8 @@ def run_grasp(object: str = "block", thumb_opening: float | None = None,
             if not (np.isfinite(threshold) and threshold > 0):
                 raise ValueError(f"run_grasp: threshold must be a number of N > 0, got {threshold!r}")
             cfg.close_threshold = float(threshold)
-        set_task_object(cfg, object, sim.gravity_palm)
+        cfg.object = object
+        cfg.gravity = sim.gravity_palm
         ctrl = dexhand.GraspController(sim.hand, cfg)
         from .host import current_host
 

@@ -30,7 +30,7 @@ import dexhand
 from .host import TaskTrajectory
 from .registry import PLANT_PARAMS, TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
-                     lock_step_config, set_task_object, task_simulation)
+                     lock_step_config, task_simulation)
 from .manipulate import (HOLD_BEFORE_MANIPULATE, ObjectTrajectoryTask, manipulation_config,
                          quat_to_matrix, rotation_vector, run_trajectory_task)
 
@@ -132,7 +132,8 @@ def run_pinch(object: str = "block", depth: float = 0.01, period: float = 2.0, c
     direction = direction / np.linalg.norm(direction)
     sim = task_simulation(object, seed, mass, tension_noise, size)
     cfg = config or lock_step_config(manipulation_config())
-    set_task_object(cfg, object, sim.gravity_palm)
+    cfg.object = object
+    cfg.gravity = sim.gravity_palm
     ctrl = dexhand.GraspController(sim.hand, cfg)
 
     levels = tuple(float(x) for x in steps) if steps is not None else ()

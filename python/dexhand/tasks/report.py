@@ -121,7 +121,8 @@ def run_grasp_hold(sim, cfg, object: str, disturbances, duration: float,
 
     from .host import current_host
 
-    set_task_object(cfg, object, sim.gravity_palm)
+    cfg.object = object
+    cfg.gravity = sim.gravity_palm
     ctrl = dexhand.GraspController(sim.hand, cfg)
     for d in disturbances:
         sim.add_disturbance(d)
@@ -130,33 +131,6 @@ def run_grasp_hold(sim, cfg, object: str, disturbances, duration: float,
     # simulator over LCM (`--lcm URL`): the same plan, the same analysis after.
     rec, task = current_host().run_hold(sim, ctrl, duration, progress)
     return rec, task, time.perf_counter() - wall
-
-
-#: Issue 14, the card: a grasped object thinner than this (its smallest dimension, m) gets
-#: the controller's contact-point low-pass (ControllerConfig.contact_filter_time) of
-#: THIN_CONTACT_FILTER_S. On the 0.76 mm card friction carries the squeeze's moment about
-#: the index-middle line only while the thumb sits within mu t = 0.23 mm of it, and the
-#: 0.5 mrad joint-angle noise moved the estimated contacts by 0.05 mm a tick: the
-#: distribution failed on 285 of 2940 HOLD ticks at seed 0 (0 with noise-free joint
-#: angles, 0 with the filter). The block (30 mm) and the cassette are far from it (mu t =
-#: 9 mm): their runs are unchanged.
-THIN_OBJECT_M = 0.002
-THIN_CONTACT_FILTER_S = 0.02
-
-
-def set_task_object(cfg, object: str, gravity) -> None:
-    """``cfg.object`` and ``cfg.gravity`` (palm frame) for a task's controller, and for an
-    object thinner than THIN_OBJECT_M (the URDF's, as the controller knows it) the
-    contact-point filter, unless the caller set one."""
-    import dexhand
-    from dexhand.sim.world import resolve_object_urdf
-
-    cfg.object = object
-    cfg.gravity = gravity
-    model = dexhand.ObjectModel.from_urdf(str(resolve_object_urdf(object)))
-    if (model.shape == dexhand.ObjectModel.Shape.BOX and cfg.contact_filter_time == 0.0
-            and 2.0 * min(model.half_extents) < THIN_OBJECT_M):
-        cfg.contact_filter_time = THIN_CONTACT_FILTER_S
 
 
 #: The table of the tasks' Simulation (its ``table``): "below" puts one 12 cm under the

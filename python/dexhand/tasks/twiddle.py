@@ -45,7 +45,7 @@ from .pinch import reference_at
 from .host import TaskTrajectory
 from .registry import PLANT_PARAMS, TaskParam, TaskSpec, common_summary, register_task
 from .report import (ControllerCounters, controller_counters, finish_figure, grip_panel,
-                     lock_step_config, set_task_object, task_simulation)
+                     lock_step_config, task_simulation)
 from .twiddle_roles import RolePlan, contact_line_angle, rolling_contact_angle
 
 FINGERS = ("thumb", "index", "middle")
@@ -168,7 +168,8 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
         cfg.hybrid_stiffness, cfg.hybrid_damping = plan.stiffness, plan.damping
     else:
         cfg = lock_step_config(manipulation_config())
-    set_task_object(cfg, object, sim.gravity_palm)
+    cfg.object = object
+    cfg.gravity = sim.gravity_palm
     ctrl = dexhand.GraspController(sim.hand, cfg)
 
     motion = cycles * period

@@ -62,16 +62,6 @@ struct ControllerConfig {
   double max_internal_correction = 4.0;  ///< N: bound on |K_s integral e_h| (2-norm)
   double max_object_acceleration = 20.0;  ///< m/s^2 (and rad/s^2): bound on the commanded acceleration
   double qp_time_limit_us = 200.0;  ///< bound on one force-distribution solve (us)
-  /// Time constant (s) of a first-order low-pass on each contact point where it lies on
-  /// the object (object frame), for the force distribution and the laws; 0 = off (the
-  /// default: each tick's point as measured). Why (issue 14, the card): on a 0.76 mm
-  /// card the squeeze's moment about the index-middle line is carried by friction only
-  /// while the thumb sits within mu t = 0.23 mm of that line, and the 0.5 mrad joint-angle
-  /// noise moves the estimated points by 0.05 mm (std) a tick: the distribution was
-  /// infeasible on 285 of 2940 HOLD ticks at seed 0 (0 with noise-free joint angles). The
-  /// gap and the contact decision stay unfiltered; a finger's filter restarts when it
-  /// leaves contact.
-  double contact_filter_time = 0.0;
   /// Tendon-aware distribution (issue 14): 1 = the distribution's forces keep each tendon
   /// of the grasp fingers within [pretension, T_max - tendon_margin] once the finger's other
   /// torques (model, fingertip stiffness, internal-force correction, posture, joint-limit

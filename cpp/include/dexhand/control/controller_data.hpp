@@ -52,11 +52,6 @@ struct ControllerData {
   /// estimator subtracts next tick, force_command is reported in the status.
   LawOutput law;
 
-  // --- config.contact_filter_time > 0: each finger's low-passed contact point in the
-  // object frame (m), valid where contact_filter_mask has the finger.
-  std::array<Eigen::Vector3d, kNumFingers> contact_point_object = zero_per_finger<Eigen::Vector3d>();
-  unsigned contact_filter_mask = 0;
-
   // --- HOLD and MANIPULATE: the last feasible distribution, kept as the fallback.
   std::array<Eigen::Vector3d, kNumFingers> fallback_force = zero_per_finger<Eigen::Vector3d>();
   unsigned fallback_mask = 0;

@@ -186,9 +186,6 @@ class GraspController {
   void enter_safe(std::uint32_t faults) noexcept;
   /// Model stage: FK, J, M, C, g; contacts; tendon force estimate -> data_.tick.
   void measure(const HandState& s, const ObjectState& o, double time) noexcept;
-  /// config.contact_filter_time > 0: low-pass each contact point in the object frame (the
-  /// distribution, the laws and the status see the filtered points; the gaps are not).
-  void filter_contact_points() noexcept;
   /// HOLD and MANIPULATE: object law -> distribution -> internal force -> finger laws.
   /// \return fault bits (kFaultNoFeasibleForces when the grasp is lost to the QP).
   /// \param[out] qp_us wall time of the distribution (us), for stage_us
