@@ -69,15 +69,16 @@ def _check_certificate(result):
         assert f[0] > 0 and np.hypot(f[1], f[2]) < c.mu * f[0]
 
 
-#: Measured (seed 0, this branch): the card is held by pybullet but not by a distributed
-#: grasp. The thumb comes to rest 0.30 mm (true contacts; 0.36-0.54 mm as the controller
-#: estimates them, also with ideal sensors) off the index-middle line in the card's face;
-#: the squeeze's moment about that line can be balanced by friction only within mu * t =
-#: 0.3 x 0.76 mm = 0.23 mm, so the force distribution is infeasible on 1894 of 1912 HOLD
-#: ticks (1046 of 1112 even at mu = 0.45) and the exact check finds no internal force
-#: inside the mu = 0.3 cones. Pybullet holds it with the card's true mu = 0.5 (0.38 mm).
-CARD_BOUND = ("thumb 0.30 mm off the fingers' line vs mu*t = 0.23 mm: distribution infeasible "
-              "on 1894/1912 HOLD ticks, not force-closed at mu 0.3")
+#: Measured (seed 0): the card is held by pybullet but not by a distributed grasp.
+#: Before sim/world.py's thin_box_margin the thumb's contact lay 0.6 mm outside the card
+#: (pybullet's 1 mm margin on a 0.76 mm box): 0.30 mm off the index-middle line, 1894 of
+#: 1912 HOLD ticks infeasible, not force-closed at mu 0.3. Now: closed in 88 ms, the thumb
+#: 0.14 mm off the line, force-closed (exact, margin 0.0185), but 364 of 1912 HOLD ticks
+#: infeasible: friction balances the squeeze's moment about that line only within mu t =
+#: 0.3 x 0.76 mm = 0.23 mm, and the 0.5 mrad joint-angle noise moves the estimated
+#: contacts by 0.05 mm a tick (test_tasks_card.py; 0 failures with noise-free angles).
+CARD_BOUND = ("thumb 0.14 mm off the fingers' line vs mu*t = 0.23 mm, estimated contacts "
+              "+-0.05 mm of joint-angle noise: distribution infeasible on 364/1912 HOLD ticks")
 
 
 @pytest.mark.parametrize("name", ["block", "cassette", pytest.param(

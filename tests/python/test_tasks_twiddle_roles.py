@@ -199,9 +199,12 @@ def test_a_bad_role_plan_is_refused(bad):
 # (the object sticks about 0.3 s as the reference turns back, then catches up). The card
 # is not reached: a strict xfail with the measured reason.
 GOAL_XFAIL = {
-    "card": ("dropped 0.1 s into the roles (SAFE from 0.63 s, 494 QP failures; at the other "
-             "tasks' placement in HOLD at 0.19 s with no feasible forces): the card's hold "
-             "(contacts on one line, closing.md issue 14) is not met"),
+    "card": ("dropped in the first leg (SAFE on 8543 ticks once it fell): since the thin-box "
+             "margin (sim/world.py) the hold is held, but the card snaps out about the "
+             "index-middle line a few tenths of a second into the roles (traced with a contact "
+             "filter since removed: at "
+             "+1.1 deg the thumb's true contact went from 0.03 to 0.51 mm off the line in "
+             "25 ms, then thumb and middle lost contact)"),
 }
 
 
