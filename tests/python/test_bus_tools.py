@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from dexhand import cli
+from conftest import lcm_test_url
 
 
 @pytest.mark.parametrize("command", ["daemon", "task", "spy", "record", "plot"])
@@ -117,7 +118,7 @@ def test_record_writes_a_log_that_reads_back(tmp_path):
 
     import lcm
 
-    url = "udpm://239.255.76.67:7698?ttl=0"
+    url = lcm_test_url()  # a port of this process only: a fixed one read another suite's datagrams (40 events for 20)
     path = tmp_path / "r.lcmlog"
     t = threading.Thread(target=cli.main, args=(["record", str(path), "--url", url,
                                                  "--duration", "3"],))
