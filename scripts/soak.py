@@ -61,7 +61,7 @@ def main(argv: list[str] | None = None) -> int:
     from dexhand.bus import procs
     from dexhand.bus.task_client import TaskClient
     from dexhand.bus.udpm import Bus
-    from dexhand_lcm import object_state_t
+    from dexhand_lcm import grasp_status_t, object_state_t
 
     port = 30000 + os.getpid() % 20000
     url = f"udpm://239.255.76.67:{port}?ttl=0"
@@ -82,6 +82,22 @@ def main(argv: list[str] | None = None) -> int:
     bus = Bus(url)
     pos: list = []
     bus.subscribe("OBJECT_STATE", lambda c, d: pos.append(object_state_t.decode(d).position))
+    # GRASP_STATUS between samples, so that a drop between two 10 s samples is placed:
+    # per window the fewest grasp fingers in contact, each finger's largest slip ratio
+    # and the slip/QP/SAFE/saturation counters at its end
+    win: dict = {}
+
+    def on_status(_c, d):
+        m = grasp_status_t.decode(d)
+        win["min_grasp_contacts"] = min(win.get("min_grasp_contacts", 99), m.num_grasp_contacts)
+        slip = win.setdefault("slip_max", [0.0] * 4)
+        for c in m.contacts[:4]:
+            if c.in_contact and 0 <= c.finger < 4:
+                slip[c.finger] = max(slip[c.finger], round(float(c.slip_ratio), 3))
+        win["grip_min"] = min(win.get("grip_min", 1e9), round(m.grip_force, 3))
+        win["counters"] = (m.slip_firings, m.qp_failures, m.safe_ticks, m.rejected_inputs,
+                           m.saturated_ticks)
+    bus.subscribe("GRASP_STATUS", on_status)
     result: dict = {"url": url, "duration_s": args.duration, "load": args.load,
                     "hostile_rate": args.hostile_rate, "tmp": str(tmp)}
     try:
@@ -111,6 +127,7 @@ def main(argv: list[str] | None = None) -> int:
                                         "--count", str(args.hostile_count),
                                         "--max-seconds", str(args.duration)],
                                        stdout=subprocess.PIPE, text=True)
+        win.clear()  # the windows begin with the soak, not with the close
         t0 = time.monotonic()
         rss0 = rss_mb(daemon.pid)
         samples, not_hold, stale, riding = [], 0, 0, 0
@@ -123,7 +140,9 @@ def main(argv: list[str] | None = None) -> int:
             bus.handle_timeout(20)
             if pos:
                 last_pos = pos[-1]
-                max_err = max(max_err, float(np.linalg.norm(np.array(pos[-1]) - p0)))
+                e = float(np.linalg.norm(np.array(pos[-1]) - p0))
+                max_err = max(max_err, e)
+                win["err_max"] = max(win.get("err_max", 0.0), round(e, 5))
                 pos.clear()
             if time.monotonic() >= next_sample:
                 next_sample += 10.0
@@ -138,8 +157,10 @@ def main(argv: list[str] | None = None) -> int:
                 # refused out of range, inputs refused by the controller (when a step happened)
                 counts = ((stats.watchdog_trips, stats.ride_throughs, stats.rejected_out_of_range,
                            stats.rejected_by_controller) if stats is not None else (None,) * 4)
+                # ... and last the GRASP_STATUS window since the sample before (on_status)
                 samples.append((round(time.monotonic() - t0, 1), rss_mb(daemon.pid), rss_mb(sim.pid),
-                                round(err_now, 5), os.getloadavg()[0], *counts))
+                                round(err_now, 5), os.getloadavg()[0], *counts, dict(win)))
+                win.clear()
         result["daemon_rss_mb_before_hostile"] = rss0
         result["daemon_rss_mb_max"] = max(x[1] for x in samples) if samples else None
         st = tc.status
