@@ -278,8 +278,10 @@ class Daemon {
         transport_(make_lcm_transport(
             config.daemon.lcm_url,
             LcmTransportOptions{config.daemon.receive_buffer_bytes, config.daemon.queue_capacity})),
+        // restart_after = resume_within: through a gap the watchdog resumes a task from,
+        // only the same stream's continuation is taken (OrderRules, io/input_bridge.hpp)
         input_(*transport_, config.daemon.inputs,
-               static_cast<std::int64_t>(config.daemon.watchdog.timeout * 1e9),
+               OrderRules{static_cast<std::int64_t>(config.daemon.watchdog.resume_within * 1e9)},
                StateLimits::from(hand, config.controller)),
         watchdog_(config.daemon.watchdog),
         loop_(static_cast<std::int64_t>(std::llround(1e9 / config.daemon.rate_hz))) {
@@ -841,7 +843,7 @@ class Daemon {
                  "us, max %.1f us\n"
                  "  inputs: %lld states, %lld objects, %lld tasks; rejected %lld (malformed %lld, "
                  "bad size %lld, non-finite %lld, out of range %lld, out of order %lld (seq jumps "
-                 "%lld); by the controller %lld); skipped states %lld; source restarts %lld\n"
+                 "%lld); by the controller %lld); skipped states %lld; source restarts %lld (refused %lld)\n"
                  "  watchdog: %lld trips, %lld resumes, %lld ride-throughs (longest gap %.1f ms), state %d; estops %lld; CLOSE -> HOLD %lld; "
                  "commands dropped %lld; tasks dropped %lld; limit violations %lld; publish "
                  "errors %lld\n",
@@ -863,6 +865,7 @@ class Daemon {
                  static_cast<long long>(controller_.status().rejected_inputs),
                  static_cast<long long>(s.skipped_states),
                  static_cast<long long>(c.source_restarts.load()),
+                 static_cast<long long>(c.restarts_refused.load()),
                  static_cast<long long>(watchdog_.trips()),
                  static_cast<long long>(watchdog_.resumes()),
                  static_cast<long long>(watchdog_.ride_throughs()), watchdog_.ride_through_max() * 1e3,

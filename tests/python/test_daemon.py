@@ -582,12 +582,12 @@ def test_counters_mean_what_they_say_and_count_by_category(tmp_path):
     microseconds), and the wait shows in deadline_misses. Rejected inputs come by category
     (one malformed, one out of range, one out of order sent here) and so do dropped tasks.
 
-    The out-of-order state is a seq one below an accepted one, sent right after it. The
-    daemon judges order only while the source is live: a source silent for
-    watchdog.timeout (20 ms) may restart its seq (InputBridge::in_order), so a stall of
-    20 ms of this process between the two sends, or of the daemon's receiver between
-    taking them, turns the back step into a counted source restart. That was this test's
-    flake under load (1 in ~11 runs: the wait for out_of_order timed out). The pair is
+    The out-of-order state is a seq one below an accepted one, sent right after it. A
+    source silent for watchdog.resume_within (200 ms; before, the 20 ms timeout) may
+    restart (InputBridge's OrderRules), and this back step (seq under 1000, utime going
+    on) looks like a restart, so a stall of 200 ms of this process between the two sends,
+    or of the daemon's receiver between taking them, turns it into a counted source
+    restart. At 20 ms that was this test's flake under load (1 in ~11 runs). The pair is
     sent again (higher seqs) until one is judged out of order, and every back step is
     accounted for: out of order + source restarts (the daemon's log) = pairs sent."""
     from dexhand_lcm import hand_state_t
@@ -634,7 +634,7 @@ def test_counters_mean_what_they_say_and_count_by_category(tmp_path):
     s = logs.read_log(tmp_path / "c.lcmlog")["CONTROLLER_STATS"][-1][1]
     text = (tmp_path / "d.log").read_text()
     restarts = int(re.search(r"source restarts (\d+)", text).group(1))
-    # Each pair's back step: judged out of order, or (the source silent 20 ms between the
+    # Each pair's back step: judged out of order, or (the source silent 200 ms between the
     # two, by the daemon's clock) a restart. A pair whose out_of_order was slow to show
     # in the stats (5 s) adds to out_of_order, not restarts: hence >= 1, not == 1.
     assert s.rejected_out_of_order >= 1 and s.rejected_out_of_order + restarts == pairs, \
@@ -649,6 +649,77 @@ def test_counters_mean_what_they_say_and_count_by_category(tmp_path):
     assert s.overruns <= 0.1 * s.ticks, vars(s)
     assert s.deadline_misses >= s.overruns
     assert "deadline misses (state wait included)" in text and "tasks dropped 0" in text
+
+
+def test_a_replayed_stream_after_a_pause_is_refused_and_the_real_one_goes_on(tmp_path):
+    """The seq-restart hole (issue 12): the daemon took any back step after a 20 ms
+    silence of the hand (watchdog.timeout) as a restart of its source, so a replayed
+    HAND_STATE (a log played on the hand's URL) arriving in one of this VM's 20-190 ms
+    stalls was stepped, and the real stream was then refused as out of order (its seq
+    jumped by more than 1000 from the replay's) for another 20 ms. Now a restart must look
+    like one (InputBridge's OrderRules: seq from the start, or utime going on by the
+    silence) and is judged only after watchdog.resume_within (200 ms).
+
+    A stream of real states (wall-clock utime, as the simulator sends), a pause of at least
+    60 ms, 20 replayed states (seq 2000-2019 and utime 10 s in the past: a log from
+    mid-run), then the real stream goes on. Expected, from what this test sent and
+    whatever the pause's real length: no replayed seq is ever answered, all 20 are counted
+    out of order, no restart, and every real state is answered or counted skipped. The old
+    binary answers the replay (checked)."""
+    from dexhand_lcm import hand_command_t, hand_state_t
+
+    from dexhand.bus.udpm import Bus
+
+    url = new_url()
+    daemon = procs.start_daemon(url, log=tmp_path / "d.log")
+    bus = Bus(url)
+    answered: set[int] = set()
+    bus.subscribe("HAND_COMMAND", lambda ch, data: answered.add(hand_command_t.decode(data).state_seq))
+    m = hand_state_t()
+    m.num_joints, m.q, m.qd = 16, [0.0] * 16, [0.0] * 16
+    m.num_tendons, m.tendon_tension = 32, [2.0] * 32
+
+    def send(seq, utime):
+        m.seq, m.utime = seq, utime
+        bus.publish("HAND_STATE", m.encode())
+        time.sleep(0.001)
+        while bus.handle_timeout(0) > 0:
+            pass
+
+    real = list(range(5000, 5050)) + list(range(5050, 5100))
+    replay = list(range(2000, 2020))
+    try:
+        with TaskClient(url) as tc:
+            assert tc.wait_stats(lambda s: True, 15), (tmp_path / "d.log").read_text()
+            for seq in real[:50]:
+                send(seq, int(time.time() * 1e6))
+            time.sleep(0.06)  # past the old 20 ms window; its real length does not matter
+            past = int(time.time() * 1e6) - 10_000_000
+            for k, seq in enumerate(replay):
+                send(seq, past + 1000 * k)
+            for seq in real[50:]:
+                send(seq, int(time.time() * 1e6))
+            end = time.monotonic() + 15
+            while real[-1] not in answered and time.monotonic() < end:
+                bus.handle_timeout(50)
+            assert real[-1] in answered, (tmp_path / "d.log").read_text()
+            time.sleep(0.3)  # a CONTROLLER_STATS after the last answer (10 Hz)
+            stats = tc.stats
+            assert tc.wait_stats(lambda s: s.ticks > stats.ticks, 5)
+            stats = tc.stats
+        daemon.send_signal(signal.SIGINT)
+        assert daemon.wait(10) == 0, (tmp_path / "d.log").read_text()
+    finally:
+        bus.close()
+        procs.stop(daemon)
+    text = (tmp_path / "d.log").read_text()
+    assert not answered & set(replay), sorted(answered & set(replay))
+    assert stats.rejected_out_of_order == len(replay), vars(stats)
+    # Refused as restarts too when this process stalled past resume_within before them
+    # (then judged as restarts that do not look like one), else as plain out of order.
+    restarts = re.search(r"source restarts (\d+) \(refused (\d+)\)", text)
+    assert restarts and int(restarts.group(1)) == 0 and int(restarts.group(2)) <= len(replay), text
+    assert len(answered & set(real)) + stats.skipped_states == len(real), (len(answered), vars(stats))
 
 
 def test_a_directory_as_config_and_zero_rate_or_duration_are_refused(tmp_path):

@@ -47,16 +47,41 @@ bool InputBridge::count(DecodeStatus status) {
   return false;
 }
 
+namespace {
+// a - b, clamped to the int64 range: a forged seq or utime near either end must not wrap
+std::int64_t saturating_difference(std::int64_t a, std::int64_t b) {
+  std::int64_t d = 0;
+  if (__builtin_sub_overflow(a, b, &d)) return a < b ? INT64_MIN : INT64_MAX;
+  return d;
+}
+}  // namespace
+
 bool InputBridge::in_order(Order& o, std::int64_t seq, std::int64_t utime, std::int64_t now_ns) {
-  const bool back = seq <= o.seq || utime < o.utime;
-  const bool jump = seq - o.seq > rules_.max_seq_jump || utime - o.utime > rules_.max_utime_jump_us;
-  if (o.any && (back || jump)) {
-    if (now_ns - o.received_ns < rules_.restart_after_ns) {
-      ++counters_.out_of_order;
-      if (jump && !back) ++counters_.seq_jumps;
-      return false;
+  if (o.any) {
+    const std::int64_t dseq = saturating_difference(seq, o.seq);
+    const std::int64_t dutime = saturating_difference(utime, o.utime);
+    const bool back = dseq <= 0 || dutime < 0;
+    const bool jump = dseq > rules_.max_seq_jump || dutime > rules_.max_utime_jump_us;
+    if (back || jump) {
+      const std::int64_t silent_ns = now_ns - o.received_ns;
+      if (silent_ns < rules_.restart_after_ns) {
+        ++counters_.out_of_order;
+        if (jump && !back) ++counters_.seq_jumps;
+        return false;
+      }
+      // What a restarted source sends (OrderRules, input_bridge.hpp): its seq from the
+      // start, or its utime on from where it stopped by at most the silence (+ the jump).
+      const bool from_start = seq >= 0 && seq <= rules_.max_seq_jump;
+      const bool utime_goes_on =
+          dutime >= 0 && dutime <= rules_.max_utime_jump_us + silent_ns / 1000;
+      if (!from_start && !utime_goes_on) {
+        ++counters_.out_of_order;
+        ++counters_.restarts_refused;
+        if (jump && !back) ++counters_.seq_jumps;
+        return false;
+      }
+      ++counters_.source_restarts;
     }
-    ++counters_.source_restarts;  // silent for a while, then from the start: a new source
   }
   o.any = true;
   o.seq = seq;

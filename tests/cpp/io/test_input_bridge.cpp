@@ -26,6 +26,13 @@ HandState make_state(std::int64_t seq) {
   return s;
 }
 
+// Busy-waits at least ns on the monotonic clock (the bridge's silence is judged on it).
+void spin_for(std::int64_t ns) {
+  const std::int64_t t0 = monotonic_ns();
+  while (monotonic_ns() - t0 < ns) {
+  }
+}
+
 struct MemqFixture : ::testing::Test {
   std::unique_ptr<MessageTransport> lcm = make_lcm_transport("memq://");
   InputBridge bridge{*lcm, InputChannels{}, 50'000'000};
@@ -139,9 +146,7 @@ TEST_F(MemqFixture, DropsOutOfOrderAndAcceptsARestartedSource) {
   EXPECT_EQ(got.message.state.seq, 12);
   EXPECT_EQ(bridge.hand_state().overwritten(), 1);  // seq 10 was never read: skipped
   // Silent for longer than restart_after (50 ms), then from seq 0: a new source.
-  const std::int64_t t0 = monotonic_ns();
-  while (monotonic_ns() - t0 < 60'000'000) {
-  }
+  spin_for(60'000'000);
   send("HAND_STATE", enc.hand_state(make_state(0), 5));
   EXPECT_EQ(c.source_restarts.load(), 1);
   ASSERT_TRUE(bridge.hand_state().try_read_from_consumer(got));
@@ -207,13 +212,119 @@ TEST_F(MemqFixture, AForgedSeqFarAheadDoesNotLockTheRealSourceOut) {
   StampedHandState got;
   ASSERT_TRUE(bridge.hand_state().try_read_from_consumer(got));
   EXPECT_EQ(got.message.state.seq, 1011);
-  // After the source's silence a jump is a restart, as before.
-  const std::int64_t t0 = monotonic_ns();
-  while (monotonic_ns() - t0 < 60'000'000) {
-  }
+  // After the source's silence a jump far ahead is still refused: it is neither a seq
+  // from the start nor a utime going on by the silence (9000 s after 60 ms). Before, it
+  // was taken as a restart, and the real source was then refused for restart_after.
+  spin_for(60'000'000);
   send("HAND_STATE", enc.hand_state(make_state(5'000'000), 9'000'000'000));
-  EXPECT_EQ(c.source_restarts.load(), 1);
+  EXPECT_EQ(c.source_restarts.load(), 0);
+  EXPECT_EQ(c.restarts_refused.load(), 1);
+  EXPECT_EQ(c.hand_states.load(), 3);
+  send("HAND_STATE", enc.hand_state(make_state(1012), 1004));  // the real hand, at once
   EXPECT_EQ(c.hand_states.load(), 4);
+  EXPECT_EQ(c.out_of_order.load(), 3);
+}
+
+// The seq-restart hole (issue 12): a replayed HAND_STATE (lcm-logplayer on the hand's URL:
+// a past utime and a seq from mid-run) after a silence of restart_after used to be taken
+// as a restart, after which the real stream was refused as out of order (its seq jumped
+// by more than 1000 from the replay's) until restart_after had passed again.
+TEST_F(MemqFixture, AReplayedStateAfterASilenceIsRefusedAndTheRealStreamGoesOn) {
+  const std::int64_t u = 1'700'000'000'000'000;  // us, a wall-clock utime as the sim sends
+  send("HAND_STATE", enc.hand_state(make_state(5000), u));
+  send("HAND_STATE", enc.hand_state(make_state(5001), u + 1000));
+  spin_for(60'000'000);  // silent past restart_after (50 ms)
+  send("HAND_STATE", enc.hand_state(make_state(3000), u - 2'000'000));  // replayed, 2 s old
+  send("HAND_STATE", enc.hand_state(make_state(7000), u - 1'000));      // replayed, seq ahead
+  const auto& c = bridge.counters();
+  EXPECT_EQ(c.restarts_refused.load(), 2);
+  EXPECT_EQ(c.source_restarts.load(), 0);
+  send("HAND_STATE", enc.hand_state(make_state(5002), u + 62'000));  // the real hand goes on
+  EXPECT_EQ(c.hand_states.load(), 3);
+  EXPECT_EQ(c.out_of_order.load(), 2);
+  StampedHandState got;
+  ASSERT_TRUE(bridge.hand_state().try_read_from_consumer(got));
+  EXPECT_EQ(got.message.state.seq, 5002);
+}
+
+// Within restart_after (the daemon: watchdog.resume_within, a gap it resumes a task
+// from) no back step is a restart, however plausible its seq or utime: only the same
+// stream's continuation is taken, so a grasp never resumes on another source's states.
+// restart_after is 10 s here, so that no stall of this process can reach it.
+TEST(InputBridgeOrder, ASilenceShorterThanRestartAfterTakesNoRestart) {
+  std::unique_ptr<MessageTransport> lcm = make_lcm_transport("memq://");
+  InputBridge bridge(*lcm, InputChannels{}, OrderRules{10'000'000'000});
+  MessageEncoder enc;
+  auto send = [&](std::int64_t seq, std::int64_t utime) {
+    const auto& b = enc.hand_state(make_state(seq), utime);
+    ASSERT_EQ(lcm->publish("HAND_STATE", b.data(), b.size()), 0);
+    ASSERT_GT(lcm->handle(1000), 0);
+  };
+  const std::int64_t u = 1'700'000'000'000'000;
+  send(5000, u);
+  spin_for(25'000'000);  // past the daemon's 20 ms timeout: the old restart window
+  send(0, u + 25'000);     // from the start
+  send(4999, u + 25'000);  // back by one
+  const auto& c = bridge.counters();
+  EXPECT_EQ(c.out_of_order.load(), 2);
+  EXPECT_EQ(c.source_restarts.load(), 0);
+  EXPECT_EQ(c.restarts_refused.load(), 0);  // not judged as restarts at all
+  send(5001, u + 26'000);
+  EXPECT_EQ(c.hand_states.load(), 2);
+  // A seq or utime at the ends of int64 must not wrap the order's differences (signed
+  // overflow: a forged INT64_MIN seq would read as a jump ahead).
+  constexpr std::int64_t kMin = std::numeric_limits<std::int64_t>::min();
+  constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
+  send(kMin, u + 27'000);
+  send(kMax, u + 27'000);
+  send(5002, kMax);
+  send(5002, kMin);
+  EXPECT_EQ(c.out_of_order.load(), 6);
+  EXPECT_EQ(c.seq_jumps.load(), 2);  // the kMax seq and the kMax utime
+  send(5002, u + 27'000);
+  EXPECT_EQ(c.hand_states.load(), 3);
+}
+
+// What a restarted source does send is taken after the silence: a driver (or `dexhand sim
+// --lcm`) counting its seq from 0 again, whatever its utime (a lock-step simulator's runs
+// ahead of the wall clock, so its successor's is behind); or a second source with its own
+// seq whose utime goes on from the first's by about the silence. The forward bound is
+// the silence plus max_utime_jump_us (1 s), measured here by the bridge's own clock: the
+// spin below is at least 60 ms, so 1.05 s ahead is inside it and 1 s + 1 h is not.
+TEST_F(MemqFixture, ARestartedSourceIsTakenAfterTheSilence) {
+  const std::int64_t u = 1'700'000'000'000'000;
+  const auto& c = bridge.counters();
+  send("HAND_STATE", enc.hand_state(make_state(90'000), u));
+  spin_for(60'000'000);
+  send("HAND_STATE", enc.hand_state(make_state(0), u - 30'000'000));  // from seq 0, utime behind
+  EXPECT_EQ(c.source_restarts.load(), 1);
+  send("HAND_STATE", enc.hand_state(make_state(1), u - 29'999'000));  // and on
+  EXPECT_EQ(c.hand_states.load(), 3);
+  spin_for(60'000'000);
+  send("HAND_STATE", enc.hand_state(make_state(40'000), u - 29'999'000 + 3'600'000'000 + 1'000'000));
+  EXPECT_EQ(c.restarts_refused.load(), 1);  // seq mid-run, utime an hour on: refused
+  send("HAND_STATE", enc.hand_state(make_state(40'000), u - 29'999'000 + 1'050'000));
+  EXPECT_EQ(c.source_restarts.load(), 2);  // a second source's seq, its utime going on
+  EXPECT_EQ(c.hand_states.load(), 4);
+  StampedHandState got;
+  ASSERT_TRUE(bridge.hand_state().try_read_from_consumer(got));
+  EXPECT_EQ(got.message.state.seq, 40'000);
+}
+
+// After the silence, states at the ends of int64 are refused too (neither from the start
+// nor a utime going on by the silence).
+TEST_F(MemqFixture, SeqAndUtimeAtTheInt64EndsAreRefusedAfterASilence) {
+  constexpr std::int64_t kMin = std::numeric_limits<std::int64_t>::min();
+  constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
+  send("HAND_STATE", enc.hand_state(make_state(10), 1000));
+  spin_for(60'000'000);
+  send("HAND_STATE", enc.hand_state(make_state(kMin), 999));
+  send("HAND_STATE", enc.hand_state(make_state(kMax), kMax));
+  send("HAND_STATE", enc.hand_state(make_state(kMax), kMin));
+  const auto& c = bridge.counters();
+  EXPECT_EQ(c.restarts_refused.load(), 3);
+  send("HAND_STATE", enc.hand_state(make_state(11), 1001));
+  EXPECT_EQ(c.hand_states.load(), 2);
 }
 
 TEST(LcmTransport, RefusesUrlsWithoutTtl0) {

@@ -12,7 +12,21 @@
 ///    max_utime_jump_us (a forged state with a huge seq would otherwise lock the real
 ///    source out: every later real state would read as out of order);
 ///  - a source that was silent for restart_after and comes back breaking either rule
-///    counts as restarted (its new seq and utime are taken as they come).
+///    counts as restarted only when the state it comes back with is one a restarted
+///    source sends: seq counting from the start (0 <= seq <= max_seq_jump), or utime
+///    going on from the last accepted one by no more than the silence plus
+///    max_utime_jump_us (utime is the measurement's clock, which a restart does not set
+///    back). A state that is neither (a replayed log's: a past utime and a seq from
+///    mid-run; a forged one: far ahead) is refused however long the silence, and counted
+///    in restarts_refused. Why both: a replay is what a lab sends by accident
+///    (lcm-logplayer on the hand's URL); before, one back-stepped or replayed state after
+///    a silence of restart_after was taken as a restart, and the real stream was then
+///    refused as out of order until restart_after had passed again.
+/// The daemon sets restart_after to watchdog.resume_within, not the timeout: a gap the
+/// watchdog resumes a task from (this VM stalls a live simulator by up to ~190 ms) is one
+/// in which only the same stream's continuation is accepted, so a grasp never resumes on
+/// another source's states; after a longer gap the daemon is IDLE (except after a stall
+/// of the whole host, which the watchdog forgives, rt/watchdog.hpp).
 /// A HAND_STATE is also checked against StateLimits (the controller's own input ranges)
 /// before it counts for the order, so an out-of-range state cannot move the order either.
 
@@ -62,6 +76,7 @@ struct StateLimits {
 
 struct OrderRules {
   std::int64_t restart_after_ns = 100'000'000;  ///< silence after which a source may restart
+  ///< (the daemon: watchdog.resume_within)
   std::int64_t max_seq_jump = 1000;             ///< seq may grow by at most this at once
   std::int64_t max_utime_jump_us = 1'000'000;   ///< utime may grow by at most this at once
 };
@@ -72,7 +87,10 @@ struct InputCounters {
   std::atomic<std::int64_t> malformed{0}, bad_size{0}, non_finite{0}, out_of_range{0};
   std::atomic<std::int64_t> out_of_order{0};      ///< seq not above the last, or utime back
   std::atomic<std::int64_t> seq_jumps{0};         ///< seq or utime far ahead (part of out_of_order)
-  std::atomic<std::int64_t> source_restarts{0};   ///< a silent source came back from seq 0
+  std::atomic<std::int64_t> source_restarts{0};   ///< a silent source restarted (OrderRules)
+  /// A silent source came back neither from the start nor at a consistent utime (a replay
+  /// or a forgery): refused (part of out_of_order).
+  std::atomic<std::int64_t> restarts_refused{0};
   std::atomic<std::int64_t> tasks_dropped{0};     ///< task ring full
   /// Every input refused (malformed + bad size + non-finite + out of range + out of order).
   std::int64_t rejected() const {
