@@ -54,6 +54,10 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--sim-priority", type=int, default=0, metavar="P",
                    help="run the simulator under SCHED_FIFO priority P (chrt; 0: normal "
                         "scheduling); refused if the machine does not allow it")
+    p.add_argument("--logger", action="store_true",
+                   help="run the project's logger (dexhand.bus.logger) on the URL too, so a "
+                        "hostile flood meets it; its exit code and the log's size are reported "
+                        "and the log is deleted")
     p.add_argument("--out", default=None, help="write the result as JSON here")
     args = p.parse_args(argv)
     if not 0 < args.duration <= 7200:
@@ -77,7 +81,9 @@ def main(argv: list[str] | None = None) -> int:
     loads = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(args.load)]
     daemon = procs.start_daemon(url, log=tmp / "daemon.log")
     sim_log = tmp / "sim.log"
-    sim = hostile = None
+    sim = hostile = logger = None
+    if args.logger:
+        logger = procs.start_logger(url, tmp / "run.lcmlog")
     tc = TaskClient(url)
     bus = Bus(url)
     pos: list = []
@@ -188,7 +194,13 @@ def main(argv: list[str] | None = None) -> int:
             hostile.terminate()
             out, _ = hostile.communicate(timeout=10)
             result["hostile"] = out.strip()
-        codes = procs.stop_session(sim, daemon)
+        logger_alive = logger is not None and logger.poll() is None
+        codes = procs.stop_session(sim, daemon, logger=logger)
+        if logger is not None:
+            log_file = tmp / "run.lcmlog"
+            result["logger"] = {"alive_at_end": logger_alive, "exit_code": logger.returncode,
+                                "log_mb": log_file.stat().st_size / 2**20 if log_file.exists() else None}
+            log_file.unlink(missing_ok=True)
         for q in loads:
             q.kill()
             q.wait()
@@ -210,6 +222,22 @@ def main(argv: list[str] | None = None) -> int:
         result["sim_ticks_overrun"] = int(m[-1]) if m else None
         m = re.findall(r"command watchdog: (\d+) fall-backs", slog)
         result["sim_command_fallbacks"] = int(m[-1]) if m else None
+        # what the receivers refused, by category (the hostile flood's)
+        m = re.search(r"udpm: (\d+) datagrams, (\d+) messages, (\d+) unsubscribed; refused (\d+) "
+                      r"\(bad header (\d+), bad channel (\d+), too large (\d+), bad fragment (\d+)\), "
+                      r"(\d+) incomplete evicted", dlog)
+        if m:
+            result["daemon_udpm"] = dict(zip(
+                ("datagrams", "messages", "unsubscribed", "refused", "bad_header", "bad_channel",
+                 "too_large", "bad_fragment", "incomplete_evicted"), map(int, m.groups())))
+        m = re.search(r"inputs: (\d+) states, (\d+) objects, (\d+) tasks; rejected (\d+) \(malformed (\d+), "
+                      r"bad size (\d+), non-finite (\d+), out of range (\d+), out of order (\d+)", dlog)
+        if m:
+            result["daemon_inputs"] = dict(zip(
+                ("states", "objects", "tasks", "rejected", "malformed", "bad_size", "non_finite",
+                 "out_of_range", "out_of_order"), map(int, m.groups())))
+        m = re.findall(r"(\d+) datagrams read \((\d+) refused", slog)
+        result["sim_datagrams_read_refused"] = tuple(map(int, m[-1])) if m else None
         result["daemon_summary"] = dlog[dlog.find("[dexhand-daemon] stopped"):].strip()
         result["sim_summary"] = slog.strip().splitlines()[-1] if slog.strip() else ""
         text = json.dumps(result, indent=1)
