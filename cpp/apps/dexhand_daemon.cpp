@@ -87,7 +87,10 @@ constexpr const char* kUsage =
     "daemon.watchdog.ride_through (default 150 ms) before SAFE, as a hand driver rides a\n"
     "late packet; a state within it ends the ride-through (counted), with no trip.\n"
     "When the state returns within daemon.watchdog.resume_within (200 ms) the task\n"
-    "resumes, else IDLE. TASK_COMMAND ESTOP -> SAFE until RESET. SIGINT / SIGTERM: a\n"
+    "resumes, else IDLE. Order: each source's seq must grow (by at most 1000) and its\n"
+    "utime not go back (nor on by over 1 s); a source silent for resume_within may restart\n"
+    "with a seq from 0..1000 or a utime going on by about the silence, nothing else (a\n"
+    "replayed log is refused). TASK_COMMAND ESTOP -> SAFE until RESET. SIGINT / SIGTERM: a\n"
     "last safe command, a final CONTROLLER_STATS, exit 0. Exit 2 on a bad option or config.\n";
 
 struct Options {
