@@ -57,6 +57,11 @@ struct HandCommandMessage {
 /// in place (levels at most kMaxTrajectoryLevels, task_command_t.MAX_LEVELS).
 constexpr int kMaxTrajectoryLevels = 100;
 struct TaskRequest {
+  static std::array<Eigen::Vector3d, kNumFingers> zero_per_finger() {
+    std::array<Eigen::Vector3d, kNumFingers> a;
+    for (auto& v : a) v.setZero();
+    return a;
+  }
   enum Request : std::int8_t { kMode = 0, kEstop = 1, kReset = 2 };
   /// task_command_t.TRAJECTORY_*.
   enum Trajectory : std::int8_t { kNoTrajectory = 0, kThereAndBack = 1, kTurnBackAndForth = 2, kSteps = 3 };
@@ -69,9 +74,12 @@ struct TaskRequest {
   double grip_force = 0.0;             ///< N; 0 = keep
   int num_fingers = 0;                 ///< 0 (no roles) or 4
   std::array<std::int8_t, kNumFingers> finger_role{};
-  std::array<Eigen::Vector3d, kNumFingers> selection{};
-  std::array<Eigen::Vector3d, kNumFingers> finger_position{};  ///< HYBRID, palm frame (m)
-  std::array<Eigen::Vector3d, kNumFingers> finger_force{};     ///< HYBRID, task frame (N)
+  // Zeros spelled out: `{}` default-constructs Eigen vectors, which leaves them
+  // uninitialised (a task encoded from a default TaskRequest carried stack garbage, now and
+  // then a NaN that the decoder refused: test_input_bridge's ObjectAndTaskRoundTrip flaked).
+  std::array<Eigen::Vector3d, kNumFingers> selection = zero_per_finger();
+  std::array<Eigen::Vector3d, kNumFingers> finger_position = zero_per_finger();  ///< HYBRID, palm frame (m)
+  std::array<Eigen::Vector3d, kNumFingers> finger_force = zero_per_finger();     ///< HYBRID, task frame (N)
   double slip_threshold = 0.0;         ///< 0 = keep
   double grasp_force_threshold = 0.0;  ///< N; 0 = keep
   std::int64_t task_id = 0;            ///< echoed in GRASP_STATUS once applied
