@@ -21,6 +21,7 @@
 
 #include "dexhand/control/grasp_controller.hpp"
 #include "dexhand/control/hand_io.hpp"
+#include "dexhand/control/tick_context.hpp"
 
 namespace dexhand {
 
@@ -57,11 +58,6 @@ struct HandCommandMessage {
 /// in place (levels at most kMaxTrajectoryLevels, task_command_t.MAX_LEVELS).
 constexpr int kMaxTrajectoryLevels = 100;
 struct TaskRequest {
-  static std::array<Eigen::Vector3d, kNumFingers> zero_per_finger() {
-    std::array<Eigen::Vector3d, kNumFingers> a;
-    for (auto& v : a) v.setZero();
-    return a;
-  }
   enum Request : std::int8_t { kMode = 0, kEstop = 1, kReset = 2 };
   /// task_command_t.TRAJECTORY_*.
   enum Trajectory : std::int8_t { kNoTrajectory = 0, kThereAndBack = 1, kTurnBackAndForth = 2, kSteps = 3 };
@@ -77,9 +73,9 @@ struct TaskRequest {
   // Zeros spelled out: `{}` default-constructs Eigen vectors, which leaves them
   // uninitialised (a task encoded from a default TaskRequest carried stack garbage, now and
   // then a NaN that the decoder refused: test_input_bridge's ObjectAndTaskRoundTrip flaked).
-  std::array<Eigen::Vector3d, kNumFingers> selection = zero_per_finger();
-  std::array<Eigen::Vector3d, kNumFingers> finger_position = zero_per_finger();  ///< HYBRID, palm frame (m)
-  std::array<Eigen::Vector3d, kNumFingers> finger_force = zero_per_finger();     ///< HYBRID, task frame (N)
+  std::array<Eigen::Vector3d, kNumFingers> selection = zero_per_finger<Eigen::Vector3d>();
+  std::array<Eigen::Vector3d, kNumFingers> finger_position = zero_per_finger<Eigen::Vector3d>();  ///< HYBRID, palm frame (m)
+  std::array<Eigen::Vector3d, kNumFingers> finger_force = zero_per_finger<Eigen::Vector3d>();     ///< HYBRID, task frame (N)
   double slip_threshold = 0.0;         ///< 0 = keep
   double grasp_force_threshold = 0.0;  ///< N; 0 = keep
   std::int64_t task_id = 0;            ///< echoed in GRASP_STATUS once applied
