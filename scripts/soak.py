@@ -54,6 +54,10 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--sim-priority", type=int, default=0, metavar="P",
                    help="run the simulator under SCHED_FIFO priority P (chrt; 0: normal "
                         "scheduling); refused if the machine does not allow it")
+    p.add_argument("--logger", action="store_true",
+                   help="run the project's logger (dexhand.bus.logger) on the URL too, so a "
+                        "hostile flood meets it; its exit code and the log's size are reported "
+                        "and the log is deleted")
     p.add_argument("--out", default=None, help="write the result as JSON here")
     args = p.parse_args(argv)
     if not 0 < args.duration <= 7200:
@@ -61,7 +65,7 @@ def main(argv: list[str] | None = None) -> int:
     from dexhand.bus import procs
     from dexhand.bus.task_client import TaskClient
     from dexhand.bus.udpm import Bus
-    from dexhand_lcm import object_state_t
+    from dexhand_lcm import grasp_status_t, object_state_t
 
     port = 30000 + os.getpid() % 20000
     url = f"udpm://239.255.76.67:{port}?ttl=0"
@@ -77,11 +81,29 @@ def main(argv: list[str] | None = None) -> int:
     loads = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(args.load)]
     daemon = procs.start_daemon(url, log=tmp / "daemon.log")
     sim_log = tmp / "sim.log"
-    sim = hostile = None
+    sim = hostile = logger = None
+    if args.logger:
+        logger = procs.start_logger(url, tmp / "run.lcmlog")
     tc = TaskClient(url)
     bus = Bus(url)
     pos: list = []
     bus.subscribe("OBJECT_STATE", lambda c, d: pos.append(object_state_t.decode(d).position))
+    # GRASP_STATUS between samples, so that a drop between two 10 s samples is placed:
+    # per window the fewest grasp fingers in contact, each finger's largest slip ratio
+    # and the slip/QP/SAFE/saturation counters at its end
+    win: dict = {}
+
+    def on_status(_c, d):
+        m = grasp_status_t.decode(d)
+        win["min_grasp_contacts"] = min(win.get("min_grasp_contacts", 99), m.num_grasp_contacts)
+        slip = win.setdefault("slip_max", [0.0] * 4)
+        for c in m.contacts[:4]:
+            if c.in_contact and 0 <= c.finger < 4:
+                slip[c.finger] = max(slip[c.finger], round(float(c.slip_ratio), 3))
+        win["grip_min"] = min(win.get("grip_min", 1e9), round(m.grip_force, 3))
+        win["counters"] = (m.slip_firings, m.qp_failures, m.safe_ticks, m.rejected_inputs,
+                           m.saturated_ticks)
+    bus.subscribe("GRASP_STATUS", on_status)
     result: dict = {"url": url, "duration_s": args.duration, "load": args.load,
                     "hostile_rate": args.hostile_rate, "tmp": str(tmp)}
     try:
@@ -111,6 +133,7 @@ def main(argv: list[str] | None = None) -> int:
                                         "--count", str(args.hostile_count),
                                         "--max-seconds", str(args.duration)],
                                        stdout=subprocess.PIPE, text=True)
+        win.clear()  # the windows begin with the soak, not with the close
         t0 = time.monotonic()
         rss0 = rss_mb(daemon.pid)
         samples, not_hold, stale, riding = [], 0, 0, 0
@@ -123,7 +146,9 @@ def main(argv: list[str] | None = None) -> int:
             bus.handle_timeout(20)
             if pos:
                 last_pos = pos[-1]
-                max_err = max(max_err, float(np.linalg.norm(np.array(pos[-1]) - p0)))
+                e = float(np.linalg.norm(np.array(pos[-1]) - p0))
+                max_err = max(max_err, e)
+                win["err_max"] = max(win.get("err_max", 0.0), round(e, 5))
                 pos.clear()
             if time.monotonic() >= next_sample:
                 next_sample += 10.0
@@ -138,8 +163,10 @@ def main(argv: list[str] | None = None) -> int:
                 # refused out of range, inputs refused by the controller (when a step happened)
                 counts = ((stats.watchdog_trips, stats.ride_throughs, stats.rejected_out_of_range,
                            stats.rejected_by_controller) if stats is not None else (None,) * 4)
+                # ... and last the GRASP_STATUS window since the sample before (on_status)
                 samples.append((round(time.monotonic() - t0, 1), rss_mb(daemon.pid), rss_mb(sim.pid),
-                                round(err_now, 5), os.getloadavg()[0], *counts))
+                                round(err_now, 5), os.getloadavg()[0], *counts, dict(win)))
+                win.clear()
         result["daemon_rss_mb_before_hostile"] = rss0
         result["daemon_rss_mb_max"] = max(x[1] for x in samples) if samples else None
         st = tc.status
@@ -167,7 +194,13 @@ def main(argv: list[str] | None = None) -> int:
             hostile.terminate()
             out, _ = hostile.communicate(timeout=10)
             result["hostile"] = out.strip()
-        codes = procs.stop_session(sim, daemon)
+        logger_alive = logger is not None and logger.poll() is None
+        codes = procs.stop_session(sim, daemon, logger=logger)
+        if logger is not None:
+            log_file = tmp / "run.lcmlog"
+            result["logger"] = {"alive_at_end": logger_alive, "exit_code": logger.returncode,
+                                "log_mb": log_file.stat().st_size / 2**20 if log_file.exists() else None}
+            log_file.unlink(missing_ok=True)
         for q in loads:
             q.kill()
             q.wait()
@@ -189,6 +222,22 @@ def main(argv: list[str] | None = None) -> int:
         result["sim_ticks_overrun"] = int(m[-1]) if m else None
         m = re.findall(r"command watchdog: (\d+) fall-backs", slog)
         result["sim_command_fallbacks"] = int(m[-1]) if m else None
+        # what the receivers refused, by category (the hostile flood's)
+        m = re.search(r"udpm: (\d+) datagrams, (\d+) messages, (\d+) unsubscribed; refused (\d+) "
+                      r"\(bad header (\d+), bad channel (\d+), too large (\d+), bad fragment (\d+)\), "
+                      r"(\d+) incomplete evicted", dlog)
+        if m:
+            result["daemon_udpm"] = dict(zip(
+                ("datagrams", "messages", "unsubscribed", "refused", "bad_header", "bad_channel",
+                 "too_large", "bad_fragment", "incomplete_evicted"), map(int, m.groups())))
+        m = re.search(r"inputs: (\d+) states, (\d+) objects, (\d+) tasks; rejected (\d+) \(malformed (\d+), "
+                      r"bad size (\d+), non-finite (\d+), out of range (\d+), out of order (\d+)", dlog)
+        if m:
+            result["daemon_inputs"] = dict(zip(
+                ("states", "objects", "tasks", "rejected", "malformed", "bad_size", "non_finite",
+                 "out_of_range", "out_of_order"), map(int, m.groups())))
+        m = re.findall(r"(\d+) datagrams read \((\d+) refused", slog)
+        result["sim_datagrams_read_refused"] = tuple(map(int, m[-1])) if m else None
         result["daemon_summary"] = dlog[dlog.find("[dexhand-daemon] stopped"):].strip()
         result["sim_summary"] = slog.strip().splitlines()[-1] if slog.strip() else ""
         text = json.dumps(result, indent=1)

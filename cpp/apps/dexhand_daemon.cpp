@@ -88,7 +88,10 @@ constexpr const char* kUsage =
     "daemon.watchdog.ride_through (default 150 ms) before SAFE, as a hand driver rides a\n"
     "late packet; a state within it ends the ride-through (counted), with no trip.\n"
     "When the state returns within daemon.watchdog.resume_within (200 ms) the task\n"
-    "resumes, else IDLE. TASK_COMMAND ESTOP -> SAFE until RESET. SIGINT / SIGTERM: a\n"
+    "resumes, else IDLE. Order: each source's seq must grow (by at most 1000) and its\n"
+    "utime not go back (nor on by over 1 s); a source silent for resume_within may restart\n"
+    "with a seq from 0..1000 or a utime going on by about the silence, nothing else (a\n"
+    "replayed log is refused). TASK_COMMAND ESTOP -> SAFE until RESET. SIGINT / SIGTERM: a\n"
     "last safe command, a final CONTROLLER_STATS, exit 0. Exit 2 on a bad option or config.\n";
 
 struct Options {
@@ -279,8 +282,10 @@ class Daemon {
         transport_(make_lcm_transport(
             config.daemon.lcm_url,
             LcmTransportOptions{config.daemon.receive_buffer_bytes, config.daemon.queue_capacity})),
+        // restart_after = resume_within: through a gap the watchdog resumes a task from,
+        // only the same stream's continuation is taken (OrderRules, io/input_bridge.hpp)
         input_(*transport_, config.daemon.inputs,
-               static_cast<std::int64_t>(config.daemon.watchdog.timeout * 1e9),
+               OrderRules{static_cast<std::int64_t>(config.daemon.watchdog.resume_within * 1e9)},
                StateLimits::from(hand, config.controller)),
         watchdog_(config.daemon.watchdog),
         loop_(static_cast<std::int64_t>(std::llround(1e9 / config.daemon.rate_hz))) {
@@ -888,7 +893,7 @@ class Daemon {
                  "us, max %.1f us\n"
                  "  inputs: %lld states, %lld objects, %lld tasks; rejected %lld (malformed %lld, "
                  "bad size %lld, non-finite %lld, out of range %lld, out of order %lld (seq jumps "
-                 "%lld); by the controller %lld); skipped states %lld; source restarts %lld\n"
+                 "%lld); by the controller %lld); skipped states %lld; source restarts %lld (refused %lld)\n"
                  "  watchdog: %lld trips, %lld resumes, %lld ride-throughs (longest gap %.1f ms), state %d; estops %lld; CLOSE -> HOLD %lld; "
                  "commands dropped %lld; tasks dropped %lld; limit violations %lld; publish "
                  "errors %lld\n",
@@ -910,6 +915,7 @@ class Daemon {
                  static_cast<long long>(controller_.status().rejected_inputs),
                  static_cast<long long>(s.skipped_states),
                  static_cast<long long>(c.source_restarts.load()),
+                 static_cast<long long>(c.restarts_refused.load()),
                  static_cast<long long>(watchdog_.trips()),
                  static_cast<long long>(watchdog_.resumes()),
                  static_cast<long long>(watchdog_.ride_throughs()), watchdog_.ride_through_max() * 1e3,

@@ -21,6 +21,7 @@
 
 #include "dexhand/control/grasp_controller.hpp"
 #include "dexhand/control/hand_io.hpp"
+#include "dexhand/control/tick_context.hpp"
 
 namespace dexhand {
 
@@ -69,9 +70,12 @@ struct TaskRequest {
   double grip_force = 0.0;             ///< N; 0 = keep
   int num_fingers = 0;                 ///< 0 (no roles) or 4
   std::array<std::int8_t, kNumFingers> finger_role{};
-  std::array<Eigen::Vector3d, kNumFingers> selection{};
-  std::array<Eigen::Vector3d, kNumFingers> finger_position{};  ///< HYBRID, palm frame (m)
-  std::array<Eigen::Vector3d, kNumFingers> finger_force{};     ///< HYBRID, task frame (N)
+  // Zeros spelled out: `{}` default-constructs Eigen vectors, which leaves them
+  // uninitialised (a task encoded from a default TaskRequest carried stack garbage, now and
+  // then a NaN that the decoder refused: test_input_bridge's ObjectAndTaskRoundTrip flaked).
+  std::array<Eigen::Vector3d, kNumFingers> selection = zero_per_finger<Eigen::Vector3d>();
+  std::array<Eigen::Vector3d, kNumFingers> finger_position = zero_per_finger<Eigen::Vector3d>();  ///< HYBRID, palm frame (m)
+  std::array<Eigen::Vector3d, kNumFingers> finger_force = zero_per_finger<Eigen::Vector3d>();     ///< HYBRID, task frame (N)
   double slip_threshold = 0.0;         ///< 0 = keep
   double grasp_force_threshold = 0.0;  ///< N; 0 = keep
   std::int64_t task_id = 0;            ///< echoed in GRASP_STATUS once applied
