@@ -210,7 +210,8 @@ def test_watchdog_safe_when_the_sim_dies_and_recovers_with_a_new_one(pair):
     # While the new sim runs (it is stopped first at the end): commands in IDLE.
     t_end = states[-1][0]
     after = [m for u, m in cmds if t_new + 100_000 < u < t_end]
-    assert len(after) > 100 and all(m.mode == 0 for m in after), sorted({m.mode for m in after})
+    modes, in_pauses = _modes_outside_pauses(log, t_new + 100_000, t_end, t_new)
+    assert len(after) > 100 and modes == {0} and in_pauses <= {0, 5}, (modes, in_pauses)
     print(f"\n[watchdog] SAFE {delay_ms:.1f} ms after the last state (timeout 20 ms + ride "
           f"through 150 ms; {len(held)} HOLD commands held); "
           f"host stalls {stats.host_stalls}")
@@ -224,6 +225,23 @@ def _state_gaps(log, since_utime: int, min_us: int = 30_000):
     real = [(u, m) for u, m in log["HAND_STATE"]
             if u >= since_utime - 100_000 and all(abs(q) < 10.0 for q in m.q)]
     return [(a, b, ma.seq) for (a, ma), (b, _) in zip(real, real[1:]) if b - a > min_us]
+
+
+def _modes_outside_pauses(log, t_from: int, t_to: int, since: int) -> tuple[set, set]:
+    """(modes of the commands in (t_from, t_to), modes of those among them sent inside a
+    pause of the sim's states long enough for the watchdog: from 18 ms in to 5 ms after its
+    end). Under load the simulator stalls 20 ms or more at random; in IDLE a stall goes
+    SAFE at the 20 ms timeout (no ride-through there), so SAFE there is right, not a fault."""
+    pauses = [(a, b) for a, b, _ in _state_gaps(log, since, min_us=18_000)]
+    out, excused = set(), set()
+    for u, m in log["HAND_COMMAND"]:
+        if not t_from < u < t_to:
+            continue
+        if any(a + 18_000 <= u <= b + 5_000 for a, b in pauses):
+            excused.add(m.mode)
+        else:
+            out.add(m.mode)
+    return out, excused
 
 
 def _stall_sim(pid: int, seconds: float) -> None:
@@ -337,7 +355,8 @@ def test_watchdog_goes_safe_when_a_stall_outlasts_the_ride_through_forged_states
     # The gap was longer than resume_within (200 ms): IDLE once the sim is back (up to its
     # last state: the daemon's last command at shut-down is SAFE).
     t_end = log["HAND_STATE"][-1][0]
-    assert {m.mode for u, m in log["HAND_COMMAND"] if b + 100_000 < u < t_end} == {0}
+    modes, in_pauses = _modes_outside_pauses(log, b + 100_000, t_end, b)
+    assert modes == {0} and in_pauses <= {0, 5}, (modes, in_pauses)
     print(f"\n[ride-through] SAFE {(first_safe - a) * 1e-3:.1f} ms after the last valid state "
           f"(window 170 ms), {sent} forged states sent, {stats.rejected_out_of_range} refused")
 
