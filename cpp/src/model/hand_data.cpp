@@ -1,5 +1,6 @@
 #include "dexhand/model/hand_data.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -24,6 +25,68 @@ Pose to_pose(const KDL::Frame& f) {
   return p;
 }
 
+
+Eigen::Vector3d to_eigen(const KDL::Vector& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+
+Eigen::Matrix3d to_eigen(const KDL::Rotation& r) {
+  Eigen::Matrix3d m;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) m(i, j) = r(i, j);
+  }
+  return m;
+}
+
+/// HandData's per-joint bodies of finger f from its chain (see HandData::JointBody).
+void extract_bodies(const KDL::Chain& chain, int f, HandData& d) {
+  // F: the current body's frame (the palm before the first joint) -> the parent frame of
+  // the next segment, through the fixed segments passed since.
+  KDL::Frame F = KDL::Frame::Identity();
+  std::array<KDL::RigidBodyInertia, kJointsPerFinger> inertia;
+  int b = -1;
+  for (unsigned i = 0; i < chain.getNrOfSegments(); ++i) {
+    const KDL::Segment& seg = chain.getSegment(i);
+    const KDL::Joint& joint = seg.getJoint();
+    const KDL::Frame X0 = F * seg.pose(0.0);
+    if (joint.getType() == KDL::Joint::Fixed) {
+      if (b >= 0) inertia[b] = inertia[b] + X0 * seg.getInertia();  // merged into body b
+      F = X0;
+      continue;
+    }
+    if (joint.getType() != KDL::Joint::RotAxis) {
+      throw std::invalid_argument("HandData: finger " + finger_names()[f] + " joint '" +
+                                  joint.getName() + "' is not revolute");
+    }
+    if (++b >= kJointsPerFinger) break;
+    HandData::JointBody& body = d.bodies[f][b];
+    body.axis = to_eigen(F.M * joint.JointAxis());
+    body.origin = to_eigen(F * joint.JointOrigin());
+    body.rest_rotation = to_eigen(X0.M);
+    body.rest_offset = to_eigen(X0.p) - body.origin;
+    inertia[b] = seg.getInertia();
+    F = KDL::Frame::Identity();
+  }
+  if (b + 1 != kJointsPerFinger) {
+    throw std::invalid_argument("HandData: finger " + finger_names()[f] + " has " +
+                                std::to_string(b + 1) + " revolute joints, expected " +
+                                std::to_string(kJointsPerFinger));
+  }
+  d.tip_rotation[f] = to_eigen(F.M);
+  d.tip_offset[f] = to_eigen(F.p);
+  for (int j = 0; j < kJointsPerFinger; ++j) {
+    HandData::JointBody& body = d.bodies[f][j];
+    const KDL::RigidBodyInertia& I = inertia[j];
+    body.mass = I.getMass();
+    body.com = to_eigen(I.getCOG());
+    // KDL keeps the rotational inertia about the body origin; move it to the COM.
+    Eigen::Matrix3d Io;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) Io(r, c) = I.getRotationalInertia().data[3 * r + c];
+    }
+    body.inertia_com = Io - body.mass * (body.com.squaredNorm() * Eigen::Matrix3d::Identity() -
+                                         body.com * body.com.transpose());
+  }
+}
+
 }  // namespace
 
 HandData::HandData(const HandModel& m) {
@@ -44,31 +107,7 @@ HandData::HandData(const HandModel& m) {
     kdl_mass[f] = KDL::JntSpaceInertiaMatrix(kJointsPerFinger);
     tip_pose[f].setIdentity();
     tip_jacobian[f].setZero();
-    const int n = static_cast<int>(chain.getNrOfSegments());
-    if (n > kMaxSegments) {
-      throw std::invalid_argument("HandData: finger chain has " + std::to_string(n) +
-                                  " segments, at most " + std::to_string(kMaxSegments));
-    }
-    num_segments[f] = n;
-    int j = 0;
-    for (int i = 0; i < n; ++i) {
-      SegmentData& sd = segments[f][i];
-      sd.segment = chain.getSegment(static_cast<unsigned>(i));
-      const KDL::Joint& joint = sd.segment.getJoint();
-      sd.joint = joint.getType() == KDL::Joint::Fixed ? -1 : j++;
-      const KDL::Vector a = joint.JointAxis();
-      sd.axis = Eigen::Vector3d(a.x(), a.y(), a.z());
-      const KDL::RigidBodyInertia& I = sd.segment.getInertia();
-      sd.mass = I.getMass();
-      sd.com = Eigen::Vector3d(I.getCOG().x(), I.getCOG().y(), I.getCOG().z());
-      // KDL keeps the rotational inertia about the segment origin; move it to the COM.
-      Eigen::Matrix3d Io;
-      for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) Io(r, c) = I.getRotationalInertia().data[3 * r + c];
-      }
-      sd.inertia_com = Io - sd.mass * (sd.com.squaredNorm() * Eigen::Matrix3d::Identity() -
-                                       sd.com * sd.com.transpose());
-    }
+    extract_bodies(chain, f, *this);
   }
 }
 
@@ -118,103 +157,105 @@ void compute_all_terms(const HandModel& model, HandData& data, const JointVector
   (void)model;
   using Vec3 = Eigen::Vector3d;
   using Mat3 = Eigen::Matrix3d;
-  constexpr int kS = HandData::kMaxSegments;
+  constexpr int N = kJointsPerFinger;
   const Vec3 g = data.gravity_vector;
-  data.mass.setZero();
   for (int f = 0; f < kNumFingers; ++f) {
-    const int n = data.num_segments[f];
-    const int o = f * kJointsPerFinger;
-    // Forward: frames, joint axes z and points p (base frame), COMs, link rotational
-    // inertias, and the velocity-product accelerations (q'' = 0) of each link.
-    std::array<Vec3, kS> c, omega, alpha, a_com;  // per segment
-    std::array<Mat3, kS> Iw;
-    std::array<Vec3, kJointsPerFinger> z, p;
-    std::array<int, kS> last_joint{};  // last movable joint at or before segment i
-    KDL::Frame X = KDL::Frame::Identity();
-    Vec3 w = Vec3::Zero(), dw = Vec3::Zero();
-    Vec3 a_origin = Vec3::Zero();  // acceleration of the current frame origin (velocity terms)
-    Vec3 origin = Vec3::Zero();
-    int lj = -1;
-    for (int i = 0; i < n; ++i) {
-      const HandData::SegmentData& sd = data.segments[f][i];
-      const Mat3 R_parent = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(X.M.data);
-      if (sd.joint >= 0) {
-        const int j = sd.joint;
-        z[j] = R_parent * sd.axis;
-        const KDL::Vector jo = X * sd.segment.getJoint().JointOrigin();
-        p[j] = Vec3(jo.x(), jo.y(), jo.z());
-        const double qdj = qd[o + j];
-        // Accelerations of the joint point from the parent link, then the joint's terms.
-        a_origin += dw.cross(p[j] - origin) + w.cross(w.cross(p[j] - origin));
-        origin = p[j];
-        dw += w.cross(z[j] * qdj);
-        w += z[j] * qdj;
-        lj = j;
-      }
-      X = X * sd.segment.pose(sd.joint >= 0 ? q[o + sd.joint] : 0.0);
-      const Mat3 R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(X.M.data);
-      const Vec3 t(X.p.x(), X.p.y(), X.p.z());
-      c[i] = t + R * sd.com;
-      Iw[i] = R * sd.inertia_com * R.transpose();
-      omega[i] = w;
-      alpha[i] = dw;
-      a_com[i] = a_origin + dw.cross(c[i] - origin) + w.cross(w.cross(c[i] - origin));
-      last_joint[i] = lj;
+    const int o = f * N;
+    // Forward: body frames (R, t), joint axes z and points p, COMs c and world-axes
+    // inertias Iw; velocities and velocity-product accelerations (qdd = 0), and each
+    // body's Newton-Euler force (at its COM) and moment (about its COM) for them.
+    std::array<Vec3, N> z, p, c, Fv, Nv;
+    std::array<Mat3, N> Iw;
+    Mat3 R = Mat3::Identity();
+    Vec3 t = Vec3::Zero();
+    Vec3 w = Vec3::Zero(), dw = Vec3::Zero(), a_p = Vec3::Zero(), p_prev = Vec3::Zero();
+    for (int j = 0; j < N; ++j) {
+      const HandData::JointBody& b = data.bodies[f][j];
+      z[j].noalias() = R * b.axis;
+      p[j].noalias() = R * b.origin;
+      p[j] += t;
+      // Rot(a, q) = cos q I + sin q [a]x + (1 - cos q) a a^T (Rodrigues).
+      const double s = std::sin(q[o + j]), co = std::cos(q[o + j]);
+      const Vec3& a = b.axis;
+      Mat3 Rj = (1.0 - co) * (a * a.transpose());
+      Rj(0, 0) += co;
+      Rj(1, 1) += co;
+      Rj(2, 2) += co;
+      Rj(0, 1) -= s * a.z();
+      Rj(1, 0) += s * a.z();
+      Rj(0, 2) += s * a.y();
+      Rj(2, 0) -= s * a.y();
+      Rj(1, 2) -= s * a.x();
+      Rj(2, 1) += s * a.x();
+      const Mat3 Rq = R * Rj;
+      R.noalias() = Rq * b.rest_rotation;
+      t.noalias() = Rq * b.rest_offset;
+      t += p[j];
+      c[j].noalias() = R * b.com;
+      c[j] += t;
+      const Mat3 RI = R * b.inertia_com;
+      Iw[j].noalias() = RI * R.transpose();
+      const Vec3 dp = p[j] - p_prev;
+      a_p += dw.cross(dp) + w.cross(w.cross(dp));  // acceleration of the joint point
+      const Vec3 wz = z[j] * qd[o + j];
+      dw += w.cross(wz);
+      w += wz;
+      const Vec3 r = c[j] - p[j];
+      Fv[j] = b.mass * (a_p + dw.cross(r) + w.cross(w.cross(r)));
+      Nv[j] = Iw[j] * dw + w.cross(Iw[j] * w);
+      p_prev = p[j];
     }
-    // Fingertip pose and Jacobian at the chain's tip.
+    // Fingertip pose and Jacobian ([linear; angular], palm frame) at the chain's tip.
     Pose& T = data.tip_pose[f];
     T.setIdentity();
-    for (int r = 0; r < 3; ++r) {
-      for (int col = 0; col < 3; ++col) T(r, col) = X.M(r, col);
-      T(r, 3) = X.p(r);
-    }
-    const Vec3 tip = T.block<3, 1>(0, 3);
+    T.topLeftCorner<3, 3>().noalias() = R * data.tip_rotation[f];
+    const Vec3 tip = t + R * data.tip_offset[f];
+    T.block<3, 1>(0, 3) = tip;
     FingerJacobian& J = data.tip_jacobian[f];
-    J.setZero();
-    for (int j = 0; j <= lj; ++j) {
+    for (int j = 0; j < N; ++j) {
       J.block<3, 1>(0, j) = z[j].cross(tip - p[j]);
       J.block<3, 1>(3, j) = z[j];
     }
-    // Backward Newton-Euler: C qd from the velocity terms, g from gravity, accumulated
-    // as forces and moments about each joint point.
-    Vec3 fc = Vec3::Zero(), fg = Vec3::Zero();   // force on the subtree beyond, velocity / gravity
-    Vec3 nc = Vec3::Zero(), ng = Vec3::Zero();   // moment about the base origin
-    Eigen::Matrix<double, kJointsPerFinger, 1> tc = Eigen::Matrix<double, kJointsPerFinger, 1>::Zero();
-    Eigen::Matrix<double, kJointsPerFinger, 1> tg = tc;
-    int next = n - 1;
-    for (int j = lj; j >= 0; --j) {
-      // Add every segment whose last movable joint is j (the links that joint j carries first).
-      for (; next >= 0 && last_joint[next] == j; --next) {
-        const HandData::SegmentData& sd = data.segments[f][next];
-        const Vec3 F = sd.mass * a_com[next];
-        const Vec3 N = Iw[next] * alpha[next] + omega[next].cross(Iw[next] * omega[next]);
-        fc += F;
-        nc += N + c[next].cross(F);
-        const Vec3 Fg = -sd.mass * g;
-        fg += Fg;
-        ng += c[next].cross(Fg);
+    // Backward: RNEA for C qd (force f and moment n about p_j on the links beyond joint
+    // j) and, with the composite body beyond j (mass mc, COM cc, inertia Ic about cc),
+    // g and the CRBA column j of M.
+    Eigen::Matrix<double, N, N> M;
+    Eigen::Matrix<double, N, 1> tc, tg;
+    Vec3 fv = Vec3::Zero(), nv = Vec3::Zero();
+    double mc = 0.0;
+    Vec3 cc = Vec3::Zero();
+    Mat3 Ic = Mat3::Zero();
+    for (int j = N - 1; j >= 0; --j) {
+      const HandData::JointBody& b = data.bodies[f][j];
+      if (j + 1 < N) nv += (p[j + 1] - p[j]).cross(fv);
+      nv += Nv[j] + (c[j] - p[j]).cross(Fv[j]);
+      fv += Fv[j];
+      tc[j] = z[j].dot(nv);
+      const double m = mc + b.mass;
+      if (m > 0.0) {
+        const Vec3 cn = (mc * cc + b.mass * c[j]) / m;
+        const Vec3 d1 = cc - cn, d2 = c[j] - cn;
+        Ic += Iw[j];
+        Ic += mc * (d1.squaredNorm() * Mat3::Identity() - d1 * d1.transpose());
+        Ic += b.mass * (d2.squaredNorm() * Mat3::Identity() - d2 * d2.transpose());
+        cc = cn;
+      } else {
+        Ic += Iw[j];
       }
-      // Moment about p[j] = moment about the origin - p x force.
-      tc[j] = z[j].dot(nc - p[j].cross(fc));
-      tg[j] = z[j].dot(ng - p[j].cross(fg));
-    }
-    data.coriolis.segment<kJointsPerFinger>(o) = tc;
-    data.gravity.segment<kJointsPerFinger>(o) = tg;
-    // M = sum over links of m Jv^T Jv + Jw^T I Jw (COM Jacobians over joints <= last_joint).
-    Eigen::Matrix<double, kJointsPerFinger, kJointsPerFinger> M =
-        Eigen::Matrix<double, kJointsPerFinger, kJointsPerFinger>::Zero();
-    for (int i = 0; i < n; ++i) {
-      const int k = last_joint[i];
-      if (k < 0) continue;
-      Eigen::Matrix<double, 3, kJointsPerFinger> Jv = Eigen::Matrix<double, 3, kJointsPerFinger>::Zero();
-      Eigen::Matrix<double, 3, kJointsPerFinger> Jw = Jv;
-      for (int j = 0; j <= k; ++j) {
-        Jv.col(j) = z[j].cross(c[i] - p[j]);
-        Jw.col(j) = z[j];
+      mc = m;
+      tg[j] = z[j].dot((cc - p[j]).cross(-mc * g));
+      // Unit acceleration of joint j: the composite's force and moment about cc.
+      const Vec3 Fu = mc * z[j].cross(cc - p[j]);
+      const Vec3 Nu = Ic * z[j];
+      for (int i = 0; i <= j; ++i) {
+        M(i, j) = z[i].dot(Nu + (cc - p[i]).cross(Fu));
+        M(j, i) = M(i, j);
       }
-      M.noalias() += data.segments[f][i].mass * Jv.transpose() * Jv + Jw.transpose() * Iw[i] * Jw;
     }
-    data.mass.block<kJointsPerFinger, kJointsPerFinger>(o, o) = M;
+    // Only the diagonal blocks are written (the constructor zeroed the rest).
+    data.mass.block<N, N>(o, o) = M;
+    data.coriolis.segment<N>(o) = tc;
+    data.gravity.segment<N>(o) = tg;
   }
 }
 

@@ -1,6 +1,7 @@
 // HandModel on the bundled Utah-MIT hand: structure, tendon routing, allocation-free
 // algorithms, and the errors for bad files. Numbers are checked against pybullet in
 // tests/python/test_model.py; here the checks are structural and closed-form.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <random>
@@ -138,7 +139,8 @@ TEST(HandModel, OnePassTermsEqualTheKdlSolvers) {
   set_gravity(m, one, {1.0, -4.0, -8.0});
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> u(0.0, 1.0), v(-3.0, 3.0);
-  for (int trial = 0; trial < 50; ++trial) {
+  double worst = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
     JointVector q, qd;
     for (int j = 0; j < kNumJoints; ++j) {
       q[j] = m.lower_limits()[j] + u(rng) * (m.upper_limits()[j] - m.lower_limits()[j]);
@@ -147,14 +149,29 @@ TEST(HandModel, OnePassTermsEqualTheKdlSolvers) {
     fingertip_jacobians(m, kdl, q);
     joint_dynamics(m, kdl, q, qd);
     compute_all_terms(m, one, q, qd);
+    // Relative to each finger's largest entry of the term (M ~ 1e-5 kg m^2, g ~ 1e-2 N m):
+    // the recursion is another evaluation order of the same sums, so only rounding differs.
+    const auto rel = [](const auto& a, const auto& b) {
+      return (a - b).cwiseAbs().maxCoeff() / std::max(b.cwiseAbs().maxCoeff(), 1e-300);
+    };
     for (int f = 0; f < kNumFingers; ++f) {
-      EXPECT_LT((one.tip_pose[f] - kdl.tip_pose[f]).cwiseAbs().maxCoeff(), 1e-12);
-      EXPECT_LT((one.tip_jacobian[f] - kdl.tip_jacobian[f]).cwiseAbs().maxCoeff(), 1e-12);
+      const int o = f * kJointsPerFinger;
+      EXPECT_LT(rel(one.tip_pose[f], kdl.tip_pose[f]), 1e-12);
+      EXPECT_LT(rel(one.tip_jacobian[f], kdl.tip_jacobian[f]), 1e-12);
+      const auto Mk = kdl.mass.block<kJointsPerFinger, kJointsPerFinger>(o, o);
+      const auto Mo = one.mass.block<kJointsPerFinger, kJointsPerFinger>(o, o);
+      EXPECT_LT(rel(Mo, Mk), 1e-12) << "finger " << f;
+      EXPECT_LT(rel(one.coriolis.segment<kJointsPerFinger>(o), kdl.coriolis.segment<kJointsPerFinger>(o)), 1e-12);
+      EXPECT_LT(rel(one.gravity.segment<kJointsPerFinger>(o), kdl.gravity.segment<kJointsPerFinger>(o)), 1e-12);
+      worst = std::max({worst, rel(Mo, Mk),
+                        rel(one.coriolis.segment<kJointsPerFinger>(o), kdl.coriolis.segment<kJointsPerFinger>(o)),
+                        rel(one.gravity.segment<kJointsPerFinger>(o), kdl.gravity.segment<kJointsPerFinger>(o))});
     }
-    EXPECT_LT((one.mass - kdl.mass).cwiseAbs().maxCoeff(), 1e-12);
-    EXPECT_LT((one.coriolis - kdl.coriolis).cwiseAbs().maxCoeff(), 1e-12);
-    EXPECT_LT((one.gravity - kdl.gravity).cwiseAbs().maxCoeff(), 1e-12);
+    // The fingers share only the palm: M stays block diagonal.
+    const double off_diagonal = one.mass.block<kJointsPerFinger, kNumJoints - kJointsPerFinger>(0, kJointsPerFinger).norm();
+    EXPECT_EQ(off_diagonal, 0.0);
   }
+  std::printf("compute_all_terms vs KDL, 200 random states: worst relative difference %.3g\n", worst);
 }
 
 TEST(HandModelErrors, MissingFileIsNamed) {

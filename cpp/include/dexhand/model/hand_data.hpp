@@ -46,29 +46,38 @@ struct HandData {
   std::array<KDL::Jacobian, kNumFingers> kdl_jacobian;
   std::array<KDL::JntSpaceInertiaMatrix, kNumFingers> kdl_mass;
 
-  /// Per-finger chain data for compute_all_terms(), extracted once: for each segment
-  /// (at most kMaxSegments) its joint index in the finger (-1 if fixed), the joint axis
-  /// and origin in the parent frame, the segment's rest transform and its inertia.
-  static constexpr int kMaxSegments = 8;
-  struct SegmentData {
-    int joint = -1;
-    Eigen::Vector3d axis = Eigen::Vector3d::Zero();    ///< in the parent frame
-    KDL::Segment segment;
+  /// Per-finger constants for compute_all_terms(), extracted once from the KDL chain.
+  /// One body per movable joint: the joint's own segment with every fixed segment after it
+  /// merged in (segments fixed to the palm, before the first joint, carry no dynamics).
+  /// Lengths in m, masses in kg, inertias in kg m^2.
+  struct JointBody {
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit joint axis, previous body's frame
+    Eigen::Vector3d origin = Eigen::Vector3d::Zero(); ///< a point on the axis, previous body's frame
+    /// This body's frame at q = 0 in the previous body's frame: rotation, and its origin
+    /// less \ref origin (the frame at q is T(origin) Rot(axis, q) T(-origin) X0).
+    Eigen::Matrix3d rest_rotation = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d rest_offset = Eigen::Vector3d::Zero();
     double mass = 0.0;
-    Eigen::Vector3d com = Eigen::Vector3d::Zero();     ///< in the segment frame
-    Eigen::Matrix3d inertia_com = Eigen::Matrix3d::Zero();  ///< about the COM, segment axes
+    Eigen::Vector3d com = Eigen::Vector3d::Zero();          ///< in this body's frame
+    Eigen::Matrix3d inertia_com = Eigen::Matrix3d::Zero();  ///< about the COM, body axes
   };
-  std::array<std::array<SegmentData, kMaxSegments>, kNumFingers> segments;
-  std::array<int, kNumFingers> num_segments{};
+  std::array<std::array<JointBody, kJointsPerFinger>, kNumFingers> bodies;
+  /// The chain's tip frame (F_tip) in the last body's frame.
+  std::array<Eigen::Matrix3d, kNumFingers> tip_rotation;
+  std::array<Eigen::Vector3d, kNumFingers> tip_offset;
 };
 
 /// \brief Everything the controller needs from the model, in one pass per finger:
 /// fingertip poses and Jacobians (as fingertip_jacobians()), and M, C(q, qd) qd, g (as
-/// joint_dynamics()). A forward recursion over each chain gives the frames, the joint
-/// axes and the link velocities and accelerations; a backward recursion gives the
-/// Newton-Euler torques for C qd and g together; M is assembled from the link COM
-/// Jacobians (M = sum_i m_i Jv_i^T Jv_i + Jw_i^T I_i Jw_i), which the same pass built.
-/// Checked against the KDL solvers and pybullet (tests).
+/// joint_dynamics()), for the 4-joint chains only, on the constants HandData extracted
+/// (no KDL call per tick). A forward recursion gives the frames (Rodrigues' rotation per
+/// joint), joint axes and points, and the link velocities and velocity-product
+/// accelerations (qdd = 0); a backward recursion gives C qd and g as the recursive
+/// Newton-Euler torques (RNEA, moments taken about each joint point) and M by the
+/// composite-rigid-body rule (CRBA: the composite beyond joint j about its own COM,
+/// M_ij = z_i . (I_c z_j + (c_c - p_i) x m_c z_j x (c_c - p_j)), i <= j). Featherstone,
+/// Rigid Body Dynamics Algorithms, ch. 5-6, in the palm frame. Equal to KDL's solvers to
+/// rounding (tests/cpp/model: random states, 1e-12) and to pybullet (tests/python/test_model.py).
 /// @note Real-time safe: no allocation, no locks, no I/O.
 void compute_all_terms(const HandModel& model, HandData& data, const JointVector& q,
                        const JointVector& qd) noexcept;
