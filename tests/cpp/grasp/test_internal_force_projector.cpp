@@ -1,6 +1,8 @@
 // palm_grasp_matrix() and InternalForceProjector against grasp_properties' SVD basis
 // N(G) (a second, independent route): P_N = N N^T, G P_N = 0, P_N idempotent, for three
 // fingers (rank 6) and a two-finger pinch (rank 5).
+#include <random>
+
 #include <gtest/gtest.h>
 
 #include "dexhand/grasp/grasp_properties.hpp"
@@ -38,6 +40,20 @@ TEST(InternalForceProjector, MatchesTheSvdBasisOfTheInternalForces) {
   check(0x7, p, o);
   check(0xf, p, o);
   check(0x3, p, o);  // pinch: rank 5, (G G^T)^+ drops the line's moment
+}
+
+TEST(InternalForceProjector, MatchesTheSvdBasisOnRandomGrasps) {
+  // The projector takes (G G^T)^+ from the contacts' 3 x 3 tensor about their centroid;
+  // the SVD of G (grasp_properties) is the independent route, on random contacts (a few cm
+  // apart, as on the hand) about a random moment point, for every mask of 2 to 4 fingers.
+  std::mt19937 rng(15);
+  std::uniform_real_distribution<double> u(-0.04, 0.04);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::array<Eigen::Vector3d, kNumFingers> p;
+    for (auto& v : p) v = Eigen::Vector3d(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d o(u(rng), u(rng), u(rng));
+    for (unsigned mask : {0x3u, 0x5u, 0x6u, 0x9u, 0x7u, 0xbu, 0xdu, 0xeu, 0xfu}) check(mask, p, o);
+  }
 }
 
 }  // namespace
