@@ -11,7 +11,8 @@
 namespace dexhand {
 namespace {
 
-void check(unsigned mask, const std::array<Eigen::Vector3d, kNumFingers>& p, const Eigen::Vector3d& o) {
+void check(unsigned mask, const std::array<Eigen::Vector3d, kNumFingers>& p, const Eigen::Vector3d& o,
+           double tol = 1e-12) {
   const PalmGraspMatrix G = palm_grasp_matrix(p, mask, o);
   // Built by hand: f = sum f_i, m = sum (c_i - o) x f_i.
   FingerForces x;
@@ -28,9 +29,9 @@ void check(unsigned mask, const std::array<Eigen::Vector3d, kNumFingers>& p, con
   // columns and padded.
   const Eigen::MatrixXd N = internal_force_basis(Eigen::MatrixXd(G));
   const Eigen::MatrixXd PN = N * N.transpose();
-  EXPECT_LT((Eigen::VectorXd(P(x)) - PN * x).norm(), 1e-12) << mask;
-  EXPECT_LT((G * P(x)).norm(), 1e-12);
-  EXPECT_LT((P(P(x)) - P(x)).norm(), 1e-12);
+  EXPECT_LT((Eigen::VectorXd(P(x)) - PN * x).norm(), tol * x.norm()) << mask;
+  EXPECT_LT((G * P(x)).norm(), tol * x.norm());
+  EXPECT_LT((P(P(x)) - P(x)).norm(), tol * x.norm());
 }
 
 TEST(InternalForceProjector, MatchesTheSvdBasisOfTheInternalForces) {
@@ -52,7 +53,10 @@ TEST(InternalForceProjector, MatchesTheSvdBasisOnRandomGrasps) {
     std::array<Eigen::Vector3d, kNumFingers> p;
     for (auto& v : p) v = Eigen::Vector3d(u(rng), u(rng), u(rng));
     const Eigen::Vector3d o(u(rng), u(rng), u(rng));
-    for (unsigned mask : {0x3u, 0x5u, 0x6u, 0x9u, 0x7u, 0xbu, 0xdu, 0xeu, 0xfu}) check(mask, p, o);
+    // Random triples can be nearly collinear (ill-conditioned G G^T): measured worst here
+    // 1.4e-12 |x| (|G P x|), 9e-12 |x| over 20,000 such grasps (commit c2dad12); the
+    // hand-placed grasps above hold 1e-12 absolute.
+    for (unsigned mask : {0x3u, 0x5u, 0x6u, 0x9u, 0x7u, 0xbu, 0xdu, 0xeu, 0xfu}) check(mask, p, o, 1e-11);
   }
 }
 
