@@ -53,7 +53,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def _add_run_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("task", choices=RUN_OWN_OPTIONS + ("controlled-slip", "controlled-pinch"),
+    p.add_argument("task", choices=RUN_OWN_OPTIONS,
                    help="the task to run; each has its own options (dexhand run TASK --help)")
     p.add_argument("rest", nargs=argparse.REMAINDER, help="the task's options")
 
@@ -81,7 +81,8 @@ def _add_sweep(sub) -> None:
 
 
 #: `dexhand run <task>` tasks with their own parsers (dexhand/tasks/task_cli.py).
-RUN_OWN_OPTIONS = ("hold", "grasp", "pinch", "twiddle", "slip", "torque-sense", "envelop", "two-objects")
+RUN_OWN_OPTIONS = ("hold", "grasp", "pinch", "twiddle", "slip", "torque-sense", "envelop", "two-objects",
+                   "controlled-slip", "controlled-pinch")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -97,8 +98,7 @@ def main(argv: list[str] | None = None) -> int:
     p.set_defaults(func=cmd_info)
     p = sub.add_parser("run", help=cmd_run.__doc__.splitlines()[0], description=cmd_run.__doc__,
                        epilog="options: " + ", ".join(f"dexhand run {t} --help"
-                                                      for t in RUN_OWN_OPTIONS + ("controlled-slip",
-                                                                                  "controlled-pinch")))
+                                                      for t in RUN_OWN_OPTIONS))
     _add_run_arguments(p)
     p.set_defaults(func=cmd_run)
     from dexhand.bus import demo as bus_demo  # the README demo: daemon + sim over LCM (issue 6)
@@ -114,14 +114,6 @@ def main(argv: list[str] | None = None) -> int:
 
     bus_tools.register(sub)
     argv = sys.argv[1:] if argv is None else list(argv)
-    if len(argv) >= 2 and argv[0] == "run" and argv[1] == "controlled-slip":
-        from dexhand.tasks import controlled_slip  # issue 16: its own options
-
-        return controlled_slip.cli_main(argv[2:])
-    if len(argv) >= 2 and argv[0] == "run" and argv[1] == "controlled-pinch":
-        from dexhand.tasks import controlled_pinch  # issue 16: the can's spin, the pen's slide
-
-        return controlled_pinch.cli_main(argv[2:])
     if len(argv) >= 2 and argv[0] == "run" and argv[1] in RUN_OWN_OPTIONS:
         from dexhand.tasks import task_cli  # issue 14: tasks with their own options
 

@@ -85,7 +85,7 @@ import numpy as np
 
 import dexhand
 
-from .controlled_slip import (_dir, _matrix_quat, _quat_matrix, code, report_result,
+from .controlled_slip import (_dir, _matrix_quat, _quat_matrix, code,
                               state_targets_missed)
 from .registry import common_summary
 from .report import ControllerCounters, controller_counters, finish_figure
@@ -1259,33 +1259,25 @@ def add_arguments(p) -> None:
     p.add_argument("--json", default="", metavar="FILE", help="write the summary as JSON")
 
 
-def cli_main(argv: list[str]) -> int:
-    """``dexhand run controlled-pinch ...``: 0 when every target is met, 1 (MISSED lines)
-    when not, 2 on a bad option."""
-    import argparse
-    import sys
+def cli_run(args) -> int:
+    """``dexhand run controlled-pinch ...`` (tasks/task_cli.py parses and reports errors):
+    0 when every target is met, 1 (MISSED lines) when not; a bad option raises."""
+    from .task_cli import _finish, number, output_path
 
-    p = argparse.ArgumentParser(prog="dexhand run controlled-pinch",
-                                description=__doc__.split("\n\n")[0])
-    add_arguments(p)
-    args = p.parse_args(argv)
+    if args.seed < 0:
+        raise ValueError(f"--seed must be >= 0, got {args.seed}")
+    for name in ("--lower-s", "--duration"):
+        number(args, name, positive=True)
+    outputs = {"plot": output_path(args, "--plot"), "json": output_path(args, "--json"),
+               "save": None}
     try:
-        if args.seed < 0:
-            raise ValueError(f"--seed must be >= 0, got {args.seed}")
-        for k in ("lower_s", "duration"):
-            v = getattr(args, k)
-            if not (math.isfinite(v) and v > 0):
-                raise ValueError(f"--{k.replace('_', '-')} must be a finite number > 0, got {v}")
         r = run_controlled_pinch(object=args.object, desired=args.desired, pull=args.pull,
                                  hold_grip=args.hold_grip, slip_grip=args.slip_grip,
                                  target=args.target, lower_s=args.lower_s,
                                  duration=args.duration, seed=args.seed,
-                                 plot=args.plot or None, posture=args.posture)
+                                 plot=outputs["plot"], posture=args.posture)
     except PinchLost as e:
         print(f"controlled-pinch {args.object}: no slip to compare")
         print(f"  MISSED: grasp: {e}")
         return 1
-    except (RuntimeError, ValueError, FileNotFoundError) as e:
-        print(f"dexhand run controlled-pinch: error: {e}", file=sys.stderr)
-        return 2
-    return report_result(r, args, pinch_summary)
+    return _finish(r, outputs, pinch_summary(r))

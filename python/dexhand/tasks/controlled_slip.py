@@ -867,41 +867,18 @@ def add_arguments(p) -> None:
                         "the URL must carry ttl=0")
 
 
-def cli_main(argv: list[str]) -> int:
-    """``dexhand run controlled-slip ...``: 0 when every target is met, 1 (MISSED lines)
-    when not, 2 on a bad option."""
-    import argparse
-    import sys
+def cli_run(args) -> int:
+    """``dexhand run controlled-slip ...`` (tasks/task_cli.py parses and reports errors):
+    0 when every target is met, 1 (MISSED lines) when not; a bad option raises."""
+    from .task_cli import _finish, output_path
 
-    p = argparse.ArgumentParser(prog="dexhand run controlled-slip",
-                                description=__doc__.split("\n\n")[0])
-    add_arguments(p)
-    args = p.parse_args(argv)
-    try:
-        if args.seed < 0:
-            raise ValueError(f"--seed must be >= 0, got {args.seed}")
-        r = run_controlled_slip(object=args.object, desired=args.desired, pull=args.pull,
-                                hold_grip=args.hold_grip, slip_grip=args.slip_grip,
-                                target_distance=args.target_distance,
-                                duration=args.duration, seed=args.seed,
-                                plot=args.plot or None, lcm_url=args.lcm)
-    except (RuntimeError, ValueError, FileNotFoundError) as e:
-        print(f"dexhand run controlled-slip: error: {e}", file=sys.stderr)
-        return 2
-    return report_result(r, args, controlled_slip_summary)
-
-
-def report_result(r, args, summary) -> int:
-    """The CLI's tail for a result ``r`` (with lines() and ok): the summary lines, the plot's
-    and the JSON's paths (``summary(r)`` written to --json), and the exit code: 0 when
-    every target is met, else 1. Shared by controlled-slip and controlled-pinch."""
-    import json
-
-    print("\n".join(r.lines()))
-    if args.plot:
-        print(f"  plot: {args.plot}")
-    if args.json:
-        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.json).write_text(json.dumps(summary(r), indent=2) + "\n")
-        print(f"  summary: {args.json}")
-    return 0 if r.ok else 1
+    if args.seed < 0:
+        raise ValueError(f"--seed must be >= 0, got {args.seed}")
+    outputs = {"plot": output_path(args, "--plot"), "json": output_path(args, "--json"),
+               "save": None}
+    r = run_controlled_slip(object=args.object, desired=args.desired, pull=args.pull,
+                            hold_grip=args.hold_grip, slip_grip=args.slip_grip,
+                            target_distance=args.target_distance,
+                            duration=args.duration, seed=args.seed,
+                            plot=outputs["plot"], lcm_url=args.lcm)
+    return _finish(r, outputs, controlled_slip_summary(r))

@@ -446,6 +446,14 @@ TASKS["grasp"] = ("open hand around the object, close with the grasp reflex unti
                   "normal force passes the threshold, then hold (seed 004 sec. 6.1)",
                   add_grasp_arguments, cli_grasp)
 
+# issue 16: seed 000's controlled slip (the analysis' predicted slip against the simulated one)
+from . import controlled_pinch, controlled_slip  # noqa: E402
+
+TASKS["controlled-slip"] = (controlled_slip.__doc__.split("\n\n")[0],
+                            controlled_slip.add_arguments, controlled_slip.cli_run)
+TASKS["controlled-pinch"] = (controlled_pinch.__doc__.split("\n\n")[0],
+                             controlled_pinch.add_arguments, controlled_pinch.cli_run)
+
 
 def main(task: str, argv: list[str]) -> int:
     """``dexhand run <task> argv...``: parse, check, run; 2 on a bad option."""
