@@ -82,11 +82,12 @@ def start_daemon(url: str, *, config: str | Path | None = None, urdf: str | Path
     return _popen(cmd, log)
 
 
-def _popen(cmd: list[str], log) -> subprocess.Popen:
+def _popen(cmd: list[str], log, stdin=None) -> subprocess.Popen:
     if not log:
-        return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        return subprocess.Popen(cmd, stdin=stdin, stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL)
     with open(log, "w") as out:  # the child keeps its own descriptor
-        return subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT)
+        return subprocess.Popen(cmd, stdin=stdin, stdout=out, stderr=subprocess.STDOUT)
 
 
 def start_sim_spare() -> subprocess.Popen:
@@ -124,15 +125,7 @@ def start_sim(url: str, *, duration: float | None = None, log: str | Path | None
             return spare
         except OSError:  # it died: a fresh one
             stop(spare)
-    if not go_later:
-        return _popen(cmd, log)
-    out = open(log, "w") if log else subprocess.DEVNULL
-    try:
-        return subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=out,
-                                stderr=subprocess.STDOUT if log else subprocess.DEVNULL)
-    finally:
-        if log:
-            out.close()  # the child keeps its own descriptor
+    return _popen(cmd, log, stdin=subprocess.PIPE if go_later else None)
 
 
 def go(proc: subprocess.Popen) -> None:
