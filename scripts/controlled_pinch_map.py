@@ -88,6 +88,23 @@ def simulated_pen_state(r) -> tuple:
     return (4, 4) if i_e < len(t) - 1 else (1, 1)
 
 
+def near_boundary(intervals, grip) -> bool:
+    """True when grip lies within BAND (relative) of one of the predicted boundary grips."""
+    return any(abs(grip - b) <= BAND * b for _, b, _ in intervals[:-1])
+
+
+def run_line(head: str, pred, sim, near: bool) -> str:
+    return (f"{head}: predicted {list(pred)}, simulated {list(sim)}"
+            f"{'' if tuple(pred) == tuple(sim) else '  DIFFERS'}"
+            f"{'  (near a boundary)' if near else ''}")
+
+
+def agreement_line(runs) -> str:
+    far = [x for x in runs if not x["near_boundary"]]
+    return (f"agreement: {sum(x['agree'] for x in runs)} of {len(runs)}; outside "
+            f"+-{100 * BAND:.0f} % of a boundary: {sum(x['agree'] for x in far)} of {len(far)}")
+
+
 def predicted_at(intervals, grip) -> tuple:
     for a, b, s in intervals:
         if a - 1e-9 <= grip <= b + 1e-9:
@@ -106,8 +123,7 @@ def pull_map(args) -> int:
                                         lower_s=LOWER_S, duration=0.9 + LOWER_S + KEEP_S,
                                         seed=args.seed)
             pred = predicted_at(r.predicted_intervals, g)
-            bounds = [b for _, b, _ in r.predicted_intervals[:-1]]
-            near = any(abs(g - b) <= BAND * b for b in bounds)
+            near = near_boundary(r.predicted_intervals, g)
             sim = simulated_pen_state(r)
             # The closed form (test_controlled_pinch.py): the larger of F1 - l/2 and F2 + l/2
             # (l the load along the line) reaches L_t / (2 mu), F_i = k_i g proportional to
@@ -127,13 +143,8 @@ def pull_map(args) -> int:
                 # Two runs NEAR_REL either side of the predicted onset: the boundary itself.
                 grips += [round(r.predicted_onset_n * (1 + s_), 3) for s_ in (-NEAR_REL, NEAR_REL)
                           if 0.3 <= r.predicted_onset_n * (1 + s_) <= 2.95]
-            print(f"pull {pull:4.2f} N, grip {g:4.2f} N: predicted {list(pred)}, simulated "
-                  f"{list(sim)}{'' if pred == sim else '  DIFFERS'}"
-                  f"{'  (near a boundary)' if near else ''}", flush=True)
-    agree = sum(x["agree"] for x in runs)
-    far = [x for x in runs if not x["near_boundary"]]
-    print(f"agreement: {agree} of {len(runs)}; outside +-{100 * BAND:.0f} % of a boundary: "
-          f"{sum(x['agree'] for x in far)} of {len(far)}")
+            print(run_line(f"pull {pull:4.2f} N, grip {g:4.2f} N", pred, sim, near), flush=True)
+    print(agreement_line(runs))
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.with_suffix(".json").write_text(json.dumps(dict(seed=args.seed, predicted=predicted,
@@ -188,21 +199,15 @@ def main(argv=None) -> int:
         r = cp.run_controlled_pinch(object="soda_can", slip_grip=g, target=0.0, lower_s=LOWER_S,
                                     duration=0.9 + LOWER_S + KEEP_S, seed=args.seed)
         ints = ints or r.predicted_intervals
-        bounds = [b for _, b, _ in r.predicted_intervals[:-1]]
-        near = any(abs(g - b) <= BAND * b for b in bounds)
+        near = near_boundary(r.predicted_intervals, g)
         sim = simulated_state(r)
         runs.append(dict(grip_n=g, predicted=list(r.predicted_state), simulated=list(sim),
                          agree=tuple(r.predicted_state) == sim, near_boundary=near,
                          predicted_onset_n=r.predicted_onset_n))
-        print(f"grip {g:5.2f} N: predicted {list(r.predicted_state)}, simulated {list(sim)}"
-              f"{'' if tuple(r.predicted_state) == sim else '  DIFFERS'}"
-              f"{'  (near a boundary)' if near else ''}", flush=True)
-    agree = sum(x["agree"] for x in runs)
-    far = [x for x in runs if not x["near_boundary"]]
+        print(run_line(f"grip {g:5.2f} N", r.predicted_state, sim, near), flush=True)
     print(f"predicted intervals (seed {args.seed}, run 1): "
           + ", ".join(f"{a:.2f}-{b:.2f} N {s}" for a, b, s in ints))
-    print(f"agreement: {agree} of {len(runs)}; outside +-{100 * BAND:.0f} % of a boundary: "
-          f"{sum(x['agree'] for x in far)} of {len(far)}")
+    print(agreement_line(runs))
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.with_suffix(".json").write_text(json.dumps(dict(intervals=ints, runs=runs), indent=2) + "\n")
