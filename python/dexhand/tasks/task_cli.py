@@ -453,6 +453,10 @@ TASKS["controlled-slip"] = (controlled_slip.__doc__.split("\n\n")[0],
                             controlled_slip.add_arguments, controlled_slip.cli_run)
 TASKS["controlled-pinch"] = (controlled_pinch.__doc__.split("\n\n")[0],
                              controlled_pinch.add_arguments, controlled_pinch.cli_run)
+from . import controlled_pivot  # noqa: E402
+
+TASKS["controlled-pivot"] = (controlled_pivot.__doc__.split("\n\n")[0],
+                             controlled_pivot.add_arguments, controlled_pivot.cli_run)
 
 
 def main(task: str, argv: list[str]) -> int:
