@@ -2,6 +2,20 @@
 soda can, pinched across its diameter by the thumb (palm -x) and the index (palm +x), pivots
 about one fingertip while it slides at the other.
 
+STATUS (`dexhand run controlled-pivot [--pivot index]`, tests/python/test_controlled_pivot.py;
+seeds 0-3, tilt 20 deg): both pivots happen as predicted: the state [2, 3] / [3, 2], the
+instantaneous centre of the can's motion relative to the pivot's fingertip 0.02-0.08 mm from
+its contact point (median), the can's material point there at 0.06-0.23 % of its rim speed,
+the axis 3-8 deg from the predicted. The thumb pivot is caught again and held (raised at
+4.1-4.6 deg, final 5.6-6.0 deg for a 10 deg target: raised early, RAISE_LEAD_S);
+the index pivot is NOT: when the grip comes back after the thumb (the stiff FULCRUM) has slid,
+the thumb loses the can and it leaves the pinch (seeds 0-3; a raise ramp of 0.05-0.2 s, a
+raise at 3 deg, or to 6-7 N do not catch it; a second index link touches the can then). Onsets: the thumb pivot's 8-9 % under the predicted (the
+index holds up to |f_t| / f_n = 0.56 before it slides, mu 0.5: seed 0, 1.80 N on 3.20 N), the
+index pivot's -1.5 to +5.5 %. In the palm frame the instantaneous centre is 3.8-10.6 mm from
+the contact: the fingertips themselves shake at 10-30 mm/s (the fingers' damping on the
+filtered joint rates, controlled_pinch's doc), and the can sticks to the tip (0.1 mm/s).
+
 The grasp is controlled_pinch's THUMB_INDEX posture with the can's centre of mass on the
 pinch line (no moment about the line, so no spin), the can's axis along palm y. Seen in the
 plane of the grasp (palm x, z: the can's cross-section) it is seed 000's sec. 7.2 case of two
@@ -95,7 +109,8 @@ MEASURE_RATE_RAD_S = 0.5
 PIVOT_TOL_M = 0.005
 #: A contact slipped (type 3) if the can's material velocity at it, integrated, passes this.
 SLIDE_DRIFT_M = 0.002
-#: The rotation axis may be this far (deg) from the predicted one.
+#: The rotation axis may be this far (deg) from the predicted one (measured 3-8 deg: the can
+#: also turns a little about palm x and z, the fingers' shake).
 AXIS_TOL_DEG = 10.0
 #: The simulated onset may lie this fraction of the predicted onset above it (or below,
 #: beyond the closed-form detection lag, onset_lag).
@@ -103,9 +118,17 @@ ONSET_TOL_REL = 0.10
 #: Palm frame -> the analysis frame (controlled_slip's): X = palm x (the pinch line),
 #: Y = palm z, Z = -palm y; SlipGrasp planar: the X-Y plane, the can's cross-section.
 PALM_TO_REF = np.array([[1.0, 0, 0], [0, 0, 1.0], [0, -1.0, 0]])
+#: The grip is raised this many s of the current pivot rate before the target. At
+#: controlled_pinch's 0.03 s the thumb pivot was raised at 5-6 deg and 157-177 deg/s and
+#: caught in 8 of 12 runs (seeds 0-3, grips 2.2, 2.6, 3.0 N), lost in the others; at 0.045 s
+#: it is raised at 3.6-4.3 deg and 129-147 deg/s and caught in the 5 runs tried (the four lost
+#: ones and seed 0's default), final 5.4-6.2 deg for a 10 deg target; at 0.06 s, 2.4-3.2 deg,
+#: final 3.8-4.8 deg (measured).
+RAISE_LEAD_S = 0.045
 #: The can as controlled_pinch's, its centre on the pinch line (offset 0), the hold grip
 #: 8.3 N (under the thumb-index tendon bound 9.25 N).
-CAN = PinchObject("soda_can", "spin", 0.0, 0.0, 10.0, "thumb-index", 8.3)
+CAN = PinchObject("soda_can", "spin", 0.0, 0.0, 10.0, "thumb-index", 8.3,
+                  raise_lead_s=RAISE_LEAD_S)
 
 
 def wrist_for(pivot: str, tilt_deg: float) -> tuple[float, np.ndarray]:
@@ -271,9 +294,9 @@ class _PivotDriver(_PinchDriver):
     pivot's analysis at the lowering and its angle about the grasp plane's normal."""
 
     def __init__(self, sim, ctrl, tips, hold_grip, slip_grip, pivot, target, lower_start,
-                 lower_s, mu, c, radius):
+                 lower_s, mu, c, radius, raise_lead_s=CAN.raise_lead_s):
         roles = THUMB_INDEX
-        super().__init__(sim, CAN, ctrl, tips, hold_grip, slip_grip, "spin", target,
+        super().__init__(sim, dataclasses.replace(CAN, raise_lead_s=raise_lead_s), ctrl, tips, hold_grip, slip_grip, "spin", target,
                          lower_start, lower_s, np.zeros(3), mu, c, roles)
         self.pivot, self.radius = pivot, radius
         self.spin_axis = np.array([0.0, 1.0, 0.0])   # palm y, the grasp plane's normal
@@ -375,6 +398,7 @@ class PivotResult(ControllerCounters):
     angle_deg: float                   # the pivot at the raise (about palm y)
     target_deg: float
     final_deg: float
+    rate_at_raise_deg_s: float         # the pivot's rate when the grip was raised (nan: never)
     gravity_work_share: float          # eq. 3.6 on the predicted twist / eq. 3.7's most
     gravity_palm: list
     held: bool
@@ -418,7 +442,8 @@ class PivotResult(ControllerCounters):
             f"in the palm frame {self.pivot_error_palm_mm:.2f} mm, "
             f"{100 * self.pivot_speed_ratio_palm:.1f} % (the fingertip's shake); axis "
             f"{self.axis_error_deg:.1f} deg from the predicted",
-            f"  pivoted {self.angle_deg:.1f} deg at the raise, final {self.final_deg:.1f} deg "
+            f"  pivoted {self.angle_deg:.1f} deg at the raise ({self.rate_at_raise_deg_s:.0f} "
+            f"deg/s), final {self.final_deg:.1f} deg "
             f"(target {self.target_deg:.1f}); held at the end: {'yes' if self.held else 'no'}",
             *self.counter_lines(),
             *(f"  MISSED: {x}" for x in self.missed),
@@ -481,7 +506,8 @@ def material_slip(a: dict, i0: int, i1: int, finger_idx: int, finger_velocity=No
     v = a["object_linear_velocity_true"][sl] + np.cross(w, r)
     if finger_velocity is not None:
         v = v - finger_velocity
-    s = np.linalg.norm(v, axis=1)
+    # A tick without a contact point (NaN: the finger off the can) counts nothing.
+    s = np.nan_to_num(np.linalg.norm(v, axis=1), nan=0.0)
     return float(np.sum(0.5 * (s[1:] + s[:-1]) * np.diff(t))) if len(t) > 1 else 0.0
 
 
@@ -489,7 +515,8 @@ def run_controlled_pivot(pivot: str = "thumb", tilt_deg: float = TILT_DEG,
                          hold_grip: float = CAN.default_hold_n, slip_grip: float | None = None,
                          target_deg: float = 10.0, lower_start: float = 0.9,
                          lower_s: float = 1.0, duration: float = 3.0, seed: int = 0,
-                         plot: str | Path | None = None, progress: bool = False) -> PivotResult:
+                         plot: str | Path | None = None, progress: bool = False,
+                         raise_lead_s: float = CAN.raise_lead_s) -> PivotResult:
     """Pinch the can, lower the grip into the band where it pivots about ``pivot`` ('thumb'
     or 'index'), raise it at ``target_deg`` (0: never). Targets (``missed``): the simulated
     state is the predicted and the desired one; the instantaneous centre within PIVOT_TOL_M
@@ -528,7 +555,7 @@ def run_controlled_pivot(pivot: str = "thumb", tilt_deg: float = TILT_DEG,
         mu, c, ctrl, tips = pinch_controller(sim, CAN, THUMB_INDEX, q)
         sim.pin_object()
         drv = _PivotDriver(sim, ctrl, tips, hold_grip, slip_grip, pivot, target_deg,
-                           lower_start, lower_s, mu, c, radius)
+                           lower_start, lower_s, mu, c, radius, raise_lead_s)
         wall = time.perf_counter()
         rec = sim.run(drv, duration=duration, progress=progress)
         wall = time.perf_counter() - wall
@@ -567,7 +594,9 @@ def run_controlled_pivot(pivot: str = "thumb", tilt_deg: float = TILT_DEG,
     fv = {f: fingertip_velocity(a, i_on, i_r, hand, f, k)
           for f, k in zip(THUMB_INDEX.fingers, fidx)}
     slips = [material_slip(a, i_on, i_r, k, fv[f][0]) for f, k in zip(THUMB_INDEX.fingers, fidx)]
-    lost = [a["contact_count"][i_r, k] == 0 for k in fidx]
+    # Lost: off the can at the raise, or for over a tenth of the window.
+    lost = [a["contact_count"][i_r, k] == 0
+            or np.mean(a["contact_count"][i_on:i_r + 1, k] == 0) > 0.1 for k in fidx]
     sim_state = tuple(4 if lo else (3 if s > SLIDE_DRIFT_M else 2) for s, lo in zip(slips, lost))
     ic, dist, ratio = instantaneous_centres(a, i_on, i_r, k_piv, MEASURE_RATE_RAD_S, *fv[finger])
     _, dist_palm, ratio_palm = instantaneous_centres(a, i_on, i_r, k_piv, MEASURE_RATE_RAD_S)
@@ -578,6 +607,8 @@ def run_controlled_pivot(pivot: str = "thumb", tilt_deg: float = TILT_DEG,
         w = pred.twist[3:]
         axis_err = math.degrees(math.acos(max(-1.0, min(1.0, float(w @ rv) / (
             np.linalg.norm(w) * np.linalg.norm(rv))))))
+    rate_at_raise = (abs(math.degrees(float(a["object_angular_velocity_true"][i_r, 1])))
+                     if drv.t_raise is not None else math.nan)
     angle = abs(math.degrees(rotation_about(_quat_matrix(a["object_quaternion_true"][i_l]),
                                             _quat_matrix(a["object_quaternion_true"][i_r]), y)))
     final = abs(math.degrees(rotation_about(_quat_matrix(a["object_quaternion_true"][i_l]),
@@ -642,7 +673,7 @@ def run_controlled_pivot(pivot: str = "thumb", tilt_deg: float = TILT_DEG,
         pivot_error_palm_mm=float(1e3 * np.median(dist_palm)) if dist_palm.size else math.nan,
         pivot_speed_ratio_palm=float(np.median(ratio_palm)) if ratio_palm.size else math.nan,
         axis_error_deg=axis_err, angle_deg=angle,
-        target_deg=float(target_deg), final_deg=final, gravity_work_share=share,
+        target_deg=float(target_deg), final_deg=final, rate_at_raise_deg_s=rate_at_raise, gravity_work_share=share,
         gravity_palm=[float(x) for x in gravity_palm], held=bool(held),
         real_time_factor=float(duration / wall), **controller_counters(a, 0), missed=missed,
         recording=rec, t_lower=float(lower_start), t_raise=drv.t_raise, grips=a["grip"],
@@ -679,6 +710,7 @@ def pivot_summary(r: PivotResult) -> dict:
              pivot_speed_ratio_palm=r.pivot_speed_ratio_palm, measured_ticks=r.measured_ticks,
              twist_axis_error_deg=r.axis_error_deg, angle_deg=r.angle_deg,
              target_deg=r.target_deg, final_deg=r.final_deg,
+             rate_at_raise_deg_s=r.rate_at_raise_deg_s,
              gravity_work_share=r.gravity_work_share,
              **{f"gravity_palm_{k}": float(x) for k, x in zip("xyz", r.gravity_palm)},
              unwanted_slip=r.simulated_state != r.desired_state, missed="; ".join(r.missed))
