@@ -149,7 +149,7 @@ def _the_pivot_is_the_predicted_one(r: cv.PivotResult) -> None:
     assert r.measured_ticks >= 20
     assert r.pivot_error_mm <= 1e3 * cv.PIVOT_TOL_M
     assert r.pivot_speed_ratio < 0.01
-    assert r.axis_error_deg <= cv.AXIS_TOL_DEG
+    assert r.axis_error_deg <= cv.AXIS_TOL_DEG   # 0.8-4.7 deg measured
     # The onset: within 10 % of the top of the predicted band (less the detection lag).
     tol = cv.ONSET_TOL_REL * r.predicted_onset_n
     assert r.predicted_onset_n - r.onset_lag_n - tol <= r.onset_n <= r.predicted_onset_n + tol

@@ -6,7 +6,7 @@ STATUS (`dexhand run controlled-pivot [--pivot index]`, tests/python/test_contro
 seeds 0-3, tilt 20 deg): both pivots happen as predicted: the state [2, 3] / [3, 2], the
 instantaneous centre of the can's motion relative to the pivot's fingertip 0.02-0.08 mm from
 its contact point (median), the can's material point there at 0.06-0.23 % of its rim speed,
-the axis 3-8 deg from the predicted. The thumb pivot is caught again and held (raised at
+the axis 0.8-4.7 deg from the predicted. The thumb pivot is caught again and held (raised at
 4.1-4.6 deg, final 5.6-6.0 deg for a 10 deg target: raised early, RAISE_LEAD_S);
 the index pivot is NOT: when the grip comes back after the thumb (the stiff FULCRUM) has slid,
 the thumb loses the can and it leaves the pinch (seeds 0-3; a raise ramp of 0.05-0.2 s, a
@@ -109,8 +109,9 @@ MEASURE_RATE_RAD_S = 0.5
 PIVOT_TOL_M = 0.005
 #: A contact slipped (type 3) if the can's material velocity at it, integrated, passes this.
 SLIDE_DRIFT_M = 0.002
-#: The rotation axis may be this far (deg) from the predicted one (measured 3-8 deg: the can
-#: also turns a little about palm x and z, the fingers' shake).
+#: The rotation axis (over the pivot, onset to raise) may be this far (deg) from the predicted
+#: one (measured 0.8-4.7 deg, seeds 0-3, both pivots: the fingers' shake turns the can a
+#: little about palm x and z too).
 AXIS_TOL_DEG = 10.0
 #: The simulated onset may lie this fraction of the predicted onset above it (or below,
 #: beyond the closed-form detection lag, onset_lag).
@@ -600,7 +601,10 @@ def run_controlled_pivot(pivot: str = "thumb", tilt_deg: float = TILT_DEG,
     sim_state = tuple(4 if lo else (3 if s > SLIDE_DRIFT_M else 2) for s, lo in zip(slips, lost))
     ic, dist, ratio = instantaneous_centres(a, i_on, i_r, k_piv, MEASURE_RATE_RAD_S, *fv[finger])
     _, dist_palm, ratio_palm = instantaneous_centres(a, i_on, i_r, k_piv, MEASURE_RATE_RAD_S)
-    rv = rotation_vector(_quat_matrix(a["object_quaternion_true"][i_l]),
+    # The pivot's own rotation, from its onset to the raise (from the lowering on, the held
+    # can's shake before the onset, 0.2-0.5 deg about other axes, took the axis 10 deg off
+    # a 3-4 deg pivot: index seed 2, measured).
+    rv = rotation_vector(_quat_matrix(a["object_quaternion_true"][i_on]),
                          _quat_matrix(a["object_quaternion_true"][i_r]))
     axis_err = math.nan
     if pred is not None and pred.twist is not None and np.linalg.norm(rv) > 1e-3:
