@@ -33,6 +33,7 @@ LockStepLoop::LockStepLoop(const PybulletPhysics& physics, SimulatedHand& plant,
       contacts_(contacts),
       contact_buffer_(kMaxPhysicsContacts) {
   if (!(dt > 0.0) || substeps < 1) throw std::invalid_argument("LockStepLoop: need dt > 0 (s) and substeps >= 1");
+  plant_.add_status_channels();  // every tick records one: their memory is reserved with the rest
 }
 
 void LockStepLoop::set_disturbances(std::vector<WrenchProfile> disturbances) {

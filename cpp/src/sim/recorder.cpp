@@ -15,7 +15,7 @@ int Recorder::add(const std::string& name, std::vector<int> shape) {
   c.width = 1;
   for (int n : shape) c.width *= n;
   c.shape = std::move(shape);
-  c.data.reserve(reserve_ * static_cast<std::size_t>(c.width));
+  c.data.resize(reserve_ * static_cast<std::size_t>(c.width));
   channels_.push_back(std::move(c));
   return static_cast<int>(channels_.size()) - 1;
 }
@@ -27,23 +27,38 @@ int Recorder::find(const std::string& name) const {
   return -1;
 }
 
+namespace {
+// Room for \p rows rows in \p c: past the reserved rows the storage doubles (amortised,
+// as a vector's push_back would).
+void make_room(Recorder::Channel& c, std::size_t rows) {
+  const std::size_t need = rows * static_cast<std::size_t>(c.width);
+  if (c.data.size() < need) c.data.resize(std::max(need, 2 * c.data.size()));
+}
+}  // namespace
+
 double* Recorder::append(int id) {
   Channel& c = channels_[static_cast<std::size_t>(id)];
-  const std::size_t n = c.data.size();
-  c.data.resize(n + static_cast<std::size_t>(c.width));
-  return c.data.data() + n;
+  make_room(c, c.num_rows + 1);
+  return c.data.data() + (c.num_rows++) * static_cast<std::size_t>(c.width);
 }
 
 void Recorder::pad(int id, std::size_t rows) {
   Channel& c = channels_[static_cast<std::size_t>(id)];
-  if (c.rows() < rows) {
-    c.data.resize(rows * static_cast<std::size_t>(c.width), std::numeric_limits<double>::quiet_NaN());
+  if (c.num_rows < rows) {
+    make_room(c, rows);
+    const auto w = static_cast<std::size_t>(c.width);
+    std::fill(c.data.begin() + static_cast<std::ptrdiff_t>(c.num_rows * w),
+              c.data.begin() + static_cast<std::ptrdiff_t>(rows * w), std::numeric_limits<double>::quiet_NaN());
+    c.num_rows = rows;
   }
 }
 
 void Recorder::reserve(std::size_t rows) {
   reserve_ = rows;
-  for (Channel& c : channels_) c.data.reserve(rows * static_cast<std::size_t>(c.width));
+  for (Channel& c : channels_) {
+    const std::size_t need = rows * static_cast<std::size_t>(c.width);
+    if (c.data.size() < need) c.data.resize(need);
+  }
 }
 
 void Recorder::open_stream(const std::string& path, const std::string& meta_json) {
@@ -93,7 +108,7 @@ void Recorder::close_stream() {
 }
 
 void Recorder::clear() {
-  for (Channel& c : channels_) c.data.clear();
+  for (Channel& c : channels_) c.num_rows = 0;
 }
 
 }  // namespace dexhand::sim

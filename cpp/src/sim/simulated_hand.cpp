@@ -237,9 +237,8 @@ void SimulatedHand::sense(std::int64_t tick, double t, const JointVector& q, con
   }
 }
 
-void SimulatedHand::record_status(const ControllerStatus& s) {
+void SimulatedHand::add_status_channels() {
   Recorder& r = recorder_;
-  const auto rows = static_cast<std::size_t>(rows_);
   if (status_channels_.empty()) {
     const std::pair<const char*, std::vector<int>> fields[] = {
         {"status_time", {}}, {"status_mode", {}}, {"status_closing_done", {}}, {"status_faults", {}},
@@ -268,6 +267,12 @@ void SimulatedHand::record_status(const ControllerStatus& s) {
         {"status_link_torque_residual", {kNumFingers}}};
     for (const auto& [name, shape] : fields) status_channels_.push_back(r.add(name, shape));
   }
+}
+
+void SimulatedHand::record_status(const ControllerStatus& s) {
+  Recorder& r = recorder_;
+  const auto rows = static_cast<std::size_t>(rows_);
+  add_status_channels();
   // Rows of ticks without a status are NaN; a second status in one tick replaces the first.
   std::size_t c = 0;
   auto row = [&]() {

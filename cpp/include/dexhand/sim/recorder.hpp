@@ -17,8 +17,11 @@ class Recorder {
     std::string name;
     std::vector<int> shape;  ///< of one row ({} for a scalar)
     int width = 1;           ///< numbers per row
+    /// rows() rows, then room for more: sized (and so written once, its pages faulted in)
+    /// by reserve() before the loop, so a tick's append writes its row and nothing else.
     std::vector<double> data;
-    std::size_t rows() const { return data.size() / static_cast<std::size_t>(width); }
+    std::size_t num_rows = 0;
+    std::size_t rows() const { return num_rows; }
   };
 
   /// A new channel; returns its id. \throws std::invalid_argument if the name is taken.
@@ -34,7 +37,9 @@ class Recorder {
   }
   /// Append rows of NaN to channel \p id until it has \p rows rows.
   void pad(int id, std::size_t rows);
-  /// Expected number of rows (memory is reserved for it in every channel).
+  /// Expected number of rows: every channel's memory for them is allocated and written
+  /// now (zeros), so the ticks that fill it take no page faults and no reallocation
+  /// (measured: the first touch of a fresh page costs ~2 us on this VM, 1.3 pages a tick).
   void reserve(std::size_t rows);
   /// Drop every row, keeping the memory (a long run drains its rows in chunks, so the
   /// recording stays bounded and never reallocates: see SimulatedHand::clear_recording).

@@ -132,6 +132,10 @@ class SimulatedHand {
 
   /// Keep the controller's status of this tick (channels status_<name>, as recording.py).
   void record_status(const ControllerStatus& status);
+  /// Add the status_<name> channels now (record_status adds them at its first call):
+  /// a loop that will record statuses calls it before reserve(), so their memory too is
+  /// written before the first tick. Idempotent.
+  void add_status_channels();
 
   /// Apply a command for this tick (nullptr: keep the last one), record the tick, advance
   /// the actuators by dt and return the joint torques for the physics step (16, N m).
