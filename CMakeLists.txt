@@ -64,7 +64,7 @@ file(STRINGS "${PROJECT_SOURCE_DIR}/scripts/requirements.txt" DEXHAND_PYBULLET_P
 string(REGEX REPLACE "^pybullet==([^ ]+).*" "\\1" DEXHAND_PYBULLET_VERSION "${DEXHAND_PYBULLET_PIN}")
 set(DEXHAND_PYBULLET_INCLUDE "${PROJECT_SOURCE_DIR}/build/deps/pybullet-${DEXHAND_PYBULLET_VERSION}/include"
     CACHE PATH "pybullet's C API headers (examples/SharedMemory of its sdist, scripts/bootstrap)")
-if(NOT EXISTS "${DEXHAND_PYBULLET_INCLUDE}/SharedMemory/plugins/b3PluginContext.h")
+if(NOT EXISTS "${DEXHAND_PYBULLET_INCLUDE}/SharedMemory/SharedMemoryCommands.h")
   # Where scripts/bootstrap never ran (a plain `pip install .`): fetch them the same way.
   set(PYTHON "${Python_EXECUTABLE}")
   set(VERSION "${DEXHAND_PYBULLET_VERSION}")

@@ -4,18 +4,19 @@
 #   - scripts/bootstrap:  cmake -DPYTHON=<python> -DVERSION=<v> -DINCLUDE=<dir> -P cmake/pybullet_headers_from_sdist.cmake
 #   - CMakeLists.txt, when INCLUDE lacks them (a `pip install .` where bootstrap never ran):
 #     include()d with PYTHON, VERSION and INCLUDE set.
-# Only the 7 headers are kept; the 80 MB sdist is deleted. Skipped if INCLUDE holds them.
+# Only the 9 headers are kept; the 80 MB sdist is deleted. Skipped if INCLUDE holds them
+# (SharedMemoryCommands.h, the last added, marks a complete set).
 foreach(_v PYTHON VERSION INCLUDE)
   if(NOT ${_v})
     message(FATAL_ERROR "pybullet_headers_from_sdist.cmake: ${_v} is not set")
   endif()
 endforeach()
 
-if(NOT EXISTS "${INCLUDE}/SharedMemory/plugins/b3PluginContext.h")
+if(NOT EXISTS "${INCLUDE}/SharedMemory/SharedMemoryCommands.h")
   get_filename_component(_pb_work "${INCLUDE}/../../src-pybullet" ABSOLUTE)
   file(MAKE_DIRECTORY "${_pb_work}")
   file(LOCK "${_pb_work}.lock" GUARD PROCESS TIMEOUT 1800)
-  if(NOT EXISTS "${INCLUDE}/SharedMemory/plugins/b3PluginContext.h")
+  if(NOT EXISTS "${INCLUDE}/SharedMemory/SharedMemoryCommands.h")
     message(STATUS "pybullet ${VERSION}: C API headers from its PyPI sdist into ${INCLUDE}")
     set(_tar "${_pb_work}/pybullet-${VERSION}.tar.gz")
     if(NOT EXISTS "${_tar}")
@@ -31,7 +32,10 @@ if(NOT EXISTS "${INCLUDE}/SharedMemory/plugins/b3PluginContext.h")
     set(_members "")
     foreach(_h PhysicsClientC_API.h SharedMemoryPublic.h PhysicsClientSharedMemory_C_API.h
                PhysicsClientSharedMemory2_C_API.h PhysicsDirectC_API.h
-               plugins/b3PluginAPI.h plugins/b3PluginContext.h)
+               plugins/b3PluginAPI.h plugins/b3PluginContext.h
+               # the command processor a plugin is handed, and the command and status
+               # structs it takes (the plugin's magic number is their version gate)
+               PhysicsCommandProcessorInterface.h SharedMemoryCommands.h)
       list(APPEND _members "pybullet-${VERSION}/examples/SharedMemory/${_h}")
     endforeach()
     file(REMOVE_RECURSE "${_pb_work}/pybullet-${VERSION}")

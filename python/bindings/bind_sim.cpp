@@ -188,6 +188,10 @@ void bind_sim(py::module_& m) {
       .def_static("next_token", &PybulletPhysics::next_token, "A fresh token for executePluginCommand")
       .def_property_readonly("connected", &PybulletPhysics::connected,
                              "The plugin still holds the physics client")
+      .def_property("direct_queries", &PybulletPhysics::direct_queries, &PybulletPhysics::set_direct_queries,
+                    "State and contact queries straight to the server's command processor (the "
+                    "plugin's), read in place (default where pybullet hands one), or through the "
+                    "client (30 kB copied per query); the same numbers")
       .def("set_bodies", &PybulletPhysics::set_bodies, py::arg("hand"), py::arg("q_index"), py::arg("u_index"),
            py::arg("object"))
       .def("set_extra_objects", &PybulletPhysics::set_extra_objects, py::arg("bodies"),

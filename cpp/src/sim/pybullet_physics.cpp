@@ -3,6 +3,8 @@
 #include <dlfcn.h>
 
 #include <SharedMemory/PhysicsClientC_API.h>
+#include <SharedMemory/PhysicsCommandProcessorInterface.h>
+#include <SharedMemory/SharedMemoryCommands.h>
 #include <SharedMemory/SharedMemoryPublic.h>
 
 #include <algorithm>
@@ -61,6 +63,7 @@ struct PybulletPhysics::Api {
   DEXHAND_B3(b3InitRemoveUserConstraintCommand);
 #undef DEXHAND_B3
   DexhandPluginClientFn plugin_client = nullptr;
+  DexhandPluginCommandProcessorFn plugin_processor = nullptr;
 
   static const Api& of(const std::string& pybullet_module, const std::string& plugin_path);
 };
@@ -104,6 +107,7 @@ const PybulletPhysics::Api& PybulletPhysics::Api::of(const std::string& pybullet
   DexhandPluginApiVersionFn plugin_version = nullptr;
   bind_symbol(plugin, plugin_version, DEXHAND_PLUGIN_API_VERSION_SYMBOL, "the plugin " + plugin_path);
   bind_symbol(plugin, api.plugin_client, DEXHAND_PLUGIN_CLIENT_SYMBOL, "the plugin " + plugin_path);
+  bind_symbol(plugin, api.plugin_processor, DEXHAND_PLUGIN_COMMAND_PROCESSOR_SYMBOL, "the plugin " + plugin_path);
   if (plugin_version() != SHARED_MEMORY_MAGIC_NUMBER) {
     throw std::runtime_error("the simulator's pybullet plugin " + plugin_path + " was built for pybullet API " +
                              std::to_string(plugin_version()) + ", dexhand for " +
@@ -111,6 +115,20 @@ const PybulletPhysics::Api& PybulletPhysics::Api::of(const std::string& pybullet
   }
   return cache.emplace(key, api).first->second;
 }
+
+// The queries' status and data when they go straight to the server's command processor:
+// its status and its stream buffer of our own, read in place. Through the client
+// (PhysicsDirect), every actual-state status is copied whole into the client's cache
+// (SendActualStateSharedMemoryStorage, 30 kB, whatever the body's size) and every contact
+// request copies its 30 kB SharedMemoryCommand first: 3 such copies a tick, measured
+// 2.9 % + 1.2 % of the hold tick (perf), ~90 kB of memcpy.
+struct PybulletPhysics::Direct {
+  SharedMemoryStatus status{};
+  std::vector<char> buffer;
+  void fit(std::size_t bytes) {
+    if (buffer.size() < bytes) buffer.resize(bytes);
+  }
+};
 
 int PybulletPhysics::header_api_version() { return SHARED_MEMORY_MAGIC_NUMBER; }
 
@@ -136,11 +154,30 @@ int PybulletPhysics::next_token() {
 
 PybulletPhysics::PybulletPhysics(const std::string& pybullet_module, const std::string& plugin_path, int slot,
                                  int token)
-    : api_(&Api::of(pybullet_module, plugin_path)), slot_(slot), token_(token) {
+    : api_(&Api::of(pybullet_module, plugin_path)), slot_(slot), token_(token), direct_(std::make_shared<Direct>()) {
   auto* c = static_cast<b3PhysicsClientHandle>(client());
   if (!api_->b3CanSubmitCommand(c)) {
     throw std::runtime_error("pybullet C API: the plugin's physics client cannot take commands");
   }
+  direct_->fit(std::max(sizeof(SendActualStateSharedMemoryStorage), 258 * sizeof(b3ContactPointData)));
+  direct_queries_ = api_->plugin_processor(slot_, token_) != nullptr;
+}
+
+void* PybulletPhysics::processor() const {
+  void* p = api_->plugin_processor(slot_, token_);
+  if (p == nullptr) {
+    throw std::runtime_error("pybullet C API: the plugin holds no command processor in slot " +
+                             std::to_string(slot_) + " with token " + std::to_string(token_) +
+                             " (unloaded, or disconnected)");
+  }
+  return p;
+}
+
+void PybulletPhysics::set_direct_queries(bool on) {
+  if (on && api_->plugin_processor(slot_, token_) == nullptr) {
+    throw std::runtime_error("pybullet C API: this pybullet handed the plugin no command processor");
+  }
+  direct_queries_ = on;
 }
 
 bool PybulletPhysics::connected() const { return api_->plugin_client(slot_, token_) != nullptr; }
@@ -170,6 +207,23 @@ void PybulletPhysics::set_bodies(int hand, const std::vector<int>& q_index, cons
 PybulletPhysics::ActualState PybulletPhysics::actual_state(int body) const {
   auto* c = static_cast<b3PhysicsClientHandle>(client());
   ActualState st;
+  if (direct_queries_) {
+    // The command built by the C API's own initialiser, processed by the server the
+    // client would hand it to; the status and the state read where the server wrote them.
+    const auto& cmd = *reinterpret_cast<const SharedMemoryCommand*>(api_->b3RequestActualStateCommandInit(c, body));
+    Direct& d = *direct_;
+    auto* proc = static_cast<PhysicsCommandProcessorInterface*>(processor());
+    if (!proc->processCommand(cmd, d.status, d.buffer.data(), static_cast<int>(d.buffer.size())) ||
+        d.status.m_type != CMD_ACTUAL_STATE_UPDATE_COMPLETED) {
+      throw std::runtime_error("pybullet C API: reading body " + std::to_string(body) + "'s state failed");
+    }
+    const auto* details = reinterpret_cast<const SendActualStateSharedMemoryStorage*>(d.buffer.data());
+    st.q = details->m_actualStateQ;
+    st.qd = details->m_actualStateQdot;
+    st.nq = d.status.m_sendActualStateArgs.m_numDegreeOfFreedomQ;
+    st.nu = d.status.m_sendActualStateArgs.m_numDegreeOfFreedomU;
+    return st;
+  }
   const double *frame = nullptr, *reaction = nullptr;
   int id = -1;
   b3SharedMemoryStatusHandle status =
@@ -221,12 +275,29 @@ int PybulletPhysics::contact_points(int a, int b, ContactPoint* out, int max) co
   b3SharedMemoryCommandHandle cmd = api_->b3InitRequestContactPointInformation(c);
   if (a >= 0) api_->b3SetContactFilterBodyA(cmd, a);
   if (b >= 0) api_->b3SetContactFilterBodyB(cmd, b);
-  if (api_->b3GetStatusType(api_->b3SubmitClientCommandAndWaitStatus(c, cmd)) !=
-      CMD_CONTACT_POINT_INFORMATION_COMPLETED) {
-    throw std::runtime_error("pybullet C API: the contact query failed");
-  }
   b3ContactInformation info{};
-  api_->b3GetContactPointInformation(c, &info);
+  if (direct_queries_) {
+    // One request from index 0 with room for max + 1 points (the server keeps one slot
+    // spare): the first max points and, from the copied and remaining counts, how many
+    // there are, which is what the client's loop of requests would give.
+    Direct& d = *direct_;
+    d.fit((static_cast<std::size_t>(std::max(max, 0)) + 2) * sizeof(b3ContactPointData));
+    auto* proc = static_cast<PhysicsCommandProcessorInterface*>(processor());
+    if (!proc->processCommand(*reinterpret_cast<const SharedMemoryCommand*>(cmd), d.status, d.buffer.data(),
+                              static_cast<int>(d.buffer.size())) ||
+        d.status.m_type != CMD_CONTACT_POINT_INFORMATION_COMPLETED) {
+      throw std::runtime_error("pybullet C API: the contact query failed");
+    }
+    const SendContactDataArgs& args = d.status.m_sendContactPointArgs;
+    info.m_numContactPoints = args.m_numContactPointsCopied + args.m_numRemainingContactPoints;
+    info.m_contactPointData = reinterpret_cast<b3ContactPointData*>(d.buffer.data());
+  } else {
+    if (api_->b3GetStatusType(api_->b3SubmitClientCommandAndWaitStatus(c, cmd)) !=
+        CMD_CONTACT_POINT_INFORMATION_COMPLETED) {
+      throw std::runtime_error("pybullet C API: the contact query failed");
+    }
+    api_->b3GetContactPointInformation(c, &info);
+  }
   const int n = std::min(info.m_numContactPoints, max);
   auto v3 = [](const double* d) { return Eigen::Vector3d(d[0], d[1], d[2]); };
   for (int i = 0; i < n; ++i) {

@@ -16,6 +16,7 @@
 /// keeps to pybullet's Python API (python/dexhand/sim/world.py).
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -81,6 +82,14 @@ class PybulletPhysics {
 
   /// The plugin still holds the client (false after pybullet unloaded it or disconnected).
   bool connected() const;
+  /// Whether the state and contact queries go straight to the server's command processor
+  /// (the one pybullet's plugin API hands the plugin, b3PluginContext's
+  /// m_rpcCommandProcessorInterface), their status and data read in place (the default
+  /// when pybullet hands one), or through the client, which copies 30 kB per query (the
+  /// same numbers: tests/python/test_sim_pybullet_plugin.py).
+  /// \throws std::runtime_error turning it on where pybullet handed no processor
+  void set_direct_queries(bool on);
+  bool direct_queries() const { return direct_queries_; }
   int hand() const { return hand_; }
   int object() const { return object_; }
   /// The objects beside the loop object whose truth the loop reads too (issue 17:
@@ -90,6 +99,7 @@ class PybulletPhysics {
 
  private:
   struct Api;
+  struct Direct;  // the direct queries' status and stream buffer (scratch, not thread-safe)
   struct ActualState {
     const double* q = nullptr;
     const double* qd = nullptr;
@@ -97,11 +107,14 @@ class PybulletPhysics {
   };
   ActualState actual_state(int body) const;
   void send_torques(void* client, const JointVector& tau) const;
-  void* client() const;  // throws when the plugin no longer holds it
+  void* client() const;     // throws when the plugin no longer holds it
+  void* processor() const;  // the server's command processor; throws as client()
 
   const Api* api_ = nullptr;
   int slot_ = -1;
   int token_ = -1;
+  std::shared_ptr<Direct> direct_;
+  bool direct_queries_ = false;
   int hand_ = -1;
   int object_ = -1;
   std::vector<int> extra_objects_;

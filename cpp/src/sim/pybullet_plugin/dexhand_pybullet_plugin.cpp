@@ -28,6 +28,7 @@ namespace {
 
 struct Slot {
   b3PhysicsClientHandle client = nullptr;
+  void* processor = nullptr;  // the context's m_rpcCommandProcessorInterface
   int token = -1;
   bool used = false;
 };
@@ -46,7 +47,7 @@ B3_SHARED_API int initPlugin_dexhand(struct b3PluginContext* context) {
   context->m_userPointer = nullptr;
   for (Slot& s : g_slots) {
     if (!s.used) {
-      s = Slot{context->m_physClient, -1, true};
+      s = Slot{context->m_physClient, context->m_rpcCommandProcessorInterface, -1, true};
       context->m_userPointer = &s;
       break;
     }
@@ -69,6 +70,7 @@ B3_SHARED_API int executePluginCommand_dexhand(struct b3PluginContext* context,
   auto* s = static_cast<Slot*>(context->m_userPointer);
   if (s == nullptr || arguments == nullptr || arguments->m_numInts < 1 || arguments->m_ints[0] < 0) return -1;
   s->token = arguments->m_ints[0];
+  if (context->m_rpcCommandProcessorInterface != nullptr) s->processor = context->m_rpcCommandProcessorInterface;
   return static_cast<int>(s - g_slots);
 }
 
@@ -79,6 +81,13 @@ B3_SHARED_API b3PhysicsClientHandle dexhand_pybullet_plugin_client(int slot, int
   if (slot < 0 || slot >= kSlots || token < 0) return nullptr;
   const Slot& s = g_slots[slot];
   return s.used && s.token == token ? s.client : nullptr;
+}
+
+B3_SHARED_API void* dexhand_pybullet_plugin_command_processor(int slot, int token) {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  if (slot < 0 || slot >= kSlots || token < 0) return nullptr;
+  const Slot& s = g_slots[slot];
+  return s.used && s.token == token ? s.processor : nullptr;
 }
 
 }  // extern "C"

@@ -7,7 +7,9 @@
 // that physics server and keeps the b3PluginContext's m_physClient (a client on the
 // server's own command processor) in it. executePluginCommand with intArgs = [token] tags
 // the server's slot with a token the caller chose and returns the slot's index; the caller
-// then asks for the client by (slot, token). exitPlugin_dexhand (pybullet's unloadPlugin,
+// then asks for the client by (slot, token), and for the context's command processor (the
+// server's own, which the plugin API hands a plugin for processClientCommands) the same
+// way. exitPlugin_dexhand (pybullet's unloadPlugin,
 // its disconnect) frees the slot: from then on the lookup returns null.
 
 #include <SharedMemory/PhysicsClientC_API.h>
@@ -18,9 +20,13 @@ extern "C" {
 typedef int (*DexhandPluginApiVersionFn)(void);
 /// The physics client of slot \p slot if it is in use and tagged \p token, else null.
 typedef b3PhysicsClientHandle (*DexhandPluginClientFn)(int slot, int token);
+/// The PhysicsCommandProcessorInterface* of slot \p slot (b3PluginContext's
+/// m_rpcCommandProcessorInterface) if it is in use and tagged \p token, else null.
+typedef void* (*DexhandPluginCommandProcessorFn)(int slot, int token);
 }
 
 #define DEXHAND_PLUGIN_API_VERSION_SYMBOL "dexhand_pybullet_plugin_api_version"
 #define DEXHAND_PLUGIN_CLIENT_SYMBOL "dexhand_pybullet_plugin_client"
+#define DEXHAND_PLUGIN_COMMAND_PROCESSOR_SYMBOL "dexhand_pybullet_plugin_command_processor"
 /// pybullet's loadPlugin postFix: the entry points are initPlugin_dexhand and so on.
 #define DEXHAND_PLUGIN_POSTFIX "_dexhand"
