@@ -6,9 +6,10 @@ and the task's reference, the tasks' default parameters) runs in the C++ lock-st
 (dexhand.sim.LockStepLoop through Simulation.run_sequence), and the bench prints, in one run,
 each task's tick time against the bare physics step of the same run (torque commands +
 stepSimulation, timed inside the loop on the thread's CPU clock, so that preemption on a
-shared machine is not charged to a part) and their ratio (issue 15's goal: >= 0.85), and what
-fills the rest of the tick (the controller's step, the physics queries and sensor models,
-the actuators and the recording).
+shared machine is not charged to a part; each part less one clock read, measured) and their
+ratio (issue 15's goal: >= 0.85), and a table of what fills the rest of the tick against
+the 15 % (the controller's step; pybullet's queries, the sensor models, the status
+recording, the reference, the actuators and the tick's recording).
 
 --loop python: the block held by thumb, index and middle through Simulation.run, the
 simulator + a controller + the Python glue, every simulated millisecond.
@@ -216,7 +217,9 @@ def bench_tasks(args) -> int:
                 best = t
         sim.close()
         rows.append((name, best))
-    print("  (us of the loop thread's CPU time per tick; best of --repeat)")
+    clock = min(t["clock_read_s"] for _, t in rows) * 1e6
+    print(f"  (us of the loop thread's CPU time per tick, best of --repeat; each part less one read "
+          f"of the thread's CPU clock, {clock:.2f} us, which an untimed run does not make)")
     print(f"  {'task':8s} {'tick us':>8s} {'physics us':>11s} {'ratio':>6s}   the rest of the tick, us: "
           f"controller  sense  actuate+record+reference")
     worst = 1.0
@@ -233,17 +236,24 @@ def bench_tasks(args) -> int:
     print(f"ratio line: worst task at {worst:.3f} of the bare physics step's speed "
           f"(goal >= 0.85: {'met' if worst >= 0.85 else 'NOT met'})")
     # What is left in the 15 %: the goal's tick budget (physics / 0.85) against what fills
-    # the tick beside the physics, per task.
+    # the tick beside the physics, per task and part.
+    parts = (("controller", "controller_s"), ("queries", "queries_s"), ("sensors", "sensors_s"),
+             ("status", "status_s"), ("reference", "reference_s"), ("actuate+record", "actuate_s"))
+    print("  the 15 % beside the physics, us per tick (queries: pybullet's state and contact reads; "
+          "sensors: the plant's sensor models and contact summary; status: recording the "
+          "controller's status; reference: the sequence and disturbances; actuate+record: "
+          "actuators, tendon friction, the tick's recording):")
+    print(f"  {'task':8s} {'budget':>7s}" + "".join(f" {p:>14s}" for p, _ in parts) + f" {'simulator':>10s} {'over':>6s}")
     for name, t in rows:
         n = t["ticks"]
         tick, phys = t["total_s"] / n * 1e6, t["physics_s"] / n * 1e6
-        ctrl_us, sense = t["controller_s"] / n * 1e6, t["sense_s"] / n * 1e6
         budget = phys / 0.85 - phys
+        us = {p: t[k] / n * 1e6 for p, k in parts}
+        simulator = sum(v for p, v in us.items() if p != "controller")
         over = tick - phys / 0.85
-        print(f"  {name}: the 15 % allows {budget:.1f} us beside the physics; used: controller {ctrl_us:.1f}, "
-              f"sense {sense:.1f}, actuate+record+reference {tick - phys - ctrl_us - sense:.1f} us"
-              + (f" -> {over:.1f} us over (the controller alone {ctrl_us / budget:.1f}x the budget)" if over > 0
-                 else " -> within"))
+        print(f"  {name:8s} {budget:7.1f}" + "".join(f" {us[p]:14.1f}" for p, _ in parts)
+              + f" {simulator:10.1f} {over:6.1f}"
+              + (f"   (the controller alone {us['controller'] / budget:.1f}x the budget)" if over > 0 else "   within"))
     try:
         import os
         print(f"  machine load average: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")

@@ -632,6 +632,12 @@ void bind_sim(py::module_& m) {
                                d["physics_s"] = t.physics_s;
                                d["controller_s"] = t.controller_s;
                                d["sense_s"] = t.sense_s;
+                               d["queries_s"] = t.queries_s;
+                               d["sensors_s"] = t.sensors_s;
+                               d["status_s"] = t.status_s;
+                               d["reference_s"] = t.reference_s;
+                               d["actuate_s"] = t.actuate_s;
+                               d["clock_read_s"] = t.clock_read_s;
                                return d;
                              })
       .def("reset_timing", &sim::LockStepLoop::reset_timing);

@@ -80,6 +80,26 @@ def test_any_cut_into_calls_gives_the_same_run():
     _assert_same(runs[0], runs[2])
 
 
+def test_a_timed_run_is_the_untimed_run_and_its_parts_add_up():
+    # The benchmark's timing (scripts/bench_sim.py) reads the thread's CPU clock between the
+    # parts of a tick; nothing in the loop reads it back, so the run is the untimed one bit
+    # for bit. The parts (each less one measured clock read) sum to the ticks' total: the
+    # split is a partition, by construction of LoopTiming.
+    runs, timing = [], None
+    for timed in (False, True):
+        sim = _sim()
+        _disturb(sim)
+        runs.append(sim.run_sequence(_controller(sim), 0.3, timed=timed).arrays)
+        if timed:
+            timing = dict(sim.lock_step.timing)
+        sim.close()
+    _assert_same(*runs)
+    assert timing["ticks"] == 300 and timing["clock_read_s"] > 0.0
+    parts = ("queries_s", "sensors_s", "controller_s", "status_s", "reference_s", "actuate_s", "physics_s")
+    assert sum(timing[k] for k in parts) == pytest.approx(timing["total_s"], rel=1e-9, abs=1e-12)
+    assert timing["sense_s"] == pytest.approx(timing["queries_s"] + timing["sensors_s"], rel=1e-9, abs=1e-12)
+
+
 def test_a_run_goes_on_across_calls_and_noise_blocks():
     sim = _sim()
     ctrl = _controller(sim)

@@ -59,6 +59,34 @@ def test_queries_equal_the_python_api_on_a_held_block():
     sim.close()
 
 
+def test_direct_queries_read_what_the_client_reads_and_are_the_default():
+    # The loop's queries go straight to the server's command processor (the one pybullet's
+    # plugin API hands the plugin), read in place; the reference is the same command through
+    # pybullet's client (PhysicsDirect, which copies the status whole first), on the same
+    # server at the same instant: every number equal. Contacts of the loop's pair and of
+    # every pair (more points than the pair's).
+    sim = _held_block()
+    _fast_path_or_skip(sim)
+    w = sim.world
+    assert w.capi.direct_queries  # the default where pybullet hands the plugin a processor
+    sim.run(sim._task, 0.3)
+    o = sim.object_id
+    reads = []
+    for direct in (True, False):
+        w.capi.direct_queries = direct
+        reads.append((*w.capi.joint_states(), *w.capi.base_state(o),
+                      w.capi.contact_points(), w.capi.contact_points(-1, -1)))
+    w.capi.direct_queries = True
+    (*states_d, pair_d, all_d), (*states_c, pair_c, all_c) = reads
+    for a, b in zip(states_d, states_c):
+        assert np.array_equal(a, b)
+    assert len(pair_d) == len(pair_c) == 3 and len(all_d) == len(all_c) >= 3
+    for mine, theirs in ((pair_d, pair_c), (all_d, all_c)):
+        for m, t in zip(mine, theirs):
+            assert all(np.array_equal(x, y) for x, y in zip(m, t))
+    sim.close()
+
+
 def test_a_run_through_the_plugin_is_the_python_api_run_bit_for_bit():
     # A grasp with two physics substeps, then a disturbance (applied through the Python
     # API's step: the fast path steps only without external forces) and back.

@@ -1,11 +1,19 @@
 #include "dexhand/sim/physics_tick.hpp"
 
+#include <time.h>
+
 #include <algorithm>
 
 namespace dexhand::sim {
 
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 void sense_physics(const PybulletPhysics& physics, SimulatedHand& plant, std::int64_t tick, double t,
-                   bool contacts, std::vector<ContactPoint>& buffer) {
+                   bool contacts, std::vector<ContactPoint>& buffer, double* queried_s) {
   if (buffer.size() < static_cast<std::size_t>(kMaxPhysicsContacts)) buffer.resize(kMaxPhysicsContacts);
   JointVector q, qd;
   physics.joint_states(q, qd);
@@ -16,6 +24,7 @@ void sense_physics(const PybulletPhysics& physics, SimulatedHand& plant, std::in
     physics.base_state(physics.object(), pos, orn, v, w);
     if (contacts) nc = std::min(physics.contact_points(buffer.data(), kMaxPhysicsContacts), kMaxPhysicsContacts);
   }
+  if (queried_s != nullptr) *queried_s = thread_cpu_seconds();
   plant.sense(tick, t, q, qd, pos, orn, v, w, buffer.data(), nc);
   sense_extra_objects(physics, plant, contacts, buffer);
 }

@@ -7,6 +7,10 @@ processor as the Python module's. The simulator's plugin
 (``cpp/src/sim/pybullet_plugin/``, installed as ``dexhand/dexhand_pybullet_plugin.so``)
 keeps that client, and ``dexhand.sim.PybulletPhysics`` sends the loop's per-tick commands
 through it with pybullet's C API (the exported functions of ``PhysicsClientC_API.h``).
+The state and contact queries, built by the same C API, go to the command processor the
+plugin context hands a plugin too (``m_rpcCommandProcessorInterface``, the server's own)
+with a status and buffer of the simulator's, read in place: through the client every
+such status is copied whole (30 kB) first (``PybulletPhysics.direct_queries``).
 
 Version gate: the plugin's init returns the ``SHARED_MEMORY_MAGIC_NUMBER`` of the headers
 it was built against (the pinned pybullet's sdist, scripts/bootstrap), and pybullet

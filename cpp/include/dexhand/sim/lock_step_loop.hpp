@@ -26,13 +26,22 @@
 
 namespace dexhand::sim {
 
-/// Where the loop's thread CPU time went (for the benchmark only: nothing in the loop reads it).
+/// Where the loop's thread CPU time went (for the benchmark only: nothing in the loop reads
+/// it). A part is the time between two clock reads less one read's cost (clock_read_s,
+/// measured when timing is turned on): each part holds the end of one read and the start of
+/// the next, which an untimed run does not do; total_s is less the reads within a tick.
 struct LoopTiming {
   std::int64_t ticks = 0;
   double total_s = 0.0;       ///< the whole ticks
   double physics_s = 0.0;     ///< torque commands + stepSimulation (+ wrench)
   double controller_s = 0.0;  ///< GraspController::step
-  double sense_s = 0.0;       ///< the physics queries and the sensor models
+  double sense_s = 0.0;       ///< the physics queries and the sensor models (= the next two)
+  double queries_s = 0.0;     ///< pybullet's joint, base and contact queries of the loop object
+  double sensors_s = 0.0;     ///< the plant's sensor models, contact summary (and extra objects)
+  double status_s = 0.0;      ///< recording the controller's status, its slip events
+  double reference_s = 0.0;   ///< the sequence (mode changes, the next reference), disturbances
+  double actuate_s = 0.0;     ///< actuators, tendon friction, recording the tick
+  double clock_read_s = 0.0;  ///< one clock read (median of back-to-back reads), subtracted
 };
 
 class LockStepLoop {
@@ -48,7 +57,7 @@ class LockStepLoop {
   /// The palm frame's rotation in the world (for palm-frame disturbances).
   void set_wrist_rotation(const Eigen::Matrix3d& rotation) { wrist_rotation_ = rotation; }
   /// Measure where the time goes (the thread's CPU clock; off by default).
-  void set_timed(bool on) { timed_ = on; }
+  void set_timed(bool on);
 
   /// Run up to \p n ticks starting at tick number \p tick (advanced); returns the ticks run,
   /// fewer than n when the plant's noise draws run out (the host refills and calls again).
@@ -58,7 +67,11 @@ class LockStepLoop {
   const std::vector<SlipEvent>& slip_events() const { return events_; }
   void clear_slip_events() { events_.clear(); }
   const LoopTiming& timing() const { return timing_; }
-  void reset_timing() { timing_ = LoopTiming{}; }
+  void reset_timing() {  // keeps the measured clock_read_s
+    const double c = timing_.clock_read_s;
+    timing_ = LoopTiming{};
+    timing_.clock_read_s = c;
+  }
 
  private:
   const PybulletPhysics& physics_;

@@ -25,8 +25,15 @@ constexpr int kMaxPhysicsContacts = 256;
 
 /// Read tick \p tick (time \p t, s) from \p physics into \p plant. \p contacts: read the
 /// hand-object contacts too; \p buffer holds them (resized to kMaxPhysicsContacts once).
+/// \p queried_s (a benchmark's split; may be null): set to thread_cpu_seconds() once the
+/// loop object's queries are done, before the plant's sensor models run.
 void sense_physics(const PybulletPhysics& physics, SimulatedHand& plant, std::int64_t tick, double t,
-                   bool contacts, std::vector<ContactPoint>& buffer);
+                   bool contacts, std::vector<ContactPoint>& buffer, double* queried_s = nullptr);
+
+/// The calling thread's CPU time (s; CLOCK_THREAD_CPUTIME_ID): what a part of a tick costs
+/// without the time the thread spent preempted on a shared machine. One read is a system
+/// call (~0.3 us here), so the timed loop subtracts its measured cost (LoopTiming).
+double thread_cpu_seconds();
 
 /// After plant.sense(): the truth of the extra objects (PybulletPhysics::extra_objects,
 /// SimulatedHand::set_extra_objects): their base states, the hand's contacts with each and,

@@ -10,7 +10,10 @@
 /// functions of PhysicsClientC_API.h (found with dlsym in the loaded pybullet module, so
 /// the commands run in pybullet's own code), declared by the headers of the pinned
 /// pybullet's sdist (build/deps/pybullet-<version>, scripts/bootstrap); the contact
-/// structs are those headers' b3ContactPointData. The plugin's magic number is pybullet's
+/// structs are those headers' b3ContactPointData. The state and contact queries go to the
+/// server's command processor that the plugin API hands the plugin (its
+/// PhysicsCommandProcessorInterface, with SharedMemoryCommands.h's command and status
+/// structs, which the magic number versions), read in place (set_direct_queries). The plugin's magic number is pybullet's
 /// version gate; the constructor checks the module's getAPIVersion against the headers'
 /// too. Any failure throws std::runtime_error naming what and where; the Python host then
 /// keeps to pybullet's Python API (python/dexhand/sim/world.py).
