@@ -108,8 +108,32 @@ def pin_process(pid: int, cpu: int) -> None:
             pass
 
 
+def daemon_threads(pid: int, loop_priority: int) -> tuple[list[int], list[int]]:
+    """The daemon's loop thread (SCHED_FIFO at loop_priority: /proc/PID/task/TID/stat field
+    40, rt_priority) and its other threads (the receive/stop and publisher threads)."""
+    loop, other = [], []
+    for tid in os.listdir(f"/proc/{pid}/task"):
+        try:
+            fields = Path(f"/proc/{pid}/task/{tid}/stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        (loop if int(fields[37]) == loop_priority else other).append(int(tid))
+    return loop, other
+
+
+def place_daemon(pid: int, loop_priority: int, loop_cpu: int, io_cpu: int) -> None:
+    """Move the daemon's loop thread to loop_cpu and its other threads to io_cpu, as if it
+    had chosen them at start (the --swap experiment)."""
+    loop, other = daemon_threads(pid, loop_priority)
+    if len(loop) != 1:
+        raise RuntimeError(f"daemon {pid}: {len(loop)} threads at FIFO {loop_priority}, expected 1")
+    os.sched_setaffinity(loop[0], {loop_cpu})
+    for tid in other:
+        os.sched_setaffinity(tid, {io_cpu})
+
+
 def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, tmp: Path,
-             config: Path | None = None, peers_cpu: int | None = None) -> dict:
+             config: Path | None = None, peers_cpu: int | None = None, swap: float = 0.0) -> dict:
     from dexhand.bus import logs, procs
     from dexhand.bus.task_client import TaskClient
 
@@ -150,6 +174,32 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
         pinned = {c: subprocess.Popen([str(base_bin), "--rate", str(rate), "--duration", str(duration),
                                        "--cpu", str(c)], stdout=subprocess.PIPE, text=True)
                   for c in sorted(os.sched_getaffinity(0))}
+        # --swap: the daemon's loop alternates between the CPUs every `swap` s (its other
+        # threads on the other CPU), while the bare loops pinned to each CPU and the floating
+        # one run through all windows: each CPU's stalls are sampled by the daemon and by a
+        # bare loop in the same windows, and by a bare loop with and without the daemon on it.
+        swaps = []
+        if swap > 0:
+            cpus = sorted(os.sched_getaffinity(0))
+            start_cpu = cpus[0]
+            m = re.search(r"loop: [^;\n]*on CPU (\d+);", (tmp / f"{name}_daemon.log").read_text())
+            if m and int(m.group(1)) in cpus:
+                start_cpu = int(m.group(1))
+            order = [start_cpu] + [c for c in cpus if c != start_cpu]
+            m = re.search(r"loop: SCHED_FIFO (\d+)", (tmp / f"{name}_daemon.log").read_text())
+            if not m:
+                raise RuntimeError(f"{name}: --swap needs the daemon's loop at SCHED_FIFO (see its log)")
+            loop_priority = int(m.group(1))
+            k = 0
+            while base.poll() is None:
+                c = order[k % len(order)]
+                io = order[(k + 1) % len(order)]
+                place_daemon(daemon.pid, loop_priority, c, io)
+                swaps.append((time.time(), c, cpu_times()))
+                k += 1
+                t_next = t0 + k * swap
+                while base.poll() is None and time.time() < t_next:
+                    time.sleep(0.02)
         out, _ = base.communicate(timeout=duration + 30)
         baseline = json.loads(out)
         bare_on = {c: json.loads(p.communicate(timeout=30)[0]) for c, p in pinned.items()}
@@ -275,7 +325,11 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
     # Per CPU over the window, ms per s: the host's steal, interrupts and softirqs.
     r["cpu_ms_per_s"] = {c: {k: round(1e3 * (times1[c][k] - times0[c][k]) / max(1e-9, t1 - t0), 1)
                              for k in times0[c]} for c in times0 if c in times1}
+    floating_log = list(baseline.get("late_log", []))
     r["late_breakdown"] = late_breakdown(daemon_late_log, baseline.pop("late_log", []), t0, t1, 1e9 / rate)
+    if swaps:
+        r["swap"] = swap_table(swaps, t1, times1, log["CONTROLLER_STATS"],
+                               {str(c): b.get("late_log", []) for c, b in bare_on.items()}, floating_log, rate)
     b = r["baseline"]["late_rate"]
     r["late_ratio_to_baseline"] = (r["daemon"]["late_rate"] / b) if b > 0 else (
         0.0 if r["daemon"]["late_rate"] == 0 else float("inf"))
@@ -333,6 +387,92 @@ def late_breakdown(daemon_log: list, bare_log: list, t0: float, t1: float, perio
         out["by_cpu"][str(int(d[3]))] = out["by_cpu"].get(str(int(d[3])), 0) + 1
         out["daemon_only_us"].append([round(d[1]), round(d[2])])
     return out
+
+
+def swap_table(swaps: list, t1: float, times1: dict, stats: list, bare_logs: dict, floating_log: list,
+               rate: float) -> dict:
+    """The --swap experiment's cells, per CPU the daemon's loop was on: the daemon's late
+    ticks and ticks (CONTROLLER_STATS deltas inside each window, so the log ring's size does
+    not matter), each pinned bare loop's and the floating bare loop's late ticks in the same
+    stretches (by their deadlines), and the host's steal per CPU (ms per s)."""
+    shift = time.clock_gettime(time.CLOCK_MONOTONIC) - time.time()
+    cells: dict = {}
+    bounds = [(w[0], w[1], w[2]) for w in swaps]
+    for i, (a, cpu, times_a) in enumerate(bounds):
+        b, times_b = (bounds[i + 1][0], bounds[i + 1][2]) if i + 1 < len(bounds) else (t1, times1)
+        inside = [(u, m) for u, m in stats if a * 1e6 <= u < b * 1e6]
+        if len(inside) < 2:
+            continue
+        (u0, s0), (u1, s1) = inside[0], inside[-1]
+        lo, hi = (u0 * 1e-6 + shift) * 1e9, (u1 * 1e-6 + shift) * 1e9
+        c = cells.setdefault(str(cpu), {"windows": 0, "seconds": 0.0, "daemon_late": 0, "daemon_ticks": 0,
+                                        "bare_late": {k: 0 for k in bare_logs}, "bare_ticks": 0,
+                                        "floating_late": 0, "floating_late_by_cpu": {},
+                                        "steal_s": {k: 0.0 for k in times_a}, "irq_s": {k: 0.0 for k in times_a}})
+        c["windows"] += 1
+        c["seconds"] += (hi - lo) * 1e-9
+        c["daemon_late"] += s1.late_ticks - s0.late_ticks
+        c["daemon_ticks"] += s1.ticks - s0.ticks
+        c["bare_ticks"] += int(round((hi - lo) * 1e-9 * rate))
+        for k, lg in bare_logs.items():
+            c["bare_late"][k] += sum(1 for e in lg if lo <= e[0] < hi)
+        for e in floating_log:
+            if lo <= e[0] < hi:
+                c["floating_late"] += 1
+                fc = str(int(e[3]))
+                c["floating_late_by_cpu"][fc] = c["floating_late_by_cpu"].get(fc, 0) + 1
+        for k in times_a:
+            if k in times_b:
+                c["steal_s"][k] += times_b[k]["steal"] - times_a[k]["steal"]
+                c["irq_s"][k] += (times_b[k]["irq"] + times_b[k]["softirq"]) - (times_a[k]["irq"] + times_a[k]["softirq"])
+    for c in cells.values():
+        c["seconds"] = round(c["seconds"], 2)
+        c["steal_ms_per_s"] = {k: round(1e3 * v / max(1e-9, c["seconds"]), 1) for k, v in c.pop("steal_s").items()}
+        c["irq_ms_per_s"] = {k: round(1e3 * v / max(1e-9, c["seconds"]), 1) for k, v in c.pop("irq_s").items()}
+    return cells
+
+
+def poisson_z(a: int, na: int, b: int, nb: int) -> float:
+    """z of the difference of two Poisson rates a/na - b/nb (pooled rate under equal rates)."""
+    lam = (a + b) / max(1, na + nb)
+    sd = math.sqrt(lam / max(1, na) + lam / max(1, nb))
+    return (a / max(1, na) - b / max(1, nb)) / sd if sd > 0 else 0.0
+
+
+def swap_lines(cells: dict, label: str) -> list[str]:
+    """What the --swap cells say: does the late-tick excess follow the CPU or the daemon?"""
+    lines = []
+    cpus = sorted(cells)
+    for c in cpus:
+        x = cells[c]
+        dt, bt = x["daemon_ticks"], x["bare_ticks"]
+        bare = ", ".join(f"CPU {k} {v}" for k, v in sorted(x["bare_late"].items()))
+        same = x["bare_late"].get(c, 0)
+        lines.append(
+            f"[bench] {label} daemon's loop on CPU {c} ({x['windows']} windows, {x['seconds']:.0f} s): daemon late "
+            f"{x['daemon_late']}/{dt}; in the same windows bare loops pinned: {bare} (/{bt} each); floating "
+            f"{x['floating_late']} (on CPUs {x['floating_late_by_cpu']}); daemon vs the bare loop on its CPU "
+            f"{x['daemon_late'] / max(1, dt) / max(1e-12, same / max(1, bt)):.2f}x "
+            f"(z {poisson_z(x['daemon_late'], dt, same, bt):+.1f}), vs the floating one "
+            f"{x['daemon_late'] / max(1, dt) / max(1e-12, x['floating_late'] / max(1, bt)):.2f}x "
+            f"(z {poisson_z(x['daemon_late'], dt, x['floating_late'], bt):+.1f}); steal ms/s {x['steal_ms_per_s']}, "
+            f"irq+softirq ms/s {x['irq_ms_per_s']}")
+    if len(cpus) == 2:
+        a, b = cpus
+        for c, o in ((a, b), (b, a)):
+            w, wo = cells[c], cells[o]
+            lines.append(
+                f"[bench] {label} bare loop on CPU {c}: late {w['bare_late'].get(c, 0)}/{w['bare_ticks']} with the daemon's "
+                f"loop on its CPU, {wo['bare_late'].get(c, 0)}/{wo['bare_ticks']} with it on CPU {o} "
+                f"(z {poisson_z(w['bare_late'].get(c, 0), w['bare_ticks'], wo['bare_late'].get(c, 0), wo['bare_ticks']):+.1f}: "
+                f"> +2 = the daemon's presence makes its CPU late)")
+        da, db = cells[a], cells[b]
+        lines.append(
+            f"[bench] {label} daemon on CPU {a} vs on CPU {b}: {da['daemon_late']}/{da['daemon_ticks']} vs "
+            f"{db['daemon_late']}/{db['daemon_ticks']} (z {poisson_z(da['daemon_late'], da['daemon_ticks'], db['daemon_late'], db['daemon_ticks']):+.1f}); "
+            f"bare loops over all windows: CPU {a} {da['bare_late'].get(a, 0) + db['bare_late'].get(a, 0)}, CPU {b} "
+            f"{da['bare_late'].get(b, 0) + db['bare_late'].get(b, 0)} of {da['bare_ticks'] + db['bare_ticks']} each")
+    return lines
 
 
 def late_within_two_sd(late: int, ticks: int, bare_late: int, bare_ticks: int) -> bool:
@@ -460,6 +600,26 @@ def summarize(results: list[dict]) -> list[str]:
                      f"(by the bare count's sd alone, the judgement before: "
                      f"{sum(r.get('late_ok_bare_sd_only', False) for r in rs)}/{len(rs)}; against the bare "
                      f"loop pinned to the loop's CPU: {sum(r.get('late_ok_same_cpu', False) for r in rs)}/{len(rs)})")
+        if any("swap" in r for r in rs):
+            pooled: dict = {}
+            for r in rs:
+                for c, x in r.get("swap", {}).items():
+                    p = pooled.setdefault(c, {"windows": 0, "seconds": 0.0, "daemon_late": 0, "daemon_ticks": 0,
+                                              "bare_late": {}, "bare_ticks": 0, "floating_late": 0,
+                                              "floating_late_by_cpu": {}, "steal_ms_per_s": {}, "irq_ms_per_s": {}})
+                    for k in ("windows", "seconds", "daemon_late", "daemon_ticks", "bare_ticks", "floating_late"):
+                        p[k] += x[k]
+                    for k, v in x["bare_late"].items():
+                        p["bare_late"][k] = p["bare_late"].get(k, 0) + v
+                    for k, v in x["floating_late_by_cpu"].items():
+                        p["floating_late_by_cpu"][k] = p["floating_late_by_cpu"].get(k, 0) + v
+                    for key in ("steal_ms_per_s", "irq_ms_per_s"):  # time-weighted mean
+                        for k, v in x[key].items():
+                            p[key][k] = p[key].get(k, 0.0) + v * x["seconds"]
+            for p in pooled.values():
+                for key in ("steal_ms_per_s", "irq_ms_per_s"):
+                    p[key] = {k: round(v / max(1e-9, p["seconds"]), 1) for k, v in p[key].items()}
+            lines.extend(swap_lines(pooled, f"{case}, {len(rs)} runs pooled, swap:"))
         if len(rs) > 1:
             fast = min(rs, key=lambda r: r["round_trip_us"]["p50"])
             slow = max(rs, key=lambda r: r["round_trip_us"]["p50"])
@@ -483,12 +643,18 @@ def main(argv=None) -> int:
                    help="override a daemon key of config/daemon.yaml (repeatable)")
     p.add_argument("--peers-cpu", type=int, default=None, metavar="N",
                    help="pin the simulator and the logger to CPU N (to measure what they do to the loop's CPU)")
+    p.add_argument("--swap", type=float, default=0.0, metavar="S",
+                   help="move the daemon's loop between the CPUs every S s (its other threads to the other "
+                        "CPU) while bare loops pinned to each CPU run through: does the late-tick excess "
+                        "follow the CPU or the daemon? (0: off)")
     p.add_argument("--json", default=None, help="also write the results here")
     args = p.parse_args(argv)
     if not args.duration > 0:
         p.error("--duration must be > 0")
     if args.runs < 1:
         p.error("--runs must be >= 1")
+    if args.swap < 0 or (0 < args.swap and args.swap * 2 > args.duration):
+        p.error("--swap must be 0 or at most half of --duration")
     cases = [c.strip() for c in args.cases.split(",")]
     for case in cases:
         if case not in ("idle", "loaded"):
@@ -503,7 +669,7 @@ def main(argv=None) -> int:
                       f"{args.rate:.0f} Hz (load average {os.getloadavg()[0]:.2f}) ...",
                       file=sys.stderr, flush=True)
                 r = run_case(case, args.duration, args.rate, case == "loaded", 7760 + i, tmp, config,
-                             args.peers_cpu)
+                             args.peers_cpu, args.swap)
                 r["run"] = run + 1
                 r["settings"] = args.set
                 results.append(r)
@@ -533,6 +699,8 @@ def main(argv=None) -> int:
                       f"{r['allocations_in_ticks']}; daemon CPU {r['daemon_cpu_percent']:.0f} %; simulator at "
                       f"{r['sim_real_time_factor']:.2f}x real time; held {r['held']}; goals "
                       f"{'met' if r['goals']['all'] else 'missed'}", flush=True)
+                for line in swap_lines(r.get("swap", {}), f"run {run + 1} {case} swap:"):
+                    print(line, flush=True)
     print(json.dumps(results, indent=1))
     for line in summarize(results):
         print(line, flush=True)
