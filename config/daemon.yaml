@@ -16,7 +16,7 @@ daemon:
   state_spin_us: 150.0          # us after the deadline the loop busy-polls for the state, then sleeps on the socket [0, 900]
   warm_step: false              # before the state is due, step a second controller on the last state (warms the caches after the sleep)
   cpu_dma_latency_us: 0         # /dev/cpu_dma_latency held while running [-1 = do not ask, 10000]
-  loop_cpu: -1                  # loop thread's CPU (-1: the allowed CPU with the fewest device interrupts, the last on a tie; -2: do not pin)
+  loop_cpu: -1                  # loop thread's CPU (-1: the allowed CPU with the fewest other real-time loops pinned, then the fewest device interrupts, the last on a tie; -2: do not pin)
   io_cpu: -1                    # I/O threads' CPU (-1: the first allowed CPU other than the loop's; -2: do not pin)
   receive_buffer_bytes: 4194304 # udpm kernel receive buffer (LCM's default 212 kB loses bursts)
   queue_capacity: 1000          # LCM subscription queue (LCM's default: 30)

@@ -232,8 +232,10 @@ std::int32_t realtime_io_thread(const char* name, int priority, int cpu) {
 int loop_cpu_of(const DaemonSettings& d) { return d.loop_cpu == -2 ? -1 : choose_cpu(d.loop_cpu, true); }
 int io_cpu_of(const DaemonSettings& d) { return d.io_cpu == -2 ? -1 : choose_cpu(d.io_cpu, false); }
 
-/// loop_cpu -1: the allowed CPU with the fewest device interrupts (the last on a tie);
-/// io_cpu -1: another one. Said at start, with the counts it chose by.
+/// loop_cpu -1: of the allowed CPUs, those with the fewest other processes' real-time loops
+/// pinned at the loop's priority or above (another daemon's), then the one with the fewest
+/// device interrupts (the last on a tie); io_cpu -1: another one. Said at start, with the
+/// counts it chose by.
 void resolve_cpus(DaemonSettings& d) {
   if (d.loop_cpu == -1) {
     std::ifstream f("/proc/interrupts");
@@ -241,15 +243,19 @@ void resolve_cpus(DaemonSettings& d) {
     text << f.rdbuf();
     const std::vector<std::int64_t> irqs = device_interrupts_per_cpu(text.str());
     const std::vector<int> allowed = allowed_cpu_list();
-    const int c = quietest_cpu(irqs, allowed);
+    const std::vector<int> loops = realtime_loops_per_cpu(std::max(1, d.realtime_priority));
+    const int c = quietest_cpu(irqs, allowed, loops);
     if (c >= 0) d.loop_cpu = c;
     std::string counts;
     for (const int a : allowed) {
+      const auto i = static_cast<std::size_t>(a);
       counts += (counts.empty() ? "" : ", ") + std::string("CPU ") + std::to_string(a) + " " +
-                std::to_string(static_cast<std::size_t>(a) < irqs.size() ? irqs[static_cast<std::size_t>(a)] : 0);
+                std::to_string(i < irqs.size() ? irqs[i] : 0) + " interrupts, " +
+                std::to_string(i < loops.size() ? loops[i] : 0) + " other real-time loops";
     }
-    std::fprintf(stderr, "[dexhand-daemon] loop CPU %d: the fewest device interrupts (%s)\n", c,
-                 counts.c_str());
+    std::fprintf(stderr, "[dexhand-daemon] loop CPU %d: the fewest other real-time loops at FIFO %d "
+                 "or above pinned there, then the fewest device interrupts (%s)\n", c,
+                 std::max(1, d.realtime_priority), counts.c_str());
   }
   if (d.io_cpu == -1) {
     const int c = choose_io_cpu(d.loop_cpu == -2 ? -1 : d.loop_cpu);

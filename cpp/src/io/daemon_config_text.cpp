@@ -103,7 +103,7 @@ std::string default_daemon_config_yaml() {
     << "  state_spin_us: " << real(d.state_spin_us) << "          # us after the deadline the loop busy-polls for the state, then sleeps on the socket [0, 900]\n"
     << "  warm_step: " << (d.warm_step ? "true" : "false") << "              # before the state is due, step a second controller on the last state (warms the caches after the sleep)\n"
     << "  cpu_dma_latency_us: " << d.cpu_dma_latency_us << "         # /dev/cpu_dma_latency held while running [-1 = do not ask, 10000]\n"
-    << "  loop_cpu: " << d.loop_cpu << "                  # loop thread's CPU (-1: the allowed CPU with the fewest device interrupts, the last on a tie; -2: do not pin)\n"
+    << "  loop_cpu: " << d.loop_cpu << "                  # loop thread's CPU (-1: the allowed CPU with the fewest other real-time loops pinned, then the fewest device interrupts, the last on a tie; -2: do not pin)\n"
     << "  io_cpu: " << d.io_cpu << "                    # I/O threads' CPU (-1: the first allowed CPU other than the loop's; -2: do not pin)\n"
     << "  receive_buffer_bytes: " << d.receive_buffer_bytes << " # udpm kernel receive buffer (LCM's default 212 kB loses bursts)\n"
     << "  queue_capacity: " << d.queue_capacity << "          # LCM subscription queue (LCM's default: 30)\n"

@@ -7,6 +7,8 @@
 #include <sys/prctl.h>
 #include <unistd.h>
 
+#include <dirent.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -134,6 +136,97 @@ int quietest_cpu(const std::vector<std::int64_t>& interrupts, const std::vector<
   return best;
 }
 
+int quietest_cpu(const std::vector<std::int64_t>& interrupts, const std::vector<int>& allowed,
+                 const std::vector<int>& loops_per_cpu) {
+  auto loops = [&](int c) {
+    return c >= 0 && static_cast<std::size_t>(c) < loops_per_cpu.size() ? loops_per_cpu[static_cast<std::size_t>(c)] : 0;
+  };
+  int fewest = -1;
+  for (const int c : allowed) fewest = fewest < 0 ? loops(c) : std::min(fewest, loops(c));
+  std::vector<int> free;
+  for (const int c : allowed) {
+    if (loops(c) == fewest) free.push_back(c);
+  }
+  return quietest_cpu(interrupts, free);
+}
+
+namespace {
+/// "0-2,5" -> {0, 1, 2, 5}; empty on anything else.
+std::vector<int> parse_cpu_list(const std::string& text) {
+  std::vector<int> out;
+  std::istringstream in(text);
+  std::string part;
+  while (std::getline(in, part, ',')) {
+    int a = 0, b = 0;
+    char dash = 0;
+    std::istringstream p(part);
+    if (!(p >> a)) return {};
+    b = a;
+    if (p >> dash) {
+      if (dash != '-' || !(p >> b) || b < a) return {};
+    }
+    for (int c = a; c <= b; ++c) out.push_back(c);
+  }
+  return out;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream text;
+  text << f.rdbuf();
+  return text.str();
+}
+}  // namespace
+
+int pinned_realtime_cpu(const std::string& stat, const std::string& status, int min_priority) {
+  // stat: "pid (comm) state ..." with comm free text: fields counted after the last ')';
+  // field 40 is rt_priority, 41 policy (proc(5)), i.e. the 38th and 39th after it.
+  const std::size_t close = stat.rfind(')');
+  if (close == std::string::npos) return -1;
+  std::istringstream in(stat.substr(close + 1));
+  std::vector<std::string> f;
+  for (std::string w; in >> w;) f.push_back(w);
+  if (f.size() < 39) return -1;
+  const int priority = std::atoi(f[37].c_str()), policy = std::atoi(f[38].c_str());
+  if ((policy != SCHED_FIFO && policy != SCHED_RR) || priority < min_priority) return -1;
+  const std::string key = "Cpus_allowed_list:";
+  const std::size_t at = status.find(key);
+  if (at == std::string::npos) return -1;
+  const std::size_t end = status.find('\n', at);
+  std::string list = status.substr(at + key.size(), end == std::string::npos ? std::string::npos : end - at - key.size());
+  list.erase(std::remove_if(list.begin(), list.end(), [](unsigned char ch) { return std::isspace(ch); }), list.end());
+  const std::vector<int> cpus = parse_cpu_list(list);
+  return cpus.size() == 1 ? cpus.front() : -1;
+}
+
+std::vector<int> realtime_loops_per_cpu(int min_priority) {
+  std::vector<int> out;
+  const std::string self = std::to_string(getpid());
+  DIR* proc = opendir("/proc");
+  if (proc == nullptr) return out;
+  while (const dirent* p = readdir(proc)) {
+    const std::string pid = p->d_name;
+    if (pid.empty() || !std::all_of(pid.begin(), pid.end(), [](unsigned char ch) { return std::isdigit(ch); }) ||
+        pid == self) {
+      continue;
+    }
+    const std::string tasks = "/proc/" + pid + "/task";
+    DIR* t = opendir(tasks.c_str());
+    if (t == nullptr) continue;  // gone meanwhile
+    while (const dirent* e = readdir(t)) {
+      if (e->d_name[0] == '.') continue;
+      const std::string dir = tasks + "/" + e->d_name;
+      const int c = pinned_realtime_cpu(read_text(dir + "/stat"), read_text(dir + "/status"), min_priority);
+      if (c < 0) continue;
+      if (static_cast<std::size_t>(c) >= out.size()) out.resize(static_cast<std::size_t>(c) + 1, 0);
+      ++out[static_cast<std::size_t>(c)];
+    }
+    closedir(t);
+  }
+  closedir(proc);
+  return out;
+}
+
 std::vector<int> allowed_cpu_list() {
   std::vector<int> out;
   cpu_set_t set;
@@ -145,11 +238,9 @@ std::vector<int> allowed_cpu_list() {
   return out;
 }
 
-int choose_loop_cpu() {
-  std::ifstream f("/proc/interrupts");
-  std::stringstream text;
-  text << f.rdbuf();
-  return quietest_cpu(device_interrupts_per_cpu(text.str()), allowed_cpu_list());
+int choose_loop_cpu(int priority) {
+  return quietest_cpu(device_interrupts_per_cpu(read_text("/proc/interrupts")), allowed_cpu_list(),
+                      realtime_loops_per_cpu(priority));
 }
 
 int choose_io_cpu(int loop_cpu) {

@@ -51,8 +51,10 @@ struct DaemonSettings {
   bool warm_step = false;
   /// /dev/cpu_dma_latency held at this many us while running (-1: do not ask).
   int cpu_dma_latency_us = 0;
-  /// The loop thread's CPU (-1: of the CPUs the process may use, the one that took the
-  /// fewest device interrupts so far (/proc/interrupts), the last on a tie; -2: do not pin).
+  /// The loop thread's CPU (-1: of the CPUs the process may use, those with the fewest
+  /// other processes' real-time loops pinned at this priority or above (another daemon's),
+  /// then the one that took the fewest device interrupts so far (/proc/interrupts), the
+  /// last on a tie; -2: do not pin).
   int loop_cpu = -1;
   /// The I/O threads' CPU (receive, publish, main; -1: the first allowed CPU other than
   /// the loop's; -2: do not pin).

@@ -71,10 +71,24 @@ std::vector<std::int64_t> device_interrupts_per_cpu(const std::string& proc_inte
 /// and a bare loop pinned there was late 2-4x as often as one on CPU 0: issue 19).
 /// \return -1 if \p allowed is empty.
 int quietest_cpu(const std::vector<std::int64_t>& interrupts, const std::vector<int>& allowed);
+/// The same, and first the CPU with the fewest real-time loops of other processes pinned
+/// to it (\p loops_per_cpu, indexed by CPU, from realtime_loops_per_cpu): two daemons (a
+/// soak's and a bench's) would otherwise both take the quietest CPU and, at the same FIFO
+/// priority, wait for each other's ticks there while the other CPU is free of loops.
+int quietest_cpu(const std::vector<std::int64_t>& interrupts, const std::vector<int>& allowed,
+                 const std::vector<int>& loops_per_cpu);
+/// Whether one thread, from the text of its /proc/PID/task/TID/stat and .../status, is a
+/// real-time loop that holds a CPU: SCHED_FIFO or SCHED_RR at \p min_priority or above and
+/// allowed on exactly one CPU (Cpus_allowed_list). \return that CPU, or -1.
+int pinned_realtime_cpu(const std::string& stat, const std::string& status, int min_priority);
+/// Per CPU (indexed by CPU number), the threads of other processes that pinned_realtime_cpu
+/// finds at \p min_priority or above, read from /proc now (this process's own left out).
+std::vector<int> realtime_loops_per_cpu(int min_priority);
 /// The CPUs this process may use, lowest first.
 std::vector<int> allowed_cpu_list();
-/// The loop's CPU for "-1": quietest_cpu of /proc/interrupts over the allowed CPUs.
-int choose_loop_cpu();
+/// The loop's CPU for "-1": quietest_cpu of /proc/interrupts over the allowed CPUs, the
+/// CPUs without other processes' real-time loops at \p priority or above first.
+int choose_loop_cpu(int priority);
 /// The I/O threads' CPU for "-1": the first allowed CPU other than \p loop_cpu (the loop's
 /// own when it is the only one). \return -1 if none.
 int choose_io_cpu(int loop_cpu);
