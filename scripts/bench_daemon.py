@@ -327,6 +327,12 @@ def run_case(name: str, duration: float, rate: float, loaded: bool, port: int, t
                              for k in times0[c]} for c in times0 if c in times1}
     floating_log = list(baseline.get("late_log", []))
     r["late_breakdown"] = late_breakdown(daemon_late_log, baseline.pop("late_log", []), t0, t1, 1e9 / rate)
+    # Which loops were late in the same stall: per loop, its late ticks in the window and how
+    # many overlap none of the other loops' (its own cause, not the host's).
+    loops = {"daemon": daemon_late_log, "floating": floating_log,
+             **{f"bare CPU {c}": b.get("late_log", []) for c, b in bare_on.items()}}
+    r["late_overlap"] = late_overlap(loops, t0, t1, 1e9 / rate)
+    r["late_logs"] = loops
     if swaps:
         r["swap"] = swap_table(swaps, t1, times1, log["CONTROLLER_STATS"],
                                {str(c): b.get("late_log", []) for c, b in bare_on.items()}, floating_log, rate)
@@ -386,6 +392,42 @@ def late_breakdown(daemon_log: list, bare_log: list, t0: float, t1: float, perio
         out["ran_long" if d[2] > 0 else "woke_late"] += 1
         out["by_cpu"][str(int(d[3]))] = out["by_cpu"].get(str(int(d[3])), 0) + 1
         out["daemon_only_us"].append([round(d[1]), round(d[2])])
+    return out
+
+
+def late_overlap(loops: dict, t0: float, t1: float, period_ns: float) -> dict:
+    """Per loop (name -> late log, [deadline ns, woke us after it, previous tick ended us
+    after it, cpu]): its late ticks in the window (t0, t1 wall s), those overlapping a late
+    tick of each other loop (the stalled stretch: from the previous tick's end, or for a
+    tick whose previous one ran past the deadline the deadline before, to the wake-up), and
+    those overlapping none (alone), with their CPUs and how many ran long."""
+    shift = time.clock_gettime(time.CLOCK_MONOTONIC) - time.time()
+    lo_w, hi_w = (t0 + shift) * 1e9, (t1 + shift) * 1e9
+
+    def stretch(e):
+        return (e[0] + e[2] * 1e3 if e[2] < 0 else e[0] - period_ns, e[0] + e[1] * 1e3)
+
+    iv = {k: [stretch(e) for e in v] for k, v in loops.items()}
+    out = {}
+    for k, v in loops.items():
+        o = {"late": 0, "with": {j: 0 for j in loops if j != k}, "alone": 0, "alone_by_cpu": {},
+             "alone_ran_long": 0}
+        for e in v:
+            if not (lo_w <= e[0] <= hi_w):
+                continue
+            o["late"] += 1
+            a0, a1 = stretch(e)
+            hit = False
+            for j in o["with"]:
+                if any(b0 <= a1 and a0 <= b1 for b0, b1 in iv[j]):
+                    o["with"][j] += 1
+                    hit = True
+            if not hit:
+                o["alone"] += 1
+                c = str(int(e[3]))
+                o["alone_by_cpu"][c] = o["alone_by_cpu"].get(c, 0) + 1
+                o["alone_ran_long"] += e[2] > 0
+        out[k] = o
     return out
 
 
@@ -699,6 +741,10 @@ def main(argv=None) -> int:
                       f"{r['allocations_in_ticks']}; daemon CPU {r['daemon_cpu_percent']:.0f} %; simulator at "
                       f"{r['sim_real_time_factor']:.2f}x real time; held {r['held']}; goals "
                       f"{'met' if r['goals']['all'] else 'missed'}", flush=True)
+                print(f"[bench] run {run + 1} {case} late ticks in the same stall: " + "; ".join(
+                    f"{k} {o['late']} (alone {o['alone']} on CPUs {o['alone_by_cpu']}, of them ran long "
+                    f"{o['alone_ran_long']}; with " + ", ".join(f"{j} {n}" for j, n in o["with"].items()) + ")"
+                    for k, o in r["late_overlap"].items()), flush=True)
                 for line in swap_lines(r.get("swap", {}), f"run {run + 1} {case} swap:"):
                     print(line, flush=True)
     print(json.dumps(results, indent=1))
