@@ -23,6 +23,18 @@ to the daemon's loop CPU (the floating bare loop is pushed off that CPU by the s
 so it samples the other vCPU's stalls); and per CPU the host's steal, the interrupt and
 the softirq time over the window (/proc/stat).
 
+Which loops were late in the same stall: per loop (the daemon, the floating bare loop, the
+bare loop on each CPU) its late ticks that overlap a late tick of each other loop, and those
+that overlap none ("alone": the loop's own cause, not the host's).
+
+--swap S (the experiment of issue 19's follow-up): the daemon's loop thread is moved between
+the CPUs every S s (its other threads to the other CPU, as if it had chosen that CPU at
+start), while the bare loops pinned to each CPU and the floating one run through every
+window. Per CPU the daemon was on: its late ticks (CONTROLLER_STATS deltas inside each
+window), the bare loops' in the same windows, the bare loop on that CPU with and without the
+daemon on it, with the Poisson z of each difference: whether the late-tick excess follows
+the CPU or the daemon.
+
 It runs every case --runs times (default 3), prints the load average with each run, the
 spread (min / median / max) of every figure per case, whether each run met issue 19's
 goals (round trip p50 < 120 us and p99 < 300 us, late ticks within 1.1x of the bare
@@ -31,7 +43,7 @@ Poisson counts), 0 states lost, block held, 0 allocations in ticks), and which p
 slowest run of a case and between idle and loaded.
 
 Usage: .venv/bin/python scripts/bench_daemon.py [--duration 60] [--runs 3] [--rate 1000]
-           [--set daemon.KEY=VALUE ...] [--peers-cpu N] [--json OUT]
+           [--set daemon.KEY=VALUE ...] [--peers-cpu N] [--swap S] [--json OUT]
 --set overrides a daemon.* key of config/daemon.yaml (e.g. daemon.direct_io=false, the
 path through the receive and publisher threads), to measure one lever at a time.
 Run it with nothing else running (no build): it measures the host.

@@ -275,3 +275,68 @@ def test_bench_daemon_goals_spread_and_the_part_that_moved(tmp_path):
     assert "  direct_io: false " in text and "  state_spin_us: 0 " in text
     with pytest.raises(SystemExit):
         b.write_config(tmp_path, ["daemon.no_such_key=1"])
+
+
+def test_bench_daemon_sorts_late_ticks_by_the_loops_they_share_a_stall_with():
+    """bench_daemon's late_overlap (logs made here; the expected counts follow from the
+    stretches: from the previous tick's end, or the deadline before for a tick whose
+    previous one ran past its deadline, to the wake-up): a late tick overlapping another
+    loop's is counted with it, one overlapping none is alone, with its CPU."""
+    import time
+
+    b = _bench_module()
+    now = time.time()
+    m = time.clock_gettime(time.CLOCK_MONOTONIC) * 1e9
+    loops = {"daemon": [[m + 1e9, 1500.0, -850.0, 0],        # overlaps the bare loop's stall
+                        [m + 3e9, 1200.0, 1150.0, 0],        # ran long, no one else late
+                        [m + 100e9, 1500.0, -850.0, 0]],     # after the window
+             "floating": [[m + 5e9, 1300.0, -900.0, 1]],
+             "bare CPU 0": [[m + 1e9 + 0.5e6, 1200.0, -900.0, 0]]}
+    out = b.late_overlap(loops, now - 1.0, now + 10.0, 1e6)
+    d = out["daemon"]
+    assert (d["late"], d["alone"], d["alone_ran_long"]) == (2, 1, 1), d
+    assert d["with"] == {"floating": 0, "bare CPU 0": 1} and d["alone_by_cpu"] == {"0": 1}, d
+    assert (out["floating"]["late"], out["floating"]["alone"]) == (1, 1), out
+    assert out["bare CPU 0"]["with"]["daemon"] == 1 and out["bare CPU 0"]["alone"] == 0, out
+
+
+def test_bench_daemon_swap_cells():
+    """bench_daemon --swap's cells (windows, stats and logs made here): per CPU the daemon's
+    loop was on, its late ticks and ticks from the first to the last CONTROLLER_STATS inside
+    each window, the bare loops' late ticks with deadlines in that stretch, and the steal per
+    CPU over it. Expected: window 0 (CPU 0) stats at 0.05..1.95 s hold 1 late tick (at 0.5 s),
+    window 1 (CPU 1) at 2.05..3.95 s hold 2; the bare and floating entries below fall one by
+    one into the stretches by their deadlines; 0.01 s of steal over 1.9 s is 5.3 ms/s."""
+    import time
+    from types import SimpleNamespace
+
+    b = _bench_module()
+    now = time.time()
+    m = time.clock_gettime(time.CLOCK_MONOTONIC) * 1e9
+
+    def times(steal0, steal1):
+        return {"0": {"irq": 0.0, "softirq": 0.0, "steal": steal0},
+                "1": {"irq": 0.0, "softirq": 0.0, "steal": steal1}}
+
+    swaps = [(now, 0, times(0.0, 0.0)), (now + 2.0, 1, times(0.01, 0.0))]
+    stats = []
+    for k in range(40):
+        t = 0.05 + 0.1 * k
+        late = sum(t > x for x in (0.5, 2.5, 2.7))
+        stats.append((int((now + t) * 1e6), SimpleNamespace(ticks=int(1000 * t), late_ticks=late)))
+    bare = {"0": [[m + 1.0e9, 1200.0, -900.0, 0], [m + 3.0e9, 1200.0, -900.0, 0]],
+            "1": [[m + 2.5e9, 1200.0, -900.0, 1], [m + 4.5e9, 1200.0, -900.0, 1]]}  # the last: after
+    floating = [[m + 0.7e9, 1300.0, -900.0, 1]]
+    cells = b.swap_table(swaps, now + 4.0, times(0.01, 0.02), stats, bare, floating, 1000.0)
+    c0, c1 = cells["0"], cells["1"]
+    assert (c0["windows"], c0["daemon_late"], c0["daemon_ticks"]) == (1, 1, 1900), c0
+    assert (c1["windows"], c1["daemon_late"], c1["daemon_ticks"]) == (1, 2, 1900), c1
+    assert c0["bare_late"] == {"0": 1, "1": 0} and c1["bare_late"] == {"0": 1, "1": 1}, cells
+    assert c0["floating_late"] == 1 and c0["floating_late_by_cpu"] == {"1": 1} and c1["floating_late"] == 0
+    assert abs(c0["bare_ticks"] - 1900) <= 1 and c0["steal_ms_per_s"] == {"0": 5.3, "1": 0.0}, c0
+    assert c1["steal_ms_per_s"] == {"0": 0.0, "1": 10.5}, c1
+    # The z of the difference of two Poisson rates: equal rates 0; 40 vs 10 in equal ticks
+    # 30 / sqrt(50) = 4.24 (pooled rate).
+    assert b.poisson_z(10, 1000, 10, 1000) == 0.0
+    assert abs(b.poisson_z(40, 1000, 10, 1000) - 30 / 50 ** 0.5) < 1e-9
+    assert any("bare loop on CPU 0" in line for line in b.swap_lines(cells, "t"))
