@@ -68,7 +68,10 @@ std::vector<std::int64_t> device_interrupts_per_cpu(const std::string& proc_inte
 /// device_interrupts_per_cpu), the highest-numbered on a tie (so, without counts, the last
 /// allowed CPU). A real-time loop pinned there is not held up by the devices' interrupt
 /// handlers and their softirqs (on this VM the block device's interrupts all go to CPU 1,
-/// and a bare loop pinned there was late 2-4x as often as one on CPU 0: issue 19).
+/// and a bare loop pinned there was late 2-4x as often as one on CPU 0: issue 19). Only a
+/// prior: in issue 19's interleaved runs (bench_daemon --swap) bare loops on CPU 0 and CPU 1
+/// were late 196 and 251 times over 12 minutes, but which CPU was worse flipped between
+/// 2-minute runs (up to 3x either way), so no short probe at start predicts it.
 /// \return -1 if \p allowed is empty.
 int quietest_cpu(const std::vector<std::int64_t>& interrupts, const std::vector<int>& allowed);
 /// The same, and first the CPU with the fewest real-time loops of other processes pinned
