@@ -187,6 +187,10 @@ int pinned_realtime_cpu(const std::string& stat, const std::string& status, int 
   std::vector<std::string> f;
   for (std::string w; in >> w;) f.push_back(w);
   if (f.size() < 39) return -1;
+  // Kernel threads (PF_KTHREAD in field 9, flags): the per-CPU ones (migration/N at FIFO 99)
+  // sit on every CPU alike and are not another process's loop.
+  constexpr unsigned long kPfKthread = 0x00200000UL;
+  if (std::strtoul(f[6].c_str(), nullptr, 10) & kPfKthread) return -1;
   const int priority = std::atoi(f[37].c_str()), policy = std::atoi(f[38].c_str());
   if ((policy != SCHED_FIFO && policy != SCHED_RR) || priority < min_priority) return -1;
   const std::string key = "Cpus_allowed_list:";

@@ -79,10 +79,10 @@ TEST(RealtimeHost, ASecondDaemonTakesTheCpuWithoutALoop) {
 // policy; a comm with spaces and a ')' in it) and status.
 const std::string kStatHead = "4242 (dexhand (loop) x) S 1 4242 4242 0 -1 4194560 100 0 0 0 5 3 0 0 ";
 const std::string kStatTail = " 0 0 0 0 0 0 0 0 0 0\n";
-std::string stat_with(int priority, int policy) {
+std::string stat_with(int priority, int policy, const std::string& head = kStatHead) {
   // fields 18-39 (priority .. processor), then rt_priority and policy
   std::string mid = "-81 0 3 0 1234 100000 500 18446744073709551615 1 1 0 0 0 0 0 0 0 0 0 0 17 1 ";
-  return kStatHead + mid + std::to_string(priority) + " " + std::to_string(policy) + kStatTail;
+  return head + mid + std::to_string(priority) + " " + std::to_string(policy) + kStatTail;
 }
 
 TEST(RealtimeHost, APinnedFifoThreadIsAnotherLoop) {
@@ -95,6 +95,10 @@ TEST(RealtimeHost, APinnedFifoThreadIsAnotherLoop) {
   EXPECT_EQ(pinned_realtime_cpu(stat_with(80, SCHED_FIFO), both, 80), -1);     // free to move: holds no CPU
   EXPECT_EQ(pinned_realtime_cpu(stat_with(80, SCHED_FIFO), "Cpus_allowed_list:\t3,5\n", 80), -1);
   EXPECT_EQ(pinned_realtime_cpu("garbage", pinned1, 80), -1);
+  // migration/1 as this VM shows it: a kernel thread (flags 69238848 = 0x4208040 has PF_KTHREAD
+  // 0x200000), FIFO 99 on CPU 1
+  const std::string kthread = "23 (migration/1) S 2 0 0 0 -1 69238848 0 0 0 0 0 4 0 0 ";
+  EXPECT_EQ(pinned_realtime_cpu(stat_with(99, SCHED_FIFO, kthread), pinned1, 80), -1);
   EXPECT_EQ(pinned_realtime_cpu(stat_with(80, SCHED_FIFO), "", 80), -1);
 }
 

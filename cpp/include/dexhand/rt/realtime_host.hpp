@@ -81,8 +81,9 @@ int quietest_cpu(const std::vector<std::int64_t>& interrupts, const std::vector<
 int quietest_cpu(const std::vector<std::int64_t>& interrupts, const std::vector<int>& allowed,
                  const std::vector<int>& loops_per_cpu);
 /// Whether one thread, from the text of its /proc/PID/task/TID/stat and .../status, is a
-/// real-time loop that holds a CPU: SCHED_FIFO or SCHED_RR at \p min_priority or above and
-/// allowed on exactly one CPU (Cpus_allowed_list). \return that CPU, or -1.
+/// real-time loop that holds a CPU: a user thread (not a kernel thread such as migration/N,
+/// which every CPU has) at SCHED_FIFO or SCHED_RR at \p min_priority or above, allowed on
+/// exactly one CPU (Cpus_allowed_list). \return that CPU, or -1.
 int pinned_realtime_cpu(const std::string& stat, const std::string& status, int min_priority);
 /// Per CPU (indexed by CPU number), the threads of other processes that pinned_realtime_cpu
 /// finds at \p min_priority or above, read from /proc now (this process's own left out).
