@@ -82,6 +82,8 @@ controller:
   grasp_damping: 2.0
   # fingertip stiffness toward: 0 the contact point captured on the object at HOLD, 1 the current contact carried by the object's pose error (rolling fingertips); an integer in [0, 1]
   grasp_stiffness_rolling: 0
+  # a grasp contact opposing the other two across an object thinner than this is planned on their line by the force distribution (round tips on a thin plate; 0 = off); [0, 0.01] m
+  line_contact_thickness: 0.002
   # object rotational stiffness added to the distributed wrench; [0, 100] N m/rad
   object_rotation_stiffness: 0.3
   # object rotational damping added to the distributed wrench; [0, 10] N m s/rad

@@ -623,6 +623,11 @@ class ControllerConfig(metaclass=_pybind11_type):
     @grasp_stiffness_rolling.setter
     def grasp_stiffness_rolling(self, value: int) -> None: ...
     @property
+    def line_contact_thickness(self) -> float:
+        """a grasp contact opposing the other two across an object thinner than this is planned on their line by the force distribution (round tips on a thin plate; 0 = off) ([0, 0.01] m)"""
+    @line_contact_thickness.setter
+    def line_contact_thickness(self, value: float) -> None: ...
+    @property
     def object_rotation_stiffness(self) -> float:
         """object rotational stiffness added to the distributed wrench ([0, 100] N m/rad)"""
     @object_rotation_stiffness.setter

@@ -27,6 +27,25 @@ std::vector<Contact> placeholder_contacts(int n, double mu) {
   return c;
 }
 
+// The contact of three (index into finger) whose normal opposes both others' within
+// 8 deg and whose point is closer than \p thickness to theirs along its normal; -1 if none.
+int opposed_contact(const std::array<int, kNumFingers>& finger,
+                    const std::array<FingertipContact, kNumFingers>& contact, double thickness) {
+  if (!(thickness > 0.0)) return -1;
+  constexpr double kAntiparallel = -0.99;  // cos 172 deg
+  for (int i = 0; i < 3; ++i) {
+    const FingertipContact& c = contact[finger[i]];
+    bool opposed = true;
+    for (int k = 1; k < 3 && opposed; ++k) {
+      const FingertipContact& o = contact[finger[(i + k) % 3]];
+      opposed = c.normal.dot(o.normal) < kAntiparallel &&
+                std::abs(c.normal.dot(o.point - c.point)) < thickness;
+    }
+    if (opposed) return i;
+  }
+  return -1;
+}
+
 }  // namespace
 
 void soft_row_solver_settings(ForceDistributionSettings& s) noexcept {
@@ -99,9 +118,23 @@ BankSolve ForceDistributionBank::distribute(unsigned mask,
   BankSolve out;
   if (!has(mask)) return out;
   Workspace& set = *sets_[mask];
+  const int lone = set.n == 3 ? opposed_contact(set.finger, contact, settings_.line_contact_thickness) : -1;
   for (int i = 0; i < set.n; ++i) {
     const int f = set.finger[i];
-    set.grasp.update_contact(i, contact[f].point, contact[f].normal);
+    Eigen::Vector3d p = contact[f].point;
+    if (i == lone) {
+      // On the line through the other two, in the plane normal to this contact's normal.
+      const Eigen::Vector3d& n = contact[f].normal;
+      const Eigen::Vector3d& a = contact[set.finger[(i + 1) % 3]].point;
+      Eigen::Vector3d e = contact[set.finger[(i + 2) % 3]].point - a;
+      e -= n * n.dot(e);
+      const double len = e.norm();
+      if (len > 1e-6) {
+        const Eigen::Vector3d m = n.cross(e / len);
+        p -= m * m.dot(p - a);
+      }
+    }
+    set.grasp.update_contact(i, p, contact[f].normal);
     set.desired.segment<3>(3 * i) = Eigen::Vector3d(grip, 0.0, 0.0);
   }
   set.grasp.set_object_pose(object_pose.matrix());

@@ -35,6 +35,7 @@ ForceDistributionBankSettings bank_settings(const ControllerConfig& c) {
   s.f_max = c.f_max;
   s.finger_rows = c.tendon_rows != 0;
   s.soft_rows = c.tendon_rows == 2;
+  s.line_contact_thickness = c.line_contact_thickness;
   return s;
 }
 

@@ -74,5 +74,48 @@ TEST(ForceDistributionBank, ForcesBalanceTheWrenchInsideTheCones) {
   EXPECT_FALSE(pinch_bank.distribute(0x8, fx.ctx.contact, fx.pose0, 2.0, moment, pinch).solved);
 }
 
+// The card (issue 14): the thumb against index and middle across 0.76 mm, the thumb's point
+// d off the index-middle line in the card's plane. The squeeze has the twist F d about that
+// line, which the cones carry only through friction at the lever t: d <= mu' t, with mu' =
+// mu cos(pi / 8) the inscribed 8-sided pyramid's least radius (closed form), 0.21 mm here.
+TEST(ForceDistributionBank, AThinPlatesOpposedContactIsPlannedOnTheLine) {
+  const double t = 0.00076, d = 0.0003;  // d: 0.30 mm, past mu' t
+  std::array<FingertipContact, kNumFingers> c{};
+  c[0].point = Eigen::Vector3d(0.0, d, 0.0);  // thumb on the +x face: normal -x (inward)
+  c[0].normal = -Eigen::Vector3d::UnitX();
+  c[1].point = Eigen::Vector3d(-t, 0.0, 0.0135);  // index and middle on the -x face
+  c[2].point = Eigen::Vector3d(-t, 0.0, -0.0135);
+  c[1].normal = c[2].normal = Eigen::Vector3d::UnitX();
+  c[3].point = Eigen::Vector3d(0.0, 0.0, 0.05);
+  const Eigen::Isometry3d pose(Eigen::Translation3d(-t / 2, 0.0, 0.0));
+  const Eigen::Matrix<double, 6, 1> none = Eigen::Matrix<double, 6, 1>::Zero();
+  ForceDistributionBankSettings s;
+  s.time_limit_us = 0.0;
+  ASSERT_GT(d, s.mu * std::cos(M_PI / 8) * t);
+  std::array<Eigen::Vector3d, kNumFingers> force = zero_per_finger<Eigen::Vector3d>();
+  {
+    ForceDistributionBank planned_at_d(s);  // line_contact_thickness = 0: off
+    EXPECT_FALSE(planned_at_d.distribute(0x7, c, pose, 2.0, none, force).feasible);
+  }
+  s.line_contact_thickness = 0.002;
+  ForceDistributionBank bank(s);
+  const BankSolve r = bank.distribute(0x7, c, pose, 2.0, none, force);
+  ASSERT_TRUE(r.solved && r.feasible);
+  // On the line no friction is needed: a pure squeeze along the normals, the thumb's force
+  // the sum of the other two's, equal by symmetry.
+  for (int f = 0; f < 3; ++f) EXPECT_LT(force[f].cross(c[f].normal).norm(), 1e-6) << f;
+  EXPECT_NEAR(-force[0].x(), force[1].x() + force[2].x(), 1e-6);
+  EXPECT_NEAR(force[1].x(), force[2].x(), 1e-6);
+  EXPECT_GT(force[1].x(), s.f_min);
+  // Only a thin object: 3 mm apart along the normal (the cassette and the block are thicker)
+  // the thumb is planned at its point, feasible there (d < mu' 3 mm), the twist carried by
+  // friction: the thumb's tangential force F_n d / 3 mm (moment balance about the line).
+  std::array<FingertipContact, kNumFingers> thick = c;
+  thick[1].point.x() = thick[2].point.x() = -0.003;
+  const Eigen::Isometry3d pose3(Eigen::Translation3d(-0.0015, 0.0, 0.0));
+  ASSERT_TRUE(bank.distribute(0x7, thick, pose3, 2.0, none, force).feasible);
+  EXPECT_NEAR(std::abs(force[0].y()), -force[0].x() * d / 0.003, 1e-6);
+}
+
 }  // namespace
 }  // namespace dexhand

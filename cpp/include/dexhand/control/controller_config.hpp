@@ -63,6 +63,11 @@ struct ControllerConfig {
   /// pose error at the contact and does not drift with rolling (10 -> 9.9x mm). 0 is the
   /// default: the other tasks were tuned with it.
   int grasp_stiffness_rolling = 0;
+  /// Thin objects (issue 14, the card): when one of three grasp contacts opposes the other
+  /// two (normals within 8 deg of antiparallel) across less than this along its normal (m),
+  /// the distribution plans it on their line (ForceDistributionBankSettings). 0 = off; the
+  /// 2 mm default reaches the 0.76 mm card and no other bundled object.
+  double line_contact_thickness = 0.002;
   /// Object-level rotational stiffness added to the wrench the distribution must produce
   /// (N m/rad, N m s/rad): K_u alone is scaled by the object's tiny inertia, and round
   /// fingertips roll, so without it a held block settles a few degrees off. 0 = seed 003.

@@ -35,6 +35,19 @@ struct ForceDistributionBankSettings {
   /// second solve without them (BankSolve::rows_dropped).
   bool soft_rows = true;
   double soft_row_cost = 100.0;  ///< N of objective per N of row exceedance (soft rows)
+  /// Thin objects (m; 0 = off). In a set of three contacts where one contact's normal is
+  /// within 8 deg of antiparallel to both others' and its point lies less than this from
+  /// theirs along its normal (a thumb against index and middle across a card), that contact
+  /// is planned at its foot on the line through the other two (the in-plane offset d is
+  /// removed). Why (issue 14, measured on the 0.76 mm card): round tips on a thin plate push
+  /// along the plate's normal through their centres, so the squeeze's twist about the line,
+  /// F d, turns the plate until the centres line up (d -> 0, the tips rolling). Planned at the
+  /// measured d, the QP adds friction to carry F d instead (it can only while |d| < mu t,
+  /// 0.21 mm for the card in the 8-sided cones), which cancels that restoring twist: the card
+  /// drifted 0.3 deg in tilt to d = 0.15-0.19 mm, and the 0.5 mrad joint noise (0.05 mm of d a
+  /// tick) pushed the estimate past mu t on 10 % of the ticks (infeasible). Planned on the
+  /// line, the true d stays within 0.03 mm and no tick is infeasible (seeds 0-3).
+  double line_contact_thickness = 0.0;
 };
 
 /// Limits on one finger's contact force F (palm frame, N) that are linear in it:
