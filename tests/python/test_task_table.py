@@ -129,10 +129,11 @@ def test_the_card_hold_is_held_and_stays_in_range():
     # resisted only by friction over the 0.76 mm thickness (0.6 mN m at the first
     # infeasible tick) and the law asked K_rs e_r about it (median 10 mN m over the
     # closing). With W = S / lambda_max(S) (object_law.hpp, contact_lever_weight) the
-    # torque about that line is ~1e-3 of it and the card stays (0.31 mm at seed 0). It is
-    # still held partly on the fallback forces, not a distributed grasp: 285 QP failures in
-    # 2969 HOLD ticks since pybullet's thin-box margin (sim/world.py thin_box_margin; 2926
-    # before); the goal is kept in test_tasks_card.py (strict xfail, the joint-noise bound).
+    # torque about that line is ~1e-3 of it and the card stays (0.31 mm at seed 0). It was
+    # then held partly on the fallback forces: 285 QP failures in 2969 HOLD ticks since
+    # pybullet's thin-box margin (sim/world.py thin_box_margin; 2926 before). Since the
+    # distribution plans the thumb on the index-middle line (line_contact_thickness,
+    # test_tasks_card.py), 0: a distributed grasp, and the verdict says so.
     # A dropped object on the table: test_a_dropped_object_lands_on_the_table_clear_of_the_hand.
     from dexhand.tasks.grasp_reflex import MAX_QP_FAILURE_SHARE
     from dexhand.tasks.hold import hold_summary, run_hold
@@ -141,9 +142,8 @@ def test_the_card_hold_is_held_and_stays_in_range():
     assert r.held and "HELD" in r.lines()[0], r.lines()
     assert r.rejected_inputs == 0
     assert r.max_displacement_mm < 10.0  # the hold task's bound (hold.py)
-    # ... and its verdict says so: not completed, the forces target missed (hold.py:
-    # at most grasp_reflex.MAX_QP_FAILURE_SHARE of the HOLD ticks may fail).
+    # ... and its verdict: completed, held by distributed forces (hold.py: at most
+    # grasp_reflex.MAX_QP_FAILURE_SHARE of the HOLD ticks may fail).
     s = hold_summary(r, 0)
-    assert not s["completed"] and s["outcome"] == "missed"
-    assert s["hold_qp_failures"] > MAX_QP_FAILURE_SHARE * s["hold_ticks"]
-    assert "held on the fallback forces" in s["missed"]
+    assert s["completed"] and s["outcome"] == "held", s["missed"]
+    assert s["hold_qp_failures"] <= MAX_QP_FAILURE_SHARE * s["hold_ticks"]

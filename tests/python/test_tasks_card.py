@@ -10,13 +10,15 @@ its tip clear of the surface and the card tilted 1.8 deg; `dexhand run hold --ob
 sphere, the controller's closest point on the box) was right: its contact points match
 pybullet's to 0.001-0.002 mm on average once the margin is fixed.
 
-What is left (strict xfails): friction carries the squeeze's moment about the
-index-middle line only while the thumb sits within mu t = 0.3 x 0.76 = 0.23 mm of it; the
-thumb rests 0.14 mm off it (pybullet's points) and the 0.5 mrad joint-angle noise moves
-the estimated points by 0.05 mm (std) a tick: with noise-free joint angles 0 failures,
-with noise-free object poses still 317 (2 s). A first-order low-pass on the contact points
-(20 ms, tried: everywhere, or the distribution's geometry only) did not cure it: 0 failures
-at seed 0 but 700-1400 at seeds 1-3, against 53-333 without it; not kept.
+Then the force distribution (issue 14, this stop): friction carries the squeeze's moment
+about the index-middle line only while the thumb sits within mu t = 0.21 mm of it (the
+8-sided cones, mu = 0.3 cos 22.5 deg, t = 0.76 mm). Planned at the measured contacts, the
+QP added friction to carry F d and so cancelled the round tips' own restoring twist: the
+card drifted 0.3 deg about the line, the thumb to 0.15-0.19 mm off it, and the 0.5 mrad
+joint-angle noise (0.05 mm std of d a tick) put the estimate past mu t on 303 of 2969 HOLD
+ticks. The distribution now plans the thumb on the line (ControllerConfig.
+line_contact_thickness, force_distribution_bank.hpp): the card stays within 0.03 mm of it
+and no tick is infeasible at seeds 0-3.
 
 The targets are the issue's (seed 004's experiments); MAX_QP_FAILURE_SHARE (1 % of the
 HOLD ticks) is the tasks' own bound for "held by distributed forces" (hold.py).
@@ -45,20 +47,42 @@ def test_the_card_is_held(card_hold):
     assert r.final_displacement_mm < 1.0, r.lines()   # hold.py's "slid" bound
     assert r.safe_ticks == 0 and r.rejected_inputs == 0
     s = hold_summary(r, 0)
-    # measured 285 of 2969: a tenth of the ticks, no longer nearly all of them
     assert s["hold_qp_failures"] < 0.2 * s["hold_ticks"], s
 
 
-NOISE_BOUND = ("285 of 2969 HOLD ticks infeasible (1 % allowed): the thumb rests 0.14 mm off "
-               "the index-middle line against mu t = 0.23 mm and the 0.5 mrad joint-angle "
-               "noise moves the estimated contacts by 0.05 mm a tick (0 failures without it)")
-
-
-@pytest.mark.xfail(strict=True, reason=NOISE_BOUND)
 def test_the_card_is_held_by_distributed_forces(card_hold):
+    # measured 0 of 2969 at seed 0 (and 0 at seeds 1-3); 303 with the thumb planned where it
+    # is measured (line_contact_thickness = 0)
     s = hold_summary(card_hold, 0)
     assert s["hold_qp_failures"] <= MAX_QP_FAILURE_SHARE * s["hold_ticks"], s
     assert s["completed"] and s["outcome"] == "held", s["missed"]
+
+
+def thumb_offset_from_the_line(a, i):
+    """The thumb's contact (pybullet's point) off the index-middle line in the card's plane
+    at tick i (m, signed): d of force_distribution_bank.hpp's line_contact_thickness."""
+    from dexhand.sim.world import quat_to_matrix, wxyz_to_xyzw
+
+    R = quat_to_matrix(wxyz_to_xyzw(a["object_quaternion_true"][i]))
+    q = (R.T @ (a["contact_point_true"][i, :3] - a["object_position_true"][i]).T).T
+    e = q[2, :2] - q[1, :2]
+    e /= np.linalg.norm(e)
+    return float(np.array([-e[1], e[0]]) @ (q[0, :2] - q[1, :2]))
+
+
+def test_the_thumb_stays_on_the_fingers_line(card_hold):
+    # Round tips on a thin plate push along its normal through their centres, so the
+    # squeeze's twist F d turns the card until the thumb is on the line (d -> 0): with the
+    # thumb planned on the line nothing cancels that twist. Measured (pybullet's points,
+    # seed 0) within MAX_D_MM over HOLD, against 0.15-0.19 mm once the QP carried F d by
+    # friction, and mu t = 0.21 mm, the most friction can carry in the controller's cones.
+    a = card_hold.recording.arrays
+    i0 = int(np.searchsorted(a["t"], card_hold.t_hold)) + 30
+    d = np.array([thumb_offset_from_the_line(a, i) for i in range(i0, len(a["t"]), 10)])
+    assert np.max(np.abs(d)) < MAX_D_MM * 1e-3, 1e3 * np.max(np.abs(d))
+
+
+MAX_D_MM = 0.06
 
 
 def test_the_card_rests_with_every_contact_on_its_faces(card_hold):
@@ -92,18 +116,21 @@ def test_the_controllers_contacts_are_pybullets(card_hold):
     assert np.all(np.abs(err.mean(axis=0)) < 1e-5), err.mean(axis=0)
 
 
-#: Measured at seed 0 (`dexhand run pinch --object card --steps 0.01,0.02,0.03,0.02,0.01,0`,
-#: with the margin fix): held, but the levels reached are 12.7, 23.6, 33.0, 24.3, 11.9 mm
-#: (and the last within 1 mm of 0), the tilt 8.15 deg; 5030 QP failures and the grip at
-#: its 10 N cap. What bounds it, traced on a run with the contact filter that was not kept
-#: (the same failure: levels +2.4 to +4.5 mm, 4792 failures): the hold has none, but as the
-#: fingers carry the card toward the palm (across the index-middle line) it tilts about
-#: that line (2.2 deg at 8.6 mm) and the thumb's true contact (pybullet's points) drifts
-#: 0.19 -> 0.27-0.33 mm off the line, past mu t = 0.23 mm: no forces in the mu = 0.3 cones
-#: balance the squeeze's moment, and a higher grip does not change that ratio.
-PINCH_BOUND = ("held, levels 12.7/23.6/33.0/24.3/11.9 mm (5 of 6 outside 1 mm), tilt 8.15 "
-               "deg, 5030 QP failures: the thumb drifts 0.27-0.33 mm off the fingers' line as "
-               "the card moves, past mu t = 0.23 mm")
+#: Measured at seed 0 (`dexhand run pinch --object card --steps 0.01,0.02,0.03,0.02,0.01,0`).
+#: Before line_contact_thickness: levels 12.7, 23.6, 33.0, 24.3, 11.9, 0.5 mm, tilt 8.15 deg,
+#: 5030 QP failures, the grip at its 10 N cap (the thumb drifted 0.27-0.33 mm off the line,
+#: past mu t). Now: held, 0 QP failures, every level within 1 mm (10.03, 20.04, 29.99, 20.15,
+#: 10.11, 0.13 mm), but the tilt 4.25 deg (3 allowed). What bounds it, traced (pybullet's
+#: points): the card turns about the index-middle line (palm y) as it is carried, -0.8 deg at
+#: 10 mm, -1.75 at 20, -4.2 at 30, back to +0.5 at 0, with the thumb on the line (|d| <=
+#: 0.23 mm): the tilt is where the tips' rolling puts their centres, the thumb's 1.84 mm
+#: along palm z from the fingers' line at 30 mm ((2R + t) sin 4.6 deg). The fingertip springs
+#: pull on contact points that lie on that axis, so they do not see the tilt, and the cones
+#: carry a twist about it only at the lever t. Tried: the springs on the tip centres carried
+#: by the pose error (lever R + t / 2): tilt 4.54 deg, no better; not kept.
+PINCH_BOUND = ("held, 0 QP failures, every level within 1 mm, but the tilt 4.25 deg: the card "
+               "turns about the index-middle line as the tips roll (thumb centre 1.84 mm along "
+               "the motion from the fingers' line at 30 mm), which the contact springs do not see")
 
 
 @pytest.mark.xfail(strict=True, reason=PINCH_BOUND)

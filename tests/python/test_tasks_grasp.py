@@ -69,20 +69,14 @@ def _check_certificate(result):
         assert f[0] > 0 and np.hypot(f[1], f[2]) < c.mu * f[0]
 
 
-#: Measured (seed 0): the card is held by pybullet but not by a distributed grasp.
-#: Before sim/world.py's thin_box_margin the thumb's contact lay 0.6 mm outside the card
-#: (pybullet's 1 mm margin on a 0.76 mm box): 0.30 mm off the index-middle line, 1894 of
-#: 1912 HOLD ticks infeasible, not force-closed at mu 0.3. Now: closed in 88 ms, the thumb
-#: 0.14 mm off the line, force-closed (exact, margin 0.0185), but 364 of 1912 HOLD ticks
-#: infeasible: friction balances the squeeze's moment about that line only within mu t =
-#: 0.3 x 0.76 mm = 0.23 mm, and the 0.5 mrad joint-angle noise moves the estimated
-#: contacts by 0.05 mm a tick (test_tasks_card.py; 0 failures with noise-free angles).
-CARD_BOUND = ("thumb 0.14 mm off the fingers' line vs mu*t = 0.23 mm, estimated contacts "
-              "+-0.05 mm of joint-angle noise: distribution infeasible on 364/1912 HOLD ticks")
-
-
-@pytest.mark.parametrize("name", ["block", "cassette", pytest.param(
-    "card", marks=pytest.mark.xfail(strict=True, reason=CARD_BOUND))])
+#: The card (seed 0): before sim/world.py's thin_box_margin the thumb's contact lay 0.6 mm
+#: outside the card (pybullet's 1 mm margin on a 0.76 mm box), 1894 of 1912 HOLD ticks
+#: infeasible; after it, the thumb 0.14 mm off the index-middle line and 364 of 1912 still
+#: infeasible (friction carries the squeeze's twist about that line only within mu t =
+#: 0.21 mm, and 0.5 mrad of joint-angle noise moves the estimate by 0.05 mm a tick). Since
+#: the distribution plans the thumb on that line (ControllerConfig.line_contact_thickness,
+#: test_tasks_card.py) the round tips' own twist keeps it there: a distributed grasp.
+@pytest.mark.parametrize("name", ["block", "cassette", "card"])
 def test_grasp_from_an_open_hand_is_force_closed_and_held(name):
     r = run_grasp(object=name, seed=0)
     d = grasp_summary(r, 0)
@@ -97,12 +91,12 @@ def test_grasp_from_an_open_hand_is_force_closed_and_held(name):
     assert d["completed"] and d["outcome"] == "held" and d["missed"] == ""
 
 
-@pytest.mark.xfail(strict=True, reason="held, but on the fallback forces: " + CARD_BOUND)
 def test_the_card_is_held_by_a_distributed_grasp():
     # `dexhand run hold --object card --pull 0`: dropped on main (the object law's 0.3 N m/rad
     # asked 10.4 mN m about the contact line, 2.0 available); with the stiffness shaped by
-    # the contacts' levers (object_law.hpp, contact_lever_weight) it is held (0.31 mm), and
-    # the goal is that it is held without living on the fallback forces.
+    # the contacts' levers (object_law.hpp, contact_lever_weight) it is held (0.31 mm); the
+    # goal, met since line_contact_thickness, is that it is held without living on the
+    # fallback forces.
     from dexhand.tasks import run_hold
 
     r = run_hold(object="card", pull_force=0.0, duration=1.5)

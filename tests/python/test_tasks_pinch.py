@@ -66,24 +66,24 @@ def test_cassette_is_pinched_too():
     assert r.safe_ticks == 0
 
 
-def test_card_pinch_is_not_reliable_but_fails_safe(hand):
-    """The 0.76 mm card under 11 mm fingertips is marginal. Its force distribution is
-    infeasible from ~30 ms on (hundreds of QP failures), the slip reflex holds the grip at
-    its 10 N limit, and whether the card survives the pinch is numerical chaos: two runs
-    whose plants differ by 1e-18 N m (numpy vs Eigen summation order) agree to 1e-11 for
-    2 s and then part. Measured over seeds 0-3 and 0-5: held in 5 of 8 runs with the numpy
-    plant models, in 0 of 10 with the C++ ones (2026-12-13). So the card is not a pass/fail
-    case here; what must hold either way: every command stays finite and within the tendon
-    limits, and a lost grasp is reported (QP failures, SAFE ticks), not hidden."""
+def test_the_card_is_pinched_by_distributed_forces(hand):
+    """The 0.76 mm card under 11 mm fingertips. Until issue 14's line_contact_thickness its
+    force distribution was infeasible from ~30 ms on (hundreds of QP failures), the slip
+    reflex held the grip at its 10 N limit, and whether the card survived was numerical
+    chaos (held in 0 of 10 runs, seeds 0-5, 2026-12-13). With the thumb planned on the
+    index-middle line it is a pinch like the others: measured at seeds 0-2 held, 0 QP
+    failures, RMS 0.16-0.17 mm, tilt 0.8 deg, peak grip 2.2-2.3 N; the bound is the
+    cassette's (test_cassette_is_pinched_too), and every command stays finite and within
+    the tendon limits."""
     r = run_pinch(object="card", depth=0.01, period=2.0)
+    assert r.held and r.completed, r.lines()
+    assert r.qp_failures == 0 and r.safe_ticks == 0
+    assert r.rms_error_mm < 1.5
     T = r.recording.tension_command
     t_min, t_max = (np.asarray(a) for a in hand.tension_limits())
     assert np.isfinite(T).all()
     assert (T >= t_min - 1e-9).all() and (T <= t_max + 1e-9).all()
     assert r.recording.command_rejected[-1] == 0
-    assert r.qp_failures > 0  # the card's distribution is infeasible at times, and says so
-    if not r.held:
-        assert r.safe_ticks > 0
 
 
 def test_default_config_also_holds_the_block_with_coarser_tracking():
@@ -209,7 +209,7 @@ def test_stepped_pinch_reports_each_level_and_names_what_it_missed(capsys, tmp_p
 
 # Issue 14's goal (seed 004 sec. 6.1): each level within STEP_TOLERANCE_M (1 mm) at the
 # end of its dwell and the tilt under STEP_TILT_DEG (3 deg), on block and cassette (the
-# card: test_card_pinch_is_not_reliable_but_fails_safe). Measured at seed 0, levels in mm:
+# card: test_tasks_card.py::test_the_card_is_pinched_in_steps). Measured at seed 0, levels in mm:
 # block 9.94, 19.92, 29.89, 20.05, 10.04, 0.04, tilt 0.30 deg; cassette 10.00, 19.99, 29.92,
 # 20.12, 10.09, 0.07, tilt 0.35 deg; no tendon at its limit (thumb tendons 1 and 2 peak
 # 27.4 / 32.3 N block, 22.3 / 17.8 N cassette, of 50 N).

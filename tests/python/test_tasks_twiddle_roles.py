@@ -199,8 +199,10 @@ def test_a_bad_role_plan_is_refused(bad):
 # (the object sticks about 0.3 s as the reference turns back, then catches up). The card
 # is not reached: a strict xfail with the measured reason.
 GOAL_XFAIL = {
-    "card": ("dropped in the first leg (SAFE on 8543 ticks once it fell): since the thin-box "
-             "margin (sim/world.py) the hold is held, but the card snaps out about the "
+    "card": ("dropped in the first leg (SAFE on 7874 ticks once it fell): since the thin-box "
+             "margin (sim/world.py) the hold is held (by distributed forces since "
+             "line_contact_thickness; the HYBRID roles do not use the distribution), but the "
+             "card snaps out about the "
              "index-middle line a few tenths of a second into the roles (traced with a contact "
              "filter since removed: at "
              "+1.1 deg the thumb's true contact went from 0.03 to 0.51 mm off the line in "

@@ -12,7 +12,7 @@ acceleration are its value and exact derivatives.
 Stepped (``steps``, `dexhand run pinch --steps 0.01,0.02,0.03,0.02,0.01,0`; issue 14):
 levels reached at seed 0: block 9.94, 19.92, 29.89, 20.05, 10.04, 0.04 mm, tilt 0.30 deg;
 cassette 10.00, 19.99, 29.92, 20.12, 10.09, 0.07 mm, tilt 0.35 deg (targets: within 1 mm,
-under 3 deg; the card is not met, test_tasks_pinch.py). Two changes got there, each
+under 3 deg; the card: levels within 1 mm, tilt 4.25 deg, not met, test_tasks_card.py). Two changes got there, each
 measured against the other (pinch_config, PINCH_GRASP_CENTER): the fingertip stiffness
 on the rolling contacts (before: 0.08 x each level past it, 10.86 / 21.61 mm, tilt 4.6
 deg), and the placement 10 mm farther from the palm face (before: 27.65 mm at 30, the
