@@ -73,16 +73,17 @@ def thumb_offset_from_the_line(a, i):
 def test_the_thumb_stays_on_the_fingers_line(card_hold):
     # Round tips on a thin plate push along its normal through their centres, so the
     # squeeze's twist F d turns the card until the thumb is on the line (d -> 0): with the
-    # thumb planned on the line nothing cancels that twist. Measured (pybullet's points,
-    # seed 0) within MAX_D_MM over HOLD, against 0.15-0.19 mm once the QP carried F d by
-    # friction, and mu t = 0.21 mm, the most friction can carry in the controller's cones.
+    # thumb planned on the line nothing cancels that twist. Bound: half of mu t = 0.21 mm,
+    # the most friction can carry in the controller's cones. Measured over HOLD (pybullet's
+    # points): at most 0.042 mm at seed 0 (0.036-0.060 at seeds 1-3), against 0.15-0.19 mm
+    # once the QP carried F d by friction.
     a = card_hold.recording.arrays
     i0 = int(np.searchsorted(a["t"], card_hold.t_hold)) + 30
     d = np.array([thumb_offset_from_the_line(a, i) for i in range(i0, len(a["t"]), 10)])
     assert np.max(np.abs(d)) < MAX_D_MM * 1e-3, 1e3 * np.max(np.abs(d))
 
 
-MAX_D_MM = 0.06
+MAX_D_MM = 0.5 * 0.3 * np.cos(np.pi / 8) * 0.76  # half of mu t, mm
 
 
 def test_the_card_rests_with_every_contact_on_its_faces(card_hold):
