@@ -128,7 +128,10 @@ def test_the_controllers_contacts_are_pybullets(card_hold):
 #: along palm z from the fingers' line at 30 mm ((2R + t) sin 4.6 deg). The fingertip springs
 #: pull on contact points that lie on that axis, so they do not see the tilt, and the cones
 #: carry a twist about it only at the lever t. Tried: the springs on the tip centres carried
-#: by the pose error (lever R + t / 2): tilt 4.54 deg, no better; not kept.
+#: by the pose error (lever R + t / 2): tilt 4.54 deg, no better; not kept. The tilt is the
+#: fingers' null-space (rolling) motion: posture_kp 0.05 -> 0.5 N m/rad gives 3.05 deg,
+#: 1.0 gives 3.03, 2.0 drops the card (levels still within 1 mm up to 1.0); a grip of 3 N
+#: instead of 2 gives 3.93. Not kept: it stalls at the bound and is one step from a drop.
 PINCH_BOUND = ("held, 0 QP failures, every level within 1 mm, but the tilt 4.25 deg: the card "
                "turns about the index-middle line as the tips roll (thumb centre 1.84 mm along "
                "the motion from the fingers' line at 30 mm), which the contact springs do not see")
