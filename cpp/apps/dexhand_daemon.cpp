@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "dexhand/control/grasp_controller.hpp"
+#include "dexhand/control/input_check.hpp"
 #include "dexhand/io/daemon_config.hpp"
 #include "dexhand/io/input_bridge.hpp"
 #include "dexhand/io/lcm_codec.hpp"
@@ -91,7 +92,10 @@ constexpr const char* kUsage =
     "resumes, else IDLE. Order: each source's seq must grow (by at most 1000) and its\n"
     "utime not go back (nor on by over 1 s); a source silent for resume_within may restart\n"
     "with a seq from 0..1000 or a utime going on by about the silence, nothing else (a\n"
-    "replayed log is refused). TASK_COMMAND ESTOP -> SAFE until RESET. SIGINT / SIGTERM: a\n"
+    "replayed log is refused). Before the first OBJECT_STATE, a mode that reads the object\n"
+    "(CLOSE, HOLD, MANIPULATE, HYBRID) answers the hand's states with IDLE's command (the\n"
+    "pretension; not a fault) for at most controller.stale_after's worth of states, then\n"
+    "its input check refuses them (SAFE). TASK_COMMAND ESTOP -> SAFE until RESET. SIGINT / SIGTERM: a\n"
     "last safe command, a final CONTROLLER_STATS, exit 0. Exit 2 on a bad option or config.\n";
 
 struct Options {
@@ -294,6 +298,8 @@ class Daemon {
     safe_.joint_torque.setZero();
     safe_.mode = Mode::kSafe;
     last_command_ = safe_;
+    first_object_wait_states_ = std::max<std::int64_t>(
+        1, std::llround(config.controller.stale_after * config.daemon.rate_hz));
     const auto period = static_cast<double>(loop_.period_ns());
     wait_ns_ = static_cast<std::int64_t>(config.daemon.state_wait_fraction * period);
     loop_cpu_ = loop_cpu_of(config.daemon);
@@ -686,6 +692,13 @@ class Daemon {
     phase_locked_ns_ = t.deadline_ns;
   }
 
+  /// Whether this fresh state is one of the plant's first, before any OBJECT_STATE, in a
+  /// mode that reads the object, within first_object_wait_states_ states without one.
+  bool awaits_first_object() const noexcept {
+    return !have_object_ && mode_needs_object(controller_.mode()) &&
+           first_object_waits_ < first_object_wait_states_;
+  }
+
   /// Watchdog, then the command for a fresh state (step), or the safe or repeated one.
   /// @note Real-time safe: no allocation, no locks, no I/O.
   void serve(bool fresh, std::int64_t lateness_ns) noexcept {
@@ -710,6 +723,21 @@ class Daemon {
     if (watchdog_.stale()) {
       cmd = safe_;
       cmd.state_seq = last_state_seq_;
+      may_ride_ = false;
+    } else if (fresh && awaits_first_object()) {
+      // The plant's first states, before its first OBJECT_STATE (the simulator sends a
+      // tick's HAND_STATE, then its OBJECT_STATE, and the loop may step between the two):
+      // a mode that reads the object (CLOSE, ...) is not stepped on an object not yet
+      // received, which its input check would refuse (one SAFE tick and one refusal at
+      // every start, measured). The hand gets IDLE's command (the pretension, the same
+      // tensions as IDLE's step) and the task stands, to begin at the first state with an
+      // object. Bounded (first_object_wait_states_): a tracker that sends nothing is
+      // refused by the controller, as before.
+      cmd = safe_;
+      cmd.mode = Mode::kIdle;
+      cmd.state_seq = state_.message.state.seq;
+      last_state_seq_ = cmd.state_seq;
+      ++first_object_waits_;
       may_ride_ = false;
     } else if (fresh) {
       HandState s = state_.message.state;
@@ -893,7 +921,8 @@ class Daemon {
                  "us, max %.1f us\n"
                  "  inputs: %lld states, %lld objects, %lld tasks; rejected %lld (malformed %lld, "
                  "bad size %lld, non-finite %lld, out of range %lld, out of order %lld (seq jumps "
-                 "%lld); by the controller %lld); skipped states %lld; source restarts %lld (refused %lld)\n"
+                 "%lld); by the controller %lld); skipped states %lld; source restarts %lld (refused %lld); "
+                 "awaiting the first object %lld (IDLE's command, not stepped)\n"
                  "  watchdog: %lld trips, %lld resumes, %lld ride-throughs (longest gap %.1f ms), state %d; estops %lld; CLOSE -> HOLD %lld; "
                  "commands dropped %lld; tasks dropped %lld; limit violations %lld; publish "
                  "errors %lld\n",
@@ -916,6 +945,7 @@ class Daemon {
                  static_cast<long long>(s.skipped_states),
                  static_cast<long long>(c.source_restarts.load()),
                  static_cast<long long>(c.restarts_refused.load()),
+                 static_cast<long long>(first_object_waits_),
                  static_cast<long long>(watchdog_.trips()),
                  static_cast<long long>(watchdog_.resumes()),
                  static_cast<long long>(watchdog_.ride_throughs()), watchdog_.ride_through_max() * 1e3,
@@ -1028,6 +1058,10 @@ class Daemon {
   StampedHandState state_;
   StampedObjectState object_;
   bool have_object_ = false;
+  // States answered with IDLE's command while awaiting the first OBJECT_STATE (see
+  // serve), and their bound: the states of the controller's stale_after (20 at 1 kHz),
+  // past which an object would be refused as stale anyway.
+  std::int64_t first_object_waits_ = 0, first_object_wait_states_ = 1;
   HandCommand safe_, last_command_;
   bool may_ride_ = false;  // last_command_ may be held through a gap (see serve)
   std::int64_t command_seq_ = 0, last_state_seq_ = -1;

@@ -967,3 +967,86 @@ def test_daemon_does_not_read_back_its_own_outputs_and_peers_still_get_them(tmp_
     assert seqs == list(range(seqs[0], seqs[0] + len(seqs))), "HAND_COMMAND seq gaps at the peer"
     assert len(seqs) >= 500 and got["GRASP_STATUS"] >= 50, (len(seqs), got["GRASP_STATUS"])
     assert ("direct I/O (the loop reads the socket" in text) == (direct_io == "true"), text
+
+
+def test_states_before_the_first_object_get_idles_command_not_a_fault(tmp_path):
+    """Issue 14 (noticed at the last stop): in CLOSE before the simulator's first tick, the
+    daemon stepped the first HAND_STATE when the tick's OBJECT_STATE (sent right after it)
+    had not landed yet, and the controller's input check refused the object never received:
+    one SAFE tick and one refusal "by the controller" in about half the task starts over LCM
+    (measured with the logger: the command answering state 0 left 44-61 us after the state,
+    before its object, in those runs; the others had the object first and no refusal). Now
+    the states before the first object are answered with IDLE's command (mode IDLE, the
+    pretension) and not stepped, for at most the states of controller.stale_after (20 at
+    1 kHz: an object that old would be refused as stale anyway), after which a missing
+    tracker is refused by the controller as before.
+
+    Here this process is the hand: CLOSE, then 30 HAND_STATEs with no object, each sent
+    after the previous one's answer (so the daemon skips none), then an OBJECT_STATE and a
+    state. Expected, from the rule: the first 20 answered IDLE with the pretension, the 10
+    after refused by the controller (10 rejections, the safe command), and the state after
+    the object stepped in CLOSE. The old binary answers all 30 refused (30 rejections)."""
+    from dexhand_lcm import hand_command_t, hand_state_t, object_state_t
+
+    from dexhand.bus.task_client import MODES, make_task
+    from dexhand.bus.udpm import Bus
+
+    url = new_url()
+    daemon = procs.start_daemon(url, log=tmp_path / "d.log")
+    bus = Bus(url)
+    answers: dict[int, object] = {}
+
+    def on_command(_ch, data):
+        m = hand_command_t.decode(data)
+        answers.setdefault(m.state_seq, m)  # the first command for a state is its answer
+
+    bus.subscribe("HAND_COMMAND", on_command)
+    m = hand_state_t()
+    m.num_joints, m.q, m.qd = 16, [0.0] * 16, [0.0] * 16
+    m.num_tendons, m.tendon_tension = 32, [2.0] * 32
+
+    def state(seq):
+        m.seq, m.utime = seq, int(time.time() * 1e6)
+        bus.publish("HAND_STATE", m.encode())
+        end = time.monotonic() + 30
+        while seq not in answers and time.monotonic() < end:
+            bus.handle_timeout(20)
+        assert seq in answers, (seq, (tmp_path / "d.log").read_text())
+        return answers[seq]
+
+    try:
+        with TaskClient(url) as tc:
+            assert tc.wait_stats(lambda s: True, 15), (tmp_path / "d.log").read_text()
+            st = tc.send(make_task(0, MODES["CLOSE"]), wait=30)
+            assert st.task_result == 0, st
+            before = [state(k) for k in range(30)]
+            o = object_state_t()
+            o.seq, o.utime, o.valid = 30, int(time.time() * 1e6), True
+            o.position, o.quaternion = (0.085, -0.0135, 0.075), (1.0, 0.0, 0.0, 0.0)
+            o.linear_velocity, o.angular_velocity = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
+            bus.publish("OBJECT_STATE", o.encode())
+            # The state right after it, as the simulator sends them (the object must be
+            # under stale_after, 20 ms, old at the step: input_check.cpp)
+            after = state(30)
+            assert tc.wait_stats(lambda s: s.ticks > 0 and tc.status is not None
+                                 and tc.status.state_seq >= 30, 15)
+            stats, status = tc.stats, tc.status
+        daemon.send_signal(signal.SIGINT)
+        assert daemon.wait(10) == 0, (tmp_path / "d.log").read_text()
+    finally:
+        bus.close()
+        procs.stop(daemon)
+    text = (tmp_path / "d.log").read_text()
+    pretension = 2.0  # config/daemon.yaml controller.pretension, on every tendon
+    waited, refused = before[:20], before[20:]
+    assert all(c.mode == hand_command_t.MODE_IDLE for c in waited), [c.mode for c in before]
+    assert all(np.allclose(c.tendon_tension, pretension) for c in waited + refused)
+    # Past the bound the controller's input check refuses the missing object: its SAFE.
+    assert all(c.mode == hand_command_t.MODE_CLOSE for c in refused), [c.mode for c in before]
+    assert "awaiting the first object 20 " in text, text
+    assert re.search(r"by the controller 10\)", text), text
+    assert status.rejected_inputs == 10 and status.safe_ticks == 10, (status.rejected_inputs,
+                                                                      status.safe_ticks)
+    # With the object, CLOSE is stepped: the grasp reflex's command, not the pretension.
+    assert after.mode == hand_command_t.MODE_CLOSE and status.mode == MODES["CLOSE"]
+    assert not np.allclose(after.tendon_tension, pretension), after.tendon_tension
