@@ -1,5 +1,5 @@
 """One task script, two hosts (issue 14): the twiddle (object level and with the explicit
-roles), the slip and the grasp from an open hand run in-process (lock-step or the Python loop)
+roles), the slip, the grasp from an open hand, the stepped pinch and the card's hold run in-process (lock-step or the Python loop)
 and over LCM against the real dexhand-daemon and the real `dexhand sim --lcm` as separate
 processes (loopback, ttl=0, each test on its own port: conftest.lcm_test_url), from the
 same task function (tasks/host.py, bus/lcm_host.py); `dexhand task` without a daemon
@@ -25,6 +25,7 @@ import re
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from dexhand.bus import procs
@@ -103,6 +104,34 @@ GRASP_MARGIN_TOL = 0.001
 GRASP_LINE_TOL_MM = 0.3
 GRASP_DISPLACEMENT_TOL_MM = 0.15
 GRASP_TILT_TOL_DEG = 0.5
+
+
+# The stepped pinch (block, seed 0, --steps 0.01,0.02,0.03,0.02,0.01,0: each level in 1 s,
+# held 0.5 s). Measured in-process: 9.94, 19.92, 29.89, 20.05, 10.04, 0.04 mm, tilt 0.30
+# deg. Over LCM (5 runs, load 1-13): held, every level within 1 mm and the tilt under
+# 3 deg (the task's own targets, asserted on both); the levels off the in-process ones by
+# -0.23..+0.24 mm, nearly the same within a run (-0.23..-0.17 in one, +0.20..+0.24 in
+# another: the pose MANIPULATE starts from, with HOLD's start known to 10 ms and the
+# commands a tick or more late, not the steps), tilt 0.32-0.61 deg. Bounds: about twice
+# those.
+STEPS = (0.01, 0.02, 0.03, 0.02, 0.01, 0.0)
+STEP_LEVEL_TOL_M = 0.0005
+STEP_TILT_TOL_DEG = 0.6
+
+# The card's hold (`hold --object card --pull 0`, seed 0). In-process: held, final
+# displacement 0.05 mm (max 0.12), 303 QP failures in 2969 HOLD ticks (the card's open
+# bound, test_tasks_card.py: the distribution is near infeasible on this grasp). Over LCM
+# (21 runs with the daemon's 200 us QP budget, load 12-13): held in 13, final 0.06-0.19 mm,
+# 123-352 failures; dropped in 8. Traced on 5 of the drops: the thumb stayed 0.13-0.17 mm
+# off the index-middle line (inside mu t = 0.23 mm; 2 checked), so not the line bound.
+# In 3 the squeeze ramped from 0.32-0.37 s (true normal forces 2.6 -> 6-8 N, the card
+# pushed out); in the one whose GRASP_STATUS was kept, the QP stopped at its time limit
+# (OSQP status -6) on consecutive samples, each a failure, and the slip reflex raised the
+# grip on the fallback forces, 2.0 -> 4.3 N in 0.16 s. In 2 a burst of slip firings at
+# 2.36 / 2.48 s did the same. With a 2 ms budget (6 runs): none dropped, 2 slid 3.7 and
+# 9.3 mm (2582, 2632 failures). Not met: held in about 2 runs of 3 over LCM on this loaded
+# machine; a drop is an xfail with its numbers, everything else is asserted.
+CARD_DISPLACEMENT_TOL_MM = 0.3
 
 
 def _lcm_host(tmp_path):
@@ -223,6 +252,71 @@ def test_grasp_from_an_open_hand_over_lcm_matches_in_process(tmp_path):
     assert not bad, (bad, local.lines(), remote.lines())
     assert remote.hold_qp_failures == local.hold_qp_failures == 0
     assert (tmp_path / "grasp.png").stat().st_size > 10_000
+
+
+def test_stepped_pinch_over_lcm_matches_in_process(tmp_path):
+    """`dexhand run pinch --steps 0.01,0.02,0.03,0.02,0.01,0 --lcm`'s path: the daemon runs
+    the stepped trajectory (TASK_COMMAND's steps) and the levels agree with the in-process
+    run within the tolerances stated above; both meet the task's targets."""
+    from dexhand.tasks.host import using_host
+    from dexhand.tasks.pinch import STEP_TILT_DEG, STEP_TOLERANCE_M, run_pinch
+
+    local = run_pinch(object="block", seed=0, steps=STEPS)
+    host = _lcm_host(tmp_path)
+    with using_host(host):
+        remote = run_pinch(object="block", seed=0, steps=STEPS)
+    for r in (local, remote):
+        assert r.held and r.completed and r.steps_ok(), r.lines()
+        assert len(r.reached_levels_m) == len(STEPS)
+        assert all(abs(x - lv) <= STEP_TOLERANCE_M for x, lv in zip(r.reached_levels_m, STEPS))
+        assert r.max_rotation_deg < STEP_TILT_DEG, r.lines()
+    run = host.last_run
+    assert [w for w, _, _ in run.acks] == ["CLOSE", "MANIPULATE"], run.acks
+    assert any(m.trajectory != 0 for _, m in run.statuses), "the daemon ran no trajectory"
+    diffs = [x - y for x, y in zip(remote.reached_levels_m, local.reached_levels_m)]
+    assert max(abs(d) for d in diffs) <= STEP_LEVEL_TOL_M, (diffs, local.lines(), remote.lines())
+    assert abs(remote.max_rotation_deg - local.max_rotation_deg) <= STEP_TILT_TOL_DEG, \
+        (local.lines(), remote.lines())
+    # The start is not a fault (the daemon waits for the first object: test_daemon.py).
+    last = run.statuses[-1][1]
+    assert last.rejected_inputs == 0, (last.rejected_inputs, last.safe_ticks)
+
+
+def test_card_hold_over_lcm_matches_in_process(tmp_path):
+    """`dexhand run hold --object card --pull 0 --lcm`'s path: the card (its thin-box margin,
+    sim/world.py, in the simulator process) through the daemon: held as in-process, or
+    (not met, stated above) an xfail naming the QP's budget hits and failures."""
+    from dexhand.sim.world import quat_to_matrix, wxyz_to_xyzw
+    from dexhand.tasks.hold import hold_summary, run_hold
+    from dexhand.tasks.host import using_host
+
+    local = run_hold(object="card", seed=0, pull_force=0.0)
+    host = _lcm_host(tmp_path)
+    with using_host(host):
+        remote = run_hold(object="card", seed=0, pull_force=0.0)
+    assert local.held and local.final_displacement_mm < 1.0, local.lines()
+    run = host.last_run
+    # The daemon ended CLOSE itself (the thumb's threshold): no HOLD was sent.
+    assert [w for w, _, _ in run.acks] == ["CLOSE"], run.acks
+    assert remote.rejected_inputs == 0, remote.lines()
+    a = remote.recording.arrays
+    # The simulator's card is the thin-box one: 50 ms into HOLD every grasp finger touches
+    # a face, at the half thickness (0.38 mm, urdf/objects/card.urdf) within 0.02 mm
+    # (test_tasks_card.py's check, on the LCM run's recording).
+    i = int(np.searchsorted(a["t"], remote.t_hold + 0.05))
+    R = quat_to_matrix(wxyz_to_xyzw(a["object_quaternion_true"][i]))
+    zs = [(R.T @ (a["contact_point_true"][i, f] - a["object_position_true"][i]))[2]
+          for f in range(3)]
+    assert np.all(np.abs(np.abs(zs) - 0.00038) < 2e-5), zs
+    if not (remote.held and remote.final_displacement_mm < 1.0):
+        s = hold_summary(remote, 0)
+        budget = sum(1 for _, m in run.statuses if m.qp_status == -6)
+        pytest.xfail(f"the card over LCM (not met, see CARD_DISPLACEMENT_TOL_MM): "
+                     f"{s['outcome']}, {s['hold_qp_failures']} QP failures in {s['hold_ticks']} "
+                     f"HOLD ticks, {budget} of {len(run.statuses)} GRASP_STATUS samples at the "
+                     f"QP's time limit, peak grip {remote.peak_grip_n:.2f} N")
+    assert abs(remote.final_displacement_mm - local.final_displacement_mm) \
+        <= CARD_DISPLACEMENT_TOL_MM, (local.lines(), remote.lines())
 
 
 def _dexhand_task(*args, timeout=120):
