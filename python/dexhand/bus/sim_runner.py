@@ -199,7 +199,7 @@ def main(argv=None) -> int:
                 raise SystemExit(f"{flag} must be a finite number >= 0, got {v}")
         from dexhand.tasks.report import task_simulation
 
-        t_plant = time.perf_counter()
+        t_plant, cpu_plant = time.perf_counter(), time.process_time()
         sim = task_simulation(obj, args.seed, args.mass, args.tension_noise, args.size,
                               grasp_center=center)
         if args.open_hand is not None:
@@ -230,7 +230,7 @@ def main(argv=None) -> int:
     try:
         if args.record:
             sim.stream_recording(args.record)
-        t_server = time.perf_counter()
+        t_server, cpu_server = time.perf_counter(), time.process_time()
         server = sim_lcm.make_server(sim, args.url, lockstep=args.lockstep,
                                      python_host=args.python_host, rt_priority=args.rt_priority,
                                      mlock=args.mlock, cpu=args.cpu,
@@ -240,9 +240,12 @@ def main(argv=None) -> int:
                                      fallback_tension=args.fallback_tension,
                                      placer=placer)
         if args.task_plant:  # where the start-up went (issue 14), on this process's clock
-            now = time.perf_counter()
+            # Wall and this process's CPU: on a loaded machine the plant's wall time is
+            # mostly the wait for a CPU (block: 1.0 s wall, 0.10 s CPU at load 14).
+            now, cpu = time.perf_counter(), time.process_time()
             print(f"[dexhand sim] start-up: imports and arguments {t_plant - _T_IMPORT:.2f} s, "
-                  f"the plant {t_server - t_plant:.2f} s, the server {now - t_server:.2f} s",
+                  f"the plant {t_server - t_plant:.2f} s ({cpu_server - cpu_plant:.2f} s CPU), "
+                  f"the server {now - t_server:.2f} s ({cpu - cpu_server:.2f} s CPU)",
                   file=sys.stderr, flush=True)
         if args.go_on_stdin:  # before the signal handlers: a SIGINT here ends the process
             wait = time.perf_counter()
