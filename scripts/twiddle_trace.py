@@ -87,8 +87,8 @@ def main() -> None:
         return rec, task
 
     tw.run_roles_task = traced
-    plan = tw.RolePlan(grip=tw.ROLES_GRIP.get(a.object, tw.RolePlan.grip),
-                       lateral_free=not a.no_lateral_free)
+    plan = tw.roles_plan(a.object)
+    plan.lateral_free = not a.no_lateral_free
     r = tw.run_twiddle(object=a.object, angle=a.angle, period=a.period, cycles=a.cycles,
                        roles=True, plan=plan)
     print("\n".join(r.lines()))

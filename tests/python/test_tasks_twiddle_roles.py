@@ -15,6 +15,7 @@ deg."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -79,9 +80,10 @@ def test_the_mover_and_follower_push_with_the_grip(roles10):
 
 
 def test_the_roles_track_ten_degrees(roles10):
-    # measured at seed 0 (twiddle.ROLES_GRASP_CENTER, the rolling contact estimate): legs
-    # +9.7, +0.5, -9.4, -0.4 deg (extremes +-10.0), RMS 0.65 deg, off-axis 0.38 deg, contact
-    # estimate within 0.33 deg: the goal's tolerances (issue 14) hold at this amplitude, so
+    # measured at seed 0 (twiddle.ROLES_GRASP_CENTER, the rolling contact estimate, the
+    # held lead of twiddle.ROLES_LEAD): legs +10.25, -0.55, -10.06, +0.66 deg, RMS 0.61 deg
+    # (0.65 with the tanh lead), off-axis 0.38 deg, contact estimate within 0.32 deg: the
+    # goal's tolerances (issue 14) hold at this amplitude, so
     # the summary's targets are all met
     assert roles10.achieved_pos_deg > 8.0 and roles10.achieved_neg_deg < -8.0
     assert roles10.rms_angle_error_deg < TWIDDLE_RMS_DEG
@@ -186,18 +188,99 @@ def test_rolling_gain_against_the_tip_frames_motion():
 @pytest.mark.parametrize("bad", [dict(mover="thumb"), dict(follower="pinky"), dict(grip=0.0),
                                  dict(stiffness=float("nan")), dict(follower_selection=1.5),
                                  dict(integral_gain=-1.0), dict(friction_lead=-1e-3),
-                                 dict(reference_gain=float("inf")), dict(lead_rate=0.0)])
+                                 dict(reference_gain=float("inf")), dict(lead_rate=0.0),
+                                 dict(lead_flip_time=0.0), dict(lead_flip_time=float("nan"))])
 def test_a_bad_role_plan_is_refused(bad):
     with pytest.raises(ValueError, match="RolePlan"):
         RolePlan(**bad).check()
 
 
+def _leads(plan, angles, dt=1e-3):
+    """The mover's (index) friction lead (m, along the way its contact moves with a
+    positive turn at the reference angle) at each reference angle of ``angles`` (rad, one a tick): TwiddleRoles'
+    target with ``plan`` less the target of the same plan with no lead, on a stub
+    controller, the block's roles grasp (sim/initial_grasp.py) and the object standing
+    still (the integral's steps are then the same in both)."""
+    import types
+
+    from dexhand.sim.initial_grasp import three_finger_grasp
+    from dexhand.tasks.twiddle import ROLES_GRASP_CENTER
+    from dexhand.tasks.twiddle_roles import TwiddleRoles
+
+    hand = dexhand.utah_mit_hand()
+    pl = three_finger_grasp(hand, dexhand.ObjectModel.bundled("block"), center=ROLES_GRASP_CENTER)
+    cp = np.zeros((4, 3))
+    cp[:3] = np.asarray(pl.contact_points)
+    normals = np.array([[1.0, 0, 0], [-1.0, 0, 0], [-1.0, 0, 0], [1.0, 0, 0]])
+
+    class Stub:
+        def __init__(self):
+            self.tasks = {}
+
+        def status(self):
+            return types.SimpleNamespace(contact_point=cp, contact_normal=normals)
+
+        def set_mode(self, mode):
+            pass
+
+        def set_finger_task(self, finger, role, selection=None, position=(0, 0, 0), force=(0, 0, 0)):
+            self.tasks[finger] = np.asarray(position, float)
+
+    hs = types.SimpleNamespace(q=np.asarray(pl.q))
+    os_ = types.SimpleNamespace(quaternion=(1.0, 0.0, 0.0, 0.0), position=(0.075, -0.0135, 0.078))
+    axis = np.array([1.0, 0.0, 0.0])
+    runs = []
+    for p in (plan, dataclasses.replace(plan, friction_lead=0.0)):
+        c = Stub()
+        roles = TwiddleRoles(c, hand, p, axis, dt)
+        roles.start(hs, os_)
+        xs = []
+        for a in angles:
+            roles.update(a, os_, hs)
+            xs.append(c.tasks["index"].copy())
+        runs.append(np.array(xs))
+    # The lead is along the contact's way at the reference angle, R(a) way0 (a turn about
+    # palm x); its palm-y part is dropped in both runs (lateral_free): read it off palm z.
+    way = np.cross(axis, cp[1] - cp[0])
+    way /= np.linalg.norm(way)
+    a = np.asarray(angles)
+    return (runs[0] - runs[1])[:, 2] / (way[1] * np.sin(a) + way[2] * np.cos(a))
+
+
+def test_the_held_lead_keeps_its_way_through_a_stop_and_turns_over_its_time():
+    # Issue 14 (the block's turnaround stick): RolePlan's tanh lead fades to 0 wherever the
+    # reference stops (a stop between two legs the same way, and each turnaround), which
+    # left the block behind at 0 and short of +-30 deg; lead_flip_time keeps the way the
+    # reference last moved through a stop and turns it, at a reversal, linearly over that
+    # time. Expected values from the rule (closed form): +0.5 mm while moving on and
+    # through the stop, -0.5 mm a flip time after the reversal began, halfway at half of it.
+    dt, flip = 1e-3, 0.4
+    up = list(np.linspace(0.0, 0.1, 500))               # 500 ticks moving the + way
+    stop = [0.1] * 300                                   # standing still
+    back = list(0.1 - 2e-4 * np.arange(1, 701))         # then back (0.2 rad/s)
+    angles = up + stop + back
+    held = _leads(RolePlan(lead_flip_time=flip), angles, dt)
+    faded = _leads(RolePlan(), angles, dt)
+    assert held[499] == pytest.approx(0.0005, rel=1e-9)
+    assert np.allclose(held[500:800], 0.0005, rtol=1e-9)          # through the stop
+    assert np.allclose(faded[501:800], 0.0, atol=1e-12)           # the old lead: gone
+    k = 800                                              # the first tick moving back
+    n = int(round(flip / dt))
+    assert held[k + n // 2 - 1] == pytest.approx(0.0, abs=1e-9)
+    assert np.allclose(held[k + n - 1:], -0.0005, rtol=1e-9)
+    assert np.all(np.diff(held[k - 1:k + n]) < 0)                 # linear, one way
+
+
 # --- The goal (issue 14, seed 004 sec. 6.2), seed 0, 8 s a cycle. Measured (RMS, off-axis,
-# estimate error, deg): block 0.92, 1.24, 0.49 (seed 1: 0.92, 1.73, 0.61); cassette 0.59,
-# 1.84, 0.47 (seed 1: 0.59, 1.85, 0.48); legs +29.3 / -29.2 deg or more every cycle, no
-# tendon at its bound. The RMS margin is the block's 8 %: what is left is the turnaround
-# (the object sticks about 0.3 s as the reference turns back, then catches up). The card
-# is not reached: a strict xfail with the measured reason.
+# estimate error, deg) at seeds 0-3: block 0.73-0.74, 1.27-1.79, 0.43-0.61; cassette
+# 0.44-0.45, 1.58-2.05, 0.48-0.68; legs +29.9 / -29.8 deg or more every cycle, no tendon at
+# its bound. The lead held through the stops (twiddle.ROLES_LEAD) widened the RMS margin:
+# with the tanh lead the block was at 0.92 (8 % inside the goal; the block stuck 0.3-0.6 s
+# at each turnaround) and the cassette at 0.59; GOAL_RMS_MARGIN_DEG keeps the gain. The
+# card is not reached: a strict xfail with the measured reason.
+#: deg: the RMS each object is to stay under (the goal is 1 deg), from the 0.73-0.74 and
+#: 0.44-0.45 measured at seeds 0-3 (0.92 and 0.59 with the fading lead)
+GOAL_RMS_MARGIN_DEG = {"block": 0.8, "cassette": 0.5}
 GOAL_XFAIL = {
     "card": ("dropped in the first leg (SAFE on 8543 ticks once it fell): since the thin-box "
              "margin (sim/world.py) the hold is held, but the card snaps out about the "
@@ -220,6 +303,7 @@ def test_sixty_degrees_three_cycles_with_the_roles_meets_the_goal(object, reques
     assert np.all(np.abs(legs - targets) < 0.2 * GOAL_DEG)   # TWIDDLE_REACHED_SHARE
     assert r.off_axis_rotation_max_deg < TWIDDLE_OFF_AXIS_DEG
     assert r.rms_angle_error_deg < TWIDDLE_RMS_DEG
+    assert r.rms_angle_error_deg < GOAL_RMS_MARGIN_DEG.get(object, TWIDDLE_RMS_DEG), r.lines()
     assert r.estimate_error_deg < TWIDDLE_ESTIMATE_DEG
     d = twiddle_summary(r, 0)
     assert d["completed"] and d["missed"] == "", d["missed"]

@@ -76,6 +76,30 @@ ROLES_GRASP_CENTER = (0.075, -0.0135, 0.078)
 #: with the thumb abduction extensor at 50 N (21 at seed 1), none at 3 N.
 ROLES_GRIP = {"block": 3.5}
 
+#: The friction lead's timing per object (RolePlan.lead_flip_time); others (the card)
+#: RolePlan's lead tanh(w / 0.05 rad/s), which fades wherever the reference stops. What
+#: that did (block, +-30 deg, seed 0): the block stopped 0.6 deg short of each +-30 (at
+#: 1.8 s of the 2 s leg the lead was down to 0.42 of its 0.5 mm, at 1.9 s to 0.17), and at
+#: each pass through 0 (a stop between two legs the same way) the lead dipped to 0 and the
+#: block was left 0.7-0.8 deg behind, then jumped 2 deg. At a reversal the tips still lagged
+#: their targets the old way by 0.7 (index) and 1.45 mm (middle), the friction band the turn
+#: has to cross, and the block stuck 0.6 s (the joints still, 29.4 -> 27.8 deg while the
+#: reference went 30 -> 25), then snapped (-59 deg/s). Held through the stops and turned
+#: over 0.4 s at a reversal: RMS over 3 cycles, seeds 0-3, block 0.92 -> 0.73-0.74 deg,
+#: cassette 0.59 -> 0.44-0.45 (test_tasks_twiddle_roles.py). Tried, block, one cycle, seed
+#: 0 (RMS; the tanh lead 0.87): 0.5 mm turned in 0.1 / 0.4 / 0.6 s 0.81 / 0.71 / 0.74;
+#: 0.75 mm in 0.1 / 0.2 / 0.3 / 0.4 / 0.6 / 0.8 s 0.84 / 0.79 / 0.75 / 0.69 / 0.77 / 0.87
+#: (0.66 over 3 cycles) but +-10 deg 0.65 -> 0.96 (the lead is 3 deg of a 10 deg leg), with
+#: 0.5 mm 0.61; 1 mm in 0.05 / 0.3 / 0.6 s 1.13 / 0.84 / 0.89; the tanh lead at 0.75 / 1 mm
+#: 0.98 / 1.18 (the dips at 0 grow with it).
+ROLES_LEAD = {"block": {"lead_flip_time": 0.4}, "cassette": {"lead_flip_time": 0.4}}
+
+
+def roles_plan(object: str) -> RolePlan:
+    """The roles' plan for ``object``: RolePlan with its grip (ROLES_GRIP) and friction
+    lead (ROLES_LEAD)."""
+    return RolePlan(grip=ROLES_GRIP.get(object, RolePlan.grip), **ROLES_LEAD.get(object, {}))
+
 
 def back_and_forth(s: float, period: float, cycles: int) -> tuple[float, float, float]:
     """Angle profile in units of the amplitude: 0 -> +1 -> 0 -> -1 -> 0 per ``period``,
@@ -173,7 +197,7 @@ def run_twiddle(object: str = "block", angle: float = 10.0, period: float = 4.0,
     sim = task_simulation(object, seed, mass, tension_noise, size,
                           grasp_center=ROLES_GRASP_CENTER)
     pivot = np.asarray(sim.placement.contact_points[0], dtype=float)  # thumb contact
-    plan = plan or RolePlan(grip=ROLES_GRIP.get(object, RolePlan.grip))
+    plan = plan or roles_plan(object)
     if config is not None:
         cfg = config
     elif roles:

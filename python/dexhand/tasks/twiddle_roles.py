@@ -22,10 +22,12 @@ its own normal stays in its plane, so the fingertip translates with the contact)
 
 Measured (seed 0, `run_twiddle(..., roles=True)`, at twiddle.ROLES_GRASP_CENTER, the
 object 10 mm nearer the palm than the other tasks place it): +-10 deg on the block meets
-every goal tolerance (RMS 0.65 deg, off-axis 0.38, estimate within 0.33). +-30 deg for 3
-cycles (8 s each) meets issue 14's goal on block and cassette: block RMS 0.92 deg, off-axis
-1.24, estimate within 0.49 (seed 1: 0.92, 1.73, 0.61); cassette 0.59, 1.84, 0.47 (seed 1:
-0.59, 1.85, 0.48); legs to +29.3 / -29.2 deg or more; no tendon at its bound. Before
+every goal tolerance (RMS 0.61 deg, off-axis 0.38, estimate within 0.32). +-30 deg for 3
+cycles (8 s each) meets issue 14's goal on block and cassette, seeds 0-3: block RMS
+0.73-0.74 deg, off-axis 1.27-1.79, estimate within 0.43-0.61; cassette 0.44-0.45,
+1.58-2.05, 0.48-0.68; legs to +29.9 / -29.8 deg or more; no tendon at its bound (with the
+lead held through the stops, RolePlan.lead_flip_time, twiddle.ROLES_LEAD; with the tanh
+lead: block 0.92, cassette 0.59, legs +29.3 / -29.2). Before
 (issue 14, last stop): block RMS 1.40, estimate 4.18; cassette 1.34, 18.4. What changed,
 each measured on the block, one cycle unless said:
 - the turnarounds stuck and then snapped: at +30 deg the joints stood still 0.35 s while
@@ -47,12 +49,14 @@ each measured on the block, one cycle unless said:
 Tried and dropped: damping 20 N s/m (estimate 5.2 deg), raising the grip only as the
 reference slows toward a turnaround (3 N + 1 N: the estimate still 2.12 deg off over 3
 cycles), a proportional term on the contact-point error (0.5: RMS 1.46 -> 1.24; 1.0
-dropped the block). What is left in the RMS is still the turnaround: the object sticks
-about 0.3 s as the reference turns back and then catches up (per 2 s window, RMS 1.2-1.3
-deg across a turnaround against 0.6-0.8 elsewhere). What holds it is not found: not the
-joints' tendon friction alone (the DIP and PIP break away at 0.06-0.2 N at the tip, under
-the 0.5 N of the lead); a candidate not measured is the palm-y friction that the index
-and middle carry (+-1.5 N of mu F_n, below), which reverses with the turn.
+dropped the block). The turnaround stick that was left (the block still about 0.3-0.6 s
+at each +-30 deg, RMS 0.94-1.11 deg in the 2 s around it) was the tanh lead fading as the
+reference stopped (twiddle.ROLES_LEAD has the trace): held through the stops and turned
+over 0.4 s at a reversal, those windows are 0.71-0.87 deg (block) and 0.30-0.43
+(cassette). What the tips lag their targets by at a reversal, 0.7 (index) and 1.45 mm
+(middle), is the friction band still to cross; what it is made of is as traced below
+(the palm-y friction the index and middle carry, +-1.5 N of mu F_n, reverses with the
+turn), not measured further.
 
 What resists the turn, traced from pybullet's contact forces per tick (scripts/
 twiddle_trace.py --tasks-placement, block +-30 deg, one cycle, seed 0, issue 14):
@@ -105,6 +109,11 @@ from .grasp_task import GraspTask
 from .manipulate import HOLD_BEFORE_MANIPULATE, AxisRotation, quat_to_matrix
 
 
+#: rad/s: RolePlan.lead_flip_time's lead follows the reference's direction only while it
+#: turns faster than this (a minimum-jerk leg is under it for its first and last 11 ms)
+LEAD_MOVING_RATE = 1e-3
+
+
 @dataclasses.dataclass
 class RolePlan:
     """Which finger plays which role and how stiff (seed 004 sec. 5). Defaults measured on
@@ -138,7 +147,8 @@ class RolePlan:
     #: m: the mover's and the follower's targets led along the way their contacts move by
     #: lead tanh(w / lead_rate), w the reference's angular rate (rad/s), so that at a
     #: turnaround the stiffness force flips through the joints' tendon friction band
-    #: at once instead of as the reference creeps back (0: no lead)
+    #: at once instead of as the reference creeps back (0: no lead); lead_flip_time: how
+    #: its direction turns instead
     friction_lead: float = 0.0005
     #: the mover's and the follower's targets (their tip centres) move by this share of
     #: their contacts' reference displacement; None: 1 / rolling_gain at the start, from
@@ -146,6 +156,11 @@ class RolePlan:
     #: on the block)
     reference_gain: float | None = None
     lead_rate: float = 0.05         # rad/s
+    #: s: None, the lead is lead tanh(w / lead_rate) (it fades to 0 wherever the reference
+    #: stops); a number: the lead keeps the direction the reference last moved in
+    #: (|w| > LEAD_MOVING_RATE) through a stop and turns to the new one, at a reversal,
+    #: over this time (linear)
+    lead_flip_time: float | None = None
 
     def check(self) -> None:
         names = (self.fulcrum, self.mover, self.follower)
@@ -165,6 +180,10 @@ class RolePlan:
                 continue
             if not (np.isfinite(v) and v >= 0):
                 raise ValueError(f"RolePlan.{k} must be a finite number >= 0, got {v!r}")
+        if self.lead_flip_time is not None and not (np.isfinite(self.lead_flip_time)
+                                                    and self.lead_flip_time > 0):
+            raise ValueError(f"RolePlan.lead_flip_time must be None or a finite number > 0, "
+                             f"got {self.lead_flip_time!r}")
         if not (np.isfinite(self.lead_rate) and self.lead_rate > 0):
             raise ValueError(f"RolePlan.lead_rate must be a finite number > 0, got "
                              f"{self.lead_rate!r}")
@@ -262,6 +281,7 @@ class TwiddleRoles:
         self.p0 = np.asarray(object_state.position, dtype=float).copy()
         self.correction = np.zeros((3, 3))
         self.last_angle = None
+        self.lead_dir = 0.0  # lead_flip_time: the lead's direction, -1 .. 1
         self.gain = np.ones(3)
         for k in (1, 2):
             if self.plan.reference_gain is not None:
@@ -280,7 +300,13 @@ class TwiddleRoles:
         q = np.asarray(hand_state.q)
         rate = 0.0 if self.last_angle is None else (angle - self.last_angle) / self.dt
         self.last_angle = angle
-        lead = p.friction_lead * np.tanh(rate / p.lead_rate)
+        if p.lead_flip_time is None:
+            lead = p.friction_lead * np.tanh(rate / p.lead_rate)
+        else:
+            if abs(rate) > LEAD_MOVING_RATE:
+                step = self.dt * 2.0 / p.lead_flip_time
+                self.lead_dir = float(np.clip(np.sign(rate), self.lead_dir - step, self.lead_dir + step))
+            lead = p.friction_lead * self.lead_dir
         targets = []
         for k in range(3):
             c = self.contact0[k]
