@@ -416,6 +416,11 @@ void bind_control(py::module_& m) {
            py::arg("threshold"))
       .def("set_close_threshold", [](PyController& p, double t) { p.ctrl->set_close_threshold(t); },
            py::arg("threshold"))
+      .def("set_gravity",
+           [](PyController& p, const Eigen::Vector3d& g) { return p.ctrl->set_gravity(g); },
+           py::arg("gravity_palm"),
+           "Gravity in the palm frame (m/s^2, 3) from the next step on (the wrist turning); "
+           "False (ignored) when non-finite or |g| >= 100. Real-time safe.")
       .def("set_object_reference",
            [](PyController& p, const Eigen::Matrix4d& pose, const Eigen::Matrix<double, 6, 1>& twist,
               const Eigen::Matrix<double, 6, 1>& accel) {

@@ -62,7 +62,7 @@ GraspController::GraspController(const HandModel& hand, const ObjectModel& objec
       slip_(config.slip),
       bank_(bank_settings(config_)),
       data_(hand) {
-  set_gravity(hand, data_.model, config_.gravity);
+  dexhand::set_gravity(hand, data_.model, config_.gravity);
   if (!(object_.mass > 0.0)) throw std::invalid_argument("GraspController: object mass must be > 0");
   data_.tick.dt = config_.dt;
   data_.grip_nominal = config_.grip;
@@ -124,6 +124,13 @@ void GraspController::set_slip_threshold(double threshold) noexcept {
 
 void GraspController::set_close_threshold(double threshold) noexcept {
   if (std::isfinite(threshold) && threshold > 0.0) data_.close_threshold = threshold;
+}
+
+bool GraspController::set_gravity(const Eigen::Vector3d& gravity_palm) noexcept {
+  if (!gravity_palm.allFinite() || !(gravity_palm.norm() < 100.0)) return false;
+  config_.gravity = gravity_palm;
+  data_.model.gravity_vector = gravity_palm;
+  return true;
 }
 
 bool GraspController::set_object_reference(const Eigen::Isometry3d& pose, const Vec6& twist,

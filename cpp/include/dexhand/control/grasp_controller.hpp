@@ -169,6 +169,15 @@ class GraspController {
   void set_slip_threshold(double threshold) noexcept;
   /// Change the CLOSE threshold on the thumb's normal force (N).
   void set_close_threshold(double threshold) noexcept;
+  /// \brief Gravity acceleration in the palm frame (m/s^2, dim 3), for a wrist that turns
+  /// during a grasp: from the next step() on, g(q) and the object's weight in the object
+  /// law (seed 003's w_gravity) use it, as config().gravity does at construction.
+  /// \return false (ignored) on a non-finite vector or |g| >= 100 m/s^2 (the config's rule).
+  /// Unlike dexhand::set_gravity(HandModel, HandData), this rebuilds no KDL solver: step()
+  /// takes its terms from compute_all_terms(), which reads data().model.gravity_vector;
+  /// the KDL reference solvers in data().model (joint_dynamics()) keep the start gravity.
+  /// @note Real-time safe: no allocation, no locks, no I/O.
+  bool set_gravity(const Eigen::Vector3d& gravity_palm) noexcept;
 
   const ControllerStatus& status() const noexcept { return status_; }
   const HandCommand& command() const noexcept { return command_; }
