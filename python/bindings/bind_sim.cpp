@@ -311,6 +311,9 @@ void bind_sim(py::module_& m) {
            py::keep_alive<1, 2>())  // the plant refers to the hand's model
       .def("set_wrist", &SimulatedHand::set_wrist, py::arg("position"), py::arg("quaternion_xyzw"),
            py::arg("rotation"))
+      .def("set_wrist_twist", &SimulatedHand::set_wrist_twist, py::arg("linear"), py::arg("angular"),
+           "The palm's twist in the world (m/s of its origin, rad/s): the objects' twists are "
+           "then relative to the moving palm.")
       .def("set_contact_groups", &SimulatedHand::set_contact_groups, py::arg("group_of_link"),
            "Contact group of each hand link (0-3 fingers, 4 palm); sizes the per-link contact truth")
       .def("set_noise", &SimulatedHand::set_noise, py::arg("joint"), py::arg("tension"), py::arg("mocap"),

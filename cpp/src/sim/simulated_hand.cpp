@@ -137,8 +137,13 @@ void SimulatedHand::sense_extra_object(int k, const Eigen::Vector3d& position,
   const Eigen::Matrix3d Rt = wrist_rotation_.transpose();
   e.position = Rt * (position - wrist_position_);
   e.quaternion = palm_quaternion(wrist_xyzw_, quaternion_xyzw);
-  e.linear_velocity = Rt * linear_velocity;
-  e.angular_velocity = Rt * angular_velocity;
+  if (wrist_moves_) {
+    e.linear_velocity = Rt * (linear_velocity - wrist_linear_ - wrist_angular_.cross(position - wrist_position_));
+    e.angular_velocity = Rt * (angular_velocity - wrist_angular_);
+  } else {
+    e.linear_velocity = Rt * linear_velocity;
+    e.angular_velocity = Rt * angular_velocity;
+  }
   if (!options_.record_contacts) return;
   summarise_link_contacts(contacts, num_contacts, e.link_contacts);
   for (auto& f : e.link_contacts.force) f = (Rt * f).eval();
@@ -164,6 +169,12 @@ void SimulatedHand::set_wrist(const Eigen::Vector3d& position, const Eigen::Vect
   wrist_position_ = position;
   wrist_xyzw_ = quaternion_xyzw;
   wrist_rotation_ = rotation;
+}
+
+void SimulatedHand::set_wrist_twist(const Eigen::Vector3d& linear, const Eigen::Vector3d& angular) {
+  wrist_moves_ = true;
+  wrist_linear_ = linear;
+  wrist_angular_ = angular;
 }
 
 void SimulatedHand::set_noise(const Eigen::Ref<const Eigen::MatrixXd>& joint,
@@ -212,8 +223,14 @@ void SimulatedHand::sense(std::int64_t tick, double t, const JointVector& q, con
     }
     const Eigen::Matrix3d Rt = wrist_rotation_.transpose();
     tr.object_position = Rt * (object_position - wrist_position_);
-    tr.object_linear_velocity = Rt * object_linear_velocity;
-    tr.object_angular_velocity = Rt * object_angular_velocity;
+    if (wrist_moves_) {
+      tr.object_linear_velocity = Rt * (object_linear_velocity - wrist_linear_ -
+                                        wrist_angular_.cross(object_position - wrist_position_));
+      tr.object_angular_velocity = Rt * (object_angular_velocity - wrist_angular_);
+    } else {
+      tr.object_linear_velocity = Rt * object_linear_velocity;
+      tr.object_angular_velocity = Rt * object_angular_velocity;
+    }
     if (options_.record_contacts) {
       for (int g = 0; g < kNumContactGroups; ++g) {
         tr.contacts.force[g] = Rt * tr.contacts.force[g];

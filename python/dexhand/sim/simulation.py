@@ -100,6 +100,12 @@ class Simulation:
     dt, substeps : control period (s) and physics steps per period.
     wrist_position, wrist_quaternion : pose of the palm in the world (default: identity,
         palm facing up, gravity -z).
+    driven_wrist : the hand's base is free, held to the world by a fixed constraint whose
+        target set_wrist_pose moves (World.set_wrist_pose): the wrist moves physically, the
+        fingers and the object feel its accelerations, the objects' twists are measured
+        relative to the moving palm and gravity_palm follows the pose reached, every tick.
+        It runs in the Python loop (run), not in run_sequence's C++ loop. False (the
+        default): a fixed base, which set_wrist_pose teleports.
     actuators, sensors : ActuatorParams, SensorParams (defaults documented there).
     table : world z of a table top (None: no table), or "below": a table
         TABLE_BELOW_OBJECT_M under the object's start (and at least TABLE_HAND_CLEARANCE_M
@@ -130,7 +136,7 @@ class Simulation:
                  wall: float | None = None, record_contacts: bool = True, gui: bool = False,
                  hand: dexhand.HandModel | None = None, grasp_center=(0.085, -0.0135, 0.075),
                  preload: bool = True, solver_iterations: int = 50, pybullet_capi: bool = True,
-                 extra_objects=()):
+                 extra_objects=(), driven_wrist: bool = False):
         if int(seed) != seed or seed < 0:
             raise ValueError(f"Simulation: seed must be a non-negative integer, got {seed!r}")
         self.seed = int(seed)
@@ -172,7 +178,8 @@ class Simulation:
         self.world = World(self.hand, dt=self.dt, substeps=substeps, gui=gui,
                            solver_iterations=solver_iterations, pybullet_capi=pybullet_capi,
                            wrist_position=wrist_position,
-                           wrist_orientation=wxyz_to_xyzw(wrist_quaternion))
+                           wrist_orientation=wxyz_to_xyzw(wrist_quaternion),
+                           driven_wrist=driven_wrist)
         try:
             w = self.world
             w.set_joint_positions(q0)
@@ -250,6 +257,8 @@ class Simulation:
         if self.extra_object_ids:
             self.plant.set_extra_objects(len(self.extra_object_ids))
         self._set_plant_wrist()
+        if self.world.driven_wrist:
+            self.plant.set_wrist_twist(*self.world.sync_wrist())
         if self._implicit_friction:
             self.world.set_joint_friction(np.asarray(self.plant.joint_friction), check=False)
         self.disturbances: list[Disturbance] = []
@@ -320,13 +329,23 @@ class Simulation:
     def set_wrist_pose(self, position, quaternion_wxyz) -> None:
         """Move the wrist (palm frame pose in the world); gravity_palm follows.
 
-        The base is fixed, so this teleports the hand: a held object gets no velocity from
-        it. To turn the hand slowly under a held object (seed 000 lets gravity move it),
-        prefer set_gravity_in_palm, which turns gravity instead (the same in the palm
-        frame, up to the small fictitious forces of the turn)."""
+        A fixed base (the default) is teleported: a held object gets no velocity from it
+        and is dragged at the contacts. With Simulation(driven_wrist=True) this is the
+        target the wrist's constraint pulls the free base to in the next step (call it
+        every tick along a path); the pose reached, its twist and gravity_palm are read
+        after every step."""
         self.world.set_wrist_pose(position, wxyz_to_xyzw(quaternion_wxyz))
+        if self.world.driven_wrist:
+            return
         self.gravity_palm = self.world.gravity_in_palm()
         self._set_plant_wrist()
+
+    def _follow_wrist(self) -> None:
+        """Driven wrist, after a step: the pose reached and its twist to the plant."""
+        lin, ang = self.world.sync_wrist()
+        self._set_plant_wrist()
+        self.plant.set_wrist_twist(lin, ang)
+        self.gravity_palm = self.world.gravity_in_palm()
 
     def _set_plant_wrist(self) -> None:
         w = self.world
@@ -484,6 +503,8 @@ class Simulation:
         w.step()
         if self._pinned is not None:
             w.reset_body(self.object_id, *self._pinned)
+        if w.driven_wrist:
+            self._follow_wrist()
         self.tick += 1
         self._obs = None
 
@@ -526,6 +547,8 @@ class Simulation:
             return "the implicit tendon friction is set through pybullet's Python API"
         if self._pinned is not None:
             return "a pinned object is put back through pybullet's Python API"
+        if self.world.driven_wrist:
+            return "the driven wrist's pose is read through pybullet's Python API"
         return None
 
     def run_sequence(self, controller: dexhand.GraspController, duration: float, *,

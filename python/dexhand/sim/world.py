@@ -150,7 +150,7 @@ class World:
     def __init__(self, hand: dexhand.HandModel, *, dt: float = 1e-3, substeps: int = 1,
                  gui: bool = False, gravity=(0.0, 0.0, -9.81), wrist_position=(0.0, 0.0, 0.0),
                  wrist_orientation=(0.0, 0.0, 0.0, 1.0), solver_iterations: int = 50,
-                 pybullet_capi: bool = True):
+                 pybullet_capi: bool = True, driven_wrist: bool = False):
         if not (dt > 0 and np.isfinite(dt)):
             raise ValueError(f"World: dt must be a positive number of seconds, got {dt!r}")
         if int(substeps) != substeps or substeps < 1:
@@ -159,6 +159,10 @@ class World:
         self.dt = float(dt)
         self.substeps = int(substeps)
         self.gui = False
+        #: The hand's base is free and held by a fixed constraint to the world that
+        #: set_wrist_pose moves (see set_wrist_pose); False: a fixed base (teleported).
+        self.driven_wrist = bool(driven_wrist)
+        self._wrist_constraint = None
         mode = p.DIRECT
         if gui:
             if os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"):
@@ -192,7 +196,8 @@ class World:
         with tempfile.NamedTemporaryFile("w", suffix=".urdf", delete=False) as tmp:
             tmp.write(text)
         try:
-            self.hand_id = load_urdf(c, Path(tmp.name), "hand", source=urdf, useFixedBase=True,
+            self.hand_id = load_urdf(c, Path(tmp.name), "hand", source=urdf,
+                                     useFixedBase=not self.driven_wrist,
                                      flags=p.URDF_USE_INERTIA_FROM_FILE)
         finally:
             os.unlink(tmp.name)
@@ -239,6 +244,8 @@ class World:
             p.setCollisionFilterGroupMask(self.hand_id, link, _HAND, _OBJECT | _ENVIRONMENT,
                                           physicsClientId=c)
         self.set_wrist_pose(wrist_position, wrist_orientation)
+        if self.driven_wrist:
+            self._drive_wrist()
         self.objects: dict[int, str] = {}
         self._torque_list = [0.0] * len(self.joint_ids)
         self._zeros = [0.0] * len(self.joint_ids)
@@ -298,22 +305,72 @@ class World:
         self.close()
 
     # ---------------------------------------------------------------- the wrist
+    #: The driven wrist's constraint: the most force (N) and, Bullet using one limit for
+    #: every row, torque (N m) it may apply in a physics step. The hand weighs 0.5 kg and the
+    #: turns of seed 000 ask well under 1 N more; the bound only keeps a blunder finite.
+    WRIST_MAX_FORCE_N = 1000.0
+
     def set_wrist_pose(self, position, orientation_xyzw=(0.0, 0.0, 0.0, 1.0)) -> None:
         """Place the palm frame at `position` (m) with `orientation_xyzw` in the world.
 
-        The hand's base is fixed: this teleports it (call it every tick to move the wrist
-        along a path; seed 000 turns the hand to let gravity move the object).
+        A fixed base (the default) is teleported: it moves without a velocity, so a held
+        object is dragged at the contacts (call it once, before the run). With
+        driven_wrist the pose is the target of the fixed constraint that holds the free
+        base (pybullet changeConstraint): Bullet moves the hand there within its step, with
+        the velocity and the accelerations that takes, and the fingers and the object feel
+        them; wrist_position/orientation/rotation are the pose reached (sync_wrist), the
+        target is wrist_target. Set a new target every tick to move the wrist along a path.
         """
         pos = np.asarray(position, dtype=float).reshape(3)
         orn = np.asarray(orientation_xyzw, dtype=float).reshape(4)
         if not (np.all(np.isfinite(pos)) and np.all(np.isfinite(orn)) and np.linalg.norm(orn) > 0.5):
             raise ValueError(f"set_wrist_pose: bad pose position={pos}, orientation={orn}")
         orn = orn / np.linalg.norm(orn)
+        if self._wrist_constraint is not None:
+            self.wrist_target = (pos, orn)
+            com_pos, com_orn = p.multiplyTransforms(pos.tolist(), orn.tolist(), *self._palm_inertial)
+            p.changeConstraint(self._wrist_constraint, jointChildPivot=com_pos,
+                               jointChildFrameOrientation=com_orn,
+                               maxForce=self.WRIST_MAX_FORCE_N, physicsClientId=self.client)
+            return
         self.wrist_position = pos
         self.wrist_orientation = orn
         self.wrist_rotation = quat_to_matrix(orn)
         com_pos, com_orn = p.multiplyTransforms(pos.tolist(), orn.tolist(), *self._palm_inertial)
         p.resetBasePositionAndOrientation(self.hand_id, com_pos, com_orn, physicsClientId=self.client)
+
+    def _drive_wrist(self) -> None:
+        """Free base: the fixed constraint to the world at the current pose."""
+        c, h = self.client, self.hand_id
+        # A base left at rest would fall asleep and stop answering its constraint.
+        p.changeDynamics(h, -1, linearDamping=0.0, angularDamping=0.0,
+                         activationState=p.ACTIVATION_STATE_DISABLE_SLEEPING, physicsClientId=c)
+        com_pos, com_orn = p.getBasePositionAndOrientation(h, physicsClientId=c)
+        self._wrist_constraint = p.createConstraint(
+            h, -1, -1, -1, p.JOINT_FIXED, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], com_pos,
+            childFrameOrientation=com_orn, physicsClientId=c)
+        p.changeConstraint(self._wrist_constraint, maxForce=self.WRIST_MAX_FORCE_N,
+                           physicsClientId=c)
+        self.wrist_target = (self.wrist_position.copy(), self.wrist_orientation.copy())
+        self._palm_from_com = p.invertTransform(*self._palm_inertial)
+
+    def sync_wrist(self):
+        """Driven wrist: read the pose the base reached into wrist_position, _orientation and
+        _rotation; returns the palm frame's twist (linear velocity of its origin, m/s, and
+        angular velocity, rad/s; world frame). A fixed base: zeros."""
+        if self._wrist_constraint is None:
+            return np.zeros(3), np.zeros(3)
+        c, h = self.client, self.hand_id
+        com_pos, com_orn = p.getBasePositionAndOrientation(h, physicsClientId=c)
+        v, w = p.getBaseVelocity(h, physicsClientId=c)
+        pos, orn = p.multiplyTransforms(com_pos, com_orn, *self._palm_from_com)
+        self.wrist_position = np.asarray(pos, dtype=float)
+        orn = np.asarray(orn, dtype=float)
+        self.wrist_orientation = orn / np.linalg.norm(orn)
+        self.wrist_rotation = quat_to_matrix(self.wrist_orientation)
+        w = np.asarray(w, dtype=float)
+        lin = np.asarray(v, dtype=float) + np.cross(w, self.wrist_position - np.asarray(com_pos))
+        return lin, w
 
     def set_gravity(self, gravity_world) -> None:
         """World gravity (m/s^2)."""

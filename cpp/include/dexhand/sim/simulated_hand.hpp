@@ -87,6 +87,12 @@ class SimulatedHand {
   /// rotation matrix (the host's, so both sides transform with the same numbers).
   void set_wrist(const Eigen::Vector3d& position, const Eigen::Vector4d& quaternion_xyzw,
                  const Eigen::Matrix3d& rotation);
+  /// \brief The palm frame's twist in the world (a wrist that moves, issue 16): the velocity
+  /// of its origin (m/s) and its angular velocity (rad/s), world frame. From the next sense()
+  /// on, the objects' twists are taken relative to the palm (as a camera on the hand sees
+  /// them): v_palm = R^T (v - v_w - w_w x (p - p_w)), w_palm = R^T (w - w_w). Until it is
+  /// called, the palm is at rest (a fixed wrist; the twists only rotated, as before).
+  void set_wrist_twist(const Eigen::Vector3d& linear, const Eigen::Vector3d& angular);
   /// Contact group (0-3 fingers, 4 palm) of each hand link index of the physics engine;
   /// also sizes the per-link contact truth (channels contact_link_*, one row per link and
   /// the base first). \throws std::logic_error when called again with another link count
@@ -195,6 +201,9 @@ class SimulatedHand {
   Eigen::Vector3d wrist_position_ = Eigen::Vector3d::Zero();
   Eigen::Vector4d wrist_xyzw_ = Eigen::Vector4d(0.0, 0.0, 0.0, 1.0);
   Eigen::Matrix3d wrist_rotation_ = Eigen::Matrix3d::Identity();
+  bool wrist_moves_ = false;  ///< set_wrist_twist was called
+  Eigen::Vector3d wrist_linear_ = Eigen::Vector3d::Zero();   ///< world, m/s
+  Eigen::Vector3d wrist_angular_ = Eigen::Vector3d::Zero();  ///< world, rad/s
 
   Eigen::MatrixXd noise_joint_, noise_tension_, noise_mocap_;  // rows: draws, cols: ticks
   int noise_rows_ = 0;
