@@ -82,7 +82,7 @@ def _add_sweep(sub) -> None:
 
 #: `dexhand run <task>` tasks with their own parsers (dexhand/tasks/task_cli.py).
 RUN_OWN_OPTIONS = ("hold", "grasp", "pinch", "twiddle", "slip", "torque-sense", "envelop", "two-objects",
-                   "controlled-slip", "controlled-pinch")
+                   "controlled-slip", "controlled-pinch", "wrist-turn")
 
 
 def main(argv: list[str] | None = None) -> int:

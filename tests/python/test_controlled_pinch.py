@@ -322,26 +322,60 @@ def test_wrist_onset_lag_is_the_integrated_spin():
     assert cp.wrist_onset_lag_deg(th, I, M0, th_on, w) == pytest.approx(np.degrees(w * t), rel=1e-4)
 
 
-@pytest.mark.parametrize("seed", [0, 3])  # the nearest and the farthest of seeds 0-3
+def test_wrist_rate_bound_is_the_integrated_margin():
+    # The kinetic energy I w^2 / 2 the margin of the twisting limits over the weight's moment
+    # can give the can between the start and the onset, integrated numerically.
+    I, M0, on, start = 5.75e-4, 2.7e-3, np.radians(27.0), np.radians(60.0)
+    th = np.linspace(on, start, 200001)
+    e = np.trapezoid(M0 * (np.cos(on) - np.cos(th)), th)
+    assert cp.wrist_rate_bound(I, M0, on, start) == pytest.approx(np.sqrt(2 * e / I), rel=1e-6)
+    # From 40 deg it is below the 0.47 rad/s of the former 40 deg / 1.5 s turn from rest.
+    assert cp.wrist_rate_bound(I, M0, on, np.radians(40.0)) < np.radians(40.0) / 1.5
+
+
+def test_wrist_turn_profile_ramps_then_holds_the_rate():
+    th0, w, ramp = np.radians(60.0), np.radians(60.0) / 2.25, 0.5
+    assert cp.wrist_turn_angle(-0.1, th0, w, ramp) == (th0, 0.0, 0.0)
+    th, rate, acc = cp.wrist_turn_angle(0.25, th0, w, ramp)
+    assert th == pytest.approx(th0 - 0.5 * (w / ramp) * 0.25 ** 2) and rate == pytest.approx(-w / 2)
+    assert acc == pytest.approx(-w / ramp)
+    th, rate, acc = cp.wrist_turn_angle(1.0, th0, w, ramp)
+    assert th == pytest.approx(th0 - 0.5 * w * ramp - w * 0.5) and rate == -w and acc == 0.0
+    assert cp.wrist_turn_angle(3.0, th0, w, ramp) == (0.0, 0.0, 0.0)
+
+
+@pytest.mark.parametrize("seed", [0, 3])  # the two onsets of seeds 0-3 farthest from the prediction
 def test_the_can_spins_where_the_turning_wrist_makes_gravity_overcome_the_twisting_limit(seed):
-    # The hand turned 40 deg about the pinch line, the grip 4.8 N (held there: the weight's
-    # moment about the line is M0 cos 40 deg), then turned back toward eq. 3.7's orientation
-    # (palm up) over 1.5 s: the moment grows as cos(theta) and passes 2 c F. The analysis on
-    # the grasp measured every 10 ms, at that tick's gravity, first predicts [2, 2] at
-    # 26.4-27.5 deg (seeds 0-3); the closed form from the grasp at the turn's start,
-    # arccos(2 c F_max / M0), 23.2-25.9 deg (the offset drifts during the turn). Simulated
-    # (the spin rate past 0.1 rad/s for good): 23.8, 20.6, 18.7, 16.6 deg.
+    # The hand's base turned (Simulation(driven_wrist=True): a free base on a fixed
+    # constraint that Bullet moves, the fingers and the can feel the turn) 60 deg about the
+    # pinch line, the grip 4.8 N (held there: the weight's moment about the line is
+    # M0 cos 60 deg), then turned back toward eq. 3.7's orientation (palm up), the rate ramped
+    # up over 0.5 s to 26.7 deg/s (a can held about its pinch line by torsion alone follows a
+    # turn from rest only as fast as the limits' margin allows, wrist_rate_bound); the
+    # controller's gravity follows the wrist every tick (GraspController.set_gravity). The
+    # moment grows as cos(theta) and passes 2 c F. The analysis on the grasp measured every
+    # 10 ms, at that tick's gravity plus the turn's d'Alembert load, first predicts [2, 2]
+    # at 32.1, 32.1, 30.8, 32.4 deg (seeds 0-3); the closed form from the grasp at the turn's
+    # start, arccos(2 c F_max / M0), 29.0-30.4 deg. Simulated (the spin rate relative to the
+    # palm past 0.1 rad/s for good): 25.3, 28.6, 27.0, 25.8 deg.
     r = cp.run_wrist_turn(seed=seed)
-    assert r.how == "gravity" and np.isfinite(r.predicted_onset_deg)
+    assert r.how == "pose" and np.isfinite(r.predicted_onset_deg)
     assert abs(r.closed_form_onset_deg - r.predicted_onset_deg) < 5.0
     # The bound is the task's (ONSET_TOL_REL) on the moment, cos(theta), beyond the
-    # detection lag (closed form, wrist_onset_lag_deg: 12 deg here).
+    # detection lag (closed form, wrist_onset_lag_deg: 11 deg here).
     ratio = np.cos(np.radians(r.onset_deg)) / np.cos(np.radians(r.predicted_onset_deg))
     hi = np.cos(np.radians(max(r.predicted_onset_deg - r.onset_lag_deg, 0.0))) / np.cos(
         np.radians(r.predicted_onset_deg))
     assert 1 - cp.ONSET_TOL_REL <= ratio <= hi + cp.ONSET_TOL_REL, (r.onset_deg, r.predicted_onset_deg)
-    # In the predicted sense, with only the two fingertips touching.
+    assert r.onset_ratio_bounds() == (ratio, 1 - cp.ONSET_TOL_REL, hi + cp.ONSET_TOL_REL)
+    assert r.ok and not r.missed
+    # In the predicted sense, with only the two fingertips touching; before the onset the
+    # can creeps and wobbles about the line at up to 0.10-0.11 rad/s (as under gravity turned
+    # in the palm frame, 0.11), where the teleported fixed base shook it at 0.28 rad/s.
     assert r.spin_sense_agrees and r.max_contacts == 1
+    assert r.pre_onset_max_rate < 0.2
+    # The wrist reached each tick's target within the constraint's lag (0.107 deg measured).
+    assert 0 < r.max_wrist_lag_deg < 0.3
 
 
 def test_cli_controlled_pinch(tmp_path, capsys):
@@ -370,3 +404,21 @@ def test_cli_controlled_pinch(tmp_path, capsys):
     assert rc == (0 if not d["missed"] else 1)
     assert d["task"] == "controlled-pinch" and d["posture"] == "thumb-index"
     assert d["predicted_state"] == 22 and np.isfinite(d["onset_N"])
+
+
+def test_cli_wrist_turn_checks_its_options(capsys):
+    # The run itself is the wrist-turn test above (run_wrist_turn, the same call); here the
+    # command's parse and checks, which refuse before any simulation.
+    from dexhand import cli
+
+    with pytest.raises(SystemExit) as e:
+        cli.main(["run", "wrist-turn", "--help"])
+    assert e.value.code == 0
+    assert "--ramp-s" in capsys.readouterr().out
+    assert cli.main(["run", "wrist-turn", "--turn-s", "0"]) == 2
+    assert "--turn-s must be a finite number > 0, got 0.0" in capsys.readouterr().err
+    assert cli.main(["run", "wrist-turn", "--grip", "9"]) == 2
+    assert "grip must be in [0.3, 8.3] N, got 9.0" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as e:
+        cli.main(["run", "wrist-turn", "--how", "teleport"])
+    assert e.value.code == 2

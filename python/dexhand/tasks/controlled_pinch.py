@@ -68,11 +68,12 @@ The wrist: the gravity strategy (eq. 3.5-3.7) for the desired twist sets the han
 pose before the grasp is made (Simulation(wrist_quaternion=...)): for the can's spin the
 centroid moves along palm -z, so the palm stays up (theta = phi = 0); for the pen's slide
 along palm -y the hand is turned 90 deg about palm x (theta = 90 deg) so that gravity
-lies along the pen's axis. run_wrist_turn turns it during the grasp instead: the can held
-at a grip that holds it with the hand turned 40 deg about the pinch line, then turned back
-toward eq. 3.7's palm up, the analysis run on the grasp measured every 10 ms (gravity turned
-in the palm frame; moving the fixed base by set_wrist_pose each tick drags the can at the
-contacts, see its doc).
+lies along the pen's axis. run_wrist_turn (``dexhand run wrist-turn``) turns it during the
+grasp instead: the can held at a grip that holds it with the hand turned 60 deg about the
+pinch line, then the hand's base turned back toward eq. 3.7's palm up (a driven wrist,
+Simulation(driven_wrist=True): Bullet moves the free base, the fingers and the can feel the
+turn), the controller's gravity following it (GraspController.set_gravity) and the analysis
+run on the grasp measured every 10 ms, with the turn's d'Alembert load.
 """
 
 from __future__ import annotations
@@ -992,7 +993,7 @@ class WristTurnResult:
     on the grasp measured at that tick and that tick's gravity, first predicts [2, 2]."""
 
     seed: int
-    how: str                       # 'gravity' (set_gravity_in_palm) or 'pose' (set_wrist_pose)
+    how: str                       # 'pose' (the driven wrist) or 'gravity' (set_gravity_in_palm)
     grip_n: float
     start_deg: float
     turn_s: float
@@ -1003,7 +1004,57 @@ class WristTurnResult:
     spin_sense_agrees: bool        # the spin's sense about the line is the predicted twist's
     max_contacts: int              # the most contact points of one pinch finger (1: tips only)
     predictions: list              # (t, theta deg, state code) every WRIST_PREDICT_EVERY_S
+    # The spin rate about the line before the onset (rad/s, the largest |rate|, relative to
+    # the palm): how much the turn itself shakes the can.
+    pre_onset_max_rate: float = math.nan
+    # The wrist's angle reached less the commanded one, largest |.| over the turn (deg; 0
+    # for 'gravity').
+    max_wrist_lag_deg: float = 0.0
+    ramp_s: float = 0.0            # the turn rate's ramp from rest (s)
+    inertia: float = math.nan      # the can's inertia about the pinch line (kg m^2)
+    moment0: float = math.nan      # the weight's moment about the line at palm up (N m)
     recording: object = dataclasses.field(repr=False, default=None)
+
+    def onset_ratio_bounds(self) -> tuple[float, float, float]:
+        """(the moment's ratio at the simulated to the predicted onset, cos(onset) /
+        cos(predicted), and its bounds): ONSET_TOL_REL below, and above the detection lag
+        (wrist_onset_lag_deg) plus ONSET_TOL_REL."""
+        cp = math.cos(math.radians(self.predicted_onset_deg))
+        ratio = math.cos(math.radians(self.onset_deg)) / cp
+        hi = math.cos(math.radians(max(self.predicted_onset_deg - self.onset_lag_deg, 0.0))) / cp
+        return ratio, 1 - ONSET_TOL_REL, hi + ONSET_TOL_REL
+
+    @property
+    def missed(self) -> list[str]:
+        out = []
+        if not math.isfinite(self.predicted_onset_deg):
+            out.append("the analysis never predicted the spin [2, 2]")
+        elif not math.isfinite(self.onset_deg):
+            out.append("the can did not spin")
+        else:
+            ratio, lo, hi = self.onset_ratio_bounds()
+            if not lo <= ratio <= hi:
+                out.append(f"onset {self.onset_deg:.1f} deg: moment ratio {ratio:.3f} outside "
+                           f"[{lo:.3f}, {hi:.3f}] of the predicted {self.predicted_onset_deg:.1f} deg")
+            if not self.spin_sense_agrees:
+                out.append("the can spun against the predicted sense")
+        return out
+
+    @property
+    def ok(self) -> bool:
+        return not self.missed
+
+    def lines(self) -> list[str]:
+        return [f"wrist-turn soda_can seed {self.seed} ({self.how}): grip {self.grip_n:.2f} N, the "
+                f"hand turned from {self.start_deg:.0f} deg toward palm up at "
+                f"{self.start_deg / self.turn_s:.1f} deg/s (ramp {self.ramp_s:.2f} s)",
+                f"  spin [2, 2] predicted at {self.predicted_onset_deg:.1f} deg (closed form "
+                f"{self.closed_form_onset_deg:.1f}), simulated onset {self.onset_deg:.1f} deg "
+                f"(detection lag {self.onset_lag_deg:.1f} deg), sense "
+                f"{'as predicted' if self.spin_sense_agrees else 'AGAINST the prediction'}",
+                f"  before the onset: spin rate up to {self.pre_onset_max_rate:.3f} rad/s; wrist "
+                f"lag {self.max_wrist_lag_deg:.3f} deg; contacts per pinch finger "
+                f"{self.max_contacts}"] + [f"  MISSED: {m}" for m in self.missed]
 
 
 def wrist_onset_lag_deg(threshold: float, inertia: float, moment0: float, onset_rad: float,
@@ -1018,22 +1069,66 @@ def wrist_onset_lag_deg(threshold: float, inertia: float, moment0: float, onset_
     return math.degrees(turn_rate * math.sqrt(2.0 * inertia * threshold / k))
 
 
-def run_wrist_turn(grip: float = 4.8, start_deg: float = 40.0, turn_s: float = 1.5,
-                   seed: int = 0, how: str = "gravity",
-                   target_deg: float = 10.0) -> WristTurnResult:
+def wrist_turn_angle(tau: float, th0: float, rate: float, ramp_s: float) -> tuple:
+    """The turn's profile at ``tau`` s after its start: (theta, d theta/dt, d2 theta/dt2),
+    rad: from th0 down to 0, the rate ramped at constant acceleration over ramp_s to
+    ``rate`` (rad/s, > 0), then held; at rest before and after."""
+    if tau <= 0.0:
+        return th0, 0.0, 0.0
+    a = rate / ramp_s if ramp_s > 0 else math.inf
+    if tau < ramp_s:
+        done, w, acc = 0.5 * a * tau * tau, a * tau, a
+    else:
+        done, w, acc = 0.5 * rate * ramp_s + rate * (tau - ramp_s), rate, 0.0
+    if done >= th0:
+        return 0.0, 0.0, 0.0
+    return th0 - done, -w, -acc
+
+
+def wrist_rate_bound(inertia: float, moment0: float, onset_rad: float, start_rad: float) -> float:
+    """The fastest turn rate (rad/s) the hand can reach from rest at start_rad before the
+    gravity onset at onset_rad with the can still held: the turn's acceleration is a load
+    I alpha about the pinch line on top of the weight's M0 cos(theta), and the twisting
+    limits hold M0 cos(theta_on); spending all of the margin, I w^2 / 2 =
+    int_{theta_on}^{start} M0 (cos theta_on - cos theta) d theta (closed form)."""
+    e = moment0 * ((start_rad - onset_rad) * math.cos(onset_rad)
+                   - (math.sin(start_rad) - math.sin(onset_rad)))
+    return math.sqrt(max(0.0, 2.0 * e / inertia))
+
+
+def add_inertial_load(m: PinchGrasp, force_palm, torque_palm) -> None:
+    """Add a load (a force at the centre of mass and a torque, palm axes: the d'Alembert
+    terms of a turning hand) to the measured grasp's load, in its analysis frame."""
+    f = m.frame.T @ np.asarray(force_palm, dtype=float)
+    tq = m.frame.T @ np.asarray(torque_palm, dtype=float)
+    m.load = m.load + np.concatenate([f, tq + np.cross(m.com, f)])
+
+
+def run_wrist_turn(grip: float = 4.8, start_deg: float = 60.0, turn_s: float = 2.25,
+                   seed: int = 0, how: str = "pose", target_deg: float = 10.0,
+                   ramp_s: float = 0.5) -> WristTurnResult:
     """The soda can in the thumb-index pinch, the hand turned by ``start_deg`` about palm x
     (the pinch line) before the grasp is made; held at 8.3 N, lowered to ``grip`` over
-    0.3 s, then the hand turned back to palm up over ``turn_s`` at a constant rate; the grip
-    goes back to 8.3 N once the can has spun ``target_deg``.
+    0.3 s, then the hand turned back toward palm up (wrist_turn_angle: the rate ramped up
+    over ``ramp_s`` to start_deg / turn_s, then held); the grip goes back to 8.3 N once
+    the can has spun ``target_deg``, and the run ends 0.2 s later.
 
-    ``how='gravity'`` turns gravity in the palm frame (Simulation.set_gravity_in_palm), the
-    same in the palm frame as turning the hand, up to the fictitious forces (centripetal
-    w^2 r = 0.013 m/s^2 here); ``how='pose'`` moves the hand's base pose
-    (Simulation.set_wrist_pose, about the line through the can's centre). The base is fixed
-    in pybullet: a pose set each tick teleports it without velocity, so the fingertips drag
-    the can back at the turn rate at the contacts. Measured (seed 0, the defaults): the can
-    shakes at up to 0.28 rad/s during the turn, a second index link touches it at 16 deg, and
-    it spins the other way (-0.35 to -0.55 rad/s) while the analysis predicts it held."""
+    ``how='pose'`` (the issue's way) moves the hand's base: Simulation(driven_wrist=True),
+    the target pose set every tick about the line through the can's centre, and Bullet
+    moves the free base there through its fixed constraint, so the fingers and the can feel
+    the turn's accelerations (the can's spin is measured relative to the palm). The
+    analysis then adds the turn's d'Alembert load on the can at rest in the palm (the
+    profile's omega and alpha about palm x: -I alpha - omega x I omega, and
+    -m (alpha x r + omega x (omega x r)) from the turn's axis); the ramp is what keeps it
+    small: a can two contacts hold about their line only by torsion follows the hand's
+    turn only as far as the twisting limits' margin over the weight allows
+    (wrist_rate_bound: 0.35 rad/s here; the constant 0.47 rad/s of a 40 deg turn in
+    1.5 s, from rest, spun the can at once, measured). ``how='gravity'`` turns gravity in
+    the palm frame instead (Simulation.set_gravity_in_palm): no inertial load. Either way
+    the controller's gravity follows the wrist every tick (GraspController.set_gravity),
+    and the analysis uses the tick's gravity in the palm frame (sim.gravity_palm).
+    (Before the driven wrist, 'pose' teleported the fixed base each tick: the fingertips
+    dragged the can at the turn rate, it shook at up to 0.28 rad/s and spun the wrong way.)"""
     from dexhand.sim import Simulation
 
     from .controlled_slip import _check
@@ -1041,6 +1136,8 @@ def run_wrist_turn(grip: float = 4.8, start_deg: float = 40.0, turn_s: float = 1
     _check(grip=grip, turn_s=turn_s)
     if not turn_s > 0:
         raise ValueError(f"run_wrist_turn: turn_s must be > 0, got {turn_s}")
+    if not (ramp_s >= 0 and math.isfinite(ramp_s)):
+        raise ValueError(f"run_wrist_turn: ramp_s must be a finite number >= 0, got {ramp_s}")
     if how not in ("gravity", "pose"):
         raise ValueError(f"run_wrist_turn: how must be 'gravity' or 'pose', got {how!r}")
     if not (0.0 < start_deg <= 90.0):
@@ -1050,19 +1147,27 @@ def run_wrist_turn(grip: float = 4.8, start_deg: float = 40.0, turn_s: float = 1
     if not (0.3 <= grip <= hold):
         raise ValueError(f"run_wrist_turn: grip must be in [0.3, {hold}] N, got {grip}")
     th0 = math.radians(start_deg)
+    w_turn = th0 / turn_s
 
     def rot(a):
         c_, s_ = math.cos(a), math.sin(a)
         return np.array([[1.0, 0, 0], [0, c_, -s_], [0, s_, c_]])
 
+    def wrist_deg(g_palm):
+        # gravity_palm = R(theta)^T (0, 0, -g) = -g (0, sin, cos): the angle the hand has.
+        return math.degrees(math.atan2(-g_palm[1], -g_palm[2]))
+
     hand = dexhand.utah_mit_hand()
     om = dexhand.ObjectModel.bundled("soda_can")
+    I_body = np.asarray(om.inertia, dtype=float)
     q, pos, quat = pinch_placement(hand, om, po.offset_m, seed, pp)
     R0 = rot(th0)
     sim = Simulation(object="soda_can", seed=seed, object_position=pos, object_quaternion=quat,
-                     q0=q, wrist_quaternion=tuple(_matrix_quat(R0)), table="below", hand=hand)
+                     q0=q, wrist_quaternion=tuple(_matrix_quat(R0)), table="below", hand=hand,
+                     driven_wrist=how == "pose")
     lower_start, lower_s, turn_start = 0.9, 0.3, 1.2
-    preds = []
+    t_end = turn_start + ramp_s / 2 + turn_s + 0.2
+    preds, thetas, lags = [], [], []
     try:
         mu, c, ctrl, tips = pinch_controller(sim, po, pp, q)
         sim.pin_object()
@@ -1070,6 +1175,16 @@ def run_wrist_turn(grip: float = 4.8, start_deg: float = 40.0, turn_s: float = 1
                            mu, c, pp)
         every = int(round(WRIST_PREDICT_EVERY_S / sim.dt))
         state = {"m0": None, "R_turn": None, "t_raise": None}
+
+        def inertial_load(tr, tau):
+            # The d'Alembert load on the can at rest in the turning palm (palm axes).
+            _, w, acc = wrist_turn_angle(tau, th0, w_turn, ramp_s)
+            W, A_ = np.array([w, 0.0, 0.0]), np.array([acc, 0.0, 0.0])
+            Rb = _quat_matrix(tr["object_quaternion"])
+            I_palm = Rb @ I_body @ Rb.T
+            r = np.asarray(tr["object_position"]) - pos
+            force = -sim.object_mass * (np.cross(A_, r) + np.cross(W, np.cross(W, r)))
+            return force, -(I_palm @ A_) - np.cross(W, I_palm @ W)
 
         class _Turn:
             def step(self, hs, ob, t):
@@ -1089,25 +1204,37 @@ def run_wrist_turn(grip: float = 4.8, start_deg: float = 40.0, turn_s: float = 1
                     if (state["t_raise"] is None
                             and ang + RAISE_LEAD_S * math.degrees(w) >= target_deg):
                         state["t_raise"] = t
-                    th = th0 * max(0.0, 1.0 - (t - turn_start) / turn_s)
-                    R = rot(th)
-                    if how == "gravity":
-                        sim.set_gravity_in_palm(R.T @ np.array([0.0, 0.0, -9.81]))
-                    else:
-                        sim.set_wrist_pose((R0 - R) @ pos, tuple(_matrix_quat(R)))
+                    # This tick's wrist (the pose reached, for 'pose'), then the next target.
+                    th_now = wrist_deg(sim.gravity_palm)
+                    thetas.append(th_now)
+                    lags.append(th_now - math.degrees(wrist_turn_angle(
+                        t - sim.dt - turn_start, th0, w_turn, ramp_s)[0]))
                     if sim.tick % every == 0:
                         try:
                             m = measure_pinch(tr, drv.grip, mu, c, sim.object_mass,
                                               sim.gravity_palm, np.zeros(3), pp.fingers)
                         except RuntimeError:
-                            preds.append((t, math.degrees(th), 44, None))
+                            preds.append((t, th_now, 44, None))
                         else:
                             state["m0"] = state["m0"] or m
+                            if how == "pose":
+                                add_inertial_load(m, *inertial_load(tr, t - turn_start))
                             pr = predict_pinch(m, drv.grip)
-                            preds.append((t, math.degrees(th), code(pr.state), pr.twist))
+                            preds.append((t, th_now, code(pr.state), pr.twist))
+                    R = rot(wrist_turn_angle(t - turn_start, th0, w_turn, ramp_s)[0])
+                    if how == "gravity":
+                        sim.set_gravity_in_palm(R.T @ np.array([0.0, 0.0, -9.81]))
+                    else:
+                        sim.set_wrist_pose((R0 - R) @ pos, tuple(_matrix_quat(R)))
+                    ctrl.set_gravity(sim.gravity_palm)
                 return drv.step(hs, ob, t)
 
-        rec = sim.run(_Turn(), duration=turn_start + turn_s + 0.2)
+        # In pieces, to end 0.2 s after the grip is raised again (the turn's rest is not read).
+        turn = _Turn()
+        while sim.time < t_end - 1e-9:
+            rec = sim.run(turn, duration=min(0.25, t_end - sim.time))
+            if state["t_raise"] is not None and sim.time >= state["t_raise"] + 0.2:
+                break
     finally:
         sim.close()
     a = rec.arrays
@@ -1116,7 +1243,6 @@ def run_wrist_turn(grip: float = 4.8, start_deg: float = 40.0, turn_s: float = 1
     if m0 is None:
         raise PinchLost("run_wrist_turn: the can left the pinch before the turn")
     line = m0.line
-    th_of = lambda tt: start_deg * max(0.0, 1.0 - (tt - turn_start) / turn_s)  # noqa: E731
     spin22 = [x for x in preds if x[2] == 22]
     pred_deg = spin22[0][1] if spin22 else math.nan
     # The weight's moment about the line at palm up, from the grasp at the turn's start (its
@@ -1133,12 +1259,12 @@ def run_wrist_turn(grip: float = 4.8, start_deg: float = 40.0, turn_s: float = 1
     fast = np.abs(rate) > ONSET_RATE_RAD_S
     slow = np.nonzero(~fast)[0]
     k_on = (int(slow[-1]) + 1 if slow.size else 0) if fast[-1] else None
-    onset_deg = th_of(t[i0 + k_on]) if k_on is not None and k_on < rate.size else math.nan
+    onset_deg = thetas[k_on] if k_on is not None and k_on < rate.size else math.nan
     agrees = bool(k_on is not None and k_on < rate.size and np.sign(rate[k_on]) == sense)
+    pre = np.abs(rate[:k_on]) if k_on else np.abs(rate)
     Rb = _quat_matrix(a["object_quaternion_true"][i0])
-    inertia = float(line @ Rb @ np.asarray(om.inertia) @ Rb.T @ line)
-    lag = (wrist_onset_lag_deg(ONSET_RATE_RAD_S, inertia, M0, math.radians(pred_deg),
-                               math.radians(start_deg) / turn_s)
+    inertia = float(line @ Rb @ I_body @ Rb.T @ line)
+    lag = (wrist_onset_lag_deg(ONSET_RATE_RAD_S, inertia, M0, math.radians(pred_deg), w_turn)
            if math.isfinite(pred_deg) else math.nan)
     fidx = [hand.finger_index(f) for f in pp.fingers]
     return WristTurnResult(seed=seed, how=how, grip_n=float(grip), start_deg=float(start_deg),
@@ -1148,8 +1274,54 @@ def run_wrist_turn(grip: float = 4.8, start_deg: float = 40.0, turn_s: float = 1
                            max_contacts=int(np.max(
                                np.asarray(a["contact_count"])[i0:i1 + 1, fidx])),
                            predictions=[(float(x[0]), float(x[1]), int(x[2])) for x in preds],
+                           pre_onset_max_rate=float(pre.max()) if pre.size else math.nan,
+                           max_wrist_lag_deg=float(np.max(np.abs(lags[1:]))) if how == "pose"
+                           and len(lags) > 1 else 0.0,
+                           ramp_s=float(ramp_s), inertia=inertia, moment0=M0,
                            recording=rec)
 
+
+
+def wrist_turn_summary(r: WristTurnResult) -> dict:
+    """The JSON summary of run_wrist_turn (flat values; not a sweep task: no COMMON_KEYS)."""
+    d = {f.name: getattr(r, f.name) for f in dataclasses.fields(r)
+         if f.name not in ("predictions", "recording")}
+    d.update(task="wrist-turn", object="soda_can", ok=r.ok, missed="; ".join(r.missed))
+    return d
+
+
+def add_wrist_turn_arguments(p) -> None:
+    p.add_argument("--how", choices=("pose", "gravity"), default="pose",
+                   help="pose: the hand's base turned (a driven wrist, the default); gravity: "
+                        "gravity turned in the palm frame")
+    p.add_argument("--grip", type=float, default=4.8, help="N, in [0.3, 8.3] (default 4.8)")
+    p.add_argument("--start-deg", type=float, default=60.0,
+                   help="the hand's start angle about the pinch line, deg (default 60)")
+    p.add_argument("--turn-s", type=float, default=2.25,
+                   help="start angle / turn rate, s (default 2.25: 26.7 deg/s)")
+    p.add_argument("--ramp-s", type=float, default=0.5, help="the rate's ramp from rest, s")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--json", default="", metavar="FILE", help="write the summary as JSON")
+
+
+def cli_wrist_turn(args) -> int:
+    """``dexhand run wrist-turn ...``: 0 when the onset agrees with the prediction, 1 when not."""
+    from .task_cli import _finish, number, output_path
+
+    if args.seed < 0:
+        raise ValueError(f"--seed must be >= 0, got {args.seed}")
+    for name in ("--grip", "--start-deg", "--turn-s"):
+        number(args, name, positive=True)
+    number(args, "--ramp-s")
+    outputs = {"plot": None, "json": output_path(args, "--json"), "save": None}
+    try:
+        r = run_wrist_turn(grip=args.grip, start_deg=args.start_deg, turn_s=args.turn_s,
+                           seed=args.seed, how=args.how, ramp_s=args.ramp_s)
+    except PinchLost as e:
+        print("wrist-turn soda_can: no spin to compare")
+        print(f"  MISSED: grasp: {e}")
+        return 1
+    return _finish(r, outputs, wrist_turn_summary(r))
 
 
 def pinch_summary(r: PinchResult) -> dict:

@@ -453,6 +453,9 @@ TASKS["controlled-slip"] = (controlled_slip.__doc__.split("\n\n")[0],
                             controlled_slip.add_arguments, controlled_slip.cli_run)
 TASKS["controlled-pinch"] = (controlled_pinch.__doc__.split("\n\n")[0],
                              controlled_pinch.add_arguments, controlled_pinch.cli_run)
+TASKS["wrist-turn"] = ("the can pinched while the hand's base turns toward eq. 3.7's palm up: "
+                       "the spin's onset against the analysis run every 10 ms",
+                       controlled_pinch.add_wrist_turn_arguments, controlled_pinch.cli_wrist_turn)
 
 
 def main(task: str, argv: list[str]) -> int:
