@@ -1122,8 +1122,10 @@ def run_wrist_turn(grip: float = 4.8, start_deg: float = 60.0, turn_s: float = 2
     -m (alpha x r + omega x (omega x r)) from the turn's axis); the ramp is what keeps it
     small: a can two contacts hold about their line only by torsion follows the hand's
     turn only as far as the twisting limits' margin over the weight allows
-    (wrist_rate_bound: 0.35 rad/s here; the constant 0.47 rad/s of a 40 deg turn in
-    1.5 s, from rest, spun the can at once, measured). ``how='gravity'`` turns gravity in
+    (wrist_rate_bound, seed 0's numbers: 0.23 rad/s from 40 deg, 0.87 rad/s from 60 deg;
+    the constant 0.47 rad/s of a 40 deg turn in 1.5 s, from rest, spun the can at once,
+    measured; the default ramp from 60 deg asks 0.93 rad/s^2, I alpha = 5.3e-4 N m, under
+    the margin M0 (cos 32 - cos 60) = 9.6e-4 N m there). ``how='gravity'`` turns gravity in
     the palm frame instead (Simulation.set_gravity_in_palm): no inertial load. Either way
     the controller's gravity follows the wrist every tick (GraspController.set_gravity),
     and the analysis uses the tick's gravity in the palm frame (sim.gravity_palm).
