@@ -344,7 +344,7 @@ def test_wrist_turn_profile_ramps_then_holds_the_rate():
     assert cp.wrist_turn_angle(3.0, th0, w, ramp) == (0.0, 0.0, 0.0)
 
 
-@pytest.mark.parametrize("seed", [0, 3])  # the two onsets of seeds 0-3 farthest from the prediction
+@pytest.mark.parametrize("seed", [0, 3])  # the nearest and the farthest onset of seeds 0-3
 def test_the_can_spins_where_the_turning_wrist_makes_gravity_overcome_the_twisting_limit(seed):
     # The hand's base turned (Simulation(driven_wrist=True): a free base on a fixed
     # constraint that Bullet moves, the fingers and the can feel the turn) 60 deg about the
@@ -355,9 +355,12 @@ def test_the_can_spins_where_the_turning_wrist_makes_gravity_overcome_the_twisti
     # controller's gravity follows the wrist every tick (GraspController.set_gravity). The
     # moment grows as cos(theta) and passes 2 c F. The analysis on the grasp measured every
     # 10 ms, at that tick's gravity plus the turn's d'Alembert load, first predicts [2, 2]
-    # at 32.1, 32.1, 30.8, 32.4 deg (seeds 0-3); the closed form from the grasp at the turn's
+    # at 28.9, 31.6, 31.1, 31.3 deg (seeds 0-3); the closed form from the grasp at the turn's
     # start, arccos(2 c F_max / M0), 29.0-30.4 deg. Simulated (the spin rate relative to the
-    # palm past 0.1 rad/s for good): 25.3, 28.6, 27.0, 25.8 deg.
+    # palm past 0.1 rad/s for good): 29.5, 26.0, 29.1, 25.1 deg. (A rounding change in the
+    # wrist's rotation matrix moved these by up to 3 deg: predicted 32.1, 32.1, 30.8, 32.4,
+    # simulated 25.3, 28.6, 27.0, 25.8; the can creeps and wobbles, and the analysis runs on
+    # the grasp as measured every 10 ms.)
     r = cp.run_wrist_turn(seed=seed)
     assert r.how == "pose" and np.isfinite(r.predicted_onset_deg)
     assert abs(r.closed_form_onset_deg - r.predicted_onset_deg) < 5.0

@@ -20,6 +20,7 @@ about twice the cost of a step).
 
 from __future__ import annotations
 
+import math
 import os
 import tempfile
 import warnings
@@ -361,16 +362,25 @@ class World:
         if self._wrist_constraint is None:
             return np.zeros(3), np.zeros(3)
         c, h = self.client, self.hand_id
-        com_pos, com_orn = p.getBasePositionAndOrientation(h, physicsClientId=c)
-        v, w = p.getBaseVelocity(h, physicsClientId=c)
+        if self.capi is not None:  # one actual-state request instead of two
+            com_pos, com_orn, v, w = self.capi.base_state(h)
+            com_pos, com_orn = com_pos.tolist(), com_orn.tolist()
+        else:
+            com_pos, com_orn = p.getBasePositionAndOrientation(h, physicsClientId=c)
+            v, w = p.getBaseVelocity(h, physicsClientId=c)
         pos, orn = p.multiplyTransforms(com_pos, com_orn, *self._palm_from_com)
-        self.wrist_position = np.asarray(pos, dtype=float)
-        orn = np.asarray(orn, dtype=float)
-        self.wrist_orientation = orn / np.linalg.norm(orn)
-        self.wrist_rotation = quat_to_matrix(self.wrist_orientation)
-        w = np.asarray(w, dtype=float)
-        lin = np.asarray(v, dtype=float) + np.cross(w, self.wrist_position - np.asarray(com_pos))
-        return lin, w
+        # Per tick: scalar arithmetic and pybullet's matrix (quat_to_matrix and np.cross on
+        # single vectors cost ~50 and ~20 us here).
+        n = math.sqrt(orn[0] * orn[0] + orn[1] * orn[1] + orn[2] * orn[2] + orn[3] * orn[3])
+        orn = [x / n for x in orn]
+        self.wrist_position = np.array(pos, dtype=float)
+        self.wrist_orientation = np.array(orn, dtype=float)
+        self.wrist_rotation = np.array(p.getMatrixFromQuaternion(orn), dtype=float).reshape(3, 3)
+        rx, ry, rz = pos[0] - com_pos[0], pos[1] - com_pos[1], pos[2] - com_pos[2]
+        wx, wy, wz = (float(x) for x in w)
+        lin = np.array([v[0] + wy * rz - wz * ry, v[1] + wz * rx - wx * rz,
+                        v[2] + wx * ry - wy * rx], dtype=float)
+        return lin, np.array([wx, wy, wz])
 
     def set_gravity(self, gravity_world) -> None:
         """World gravity (m/s^2)."""
