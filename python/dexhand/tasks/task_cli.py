@@ -447,14 +447,15 @@ TASKS["grasp"] = ("open hand around the object, close with the grasp reflex unti
                   add_grasp_arguments, cli_grasp)
 
 # issue 16: seed 000's controlled slip (the analysis' predicted slip against the simulated one)
-from . import controlled_pinch, controlled_slip  # noqa: E402
+from . import controlled_pinch, controlled_pivot, controlled_slip  # noqa: E402
 
 TASKS["controlled-slip"] = (controlled_slip.__doc__.split("\n\n")[0],
                             controlled_slip.add_arguments, controlled_slip.cli_run)
 TASKS["controlled-pinch"] = (controlled_pinch.__doc__.split("\n\n")[0],
                              controlled_pinch.add_arguments, controlled_pinch.cli_run)
-from . import controlled_pivot  # noqa: E402
-
+TASKS["wrist-turn"] = ("the can pinched while the hand's base turns toward eq. 3.7's palm up: "
+                       "the spin's onset against the analysis run every 10 ms",
+                       controlled_pinch.add_wrist_turn_arguments, controlled_pinch.cli_wrist_turn)
 TASKS["controlled-pivot"] = (controlled_pivot.__doc__.split("\n\n")[0],
                              controlled_pivot.add_arguments, controlled_pivot.cli_run)
 
