@@ -10,7 +10,9 @@ can (SLIDE_DRIFT_M), [2, 2] when the can turned about the pinch line faster on a
 ONSET_RATE_RAD_S (0.1 rad/s: above Bullet's twisting creep; past the onset the spin only
 speeds up), else [1, 1]. Prints the table and the agreement (all runs, and outside +-BAND
 of a predicted boundary), and writes the PNG (default docs/controlled_pinch_map.png) and a
-JSON of the runs beside it.
+JSON of the runs beside it. Every grip runs at each of CAN_SEEDS (one row per seed): the
+predicted intervals come from each run's grasp at the hold, which the seed moves, and the
+simulated state near a boundary is not the same at every seed.
 
 With ``--object pen``: the map over grip and pull (seed 000 fig. 7.13's two axes: grasp
 force and external wrench), the pen between thumb and middle, pulled along its axis
@@ -23,7 +25,8 @@ and its .json, with the closed-form boundary (the grip at which half the load ac
 pinch line is mu F at the larger contact force) drawn over it.
 
 Usage: .venv/bin/python scripts/controlled_pinch_map.py [--object soda_can|pen] [--out PNG]
-  [--seed N]   (the can: 10 grips, about 2 min on one core; the pen: 45 runs, about 2 min)
+  [--seed N]   (the can: 10 grips x 4 seeds, about 4 min on one core, --seed N for one;
+               the pen: 45 runs at seed 0, about 2 min)
 """
 
 from __future__ import annotations
@@ -40,6 +43,10 @@ import dexhand
 from dexhand.tasks import controlled_pinch as cp
 
 GRIPS = (8.0, 7.0, 6.5, 6.0, 5.5, 5.0, 4.5, 4.0, 3.5, 3.0)  # N
+#: The can's map runs every grip at each of these seeds: the simulated state at a grip is not
+#: the same at every seed (4.5 N: [3, 3] at seed 0, [2, 2] at 1-3), and the predicted onset
+#: moves with the grasp measured at the hold (5.15-5.31 N at seeds 0-3).
+CAN_SEEDS = (0, 1, 2, 3)
 #: Runs this close (relative) to a predicted boundary grip count as "near the boundary".
 BAND = 0.10
 LOWER_S, KEEP_S, WINDOW_S = 0.3, 0.6, 0.5
@@ -188,47 +195,74 @@ def main(argv=None) -> int:
     p.add_argument("--out", default=None,
                    help="PNG (default docs/controlled_pinch_map.png, the pen's "
                         "docs/controlled_pinch_pull_map.png)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=int, default=None,
+                   help="one seed (default: the can at CAN_SEEDS, the pen at 0)")
     args = p.parse_args(argv)
     if args.object == "pen":
+        args.seed = 0 if args.seed is None else args.seed
         args.out = args.out or "docs/controlled_pinch_pull_map.png"
         return pull_map(args)
     args.out = args.out or "docs/controlled_pinch_map.png"
-    runs, ints = [], None
-    for g in GRIPS:
-        r = cp.run_controlled_pinch(object="soda_can", slip_grip=g, target=0.0, lower_s=LOWER_S,
-                                    duration=0.9 + LOWER_S + KEEP_S, seed=args.seed)
-        ints = ints or r.predicted_intervals
-        near = near_boundary(r.predicted_intervals, g)
-        sim = simulated_state(r)
-        runs.append(dict(grip_n=g, predicted=list(r.predicted_state), simulated=list(sim),
-                         agree=tuple(r.predicted_state) == sim, near_boundary=near,
-                         predicted_onset_n=r.predicted_onset_n))
-        print(run_line(f"grip {g:5.2f} N", r.predicted_state, sim, near), flush=True)
-    print(f"predicted intervals (seed {args.seed}, run 1): "
-          + ", ".join(f"{a:.2f}-{b:.2f} N {s}" for a, b, s in ints))
-    print(agreement_line(runs))
+    seeds = CAN_SEEDS if args.seed is None else (args.seed,)
+    runs, ints = [], {}
+    for seed in seeds:
+        for g in GRIPS:
+            r = cp.run_controlled_pinch(object="soda_can", slip_grip=g, target=0.0,
+                                        lower_s=LOWER_S, duration=0.9 + LOWER_S + KEEP_S,
+                                        seed=seed)
+            ints.setdefault(seed, r.predicted_intervals)
+            near = near_boundary(r.predicted_intervals, g)
+            sim = simulated_state(r)
+            # For the record only (the agreement counts the lost state): a lost run's state
+            # by the pen's rule, a contact slid when it drifted past SLIDE_DRIFT_M on the way
+            # to the loss.
+            before = list(simulated_pen_state(r)) if sim == (4, 4) else None
+            runs.append(dict(seed=seed, grip_n=g, predicted=list(r.predicted_state),
+                             simulated=list(sim), agree=tuple(r.predicted_state) == sim,
+                             near_boundary=near, predicted_onset_n=r.predicted_onset_n,
+                             before_lost=before))
+            print(run_line(f"seed {seed} grip {g:5.2f} N", r.predicted_state, sim, near)
+                  + (f"  (before lost: {before})" if before else ""), flush=True)
+        print(f"predicted intervals (seed {seed}, run 1): "
+              + ", ".join(f"{a:.2f}-{b:.2f} N {s}" for a, b, s in ints[seed]))
+        print(f"seed {seed} " + agreement_line([x for x in runs if x["seed"] == seed]))
+    print(f"seeds {', '.join(map(str, seeds))}: " + agreement_line(runs))
+    lost = [x for x in runs if x["before_lost"]]
+    print(f"lost: {len(lost)} runs, {sum(x['before_lost'] == [3, 3] for x in lost)} of them slid "
+          f"at both contacts first ({sum(x['before_lost'] == x['predicted'] for x in lost)} "
+          "as predicted)")
+    # The grips whose simulated state is not the same at every seed.
+    split = [g for g in GRIPS if len({tuple(x["simulated"]) for x in runs if x["grip_n"] == g}) > 1]
+    print("simulated state differs between seeds at: "
+          + (", ".join(f"{g:.1f} N" for g in split) or "none"))
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.with_suffix(".json").write_text(json.dumps(dict(intervals=ints, runs=runs), indent=2) + "\n")
+    out.with_suffix(".json").write_text(json.dumps(
+        dict(seeds=list(seeds), intervals={str(k): v for k, v in ints.items()}, runs=runs,
+             seed_dependent_grips_n=split), indent=2) + "\n")
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     colors = {33: "C1", 22: "C2", 11: "C0", 44: "C3"}
-    fig, ax = plt.subplots(figsize=(8, 2.6))
-    for a, b, s in ints:
-        ax.axvspan(a, b, color=colors.get(int(s), "0.8"), alpha=0.25)
-        ax.text(0.5 * (a + b), 0.8, f"[{str(s)[0]}, {str(s)[1]}]", ha="center")
-    for x in runs:
-        c = int("".join(map(str, x["simulated"])))
-        ax.plot(x["grip_n"], 0.4, "o" if x["agree"] else "x", color=colors.get(c, "k"), ms=9)
+    fig, ax = plt.subplots(figsize=(8, 1.4 + 0.6 * len(seeds)))
+    for row, seed in enumerate(seeds):
+        for a, b, s in ints[seed]:
+            ax.fill_between([a, b], row - 0.4, row + 0.4, color=colors.get(int(s), "0.8"),
+                            alpha=0.25, lw=0)
+            if b - a > 0.5:
+                ax.text(0.5 * (a + b), row + 0.2, f"[{str(s)[0]}, {str(s)[1]}]", ha="center",
+                        fontsize=8)
+        for x in (x for x in runs if x["seed"] == seed):
+            c = int("".join(map(str, x["simulated"])))
+            ax.plot(x["grip_n"], row - 0.1, "o" if x["agree"] else "x", color=colors.get(c, "k"),
+                    ms=8)
     ax.set_xlabel("grip (N)")
-    ax.set_yticks([])
-    ax.set_ylim(0, 1)
-    ax.set_title("soda can, thumb-index pinch: predicted constraint state (bands), "
-                 "simulated (o agrees, x differs)", fontsize=9)
+    ax.set_yticks(range(len(seeds)), [f"seed {s}" for s in seeds])
+    ax.set_ylim(-0.5, len(seeds) - 0.5)
+    ax.set_title("soda can, thumb-index pinch: predicted constraint state per seed (bands), "
+                 "simulated (o agrees, x differs; red lost)", fontsize=9)
     fig.tight_layout()
     fig.savefig(out, dpi=120)
     print(f"map: {out}")

@@ -244,10 +244,10 @@ def test_the_can_spins_about_the_pinch_line_at_the_predicted_grip(can_run):
     assert r.predicted_state == (2, 2) and r.simulated_state == (2, 2) and not r.unwanted_slip
     # Simulated onset: the grip at which the rate passes 0.1 rad/s for good lags the onset
     # by onset_lag (closed form, 0.92 N here), within ONSET_TOL_REL either side (seeds 0-3:
-    # 5.58/5.14, 5.88/6.02, 5.76/5.29, 5.76/5.17 N predicted/simulated, measured).
+    # 5.20/4.81, 5.31/4.60, 5.30/4.79, 5.14/4.82 N predicted/simulated, measured).
     tol = cp.ONSET_TOL_REL * r.predicted_onset_n
     assert r.predicted_onset_n - r.onset_lag_n - tol <= r.onset_n <= r.predicted_onset_n + tol
-    # The spin is about the pinch line (palm x as placed): 1.4 deg at seed 0.
+    # The spin is about the pinch line (palm x as placed): 2.1 deg at seed 0 (1.2-4.3 at 0-3).
     assert r.twist_axis_error_deg < 5.0
     assert abs(r.final - r.target) <= 5.0 and r.held and r.ok, r.missed
 
