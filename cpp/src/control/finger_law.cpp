@@ -1,6 +1,6 @@
 #include "dexhand/control/finger_law.hpp"
 
-#include <Eigen/Cholesky>
+#include "dexhand/control/spd_inverse.hpp"
 
 namespace dexhand {
 
@@ -9,16 +9,21 @@ using Mat43 = Eigen::Matrix<double, kJointsPerFinger, 3>;
 }  // namespace
 
 Mat43 consistent_pinv(const ContactJacobian& J, const FingerMatrix& M, double lambda) noexcept {
-  const FingerMatrix Minv = M.ldlt().solve(FingerMatrix::Identity());
+  return consistent_pinv_from_inverse(J, spd_inverse(M), lambda);
+}
+
+Mat43 consistent_pinv_from_inverse(const ContactJacobian& J, const FingerMatrix& Minv,
+                                   double lambda) noexcept {
   const double scale = Minv.trace() / kJointsPerFinger;
-  const Eigen::Matrix3d A =
-      J * Minv * J.transpose() + lambda * lambda * scale * Eigen::Matrix3d::Identity();
-  return Minv * J.transpose() * A.ldlt().solve(Eigen::Matrix3d::Identity());
+  const Mat43 MinvJt = Minv * J.transpose();
+  Eigen::Matrix3d A = J * MinvJt;
+  A.diagonal().array() += lambda * lambda * scale;
+  return MinvJt * spd_inverse(A);
 }
 
 Mat43 finger_pinv(const TickContext& ctx, const ControllerConfig& config, int f) noexcept {
   const double lambda = ctx.near_singular[f] ? config.damping_lambda : 0.0;
-  return consistent_pinv(ctx.Jc[f], ctx.finger_mass(f), lambda);
+  return consistent_pinv_from_inverse(ctx.Jc[f], ctx.finger_mass_inverse[f], lambda);
 }
 
 FingerVector null_space_posture(const TickContext& ctx, const ControllerConfig& config, int f,

@@ -202,6 +202,7 @@ void GraspController::measure(const HandState& s, const ObjectState& o, double t
   ctx.q = s.q;
   ctx.qd = s.qd;
   compute_all_terms(hand_, data_.model, ctx.q, ctx.qd);
+  ctx.update_finger_mass_inverses();
   const HandData& d = data_.model;
   if (o.valid && o.quaternion.allFinite() && o.position.allFinite()) {
     const Eigen::Quaterniond quat(o.quaternion[0], o.quaternion[1], o.quaternion[2], o.quaternion[3]);
@@ -223,7 +224,8 @@ void GraspController::measure(const HandState& s, const ObjectState& o, double t
   // Seed 004 sec. 6: fingertip force from the tendon tensions, less the torques of the
   // fingers' own dynamics that the last command asked for (gravity alone after a gap).
   if (!ctx.have_prev_jacobian) data_.law.tau_model = d.gravity + d.coriolis;
-  estimator_.update(hand_.tendon_matrix(), s.tension, data_.law.tau_model, J, d.mass);
+  estimator_.update_from_inverse(hand_.tendon_matrix(), s.tension, data_.law.tau_model, J,
+                                 ctx.finger_mass_inverse);
   for (int f = 0; f < kNumFingers; ++f) {
     ctx.force[f] = estimator_.force(f);
     ctx.near_singular[f] = estimator_.near_singular(f);

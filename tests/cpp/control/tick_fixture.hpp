@@ -34,6 +34,7 @@ struct TickFixture {
     ctx.q = q0;
     ctx.qd = qd;
     compute_all_terms(utah_hand(), data, ctx.q, ctx.qd);
+    ctx.update_finger_mass_inverses();
     ctx.object_pose = pose0;
     for (int f = 0; f < kNumFingers; ++f) {
       const double radius = utah_hand().fingertip_radius(f);

@@ -25,8 +25,15 @@ Eigen::Matrix<double, kJointsPerFinger, 3> consistent_pinv(const ContactJacobian
                                                            const FingerMatrix& M,
                                                            double lambda) noexcept;
 
+/// consistent_pinv() from M^-1 (\p Minv, 4 x 4) instead of M: the same J^+ (to rounding)
+/// without factorising M again where M^-1 is known (TickContext::finger_mass_inverse).
+/// @note Real-time safe: no allocation, no locks, no I/O.
+Eigen::Matrix<double, kJointsPerFinger, 3> consistent_pinv_from_inverse(const ContactJacobian& J,
+                                                                        const FingerMatrix& Minv,
+                                                                        double lambda) noexcept;
+
 /// consistent_pinv() of finger \p f's contact Jacobian, damped by damping_lambda only
-/// where the estimator flags the finger near-singular.
+/// where the estimator flags the finger near-singular; M^-1 from ctx.finger_mass_inverse.
 /// @note Real-time safe: no allocation, no locks, no I/O.
 Eigen::Matrix<double, kJointsPerFinger, 3> finger_pinv(const TickContext& ctx,
                                                        const ControllerConfig& config,

@@ -45,13 +45,24 @@ class TendonForceEstimator {
               const std::array<FingerJacobian, kNumFingers>& jacobians,
               const Eigen::Matrix<double, kNumJoints, kNumJoints>& mass) noexcept;
 
+  /// update() with the fingers' M^-1 blocks given (\p mass_inverse, 4 x 4 each: the
+  /// inverses of \p mass's diagonal blocks, e.g. TickContext::finger_mass_inverse), where
+  /// the tick already has them; update() computes them with spd_inverse().
+  /// @note Real-time safe: no allocation, no locks, no I/O.
+  void update_from_inverse(const TendonMatrix& R, const TendonVector& tension,
+                           const JointVector& tau_model,
+                           const std::array<FingerJacobian, kNumFingers>& jacobians,
+                           const std::array<Eigen::Matrix4d, kNumFingers>& mass_inverse) noexcept;
+
   /// Clear the filter (after a fault or mode change).
   void reset() noexcept;
 
   const Eigen::Vector3d& force(int finger) const { return filtered_[finger]; }
   const Eigen::Vector3d& raw_force(int finger) const { return raw_[finger]; }
   bool near_singular(int finger) const { return near_singular_[finger]; }
-  double sigma_min(int finger) const { return sigma_min_[finger]; }
+  /// Smallest singular value of the finger's linear Jacobian at the last update (m/rad;
+  /// 0 after reset), from the eigenvalues of Jv Jv^T (computed when asked).
+  double sigma_min(int finger) const;
 
  private:
   TendonForceEstimatorConfig config_;
@@ -59,7 +70,8 @@ class TendonForceEstimator {
   bool primed_ = false;
   std::array<Eigen::Vector3d, kNumFingers> raw_, filtered_;
   std::array<bool, kNumFingers> near_singular_{};
-  std::array<double, kNumFingers> sigma_min_{};
+  std::array<Eigen::Matrix3d, kNumFingers> JJt_;  // Jv Jv^T (m^2/rad^2), zero after reset()
+  static double smallest_singular_value(const Eigen::Matrix3d& JJt) noexcept;
 };
 
 }  // namespace dexhand

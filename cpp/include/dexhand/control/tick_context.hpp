@@ -54,11 +54,20 @@ struct TickContext {
   std::array<bool, kNumFingers> near_singular{};  ///< the estimator's flags
   double grip = 0.0;  ///< N: the commanded grip after the slip reflex
 
+  /// Inverses of the fingers' diagonal blocks of M (4 x 4 each, 1/(kg m^2)), of this
+  /// tick's model: update_finger_mass_inverses() fills them after compute_all_terms(), once
+  /// a tick, for the tendon force estimator and every finger_pinv() of the tick.
+  std::array<FingerMatrix, kNumFingers> finger_mass_inverse = zero_per_finger<FingerMatrix>();
+
   /// Finger f's diagonal block of M (4 x 4).
   FingerMatrix finger_mass(int f) const noexcept {
     return model.mass.block<kJointsPerFinger, kJointsPerFinger>(f * kJointsPerFinger,
                                                                  f * kJointsPerFinger);
   }
+
+  /// finger_mass_inverse from model.mass (spd_inverse() of each block).
+  /// @note Real-time safe: no allocation, no locks, no I/O.
+  void update_finger_mass_inverses() noexcept;
 };
 
 /// What the laws write: joint torques, the part of them that is the fingers' own
