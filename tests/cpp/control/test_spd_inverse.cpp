@@ -106,23 +106,27 @@ TEST(SpdInverse, AMatrixThatIsNotPositiveDefiniteGoesToLdltBitForBit) {
 TEST(SpdInverse, ConsistentPinvFromTheTicksInverseEqualsTheOldComputation) {
   HandData d(hand());
   std::mt19937 rng(16);
-  double worst = 0.0;
+  double worst = 0.0, worst_stretched = 0.0;
   for (int trial = 0; trial < 200; ++trial) {
-    compute_all_terms(hand(), d, random_q(rng, trial % 4 == 0), JointVector::Zero());
+    const bool stretched = trial % 4 == 0;
+    compute_all_terms(hand(), d, random_q(rng, stretched), JointVector::Zero());
     for (int f = 0; f < kNumFingers; ++f) {
       const FingerMatrix M = d.mass.block<4, 4>(4 * f, 4 * f);
       const ContactJacobian J = d.tip_jacobian[f].topRows<3>();
       for (double lambda : {0.0, 0.01}) {
         const auto ref = old_consistent_pinv(J, M, lambda);
-        worst = std::max(worst, rel_diff(consistent_pinv(J, M, lambda), ref));
-        worst = std::max(worst, rel_diff(consistent_pinv_from_inverse(J, spd_inverse(M), lambda), ref));
+        double& w = stretched ? worst_stretched : worst;
+        w = std::max(w, rel_diff(consistent_pinv(J, M, lambda), ref));
+        w = std::max(w, rel_diff(consistent_pinv_from_inverse(J, spd_inverse(M), lambda), ref));
       }
     }
   }
-  std::printf("consistent_pinv vs the old computation: %.3g\n", worst);
-  // A stretched finger's undamped inverse is ill-conditioned (sigma_min ~ 1e-3 m/rad): the
-  // bound is the one the old computation itself carries there (cond(A) eps).
-  EXPECT_LT(worst, 1e-9);
+  std::printf("consistent_pinv vs the old computation: %.3g (postures inside the limits), %.3g (a finger "
+              "stretched)\n", worst, worst_stretched);
+  EXPECT_LT(worst, 1e-12);
+  // A stretched finger's undamped inverse is ill-conditioned (sigma_min ~ 1e-3 m/rad,
+  // cond(J M^-1 J^T) up to ~1e7): both computations carry cond eps there.
+  EXPECT_LT(worst_stretched, 1e-8);
 }
 
 // The estimator as it was before issue 15's cut: its eigensolver on every finger, its own
