@@ -304,38 +304,6 @@ class _PivotDriver(_PinchDriver):
         self.band: list = []
         self.prediction: PivotPrediction | None = None
         self.chosen = slip_grip is None
-        self.raise_s = 0.0
-        self.grip_at_raise = hold_grip
-
-    def step(self, hs, ob, t):
-        """controlled_pinch's step (release at PIN_S, lower, raise at the target less the
-        lead), the raise a ramp over ``self.raise_s`` from the grip at the raise."""
-        role = dexhand.FingerRole
-        sim = self.sim
-        if not self.released and t >= PIN_S:
-            sim.release_object(preload=False)
-            self.released = True
-        if t >= self.lower_start:
-            tr = sim.truth()
-            if self.measured is None:
-                self._measure(tr)
-            s = min(1.0, (t - self.lower_start) / self.lower_s)
-            if self.t_raise is None and self.target:
-                done, rate = self.progress(tr)
-                if done + self.obj.raise_lead_s * rate >= self.target:
-                    self.t_raise, self.grip_at_raise = t, self.grip
-            if self.t_raise is not None:
-                k = 1.0 if self.raise_s <= 0 else min(1.0, (t - self.t_raise) / self.raise_s)
-                self.grip = self.grip_at_raise + k * (self.hold - self.grip_at_raise)
-            elif self.slip is not None:
-                self.grip = self.hold + s * (self.slip - self.hold)
-        self.grips.append(self.grip)
-        fa, fb = self.posture.fingers
-        press = self.grip / self.controller.config.hybrid_stiffness
-        self.controller.set_finger_task(fa, role.FULCRUM, position=self.tips[fa] + press * self.line)
-        self.controller.set_finger_task(fb, role.MOVER, position=self.tips[fb],
-                                        force=(self.grip, 0.0, 0.0))
-        return self.controller.step(hs, ob, t)
 
     def _measure(self, tr):
         self.p0 = np.asarray(tr["object_position"]).copy()
