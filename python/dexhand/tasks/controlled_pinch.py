@@ -1308,14 +1308,13 @@ def add_wrist_turn_arguments(p) -> None:
 
 def cli_wrist_turn(args) -> int:
     """``dexhand run wrist-turn ...``: 0 when the onset agrees with the prediction, 1 when not."""
-    from .task_cli import _finish, number, output_path
+    from .task_cli import _finish, check_seed, number, task_outputs
 
-    if args.seed < 0:
-        raise ValueError(f"--seed must be >= 0, got {args.seed}")
+    check_seed(args)
     for name in ("--grip", "--start-deg", "--turn-s"):
         number(args, name, positive=True)
     number(args, "--ramp-s")
-    outputs = {"plot": None, "json": output_path(args, "--json"), "save": None}
+    outputs = task_outputs(args)
     try:
         r = run_wrist_turn(grip=args.grip, start_deg=args.start_deg, turn_s=args.turn_s,
                            seed=args.seed, how=args.how, ramp_s=args.ramp_s)
@@ -1436,14 +1435,12 @@ def add_arguments(p) -> None:
 def cli_run(args) -> int:
     """``dexhand run controlled-pinch ...`` (tasks/task_cli.py parses and reports errors):
     0 when every target is met, 1 (MISSED lines) when not; a bad option raises."""
-    from .task_cli import _finish, number, output_path
+    from .task_cli import _finish, check_seed, number, task_outputs
 
-    if args.seed < 0:
-        raise ValueError(f"--seed must be >= 0, got {args.seed}")
+    check_seed(args)
     for name in ("--lower-s", "--duration"):
         number(args, name, positive=True)
-    outputs = {"plot": output_path(args, "--plot"), "json": output_path(args, "--json"),
-               "save": None}
+    outputs = task_outputs(args)
     try:
         r = run_controlled_pinch(object=args.object, desired=args.desired, pull=args.pull,
                                  hold_grip=args.hold_grip, slip_grip=args.slip_grip,

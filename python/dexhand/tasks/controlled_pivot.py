@@ -785,15 +785,13 @@ def add_arguments(p) -> None:
 def cli_run(args) -> int:
     """``dexhand run controlled-pivot ...`` (tasks/task_cli.py parses and reports errors):
     0 when every target is met, 1 (MISSED lines) when not; a bad option raises."""
-    from .task_cli import _finish, number, output_path
+    from .task_cli import _finish, check_seed, number, task_outputs
 
-    if args.seed < 0:
-        raise ValueError(f"--seed must be >= 0, got {args.seed}")
+    check_seed(args)
     for name in ("--tilt", "--hold-grip", "--duration"):
         number(args, name, positive=True)
     number(args, "--target")
-    outputs = {"plot": output_path(args, "--plot"), "json": output_path(args, "--json"),
-               "save": None}
+    outputs = task_outputs(args)
     r = run_controlled_pivot(pivot=args.pivot, tilt_deg=args.tilt, hold_grip=args.hold_grip,
                              slip_grip=args.slip_grip, target_deg=args.target,
                              duration=args.duration, seed=args.seed, plot=outputs["plot"])

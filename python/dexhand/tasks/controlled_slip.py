@@ -870,12 +870,10 @@ def add_arguments(p) -> None:
 def cli_run(args) -> int:
     """``dexhand run controlled-slip ...`` (tasks/task_cli.py parses and reports errors):
     0 when every target is met, 1 (MISSED lines) when not; a bad option raises."""
-    from .task_cli import _finish, output_path
+    from .task_cli import _finish, check_seed, task_outputs
 
-    if args.seed < 0:
-        raise ValueError(f"--seed must be >= 0, got {args.seed}")
-    outputs = {"plot": output_path(args, "--plot"), "json": output_path(args, "--json"),
-               "save": None}
+    check_seed(args)
+    outputs = task_outputs(args)
     r = run_controlled_slip(object=args.object, desired=args.desired, pull=args.pull,
                             hold_grip=args.hold_grip, slip_grip=args.slip_grip,
                             target_distance=args.target_distance,

@@ -49,6 +49,18 @@ def output_path(args: argparse.Namespace, name: str) -> Path | None:
     return p
 
 
+def check_seed(args: argparse.Namespace) -> None:
+    if args.seed < 0:
+        raise ArgumentError(f"--seed must be a non-negative integer, got {args.seed}")
+
+
+def task_outputs(args: argparse.Namespace) -> dict:
+    """The files a task writes (--plot, --json, --save), each checked by output_path; None for
+    an option the task does not have."""
+    return {k: output_path(args, f"--{k}") if hasattr(args, k) else None
+            for k in ("plot", "json", "save")}
+
+
 def _common(p: argparse.ArgumentParser, task: str) -> None:
     p.add_argument("--object", default="block",
                    help="bundled object (block, cassette, card, sphere, pen) or URDF path")
@@ -73,8 +85,7 @@ def _common(p: argparse.ArgumentParser, task: str) -> None:
 
 
 def _check_common(args: argparse.Namespace) -> dict:
-    if args.seed < 0:
-        raise ArgumentError(f"--seed must be a non-negative integer, got {args.seed}")
+    check_seed(args)
     if getattr(args, "mass", None) is not None:
         number(args, "--mass", positive=True)
     if getattr(args, "tension_noise", None) is not None:
@@ -88,8 +99,7 @@ def _check_common(args: argparse.Namespace) -> dict:
             check_url(args.lcm)
         except ValueError as e:
             raise ArgumentError(f"--lcm {args.lcm!r}: {e}") from None
-    return {"plot": output_path(args, "--plot"), "json": output_path(args, "--json"),
-            "save": output_path(args, "--save")}
+    return task_outputs(args)
 
 
 def _finish(result, outputs: dict, summary: dict, ok: bool | None = None) -> int:
