@@ -58,6 +58,15 @@ def test_an_output_path_that_is_a_directory_is_refused(capsys, tmp_path):
     assert "--json" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize("where", ["/proc/dexhand-never.png", "/proc/version"])
+def test_an_output_path_that_cannot_be_written_is_refused_before_the_run(where, capsys):
+    # /proc passes os.access(W_OK) for root, so only a trial write finds it (review of
+    # session 9: the run used to fail at its end, after the work, with the OS error).
+    assert main(["run", "twiddle", "--plot", where]) == 2
+    err = capsys.readouterr().err
+    assert "--plot" in err and "not writable" in err
+
+
 def test_a_met_target_exits_0_and_writes_the_summary(capsys, tmp_path):
     out = tmp_path / "hold.json"
     assert main(["run", "hold", "--duration", "1.5", "--pull", "1", "--pull-start", "0.8",

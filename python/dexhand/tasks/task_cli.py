@@ -42,10 +42,20 @@ def output_path(args: argparse.Namespace, name: str) -> Path | None:
         parent = parent.parent
     if not parent.is_dir():
         raise ArgumentError(f"{name} {v!r}: {parent} is not a directory")
-    import os
+    # A trial write, not os.access: root passes os.access on /proc and read-only mounts,
+    # and the run would then fail at its end, after the work was done.
+    import tempfile
 
-    if not os.access(parent, os.W_OK):
-        raise ArgumentError(f"{name} {v!r}: {parent} is not writable")
+    try:
+        if p.exists():
+            with open(p, "ab"):
+                pass
+        else:
+            with tempfile.NamedTemporaryFile(dir=parent, prefix=".dexhand-write-check-"):
+                pass
+    except OSError as e:
+        raise ArgumentError(f"{name} {v!r}: {parent if not p.exists() else p} is not "
+                            f"writable ({e.strerror})") from None
     return p
 
 
