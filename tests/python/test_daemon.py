@@ -567,6 +567,8 @@ def test_demo_runs_its_tasks_on_the_daemon_and_writes_their_plots(tmp_path):
     text = io.StringIO()
     out = run_demo(url=new_url(), out_dir=tmp_path, only=["slip"], out=text)
     assert out["slip"].held, text.getvalue()
+    # the verdict is the task summary's (slip_summary: completed and held), as `dexhand run`'s
+    assert out["slip"].completed and "MISSED" not in text.getvalue(), text.getvalue()
     assert "slip block: HELD" in text.getvalue() and "acknowledged: CLOSE in" in text.getvalue()
     assert (tmp_path / "slip.png").stat().st_size > 10_000
 

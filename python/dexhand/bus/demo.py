@@ -8,10 +8,14 @@ as separate processes on loopback (ttl=0), in real time. In order:
    simulator's placer holding it (dexhand/sim/placer.py), the thumb closing until its
    normal force passes the threshold; the daemon goes to HOLD and the placer lets go;
 1. the stepped pinch (seed 004 sec. 4 and 6.1: "down approximately 1 cm at a time, and
-   return"): levels 10, 20, 10, 0 mm toward the palm;
+   return"): levels 10, 20, 30, 20, 10, 0 mm toward the palm;
 2. the slip reflex with a pull (fig. 5): a 3 N tangential ramp; the reflex raises the grip
    when |f_t|/f_n passes 0.35;
-3. the twiddle (sec. 5): the block turned back and forth about the thumb's contact normal.
+3. the 60 deg twiddle (sec. 5): the block turned +-30 deg about the thumb's contact normal
+   with explicit roles (thumb fulcrum, index mover, middle follower; tasks/twiddle_roles.py).
+
+A task that misses one of its targets prints `MISSED:` lines, as `dexhand run` does, and
+the demo exits 1.
 
 Each prints its summary (the same lines as `dexhand run <task>`), where the wall time went
 (the daemon's and the simulator's start, the run's real-time factor) and writes its plot
@@ -26,43 +30,56 @@ into --out. A task added to DEMO_TASKS with an LCM plan runs here too.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 import time
 from pathlib import Path
 
 
-# Each returns (result, plot): the task run without its plot, and the call that writes the
-# plot, which run_demo makes in a worker thread while the next task runs (the plots cost
-# 2-6 s of wall each, matplotlib's import included, against 4-12 s for a run; measured).
+# Each returns (result, plot, summary): the task run without its plot, the call that
+# writes the plot, which run_demo makes in a worker thread while the next task runs (the
+# plots cost 2-6 s of wall each, matplotlib's import included, against 4-12 s for a run;
+# measured), and the task's summary dict (what `dexhand run <task> --json` writes): its
+# "completed" and "missed" are the verdict, the same one `dexhand run` gives.
 def _pinch(out_dir: Path, seed: int, twiddle_angle: float):
-    from dexhand.tasks.pinch import PINCH_DIRECTION, plot_pinch, run_pinch
+    from dexhand.tasks.pinch import PINCH_DIRECTION, pinch_summary, plot_pinch, run_pinch
 
-    r = run_pinch(steps=(0.01, 0.02, 0.01, 0.0), step_time=1.0, step_dwell=0.5, seed=seed)
-    return r, lambda: plot_pinch(r, out_dir / "pinch.png", PINCH_DIRECTION)
+    r = run_pinch(steps=PINCH_STEPS, step_time=1.0, step_dwell=0.5, seed=seed)
+    return (r, lambda: plot_pinch(r, out_dir / "pinch.png", PINCH_DIRECTION),
+            pinch_summary(r, seed))
 
 
 def _slip(out_dir: Path, seed: int, twiddle_angle: float):
-    from dexhand.tasks.slip import plot_slip, run_slip
+    from dexhand.tasks.slip import plot_slip, run_slip, slip_summary
 
     r = run_slip(force=3.0, seed=seed)
-    return r, lambda: plot_slip(r, out_dir / "slip.png")
+    return r, lambda: plot_slip(r, out_dir / "slip.png"), slip_summary(r)
 
 
 def _grasp(out_dir: Path, seed: int, twiddle_angle: float):
     import dexhand
-    from dexhand.tasks.grasp_reflex import plot_grasp, run_grasp
+    from dexhand.tasks.grasp_reflex import grasp_summary, plot_grasp, run_grasp
 
     r = run_grasp(seed=seed)
     cfg = dexhand.ControllerConfig()
     cfg.close_threshold = r.threshold_n  # what the plot reads of the run's config
-    return r, lambda: plot_grasp(r, out_dir / "grasp.png", cfg)
+    return r, lambda: plot_grasp(r, out_dir / "grasp.png", cfg), grasp_summary(r, seed)
 
 
 def _twiddle(out_dir: Path, seed: int, twiddle_angle: float):
-    from dexhand.tasks.twiddle import plot_twiddle, run_twiddle
+    from dexhand.tasks.twiddle import plot_twiddle, run_twiddle, twiddle_summary
 
-    r = run_twiddle(angle=twiddle_angle, seed=seed)
-    return r, lambda: plot_twiddle(r, out_dir / "twiddle.png")
+    # The explicit roles (seed 004 sec. 5) at the goal's period: at 4 s a cycle the +-30 deg
+    # swing misses the 1 deg RMS (1.34 deg in-process, seed 0) and the 2 deg estimate
+    # (2.90 deg); at 8 s it meets both (0.71 / 0.40 deg; tests/python/test_tasks_twiddle_roles.py)
+    r = run_twiddle(angle=twiddle_angle, period=TWIDDLE_PERIOD_S, seed=seed, roles=True)
+    return r, lambda: plot_twiddle(r, out_dir / "twiddle.png"), twiddle_summary(r, seed)
+
+
+#: seed 004 sec. 4 and 6.1: "down approximately 1 cm at a time, and return" (m, palm -z)
+PINCH_STEPS = (0.01, 0.02, 0.03, 0.02, 0.01, 0.0)
+#: one +-twiddle_angle cycle of the roles twiddle (s); the goal tests' period
+TWIDDLE_PERIOD_S = 8.0
 
 
 #: (name, what it shows, run(out_dir, seed, twiddle_angle) -> (a task result with lines()
@@ -70,15 +87,29 @@ def _twiddle(out_dir: Path, seed: int, twiddle_angle: float):
 #: plan goes through tasks/host.py runs here by adding it.
 DEMO_TASKS = [
     ("grasp", "grasp reflex from an open hand: the placer lets go at HOLD", _grasp),
-    ("pinch", "stepped pinch 10-20-10-0 mm toward the palm", _pinch),
+    ("pinch", "stepped pinch 10-20-30-20-10-0 mm toward the palm", _pinch),
     ("slip", "slip reflex under a 3 N tangential pull", _slip),
-    ("twiddle", "twiddle about the thumb's contact normal", _twiddle),
+    ("twiddle", "60 deg twiddle (+-30) with explicit roles: thumb fulcrum, index mover, "
+                "middle follower", _twiddle),
 ]
 
 
+@dataclasses.dataclass(frozen=True)
+class DemoOutcome:
+    """One demo task: its result (the task's own result type, with lines() and held) and
+    whether it met every target (its summary's completed)."""
+
+    result: object
+    completed: bool
+
+    @property
+    def held(self) -> bool:
+        return bool(self.result.held)
+
+
 def run_demo(*, url: str | None = None, out_dir: str | Path = "out/demo", seed: int = 0,
-             twiddle_angle: float = 10.0, only: list[str] | None = None, out=None) -> dict:
-    """Run DEMO_TASKS (or ``only`` those) on the LCM host; returns {name: result}."""
+             twiddle_angle: float = 30.0, only: list[str] | None = None, out=None) -> dict:
+    """Run DEMO_TASKS (or ``only`` those) on the LCM host; returns {name: DemoOutcome}."""
     out = out if out is not None else sys.stdout  # at call time: tests swap sys.stdout
     from dexhand.bus.lcm_host import LcmHost
     from dexhand.bus.udpm import check_url
@@ -91,7 +122,7 @@ def run_demo(*, url: str | None = None, out_dir: str | Path = "out/demo", seed: 
     tasks = [t for t in DEMO_TASKS if only is None or t[0] in only]
     say(f"seed 004's experiments on dexhand-daemon + `dexhand sim --lcm` over {url} (real time): "
         + ", ".join(t[0] for t in tasks))
-    results = {}
+    results, completed = {}, {}
     wall0 = time.perf_counter()
     # keep_spare: each task's simulator process has done its imports while the task before
     # it was scored (LcmHost; measured in the issue-14 note: the simulator's first state
@@ -108,17 +139,14 @@ def run_demo(*, url: str | None = None, out_dir: str | Path = "out/demo", seed: 
         for name, what, fn in tasks:
             say(f"--- {name}: {what}")
             wall = time.perf_counter()
-            r, plot = fn(out_dir, seed, twiddle_angle)
+            r, plot, summary = fn(out_dir, seed, twiddle_angle)
             written.append((name, plots.submit(plot)))
             results[name] = r
+            completed[name] = bool(summary["completed"])
             for line in r.lines():
                 print(line, file=out)
-            missed = getattr(r, "missed", None)
-            if callable(missed):  # the grasp: its missed targets
-                for m in missed():
-                    print(f"  MISSED: {m}", file=out)
-            elif missed is None and hasattr(r, "steps_ok") and r.levels_m and not r.steps_ok():
-                print("  MISSED: a level or the tilt target (see the steps line)", file=out)
+            for m in filter(None, summary["missed"].split("; ")):
+                print(f"  MISSED: {m}", file=out)
             print(f"  plot: {out_dir / (name + '.png')} (written in the background)  "
                   f"({time.perf_counter() - wall:.0f} s wall)", file=out, flush=True)
             run = host.last_run
@@ -135,10 +163,14 @@ def run_demo(*, url: str | None = None, out_dir: str | Path = "out/demo", seed: 
         f.result()  # a plot that failed raises here, naming its error
     say(f"plots written ({time.perf_counter() - wait:.1f} s waited for the last): "
         + ", ".join(str(out_dir / (n + ".png")) for n, _ in written))
-    held = {n: bool(r.held) for n, r in results.items()}
-    say(f"done in {time.perf_counter() - wall0:.0f} s: "
-        + ", ".join(f"{n} {'held' if h else 'NOT held'}" for n, h in held.items()))
-    return results
+    def verdict(n: str) -> str:
+        if not results[n].held:
+            return "NOT held"
+        return "held, targets met" if completed[n] else "held, a target MISSED"
+
+    say(f"done in {time.perf_counter() - wall0:.0f} s: " + ", ".join(f"{n} {verdict(n)}"
+                                                                     for n in results))
+    return {n: DemoOutcome(r, completed[n]) for n, r in results.items()}
 
 
 def _import_pyplot() -> None:
@@ -152,14 +184,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--url", default=None, help="LCM URL with ttl=0 (default port 7671)")
     p.add_argument("--out", default="out/demo", help="folder for the plots (default out/demo)")
     p.add_argument("--seed", type=int, default=0, help="simulator seed (default 0)")
-    p.add_argument("--twiddle-angle", type=float, default=10.0,
-                   help="twiddle amplitude, deg (default 10)")
+    p.add_argument("--twiddle-angle", type=float, default=30.0,
+                   help="twiddle amplitude, deg (default 30: seed 004's 60 deg swing)")
     p.add_argument("--only", default="", help="comma-separated subset of: "
                    + ", ".join(t[0] for t in DEMO_TASKS))
 
 
 def cli_main(args: argparse.Namespace) -> int:
-    """`dexhand demo`: the seed 004 set over LCM; 0 when every object was held."""
+    """`dexhand demo`: the seed 004 set over LCM; 0 when every task met its targets (held
+    and the task's own tolerances, as `dexhand run` judges them), else 1."""
     import math
 
     names = [t[0] for t in DEMO_TASKS]
@@ -173,7 +206,7 @@ def cli_main(args: argparse.Namespace) -> int:
         raise ValueError(f"--seed must be >= 0, got {args.seed}")
     results = run_demo(url=args.url, out_dir=args.out, seed=args.seed,
                        twiddle_angle=args.twiddle_angle, only=only)
-    return 0 if all(r.held for r in results.values()) else 1
+    return 0 if all(o.held and o.completed for o in results.values()) else 1
 
 
 if __name__ == "__main__":
