@@ -8,11 +8,24 @@ Each run: thumb-index pinch, held at 8.3 N, the grip ramped to G over 0.3 s and 
 0.6 s. Simulated state over the last 0.5 s: [3, 3] when a contact drifted over 2 mm on the
 can (SLIDE_DRIFT_M), [2, 2] when the can turned about the pinch line faster on average than
 ONSET_RATE_RAD_S (0.1 rad/s: above Bullet's twisting creep; past the onset the spin only
-speeds up), else [1, 1]. Prints the table and the agreement (all runs, and outside +-BAND
-of a predicted boundary), and writes the PNG (default docs/controlled_pinch_map.png) and a
-JSON of the runs beside it. Every grip runs at each of CAN_SEEDS (one row per seed): the
-predicted intervals come from each run's grasp at the hold, which the seed moves, and the
-simulated state near a boundary is not the same at every seed.
+speeds up), else [1, 1]; a run that lost the can by the end is judged by the pen's rule
+(what slid on the way to the loss; [4, 4] only if a finger let go without sliding). Prints
+the table and the agreement (all runs, and outside +-BAND of a predicted boundary), and
+writes the PNG (default docs/controlled_pinch_map.png) and a JSON of the runs beside it.
+Every grip runs at each of CAN_SEEDS (one row per seed): the predicted intervals come from
+each run's grasp at the hold, which the seed moves, and the simulated state near a boundary
+is not the same at every seed.
+
+``--sensors ideal`` runs the same map with noise-free sensors (SensorParams.ideal(),
+docs/controlled_pinch_map_ideal.png): the check of the static analysis itself. Bullet's
+friction is the analysis's model (btMultiBodyConstraintSolver: the two lateral rows clamped
+together to the cone mu N, the spinning row separately to c N, no coupling), and with ideal
+sensors every run outside +-BAND agrees (20 of 20; the misses sit 0.4 % under the spin's
+onset, where the spin is too slow for the 0.1 rad/s test). With the default sensors the
+joint-angle noise (0.5 mrad and its quantum) shakes the fingers: at the hold the thumb's
+contact force (pybullet's) varies by 13 % tangentially and 5 % along the normal, tick to
+tick, and the can slides at grips 5-18 % above the static slide boundary (4.0 N at every
+seed, 4.5 N at seed 0).
 
 With ``--object pen``: the map over grip and pull (seed 000 fig. 7.13's two axes: grasp
 force and external wrench), the pen between thumb and middle, pulled along its axis
@@ -25,8 +38,9 @@ and its .json, with the closed-form boundary (the grip at which half the load ac
 pinch line is mu F at the larger contact force) drawn over it.
 
 Usage: .venv/bin/python scripts/controlled_pinch_map.py [--object soda_can|pen] [--out PNG]
-  [--seed N]   (the can: 10 grips x 4 seeds, about 4 min on one core, --seed N for one;
-               the pen: 45 runs at seed 0, about 2 min)
+  [--seed N] [--sensors default|ideal] [--jobs N]
+  (the can: 10 grips x 4 seeds, about 4 min on one core, 1.6 min with --jobs 2, --seed N
+  for one; the pen: 45 runs at seed 0, about 2 min)
 """
 
 from __future__ import annotations
@@ -53,6 +67,11 @@ LOWER_S, KEEP_S, WINDOW_S = 0.3, 0.6, 0.5
 
 
 def simulated_state(r) -> tuple:
+    """The can's state over the last WINDOW_S; a run that lost the can by the end is judged
+    by the pen's rule (simulated_pen_state): what slid on the way to the loss, [3, 3] when
+    both contacts drifted past SLIDE_DRIFT_M first, [4, 4] only when a finger let go without
+    that. Both contacts sliding under gravity is how a pinch loses the can: the loss is the
+    predicted [3, 3]'s end, not another state."""
     a = r.recording.arrays
     t = a["t"]
     i0 = int(np.searchsorted(t, t[-1] - WINDOW_S))
@@ -62,7 +81,7 @@ def simulated_state(r) -> tuple:
     idx = tuple(dexhand.utah_mit_hand().finger_index(f) for f in r.fingers)
     _, drift, _ = cp.simulated_pinch_state(a, i0, len(t) - 1, axis, idx)
     if np.any(~np.isfinite(drift)):
-        return (4, 4)
+        return simulated_pen_state(r)
     if np.any(drift > cp.SLIDE_DRIFT_M):
         return (3, 3)
     return (2, 2) if turn > cp.ONSET_RATE_RAD_S * WINDOW_S else (1, 1)
@@ -189,6 +208,25 @@ def pull_map(args) -> int:
     return 0
 
 
+def can_run(seed: int, grip: float, sensors: str = "default") -> dict:
+    """One run of the can's map: lowered to ``grip`` at ``seed``, the predicted and the
+    simulated state."""
+    from dexhand.sim import SensorParams
+
+    r = cp.run_controlled_pinch(object="soda_can", slip_grip=grip, target=0.0,
+                                lower_s=LOWER_S, duration=0.9 + LOWER_S + KEEP_S, seed=seed,
+                                sensors=SensorParams.ideal() if sensors == "ideal" else None)
+    sim = simulated_state(r)
+    a = r.recording.arrays
+    idx = [dexhand.utah_mit_hand().finger_index(f) for f in r.fingers]
+    return dict(seed=seed, grip_n=grip, predicted=list(r.predicted_state), simulated=list(sim),
+                agree=tuple(r.predicted_state) == sim,
+                near_boundary=near_boundary(r.predicted_intervals, grip),
+                predicted_onset_n=r.predicted_onset_n,
+                lost=bool(np.any(a["contact_count"][-1, idx] == 0)),
+                intervals=r.predicted_intervals)
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--object", choices=("soda_can", "pen"), default="soda_can")
@@ -197,40 +235,42 @@ def main(argv=None) -> int:
                         "docs/controlled_pinch_pull_map.png)")
     p.add_argument("--seed", type=int, default=None,
                    help="one seed (default: the can at CAN_SEEDS, the pen at 0)")
+    p.add_argument("--sensors", choices=("default", "ideal"), default="default",
+                   help="the simulator's sensors (ideal: no noise, bias or filter lag; the "
+                        "can's map, default PNG docs/controlled_pinch_map_ideal.png)")
+    p.add_argument("--jobs", type=int, default=1, help="the can's runs in this many processes")
     args = p.parse_args(argv)
     if args.object == "pen":
         args.seed = 0 if args.seed is None else args.seed
         args.out = args.out or "docs/controlled_pinch_pull_map.png"
         return pull_map(args)
-    args.out = args.out or "docs/controlled_pinch_map.png"
+    args.out = args.out or ("docs/controlled_pinch_map.png" if args.sensors == "default"
+                            else "docs/controlled_pinch_map_ideal.png")
     seeds = CAN_SEEDS if args.seed is None else (args.seed,)
-    runs, ints = [], {}
+    jobs = [(seed, g, args.sensors) for seed in seeds for g in GRIPS]
+    if args.jobs > 1:
+        import multiprocessing
+
+        with multiprocessing.get_context("spawn").Pool(args.jobs) as pool:
+            runs = pool.starmap(can_run, jobs)
+    else:
+        runs = [can_run(*j) for j in jobs]
+    ints = {}
+    for x in runs:
+        ints.setdefault(x["seed"], x.pop("intervals"))
+        x.pop("intervals", None)
     for seed in seeds:
-        for g in GRIPS:
-            r = cp.run_controlled_pinch(object="soda_can", slip_grip=g, target=0.0,
-                                        lower_s=LOWER_S, duration=0.9 + LOWER_S + KEEP_S,
-                                        seed=seed)
-            ints.setdefault(seed, r.predicted_intervals)
-            near = near_boundary(r.predicted_intervals, g)
-            sim = simulated_state(r)
-            # For the record only (the agreement counts the lost state): a lost run's state
-            # by the pen's rule, a contact slid when it drifted past SLIDE_DRIFT_M on the way
-            # to the loss.
-            before = list(simulated_pen_state(r)) if sim == (4, 4) else None
-            runs.append(dict(seed=seed, grip_n=g, predicted=list(r.predicted_state),
-                             simulated=list(sim), agree=tuple(r.predicted_state) == sim,
-                             near_boundary=near, predicted_onset_n=r.predicted_onset_n,
-                             before_lost=before))
-            print(run_line(f"seed {seed} grip {g:5.2f} N", r.predicted_state, sim, near)
-                  + (f"  (before lost: {before})" if before else ""), flush=True)
+        for x in (x for x in runs if x["seed"] == seed):
+            print(run_line(f"seed {seed} grip {x['grip_n']:5.2f} N", x["predicted"],
+                           x["simulated"], x["near_boundary"])
+                  + ("  (lost by the end)" if x["lost"] else ""))
         print(f"predicted intervals (seed {seed}, run 1): "
               + ", ".join(f"{a:.2f}-{b:.2f} N {s}" for a, b, s in ints[seed]))
         print(f"seed {seed} " + agreement_line([x for x in runs if x["seed"] == seed]))
-    print(f"seeds {', '.join(map(str, seeds))}: " + agreement_line(runs))
-    lost = [x for x in runs if x["before_lost"]]
-    print(f"lost: {len(lost)} runs, {sum(x['before_lost'] == [3, 3] for x in lost)} of them slid "
-          f"at both contacts first ({sum(x['before_lost'] == x['predicted'] for x in lost)} "
-          "as predicted)")
+    print(f"sensors {args.sensors}, seeds {', '.join(map(str, seeds))}: " + agreement_line(runs))
+    lost = [x for x in runs if x["lost"]]
+    print(f"lost by the end: {len(lost)} runs, {sum(x['simulated'] == [3, 3] for x in lost)} of "
+          f"them slid at both contacts first ({sum(x['agree'] for x in lost)} as predicted)")
     # The grips whose simulated state is not the same at every seed.
     split = [g for g in GRIPS if len({tuple(x["simulated"]) for x in runs if x["grip_n"] == g}) > 1]
     print("simulated state differs between seeds at: "
@@ -239,7 +279,7 @@ def main(argv=None) -> int:
     out.parent.mkdir(parents=True, exist_ok=True)
     out.with_suffix(".json").write_text(json.dumps(
         dict(seeds=list(seeds), intervals={str(k): v for k, v in ints.items()}, runs=runs,
-             seed_dependent_grips_n=split), indent=2) + "\n")
+             seed_dependent_grips_n=split, sensors=args.sensors), indent=2) + "\n")
     import matplotlib
 
     matplotlib.use("Agg")
@@ -261,8 +301,8 @@ def main(argv=None) -> int:
     ax.set_xlabel("grip (N)")
     ax.set_yticks(range(len(seeds)), [f"seed {s}" for s in seeds])
     ax.set_ylim(-0.5, len(seeds) - 0.5)
-    ax.set_title("soda can, thumb-index pinch: predicted constraint state per seed (bands), "
-                 "simulated (o agrees, x differs; red lost)", fontsize=9)
+    ax.set_title(f"soda can, thumb-index pinch, {args.sensors} sensors: predicted constraint "
+                 "state per seed (bands), simulated (o agrees, x differs)", fontsize=9)
     fig.tight_layout()
     fig.savefig(out, dpi=120)
     print(f"map: {out}")

@@ -311,6 +311,53 @@ def test_the_pens_state_over_pull_is_the_predicted_one_either_side_of_its_bounda
         assert mp.simulated_pen_state(r) == want, (pull, g)
 
 
+def test_the_cans_state_with_ideal_sensors_is_the_predicted_one_outside_the_band():
+    # The can's map with noise-free sensors (scripts/controlled_pinch_map.py --sensors ideal,
+    # docs/controlled_pinch_map_ideal.json: 36 of 40 agree, 20 of 20 outside +-10 %): the
+    # check of the static analysis against Bullet's own friction, which is the analysis's
+    # model (btMultiBodyConstraintSolver::solveSingleIteration clamps the two lateral rows
+    # together to the cone mu N and the spinning row on its own to c N: no coupling).
+    # Grips 10 % (the map's BAND) either side of the two predicted boundaries, the band
+    # from the spin's detection: 10 % under the onset the excess moment 2 c dF turns the can
+    # by 0.09 rad in the 0.5 s window (integrated), over ONSET_RATE_RAD_S's 0.05 rad; 5 % under it,
+    # 0.04 rad, under (the ideal map's four misses are 0.4 % under the onset). With the
+    # default sensors the slide comes 4-18 % above the [2, 2] band's bottom (the joint-angle
+    # noise shakes the thumb: test below).
+    from dexhand.sim import SensorParams
+
+    mp = _pinch_map_script()
+
+    def run(g):
+        return cp.run_controlled_pinch(object="soda_can", slip_grip=g, target=0.0, seed=0,
+                                       lower_s=mp.LOWER_S, duration=0.9 + mp.LOWER_S + mp.KEEP_S,
+                                       sensors=SensorParams.ideal())
+
+    first = run(3.0)
+    ints = first.predicted_intervals
+    assert [s for _, _, s in ints] == [33, 22, 11], ints
+    slide, onset = ints[0][1], ints[1][1]
+    assert mp.simulated_state(first) == mp.predicted_at(ints, 3.0) == (3, 3)
+    for g in (1.1 * slide, 0.9 * onset, 1.1 * onset):
+        r = run(g)
+        assert r.predicted_intervals == ints  # the same grasp at the hold, whatever the grip
+        assert mp.simulated_state(r) == mp.predicted_at(ints, g), (g, ints)
+
+
+@pytest.mark.xfail(strict=True, reason="the default sensors' joint-angle noise shakes the "
+                   "thumb: the can slides 18 % above the predicted [2, 2] band's bottom")
+def test_the_cans_state_with_default_sensors_at_4_5_n_seed_0_is_the_predicted_spin():
+    # docs/controlled_pinch_map.json: 4.5 N spins at seeds 1-3 and slides at seed 0, the one
+    # miss outside +-10 % of a boundary (22 of 23); at 4.0 N (4-6 % above the band's bottom)
+    # it slides at every seed. At the hold the thumb's contact force (pybullet's) varies by
+    # 13 % tangentially and 5 % along the normal (standard deviations, seed 0), 0.7 % and
+    # 0.5 % with ideal sensors; the joint-angle noise alone drifts the thumb 0.6 mm at 4.5 N.
+    mp = _pinch_map_script()
+    r = cp.run_controlled_pinch(object="soda_can", slip_grip=4.5, target=0.0, seed=0,
+                                lower_s=mp.LOWER_S, duration=0.9 + mp.LOWER_S + mp.KEEP_S)
+    assert mp.predicted_at(r.predicted_intervals, 4.5) == (2, 2)
+    assert mp.simulated_state(r) == (2, 2)
+
+
 def test_wrist_onset_lag_is_the_integrated_spin():
     # Past the onset the net moment is M0 (cos th - cos th_on) ~ M0 sin(th_on) w t: integrate
     # I a = M0 sin(th_on) w t to the threshold, numerically, against the closed form.

@@ -777,8 +777,9 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
                          pull_start: float = 0.4, ramp: float = 0.3, lower_start: float = 0.9,
                          lower_s: float = 1.0, duration: float = 3.0, seed: int = 0,
                          plot: str | Path | None = None, progress: bool = False,
-                         posture: str | None = None) -> PinchResult:
-    """The pinch task (module doc). ``desired``: 'spin' (the can), 'slide' (the pen) or
+                         posture: str | None = None, sensors=None) -> PinchResult:
+    """The pinch task (module doc). ``sensors``: dexhand.sim.SensorParams (None: the
+    defaults; SensorParams.ideal() for the map's check of the static analysis). ``desired``: 'spin' (the can), 'slide' (the pen) or
     'hold'; ``target``: deg (spin) or m (slide), 0: never raise; ``pull`` N along the
     desired slide (palm frame as placed). Targets (``missed``): the simulated state is the
     predicted one and the desired one; the twist axis within 20 deg; the final angle
@@ -827,7 +828,8 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
     om = dexhand.ObjectModel.bundled(object)
     q, pos, quat = pinch_placement(hand, om, po.offset_m, seed, pp)
     sim = Simulation(object=object, seed=seed, object_position=pos, object_quaternion=quat,
-                     q0=q, wrist_quaternion=tuple(wrist), table="below", hand=hand)
+                     q0=q, wrist_quaternion=tuple(wrist), table="below", hand=hand,
+                     sensors=sensors)
     try:
         mu, c, ctrl, tips = pinch_controller(sim, po, pp, q)
         pull_palm = pull * td[:3] / max(np.linalg.norm(td[:3]), 1e-12) if pull else np.zeros(3)
