@@ -301,8 +301,8 @@ def main(argv=None) -> int:
     ax.set_xlabel("grip (N)")
     ax.set_yticks(range(len(seeds)), [f"seed {s}" for s in seeds])
     ax.set_ylim(-0.5, len(seeds) - 0.5)
-    ax.set_title(f"soda can, thumb-index pinch, {args.sensors} sensors: predicted constraint "
-                 "state per seed (bands), simulated (o agrees, x differs)", fontsize=9)
+    ax.set_title(f"soda can, thumb-index pinch, {args.sensors} sensors: predicted state per "
+                 "seed (bands), simulated (o agrees, x differs)", fontsize=9)
     fig.tight_layout()
     fig.savefig(out, dpi=120)
     print(f"map: {out}")
