@@ -22,10 +22,10 @@ friction is the analysis's model (btMultiBodyConstraintSolver: the two lateral r
 together to the cone mu N, the spinning row separately to c N, no coupling), and with ideal
 sensors every run outside +-BAND agrees (20 of 20; the misses sit 0.4 % under the spin's
 onset, where the spin is too slow for the 0.1 rad/s test). With the default sensors the
-joint-angle noise (0.5 mrad and its quantum) shakes the fingers: at the hold the thumb's
+sensor noise (the joint angles' above all) shakes the fingers: at the hold the thumb's
 contact force (pybullet's) varies by 13 % tangentially and 5 % along the normal, tick to
-tick, and the can slides at grips 5-18 % above the static slide boundary (4.0 N at every
-seed, 4.5 N at seed 0).
+tick, and the can slides up to 7-20 % above the predicted [2, 2] band's bottom by seed
+(the map's misses: 4.0 N at every seed, 4.5 N at seed 0).
 
 With ``--object pen``: the map over grip and pull (seed 000 fig. 7.13's two axes: grasp
 force and external wrench), the pen between thumb and middle, pulled along its axis

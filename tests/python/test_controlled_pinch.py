@@ -321,8 +321,8 @@ def test_the_cans_state_with_ideal_sensors_is_the_predicted_one_outside_the_band
     # from the spin's detection: 10 % under the onset the excess moment 2 c dF turns the can
     # by 0.09 rad in the 0.5 s window (integrated), over ONSET_RATE_RAD_S's 0.05 rad; 5 % under it,
     # 0.04 rad, under (the ideal map's four misses are 0.4 % under the onset). With the
-    # default sensors the slide comes 4-18 % above the [2, 2] band's bottom (the joint-angle
-    # noise shakes the thumb: test below).
+    # default sensors the slide's top is 7-20 % above the [2, 2] band's bottom at seeds 0-3
+    # (a scan 4.1-4.8 N; the sensor noise shakes the thumb: test below).
     from dexhand.sim import SensorParams
 
     mp = _pinch_map_script()

@@ -27,9 +27,9 @@ Bullet's friction is this analysis's model (btMultiBodyConstraintSolver::solveSi
 clamps the two lateral rows together to the cone mu N and the spinning row separately to
 c N: separate limits, no limit-surface coupling), and with ideal sensors every run outside
 +-10 % of a boundary is in the predicted state (--sensors ideal). With the default sensors
-the joint-angle noise shakes the thumb (its contact force varies by 13 % tangentially, 5 %
-along the normal at the hold, std) and the can slides 4-18 % above the [2, 2] band's
-bottom (4.0 N at seeds 0-3, 4.5 N at seed 0): not modelled. Bullet's URDF cylinder is a
+the sensor noise shakes the thumb (its contact force varies by 13 % tangentially, 5 %
+along the normal at the hold, std) and the can slides up to 7-20 % above the [2, 2] band's
+bottom by seed (4.0 N at seeds 0-3, 4.5 N at seed 0 in the map): not modelled. Bullet's URDF cylinder is a
 32-gon hull (no URDF_USE_IMPLICIT_CYLINDER), and the tips rest on two of its edges. Its
 normals there tilt 1.4 and 3.8 deg (the tips sit below the edges), so the normals lift the can by
 about 0.09 N per newton of grip, and the thumb carries 58 % of the friction (seed 0).
