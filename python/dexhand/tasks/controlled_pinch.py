@@ -22,6 +22,18 @@ times the onset grip, at 50 or 300 solver iterations; the fingers' damping on th
 joint rates shakes the can at up to 10 mm/s about a point steady to 0.1 mm): the onset is
 where the spin rate passes ONSET_RATE_RAD_S for good, and its lag behind the predicted onset
 is in closed form (onset_lag).
+The can's map over the grip (scripts/controlled_pinch_map.py) traced against pybullet:
+Bullet's friction is this analysis's model (btMultiBodyConstraintSolver::solveSingleIteration
+clamps the two lateral rows together to the cone mu N and the spinning row separately to
+c N: separate limits, no limit-surface coupling), and with ideal sensors every run outside
++-10 % of a boundary is in the predicted state (--sensors ideal). With the default sensors
+the sensor noise shakes the thumb (its contact force varies by 13 % tangentially, 5 %
+along the normal at the hold, std) and the can slides up to 7-20 % above the [2, 2] band's
+bottom by seed (4.0 N at seeds 0-3, 4.5 N at seed 0 in the map): not modelled. Bullet's URDF cylinder is a
+32-gon hull (no URDF_USE_IMPLICIT_CYLINDER), and the tips rest on two of its edges. Its
+normals there tilt 1.4 and 3.8 deg (the tips sit below the edges), so the normals lift the can by
+about 0.09 N per newton of grip, and the thumb carries 58 % of the friction (seed 0).
+The two effects nearly cancel at the slide boundary (the ideal-sensor map agrees).
 
 The grasp (PinchPosture): two fingertips (the can: thumb and index; the pen: thumb and
 middle) press the object's side from palm -x and +x at one palm y (the pinch line, along
@@ -777,8 +789,9 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
                          pull_start: float = 0.4, ramp: float = 0.3, lower_start: float = 0.9,
                          lower_s: float = 1.0, duration: float = 3.0, seed: int = 0,
                          plot: str | Path | None = None, progress: bool = False,
-                         posture: str | None = None) -> PinchResult:
-    """The pinch task (module doc). ``desired``: 'spin' (the can), 'slide' (the pen) or
+                         posture: str | None = None, sensors=None) -> PinchResult:
+    """The pinch task (module doc). ``sensors``: dexhand.sim.SensorParams (None: the
+    defaults; SensorParams.ideal() for the map's check of the static analysis). ``desired``: 'spin' (the can), 'slide' (the pen) or
     'hold'; ``target``: deg (spin) or m (slide), 0: never raise; ``pull`` N along the
     desired slide (palm frame as placed). Targets (``missed``): the simulated state is the
     predicted one and the desired one; the twist axis within 20 deg; the final angle
@@ -827,7 +840,8 @@ def run_controlled_pinch(object: str = "soda_can", desired: str | None = None,
     om = dexhand.ObjectModel.bundled(object)
     q, pos, quat = pinch_placement(hand, om, po.offset_m, seed, pp)
     sim = Simulation(object=object, seed=seed, object_position=pos, object_quaternion=quat,
-                     q0=q, wrist_quaternion=tuple(wrist), table="below", hand=hand)
+                     q0=q, wrist_quaternion=tuple(wrist), table="below", hand=hand,
+                     sensors=sensors)
     try:
         mu, c, ctrl, tips = pinch_controller(sim, po, pp, q)
         pull_palm = pull * td[:3] / max(np.linalg.norm(td[:3]), 1e-12) if pull else np.zeros(3)
