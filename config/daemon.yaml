@@ -27,6 +27,16 @@ daemon:
     timeout: 0.02               # s without a fresh HAND_STATE -> SAFE [0.002, 1]
     resume_within: 0.2          # s: shorter gaps resume the task, longer ones go IDLE
     ride_through: 0.15          # s after the timeout the last good HOLD command is held before SAFE [0, 0.5]; timeout + it <= resume_within
+  constraint_state:             # seed 000's predicted constraint state of the grasp, from a thread beside the loop
+    enable: true                # off: no analysis thread, nothing published
+    rate_hz: 10.0               # analyses per second at most, each on the newest snapshot [0.1, 100]
+    channel: "PREDICTED_CONSTRAINT_STATE"  # predicted_constraint_state_t
+    mu: 0.6                     # Coulomb coefficient of the analysis (the simulator's block: 0.6; soda_can: 0.5) [0.001, 10]
+    twisting_coefficient: 0.00028 # m: twisting limit c F per contact (Bullet's spinning friction; block 2.8e-4, soda_can 2.5e-4; 0: none) [0, 0.1]
+    tangential_stiffness: 1000.0 # N/m, fingertip stiffness along the tangents (eq. 5.1)
+    normal_stiffness: 2000.0     # N/m, along the normal (eq. 5.1)
+    twist_stiffness: 0.05      # N m/rad, about the normal (eq. 5.1)
+    line_band_deg: 5.0         # two contacts whose normals are this close to their line: the pinch frame, normals along it [0, 45]
   channels:
     hand_state: "HAND_STATE"
     object_state: "OBJECT_STATE"

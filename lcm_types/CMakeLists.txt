@@ -3,7 +3,8 @@
 # that adding one is a reviewed change.
 set(DEXHAND_LCM_TYPES
   hand_state_t object_state_t hand_command_t task_command_t
-  contact_status_t grasp_status_t slip_event_t controller_stats_t constraint_state_t)
+  contact_status_t grasp_status_t slip_event_t controller_stats_t constraint_state_t
+  predicted_constraint_state_t)
 
 set(_gen "${CMAKE_CURRENT_BINARY_DIR}/gen")
 set(_lcm_files "")
@@ -31,7 +32,8 @@ add_custom_target(dexhand_lcm_gen ALL DEPENDS ${_cpp_headers} ${_py_files} ${_ja
 # C++: header-only types, linked with the shared liblcm of the wheel.
 add_library(dexhand_lcm_types INTERFACE)
 add_dependencies(dexhand_lcm_types dexhand_lcm_gen)
-target_include_directories(dexhand_lcm_types INTERFACE "${_gen}/cpp")
+# SYSTEM: lcm-gen's code (a string field's size_t -> int) is not held to our warnings.
+target_include_directories(dexhand_lcm_types SYSTEM INTERFACE "${_gen}/cpp")
 target_link_libraries(dexhand_lcm_types INTERFACE lcm)
 
 # Python: the generated package dexhand_lcm goes next to dexhand in the wheel.

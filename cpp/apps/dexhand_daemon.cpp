@@ -14,6 +14,11 @@
 //              read as "no I/O that can wait": issue 19).
 //   publisher  encodes and publishes GRASP_STATUS, SLIP_EVENT and CONTROLLER_STATS (and
 //              HAND_COMMAND when the transport cannot send from the loop, memq).
+//   constraint the analysis thread (daemon.constraint_state; SCHED_OTHER, off the loop's
+//              CPU): seed 000's predicted constraint state of the grasp, from a fixed-size
+//              snapshot the loop writes into a triple buffer at the analysis rate (no
+//              allocation, lock or wait on the loop's side); it encodes the result and
+//              hands the bytes to the publisher through another triple buffer.
 //   main       signals, start and exit; without direct I/O the receive thread (handle
 //              with a timeout) that fills the loop's lock-free boxes.
 #include <poll.h>
@@ -45,6 +50,7 @@
 #include "dexhand/io/message_transport.hpp"
 #include "dexhand/io/udpm_receiver.hpp"
 #include "dexhand/rt/latency_histogram.hpp"
+#include "dexhand/rt/constraint_state_worker.hpp"
 #include "dexhand/rt/periodic_loop.hpp"
 #include "dexhand/rt/realtime_host.hpp"
 #include "dexhand/rt/spsc_ring.hpp"
@@ -72,7 +78,8 @@ constexpr const char* kUsage =
     "The dexhand grasp controller on a wall-clock loop over LCM.\n"
     "  subscribes  HAND_STATE, OBJECT_STATE, TASK_COMMAND\n"
     "  publishes   HAND_COMMAND (every tick, state_seq echoed), GRASP_STATUS (100 Hz),\n"
-    "              SLIP_EVENT (on events), CONTROLLER_STATS (10 Hz)\n"
+    "              SLIP_EVENT (on events), CONTROLLER_STATS (10 Hz),\n"
+    "              PREDICTED_CONSTRAINT_STATE (10 Hz; daemon.constraint_state)\n"
     "\n"
     "options:\n"
     "  --urdf FILE      the hand (urdf/utah_mit_hand.urdf)\n"
@@ -96,7 +103,18 @@ constexpr const char* kUsage =
     "(CLOSE, HOLD, MANIPULATE, HYBRID) answers the hand's states with IDLE's command (the\n"
     "pretension; not a fault) for at most controller.stale_after's worth of states, then\n"
     "its input check refuses them (SAFE). TASK_COMMAND ESTOP -> SAFE until RESET. SIGINT / SIGTERM: a\n"
-    "last safe command, a final CONTROLLER_STATS, exit 0. Exit 2 on a bad option or config.\n";
+    "last safe command, a final CONTROLLER_STATS, exit 0. Exit 2 on a bad option or config.\n"
+    "\n"
+    "Predicted constraint state (daemon.constraint_state: enable, rate_hz, channel, mu,\n"
+    "twisting_coefficient, stiffness, line_band_deg): a thread beside the loop (SCHED_OTHER,\n"
+    "never on the loop's CPU) runs seed 000's analysis (eq. 5.9 + 6.17: contact types from\n"
+    "the grasp force and the load; eq. 3.2 + 2.43: the motion left, and which twist) on the\n"
+    "newest snapshot of the grasp at rate_hz: the fingers the contact tracker has in\n"
+    "contact (points, normals, estimated normal forces), the object's centre of mass from\n"
+    "OBJECT_STATE and its weight (the object model's mass x the controller's gravity).\n"
+    "mu and the twisting coefficient are the config's (the daemon cannot measure them).\n"
+    "The loop only copies the snapshot into a triple buffer. The stop summary counts the\n"
+    "analyses published, failed and without a grasp.\n";
 
 struct Options {
   std::string urdf, config, lcm_url;
@@ -322,6 +340,19 @@ class Daemon {
     (void)loop_encoder_.hand_command(safe_, 0);
     status_every_ = std::max<std::int64_t>(1, std::llround(config.daemon.rate_hz / config.daemon.status_rate_hz));
     stats_every_ = std::max<std::int64_t>(1, std::llround(config.daemon.rate_hz / config.daemon.stats_rate_hz));
+    const ConstraintStateSettings& cs = config.daemon.constraint_state;
+    if (cs.enable) {
+      // A whole number of status periods: the snapshot's tick also sends GRASP_STATUS, with
+      // the same state_seq (a reader can match the two).
+      prediction_every_ = status_every_ * std::max<std::int64_t>(
+          1, std::llround(config.daemon.status_rate_hz / cs.rate_hz));
+      worker_ = std::make_unique<ConstraintStateWorker>(
+          cs.analysis, config.daemon.rate_hz / static_cast<double>(prediction_every_),
+          [this](const slip::GraspSnapshot& snap, const slip::GraspPrediction& p, double us) {
+            encode_prediction(snap, p, us);
+          },
+          loop_cpu_);
+    }
     t0_ns_ = monotonic_ns();
   }
 
@@ -345,6 +376,16 @@ class Daemon {
       add_missing(realtime_io_thread("publisher", config_.daemon.realtime_priority - 2, io_cpu_));
       run_publisher();
     });
+    if (worker_) {
+      const std::string note = worker_->start();
+      std::fprintf(stderr, "[dexhand-daemon] constraint state: seed 000's analysis at %.1f Hz on %s "
+                   "(mu %.3g, twisting coefficient %.3g m), SCHED_OTHER, off CPU %d%s%s\n",
+                   config_.daemon.rate_hz / static_cast<double>(prediction_every_),
+                   config_.daemon.constraint_state.channel.c_str(),
+                   config_.daemon.constraint_state.analysis.mu,
+                   config_.daemon.constraint_state.analysis.twisting_coefficient, loop_cpu_,
+                   note.empty() ? "" : "; warning: ", note.c_str());
+    }
     // The threads inherited SIGINT / SIGTERM blocked: only this (the receiving) thread
     // takes them.
     sigset_t set;
@@ -367,6 +408,7 @@ class Daemon {
       }
     }
     loop_thread.join();
+    if (worker_) worker_->stop();  // before the publisher, which sends its last result
     publisher_stop_.store(true);
     outputs_.notify();
     publisher.join();
@@ -603,6 +645,10 @@ class Daemon {
       stats_box_.write_from_producer(make_stats());
       outputs = true;
     }
+    if (worker_ && t.tick % prediction_every_ == 0) {
+      fill_snapshot(snapshot_);
+      worker_->offer_from_rt(snapshot_);
+    }
     if (outputs) outputs_.notify();
     const std::int64_t end = monotonic_ns();
     tick_compute_ns_ += end - tail_start;
@@ -830,6 +876,55 @@ class Daemon {
     tick_compute_ns_ += monotonic_ns() - start;
   }
 
+  /// The grasp of this tick for the analysis thread: the fingers the tracker has in contact
+  /// (the controller's points, inward normals and the estimated force along the normal),
+  /// the object's centre of mass (OBJECT_STATE: the object frame's origin is its COM,
+  /// ObjectModel) and its weight (the object model's mass, the controller's gravity).
+  /// @note Real-time safe: fixed-size copies only.
+  void fill_snapshot(slip::GraspSnapshot& s) const noexcept {
+    const ControllerStatus& st = controller_.status();
+    s.state_seq = last_state_seq_;
+    s.utime = status_sample_.utime;
+    s.mode = static_cast<std::int8_t>(watchdog_.stale() ? Mode::kSafe : controller_.mode());
+    s.grip = st.grip;
+    s.num_contacts = 0;
+    if (have_object_) {
+      for (int f = 0; f < kNumFingers; ++f) {
+        const ContactStatus& c = st.contacts[static_cast<std::size_t>(f)];
+        if (!c.in_contact) continue;
+        const auto k = static_cast<std::size_t>(s.num_contacts++);
+        s.finger[k] = f;
+        s.point[k] = c.point;
+        s.inward_normal[k] = c.normal;
+        s.normal_force[k] = c.force.dot(c.normal);
+      }
+    }
+    s.com = object_.message.object.position;
+    s.mass = controller_.object().mass;
+    s.gravity = controller_.data().model.gravity_vector;
+  }
+
+  /// The analysis thread's callback: encode (its own encoder) and hand the bytes to the
+  /// publisher. Not real-time (the analysis thread).
+  void encode_prediction(const slip::GraspSnapshot& snap, const slip::GraspPrediction& p,
+                         double analysis_us) {
+    PredictionCounters n;
+    n.analysed = worker_->analysed();
+    n.failed = worker_->failed();
+    n.no_grasp = worker_->no_grasp();
+    n.analysis_us = analysis_us;
+    const auto& b = prediction_encoder_.predicted_constraint_state(
+        snap, p, config_.daemon.constraint_state.analysis, wall_utime(), n);
+    if (b.size() > encoded_prediction_.bytes.size()) {
+      ++predictions_too_large_;
+      return;
+    }
+    encoded_prediction_.size = b.size();
+    std::copy(b.begin(), b.end(), encoded_prediction_.bytes.begin());
+    prediction_box_.write_from_producer(encoded_prediction_);
+    outputs_.notify();
+  }
+
   ControllerStatsSample make_stats() const noexcept {
     ControllerStatsSample s;
     const LoopStats& ls = loop_.stats();
@@ -888,6 +983,14 @@ class Daemon {
       while (slips_.pop(slip)) {
         const auto& b = encoder_.slip_event(slip.event, slip.utime);
         transport_->publish(ch.slip_event, b.data(), b.size());
+      }
+      if (prediction_box_.try_read_from_consumer(prediction_out_)) {
+        if (transport_->publish(config_.daemon.constraint_state.channel, prediction_out_.bytes.data(),
+                                prediction_out_.size) == 0) {
+          ++predictions_published_;
+        } else {
+          ++prediction_publish_errors_;
+        }
       }
       if (stats_box_.try_read_from_consumer(stats)) {
         last_stats_ = stats;
@@ -961,6 +1064,22 @@ class Daemon {
                  static_cast<long long>(s.tasks_dropped),
                  static_cast<long long>(limit_violations_),
                  static_cast<long long>(publish_errors_.load()));
+  if (worker_) {
+    std::fprintf(stderr,
+                 "  constraint state: %lld analyses published (%lld analysed, %lld failed, %lld "
+                 "without a grasp; %lld publish errors, %lld too large), %lld snapshots "
+                 "replaced unanalysed; analysis p50 %.0f us, p99 %.0f us, max %.0f us\n",
+                 static_cast<long long>(predictions_published_.load()),
+                 static_cast<long long>(worker_->analysed()),
+                 static_cast<long long>(worker_->failed()),
+                 static_cast<long long>(worker_->no_grasp()),
+                 static_cast<long long>(prediction_publish_errors_.load()),
+                 static_cast<long long>(predictions_too_large_.load()),
+                 static_cast<long long>(worker_->overwritten()), worker_->analysis_us(0.5),
+                 worker_->analysis_us(0.99), worker_->analysis_us(1.0));
+  } else {
+    std::fprintf(stderr, "  constraint state: off (daemon.constraint_state.enable)\n");
+  }
   if (const UdpmCounters* u = transport_->udpm_counters()) {
     std::fprintf(stderr,
                  "  udpm: %lld datagrams, %lld messages, %lld unsubscribed; refused %lld (bad "
@@ -1091,6 +1210,22 @@ class Daemon {
   WakeupSignal outputs_;
   ControllerStatsSample last_stats_;
   std::atomic<std::int64_t> publish_errors_{0};
+
+  // Loop -> analysis thread -> publisher (daemon.constraint_state).
+  struct EncodedPrediction {
+    std::size_t size = 0;
+    std::array<std::uint8_t, 4096> bytes{};
+  };
+  std::int64_t prediction_every_ = 50;
+  slip::GraspSnapshot snapshot_;          // the loop's
+  MessageEncoder prediction_encoder_;     // the analysis thread's
+  EncodedPrediction encoded_prediction_;  // the analysis thread's
+  EncodedPrediction prediction_out_;      // the publisher's
+  LatestValue<EncodedPrediction> prediction_box_;
+  std::atomic<std::int64_t> predictions_published_{0}, prediction_publish_errors_{0},
+      predictions_too_large_{0};
+  // Last: destroyed first, so its thread stops before what its callback uses goes.
+  std::unique_ptr<ConstraintStateWorker> worker_;
 
   std::atomic<bool> loop_done_{false};
   std::atomic<bool> publisher_stop_{false};

@@ -85,6 +85,20 @@ const std::vector<Key>& daemon_keys() {
       D("daemon.watchdog.timeout", c.daemon.watchdog.timeout, 0.002, 1.0),
       D("daemon.watchdog.resume_within", c.daemon.watchdog.resume_within, 0.002, 60.0),
       D("daemon.watchdog.ride_through", c.daemon.watchdog.ride_through, 0.0, 0.5),
+      B("daemon.constraint_state.enable", c.daemon.constraint_state.enable),
+      D("daemon.constraint_state.rate_hz", c.daemon.constraint_state.rate_hz, 0.1, 100.0),
+      S("daemon.constraint_state.channel", c.daemon.constraint_state.channel),
+      D("daemon.constraint_state.mu", c.daemon.constraint_state.analysis.mu, 1e-3, 10.0),
+      D("daemon.constraint_state.twisting_coefficient",
+        c.daemon.constraint_state.analysis.twisting_coefficient, 0.0, 0.1),
+      D("daemon.constraint_state.tangential_stiffness",
+        c.daemon.constraint_state.analysis.tangential_stiffness, 1e-3, 1e9),
+      D("daemon.constraint_state.normal_stiffness",
+        c.daemon.constraint_state.analysis.normal_stiffness, 1e-3, 1e9),
+      D("daemon.constraint_state.twist_stiffness",
+        c.daemon.constraint_state.analysis.twist_stiffness, 1e-6, 1e6),
+      D("daemon.constraint_state.line_band_deg", c.daemon.constraint_state.analysis.line_band_deg,
+        0.0, 45.0),
       S("daemon.channels.hand_state", c.daemon.inputs.hand_state),
       S("daemon.channels.object_state", c.daemon.inputs.object_state),
       S("daemon.channels.task_command", c.daemon.inputs.task_command),
@@ -272,7 +286,7 @@ DaemonConfig parse_daemon_config(const std::string& yaml_text, const std::string
   if (!root.IsMap()) {
     throw std::invalid_argument(source + ": expected a map with the sections daemon and controller");
   }
-  const std::set<std::string> sections = {"daemon",      "daemon.watchdog",   "daemon.channels",
+  const std::set<std::string> sections = {"daemon",      "daemon.watchdog",   "daemon.channels", "daemon.constraint_state",
                                           "controller",  "controller.slip",   "controller.contact",
                                           "controller.estimator"};
   walk(root, "", source, sections, c);

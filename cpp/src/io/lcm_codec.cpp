@@ -8,6 +8,7 @@
 #include "dexhand_lcm/hand_command_t.hpp"
 #include "dexhand_lcm/hand_state_t.hpp"
 #include "dexhand_lcm/object_state_t.hpp"
+#include "dexhand_lcm/predicted_constraint_state_t.hpp"
 #include "dexhand_lcm/slip_event_t.hpp"
 #include "dexhand_lcm/task_command_t.hpp"
 
@@ -313,6 +314,7 @@ struct MessageEncoder::Impl {
   dexhand_lcm::grasp_status_t status;
   dexhand_lcm::slip_event_t slip;
   dexhand_lcm::controller_stats_t stats;
+  dexhand_lcm::predicted_constraint_state_t prediction;
   dexhand_lcm::hand_state_t state;
   dexhand_lcm::object_state_t object;
   dexhand_lcm::task_command_t task;
@@ -397,6 +399,65 @@ const std::vector<std::uint8_t>& MessageEncoder::slip_event(const SlipEvent& e, 
   m.action = static_cast<std::int8_t>(e.action);
   m.grip_before = e.grip_before;
   m.grip_after = e.grip_after;
+  encode_into(m, impl_->buf);
+  return impl_->buf;
+}
+
+const std::vector<std::uint8_t>& MessageEncoder::predicted_constraint_state(
+    const slip::GraspSnapshot& snapshot, const slip::GraspPrediction& p,
+    const slip::PredictionSettings& settings, std::int64_t utime, const PredictionCounters& counters) {
+  auto& m = impl_->prediction;
+  m.utime = utime;
+  m.state_seq = snapshot.state_seq;
+  m.snapshot_utime = snapshot.utime;
+  m.mode = snapshot.mode;
+  m.grip = snapshot.grip;
+  m.status = static_cast<std::int8_t>(p.status);
+  m.error = p.error.substr(0, 400);
+  const int n = p.status == slip::GraspPrediction::Status::kAnalysed ? p.num_contacts : 0;
+  m.num_contacts = n;
+  m.finger.assign(static_cast<std::size_t>(n), 0);
+  m.predicted.assign(static_cast<std::size_t>(n), 0);
+  m.point.assign(static_cast<std::size_t>(n), std::vector<double>(3, 0.0));
+  m.normal.assign(static_cast<std::size_t>(n), std::vector<double>(3, 0.0));
+  m.normal_force.assign(static_cast<std::size_t>(n), 0.0);
+  m.beta.assign(static_cast<std::size_t>(n), 0.0);
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    m.finger[k] = static_cast<std::int8_t>(p.finger[k]);
+    m.predicted[k] = static_cast<std::int8_t>(p.types[k]);
+    for (int j = 0; j < 3; ++j) {
+      m.point[k][static_cast<std::size_t>(j)] = p.point[k](j);
+      m.normal[k][static_cast<std::size_t>(j)] = p.normal[k](j);
+    }
+    m.normal_force[k] = p.normal_force[k];
+    m.beta[k] = p.beta[k];
+  }
+  m.predicted_code = p.code;
+  m.outcome = static_cast<std::int8_t>(p.outcome);
+  m.finite_blocked = p.finite_blocked;
+  m.narrowed = p.narrowed;
+  for (int j = 0; j < 6; ++j) {
+    m.twist[j] = p.twist(j);
+    m.load[j] = p.load(j);
+  }
+  m.pinch_frame = p.pinch_frame;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) m.frame_axes[3 * r + c] = p.frame_axes(r, c);
+    m.frame_origin[r] = p.frame_origin(r);
+    m.gravity[r] = snapshot.gravity(r);
+    m.com[r] = snapshot.com(r);
+  }
+  m.mu = settings.mu;
+  m.stiffness[0] = settings.tangential_stiffness;
+  m.stiffness[1] = settings.normal_stiffness;
+  m.stiffness[2] = settings.twist_stiffness;
+  m.finite_step = settings.finite_step;
+  m.mass = snapshot.mass;
+  m.analysed = counters.analysed;
+  m.failed = counters.failed;
+  m.no_grasp = counters.no_grasp;
+  m.analysis_us = counters.analysis_us;
   encode_into(m, impl_->buf);
   return impl_->buf;
 }

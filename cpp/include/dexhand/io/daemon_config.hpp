@@ -16,6 +16,7 @@
 #include "dexhand/io/input_bridge.hpp"
 #include "dexhand/model/hand_model.hpp"
 #include "dexhand/rt/watchdog.hpp"
+#include "dexhand/slip/grasp_prediction.hpp"
 
 namespace dexhand {
 
@@ -26,6 +27,21 @@ struct OutputChannels {
   std::string grasp_status = "GRASP_STATUS";
   std::string slip_event = "SLIP_EVENT";
   std::string controller_stats = "CONTROLLER_STATS";
+};
+
+/// The analysis thread beside the loop (daemon.constraint_state): seed 000's predicted
+/// constraint state of the grasp held, on its own channel (predicted_constraint_state_t).
+struct ConstraintStateSettings {
+  bool enable = true;
+  /// Analyses per second at most (the newest snapshot each time): 10 Hz, as one analysis
+  /// of a held 3-finger grasp takes 6-8 ms of a core here (exact cone enumeration on
+  /// contact frames that are not axis-aligned), 25-60 ms under load.
+  double rate_hz = 10.0;
+  std::string channel = "PREDICTED_CONSTRAINT_STATE";
+  /// What the analysis assumes (slip/grasp_prediction.hpp). The defaults are the
+  /// simulator's block against the fingertips (controlled_pinch.simulator_friction:
+  /// mu 0.6, c 2.8e-4 m; soda_can 0.5, 2.5e-4 m) and controlled_pinch's stiffness.
+  slip::PredictionSettings analysis;
 };
 
 struct DaemonSettings {
@@ -67,6 +83,7 @@ struct DaemonSettings {
   double status_rate_hz = 100.0;         ///< GRASP_STATUS rate (Hz)
   double stats_rate_hz = 10.0;           ///< CONTROLLER_STATS rate (Hz)
   WatchdogConfig watchdog;
+  ConstraintStateSettings constraint_state;
   InputChannels inputs;
   OutputChannels outputs;
 };

@@ -22,6 +22,7 @@
 #include "dexhand/control/grasp_controller.hpp"
 #include "dexhand/control/hand_io.hpp"
 #include "dexhand/control/tick_context.hpp"
+#include "dexhand/slip/grasp_prediction.hpp"
 
 namespace dexhand {
 
@@ -134,6 +135,12 @@ DecodeStatus decode_task_command(const void* data, std::size_t size, TaskRequest
 
 /// Encoders keep their message and byte buffer between calls (no allocation after the
 /// first message of each type). One per thread.
+/// The analysis thread's counters and time, carried in PREDICTED_CONSTRAINT_STATE.
+struct PredictionCounters {
+  std::int64_t analysed = 0, failed = 0, no_grasp = 0;
+  double analysis_us = 0.0;
+};
+
 class MessageEncoder {
  public:
   MessageEncoder();
@@ -147,6 +154,11 @@ class MessageEncoder {
                                                 const GraspStatusExtras& extras = {});
   const std::vector<std::uint8_t>& slip_event(const SlipEvent& event, std::int64_t utime);
   const std::vector<std::uint8_t>& controller_stats(const ControllerStatsSample& stats);
+  /// predicted_constraint_state_t of one analysis (not real-time: sized per message).
+  const std::vector<std::uint8_t>& predicted_constraint_state(
+      const slip::GraspSnapshot& snapshot, const slip::GraspPrediction& prediction,
+      const slip::PredictionSettings& settings, std::int64_t utime,
+      const PredictionCounters& counters);
 
   // For tests and tools: encode inputs the way a hand driver or task script would.
   const std::vector<std::uint8_t>& hand_state(const HandState& state, std::int64_t utime);
