@@ -72,7 +72,7 @@ def test_daemon_publishes_the_predicted_constraint_state_of_the_held_block(tmp_p
     daemon = procs.start_daemon(url, log=log)
     sim = None
     tc = TaskClient(url)
-    preds, statuses, objects = [], {}, []
+    preds, statuses, objects, lowered = [], {}, [], []
     bus = Bus(url)
     bus.subscribe(CHANNEL, lambda ch, d: preds.append(predicted_constraint_state_t.decode(d)))
     bus.subscribe("GRASP_STATUS", lambda ch, d: (lambda m: statuses.__setitem__(m.state_seq, m))(
@@ -103,6 +103,21 @@ def test_daemon_publishes_the_predicted_constraint_state_of_the_held_block(tmp_p
             bus.handle_timeout(20)
         matched = [m for m in matched if m.state_seq in statuses]
         assert len(matched) >= 5, (len(matched), log.read_text())
+        # Live: the grip dropped to f_min (0.3 N; the slip reflex raises it again as the
+        # block slips): the analyses that follow, whatever they predict, until 15 of them
+        # or the block is lost (in HOLD the distribution still carries the weight: measured,
+        # it stays held and [1, 1, 1] is predicted at 0.3 N).
+        tc.mode("HOLD", grip=0.3, wait=30)
+        preds.clear()
+        t0 = time.monotonic()
+        while len(lowered) < 15 and time.monotonic() < t0 + 60:
+            bus.handle_timeout(50)
+            while preds:
+                m = preds.pop(0)
+                if m.status == m.STATUS_ANALYSED:
+                    lowered.append(m)
+                elif m.status == m.STATUS_NO_GRASP and lowered:
+                    t0 = -1e9  # the block is lost: stop
     finally:
         bus.close()
         tc.close()
@@ -146,12 +161,23 @@ def test_daemon_publishes_the_predicted_constraint_state_of_the_held_block(tmp_p
             np.testing.assert_allclose(m.twist, twist / np.linalg.norm(twist), atol=1e-9)
         elif not m.narrowed:
             assert np.all(np.asarray(m.twist) == 0.0)
+    # The lowered grip: each published state is dexhand.slip's on the inputs published
+    # with it, the twist too (unique: the library's, moved to the COM in palm axes).
+    for m in lowered:
+        state, outcome, twist, blocked = _python_prediction(m.point, m.normal, m.normal_force, m.beta, m.load)
+        assert (tuple(m.predicted), m.outcome, m.finite_blocked) == (state, outcome, blocked), m.grip
+        if outcome == 1:
+            A = np.asarray(m.frame_axes).reshape(3, 3)
+            r = A.T @ (np.asarray(m.com) - np.asarray(m.frame_origin))
+            at_com = np.concatenate([A @ (twist[:3] + np.cross(twist[3:], r)), A @ twist[3:]])
+            np.testing.assert_allclose(m.twist, at_com / np.linalg.norm(at_com), atol=1e-9)
     # The simulator holds the block in HOLD (test_daemon.py: it moves under 5 mm), and the
     # analysis of the forces that hold it predicts it held: every contact sticks.
     held = [m for m in matched if m.outcome == 0]
     text = log.read_text()
     print(f"\n[constraint] {len(matched)} matched; states {sorted({m.predicted_code for m in matched})}; "
-          f"held {len(held)}; analysis {[round(m.analysis_us) for m in matched]} us")
+          f"held {len(held)}; analysis {[round(m.analysis_us) for m in matched]} us; grip lowered: "
+          f"{[(round(m.grip, 2), m.predicted_code, m.outcome) for m in lowered]}")
     assert len(held) == len(matched), [(m.predicted_code, m.outcome) for m in matched]
     # The stop summary counts them; none failed; the loop allocated nothing in a tick.
     s = re.search(r"constraint state: (\d+) analyses published \((\d+) analysed, (\d+) failed, "

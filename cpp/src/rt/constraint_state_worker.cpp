@@ -29,6 +29,7 @@ ConstraintStateWorker::~ConstraintStateWorker() { stop(); }
 std::string ConstraintStateWorker::start() {
   std::string note;
   thread_ = std::thread([this] { run(); });
+  pthread_setname_np(thread_.native_handle(), "dexhand-cstate");  // for ps / top -H
   // Threads inherit the creator's policy and CPUs (the daemon's main thread is SCHED_FIFO
   // on the I/O CPU): the analysis takes milliseconds and must not delay the I/O threads,
   // nor ever run on the loop's CPU.

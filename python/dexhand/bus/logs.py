@@ -26,6 +26,7 @@ TYPES = {
     "SLIP_EVENT": "slip_event_t",
     "CONTROLLER_STATS": "controller_stats_t",
     "CONSTRAINT_STATE": "constraint_state_t",  # dexhand run controlled-slip --lcm
+    "PREDICTED_CONSTRAINT_STATE": "predicted_constraint_state_t",  # dexhand-daemon's analysis thread
 }
 
 
