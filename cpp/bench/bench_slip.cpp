@@ -7,6 +7,7 @@
 
 #include "dexhand/slip/constraint_state.hpp"
 #include "dexhand/slip/grasp_force.hpp"
+#include "dexhand/slip/grasp_prediction.hpp"
 
 namespace dexhand::slip {
 namespace {
@@ -55,5 +56,39 @@ BENCHMARK(BM_BlockConstraintStateMap)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace dexhand::slip
+
+// The daemon's analysis thread (issue 16): predict_constraint_state on three tips holding a
+// block (thumb on the -y face, index and middle on +y, 2 N each side), with the contact
+// frames axis-aligned (arg 0) and the same grasp turned by 0.3 rad about (1, 2, 3) (arg 1:
+// frames as a measured grasp has them, whose rows cddlib's rationals carry in full).
+static void BM_PredictConstraintState(benchmark::State& state) {
+  using namespace dexhand;
+  slip::GraspSnapshot s;
+  s.num_contacts = 3;
+  s.finger = {0, 1, 2, 0};
+  const Eigen::Matrix3d R = state.range(0) == 0
+      ? Eigen::Matrix3d::Identity()
+      : Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Vector3d com(0.05, 0.05, 0.085);
+  const Eigen::Vector3d p[3] = {{0.05, 0.03, 0.09}, {0.035, 0.07, 0.09}, {0.065, 0.07, 0.09}};
+  const Eigen::Vector3d n[3] = {Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitY()};
+  for (int i = 0; i < 3; ++i) {
+    s.point[static_cast<std::size_t>(i)] = com + R * (p[i] - com);
+    s.inward_normal[static_cast<std::size_t>(i)] = R * n[i];
+  }
+  s.normal_force = {4.0, 2.0, 2.0, 0.0};
+  s.com = com;
+  s.mass = 0.1404;
+  s.gravity = R * Eigen::Vector3d(0.0, 0.0, -9.81);
+  const slip::PredictionSettings settings;
+  int code = 0;
+  for (auto _ : state) {
+    const slip::GraspPrediction r = slip::predict_constraint_state(s, settings);
+    code = r.code;
+    benchmark::DoNotOptimize(code);
+  }
+  state.counters["code"] = code;
+}
+BENCHMARK(BM_PredictConstraintState)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
