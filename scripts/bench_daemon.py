@@ -45,7 +45,8 @@ slowest run of a case and between idle and loaded.
 Usage: .venv/bin/python scripts/bench_daemon.py [--duration 60] [--runs 3] [--rate 1000]
            [--set daemon.KEY=VALUE ...] [--peers-cpu N] [--swap S] [--json OUT]
 --set overrides a daemon.* key of config/daemon.yaml (e.g. daemon.direct_io=false, the
-path through the receive and publisher threads), to measure one lever at a time.
+path through the receive and publisher threads; daemon.SECTION.KEY for a key of a section,
+e.g. daemon.constraint_state.enable=false, no analysis thread), to measure one lever at a time.
 Run it with nothing else running (no build): it measures the host.
 """
 
@@ -78,11 +79,18 @@ def write_config(tmp: Path, overrides: list[str]) -> Path | None:
     text = Path(procs.default_config()).read_text()
     for o in overrides:
         key, sep, value = o.partition("=")
-        if not sep or not key.startswith("daemon.") or key.count(".") != 1:
-            raise SystemExit(f"--set {o!r}: expected daemon.KEY=VALUE")
-        name = key.split(".", 1)[1]
-        text, n = re.subn(rf"^(  {re.escape(name)}:)[^#\n]*", rf"\g<1> {value} ", text, count=1,
-                          flags=re.MULTILINE)
+        if not sep or not key.startswith("daemon.") or key.count(".") not in (1, 2):
+            raise SystemExit(f"--set {o!r}: expected daemon.KEY=VALUE or daemon.SECTION.KEY=VALUE")
+        parts = key.split(".")[1:]
+        # daemon.SECTION.KEY (e.g. daemon.constraint_state.enable): the key under "  SECTION:".
+        start = 0
+        if len(parts) == 2:
+            sec = re.search(rf"^  {re.escape(parts[0])}:", text, flags=re.MULTILINE)
+            start = sec.end() if sec else len(text)
+        indent = "  " * len(parts)
+        tail, n = re.subn(rf"^({indent}{re.escape(parts[-1])}:)[^#\n]*", rf"\g<1> {value} ",
+                          text[start:], count=1, flags=re.MULTILINE)
+        text = text[:start] + tail
         if n != 1:
             raise SystemExit(f"--set {o!r}: no key {key} in {procs.default_config()}")
     path = tmp / "daemon.yaml"
