@@ -62,6 +62,15 @@
 /// another rank returns kRankChanged, and a wrench with a component outside range(G)
 /// (e.g. a torque about a pinch axis) returns kUnbalanceable.
 ///
+/// Verdict (issue 15). Whether the problem has a solution is decided apart from whether
+/// ADMM converged: where OSQP did not solve (max iterations, time limit, its own
+/// infeasibility or inaccuracy, a failed check), MarginLp (margin_lp.hpp) decides on the
+/// QP's rows and its answer is certified (ForceVerdict); a feasible verdict comes with a
+/// checked point, from which a primal active-set method (refine) seeks the optimum, so a
+/// call that ADMM left short can still end kSolved. The verdict does not depend on
+/// rounding in N(G) (tests: Issue15*). Where OSQP's own verdict was infeasible, kInfeasible
+/// is given only with a certified verdict (else kInaccurate).
+///
 /// Failure. An infeasible, non-converged, or failing-the-check solve returns
 /// feasible = false and a status saying why. Infeasible without internal forces (rank G =
 /// m: the balancing forces are unique) is kInfeasible when those forces leave a cone or
@@ -97,10 +106,10 @@ namespace dexhand {
 /// Why a distribution succeeded or not.
 enum class ForceStatus {
   kSolved,            ///< feasible: a verified (polished) or converged optimum that passed the exact checks
-  kInfeasible,        ///< no forces meet cones, bounds and balance (OSQP's certificate, or the unique balancing forces violate them)
+  kInfeasible,        ///< no forces meet cones, bounds and balance (verdict kInfeasible: a checked Farkas vector, or the unique balancing forces violate them)
   kMaxIterations,     ///< not converged in max_iter (forces: the last iterate, see ForceDistributionResult)
   kTimeLimit,         ///< not converged within time_limit_us (forces: the last iterate)
-  kInaccurate,        ///< OSQP: solved or infeasible only to the relaxed tolerance
+  kInaccurate,        ///< OSQP: solved or infeasible only to the relaxed tolerance, or OSQP's infeasibility not confirmed by the verdict
   kCheckFailed,       ///< OSQP solved, but the forces fail the exact cone/bound/balance check
   kUnbalanceable,     ///< w_ext has a component G cannot produce (rank G < 6)
   kRankChanged,       ///< rank G differs from the rank the workspace was set up for
