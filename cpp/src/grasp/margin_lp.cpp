@@ -123,14 +123,19 @@ MarginLp::Outcome MarginLp::solve(const Eigen::Ref<const Eigen::MatrixXd>& A, co
   basis_[static_cast<size_t>(n_)] = first;
   for (int b : basis_) in_basis_[static_cast<size_t>(b)] = 1;
 
-  Eigen::VectorXd& e = d_;
   while (true) {
     // The basis rows B (n1 x n1), its LU and that of B^T.
     for (int p = 0; p < n1_; ++p) {
-      for (int j = 0; j < n1_; ++j) {
-        e.setZero();
-        e[j] = 1.0;
-        B_(p, j) = row_dot(basis_[static_cast<size_t>(p)], A, e.data());
+      const int c = basis_[static_cast<size_t>(p)];
+      B_.row(p).setZero();
+      if (c < 2 * rows_) {
+        const double sg = (c % 2 == 0) ? 1.0 : -1.0;
+        for (int j = 0; j < n_; ++j) B_(p, j) = sg * A(c / 2, j);
+        B_(p, n_) = 1.0;
+      } else if (c < ncon_ - 1) {
+        B_(p, (c - 2 * rows_) / 2) = (c % 2 == 0) ? 1.0 : -1.0;
+      } else {
+        B_(p, n_) = 1.0;
       }
     }
     Bt_ = B_.transpose();
@@ -157,12 +162,34 @@ MarginLp::Outcome MarginLp::solve(const Eigen::Ref<const Eigen::MatrixXd>& A, co
     const double dscale = std::max(1.0, d_.cwiseAbs().maxCoeff());
     int enter = -1;
     double step = 0.0;
-    for (int c = 0; c < ncon_; ++c) {
-      if (in_basis_[static_cast<size_t>(c)] || !exists(c, l, u)) continue;
+    // Sides in index order (Bland): a row's two sides share a_i . d and a_i . x.
+    for (int i = 0; i < rows_; ++i) {
+      const bool up = u[i] < kInfinite, lo = l[i] > -kInfinite;
+      if (!up && !lo) continue;
+      double ad = 0.0, ax = 0.0;
+      for (int j = 0; j < n_; ++j) {
+        ad += A(i, j) * d_[j];
+        ax += A(i, j) * xt_[j];
+      }
+      for (int side = 0; side < 2; ++side) {
+        const int cs = 2 * i + side;
+        if ((side == 0 && !up) || (side == 1 && !lo) || in_basis_[static_cast<size_t>(cs)]) continue;
+        const double md = (side == 0 ? ad : -ad) + d_[n_];
+        if (md <= kDirTol * dscale) continue;
+        const double mx = (side == 0 ? ax : -ax) + xt_[n_];
+        const double s = std::max(0.0, (side == 0 ? u[i] : -l[i]) - mx) / md;
+        if (enter < 0 || s < step) {  // strict: the smallest index among equal steps
+          enter = cs;
+          step = s;
+        }
+      }
+    }
+    for (int c = 2 * rows_; c < ncon_; ++c) {
+      if (in_basis_[static_cast<size_t>(c)]) continue;
       const double md = row_dot(c, A, d_.data());
       if (md <= kDirTol * dscale) continue;
       const double s = std::max(0.0, rhs(c, l, u, centre) - row_dot(c, A, xt_.data())) / md;
-      if (enter < 0 || s < step) {  // strict: the smallest index among equal steps
+      if (enter < 0 || s < step) {
         enter = c;
         step = s;
       }
