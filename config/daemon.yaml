@@ -84,6 +84,10 @@ controller:
   grasp_stiffness_rolling: 0
   # a grasp contact opposing the other two across an object thinner than this is planned on their line by the force distribution (round tips on a thin plate; 0 = off); [0, 0.01] m
   line_contact_thickness: 0.002
+  # thin plate across one contact against two: null-space pull on the lone tip's centre toward the reference's tilt about the two's line, per m of arc (0 = off); [0, 100000] N/m
+  line_roll_stiffness: 0.0
+  # damping of that pull on the tilt rate about the line (0 = off); [0, 1000] N s/m
+  line_roll_damping: 0.0
   # object rotational stiffness added to the distributed wrench; [0, 100] N m/rad
   object_rotation_stiffness: 0.3
   # object rotational damping added to the distributed wrench; [0, 10] N m s/rad

@@ -628,6 +628,16 @@ class ControllerConfig(metaclass=_pybind11_type):
     @line_contact_thickness.setter
     def line_contact_thickness(self, value: float) -> None: ...
     @property
+    def line_roll_stiffness(self) -> float:
+        """thin plate across one contact against two: null-space pull on the lone tip's centre toward the reference's tilt about the two's line, per m of arc (0 = off) ([0, 100000] N/m)"""
+    @line_roll_stiffness.setter
+    def line_roll_stiffness(self, value: float) -> None: ...
+    @property
+    def line_roll_damping(self) -> float:
+        """damping of that pull on the tilt rate about the line (0 = off) ([0, 1000] N s/m)"""
+    @line_roll_damping.setter
+    def line_roll_damping(self, value: float) -> None: ...
+    @property
     def object_rotation_stiffness(self) -> float:
         """object rotational stiffness added to the distributed wrench ([0, 100] N m/rad)"""
     @object_rotation_stiffness.setter

@@ -120,33 +120,56 @@ def test_the_controllers_contacts_are_pybullets(card_hold):
 #: Measured at seed 0 (`dexhand run pinch --object card --steps 0.01,0.02,0.03,0.02,0.01,0`).
 #: Before line_contact_thickness: levels 12.7, 23.6, 33.0, 24.3, 11.9, 0.5 mm, tilt 8.15 deg,
 #: 5030 QP failures, the grip at its 10 N cap (the thumb drifted 0.27-0.33 mm off the line,
-#: past mu t). Now: held, 0 QP failures, every level within 1 mm (10.03, 20.04, 29.99, 20.15,
-#: 10.11, 0.13 mm), but the tilt 4.25 deg (3 allowed). What bounds it, traced (pybullet's
-#: points): the card turns about the index-middle line (palm y) as it is carried, -0.8 deg at
-#: 10 mm, -1.75 at 20, -4.2 at 30, back to +0.5 at 0, with the thumb on the line (|d| <=
-#: 0.23 mm): the tilt is where the tips' rolling puts their centres, the thumb's 1.84 mm
-#: along palm z from the fingers' line at 30 mm ((2R + t) sin 4.6 deg). The fingertip springs
-#: pull on contact points that lie on that axis, so they do not see the tilt, and the cones
-#: carry a twist about it only at the lever t. Tried: the springs on the tip centres carried
-#: by the pose error (lever R + t / 2): tilt 4.54 deg, no better; not kept. The tilt is the
-#: fingers' null-space (rolling) motion: posture_kp 0.05 -> 0.5 N m/rad gives 3.05 deg,
-#: 1.0 gives 3.03, 2.0 drops the card (levels still within 1 mm up to 1.0); a grip of 3 N
-#: instead of 2 gives 3.93. Not kept: it stalls at the bound and is one step from a drop.
-PINCH_BOUND = ("held, 0 QP failures, every level within 1 mm, but the tilt 4.25 deg: the card "
-               "turns about the index-middle line as the tips roll (thumb centre 1.84 mm along "
-               "the motion from the fingers' line at 30 mm), which the contact springs do not see")
+#: past mu t). With it: held, 0 QP failures, every level within 1 mm (10.03, 20.04, 29.99,
+#: 20.15, 10.11, 0.13 mm), but the tilt 4.25 deg (3 allowed). Why, traced (pybullet's points):
+#: the card turns about the index-middle line (palm y) as it is carried, -0.8 deg at 10 mm,
+#: -1.75 at 20, -4.2 at 30, with the thumb on the line (|d| <= 0.23 mm): the tilt is where the
+#: tips' rolling puts their centres, the thumb's 1.84 mm along palm z from the fingers' line at
+#: 30 mm ((2R + t) sin 4.6 deg), and the contact forces carry a twist about that line only at
+#: the lever t. Tried and not kept: springs on the tip centres (4.54 deg), posture_kp 0.5 /
+#: 1.0 (3.05 / 3.03 deg; 2.0 drops the card). What holds it (issue 14, this stop): the
+#: thumb's redundant joint. Its null space (N = I - J^+ Jc) rolls the tip about the contact
+#: and moves its centre along the card without changing a contact force, so the pinch pulls
+#: the thumb's centre, in that null space, to where the reference's tilt puts it:
+#: f = -K e_l (l x r) (control/line_roll_law.hpp; K = pinch.LINE_ROLL_STIFFNESS, 10000 N/m).
+#: Measured: levels 10.03, 20.02, 29.98, 20.16, 10.12, 0.14 mm, tilt 1.24 deg, 0 QP failures
+#: (seeds 1-3: 1.33, 1.33, 1.29 deg, levels within 0.17 mm); K = 3000: 2.55 deg, 1000: 3.46.
 
 
-@pytest.mark.xfail(strict=True, reason=PINCH_BOUND)
+def stepped_card_pinch(**config):
+    from dexhand.tasks import run_pinch
+    from dexhand.tasks.pinch import pinch_config
+    from dexhand.tasks.report import lock_step_config
+
+    cfg = lock_step_config(pinch_config())
+    for k, v in config.items():
+        setattr(cfg, k, v)
+    return run_pinch(object="card", steps=STEP_LEVELS, seed=0, config=cfg)
+
+
+STEP_LEVELS = (0.01, 0.02, 0.03, 0.02, 0.01, 0.0)
+
+
 def test_the_card_is_pinched_in_steps():
-    # Issue 14's targets: every level within 1 mm (pinch.STEP_TOLERANCE_M), tilt under 3 deg.
+    # Issue 14's targets (seed 004 sec. 6.1's pinch, "about 1 cm at a time"): every level
+    # within 1 mm (pinch.STEP_TOLERANCE_M), tilt under 3 deg. Measured 1.24 deg, levels
+    # within 0.16 mm, 0 QP failures.
     from dexhand.tasks import run_pinch
     from dexhand.tasks.pinch import STEP_TOLERANCE_M
 
-    levels = (0.01, 0.02, 0.03, 0.02, 0.01, 0.0)
-    r = run_pinch(object="card", steps=levels, seed=0)
+    r = run_pinch(object="card", steps=STEP_LEVELS, seed=0)
     assert r.held, r.lines()
     assert STEP_TOLERANCE_M == 0.001
     reached = np.asarray(r.reached_levels_m)
-    assert np.all(np.abs(reached - np.asarray(levels)) <= STEP_TOLERANCE_M), reached
+    assert np.all(np.abs(reached - np.asarray(STEP_LEVELS)) <= STEP_TOLERANCE_M), reached
     assert r.max_rotation_deg < 3.0, r.max_rotation_deg
+    assert r.qp_failures == 0, r.lines()
+
+
+def test_without_the_thumbs_roll_the_card_tilts_past_the_target():
+    # The same run with line_roll_stiffness = 0: the tips' rolling alone sets the tilt
+    # (measured 4.25 deg, the levels as before), so the pull on the thumb's centre is what
+    # meets the 3 deg target above.
+    r = stepped_card_pinch(line_roll_stiffness=0.0)
+    assert r.held, r.lines()
+    assert r.max_rotation_deg > 3.5, r.max_rotation_deg

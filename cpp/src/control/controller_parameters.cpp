@@ -112,6 +112,8 @@ const std::vector<ConfigParameter>& controller_parameters() {
       C_(grasp_damping, T::kDouble, 0.0, 1e3, "N s/m", "fingertip damping per grasp finger"),
       C_(grasp_stiffness_rolling, T::kInt, 0.0, 1.0, "1", "fingertip stiffness toward: 0 the contact point captured on the object at HOLD, 1 the current contact carried by the object's pose error (rolling fingertips)"),
       C_(line_contact_thickness, T::kDouble, 0.0, 0.01, "m", "a grasp contact opposing the other two across an object thinner than this is planned on their line by the force distribution (round tips on a thin plate; 0 = off)"),
+      C_(line_roll_stiffness, T::kDouble, 0.0, 1e5, "N/m", "thin plate across one contact against two: null-space pull on the lone tip's centre toward the reference's tilt about the two's line, per m of arc (0 = off)"),
+      C_(line_roll_damping, T::kDouble, 0.0, 1e3, "N s/m", "damping of that pull on the tilt rate about the line (0 = off)"),
       C_(object_rotation_stiffness, T::kDouble, 0.0, 100.0, "N m/rad", "object rotational stiffness added to the distributed wrench"),
       C_(object_rotation_damping, T::kDouble, 0.0, 10.0, "N m s/rad", "object rotational damping added to the distributed wrench"),
       C_(max_internal_correction, T::kDouble, 0.0, 100.0, "N", "bound on |K_s integral e_h|"),

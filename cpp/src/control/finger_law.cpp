@@ -86,6 +86,12 @@ void grasp_finger_bias(const TickContext& ctx, const ControllerConfig& config, i
   bias.model = M * qdd + ctx.model.coriolis.segment<kJointsPerFinger>(o) +
                ctx.model.gravity.segment<kJointsPerFinger>(o);
   bias.posture = null_space_posture(ctx, config, f, Jp, posture);
+  if (!state.centre_force[f].isZero()) {
+    // The tip centre's pull, in the null space: the tip rolls, the contact force is unchanged.
+    const FingerMatrix Nf = FingerMatrix::Identity() - Jp * ctx.Jc[f];
+    bias.posture.noalias() +=
+        Nf.transpose() * (ctx.model.tip_jacobian[f].topRows<3>().transpose() * state.centre_force[f]);
+  }
 }
 
 void grasp_finger_law(const TickContext& ctx, const ControllerConfig& config, int f,

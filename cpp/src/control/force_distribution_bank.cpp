@@ -27,10 +27,12 @@ std::vector<Contact> placeholder_contacts(int n, double mu) {
   return c;
 }
 
+}  // namespace
+
 // The contact of three (index into finger) whose normal opposes both others' within
 // 8 deg and whose point is closer than \p thickness to theirs along its normal; -1 if none.
 int opposed_contact(const std::array<int, kNumFingers>& finger,
-                    const std::array<FingertipContact, kNumFingers>& contact, double thickness) {
+                    const std::array<FingertipContact, kNumFingers>& contact, double thickness) noexcept {
   if (!(thickness > 0.0)) return -1;
   constexpr double kAntiparallel = -0.99;  // cos 172 deg
   for (int i = 0; i < 3; ++i) {
@@ -45,8 +47,6 @@ int opposed_contact(const std::array<int, kNumFingers>& finger,
   }
   return -1;
 }
-
-}  // namespace
 
 void soft_row_solver_settings(ForceDistributionSettings& s) noexcept {
   // The exact penalty's slack has a multiplier of order soft_row_cost: with a fixed rho

@@ -1,6 +1,7 @@
 #include "dexhand/control/grasp_controller.hpp"
 
 #include "dexhand/control/command_shaper.hpp"
+#include "dexhand/control/line_roll_law.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -270,6 +271,10 @@ std::uint32_t GraspController::grasp_law(bool manipulate, double& qp_us) noexcep
   object_law(ctx, config_, object_, data_.reference, manipulate, data_.object_law, object);
   status_.position_error = -object.position_error;
   status_.rotation_error = -object.rotation_error;
+
+  // --- The thin plate's tilt about the finger line, on the tips' rolling (line_roll_law.hpp).
+  line_roll_forces(ctx, config_, active, object, data_.reference.twist.tail<3>(),
+                   data_.grasp_fingers.centre_force);
 
   // --- The forces that produce the object's wrench, within the tendons' limits.
   const bool rows = config_.tendon_rows != 0;

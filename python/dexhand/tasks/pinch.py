@@ -12,7 +12,8 @@ acceleration are its value and exact derivatives.
 Stepped (``steps``, `dexhand run pinch --steps 0.01,0.02,0.03,0.02,0.01,0`; issue 14):
 levels reached at seed 0: block 9.94, 19.92, 29.89, 20.05, 10.04, 0.04 mm, tilt 0.30 deg;
 cassette 10.00, 19.99, 29.92, 20.12, 10.09, 0.07 mm, tilt 0.35 deg (targets: within 1 mm,
-under 3 deg; the card: levels within 1 mm, tilt 4.25 deg, not met, test_tasks_card.py). Two changes got there, each
+under 3 deg; the card 10.03, 20.02, 29.98, 20.16, 10.12, 0.14 mm, tilt 1.24 deg with its tilt held
+on the thumb's rolling, LINE_ROLL_STIFFNESS, test_tasks_card.py). Two changes got there, each
 measured against the other (pinch_config, PINCH_GRASP_CENTER): the fingertip stiffness
 on the rolling contacts (before: 0.08 x each level past it, 10.86 / 21.61 mm, tilt 4.6
 deg), and the placement 10 mm farther from the palm face (before: 27.65 mm at 30, the
@@ -120,7 +121,18 @@ def pinch_config() -> dexhand.ControllerConfig:
     20, tilt 4.6 deg). With it toward the pose error at the contact: see the module doc."""
     cfg = manipulation_config()
     cfg.grasp_stiffness_rolling = 1
+    cfg.line_roll_stiffness = LINE_ROLL_STIFFNESS
     return cfg
+
+
+#: The card's tilt about the index-middle line held on the thumb's rolling
+#: (ControllerConfig.line_roll_stiffness, control/line_roll_law.hpp; only a thin plate across
+#: one contact against two, so the block and the cassette are untouched). Measured, seed 0,
+#: `dexhand run pinch --object card --steps 0.01,0.02,0.03,0.02,0.01,0`: tilt 4.25 deg with
+#: none, 3.96 at 300 N/m, 3.46 at 1000, 2.55 at 3000, 1.24 at 10000, 0.83 at 20000; at 10000
+#: seeds 1-3 1.29-1.33 deg, levels within 0.17 mm, 0 QP failures, the grip not raised by the
+#: slip reflex in MANIPULATE (was up to 4.47 N) and the peak tension 21 N (was 33).
+LINE_ROLL_STIFFNESS = 10000.0
 
 
 def reference_at(task: ObjectTrajectoryTask, t: np.ndarray) -> np.ndarray:

@@ -79,12 +79,12 @@ TEST(ControllerParameters, EveryRowHasOneNameOneRangeAUnitAndADoc) {
     }
     EXPECT_EQ(find_controller_parameter(p.name()), &p);
   }
-  // 51 fields of ControllerConfig (tendon_rows, tendon_margin, grasp_stiffness_rolling,
-  // line_contact_thickness: issue 14; joint_hold_kp,
+  // 53 fields of ControllerConfig (tendon_rows, tendon_margin, grasp_stiffness_rolling,
+  // line_contact_thickness, line_roll_stiffness, line_roll_damping: issue 14; joint_hold_kp,
   // joint_hold_kd, joint_torque_damping: issue 17), 7 of the slip reflex, 3 of the contact tracker, 4 of the
   // estimator (counted in the headers; a field added there without a row fails here or in
   // the Python test, which compares the table with the binding's properties).
-  EXPECT_EQ(names.size(), 51u + 7u + 3u + 4u);
+  EXPECT_EQ(names.size(), 53u + 7u + 3u + 4u);
 }
 
 TEST(ControllerParameters, TheDefaultsAreInsideTheirRanges) {

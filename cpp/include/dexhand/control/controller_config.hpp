@@ -68,6 +68,12 @@ struct ControllerConfig {
   /// the distribution plans it on their line (ForceDistributionBankSettings). 0 = off; the
   /// 2 mm default reaches the 0.76 mm card and no other bundled object.
   double line_contact_thickness = 0.002;
+  /// The thin plate's tilt about that line (line_roll_law.hpp, issue 14): a null-space
+  /// force on the lone contact's tip centre, -(K e_l + D w_l) (l x r), that rolls the tip to
+  /// where the reference's tilt puts its centre (K on the arc e_l |r| at the centre, N/m;
+  /// D N s/m per m of |r|). 0 = off (the default: only the pinch task sets it).
+  double line_roll_stiffness = 0.0;
+  double line_roll_damping = 0.0;
   /// Object-level rotational stiffness added to the wrench the distribution must produce
   /// (N m/rad, N m s/rad): K_u alone is scaled by the object's tiny inertia, and round
   /// fingertips roll, so without it a held block settles a few degrees off. 0 = seed 003.

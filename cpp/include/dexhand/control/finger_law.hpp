@@ -58,14 +58,21 @@ void free_finger_law(const TickContext& ctx, const ControllerConfig& config, int
 struct GraspFingerState {
   std::array<Eigen::Vector3d, kNumFingers> contact_on_object = zero_per_finger<Eigen::Vector3d>();
   unsigned captured_mask = 0;
-  void reset() noexcept { captured_mask = 0; }
+  /// A force on each finger's tip centre (palm frame, N) applied in its null space only
+  /// (N^T Jv^T f: it rolls the tip and changes no contact force); the controller sets it
+  /// each tick (line_roll_law.hpp), zero otherwise.
+  std::array<Eigen::Vector3d, kNumFingers> centre_force = zero_per_finger<Eigen::Vector3d>();
+  void reset() noexcept {
+    captured_mask = 0;
+    for (Eigen::Vector3d& f : centre_force) f.setZero();
+  }
 };
 
 /// What a grasp finger's law adds to its distributed force, known before the distribution.
 struct GraspFingerBias {
   Eigen::Vector3d stiffness_force = Eigen::Vector3d::Zero();  ///< K_g (c* - c) - D_g (Jc qd - v*), palm, N
   FingerVector model = FingerVector::Zero();    ///< M qdd + C qd + g (N m)
-  FingerVector posture = FingerVector::Zero();  ///< N^T posture (N m)
+  FingerVector posture = FingerVector::Zero();  ///< N^T (posture + Jv^T centre_force) (N m)
 };
 
 /// \brief The terms of grasp_finger_law() that do not depend on the distributed force

@@ -50,6 +50,15 @@ struct ForceDistributionBankSettings {
   double line_contact_thickness = 0.0;
 };
 
+/// The contact of three (an index into \p finger, whose first three entries name the
+/// fingers) whose normal is within 8 deg of antiparallel to both others' and whose point
+/// lies less than \p thickness (m) from theirs along its normal: the thumb across a card
+/// from index and middle (ForceDistributionBankSettings::line_contact_thickness). -1 if
+/// none, or if \p thickness is not > 0.
+/// @note Real-time safe: no allocation, no locks, no I/O.
+int opposed_contact(const std::array<int, kNumFingers>& finger,
+                    const std::array<FingertipContact, kNumFingers>& contact, double thickness) noexcept;
+
 /// Limits on one finger's contact force F (palm frame, N) that are linear in it:
 /// lo <= map F <= hi, one row per joint of the finger (for the tendons: the flexor -
 /// extensor tension difference of each joint, map = A_f^-1 J_c^T, the bounds what the
