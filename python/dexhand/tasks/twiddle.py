@@ -94,11 +94,28 @@ ROLES_GRIP = {"block": 3.5}
 #: 0.98 / 1.18 (the dips at 0 grow with it).
 ROLES_LEAD = {"block": {"lead_flip_time": 0.4}, "cassette": {"lead_flip_time": 0.4}}
 
+#: The roles' HYBRID stiffness (N/m) and damping (N s/m) per object (RolePlan.stiffness,
+#: damping); others RolePlan's 1000 / 8.9. Why the card's (issue 14): its 4.85 g adds almost
+#: nothing to the three fingertips it couples, so their common mode along the tangents sits
+#: at 65 Hz under 1000 N/m (measured: the object's z and the tangential commands, seed 0),
+#: past the actuators' 5 ms pneumatic lag (32 Hz, sim/actuators.py) and the 1 ms tick. There
+#: the tangential commands' oscillation grew from HYBRID's start (std 0.28 -> 0.83 -> 3.5 N
+#: over 0.18 s; block and cassette 0.16-0.26 N), the thumb abduction extensor reached its
+#: 50 N (the flexors cross the abduction), hybrid_force_scale took the thumb's push to 0.05
+#: N, the contacts slid at mu (ratio 0.51) and the card fell 0.2 s into the first leg. The
+#: thumb stayed within 0.05 mm of the finger line until then: not the line-contact twist.
+#: Measured, card +-30 deg, one cycle, seed 0 (K / D): 1000 with D 2 / 4 / 8.9 / 15 dropped;
+#: 700 / 8.9 and 500 / 8.9 dropped (the damping also drives it); 700 / 6.3 held (3 cycles:
+#: seeds 0, 2, 3 held, seed 1 dropped in the first leg); 500 / 4 held at seeds 0-3 (3
+#: cycles); 300 / 4.9 held, RMS 1.15 deg.
+ROLES_GAINS = {"card": {"stiffness": 500.0, "damping": 4.0}}
+
 
 def roles_plan(object: str) -> RolePlan:
-    """The roles' plan for ``object``: RolePlan with its grip (ROLES_GRIP) and friction
-    lead (ROLES_LEAD)."""
-    return RolePlan(grip=ROLES_GRIP.get(object, RolePlan.grip), **ROLES_LEAD.get(object, {}))
+    """The roles' plan for ``object``: RolePlan with its grip (ROLES_GRIP), friction lead
+    (ROLES_LEAD) and HYBRID gains (ROLES_GAINS)."""
+    return RolePlan(grip=ROLES_GRIP.get(object, RolePlan.grip), **ROLES_LEAD.get(object, {}),
+                    **ROLES_GAINS.get(object, {}))
 
 
 def back_and_forth(s: float, period: float, cycles: int) -> tuple[float, float, float]:

@@ -282,6 +282,11 @@ class TwiddleRoles:
         self.correction = np.zeros((3, 3))
         self.last_angle = None
         self.lead_dir = 0.0  # lead_flip_time: the lead's direction, -1 .. 1
+        # The thin-plate rule (issue 14, the card; the force distribution's
+        # ControllerConfig.line_contact_thickness, the same test): the fulcrum's contact
+        # nearer the other two along its normal than that thickness.
+        sep = abs((self.contact0[1:] - self.contact0[0]) @ self.normal[0])
+        self.thin_plate = bool(sep.max() < self.controller.config.line_contact_thickness)
         self.gain = np.ones(3)
         for k in (1, 2):
             if self.plan.reference_gain is not None:
@@ -307,6 +312,25 @@ class TwiddleRoles:
                 step = self.dt * 2.0 / p.lead_flip_time
                 self.lead_dir = float(np.clip(np.sign(rate), self.lead_dir - step, self.lead_dir + step))
             lead = p.friction_lead * self.lead_dir
+        grips = (p.grip, p.grip)
+        if self.thin_plate:
+            # Round tips on a thin plate push along its normal through their centres, and
+            # the plate gives friction no lever (0.76 mm): about the plate's in-plane axis
+            # across the finger line the mover's and the follower's normal forces balance
+            # only through their arms. The fulcrum's line of action (its tip centre along
+            # the plate's normal) must meet the force-weighted mean of their centres,
+            # F_m s_m + F_f s_f = 0 with F_m + F_f = 2 grip (s: each centre's place along
+            # the finger line from the fulcrum's, measured q), or the plate tilts until it
+            # does: equal grips on unequal arms tipped the card +-1.9-3.7 deg about that
+            # axis mid-leg, growing each cycle (+-30 deg, seed 0); with this rule +-1.3.
+            tips = [np.asarray(self.hand.fingertip_pose(self.fingers[i], q))[:3, 3] for i in self.ids]
+            u = R @ self.normal[0]                     # the plate's reference normal
+            line = tips[2] - tips[1]
+            line -= (line @ u) * u
+            line /= np.linalg.norm(line)
+            s_m, s_f = (tips[1] - tips[0]) @ line, (tips[2] - tips[0]) @ line
+            if s_m < 0.0 < s_f:
+                grips = (2.0 * p.grip * s_f / (s_f - s_m), -2.0 * p.grip * s_m / (s_f - s_m))
         targets = []
         for k in range(3):
             c = self.contact0[k]
@@ -328,9 +352,9 @@ class TwiddleRoles:
         press = p.fulcrum_press * p.grip / p.stiffness
         c, s = self.controller, p.follower_selection
         c.set_finger_task(p.fulcrum, role.FULCRUM, position=targets[0] + self.normal[0] * press)
-        c.set_finger_task(p.mover, role.MOVER, position=targets[1], force=(p.grip, 0.0, 0.0))
+        c.set_finger_task(p.mover, role.MOVER, position=targets[1], force=(grips[0], 0.0, 0.0))
         c.set_finger_task(p.follower, role.FOLLOWER, selection=(0.0, s, s), position=targets[2],
-                          force=(p.grip, 0.0, 0.0))
+                          force=(grips[1], 0.0, 0.0))
 
 
 class RolesTwiddleTask(GraspTask):
