@@ -214,6 +214,8 @@ def _leads(plan, angles, dt=1e-3):
     normals = np.array([[1.0, 0, 0], [-1.0, 0, 0], [-1.0, 0, 0], [1.0, 0, 0]])
 
     class Stub:
+        config = dexhand.ControllerConfig()
+
         def __init__(self):
             self.tasks = {}
 
@@ -271,47 +273,109 @@ def test_the_held_lead_keeps_its_way_through_a_stop_and_turns_over_its_time():
     assert np.all(np.diff(held[k - 1:k + n]) < 0)                 # linear, one way
 
 
+def test_the_thin_plate_rule_balances_the_normal_forces_on_their_arms():
+    # Issue 14, the card: round tips on a thin plate push along its normal through their
+    # centres and the plate gives friction no lever, so about the plate's in-plane axis
+    # across the finger line the mover's and follower's normal forces must balance on
+    # their arms from the fulcrum's line of action: F_m s_m + F_f s_f = 0, F_m + F_f =
+    # 2 grip (closed form; s from the tip centres by forward kinematics here). The card
+    # (0.76 mm, under ControllerConfig.line_contact_thickness) gets the rule; the block
+    # (25 mm) keeps equal grips.
+    import types
+
+    from dexhand.sim.initial_grasp import three_finger_grasp
+    from dexhand.tasks.twiddle import ROLES_GRASP_CENTER
+    from dexhand.tasks.twiddle_roles import TwiddleRoles
+
+    hand = dexhand.utah_mit_hand()
+    for name, thin in (("card", True), ("block", False)):
+        pl = three_finger_grasp(hand, dexhand.ObjectModel.bundled(name), center=ROLES_GRASP_CENTER)
+        cp = np.zeros((4, 3))
+        cp[:3] = np.asarray(pl.contact_points)
+        normals = np.array([[1.0, 0, 0], [-1.0, 0, 0], [-1.0, 0, 0], [1.0, 0, 0]])
+        forces = {}
+
+        class Stub:
+            config = dexhand.ControllerConfig()
+
+            def status(self):
+                return types.SimpleNamespace(contact_point=cp, contact_normal=normals)
+
+            def set_mode(self, mode):
+                pass
+
+            def set_finger_task(self, finger, role, selection=None, position=(0, 0, 0),
+                                force=(0, 0, 0)):
+                forces[finger] = force[0]
+
+        q = np.asarray(pl.q).copy()
+        q[4] += 0.02                      # the index abducted: unequal arms
+        hs = types.SimpleNamespace(q=q)
+        os_ = types.SimpleNamespace(quaternion=(1.0, 0.0, 0.0, 0.0), position=tuple(ROLES_GRASP_CENTER))
+        plan = RolePlan(grip=3.0)
+        roles = TwiddleRoles(Stub(), hand, plan, np.array([1.0, 0.0, 0.0]))
+        roles.start(hs, os_)
+        roles.update(0.0, os_, hs)
+        assert roles.thin_plate == thin
+        if not thin:
+            assert forces["index"] == forces["middle"] == plan.grip
+            continue
+        tips = {f: np.asarray(hand.fingertip_pose(f, q))[:3, 3] for f in ("thumb", "index", "middle")}
+        line = tips["middle"] - tips["index"]
+        line[0] = 0.0                                        # the plate's normal is palm x
+        line /= np.linalg.norm(line)
+        s_m, s_f = ((tips[f] - tips["thumb"]) @ line for f in ("index", "middle"))
+        assert s_m < 0.0 < s_f and abs(s_m + s_f) > 1e-4     # unequal arms
+        assert forces["index"] + forces["middle"] == pytest.approx(2.0 * plan.grip, rel=1e-12)
+        assert forces["index"] * s_m + forces["middle"] * s_f == pytest.approx(0.0, abs=1e-12)
+        assert abs(forces["index"] - forces["middle"]) > 1e-3
+
+
 # --- The goal (issue 14, seed 004 sec. 6.2), seed 0, 8 s a cycle. Measured (RMS, off-axis,
 # estimate error, deg) at seeds 0-3: block 0.73-0.74, 1.27-1.79, 0.43-0.61; cassette
-# 0.44-0.45, 1.58-2.05, 0.48-0.68; legs +29.9 / -29.8 deg or more every cycle, no tendon at
-# its bound. The lead held through the stops (twiddle.ROLES_LEAD) widened the RMS margin:
-# with the tanh lead the block was at 0.92 (8 % inside the goal; the block stuck 0.3-0.6 s
-# at each turnaround) and the cassette at 0.59; GOAL_RMS_MARGIN_DEG keeps the gain. The
-# card is not reached: a strict xfail with the measured reason.
-#: deg: the RMS each object is to stay under (the goal is 1 deg), from the 0.73-0.74 and
-#: 0.44-0.45 measured at seeds 0-3 (0.92 and 0.59 with the fading lead)
-GOAL_RMS_MARGIN_DEG = {"block": 0.8, "cassette": 0.5}
-GOAL_XFAIL = {
-    "card": ("dropped in the first leg (SAFE on 7874 ticks once it fell): since the thin-box "
-             "margin (sim/world.py) the hold is held (by distributed forces since "
-             "line_contact_thickness; the HYBRID roles do not use the distribution), but the "
-             "card snaps out about the "
-             "index-middle line a few tenths of a second into the roles (traced with a contact "
-             "filter since removed: at "
-             "+1.1 deg the thumb's true contact went from 0.03 to 0.51 mm off the line in "
-             "25 ms, then thumb and middle lost contact)"),
+# 0.44-0.45, 1.58-2.05, 0.48-0.68; card 0.74-0.75, 4.03-4.39, 0.64-0.76; legs +29.2 /
+# -29.2 deg or more every cycle, no tendon at its bound. The lead held through the stops
+# (twiddle.ROLES_LEAD) widened the RMS margin: with the tanh lead the block was at 0.92
+# (8 % inside the goal; the block stuck 0.3-0.6 s at each turnaround) and the cassette at
+# 0.59; GOAL_RMS_MARGIN_DEG keeps the gain. The card's off-axis rotation is not reached:
+# it is held to every other target, then an xfail with the measured reason.
+#: deg: the RMS each object is to stay under (the goal is 1 deg), from the 0.73-0.74,
+#: 0.44-0.45 and 0.74-0.75 measured at seeds 0-3 (0.92 and 0.59 with the fading lead)
+GOAL_RMS_MARGIN_DEG = {"block": 0.8, "cassette": 0.5, "card": 0.8}
+#: Objects that meet every target but the off-axis rotation (strict by hand: the test fails
+#: if the object meets it, so that the entry goes).
+GOAL_OFF_AXIS_XFAIL = {
+    "card": ("the card tilts about the index-middle line, about 1.2 deg a cycle, one way "
+             "(seed 0: -0.45 deg after the first leg, -3.94 after 3 cycles; 4.03-4.39 deg "
+             "at seeds 0-3), while the thumb's true contact drifts 0.16 mm off that line. By "
+             "the thin-plate rule the tilt is where the thumb's tip centre stands across the "
+             "fingers' (d / D, D = 22.8 mm), but moving the fulcrum across the card to take "
+             "it back (an integral of the measured tilt, 1 and 5 /s) slid the contacts "
+             "(estimate 4.8-8.1 deg off) and put the thumb's tendons at 50 N"),
 }
 
 
 @pytest.mark.parametrize("object", ["block", "cassette", "card"])
-def test_sixty_degrees_three_cycles_with_the_roles_meets_the_goal(object, request):
-    if object in GOAL_XFAIL:
-        request.applymarker(pytest.mark.xfail(strict=True, reason=GOAL_XFAIL[object]))
+def test_sixty_degrees_three_cycles_with_the_roles_meets_the_goal(object):
     r = run_twiddle(object=object, angle=GOAL_DEG, period=GOAL_PERIOD, cycles=GOAL_CYCLES,
                     roles=True)
     assert r.held and r.completed
     legs = np.asarray(r.angles_deg)
     targets = np.asarray(r.leg_targets_deg)
     assert np.all(np.abs(legs - targets) < 0.2 * GOAL_DEG)   # TWIDDLE_REACHED_SHARE
-    assert r.off_axis_rotation_max_deg < TWIDDLE_OFF_AXIS_DEG
     assert r.rms_angle_error_deg < TWIDDLE_RMS_DEG
     assert r.rms_angle_error_deg < GOAL_RMS_MARGIN_DEG.get(object, TWIDDLE_RMS_DEG), r.lines()
     assert r.estimate_error_deg < TWIDDLE_ESTIMATE_DEG
     d = twiddle_summary(r, 0)
-    assert d["completed"] and d["missed"] == "", d["missed"]
     # within the hand's limits: no tick with a tendon command at its bound (grip 4 N put
     # the thumb's MCP flexor at 49.6 N, 28 ticks saturated, on the block)
     assert d["tendon_saturated_ticks"] == 0
+    if object in GOAL_OFF_AXIS_XFAIL:
+        assert r.off_axis_rotation_max_deg >= TWIDDLE_OFF_AXIS_DEG, \
+            f"{object} now meets the off-axis goal: drop it from GOAL_OFF_AXIS_XFAIL"
+        pytest.xfail(f"off-axis {r.off_axis_rotation_max_deg:.2f} deg: {GOAL_OFF_AXIS_XFAIL[object]}")
+    assert r.off_axis_rotation_max_deg < TWIDDLE_OFF_AXIS_DEG
+    assert d["completed"] and d["missed"] == "", d["missed"]
 
 
 @pytest.mark.parametrize("object", ["block", "cassette"])

@@ -89,6 +89,18 @@ So the bound was the placement: there the block's contact points lie on the abdu
 The roles' placement (twiddle.ROLES_GRASP_CENTER) puts them 10 mm off those axes: +-30
 deg then reaches +30.2 / -28.5 deg (above).
 
+The card (0.76 mm, issue 14): it had dropped 0.2 s into the first leg. Traced (seed 0,
+pybullet's contact forces): not the line-contact twist (the thumb stayed within 0.05 mm
+of the index-middle line), but the tangential stiffness: the three tips and the 4.85 g
+card oscillated together at 65 Hz (the commands' std 0.28 -> 0.83 -> 3.5 N), the thumb
+abduction extensor reached 50 N, hybrid_force_scale took the thumb's push to 0.05 N and
+the contacts slid at mu. The card's HYBRID gains are lower (twiddle.ROLES_GAINS, with the
+numbers), and on a thin plate the mover's and follower's normal forces follow the
+thin-plate rule (TwiddleRoles.update): +-30 deg for 3 cycles, seeds 0-3, held, RMS
+0.74-0.75 deg, estimate within 0.64-0.76, no tendon at its bound; the off-axis rotation
+4.03-4.39 deg misses the 3 deg goal (the card's tilt about the finger line grows about
+1.2 deg a cycle; test_tasks_twiddle_roles.GOAL_OFF_AXIS_XFAIL has what was tried).
+
 The angle is estimated as seed 004 sec. 5 reads it off the contacts, "the change in the
 angle formed by lines between contact points", with the fingertips' rolling taken into
 account (rolling_contact_angle: the object's material at the mover's and the follower's
