@@ -297,8 +297,11 @@ class TwiddleRoles:
         # The thin-plate rule (issue 14, the card; the force distribution's
         # ControllerConfig.line_contact_thickness, the same test): the fulcrum's contact
         # nearer the other two along its normal than that thickness.
+        # A controller in dexhand-daemon (bus/lcm_host.py RemoteRoles) has no config here:
+        # the default, as daemon.yaml's.
+        cfg = getattr(self.controller, "config", None) or dexhand.ControllerConfig()
         sep = abs((self.contact0[1:] - self.contact0[0]) @ self.normal[0])
-        self.thin_plate = bool(sep.max() < self.controller.config.line_contact_thickness)
+        self.thin_plate = bool(sep.max() < cfg.line_contact_thickness)
         self.gain = np.ones(3)
         for k in (1, 2):
             if self.plan.reference_gain is not None:
