@@ -89,6 +89,18 @@ So the bound was the placement: there the block's contact points lie on the abdu
 The roles' placement (twiddle.ROLES_GRASP_CENTER) puts them 10 mm off those axes: +-30
 deg then reaches +30.2 / -28.5 deg (above).
 
+The card (0.76 mm, issue 14): it had dropped 0.2 s into the first leg. Traced (seed 0,
+pybullet's contact forces): not the line-contact twist (the thumb stayed within 0.05 mm
+of the index-middle line), but the tangential stiffness: the three tips and the 4.85 g
+card oscillated together at 65 Hz (the commands' std 0.28 -> 0.83 -> 3.5 N), the thumb
+abduction extensor reached 50 N, hybrid_force_scale took the thumb's push to 0.05 N and
+the contacts slid at mu. The card's HYBRID gains are lower (twiddle.ROLES_GAINS, with the
+numbers), and on a thin plate the mover's and follower's normal forces follow the
+thin-plate rule (TwiddleRoles.update): +-30 deg for 3 cycles, seeds 0-3, held, RMS
+0.74-0.75 deg, estimate within 0.64-0.76, no tendon at its bound; the off-axis rotation
+4.03-4.39 deg misses the 3 deg goal (the card's tilt about the finger line grows about
+1.2 deg a cycle; test_tasks_twiddle_roles.GOAL_OFF_AXIS_XFAIL has what was tried).
+
 The angle is estimated as seed 004 sec. 5 reads it off the contacts, "the change in the
 angle formed by lines between contact points", with the fingertips' rolling taken into
 account (rolling_contact_angle: the object's material at the mover's and the follower's
@@ -282,6 +294,14 @@ class TwiddleRoles:
         self.correction = np.zeros((3, 3))
         self.last_angle = None
         self.lead_dir = 0.0  # lead_flip_time: the lead's direction, -1 .. 1
+        # The thin-plate rule (issue 14, the card; the force distribution's
+        # ControllerConfig.line_contact_thickness, the same test): the fulcrum's contact
+        # nearer the other two along its normal than that thickness.
+        # A controller in dexhand-daemon (bus/lcm_host.py RemoteRoles) has no config here:
+        # the default, as daemon.yaml's.
+        cfg = getattr(self.controller, "config", None) or dexhand.ControllerConfig()
+        sep = abs((self.contact0[1:] - self.contact0[0]) @ self.normal[0])
+        self.thin_plate = bool(sep.max() < cfg.line_contact_thickness)
         self.gain = np.ones(3)
         for k in (1, 2):
             if self.plan.reference_gain is not None:
@@ -307,6 +327,25 @@ class TwiddleRoles:
                 step = self.dt * 2.0 / p.lead_flip_time
                 self.lead_dir = float(np.clip(np.sign(rate), self.lead_dir - step, self.lead_dir + step))
             lead = p.friction_lead * self.lead_dir
+        grips = (p.grip, p.grip)
+        if self.thin_plate:
+            # Round tips on a thin plate push along its normal through their centres, and
+            # the plate gives friction no lever (0.76 mm): about the plate's in-plane axis
+            # across the finger line the mover's and the follower's normal forces balance
+            # only through their arms. The fulcrum's line of action (its tip centre along
+            # the plate's normal) must meet the force-weighted mean of their centres,
+            # F_m s_m + F_f s_f = 0 with F_m + F_f = 2 grip (s: each centre's place along
+            # the finger line from the fulcrum's, measured q), or the plate tilts until it
+            # does: equal grips on unequal arms tipped the card +-1.9-3.7 deg about that
+            # axis mid-leg, growing each cycle (+-30 deg, seed 0); with this rule +-1.3.
+            tips = [np.asarray(self.hand.fingertip_pose(self.fingers[i], q))[:3, 3] for i in self.ids]
+            u = R @ self.normal[0]                     # the plate's reference normal
+            line = tips[2] - tips[1]
+            line -= (line @ u) * u
+            line /= np.linalg.norm(line)
+            s_m, s_f = (tips[1] - tips[0]) @ line, (tips[2] - tips[0]) @ line
+            if s_m < 0.0 < s_f:
+                grips = (2.0 * p.grip * s_f / (s_f - s_m), -2.0 * p.grip * s_m / (s_f - s_m))
         targets = []
         for k in range(3):
             c = self.contact0[k]
@@ -328,9 +367,9 @@ class TwiddleRoles:
         press = p.fulcrum_press * p.grip / p.stiffness
         c, s = self.controller, p.follower_selection
         c.set_finger_task(p.fulcrum, role.FULCRUM, position=targets[0] + self.normal[0] * press)
-        c.set_finger_task(p.mover, role.MOVER, position=targets[1], force=(p.grip, 0.0, 0.0))
+        c.set_finger_task(p.mover, role.MOVER, position=targets[1], force=(grips[0], 0.0, 0.0))
         c.set_finger_task(p.follower, role.FOLLOWER, selection=(0.0, s, s), position=targets[2],
-                          force=(p.grip, 0.0, 0.0))
+                          force=(grips[1], 0.0, 0.0))
 
 
 class RolesTwiddleTask(GraspTask):
