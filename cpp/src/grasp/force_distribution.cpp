@@ -27,6 +27,11 @@ constexpr double kUnitGuard = 2.0;
 // It keeps P positive definite (the exact polish factorises it); the linear cost makes the
 // penalty exact.
 constexpr double kSoftQuadratic = 1.0;
+// The failed-polish memory of a call: slots (a power of two) and entries (at most half the
+// slots, so a probe always ends at a free slot). Past kMemoEntries failed sets a call stops
+// remembering (and solves revisits again).
+constexpr int kMemoSlots = 512;
+constexpr int kMemoEntries = 256;
 
 OSQPWorkspace* ws(void* p) { return static_cast<OSQPWorkspace*>(p); }
 
@@ -169,6 +174,14 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
   prev_idx_.assign(static_cast<size_t>(rows_), 0);
   act_sign_.assign(static_cast<size_t>(rows_), 0);
   prev_sign_.assign(static_cast<size_t>(rows_), 0);
+  memo_key_.assign(kMemoSlots, 0);
+  memo_call_.assign(kMemoSlots, 0);
+  memo_entry_.assign(kMemoSlots, 0);
+  memo_set_.assign(static_cast<size_t>(kMemoEntries) * static_cast<size_t>(rows_), 0);
+  memo_n_.assign(kMemoEntries, 0);
+  memo_worst_dual_.assign(kMemoEntries, -1);
+  memo_worst_primal_.assign(kMemoEntries, -1);
+  memo_worst_sign_.assign(kMemoEntries, 0);
   if (k_ == 0) return;  // lambda is unique: no QP, only the checks
 
   // Fill the set-up values (a zero wrench) so that OSQP's data are consistent.
@@ -405,6 +418,12 @@ const ForceDistributionResult& ForceDistribution::solve(
   // capped so that one preempted polish cannot switch polishing off.
   polish_cost_us_ = std::min(0.999 * polish_cost_us_, 0.25 * settings_.time_limit_us);
   out_of_time_ = false;
+  // A new call: the failed-polish memory of the last one is void (its slots are of another call).
+  if (++call_id_ == 0) {
+    std::fill(memo_call_.begin(), memo_call_.end(), 0u);
+    call_id_ = 1;
+  }
+  memo_entries_ = 0;
   result_.polish_solves = 0;
   result_.osqp_status = 0;
   result_.iterations = 0;
@@ -739,12 +758,72 @@ bool ForceDistribution::polish() noexcept {
   worst_dual_ = worst_primal_ = -1;
   if (!polish_budget_left()) return false;
   ++result_.polish_solves;
+  // FNV-1a of the ordered set: the verdict and the worst rows depend on the order too (the
+  // LDL^T's pivots, the first of equal violations).
+  std::uint64_t key = 1469598103934665603ull ^ static_cast<std::uint64_t>(n_act_);
+  for (int a = 0; a < n_act_; ++a) {
+    const std::uint64_t code = static_cast<std::uint64_t>(act_idx_[static_cast<size_t>(a)]) * 2u +
+                               (act_sign_[static_cast<size_t>(a)] > 0 ? 1u : 0u);
+    key = (key ^ code) * 1099511628211ull;
+  }
+  int slot = -1;
+  if (polish_memo_find(key, slot)) {
+    const int e = memo_entry_[static_cast<size_t>(slot)];
+    worst_dual_ = memo_worst_dual_[static_cast<size_t>(e)];
+    worst_primal_ = memo_worst_primal_[static_cast<size_t>(e)];
+    worst_primal_sign_ = memo_worst_sign_[static_cast<size_t>(e)];
+    return false;
+  }
   const auto tp = std::chrono::steady_clock::now();
   const bool ok = polish_once();
   account_unit(tp);
   polish_cost_us_ = std::max(polish_cost_us_,
                              std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - tp).count());
+  if (!ok) polish_memo_insert(key, slot);
   return ok;
+}
+
+bool ForceDistribution::polish_memo_find(std::uint64_t key, int& slot) const noexcept {
+  constexpr int kMask = kMemoSlots - 1;
+  int s = static_cast<int>(key & static_cast<std::uint64_t>(kMask));
+  for (int probe = 0; probe < kMemoSlots; ++probe, s = (s + 1) & kMask) {
+    const size_t us = static_cast<size_t>(s);
+    if (memo_call_[us] != call_id_) {  // free in this call: the set is not remembered
+      slot = memo_entries_ < kMemoEntries ? s : -1;
+      return false;
+    }
+    if (memo_key_[us] != key) continue;
+    const int e = memo_entry_[us];
+    if (memo_n_[static_cast<size_t>(e)] != n_act_) continue;
+    const int* set = memo_set_.data() + static_cast<size_t>(e) * static_cast<size_t>(rows_);
+    bool same = true;
+    for (int a = 0; a < n_act_ && same; ++a) {
+      same = set[a] == act_idx_[static_cast<size_t>(a)] * 2 + (act_sign_[static_cast<size_t>(a)] > 0 ? 1 : 0);
+    }
+    if (same) {
+      slot = s;
+      return true;
+    }
+  }
+  slot = -1;
+  return false;
+}
+
+void ForceDistribution::polish_memo_insert(std::uint64_t key, int slot) noexcept {
+  if (slot < 0 || memo_entries_ >= kMemoEntries) return;
+  const int e = memo_entries_++;
+  const size_t us = static_cast<size_t>(slot), ue = static_cast<size_t>(e);
+  memo_key_[us] = key;
+  memo_call_[us] = call_id_;
+  memo_entry_[us] = e;
+  memo_n_[ue] = n_act_;
+  int* set = memo_set_.data() + ue * static_cast<size_t>(rows_);
+  for (int a = 0; a < n_act_; ++a) {
+    set[a] = act_idx_[static_cast<size_t>(a)] * 2 + (act_sign_[static_cast<size_t>(a)] > 0 ? 1 : 0);
+  }
+  memo_worst_dual_[ue] = worst_dual_;
+  memo_worst_primal_[ue] = worst_primal_;
+  memo_worst_sign_[ue] = worst_primal_sign_;
 }
 
 bool ForceDistribution::factor_schur(int n) noexcept {

@@ -183,7 +183,9 @@ struct ForceDistributionResult {
   int iterations = 0;             ///< ADMM iterations of this call (0: the previous active set verified)
   bool polished = false;          ///< the forces are the verified exact active-set optimum
   int active_constraints = 0;     ///< rows active at the optimum (if polished)
-  int polish_solves = 0;          ///< exact active-set solves of this call (<= max_polish_solves)
+  /// Exact active-set solves of this call (<= max_polish_solves); a set that already failed
+  /// in this call is not solved again but replayed from memory, and counts as one.
+  int polish_solves = 0;
   double solve_time_us = 0.0;     ///< wall time of the whole call (us)
   /// min over the linear rows of the distance of D lambda to its nearer bound, in D's
   /// units (e.g. N of tendon tension); +inf without rows, NaN when forces are NaN.
@@ -265,6 +267,11 @@ class ForceDistribution {
   bool polish_with_steps() noexcept;
   bool polish_degenerate() noexcept;
   bool polish_budget_left() noexcept;
+  /// The failed-polish memory of this call: true with its slot if the ordered active set
+  /// (act_idx_, act_sign_ of n_act_) failed before in this call, else the free slot for it
+  /// (-1 if full).
+  bool polish_memo_find(std::uint64_t key, int& slot) const noexcept;
+  void polish_memo_insert(std::uint64_t key, int slot) noexcept;
   void account_unit(std::chrono::steady_clock::time_point start) noexcept;
   /// min slack of the linear rows at \p lam (physical); clears \p ok if one is violated.
   /// Soft rows: \p ok is not cleared (the rows may be exceeded); \p violation gets the
@@ -319,6 +326,19 @@ class ForceDistribution {
   bool out_of_time_ = false;
   int worst_dual_ = -1, worst_primal_ = -1;
   signed char worst_primal_sign_ = 0;
+  // Failed polishes of the current call, by ordered active set. Within one call A, P, q, l
+  // and u are fixed, so a set that failed fails again with the same worst rows: the
+  // active-set steps and the degenerate-vertex search revisit sets (the search's last
+  // polish repeats one just made; each ADMM chunk's set is often the last chunk's), and a
+  // revisit replays the verdict instead of solving again (bit-identical, issue 15).
+  // Open addressing on memo_key_ (a slot is of this call when memo_call_ equals call_id_);
+  // entry e's set is memo_set_[e * rows_ .. + memo_n_[e]] (row * 2 + upper).
+  std::vector<std::uint64_t> memo_key_;
+  std::vector<std::uint32_t> memo_call_;
+  std::vector<int> memo_entry_, memo_set_, memo_n_, memo_worst_dual_, memo_worst_primal_;
+  std::vector<signed char> memo_worst_sign_;
+  int memo_entries_ = 0;
+  std::uint32_t call_id_ = 0;
 
   // OSQP set-up data (kept alive for the workspace's lifetime).
   std::vector<double> Px0_, Ax0_;
