@@ -425,6 +425,7 @@ const ForceDistributionResult& ForceDistribution::solve(
   }
   memo_entries_ = 0;
   result_.polish_solves = 0;
+  result_.polish_replays = 0;
   result_.osqp_status = 0;
   result_.iterations = 0;
   result_.polished = false;
@@ -767,7 +768,8 @@ bool ForceDistribution::polish() noexcept {
     key = (key ^ code) * 1099511628211ull;
   }
   int slot = -1;
-  if (polish_memo_find(key, slot)) {
+  if (settings_.remember_failed_polishes && polish_memo_find(key, slot)) {
+    ++result_.polish_replays;
     const int e = memo_entry_[static_cast<size_t>(slot)];
     worst_dual_ = memo_worst_dual_[static_cast<size_t>(e)];
     worst_primal_ = memo_worst_primal_[static_cast<size_t>(e)];
@@ -779,7 +781,7 @@ bool ForceDistribution::polish() noexcept {
   account_unit(tp);
   polish_cost_us_ = std::max(polish_cost_us_,
                              std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - tp).count());
-  if (!ok) polish_memo_insert(key, slot);
+  if (!ok && settings_.remember_failed_polishes) polish_memo_insert(key, slot);
   return ok;
 }
 

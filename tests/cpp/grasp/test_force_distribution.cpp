@@ -5,6 +5,7 @@
 // so OSQP's C allocations count too). The comparison with a second QP solver (the Python
 // osqp package, scipy) is in tests/python/test_grasp.py.
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -710,6 +711,66 @@ TEST(ForceDistribution, Issue14SoftRowsExceedAsLittleAsAnExactLpSaysAndEqualHard
   EXPECT_GE(met, 40);       // 50 of 60 at seed 14
   EXPECT_GE(exceeded, 5);   // 10 of 60
   EXPECT_GE(verified, 58);  // (nearly) every answer is the exact active-set optimum
+}
+
+TEST(ForceDistribution, Issue15RememberedFailedPolishesGiveTheSameAnswersBitForBit) {
+  // Issue 15: a failed active set's verdict is replayed on a revisit within a call. The
+  // reference is the same solver solving every visit (remember_failed_polishes = false):
+  // on the moving four-finger grasp with rows cutting into the optimum (hard rows, and
+  // soft rows with the bank's settings, whose degenerate vertices revisit most), every
+  // call must give the same status, forces, iterations and polish count, bit for bit,
+  // and the memory must have replayed some sets.
+  for (const bool soft_rows : {false, true}) {
+    std::mt19937 rng(14);
+    std::normal_distribution<double> n;
+    const Grasp g0(testing::four_finger_contacts(0.6));
+    Grasp g = g0;
+    ForceDistributionSettings s = det();
+    s.num_linear_rows = 8;
+    s.soft_linear_rows = soft_rows;
+    if (soft_rows) soft_row_solver_settings(s);
+    ForceDistribution memo(g0, s);
+    s.remember_failed_polishes = false;
+    ForceDistribution plain(g0, s);
+    Eigen::MatrixXd D(8, 12);
+    for (int i = 0; i < D.size(); ++i) D.data()[i] = n(rng);
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(12);
+    for (int i = 0; i < 4; ++i) d[3 * i] = 4.0;
+    // Both see the same calls from the start (the warm start carries over between calls).
+    ASSERT_TRUE(plain.solve(g0, gravity(0.1), 0.2, 20.0, d).feasible);
+    ASSERT_TRUE(memo.solve(g0, gravity(0.1), 0.2, 20.0, d).feasible);
+    const Eigen::VectorXd v = D * plain.result().forces;
+    const Eigen::VectorXd lo = v.array() - 1.0, hi = v.array() - 0.3;
+    ASSERT_TRUE(memo.set_linear_rows(D, lo, hi));
+    ASSERT_TRUE(plain.set_linear_rows(D, lo, hi));
+    memo.solve(g0, gravity(0.1), 0.2, 20.0, d);
+    plain.solve(g0, gravity(0.1), 0.2, 20.0, d);
+    int replays = 0, feasible = 0;
+    for (int k = 0; k < 120; ++k) {
+      for (int i = 0; i < 4; ++i) {
+        const Eigen::Vector3d p = g0.contact(i).point() + Eigen::Vector3d(0.003 * n(rng), 0.003 * n(rng), 0.003 * n(rng));
+        g.update_contact(i, p, -p);
+      }
+      const Wrench w = make_wrench(Eigen::Vector3d(0.3 * n(rng), 0.3 * n(rng), -1.0), Eigen::Vector3d::Zero());
+      const ForceDistributionResult a = memo.solve(g, w, 0.2, 20.0, d);
+      const ForceDistributionResult& b = plain.solve(g, w, 0.2, 20.0, d);
+      ASSERT_EQ(a.status, b.status) << k;
+      ASSERT_EQ(a.iterations, b.iterations) << k;
+      ASSERT_EQ(a.polish_solves, b.polish_solves) << k;
+      ASSERT_EQ(a.polished, b.polished) << k;
+      ASSERT_EQ(b.polish_replays, 0) << k;
+      ASSERT_EQ(a.forces.size(), b.forces.size());
+      for (int j = 0; j < a.forces.size(); ++j) {
+        // Bit for bit (NaN in the same places when not feasible).
+        ASSERT_TRUE(a.forces[j] == b.forces[j] || (std::isnan(a.forces[j]) && std::isnan(b.forces[j]))) << k << " " << j;
+      }
+      replays += a.polish_replays;
+      feasible += a.feasible;
+    }
+    EXPECT_GT(replays, 0) << soft_rows;
+    EXPECT_GT(feasible, 0) << soft_rows;
+    std::printf("soft rows %d: %d feasible of 120, %d polishes replayed\n", soft_rows, feasible, replays);
+  }
 }
 
 TEST(ForceDistribution, Issue14SoftRowsAllocateNothing) {

@@ -134,6 +134,11 @@ struct ForceDistributionSettings {
   /// Bound on the exact active-set solves (polish attempts) per call: the polishing
   /// work is bounded by a count, whatever the clock says.
   int max_polish_solves = 400;
+  /// Remember the active sets whose polish failed in a call and replay their verdict on a
+  /// revisit (the steps and the degenerate-vertex search revisit sets; so do the ADMM
+  /// chunks): the same answer bit for bit, fewer solves. false solves every visit (the
+  /// reference of the test that checks the two agree).
+  bool remember_failed_polishes = true;
   /// Wall-clock bound on the whole call (us), ADMM and polishing included; 0 = none (lock-
   /// step hosts: iterations and max_polish_solves bound the work). A unit of work (an
   /// ADMM chunk, a polish, the OSQP update) is not started if twice the longest one so
@@ -186,6 +191,8 @@ struct ForceDistributionResult {
   /// Exact active-set solves of this call (<= max_polish_solves); a set that already failed
   /// in this call is not solved again but replayed from memory, and counts as one.
   int polish_solves = 0;
+  /// Of polish_solves, the failed sets replayed from memory (remember_failed_polishes).
+  int polish_replays = 0;
   double solve_time_us = 0.0;     ///< wall time of the whole call (us)
   /// min over the linear rows of the distance of D lambda to its nearer bound, in D's
   /// units (e.g. N of tendon tension); +inf without rows, NaN when forces are NaN.
