@@ -37,6 +37,29 @@ double hybrid_force_scale(const TendonAllocator& allocator, int f, const FingerV
   return std::max(s, 0.0);
 }
 
+bool hybrid_push_range(const TendonAllocator& allocator, int f, const FingerVector& base,
+                       const FingerVector& push, double& lo, double& hi) noexcept {
+  const int o = f * kJointsPerFinger;
+  const auto Ainv = allocator.difference_map().block<kJointsPerFinger, kJointsPerFinger>(o, o);
+  const FingerVector d0 = Ainv * base, d1 = Ainv * push;
+  lo = 0.0;
+  hi = 1.0;
+  for (int j = 0; j < kJointsPerFinger; ++j) {
+    const double hf = allocator.headroom(2 * (o + j)), he = allocator.headroom(2 * (o + j) + 1);
+    // -he <= d0 + s d1 <= hf
+    if (d1[j] > 0.0) {
+      hi = std::min(hi, (hf - d0[j]) / d1[j]);
+      lo = std::max(lo, (-he - d0[j]) / d1[j]);
+    } else if (d1[j] < 0.0) {
+      hi = std::min(hi, (-he - d0[j]) / d1[j]);
+      lo = std::max(lo, (hf - d0[j]) / d1[j]);
+    } else if (d0[j] > hf || d0[j] < -he) {
+      return false;
+    }
+  }
+  return lo <= hi;
+}
+
 void hybrid_law(const TickContext& ctx, const ControllerConfig& config, const JointVector& posture,
                 HybridTasks& tasks, LawOutput& out, const TendonAllocator* allocator) noexcept {
   for (int f = 0; f < kNumFingers; ++f) {
@@ -73,21 +96,30 @@ void hybrid_law(const TickContext& ctx, const ControllerConfig& config, const Jo
     }
     // Seed 004 eq. 1 within the tendon limits (see the header): the push along the normal
     // (force- or position-controlled) gets what the tendons can still pull after gravity,
-    // the posture and the tangents; if even those exceed the limits, all but gravity is
-    // scaled. Either way the joint torque keeps its direction, so the allocator never clips.
+    // the posture and the tangents. If those alone exceed the limits, the push may still
+    // bring them back (on the Utah thumb a tangential lift loads the abduction flexor and
+    // the push relieves it: the index pivot's catch, issue 16); if no push does, the whole
+    // command but gravity is scaled, so the contact force keeps its direction (a tangential
+    // force with its push dropped would shove the tip along the surface). Either way the
+    // tensions are within the limits, so the allocator never clips.
     const Eigen::Vector3d F_normal(F_task[0], 0.0, 0.0);
     const Eigen::Vector3d F_tangent = F_task - F_normal;
     const FingerVector base = g + ctx.Jc[f].transpose() * (R * F_tangent) +
                               null_space_posture(ctx, config, f, finger_pinv(ctx, config, f), posture);
     const FingerVector push = ctx.Jc[f].transpose() * (R * F_normal);
     const double s_base = hybrid_force_scale(*allocator, f, g, base - g);
-    if (s_base < 1.0) {
-      out.force_command[f] = R * (s_base * F_tangent);
-      out.tau.segment<kJointsPerFinger>(o) = g + s_base * (base - g);
-    } else {
+    double lo = 0.0, hi = 0.0;
+    if (s_base >= 1.0) {
       const double s = hybrid_force_scale(*allocator, f, base, push);
       out.force_command[f] = R * (F_tangent + s * F_normal);
       out.tau.segment<kJointsPerFinger>(o) = base + s * push;
+    } else if (hybrid_push_range(*allocator, f, base, push, lo, hi)) {
+      out.force_command[f] = R * (F_tangent + hi * F_normal);
+      out.tau.segment<kJointsPerFinger>(o) = base + hi * push;
+    } else {
+      const double s_all = hybrid_force_scale(*allocator, f, g, base - g + push);
+      out.force_command[f] = R * (s_all * F_task);
+      out.tau.segment<kJointsPerFinger>(o) = g + s_all * (base - g + push);
     }
     out.tau_model.segment<kJointsPerFinger>(o) = g;
   }
