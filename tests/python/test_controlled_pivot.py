@@ -135,12 +135,9 @@ def _the_pivot_is_the_predicted_one(r: cv.PivotResult) -> None:
     # the same measured forces (the centre of mass lies 0.1-0.3 mm off the pinch line).
     (lo, hi), = r.predicted_band_n
     assert (lo, hi) == pytest.approx(r.closed_form_measured_n, abs=0.01)
-    # The commanded-grip form: the band moves by half the measured forces' shortfall from
-    # 2 g + N at the one tick of the measurement. The fingers' shake makes that a draw: per
-    # tick over the hold's last 0.3 s it spans -0.42 to +0.68 N (p1-p99, seeds 0-3, both
-    # pivots; measured); at the tick itself -0.20 to +0.30 N. (0.3 N, from 4 draws of
-    # 0.1-0.25 N, failed at index seed 1 after the hybrid_law change moved the draw: 0.304.)
-    assert (lo, hi) == pytest.approx(r.closed_form_band_n, abs=0.7)
+    # The commanded-grip form: the index's measured force falls 0.1-0.25 N short of its
+    # command (measured, seeds 0-3), which moves the band by that much.
+    assert (lo, hi) == pytest.approx(r.closed_form_band_n, abs=0.3)
     assert r.predicted_state == want and r.predicted_outcome == "unique"
     assert r.predicted_pivot_error_mm < 1e-6
     # The simulated state: the pivot's contact slips under 2 mm (material velocity relative
@@ -172,24 +169,14 @@ def test_the_can_pivots_about_the_index_at_the_predicted_grip(seed):
     _the_pivot_is_the_predicted_one(run("index", seed))
 
 
-#: Seed 0's index pivot is held at the end but overshoots: final 21.0 deg for a 10 deg target
-#: (measured). After the raise the thumb's tip swings +-2.5 mm along palm z with its abduction
-#: tendons at their limit in turn (flexor, then extensor, 50 N), so its press comes and goes and
-#: the can turns on; a raise ramp of 0.02-0.1 s (final 22-31 deg), a hold grip of 6-7 N
-#: (23-28 deg), a raise lead of 0.03 or 0.06 s (32, 19 deg) and Bullet's implicit cylinder
-#: (27 deg) do not bring it within 5 deg.
-_INDEX_CATCH_SEED0 = pytest.mark.xfail(strict=True, reason="seed 0: held but overshoots to 21 deg "
-                                       "(the thumb's abduction tendons saturate in turn after the raise)")
-
-
-@pytest.mark.parametrize("seed", [pytest.param(0, marks=_INDEX_CATCH_SEED0), 1, 2, 3])
+@pytest.mark.xfail(strict=True, reason="the index pivot is not caught again: when the grip is "
+                   "raised after the thumb (the stiff FULCRUM) has slid, the thumb loses the can "
+                   "and it leaves the pinch (seeds 0-3, measured; a 0.05-0.2 s raise ramp, a "
+                   "raise at 3 deg or to 6-7 N do not catch it either)")
+@pytest.mark.parametrize("seed", [0, 1])
 def test_the_index_pivot_is_caught_again(seed):
-    # Caught since hybrid_law keeps the thumb's press when its tangential lift alone exceeds
-    # the tendon limits (the press relieves the abduction flexor; before, the press was dropped
-    # and the thumb lost the can at every seed). Measured: final 5.1-5.6 deg, seeds 1-3.
     r = run("index", seed)
-    assert r.held and abs(r.final_deg - r.target_deg) <= 5.0, r.missed
-    assert r.ok, r.missed
+    assert r.held and abs(r.final_deg - r.target_deg) <= 5.0
 
 
 def test_cli_controlled_pivot(tmp_path, capsys):

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "dexhand/control/finger_law.hpp"
+#include "dexhand/control/hybrid_push_range.hpp"
 
 namespace dexhand {
 
@@ -96,30 +97,25 @@ void hybrid_law(const TickContext& ctx, const ControllerConfig& config, const Jo
     }
     // Seed 004 eq. 1 within the tendon limits (see the header): the push along the normal
     // (force- or position-controlled) gets what the tendons can still pull after gravity,
-    // the posture and the tangents. If those alone exceed the limits, the push may still
-    // bring them back (on the Utah thumb a tangential lift loads the abduction flexor and
-    // the push relieves it: the index pivot's catch, issue 16); if no push does, the whole
-    // command but gravity is scaled, so the contact force keeps its direction (a tangential
-    // force with its push dropped would shove the tip along the surface). Either way the
-    // tensions are within the limits, so the allocator never clips.
+    // the posture and the tangents; if even those exceed the limits, all but gravity is
+    // scaled. Either way the joint torque keeps its direction, so the allocator never clips.
+    // (Issue 16: that branch drops the push even where the push would bring the tangents
+    // back within the limits, hybrid_push_range; keeping it there catches the index pivot at
+    // seeds 1-3 but makes the can's pinch spin slide at the thumb, test_controlled_pinch
+    // seed 0, so it is not done here: see controlled_pivot.py.)
     const Eigen::Vector3d F_normal(F_task[0], 0.0, 0.0);
     const Eigen::Vector3d F_tangent = F_task - F_normal;
     const FingerVector base = g + ctx.Jc[f].transpose() * (R * F_tangent) +
                               null_space_posture(ctx, config, f, finger_pinv(ctx, config, f), posture);
     const FingerVector push = ctx.Jc[f].transpose() * (R * F_normal);
     const double s_base = hybrid_force_scale(*allocator, f, g, base - g);
-    double lo = 0.0, hi = 0.0;
-    if (s_base >= 1.0) {
+    if (s_base < 1.0) {
+      out.force_command[f] = R * (s_base * F_tangent);
+      out.tau.segment<kJointsPerFinger>(o) = g + s_base * (base - g);
+    } else {
       const double s = hybrid_force_scale(*allocator, f, base, push);
       out.force_command[f] = R * (F_tangent + s * F_normal);
       out.tau.segment<kJointsPerFinger>(o) = base + s * push;
-    } else if (hybrid_push_range(*allocator, f, base, push, lo, hi)) {
-      out.force_command[f] = R * (F_tangent + hi * F_normal);
-      out.tau.segment<kJointsPerFinger>(o) = base + hi * push;
-    } else {
-      const double s_all = hybrid_force_scale(*allocator, f, g, base - g + push);
-      out.force_command[f] = R * (s_all * F_task);
-      out.tau.segment<kJointsPerFinger>(o) = g + s_all * (base - g + push);
     }
     out.tau_model.segment<kJointsPerFinger>(o) = g;
   }

@@ -7,22 +7,26 @@ seeds 0-3, tilt 20 deg): both pivots happen as predicted: the state [2, 3] / [3,
 instantaneous centre of the can's motion relative to the pivot's fingertip 0.02-0.08 mm from
 its contact point (median), the can's material point there at 0.06-0.23 % of its rim speed,
 the axis 0.8-4.7 deg from the predicted. The thumb pivot is caught again and held (raised at
-4.2-4.4 deg, final 5.4-6.1 deg for a 10 deg target: raised early, RAISE_LEAD_S);
-the index pivot is caught again at seeds 1-3 (raised at 3.6-4.4 deg, final 5.1-5.6 deg) and
-held but overshooting at seed 0 (final 21.0 deg). Why it was lost before, at every seed: when
-the grip came back after the thumb (the stiff FULCRUM) had slid, the thumb's tangential lift
-(its spring and damping against the drag of the sliding can, 3-5 N toward palm +z) alone
-exceeded its tendon limits (the abduction flexor: on the Utah routing a +z tip force loads it,
-the press along the pinch line relieves it), and hybrid_law then dropped the press entirely
-and kept the lift: the thumb pushed along the can with no normal force and the squeeze, now
-across a chord above the can's centre, pushed the can out. hybrid_law now keeps the press
-that brings the tendons back within their limits (hybrid_push_range), and scales the whole
-command when none does. Seed 0, what is left: after the raise the thumb's tip swings +-2.5 mm
-along palm z, its abduction flexor and extensor at their 50 N limit in turn, so its press
-comes and goes and the can turns on to 21 deg before it is held (a raise ramp, a lower hold
-grip, another raise lead, Bullet's implicit cylinder: 19-32 deg). The contact tracker is not
-the cause: the tracked thumb normal is within 0.7 deg of the true one up to the loss. Onsets:
-the thumb pivot's 3-9 % under the predicted, the index pivot's -2 to +6 %. Why the thumb
+4.1-4.6 deg, final 5.6-6.0 deg for a 10 deg target: raised early, RAISE_LEAD_S);
+the index pivot is NOT (exit 1 at seeds 0-3): when the grip comes back after the thumb (the
+stiff FULCRUM) has slid, the thumb loses the can. Why, measured (seed 0): the thumb's
+tangential lift (its spring and damping against the drag of the sliding can, 3-5 N toward
+palm +z) alone exceeds its tendon limits (the abduction flexor: on the Utah routing a +z tip
+force loads it, 50 N at the raise; the press along the pinch line relieves it), and
+hybrid_law then drops the press entirely and keeps the lift: the thumb's commanded normal
+force falls to 0.1 N while it pushes 3 N along the can, its true normal force goes from 3.4 N
+to 0 within 25 ms of the raise, and the squeeze, now across a chord above the can's centre,
+pushes the can out. The thumb itself could hold it: at its pose, within its tendons, it can
+push 8 N with -1.1 to +6.2 N along palm z (the allocator, gravity included). Keeping the
+press where it brings the tendons back (hybrid_push_range, tested but not used) catches the
+index pivot at seeds 1-3 (final 5.1-5.6 deg for 10; seed 0 lost, or held at 21 deg if the
+fallback scales the whole command), but makes the can's pinch spin slide at the thumb
+(test_controlled_pinch seed 0: [3, 2], onset 5.70 N against 5.16 N): the law is left as it
+was. Seed 0 with the change: after the raise the thumb's tip swings +-2.5 mm along palm z,
+its abduction flexor and extensor at their 50 N limit in turn (a raise ramp of 0.02-0.1 s, a
+hold grip of 6-7 N, a raise lead of 0.03 or 0.06 s, pressing along the tracked normal: final
+15-32 deg). The contact tracker is not the cause: the tracked thumb normal is within 0.7 deg of the true one up to the loss. Onsets:
+the thumb pivot's 8-9 % under the predicted, the index pivot's -1.5 to +5.5 %. Why the thumb
 pivot's is under (the index, the sliding contact there, holds up to |f_t| / f_n = 0.54 in the
 can's radial frame against mu 0.5): pybullet's URDF <cylinder> is by default the convex hull
 of a 32-gon prism (BulletUrdfImporter.cpp, numSteps 32, unless URDF_USE_IMPLICIT_CYLINDER),
@@ -31,9 +35,10 @@ and the pinch line meets it at a vertex: the fingertip sits on an edge whose nor
 normal. Bullet's own friction is exact for its normal (btMultiBodyConstraintSolver,
 resolveConeFrictionConstraintRows: both friction rows clipped together to a circle of mu times
 that point's normal impulse). With the implicit cylinder the thumb pivot's onsets are -4.1,
--1.1, -2.1, +1.9 % (seeds 0-3) against -8.9, -7.7, -9.0, -3.5 % on the prism (measured).
-In the palm frame the instantaneous centre is 3.8-10.6 mm from the contact: the fingertips themselves shake at 10-30 mm/s (the fingers' damping on the
-filtered joint rates, controlled_pinch's doc), and the can sticks to the tip (0.1 mm/s).
+-1.1, -2.1, +1.9 % (seeds 0-3) against -8.9, -7.7, -9.0, -3.5 % on the prism (measured,
+both sets on one build, that with the press kept).
+In the palm frame the instantaneous centre is 3.8-10.6 mm from the contact: the fingertips
+themselves shake at 10-30 mm/s (the fingers' damping on the filtered joint rates, controlled_pinch's doc), and the can sticks to the tip (0.1 mm/s).
 
 The grasp is controlled_pinch's THUMB_INDEX posture with the can's centre of mass on the
 pinch line (no moment about the line, so no spin), the can's axis along palm y. Seen in the

@@ -5,6 +5,7 @@
 
 #include "dexhand/control/finger_law.hpp"
 #include "dexhand/control/hybrid_law.hpp"
+#include "dexhand/control/hybrid_push_range.hpp"
 #include "tick_fixture.hpp"
 
 namespace dexhand {
@@ -212,11 +213,12 @@ TEST(HybridLaw, PushRangeIsExactlyWhereTheTensionsAreWithinTheLimits) {
                                  pc.push, lo, hi));
 }
 
-// In hybrid_law: a FULCRUM whose tangents alone exceed the limits keeps them whole and
-// presses as much as the tendons allow; with tangents no press relieves, the whole command
-// is scaled and the contact force keeps its direction (the old law dropped the press and
-// kept a tangential force alone: the thumb lost the can on the index pivot's raise).
-TEST(HybridLaw, TangentsThePushRelievesAreKeptAndTheFallbackKeepsTheForceDirection) {
+// The law change that would use hybrid_push_range (issue 16, not done: it makes the can's
+// pinch spin slide at the thumb, test_controlled_pinch seed 0): a FULCRUM whose tangents
+// alone exceed the limits keeps them whole and presses as much as the tendons allow; with
+// tangents no press relieves, the whole command is scaled and the contact force keeps its
+// direction. Disabled: it fails on the current law, which drops the press there.
+TEST(HybridLaw, DISABLED_TangentsThePushRelievesAreKeptAndTheFallbackKeepsTheForceDirection) {
   testing::TickFixture fx;
   ControllerConfig c = fx.config;
   c.hybrid_damping = 0.0;

@@ -56,10 +56,7 @@ struct HybridTasks {
 /// With \p allocator, the push along the normal (F_n, force- or position-controlled) is
 /// scaled by the largest s in [0, 1] for which the finger's tendon tensions stay within
 /// their limits (hybrid_force_scale) with gravity, the posture and the tangential axes
-/// kept whole; if those alone exceed the limits but some push brings them back within
-/// (hybrid_push_range), they are kept whole with the largest such push; otherwise the
-/// whole command but gravity (tangents, push and posture together) is scaled, so the
-/// contact force keeps its direction.
+/// kept whole; if those alone exceed the limits, everything but gravity is scaled.
 /// out.force_command is the scaled force. Why: the allocator clips
 /// each tendon alone, and on the Utah-MIT routing every flexor also crosses the
 /// abduction joint (6 mm arm), so a clipped abduction extensor leaves the flexors'
@@ -81,13 +78,5 @@ void hybrid_law(const TickContext& ctx, const ControllerConfig& config, const Jo
 /// @note Real-time safe: no allocation, no locks, no I/O.
 double hybrid_force_scale(const TendonAllocator& allocator, int f, const FingerVector& base,
                           const FingerVector& force) noexcept;
-
-/// \brief The range [lo, hi] within [0, 1] of s for which finger \p f's tendon tensions
-/// for tau_f = base + s * push are within the limits (the same 2 x 4 linear inequalities as
-/// hybrid_force_scale, with their lower bounds too). \return false if no s in [0, 1] is.
-/// Used when \p base alone is outside the limits and the push brings it back.
-/// @note Real-time safe: no allocation, no locks, no I/O.
-bool hybrid_push_range(const TendonAllocator& allocator, int f, const FingerVector& base,
-                       const FingerVector& push, double& lo, double& hi) noexcept;
 
 }  // namespace dexhand
