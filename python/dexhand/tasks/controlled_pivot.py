@@ -25,7 +25,8 @@ fallback scales the whole command), but makes the can's pinch spin slide at the 
 was. Seed 0 with the change: after the raise the thumb's tip swings +-2.5 mm along palm z,
 its abduction flexor and extensor at their 50 N limit in turn (a raise ramp of 0.02-0.1 s, a
 hold grip of 6-7 N, a raise lead of 0.03 or 0.06 s, pressing along the tracked normal: final
-15-32 deg). The contact tracker is not the cause: the tracked thumb normal is within 0.7 deg of the true one up to the loss. Onsets:
+15-32 deg). The contact tracker is not the cause: the tracked thumb normal is within 0.7 deg
+of the true one up to the loss. Onsets:
 the thumb pivot's 8-9 % under the predicted, the index pivot's -1.5 to +5.5 %. Why the thumb
 pivot's is under (the index, the sliding contact there, holds up to |f_t| / f_n = 0.54 in the
 can's radial frame against mu 0.5): pybullet's URDF <cylinder> is by default the convex hull
@@ -38,7 +39,8 @@ that point's normal impulse). With the implicit cylinder the thumb pivot's onset
 -1.1, -2.1, +1.9 % (seeds 0-3) against -8.9, -7.7, -9.0, -3.5 % on the prism (measured,
 both sets on one build, that with the press kept).
 In the palm frame the instantaneous centre is 3.8-10.6 mm from the contact: the fingertips
-themselves shake at 10-30 mm/s (the fingers' damping on the filtered joint rates, controlled_pinch's doc), and the can sticks to the tip (0.1 mm/s).
+themselves shake at 10-30 mm/s (the fingers' damping on the filtered joint rates,
+controlled_pinch's doc), and the can sticks to the tip (0.1 mm/s).
 
 The grasp is controlled_pinch's THUMB_INDEX posture with the can's centre of mass on the
 pinch line (no moment about the line, so no spin), the can's axis along palm y. Seen in the
