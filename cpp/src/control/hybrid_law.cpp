@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "dexhand/control/finger_law.hpp"
+#include "dexhand/control/hybrid_push_range.hpp"
 
 namespace dexhand {
 
@@ -35,6 +36,29 @@ double hybrid_force_scale(const TendonAllocator& allocator, int f, const FingerV
     if (d1[j] < 0.0) s = std::min(s, (-he - d0[j]) / d1[j]);
   }
   return std::max(s, 0.0);
+}
+
+bool hybrid_push_range(const TendonAllocator& allocator, int f, const FingerVector& base,
+                       const FingerVector& push, double& lo, double& hi) noexcept {
+  const int o = f * kJointsPerFinger;
+  const auto Ainv = allocator.difference_map().block<kJointsPerFinger, kJointsPerFinger>(o, o);
+  const FingerVector d0 = Ainv * base, d1 = Ainv * push;
+  lo = 0.0;
+  hi = 1.0;
+  for (int j = 0; j < kJointsPerFinger; ++j) {
+    const double hf = allocator.headroom(2 * (o + j)), he = allocator.headroom(2 * (o + j) + 1);
+    // -he <= d0 + s d1 <= hf
+    if (d1[j] > 0.0) {
+      hi = std::min(hi, (hf - d0[j]) / d1[j]);
+      lo = std::max(lo, (-he - d0[j]) / d1[j]);
+    } else if (d1[j] < 0.0) {
+      hi = std::min(hi, (-he - d0[j]) / d1[j]);
+      lo = std::max(lo, (hf - d0[j]) / d1[j]);
+    } else if (d0[j] > hf || d0[j] < -he) {
+      return false;
+    }
+  }
+  return lo <= hi;
 }
 
 void hybrid_law(const TickContext& ctx, const ControllerConfig& config, const JointVector& posture,
@@ -75,6 +99,10 @@ void hybrid_law(const TickContext& ctx, const ControllerConfig& config, const Jo
     // (force- or position-controlled) gets what the tendons can still pull after gravity,
     // the posture and the tangents; if even those exceed the limits, all but gravity is
     // scaled. Either way the joint torque keeps its direction, so the allocator never clips.
+    // (Issue 16: that branch drops the push even where the push would bring the tangents
+    // back within the limits, hybrid_push_range; keeping it there catches the index pivot at
+    // seeds 1-3 but makes the can's pinch spin slide at the thumb, test_controlled_pinch
+    // seed 0, so it is not done here: see controlled_pivot.py.)
     const Eigen::Vector3d F_normal(F_task[0], 0.0, 0.0);
     const Eigen::Vector3d F_tangent = F_task - F_normal;
     const FingerVector base = g + ctx.Jc[f].transpose() * (R * F_tangent) +
