@@ -84,12 +84,12 @@ struct ControllerStatus {
   /// T_max - tendon_margin (or above the pretension on the antagonist) by the distributed
   /// forces, over the grasp fingers' tendons (N; +inf when no QP ran with the rows).
   double tendon_slack = 0.0;
-  /// Hard tendon rows (tendon_rows = 2) made the QP infeasible: the forces were
+  /// Hard tendon rows (tendon_rows = 1) made the QP infeasible: the forces were
   /// distributed without them.
   bool tendon_rows_dropped = false;
   /// The largest exceedance of a tendon's limit by the distributed forces (N of tension,
   /// of T_max - tendon_margin or of the pretension; 0 when every limit is met or no QP ran
-  /// with the rows). Soft rows (tendon_rows = 1): the least exceedance the cones and
+  /// with the rows). Soft rows (tendon_rows = 2): the least exceedance the cones and
   /// bounds allow.
   double tendon_violation = 0.0;
   /// The link contacts of configure_link_contacts (the first num_link_contacts entries),
