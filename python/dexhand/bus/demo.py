@@ -83,8 +83,9 @@ TWIDDLE_PERIOD_S = 8.0
 
 
 #: (name, what it shows, run(out_dir, seed, twiddle_angle) -> (a task result with lines()
-#: and held, a call that writes its plot <out_dir>/<name>.png)). A task whose controller
-#: plan goes through tasks/host.py runs here by adding it.
+#: and held, a call that writes its plot <out_dir>/<name>.png, the task's summary dict with
+#: completed and missed)). A task whose controller plan goes through tasks/host.py runs
+#: here by adding it.
 DEMO_TASKS = [
     ("grasp", "grasp reflex from an open hand: the placer lets go at HOLD", _grasp),
     ("pinch", "stepped pinch 10-20-30-20-10-0 mm toward the palm", _pinch),
