@@ -642,16 +642,12 @@ const ForceDistributionResult& ForceDistribution::solve(
       if (!done && !ran) st = OSQP_TIME_LIMIT_REACHED;
     }
     result_.osqp_status = static_cast<int>(st);
-    // The polished (or refined) vertex zp_ as the forces.
-    const auto take_polished = [&] {
+    if (done) {
       lam_ = lam_p_;
       lam_.noalias() += N.lazyProduct(zp_.head(k_));
       if (ns_) s_val = zp_[k_];
       result_.polished = true;
       result_.active_constraints = n_act_;
-    };
-    if (done) {
-      take_polished();
     } else {
       ForceStatus status = ForceStatus::kSolved;
       switch (st) {
@@ -695,7 +691,11 @@ const ForceDistributionResult& ForceDistribution::solve(
         return result_;
       }
       if (refined) {
-        take_polished();
+        lam_ = lam_p_;
+        lam_.noalias() += N.lazyProduct(zp_.head(k_));
+        if (ns_) s_val = zp_[k_];
+        result_.polished = true;
+        result_.active_constraints = n_act_;
       } else {
         lam_ = lam_p_;
         lam_.noalias() += N.lazyProduct(Eigen::Map<const Eigen::VectorXd>(ws(work_)->solution->x, k_));
