@@ -101,12 +101,6 @@ void bind_grasp(py::module_& m) {
       .value("RANK_CHANGED", ForceStatus::kRankChanged)
       .value("BAD_INPUT", ForceStatus::kBadInput)
       .value("SOLVER_ERROR", ForceStatus::kSolverError);
-  py::enum_<ForceVerdict>(m, "ForceVerdict",
-                          "Whether forces exist that meet balance, cones, bounds and hard rows, decided "
-                          "exactly (never from an unconverged solve).")
-      .value("FEASIBLE", ForceVerdict::kFeasible)
-      .value("INFEASIBLE", ForceVerdict::kInfeasible)
-      .value("UNDECIDED", ForceVerdict::kUndecided);
 
   py::class_<Contact>(m, "Contact", R"pbdoc(
     A contact in the palm frame: point (m), inward normal (toward the object), model
@@ -256,8 +250,7 @@ void bind_grasp(py::module_& m) {
   py::class_<ForceDistributionResult>(m, "ForceDistributionResult", R"pbdoc(
     forces (contact-frame lambda, NaN unless feasible), feasible, status, osqp_status,
     margin (N, to the exact cone walls), balance_residual, iterations (ADMM),
-    solve_time_us, polished, active_constraints, verdict (ForceVerdict: exact, also where
-    the optimum was not reached), verdict_margin, verdict_pivots, refine_steps.
+    solve_time_us, polished, active_constraints.
   )pbdoc")
       .def_readonly("forces", &ForceDistributionResult::forces)
       .def_readonly("feasible", &ForceDistributionResult::feasible)
@@ -270,10 +263,6 @@ void bind_grasp(py::module_& m) {
       .def_readonly("polished", &ForceDistributionResult::polished)
       .def_readonly("active_constraints", &ForceDistributionResult::active_constraints)
       .def_readonly("polish_solves", &ForceDistributionResult::polish_solves)
-      .def_property_readonly("verdict", [](const ForceDistributionResult& r) { return r.verdict; })
-      .def_readonly("verdict_margin", &ForceDistributionResult::verdict_margin)
-      .def_readonly("verdict_pivots", &ForceDistributionResult::verdict_pivots)
-      .def_readonly("refine_steps", &ForceDistributionResult::refine_steps)
       .def("__bool__", [](const ForceDistributionResult& r) { return r.feasible; })
       .def("__repr__", [](const ForceDistributionResult& r) {
         return "<dexhand.ForceDistributionResult " + std::string(to_string(r.status)) +

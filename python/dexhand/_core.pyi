@@ -231,12 +231,6 @@ class ForceStatus(_PybindEnum):
     BAD_INPUT: ForceStatus
     SOLVER_ERROR: ForceStatus
 
-class ForceVerdict(_PybindEnum):
-    """Whether forces exist that meet balance, cones, bounds and hard rows, decided exactly (never from an unconverged solve)."""
-    FEASIBLE: ForceVerdict
-    INFEASIBLE: ForceVerdict
-    UNDECIDED: ForceVerdict
-
 class Contact(metaclass=_pybind11_type):
     def __init__(
         self,
@@ -352,14 +346,6 @@ class ForceDistributionResult(metaclass=_pybind11_type):
     def active_constraints(self) -> int: ...
     @property
     def polish_solves(self) -> int: ...
-    @property
-    def verdict(self) -> ForceVerdict: ...
-    @property
-    def verdict_margin(self) -> float: ...
-    @property
-    def verdict_pivots(self) -> int: ...
-    @property
-    def refine_steps(self) -> int: ...
     def __bool__(self) -> bool: ...
 
 class ForceDistribution(metaclass=_pybind11_type):

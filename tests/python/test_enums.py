@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import dexhand
-from dexhand import ContactModel, ForceStatus, ForceVerdict, PyramidKind, envelop, multi_object
+from dexhand import ContactModel, ForceStatus, PyramidKind, envelop, multi_object
 
 N = [0.0, 0.0, 1.0]
 
@@ -85,9 +85,6 @@ def test_statuses_are_enums():
     bad = dexhand.distribute_forces(g, [0, 0, np.nan, 0, 0, 0])
     assert bad.status == ForceStatus.BAD_INPUT
     assert isinstance(bad.status, ForceStatus)
-    # The verdict (issue 15): feasible with the optimum, undecided on bad input.
-    assert ok.verdict == ForceVerdict.FEASIBLE and bad.verdict == ForceVerdict.UNDECIDED
-    assert isinstance(bad.verdict, ForceVerdict)
     lp = envelop.exact_lp_maximize(np.array([1.0]), np.zeros((0, 1)), np.zeros(0),
                                    np.array([[1.0], [-1.0]]), np.array([2.0, 0.0]))
     assert lp.status == envelop.LpStatus.OPTIMAL and lp.value == 2.0

@@ -10,8 +10,6 @@
 
 #include <osqp.h>
 
-#include "dexhand/grasp/force_distribution_basis.hpp"
-
 namespace dexhand {
 
 static_assert(std::is_same<c_int, long long>::value, "OSQP built with DLONG: c_int is long long");
@@ -29,13 +27,6 @@ constexpr double kUnitGuard = 2.0;
 // It keeps P positive definite (the exact polish factorises it); the linear cost makes the
 // penalty exact.
 constexpr double kSoftQuadratic = 1.0;
-// The verdict's LP (MarginLp): the box half-width per unit of the problem's scale (forces
-// beyond 1e4 x the particular solution or the warm start are not asked for), and the cap
-// on its margin (N, internal units: a margin beyond is of no use to the decision).
-constexpr double kVerdictBox = 1e4;
-constexpr double kVerdictMarginCap = 1.0;
-// refine(): the bound on its steps, per row of the QP (each row joins and leaves W a few times at most).
-constexpr int kRefineStepsPerRow = 3;
 // The failed-polish memory of a call: slots (a power of two) and entries (at most half the
 // slots, so a probe always ends at a free slot). Past kMemoEntries failed sets a call stops
 // remembering (and solves revisits again).
@@ -68,15 +59,6 @@ const char* to_string(ForceStatus s) {
   return "?";
 }
 
-const char* to_string(ForceVerdict v) {
-  switch (v) {
-    case ForceVerdict::kFeasible: return "feasible";
-    case ForceVerdict::kInfeasible: return "infeasible";
-    case ForceVerdict::kUndecided: return "undecided";
-  }
-  return "?";
-}
-
 ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettings settings)
     : settings_(std::move(settings)) {
   const ForceDistributionSettings& s = settings_;
@@ -98,7 +80,6 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
   if (!(s.check_tolerance >= 0.0) || !(s.balance_tolerance >= 0.0)) bad("tolerances must be >= 0");
   if (s.num_linear_rows < 0) bad("num_linear_rows must be >= 0, got " + std::to_string(s.num_linear_rows));
   if (!(s.soft_row_cost > 0.0) || !std::isfinite(s.soft_row_cost)) bad("soft_row_cost must be finite and > 0");
-  if (s.verdict_max_pivots < 1) bad("verdict_max_pivots must be >= 1, got " + std::to_string(s.verdict_max_pivots));
 
   nc_ = grasp.num_contacts();
   m_ = grasp.num_forces();
@@ -166,7 +147,8 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
   qr_.compute(Gt_);
   r_ = static_cast<int>(qr_.rank());
   k_ = m_ - r_;
-  N_.setZero(m_, k_);
+  Q_.setZero(m_, m_);
+  ws_.setZero(m_);
   nv_ = k_ + ns_;
   A_.setZero(rows_, nv_);
   WN_.setZero(m_, k_);
@@ -189,10 +171,6 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
   Az_.setZero(rows_);
   y_full_.setZero(rows_);
   act_idx_.assign(static_cast<size_t>(rows_), 0);
-  lp_ = MarginLp(rows_, nv_);
-  zc_.setZero(nv_);
-  zv_.setZero(nv_);
-  ry_.setZero(nv_);
   prev_idx_.assign(static_cast<size_t>(rows_), 0);
   act_sign_.assign(static_cast<size_t>(rows_), 0);
   prev_sign_.assign(static_cast<size_t>(rows_), 0);
@@ -209,7 +187,7 @@ ForceDistribution::ForceDistribution(const Grasp& grasp, ForceDistributionSettin
   // Fill the set-up values (a zero wrench) so that OSQP's data are consistent.
   decompose(grasp, Wrench::Zero());
   fill_cone_rows(grasp);
-  const Eigen::MatrixXd& N = N_;
+  const auto N = Q_.rightCols(k_);
   A_.leftCols(k_) = C_ * N;
   fill_soft_column();
   P_.topLeftCorner(k_, k_) = N.transpose() * Wdiag_.asDiagonal() * N;
@@ -399,17 +377,13 @@ bool ForceDistribution::decompose(const Grasp& grasp, const Wrench& w) noexcept 
   Gt_.array().colwise() *= sigma_.array();  // G diag(sigma): scaled components
   qr_.compute(Gt_);
   if (static_cast<int>(qr_.rank()) != r_) return false;
-  // Only Q's parts that are used, reflector by reflector (force_distribution_basis.hpp):
-  // forming all of Q (householderQ().evalTo) cost about twice as much at m = 12, k = 6.
-  householder_q_columns(qr_.matrixQR(), qr_.hCoeffs(), r_, N_);
+  qr_.householderQ().evalTo(Q_, ws_);
   const auto& perm = qr_.colsPermutation().indices();
   for (int j = 0; j < 6; ++j) pw_[j] = w[perm[j]];
   y_.setZero();
   y_.head(r_) = -pw_.head(r_);
   qr_.matrixQR().topLeftCorner(r_, r_).triangularView<Eigen::Upper>().transpose().solveInPlace(y_.head(r_));
-  lam_p_.setZero();
-  lam_p_.head(r_) = y_.head(r_);
-  householder_q_apply(qr_.matrixQR(), qr_.hCoeffs(), lam_p_);
+  lam_p_.noalias() = Q_.leftCols(r_).lazyProduct(y_.head(r_));
   return true;
 }
 
@@ -423,7 +397,7 @@ void ForceDistribution::finish(ForceStatus status, std::chrono::steady_clock::ti
   result_.feasible = status == ForceStatus::kSolved;
   const bool iterate_kept = status == ForceStatus::kMaxIterations || status == ForceStatus::kTimeLimit;
   if (!result_.feasible) last_failed_ = true;
-  if (!result_.feasible && !iterate_kept && result_.verdict != ForceVerdict::kFeasible) {
+  if (!result_.feasible && !iterate_kept) {
     result_.forces.setConstant(kNaN);
     result_.margin = kNaN;
     result_.row_slack = kNaN;
@@ -451,16 +425,12 @@ const ForceDistributionResult& ForceDistribution::solve(
   }
   memo_entries_ = 0;
   result_.polish_solves = 0;
-  result_.refine_steps = 0;
   result_.polish_replays = 0;
   result_.osqp_status = 0;
   result_.iterations = 0;
   result_.polished = false;
   result_.active_constraints = 0;
   result_.balance_residual = kNaN;
-  result_.verdict = ForceVerdict::kUndecided;
-  result_.verdict_margin = kNaN;
-  result_.verdict_pivots = 0;
   if (!compatible(grasp) || !w.allFinite() || !std::isfinite(f_min) || f_min < 0.0 ||
       std::isnan(f_max) || f_max < f_min || (desired.size() != 0 && desired.size() != m_) ||
       !desired.allFinite() || !grasp.grasp_matrix().allFinite()) {
@@ -485,7 +455,6 @@ const ForceDistributionResult& ForceDistribution::solve(
   res6 += w;
   if (res6.cwiseAbs().maxCoeff() > settings_.balance_tolerance * wscale) {
     result_.balance_residual = res6.cwiseAbs().maxCoeff();
-    result_.verdict = ForceVerdict::kInfeasible;
     finish(ForceStatus::kUnbalanceable, t0);
     return result_;
   }
@@ -495,7 +464,7 @@ const ForceDistributionResult& ForceDistribution::solve(
   if (k_ == 0) {
     lam_ = lam_p_;
   } else {
-    const Eigen::MatrixXd& N = N_;
+    const auto N = Q_.rightCols(k_);
     // A = C N, block by block (C is block-diagonal).
     for (int i = 0; i < nc_; ++i) {
       const int ro = row_offset_[static_cast<size_t>(i)];
@@ -659,75 +628,55 @@ const ForceDistributionResult& ForceDistribution::solve(
         case OSQP_PRIMAL_INFEASIBLE_INACCURATE: status = ForceStatus::kInaccurate; break;
         default: status = ForceStatus::kSolverError; break;
       }
-      const double* z_it = ran ? ws(work_)->solution->x : z0_.data();
-      bool refined = false;
       if (status == ForceStatus::kMaxIterations || status == ForceStatus::kTimeLimit) {
-        // Not converged: the verdict from the exact test; if feasible, a checked point,
-        // from which a primal active-set method seeks the optimum (refine). Otherwise the
-        // last iterate (it balances the wrench by construction) with its margin (possibly
-        // < 0) so the caller sees how far it got.
-        result_.verdict = decide(grasp, w, f_min, f_max, wscale, z_it, &s_val);
-        refined = result_.verdict == ForceVerdict::kFeasible && refine();
-        if (!refined) {
-          if (result_.verdict != ForceVerdict::kFeasible) {
-            lam_ = lam_p_;
-            lam_.noalias() += N.lazyProduct(Eigen::Map<const Eigen::VectorXd>(z_it, k_));
-            report_iterate(grasp, w);
-          }
-          finish(status, t0);
-          return result_;
-        }
-      } else if (status == ForceStatus::kInfeasible || status == ForceStatus::kInaccurate) {
-        // OSQP's infeasibility is to a tolerance: the exact test decides, and a status of
-        // kInfeasible is given only with a certified verdict.
-        result_.verdict = decide(grasp, w, f_min, f_max, wscale, z_it, &s_val);
-        refined = result_.verdict == ForceVerdict::kFeasible && refine();
-        if (!refined) {
-          finish(result_.verdict == ForceVerdict::kInfeasible ? ForceStatus::kInfeasible : ForceStatus::kInaccurate, t0);
-          return result_;
-        }
-      } else if (status != ForceStatus::kSolved) {
+        // Not converged: the last iterate balances the wrench by construction; return it
+        // with its margin (possibly < 0) so the caller sees how far it got.
+        lam_ = lam_p_;
+        if (ran) lam_.noalias() += N.lazyProduct(Eigen::Map<const Eigen::VectorXd>(ws(work_)->solution->x, k_));
+        else lam_.noalias() += N.lazyProduct(z0_.head(k_));
+        report_iterate(grasp, w);
         finish(status, t0);
         return result_;
       }
-      if (refined) {
-        lam_ = lam_p_;
-        lam_.noalias() += N.lazyProduct(zp_.head(k_));
-        if (ns_) s_val = zp_[k_];
-        result_.polished = true;
-        result_.active_constraints = n_act_;
-      } else {
-        lam_ = lam_p_;
-        lam_.noalias() += N.lazyProduct(Eigen::Map<const Eigen::VectorXd>(ws(work_)->solution->x, k_));
-        if (ns_) s_val = ws(work_)->solution->x[k_];
-        y_full_ = Eigen::Map<const Eigen::VectorXd>(ws(work_)->solution->y, rows_);
-        n_act_ = 0;  // nothing verified to reuse
+      if (status != ForceStatus::kSolved) {
+        finish(status, t0);
+        return result_;
       }
+      lam_ = lam_p_;
+      lam_.noalias() += N.lazyProduct(Eigen::Map<const Eigen::VectorXd>(ws(work_)->solution->x, k_));
+      if (ns_) s_val = ws(work_)->solution->x[k_];
+      y_full_ = Eigen::Map<const Eigen::VectorXd>(ws(work_)->solution->y, rows_);
+      n_act_ = 0;  // nothing verified to reuse
     }
   }
 
   // Back to physical units, then the exact check: balance, bounds, exact cones.
-  double margin = 0.0;
-  if (!forces_pass(grasp, w, f_min, f_max, wscale, margin)) {
+  lam_out_ = sigma_.cwiseProduct(lam_);
+  res6.noalias() = G.lazyProduct(lam_out_);
+  res6 += w;
+  result_.balance_residual = res6.cwiseAbs().maxCoeff();
+  // Slack relative to the largest force (at least 1 N): rounding in N(G) grows with it.
+  const double tol = settings_.check_tolerance * std::max(1.0, lam_out_.cwiseAbs().maxCoeff());
+  bool ok = result_.balance_residual <= settings_.balance_tolerance * wscale;
+  double margin = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < nc_; ++i) {
+    const Contact& c = grasp.contact(i);
+    const auto li = lam_out_.segment(offset_[static_cast<size_t>(i)], c.size());
+    margin = std::min(margin, cone_margin(c, li));
+    if (zero_width_deviation(c, li) > tol || li[0] < f_min - tol || li[0] > f_max + tol) ok = false;
+  }
+  if (margin < -tol || !lam_out_.allFinite()) ok = false;
+  result_.row_slack = linear_row_slack(lam_out_, tol, ok, result_.row_violation);
+  if (!ok) {
     // Without internal forces (k = 0) the balancing forces are unique: if they leave a
     // cone or a bound, no forces can do better, and that is infeasibility, not a check
-    // that failed. With internal forces the exact test decides.
+    // that failed.
     const bool balanced = result_.balance_residual <= settings_.balance_tolerance * wscale && lam_out_.allFinite();
-    if (k_ == 0) {
-      if (balanced) result_.verdict = ForceVerdict::kInfeasible;
-      finish(balanced ? ForceStatus::kInfeasible : ForceStatus::kCheckFailed, t0);
-      return result_;
-    }
-    tmp_m_ = lam_ - lam_p_;
-    zc_.head(k_).noalias() = N_.transpose().lazyProduct(tmp_m_);
-    if (ns_) zc_[k_] = s_val;
-    result_.verdict = decide(grasp, w, f_min, f_max, wscale, zc_.data(), &s_val);
-    finish(ForceStatus::kCheckFailed, t0);
+    finish(k_ == 0 && balanced ? ForceStatus::kInfeasible : ForceStatus::kCheckFailed, t0);
     return result_;
   }
   result_.forces = lam_out_;
   result_.margin = margin;
-  result_.verdict = ForceVerdict::kFeasible;
   lam_last_ = lam_;
   s_last_ = std::max(0.0, s_val);
   has_last_ = true;
@@ -1071,158 +1020,6 @@ bool ForceDistribution::polish_with_steps() noexcept {
   }
 }
 
-bool ForceDistribution::forces_pass(const Grasp& grasp, const Wrench& w, double f_min, double f_max, double wscale,
-                                    double& margin) noexcept {
-  lam_out_ = sigma_.cwiseProduct(lam_);
-  Eigen::Matrix<double, 6, 1> res6;
-  res6.noalias() = grasp.grasp_matrix().lazyProduct(lam_out_);
-  res6 += w;
-  result_.balance_residual = res6.cwiseAbs().maxCoeff();
-  // Slack relative to the largest force (at least 1 N): rounding in N(G) grows with it.
-  const double tol = settings_.check_tolerance * std::max(1.0, lam_out_.cwiseAbs().maxCoeff());
-  bool ok = result_.balance_residual <= settings_.balance_tolerance * wscale;
-  margin = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < nc_; ++i) {
-    const Contact& c = grasp.contact(i);
-    const auto li = lam_out_.segment(offset_[static_cast<size_t>(i)], c.size());
-    margin = std::min(margin, cone_margin(c, li));
-    if (zero_width_deviation(c, li) > tol || li[0] < f_min - tol || li[0] > f_max + tol) ok = false;
-  }
-  if (margin < -tol || !lam_out_.allFinite()) ok = false;
-  result_.row_slack = linear_row_slack(lam_out_, tol, ok, result_.row_violation);
-  return ok;
-}
-
-ForceVerdict ForceDistribution::decide(const Grasp& grasp, const Wrench& w, double f_min, double f_max,
-                                       double wscale, const double* z_it, double* s_val) noexcept {
-  // The LP on the QP's own rows l <= A z <= u (A = C N, bounds shifted by lambda_p): the
-  // same rows in every basis of N(G) up to rounding, so its verdict does not depend on
-  // the basis (the QP's ADMM convergence in max_iter does).
-  for (int j = 0; j < nv_; ++j) zc_[j] = z_it ? z_it[j] : 0.0;
-  const double scale = std::max({1.0, lam_p_.cwiseAbs().maxCoeff(), zc_.cwiseAbs().maxCoeff()});
-  const double box = kVerdictBox * scale;
-  const MarginLp::Outcome out = lp_.solve(A_, l_, u_, zc_, box, kVerdictMarginCap, settings_.verdict_max_pivots);
-  result_.verdict_pivots = lp_.pivots();
-  if (out != MarginLp::Outcome::kOptimal) return ForceVerdict::kUndecided;
-  result_.verdict_margin = lp_.t();
-  const auto N = N_.leftCols(k_);
-  tmp_m_ = lam_p_;
-  tmp_m_.noalias() += N.lazyProduct(lp_.x().head(k_));
-  const double tol = settings_.check_tolerance * std::max(1.0, sigma_.cwiseProduct(tmp_m_).cwiseAbs().maxCoeff());
-  if (lp_.t() >= -tol) {
-    // Feasible by the LP: the point nearest the iterate on the segment to the LP's point
-    // (the rows are convex, so the LP's end is feasible), then the LP's point itself.
-    double theta = 1.0;
-    if (z_it) {
-      theta = 0.0;
-      zv_ = lp_.x() - zc_;  // direction
-      for (int i = 0; i < rows_; ++i) {
-        const double a0 = A_.row(i).dot(zc_), da = A_.row(i).dot(zv_);
-        if (u_[i] < OSQP_INFTY && a0 > u_[i] && da < 0.0) theta = std::max(theta, (a0 - u_[i]) / -da);
-        if (l_[i] > -OSQP_INFTY && a0 < l_[i] && da > 0.0) theta = std::max(theta, (l_[i] - a0) / da);
-      }
-      // a little inside, so that the point keeps a margin against rounding
-      theta = std::min(1.0, theta + 1e-3 * (1.0 - theta));
-    }
-    double margin = 0.0;
-    for (int attempt = 0; attempt < 2; ++attempt) {
-      zv_ = zc_ + theta * (lp_.x() - zc_);
-      lam_ = lam_p_;
-      lam_.noalias() += N.lazyProduct(zv_.head(k_));
-      if (forces_pass(grasp, w, f_min, f_max, wscale, margin)) {
-        result_.forces = lam_out_;
-        result_.margin = margin;
-        if (s_val) *s_val = ns_ ? zv_[k_] : 0.0;
-        return ForceVerdict::kFeasible;
-      }
-      if (theta == 1.0) break;
-      theta = 1.0;
-    }
-    return ForceVerdict::kUndecided;
-  }
-  // Infeasible by the LP: check its Farkas vector y on the rows (y_i > 0 on an upper side,
-  // < 0 on a lower one). For every z with |z|_inf <= R: y.(A z) >= -|A^T y|_1 R, while rows
-  // met within tol would give y.(A z) <= sum y_i b_i + tol |y|_1 =: beta.
-  const Eigen::VectorXd& y = lp_.multipliers();
-  ry_.noalias() = A_.transpose().lazyProduct(y);
-  double beta = 0.0, ynorm = 0.0;
-  for (int i = 0; i < rows_; ++i) {
-    if (y[i] > 0.0) beta += y[i] * u_[i];
-    if (y[i] < 0.0) beta += y[i] * l_[i];
-    ynorm += std::abs(y[i]);
-  }
-  beta += tol * ynorm;
-  const double R = zc_.cwiseAbs().maxCoeff() + box;
-  if (beta < 0.0 && ry_.lpNorm<1>() * R < -beta) return ForceVerdict::kInfeasible;
-  return ForceVerdict::kUndecided;
-}
-
-bool ForceDistribution::refine() noexcept {
-  // A primal active-set method for the QP (Nocedal & Wright, Algorithm 16.3) from the
-  // checked feasible point zv_ of decide(), with an empty working set W: the equality QP
-  // on W (polish_once: its minimiser zp_ and multipliers) is the target; step towards it
-  // until a row blocks (that row joins W), and at the target drop the row with the worst
-  // wrong-sign multiplier. The iterate stays feasible; every step lowers the objective or
-  // grows W, and an answer is taken only when polish_once's full KKT check passes. At
-  // most kRefineStepsPerRow steps per row (a count), and none once the time is out.
-  n_act_ = 0;
-  const int max_steps = kRefineStepsPerRow * rows_;
-  for (int step = 0; step < max_steps; ++step) {
-    if (settings_.time_limit_us > 0.0 &&
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0_).count() >=
-            settings_.time_limit_us) {
-      return false;
-    }
-    ++result_.refine_steps;
-    zp_.setConstant(kNaN);
-    worst_dual_ = worst_primal_ = -1;
-    if (polish_once()) return true;
-    if (!zp_.allFinite()) return false;  // the equality QP on W failed (singular)
-    Az_.noalias() = A_.lazyProduct(zp_);
-    double alpha = 1.0;
-    int block = -1;
-    signed char bsign = 0;
-    for (int i = 0; i < rows_; ++i) {
-      bool in_w = false;
-      for (int a = 0; a < n_act_ && !in_w; ++a) in_w = act_idx_[static_cast<size_t>(a)] == i;
-      if (in_w) continue;
-      const double a0 = A_.row(i).dot(zv_), a1 = Az_[i];
-      if (u_[i] < OSQP_INFTY && a1 > u_[i] && a1 > a0) {
-        const double al = std::max(0.0, (u_[i] - a0) / (a1 - a0));
-        if (al < alpha) {
-          alpha = al;
-          block = i;
-          bsign = 1;
-        }
-      }
-      if (l_[i] > -OSQP_INFTY && a1 < l_[i] && a1 < a0) {
-        const double al = std::max(0.0, (l_[i] - a0) / (a1 - a0));
-        if (al < alpha) {
-          alpha = al;
-          block = i;
-          bsign = -1;
-        }
-      }
-    }
-    zv_ += alpha * (zp_ - zv_);
-    if (block >= 0) {
-      if (n_act_ >= nv_) return false;  // W would be dependent: not for this method
-      act_idx_[static_cast<size_t>(n_act_)] = block;
-      act_sign_[static_cast<size_t>(n_act_)] = bsign;
-      ++n_act_;
-    } else if (worst_dual_ >= 0) {
-      for (int a = worst_dual_; a + 1 < n_act_; ++a) {
-        act_idx_[static_cast<size_t>(a)] = act_idx_[static_cast<size_t>(a + 1)];
-        act_sign_[static_cast<size_t>(a)] = act_sign_[static_cast<size_t>(a + 1)];
-      }
-      --n_act_;
-    } else {
-      return false;  // at the target with right signs, but the KKT check failed (accuracy)
-    }
-  }
-  return false;
-}
-
 void ForceDistribution::report_iterate(const Grasp& grasp, const Wrench& w) noexcept {
   lam_out_ = sigma_.cwiseProduct(lam_);
   Eigen::Matrix<double, 6, 1> res6;
@@ -1243,7 +1040,7 @@ void ForceDistribution::report_iterate(const Grasp& grasp, const Wrench& w) noex
 bool ForceDistribution::iterate_passes(const Grasp& grasp, const Wrench& w, double f_min, double f_max) noexcept {
   // The exact check of solve() on OSQP's current solution (balance holds by construction).
   (void)w;
-  const Eigen::MatrixXd& N = N_;
+  const auto N = Q_.rightCols(k_);
   tmp_m_ = lam_p_;
   tmp_m_.noalias() += N.lazyProduct(Eigen::Map<const Eigen::VectorXd>(ws(work_)->solution->x, k_));
   tmp_m_.array() *= sigma_.array();

@@ -13,7 +13,6 @@
 #include <gtest/gtest.h>
 
 #include "alloc_counter.hpp"
-#include "dexhand/grasp/distribution_feasibility.hpp"
 #include "dexhand/grasp/force_closure.hpp"
 #include "dexhand/grasp/force_distribution.hpp"
 #include "dexhand/grasp/friction_cone.hpp"
@@ -409,186 +408,20 @@ TEST(ForceDistribution, Issue11FeasibleLargeForceProblemIsNeverGivenUpWithNaN) {
     s.adaptive_rho_interval = ari;
     ForceDistribution fd(g, s);
     const ForceDistributionResult& r = fd.solve(g, w, 0.1, inf);
-    std::printf("ari %d: %s, verdict %s, %d iterations, %d polishes, %d LP pivots, %d refine steps, |d| %.3g\n", ari,
-                to_string(r.status), to_string(r.verdict), r.iterations, r.polish_solves, r.verdict_pivots,
-                r.refine_steps, (r.forces - rr.forces).cwiseAbs().maxCoeff() / rr.forces.cwiseAbs().maxCoeff());
-    EXPECT_EQ(r.verdict, ForceVerdict::kFeasible) << ari;
     ASSERT_EQ(r.status, ForceStatus::kSolved) << ari;
     EXPECT_LE((r.forces - rr.forces).cwiseAbs().maxCoeff(), 1e-4 * rr.forces.cwiseAbs().maxCoeff()) << ari;
   }
-  // 20 iterations: ADMM is far from converged, but the verdict (MarginLp) is feasible and
-  // the primal active-set steps from its point reach the same optimum (issue 15: before,
-  // this was max_iterations with the last iterate).
+  // 20 iterations: not converged, and said so, with the last iterate: finite,
+  // balancing exactly, its margin reported.
   ForceDistributionSettings s = det();
   s.max_iter = 20;
   ForceDistribution fd(g, s);
   const ForceDistributionResult& r = fd.solve(g, w, 0.1, inf);
-  EXPECT_EQ(r.verdict, ForceVerdict::kFeasible);
-  ASSERT_EQ(r.status, ForceStatus::kSolved);
-  EXPECT_GT(r.refine_steps, 0);
-  EXPECT_LE((r.forces - rr.forces).cwiseAbs().maxCoeff(), 1e-4 * rr.forces.cwiseAbs().maxCoeff());
-  // With f_max = 100 N (the gentlest grip needs ~550 N, the exact LP says no): not
-  // converged, and said so, verdict infeasible, with the last iterate: finite,
-  // balancing exactly, its margin reported.
-  EXPECT_FALSE(distribution_feasibility(g, w, 0.1, 100.0).feasible);
-  const ForceDistributionResult& r2 = fd.solve(g, w, 0.1, 100.0);
-  EXPECT_EQ(r2.status, ForceStatus::kMaxIterations);
-  EXPECT_EQ(r2.verdict, ForceVerdict::kInfeasible);
-  EXPECT_FALSE(r2.feasible);
-  ASSERT_TRUE(r2.forces.allFinite());
-  EXPECT_LE(r2.balance_residual, 1e-9);
-  EXPECT_TRUE(std::isfinite(r2.margin));
-}
-
-// ---- issue 15: the verdict is exact and repeatable ----
-
-// A grasp of the random family below: 3 or 4 hard or soft fingers on a sphere.
-Grasp random_grasp(std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const int n = 3 + static_cast<int>(u(rng) * 2.0);
-  std::vector<Contact> cs;
-  for (int i = 0; i < n; ++i) {
-    const double az = 2.0 * testing::kPi * (i + 0.6 * u(rng)) / n, el = -0.6 + 1.2 * u(rng);
-    const bool soft = u(rng) < 0.3;
-    cs.push_back(sphere_contact(az, el, 0.03, soft ? ContactModel::kSoftFinger : ContactModel::kHardFinger,
-                                0.2 + 0.8 * u(rng), soft ? 0.004 : 0.0));
-  }
-  return Grasp(cs);
-}
-
-TEST(ForceDistribution, Issue15VerdictOfAnUnconvergedSolveEqualsTheExactLp) {
-  // 10 ADMM iterations, no polish and no reuse: OSQP almost never converges, so the verdict comes
-  // from MarginLp; it must agree with distribution_feasibility (cddlib over GMP
-  // rationals, a second solver), and a feasible verdict carries checked forces.
-  std::mt19937 rng(1515);
-  std::normal_distribution<double> n(0.0, 1.0);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  int yes = 0, no = 0, unconverged = 0;
-  for (int trial = 0; trial < 80; ++trial) {
-    const Grasp g = random_grasp(rng);
-    Wrench w;
-    for (int j = 0; j < 6; ++j) w[j] = (j < 3 ? 3.0 : 0.12) * n(rng);
-    const double f_min = 0.2 * u(rng), f_max = u(rng) < 0.5 ? 5.0 + 20.0 * u(rng) : std::numeric_limits<double>::infinity();
-    ForceDistributionSettings s = det();
-    s.max_iter = 10;
-    s.polish_interval = 0;
-    s.reuse_active_set = false;
-    ForceDistribution fd(g, s);
-    if (fd.num_variables() == 0) continue;
-    const ForceDistributionResult& r = fd.solve(g, w, f_min, f_max);
-    const DistributionFeasibility ex = distribution_feasibility(g, w, f_min, f_max, s.cone_sides, s.kind);
-    if (r.status != ForceStatus::kSolved || r.refine_steps > 0) ++unconverged;
-    ASSERT_NE(r.verdict, ForceVerdict::kUndecided) << trial << " " << to_string(r.status);
-    EXPECT_EQ(r.verdict == ForceVerdict::kFeasible, ex.feasible) << trial << " " << to_string(r.status);
-    if (r.verdict == ForceVerdict::kFeasible) {
-      ++yes;
-      EXPECT_LE(r.balance_residual, 1e-9);
-      for (int i = 0; i < g.num_contacts(); ++i) {
-        const auto li = r.forces.segment(g.offset(i), g.contact(i).size());
-        const double tol = 1e-5 * std::max(1.0, r.forces.cwiseAbs().maxCoeff());
-        EXPECT_GE(cone_margin(g.contact(i), li), -tol) << trial;
-        EXPECT_GE(li[0], f_min - tol);
-        EXPECT_LE(li[0], f_max + tol);
-      }
-    } else {
-      ++no;
-      EXPECT_NE(r.status, ForceStatus::kSolved);
-    }
-  }
-  std::printf("feasible %d, infeasible %d, decided without ADMM's convergence %d\n", yes, no, unconverged);
-  EXPECT_GT(yes, 10);
-  EXPECT_GT(no, 10);
-  EXPECT_GT(unconverged, 20);
-}
-
-TEST(ForceDistribution, Issue15VerdictDoesNotChangeWithTheProblemAtRoundingLevel) {
-  // The closing note of session 9: a rounding-level change of the null-space basis N
-  // (forming Q reflector by reflector) turned the Issue11 problem from solved to
-  // max_iterations. Here the problem itself is moved at rounding level (each number of
-  // w times 1 + j 2^-52, each contact point by j ulps), which moves G, its QR and N at
-  // rounding level; every variant must give the same verdict, under a budget that
-  // converges (4000) and one that does not (20), and with the LP alone (polishing off).
-  const double inf = std::numeric_limits<double>::infinity();
-  struct Case {
-    Grasp g;
-    Wrench w;
-    double f_min, f_max;
-    ForceVerdict expect;
-  };
-  Wrench w11;
-  w11 << -0.08242245755605841, -0.02260902824068794, 1.4496697610216893, -0.306125612864292, -0.8340052152277532,
-      -0.19218740287379402;
-  std::vector<Case> cases = {{issue11_large_force_grasp(), w11, 0.1, inf, ForceVerdict::kFeasible},
-                             {issue11_large_force_grasp(), w11, 0.1, 100.0, ForceVerdict::kInfeasible}};
-  std::mt19937 rng(77);
-  std::normal_distribution<double> n(0.0, 1.0);
-  for (int c = 0; c < 12; ++c) {
-    Grasp g = random_grasp(rng);
-    Wrench w;
-    for (int j = 0; j < 6; ++j) w[j] = (j < 3 ? 3.0 : 0.06) * n(rng);
-    const DistributionFeasibility ex = distribution_feasibility(g, w, 0.1, 20.0);
-    cases.push_back({g, w, 0.1, 20.0, ex.feasible ? ForceVerdict::kFeasible : ForceVerdict::kInfeasible});
-  }
-  // Where the expected verdicts come from: the Issue11 pair from its reference run and
-  // the ~550 N grip; the random ones from distribution_feasibility (exact rationals).
-  EXPECT_TRUE(distribution_feasibility(cases[0].g, w11, 0.1, inf).feasible);
-  for (size_t c = 0; c < cases.size(); ++c) {
-    for (int max_iter : {20, 4000}) {
-      for (int polish : {5, 0}) {
-        for (int j = -3; j <= 3; ++j) {
-          const double e = j * std::numeric_limits<double>::epsilon();
-          Wrench w = cases[c].w * (1.0 + e);
-          Grasp g = cases[c].g;
-          for (int i = 0; i < g.num_contacts(); ++i) {
-            Eigen::Vector3d p = g.contact(i).point();
-            for (int a = 0; a < 3; ++a)
-              for (int k = 0; k < std::abs(j); ++k) p[a] = std::nextafter(p[a], j > 0 ? inf : -inf);
-            g.update_contact(i, p, g.contact(i).normal());
-          }
-          ForceDistributionSettings s = det();
-          s.max_iter = max_iter;
-          s.polish_interval = polish;
-          s.reuse_active_set = polish > 0;
-          ForceDistribution fd(g, s);
-          const ForceDistributionResult& r = fd.solve(g, w, cases[c].f_min, cases[c].f_max);
-          EXPECT_EQ(r.verdict, cases[c].expect)
-              << "case " << c << " max_iter " << max_iter << " polish " << polish << " j " << j << ": "
-              << to_string(r.status) << " " << to_string(r.verdict);
-        }
-      }
-    }
-  }
-}
-
-TEST(ForceDistribution, Issue15UnconvergedSolvesAllocateNothing) {
-  // The verdict's LP and the refine steps run on the tick: no heap allocation (counted
-  // as in AllocatesNothingPerCall), over feasible and infeasible unconverged calls.
-  std::mt19937 rng(5);
-  std::normal_distribution<double> n(0.0, 1.0);
-  const Grasp g0(testing::four_finger_contacts(0.6));
-  Grasp g = g0;
-  ForceDistributionSettings s = det();
-  s.max_iter = 10;
-  s.polish_interval = 0;
-  s.reuse_active_set = false;
-  ForceDistribution fd(g0, s);
-  fd.solve(g, gravity(0.1), 0.5, 30.0);
-  int lp_runs = 0, feasible = 0, infeasible = 0;
-  dexhand::testing::AllocationCounter counter;
-  for (int k = 0; k < 2000; ++k) {
-    for (int i = 0; i < 4; ++i) {
-      const Eigen::Vector3d p = g0.contact(i).point() + 0.001 * Eigen::Vector3d(n(rng), n(rng), n(rng));
-      g.update_contact(i, p, -p);
-    }
-    const ForceDistributionResult& r = fd.solve(g, gravity(k % 10 == 0 ? 50.0 : 0.3), 0.5, 30.0);
-    lp_runs += r.verdict_pivots > 0 ? 1 : 0;
-    feasible += r.verdict == ForceVerdict::kFeasible ? 1 : 0;
-    infeasible += r.verdict == ForceVerdict::kInfeasible ? 1 : 0;
-  }
-  EXPECT_EQ(counter.count(), 0);
-  EXPECT_GT(lp_runs, 1000);
-  EXPECT_EQ(feasible + infeasible, 2000);
-  EXPECT_GT(infeasible, 100);
+  EXPECT_EQ(r.status, ForceStatus::kMaxIterations);
+  EXPECT_FALSE(r.feasible);
+  ASSERT_TRUE(r.forces.allFinite());
+  EXPECT_LE(r.balance_residual, 1e-9);
+  EXPECT_TRUE(std::isfinite(r.margin));
 }
 
 TEST(ForceDistribution, Issue11UniqueForcesOutsideTheConesAreInfeasible) {

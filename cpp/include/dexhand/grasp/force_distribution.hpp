@@ -62,15 +62,6 @@
 /// another rank returns kRankChanged, and a wrench with a component outside range(G)
 /// (e.g. a torque about a pinch axis) returns kUnbalanceable.
 ///
-/// Verdict (issue 15). Whether the problem has a solution is decided apart from whether
-/// ADMM converged: where OSQP did not solve (max iterations, time limit, its own
-/// infeasibility or inaccuracy, a failed check), MarginLp (margin_lp.hpp) decides on the
-/// QP's rows and its answer is certified (ForceVerdict); a feasible verdict comes with a
-/// checked point, from which a primal active-set method (refine) seeks the optimum, so a
-/// call that ADMM left short can still end kSolved. The verdict does not depend on
-/// rounding in N(G) (tests: Issue15*). Where OSQP's own verdict was infeasible, kInfeasible
-/// is given only with a certified verdict (else kInaccurate).
-///
 /// Failure. An infeasible, non-converged, or failing-the-check solve returns
 /// feasible = false and a status saying why. Infeasible without internal forces (rank G =
 /// m: the balancing forces are unique) is kInfeasible when those forces leave a cone or
@@ -98,7 +89,6 @@
 
 #include "dexhand/grasp/friction_cone.hpp"
 #include "dexhand/grasp/grasp.hpp"
-#include "dexhand/grasp/margin_lp.hpp"
 #include "dexhand/spatial/wrench.hpp"
 
 namespace dexhand {
@@ -106,10 +96,10 @@ namespace dexhand {
 /// Why a distribution succeeded or not.
 enum class ForceStatus {
   kSolved,            ///< feasible: a verified (polished) or converged optimum that passed the exact checks
-  kInfeasible,        ///< no forces meet cones, bounds and balance (verdict kInfeasible: a checked Farkas vector, or the unique balancing forces violate them)
+  kInfeasible,        ///< no forces meet cones, bounds and balance (OSQP's certificate, or the unique balancing forces violate them)
   kMaxIterations,     ///< not converged in max_iter (forces: the last iterate, see ForceDistributionResult)
   kTimeLimit,         ///< not converged within time_limit_us (forces: the last iterate)
-  kInaccurate,        ///< OSQP: solved or infeasible only to the relaxed tolerance, or OSQP's infeasibility not confirmed by the verdict
+  kInaccurate,        ///< OSQP: solved or infeasible only to the relaxed tolerance
   kCheckFailed,       ///< OSQP solved, but the forces fail the exact cone/bound/balance check
   kUnbalanceable,     ///< w_ext has a component G cannot produce (rank G < 6)
   kRankChanged,       ///< rank G differs from the rank the workspace was set up for
@@ -120,32 +110,6 @@ enum class ForceStatus {
 /// "solved", "infeasible", "max_iterations", "time_limit", "inaccurate",
 /// "check_failed", "unbalanceable", "rank_changed", "bad_input", "solver_error".
 const char* to_string(ForceStatus s);
-
-/// Whether forces exist that meet balance, cones, bounds and hard rows: the distribution's
-/// decision, apart from whether the optimum was reached (ForceStatus). Exact and
-/// repeatable: it never comes from how far an iterative solver got. Where OSQP did not
-/// solve (max iterations, time limit, its own infeasibility or inaccuracy, a failed check)
-/// the verdict comes from MarginLp (margin_lp.hpp): the largest uniform margin t* of the
-/// QP's rows, a finite Bland's-rule pivot sequence, whose answer is then certified here:
-enum class ForceVerdict {
-  /// result.forces meet balance, the exact cones, the bounds and the hard rows (the exact
-  /// check of solve(), slack check_tolerance): the optimum (status kSolved) or, when the
-  /// optimum was not reached, a checked feasible point (the point nearest OSQP's last
-  /// iterate on the segment to the LP's max-margin point).
-  kFeasible,
-  /// No such forces: the unique balancing forces (rank G = m) leave a cone or a bound; or
-  /// w_ext leaves range(G) (kUnbalanceable); or a Farkas vector y of the rows (from the
-  /// LP's multipliers, checked here in floats: y.b + slack |y|_1 < 0 and |A^T y|_1 R below
-  /// it) shows that no forces within R of the warm start meet the rows even with the
-  /// check's slack. R = 1e4 x max(1, |lambda_p|, |z0|) (forces beyond are not asked for).
-  kInfeasible,
-  /// Not decided: bad input, rank changed, OSQP error, the LP's pivot limit or a singular
-  /// basis, or an LP answer that its certificate did not confirm. Never read as either.
-  kUndecided,
-};
-
-/// "feasible", "infeasible", "undecided".
-const char* to_string(ForceVerdict v);
 
 struct ForceDistributionSettings {
   int cone_sides = 8;                          ///< L >= 3 sides of each friction pyramid
@@ -197,9 +161,6 @@ struct ForceDistributionSettings {
   /// objective's rate of gain in s there), and the forces the best distribution within it.
   /// One solve is always feasible where the cones and bounds are. false = hard rows.
   bool soft_linear_rows = false;
-  /// Bound on MarginLp's pivots for the verdict of a call that OSQP did not solve; a run
-  /// that reaches it leaves the verdict kUndecided.
-  int verdict_max_pivots = 500;
   /// N of objective per unit of row exceedance (> 0; see soft_linear_rows). Larger is
   /// exact over a wider range of multipliers but slows ADMM (measured on the random
   /// four-finger test: 1e3 leaves 27 of 60 calls unconverged in 400 iterations, 100 none
@@ -217,18 +178,7 @@ struct ForceDistributionResult {
   /// rounding, by construction) but may leave the cones by -margin: the best balance
   /// found, never to be used as a command without looking at margin. NaN otherwise.
   Eigen::VectorXd forces;
-  /// The optimum was reached and checked (status kSolved). The controller reads this.
   bool feasible = false;
-  /// Whether the problem has a solution (ForceVerdict); kFeasible with feasible = false
-  /// means: forces are a checked feasible point, not the optimum.
-  ForceVerdict verdict = ForceVerdict::kUndecided;
-  /// The LP's largest uniform margin t* (internal units, N; capped at 1 N) when the
-  /// verdict was read from it, else NaN.
-  double verdict_margin = 0.0;
-  int verdict_pivots = 0;  ///< MarginLp pivots of this call (0: the LP did not run)
-  /// Primal active-set steps from the verdict's feasible point (each one equality-QP
-  /// solve, beside polish_solves); polished is then true if they reached the optimum.
-  int refine_steps = 0;
   ForceStatus status = ForceStatus::kBadInput;
   int osqp_status = 0;            ///< OSQP's status_val (1 solved, -3 infeasible, ...)
   /// min over contacts of the distance to the exact cone wall (N; cone_margin()) of
@@ -320,18 +270,6 @@ class ForceDistribution {
   bool factor_schur(int n) noexcept;
   void solve_schur(int n) noexcept;
   void report_iterate(const Grasp& grasp, const Wrench& w) noexcept;
-  /// The exact check of lam_ (internal units): sets lam_out_, balance_residual, row_slack,
-  /// row_violation and \p margin; true if it passes.
-  bool forces_pass(const Grasp& grasp, const Wrench& w, double f_min, double f_max, double wscale,
-                   double& margin) noexcept;
-  /// The verdict of a call that OSQP did not solve (ForceVerdict). \p z_it: OSQP's last
-  /// iterate (dim nv), or nullptr. On kFeasible lam_ and result_.forces hold the checked
-  /// point and *s_val its soft slack.
-  ForceVerdict decide(const Grasp& grasp, const Wrench& w, double f_min, double f_max, double wscale,
-                      const double* z_it, double* s_val) noexcept;
-  /// From decide()'s feasible point zv_: a primal active-set method; true with the
-  /// verified optimum in zp_ (and its set in act_idx_/act_sign_).
-  bool refine() noexcept;
   bool iterate_passes(const Grasp& grasp, const Wrench& w, double f_min, double f_max) noexcept;
   bool polish_with_steps() noexcept;
   bool polish_degenerate() noexcept;
@@ -365,7 +303,8 @@ class ForceDistribution {
   // Linear algebra workspaces (sized once).
   Eigen::MatrixXd Gt_;                         // G^T, m x 6
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_;
-  Eigen::MatrixXd N_;                          // m x k: N(G), Q's last k columns
+  Eigen::MatrixXd Q_;                          // m x m; N = Q_.rightCols(k)
+  Eigen::RowVectorXd ws_;                      // m, Householder workspace
   Eigen::Matrix<double, 6, 1> pw_, y_;
   // All in internal units (m_n / mu_torsion for soft fingers) except lam_out_.
   Eigen::VectorXd lam_p_, lam_, lam_last_, lam_d_, Wdiag_, tmp_m_, sigma_, lam_out_;
@@ -407,10 +346,6 @@ class ForceDistribution {
   std::vector<signed char> memo_worst_sign_;
   int memo_entries_ = 0;
   std::uint32_t call_id_ = 0;
-
-  // The verdict's LP and its buffers (sized once).
-  MarginLp lp_{0, 0};
-  Eigen::VectorXd zc_, zv_, ry_;
 
   // OSQP set-up data (kept alive for the workspace's lifetime).
   std::vector<double> Px0_, Ax0_;
